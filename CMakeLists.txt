@@ -1,0 +1,91 @@
+cmake_minimum_required(VERSION 3.16)
+# C must be enabled too: Debian's VTK (pulled in by PCL) probes MPI with a C compiler.
+project(pcl_decoration VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(PCL_DECORATION_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(PCL_DECORATION_BUILD_EXAMPLES "Build the example programs" ON)
+option(PCL_DECORATION_BUILD_BENCHMARKS "Build the benchmark programs" ON)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+find_package(PCL 1.13 REQUIRED COMPONENTS
+  common io search kdtree octree filters features segmentation surface sample_consensus visualization)
+find_package(OpenMP)
+
+# ---------------------------------------------------------------------------------------------
+# Core library: every pipeline stage, the synthetic-limb generator and the evaluation.
+# Each template stage has its body in include/pcl_decoration/impl/*.hpp and is instantiated once,
+# for the common point types, in src/<stage>.cpp.
+file(GLOB PCL_DECORATION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(pcl_decoration SHARED ${PCL_DECORATION_SOURCES})
+add_library(pcl_decoration::pcl_decoration ALIAS pcl_decoration)
+target_include_directories(pcl_decoration PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(pcl_decoration PUBLIC
+  pcl_common pcl_io pcl_search pcl_kdtree pcl_octree pcl_filters pcl_features pcl_segmentation
+  pcl_surface pcl_sample_consensus)
+if(OpenMP_CXX_FOUND)
+  target_link_libraries(pcl_decoration PUBLIC OpenMP::OpenMP_CXX)
+endif()
+target_compile_options(pcl_decoration PRIVATE -Wall -Wextra)
+set_target_properties(pcl_decoration PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0 EXPORT_NAME pcl_decoration)
+
+# Pictures (labelled-cloud renders, curve plots): a separate library, so that users of the
+# segmentation do not need VTK's rendering at run time.
+file(GLOB PCL_DECORATION_VIS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/visualization/*.cpp)
+add_library(pcl_decoration_visualization SHARED ${PCL_DECORATION_VIS_SOURCES})
+add_library(pcl_decoration::pcl_decoration_visualization ALIAS pcl_decoration_visualization)
+target_link_libraries(pcl_decoration_visualization PUBLIC pcl_decoration pcl_visualization)
+target_compile_options(pcl_decoration_visualization PRIVATE -Wall -Wextra)
+set_target_properties(pcl_decoration_visualization PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0
+  EXPORT_NAME pcl_decoration_visualization)
+
+# ---------------------------------------------------------------------------------------------
+# Example programs: one per stage, each examples/<name>.cpp becomes pcl_decoration_<name>.
+if(PCL_DECORATION_BUILD_EXAMPLES)
+  file(GLOB PCL_DECORATION_EXAMPLES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/examples/*.cpp)
+  foreach(example_source ${PCL_DECORATION_EXAMPLES})
+    get_filename_component(example_name ${example_source} NAME_WE)
+    add_executable(pcl_decoration_${example_name} ${example_source})
+    target_link_libraries(pcl_decoration_${example_name} PRIVATE pcl_decoration pcl_decoration_visualization)
+    install(TARGETS pcl_decoration_${example_name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  endforeach()
+endif()
+
+if(PCL_DECORATION_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/CMakeLists.txt)
+  add_subdirectory(benchmarks)
+endif()
+
+if(PCL_DECORATION_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(test)
+endif()
+
+# ---------------------------------------------------------------------------------------------
+# Installation and the exported CMake package: find_package(pcl_decoration) in outside projects.
+install(TARGETS pcl_decoration pcl_decoration_visualization EXPORT pcl_decorationTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/pcl_decoration DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT pcl_decorationTargets NAMESPACE pcl_decoration::
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pcl_decoration)
+configure_package_config_file(cmake/pcl_decorationConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/pcl_decorationConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pcl_decoration)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/pcl_decorationConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/pcl_decorationConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/pcl_decorationConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pcl_decoration)
+install(FILES package.xml LICENSE DESTINATION ${CMAKE_INSTALL_DATADIR}/pcl_decoration)

@@ -1,0 +1,186 @@
+#pragma once
+/**
+ * \file synthetic_limb.h
+ * \brief A generator of labelled, decorated synthetic limbs (SPEC §5): the project's embedded
+ *        default data and the ground truth of its tests and benchmarks.
+ */
+
+#include <pcl_decoration/point_types.h>
+
+#include <pcl/point_cloud.h>
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace pcl_decoration
+{
+/** \brief A raised band around the limb (a bracelet), in limb-radius units (see SyntheticLimbParameters).
+ *  Across the limb axis its height is a trapezoid: 0 outside, a linear bevel of width \a bevel on
+ *  each side, \a height on top. An ornament modulates the top: height * (1 + ornament_amplitude *
+ *  cos(ornament_count * theta)). An angular gap of width \a gap (radians, 0 = closed band)
+ *  centred at \a gap_center leaves the band open. */
+struct BandDecoration
+{
+  double position = 0.5;          ///< centre along the limb, as a fraction of its length
+  double width = 0.8;             ///< full width along the axis, bevels included (radius units)
+  double height = 0.15;           ///< peak height above the base surface (radius units)
+  double bevel = 0.15;            ///< width of each bevelled edge (radius units)
+  double ornament_amplitude = 0.; ///< relative modulation of the top, 0 = plain
+  int ornament_count = 0;         ///< ornament repeats around the limb
+  double gap = 0.;                ///< angular width of an opening (radians)
+  double gap_center = 0.;         ///< angle of the opening's centre (radians)
+};
+
+/** \brief A narrow strand (a chain or a cord) on the surface: one or more polylines in the
+ *  limb's (s, theta) parameters, s as a fraction of the length, theta in radians. The first path
+ *  is the strand itself, the others its branches. Its cross-section is a half ellipse of full
+ *  width \a width and height \a height (radius units). */
+struct StrandDecoration
+{
+  std::vector<std::vector<Eigen::Vector2d>> paths;
+  double width = 0.25;
+  double height = 0.12;
+};
+
+/** \brief A row of \a count beads (spherical domes of base radius \a bead_radius and height
+ *  \a height, radius units) spaced evenly along a polyline in (s, theta) as for StrandDecoration. */
+struct BeadRowDecoration
+{
+  std::vector<Eigen::Vector2d> path;
+  int count = 8;
+  double bead_radius = 0.15;
+  double height = 0.12;
+};
+
+/** \brief A hole in the scan: a disc of radius \a radius (radius units) on the surface around (s, theta). */
+struct ScanHole
+{
+  double position = 0.5;  ///< s, fraction of the length
+  double angle = 0.;      ///< theta, radians
+  double radius = 0.3;
+};
+
+/** \brief Every parameter of a synthetic limb. Lengths are in units of the limb's mean radius R
+ *  (so a preset keeps its shape at any size) unless they say otherwise; \a radius gives R in
+ *  centimetres and \a units the unit of the output coordinates. */
+struct SyntheticLimbParameters
+{
+  // Shape of the limb.
+  double radius = 4.0;        ///< mean radius R, in centimetres
+  double length = 8.0;        ///< length of the centreline, radius units
+  std::vector<double> radius_profile{1.0}; ///< relative radius at evenly spaced stations along the limb, smoothly interpolated
+  double bend = 0.0;          ///< total turning angle of the centreline (radians), a circular arc
+  double ellipse_ratio = 1.0; ///< minor / major semi-axis of the cross-section
+
+  // Decorations; each one is a ground-truth part with its own label, in this order.
+  std::vector<BandDecoration> bands;
+  std::vector<StrandDecoration> strands;
+  std::vector<BeadRowDecoration> bead_rows;
+
+  // The scan.
+  std::size_t point_count = 90000;  ///< points on the surface (strays come on top)
+  double noise = 0.01;               ///< Gaussian noise, standard deviation in radius units
+  double density_variation = 0.0;    ///< 0 = uniform; a one-sided density drop to (1 - this) on the side theta = pi
+  double overlap_fraction = 0.0;     ///< fraction of the surface scanned twice by a second pass...
+  double overlap_offset = 0.005;     ///< ...that is offset along the normal by this much (radius units)
+  std::vector<ScanHole> holes;
+  double stray_fraction = 0.0;       ///< stray points, as a fraction of point_count, label 0
+  std::string units = "cm";          ///< "m", "cm" or "mm"
+  std::uint32_t seed = 1;
+
+  /** \brief Named presets: "arm" (a bent arm with an ornamented bracelet and a branched cord near
+   *  the shoulder, like the paper's scan), "thin_bands", "beads", "elliptic" (an elliptic, unevenly
+   *  scanned limb), "plain" (a tube with no decoration). Throws std::invalid_argument otherwise. */
+  static SyntheticLimbParameters preset(const std::string& name);
+  static std::vector<std::string> presetNames();
+};
+
+/** \brief The nearest point of the true noiseless surface to a query point. */
+struct SurfaceSample
+{
+  Eigen::Vector3d point;  ///< on the surface, output units
+  double s = 0.;          ///< arc length along the centreline, output units
+  double theta = 0.;      ///< angle around the centreline, radians
+  std::uint32_t label = 0;///< ground-truth label there
+  double distance = 0.;   ///< from the query point, output units
+};
+
+/** \brief Generates a decorated limb (SPEC §5) with ground truth.
+ *
+ * The surface is a tube around a centreline C(s) (a circular arc of total turning \a bend) with
+ * frame N(s), B(s): P(s, theta) = C(s) + rho(s, theta) (cos theta N + sin theta B), where rho is
+ * the base radius (radius profile times the ellipse's polar radius) plus the height of the
+ * decorations. Points are uniform by surface area, side walls of the decorations included.
+ * Label k >= 1 marks decoration k (bands, then strands, then bead rows) where it stands above half
+ * its own local peak height; everything else, strays included, is label 0.
+ *
+ * \code
+ * pcl_decoration::SyntheticLimb limb (pcl_decoration::SyntheticLimbParameters::preset ("arm"));
+ * pcl::PointCloud<pcl::PointXYZL> cloud;
+ * limb.generate (cloud);                       // labelled points
+ * pcl::PointCloud<pcl_decoration::AxisPoint> axis;
+ * limb.centreline (axis);                      // true centreline with radius and frames
+ * double floor = limb.labellingFloor (cloud);  // best error ratio any method can expect
+ * \endcode
+ */
+class SyntheticLimb
+{
+public:
+  /** \brief Throws std::invalid_argument naming the problem on a nonsensical parameter (a
+   *  non-positive length, radius or point count, an unknown unit, a bend so sharp that the tube
+   *  folds over itself, ...). Copies share their (immutable) caches. */
+  explicit SyntheticLimb(const SyntheticLimbParameters& parameters);
+
+  const SyntheticLimbParameters& getParameters() const { return parameters_; }
+
+  /** \brief Scale from radius units to output units (R in cm times the unit conversion). */
+  double unitScale() const;
+  /** \brief Mean radius R in output units. */
+  double meanRadius() const { return unitScale(); }
+  /** \brief Centreline length in output units. */
+  double centrelineLength() const;
+  /** \brief Number of ground-truth decoration parts (labels 1..partCount()). */
+  std::size_t partCount() const;
+
+  /** \brief Sample the labelled cloud (deterministic for a seed). */
+  void generate(pcl::PointCloud<pcl::PointXYZL>& cloud) const;
+
+  /** \brief The true centreline, sampled every \a step (output units; <= 0: R / 10), with its
+   *  frames and base radius (mean of the cross-section's polar radius). */
+  void centreline(pcl::PointCloud<AxisPoint>& axis, double step = 0.) const;
+
+  /** \brief Point of the true surface (decorations included) at (s, theta), s in output units. */
+  Eigen::Vector3d surfacePoint(double s, double theta) const;
+  /** \brief Point of the true background surface (no decoration) at (s, theta). */
+  Eigen::Vector3d backgroundPoint(double s, double theta) const;
+  /** \brief Height of the decorations above the background at (s, theta), output units. */
+  double decorationHeight(double s, double theta) const;
+  /** \brief Ground-truth label at (s, theta). */
+  std::uint32_t labelAt(double s, double theta) const;
+
+  /** \brief Nearest point of the true noiseless surface (decorations included) to \a p. */
+  SurfaceSample nearestSurfacePoint(const Eigen::Vector3d& p) const;
+  /** \brief Distance from \a p to the true background surface (the limb without decorations). */
+  double distanceToBackground(const Eigen::Vector3d& p) const;
+
+  /** \brief The labelling floor of a cloud made by generate(): the error ratio (U_N + O_N) / N of
+   *  labelling every point with the label of its nearest true-surface point. */
+  double labellingFloor(const pcl::PointCloud<pcl::PointXYZL>& cloud) const;
+
+  /** \brief Analytic (numerically integrated) area of the surface where the label is k, and of
+   *  the whole surface, output units squared; the label fractions of generate() match their ratio. */
+  double labelArea(std::uint32_t k) const;
+  double totalArea() const;
+
+private:
+  /** \brief The surface in radius units, its sampling grid, dense sample and search tree
+   *  (impl/synthetic_limb_model.h), built on first use and shared between copies. */
+  struct Model;
+  SyntheticLimbParameters parameters_;
+  std::shared_ptr<const Model> model_;
+};
+}  // namespace pcl_decoration
