@@ -32,7 +32,9 @@ struct SegmentationScore
   std::size_t gt_parts = 0;     ///< distinct non-zero ground-truth labels
   std::size_t predicted_parts = 0; ///< distinct non-zero predicted labels
 
-  /** \brief One JSON line (SPEC §4): N, U_N, O_N, ER, accuracy, IoU, F1 and the part counts. */
+  /** \brief One JSON line (SPEC §4): N, U_N, O_N, ER, accuracy, IoU, F1, then undetected_ratio,
+   *  overdetected_ratio, points, gt_parts, predicted_parts. JSON has no infinity: an infinite
+   *  ratio (N = 0) is written as null. With no decoration in either labelling IoU = F1 = 1. */
   std::string toJson() const;
 };
 

@@ -85,7 +85,7 @@ struct SyntheticLimbParameters
   std::size_t point_count = 90000;  ///< points on the surface (strays come on top)
   double noise = 0.01;               ///< Gaussian noise, standard deviation in radius units
   double density_variation = 0.0;    ///< 0 = uniform; a one-sided density drop to (1 - this) on the side theta = pi
-  double overlap_fraction = 0.0;     ///< fraction of the surface scanned twice by a second pass...
+  double overlap_fraction = 0.0;     ///< fraction of the surface scanned twice by a second pass (the sector around theta = pi/2)...
   double overlap_offset = 0.005;     ///< ...that is offset along the normal by this much (radius units)
   std::vector<ScanHole> holes;
   double stray_fraction = 0.0;       ///< stray points, as a fraction of point_count, label 0
@@ -109,7 +109,9 @@ struct SurfaceSample
   double distance = 0.;   ///< from the query point, output units
 };
 
-/** \brief Generates a decorated limb (SPEC §5) with ground truth.
+/** \brief Generates a decorated limb (SPEC §5) with ground truth: the labelled test data of the
+ *  pipeline, modelled on the paper's scan (§4: an arm with a bracelet and a shoulder decoration,
+ *  90k points), and the labelling floor that SPEC §2 reports beside every error ratio (§3.4).
  *
  * The surface is a tube around a centreline C(s) (a circular arc of total turning \a bend) with
  * frame N(s), B(s): P(s, theta) = C(s) + rho(s, theta) (cos theta N + sin theta B), where rho is
@@ -117,6 +119,34 @@ struct SurfaceSample
  * decorations. Points are uniform by surface area, side walls of the decorations included.
  * Label k >= 1 marks decoration k (bands, then strands, then bead rows) where it stands above half
  * its own local peak height; everything else, strays included, is label 0.
+ *
+ * Conventions and modelling choices:
+ * - C(0) is the origin, the limb starts along +z and bends towards +x; N(0) = +x points to the
+ *   centre of the bend (theta = 0 is the inside of the bend), B = N x T = -y. The ellipse's major
+ *   axis lies along N. s is arc length (output units in the API, fractions in the parameters).
+ * - Each decoration is amplitude(s, theta) * shape(s, theta), shape in [0, 1]; they combine by the
+ *   maximum height and the highest one owns the label where its shape exceeds 1/2. Distances on
+ *   the surface are measured in the chart (s, theta * base radius).
+ * - A vertical wall has no finite area element in (s, theta): bevels narrower than 0.01 R are
+ *   widened to 0.01 R, a strand's half ellipse continues along its tangent lines from 97 % of its
+ *   half width (so it is 3 % wider at its foot), and beads are at most 0.9 bead radius high.
+ * - Sampling: rejection sampling on a grid of cells of about min(feature, 0.025 R), with cell
+ *   bounds from the area element at the nodes and, near decorations, from their maximum slopes.
+ * - Noise is isotropic Gaussian in 3D. The second scan pass covers the sector of angular width
+ *   2 pi overlap_fraction centred on theta = pi/2 (that sector gets twice the density; half of its
+ *   points lie overlap_offset out along the normal). Density variation multiplies the density by
+ *   1 - density_variation (1 - cos theta) / 2. Holes are discs in the surface chart. Stray points
+ *   lie 0.1 to 0.6 R out along the normal of a random surface spot, and are shuffled in.
+ * - Deterministic: the same parameters give the same cloud on every platform and thread count
+ *   (std::mt19937 with std::seed_seq per block of 4096 points, own uniform/normal deviates; only
+ *   libm's log/sin/cos may differ in the last bit between platforms). Coordinates are computed in
+ *   radius units and scaled once, so "mm" is exactly 10 x "cm" up to float rounding.
+ * - nearestSurfacePoint: damped Gauss-Newton on (s, theta) from the cylindrical projection and,
+ *   unless that foot is already nearer, from the nearest point of a dense noiseless sample
+ *   (kd-tree, spacing 0.02 R, built on first use); near decorations a ring of probes around the
+ *   foot leaves the wrong side of a concave corner. Checked against a brute-force 4.3M-point
+ *   sample at 3 % noise: about 0.1 % of queries end up to 0.002 R farther than the true nearest
+ *   point (at decoration edges). Returns a NaN point and distance for a non-finite query.
  *
  * \code
  * pcl_decoration::SyntheticLimb limb (pcl_decoration::SyntheticLimbParameters::preset ("arm"));

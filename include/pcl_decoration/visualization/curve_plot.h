@@ -35,7 +35,8 @@ struct PlotPanel
 
 /** \brief Draw \a panels stacked vertically into a PNG of \a width x \a height pixels.
  *  Returns false (and PCL_ERROR) when there is nothing to draw, a series' x and y sizes differ,
- *  or the file cannot be written. */
+ *  the size is outside 1..16384, there is no X display, or the file cannot be written; then no
+ *  file is written. */
 bool savePlot(const std::vector<PlotPanel>& panels, const std::string& png_path, int width = 1000,
               int height = 600);
 }  // namespace visualization

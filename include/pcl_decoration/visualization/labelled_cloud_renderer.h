@@ -33,7 +33,14 @@ struct RenderOptions
 
 /** \brief Render \a cloud coloured by label from two viewpoints (the front, and rotated 180 degrees
  *  about the cloud's longest principal axis) into one PNG. Non-finite points are skipped.
- *  Returns false (and PCL_ERROR) on an empty cloud or an unwritable file. */
+ *  Returns false (and PCL_ERROR, one line) on a cloud with no finite point, an unwritable file,
+ *  invalid options (sides 2..16384 wide, 1..16384 high, point size > 0) or no X display; then no
+ *  file is written.
+ *
+ *  The front camera looks at the centre of the cloud's principal bounding box from the side of
+ *  its smallest spread, with a parallel projection fitted to the cloud; the longest axis lies along
+ *  the longer side of each view. Points are unlit: each pixel has exactly labelColour(label)
+ *  (unless \a depth_shading), so pictures can be checked pixel by pixel. */
 bool renderLabelledCloud(const pcl::PointCloud<pcl::PointXYZL>& cloud, const std::string& png_path,
                          const RenderOptions& options = RenderOptions());
 }  // namespace visualization

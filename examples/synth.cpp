@@ -1,0 +1,212 @@
+/**
+ * \file synth.cpp
+ * \brief pcl_decoration_synth: write a labelled synthetic decorated limb (SPEC §5).
+ *
+ * The project's test data come from pcl_decoration::SyntheticLimb: a bent tube of varying,
+ * possibly elliptic section, decorated with bevelled bands (bracelets), branched strands (cords)
+ * and rows of beads, scanned with noise, uneven density, a second overlapping pass, holes and
+ * stray points. Every point carries its ground-truth label (0 background, k decoration part k),
+ * so the output can be fed to any segmentation and scored against itself:
+ *
+ *   pcl_decoration_synth arm.pcd --preset arm --axis arm_axis.pcd
+ *   pcl_decoration_segment arm.pcd arm_labels.pcd ...      # the label field is the ground truth
+ *
+ * The program is a tutorial of the generator's API in four steps:
+ *   1. pick a preset's parameters (SyntheticLimbParameters::preset) and override a few;
+ *   2. build the limb (SyntheticLimb; throws std::invalid_argument on nonsense parameters);
+ *   3. generate() the labelled cloud, centreline() the true axis with frames and radius;
+ *   4. write them as binary PCD (fields x y z label; the axis as AxisPoint).
+ * With --report it also prints the point count per label and the labelling floor: the error
+ * ratio of labelling each noisy point with the label of its nearest true-surface point, the
+ * best a segmentation can expect on this cloud.
+ */
+
+#include <pcl_decoration/synthetic_limb.h>
+
+#include <pcl/common/time.h>
+#include <pcl/io/pcd_io.h>
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <limits>
+#include <map>
+#include <stdexcept>
+#include <string>
+
+namespace
+{
+void printHelp(const char* program)
+{
+  std::cout << "Usage: " << program << " OUT.pcd [options]\n"
+            << "Write a labelled synthetic decorated limb (binary PCD, fields x y z label).\n"
+            << "Options:\n"
+            << "  --preset NAME     arm | thin_bands | beads | elliptic | plain (default arm)\n"
+            << "  --points N        surface points (default: the preset's, 90000)\n"
+            << "  --seed S          random seed, unsigned 32-bit (default 1)\n"
+            << "  --units U         m | cm | mm (default cm; the limb's radius is 4 cm)\n"
+            << "  --noise X         Gaussian noise in limb-radius units (default: the preset's, 0.01)\n"
+            << "  --axis AXIS.pcd   also write the true centreline (AxisPoint: x y z, frames, radius)\n"
+            << "  --report          print points per label, the bounding box and the labelling floor\n"
+            << "  --list-presets    print the preset names and exit\n"
+            << "  --help            this text\n";
+}
+
+/** Write a binary PCD; on failure (PCL throws on an unopenable path) remove any partial file. */
+template <typename PointT>
+bool savePCD(const std::string& path, const pcl::PointCloud<PointT>& cloud)
+{
+  bool ok = false;
+  try {
+    ok = pcl::io::savePCDFileBinary(path, cloud) == 0;
+  }
+  catch (const std::exception&) {
+    ok = false;
+  }
+  if (!ok)
+    std::remove(path.c_str());
+  return ok;
+}
+
+bool endsWith(const std::string& s, const std::string& tail)
+{
+  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+}
+
+/** A whole-string number, or throw std::invalid_argument naming the option. */
+double parseNumber(const std::string& option, const std::string& text)
+{
+  std::size_t used = 0;
+  double value = 0.;
+  try {
+    value = std::stod(text, &used);
+  }
+  catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || text.empty() || !std::isfinite(value))
+    throw std::invalid_argument(option + " needs a number, not '" + text + "'");
+  return value;
+}
+
+unsigned long long parseWhole(const std::string& option, const std::string& text, unsigned long long min,
+                              unsigned long long max)
+{
+  const double value = parseNumber(option, text);
+  if (value < static_cast<double>(min) || value > static_cast<double>(max) || value != std::floor(value))
+    throw std::invalid_argument(option + " needs a whole number in [" + std::to_string(min) + ", " +
+                                std::to_string(max) + "], not '" + text + "'");
+  return static_cast<unsigned long long>(value);
+}
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  std::string output, axis_output, preset = "arm", units;
+  bool report = false;
+  pcl_decoration::SyntheticLimbParameters parameters;
+  try {
+    // 1. Parameters: a preset, then the command line's overrides.
+    std::map<std::string, std::string> values;
+    for (int i = 1; i < argc; ++i) {
+      const std::string arg = argv[i];
+      if (arg == "--help" || arg == "-h") {
+        printHelp(argv[0]);
+        return 0;
+      }
+      if (arg == "--list-presets") {
+        for (const std::string& name : pcl_decoration::SyntheticLimbParameters::presetNames())
+          std::cout << name << "\n";
+        return 0;
+      }
+      if (arg == "--report")
+        report = true;
+      else if (arg == "--preset" || arg == "--points" || arg == "--seed" || arg == "--units" || arg == "--noise" ||
+               arg == "--axis") {
+        if (i + 1 >= argc)
+          throw std::invalid_argument(arg + " needs a value");
+        values[arg] = argv[++i];
+      }
+      else if (arg.size() > 1 && arg[0] == '-')
+        throw std::invalid_argument("unknown option " + arg + " (see --help)");
+      else if (output.empty())
+        output = arg;
+      else
+        throw std::invalid_argument("more than one output file: " + arg);
+    }
+    if (output.empty())
+      throw std::invalid_argument("no output file given (see --help)");
+    if (!endsWith(output, ".pcd"))
+      throw std::invalid_argument("the output file must end in .pcd: " + output);
+    if (values.count("--preset"))
+      preset = values["--preset"];
+    parameters = pcl_decoration::SyntheticLimbParameters::preset(preset);
+    if (values.count("--points"))
+      parameters.point_count = parseWhole("--points", values["--points"], 1, 100000000ull);
+    if (values.count("--seed"))
+      parameters.seed = static_cast<std::uint32_t>(parseWhole("--seed", values["--seed"], 0, 4294967295ull));
+    if (values.count("--units"))
+      parameters.units = values["--units"];
+    if (values.count("--noise")) {
+      parameters.noise = parseNumber("--noise", values["--noise"]);
+      if (parameters.noise < 0.)
+        throw std::invalid_argument("--noise must not be negative");
+    }
+    if (values.count("--axis")) {
+      axis_output = values["--axis"];
+      if (!endsWith(axis_output, ".pcd"))
+        throw std::invalid_argument("the axis file must end in .pcd: " + axis_output);
+    }
+  }
+  catch (const std::exception& e) {
+    std::cerr << "pcl_decoration_synth: " << e.what() << std::endl;
+    return 1;
+  }
+
+  try {
+    // 2. The limb (validates the parameters).
+    const pcl_decoration::SyntheticLimb limb(parameters);
+
+    // 3. The labelled cloud and the true centreline.
+    pcl::StopWatch watch;
+    pcl::PointCloud<pcl::PointXYZL> cloud;
+    limb.generate(cloud);
+    const double generate_seconds = watch.getTimeSeconds();
+    pcl::PointCloud<pcl_decoration::AxisPoint> axis;
+    limb.centreline(axis);
+
+    // 4. Binary PCD; no partial output on failure.
+    if (!savePCD(output, cloud))
+      throw std::runtime_error("cannot write " + output);
+    if (!axis_output.empty() && !savePCD(axis_output, axis)) {
+      std::remove(output.c_str());
+      throw std::runtime_error("cannot write " + axis_output);
+    }
+    std::cout << "wrote " << cloud.size() << " points (" << limb.partCount() << " decoration parts, preset "
+              << preset << ", units " << parameters.units << ") to " << output << " in " << generate_seconds
+              << " s\n";
+
+    if (report) {
+      std::map<std::uint32_t, std::size_t> counts;
+      Eigen::Vector3f lo = Eigen::Vector3f::Constant(std::numeric_limits<float>::max()), hi = -lo;
+      for (const pcl::PointXYZL& p : cloud) {
+        ++counts[p.label];
+        lo = lo.cwiseMin(p.getVector3fMap());
+        hi = hi.cwiseMax(p.getVector3fMap());
+      }
+      for (const auto& [label, count] : counts)
+        std::cout << "label " << label << ": " << count << " points, fraction " << double(count) / cloud.size()
+                  << (label > 0 ? ", analytic " + std::to_string(limb.labelArea(label) / limb.totalArea()) : "")
+                  << "\n";
+      std::cout << "bounding box: [" << lo.transpose() << "] - [" << hi.transpose() << "]\n";
+      watch.reset();
+      const double floor = limb.labellingFloor(cloud);
+      std::cout << "labelling floor (U_N + O_N) / N = " << floor << " (" << watch.getTimeSeconds() << " s)\n";
+    }
+  }
+  catch (const std::exception& e) {
+    std::cerr << "pcl_decoration_synth: " << e.what() << std::endl;
+    return 1;
+  }
+  return 0;
+}

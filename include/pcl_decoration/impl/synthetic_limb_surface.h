@@ -1,0 +1,175 @@
+#pragma once
+/**
+ * \file impl/synthetic_limb_surface.h
+ * \brief Private to the synthetic-limb generator (synthetic_limb.h): the analytic surface of a
+ *        decorated limb in radius units, and a platform-independent random number source.
+ */
+
+#include <pcl_decoration/synthetic_limb.h>
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <random>
+#include <vector>
+
+namespace pcl_decoration
+{
+namespace detail
+{
+/** \brief Uniform and normal deviates computed from std::mt19937's output, which the C++
+ *  standard fixes bit for bit (std::uniform_real_distribution and std::normal_distribution are
+ *  implementation-defined, so they would make a seed mean different clouds on different
+ *  platforms). */
+class LimbRandom
+{
+public:
+  /** \brief A stream for (seed, stream): std::seed_seq's algorithm is fixed by the standard. */
+  LimbRandom(std::uint32_t seed, std::uint32_t stream);
+  /** \brief Uniform in [0, 1), 53 random bits. */
+  double uniform();
+  /** \brief Standard normal (Box-Muller). */
+  double normal();
+
+private:
+  std::mt19937 engine_;
+  bool has_spare_ = false;
+  double spare_ = 0.;
+};
+
+/** \brief The frame of the centreline at arc length s: position C, tangent T, normal N (towards
+ *  the centre of the bend, or a fixed direction when straight) and binormal B = N x T. */
+struct LimbFrame
+{
+  Eigen::Vector3d C, T, N, B;
+};
+
+/** \brief What the surface is at one (s, theta): radial distance rho from the centreline,
+ *  decoration height above the base, and the ground-truth label. */
+struct LimbSurfaceValue
+{
+  double rho = 0.;
+  double height = 0.;
+  std::uint32_t label = 0;
+};
+
+/** \brief Position and partial derivatives of the surface P(s, theta). */
+struct LimbSurfaceJet
+{
+  Eigen::Vector3d P, Ps, Pt;
+};
+
+/** \brief The decorated limb of SyntheticLimbParameters in radius units (R = 1): the tube
+ *  P(s, theta) = C(s) + rho(s, theta) (cos theta N(s) + sin theta B(s)), rho = r(s) e(theta) + h,
+ *  with r the smoothly interpolated radius profile, e the polar radius of the elliptic section
+ *  (major axis along N) and h the maximum of the decorations' heights amplitude * shape. */
+class LimbSurface
+{
+public:
+  /** \brief Throws std::invalid_argument on nonsensical parameters. */
+  explicit LimbSurface(const SyntheticLimbParameters& parameters);
+
+  double length() const { return length_; }
+  std::size_t partCount() const { return part_count_; }
+  /** \brief Largest base radius, for grid sizing. */
+  double maxBaseRadius() const { return max_base_radius_; }
+  /** \brief Smallest feature (bevel, strand or bead size) the sampling grid must resolve. */
+  double smallestFeature() const { return smallest_feature_; }
+
+  LimbFrame frame(double s) const;
+  /** \brief r(s): the radius profile. */
+  double profileRadius(double s) const;
+  /** \brief r(s) times the mean polar radius of the section. */
+  double meanSectionRadius(double s) const { return profileRadius(s) * mean_ellipse_radius_; }
+  double baseRadius(double s, double theta) const { return profileRadius(s) * ellipseRadius(theta); }
+  /** \brief The decorated surface's value at (s, theta) (theta any real). */
+  LimbSurfaceValue value(double s, double theta) const;
+  /** \brief rho of the decorated (or background-only) surface. */
+  double rho(double s, double theta, bool decorated) const;
+  Eigen::Vector3d point(double s, double theta, bool decorated) const;
+  /** \brief P, dP/ds, dP/dtheta (rho's derivatives by central differences). */
+  LimbSurfaceJet jet(double s, double theta, bool decorated) const;
+  /** \brief Area element |dP/ds x dP/dtheta| of the decorated surface; the surface's value
+   *  there goes to \a at when given. */
+  double areaElement(double s, double theta, LimbSurfaceValue* at = nullptr) const;
+  /** \brief An upper bound of the area element near decorations: the largest bound of the
+   *  decorations whose support comes within \a margin (radius units on the surface) of
+   *  (s, theta), from their maximum slopes; 0 where no decoration is that near. Sampling needs
+   *  it because the steep flanks of strands and beads are narrower than a grid cell. */
+  double areaElementBound(double s, double theta, double margin) const;
+  /** \brief The point of the decorated surface whose value at (s, theta) is \a v. */
+  Eigen::Vector3d point(double s, double theta, const LimbSurfaceValue& v) const;
+  /** \brief Outward unit normal of the decorated surface. */
+  Eigen::Vector3d normal(double s, double theta) const;
+
+  /** \brief (s, theta) of p's projection on the centreline and its angle around it. */
+  Eigen::Vector2d cylindricalCoordinates(const Eigen::Vector3d& p) const;
+  /** \brief Damped Gauss-Newton on (s, theta) from \a start towards the foot of p on the
+   *  surface; returns the refined (s, theta), theta in [0, 2 pi). */
+  Eigen::Vector2d refineFoot(const Eigen::Vector3d& p, const Eigen::Vector2d& start, bool decorated) const;
+  /** \brief refineFoot on the decorated surface, then, near decorations, a ring of probes around
+   *  the foot (at 1/2, 1 and 3/2 of its distance) to leave the wrong side of a concave corner
+   *  (a decoration's foot meeting the background has two local minima); a few rounds. */
+  Eigen::Vector2d decoratedFoot(const Eigen::Vector3d& p, const Eigen::Vector2d& start) const;
+
+private:
+  struct Segment
+  {
+    Eigen::Vector2d a, b;  // (s, theta), s in radius units
+    double s_min, s_max;   // for culling, half width included
+    double theta_mid, theta_reach;  // for culling: |theta - theta_mid| beyond theta_reach is too far
+  };
+  struct Band
+  {
+    double centre, half_width, bevel, height, ornament_amplitude, gap_half, gap_centre;
+    int ornament_count;
+    double area_bound = 0.;  ///< bound of the area element where the band stands
+  };
+  struct Strand
+  {
+    std::vector<Segment> segments;
+    double half_width, reach, height, s_min, s_max;
+    double area_bound = 0.;
+  };
+  struct BeadRow
+  {
+    std::vector<Eigen::Vector2d> centres;
+    double bead_radius, height, sphere_radius, s_min, s_max;
+    double area_bound = 0.;
+  };
+
+  double ellipseRadius(double theta) const;
+  /** \brief Amplitude and shape in [0, 1] of each kind of decoration at (s, theta); the shape is 0
+   *  where the decoration is absent. \a m is the metric factor around the limb (the base radius). */
+  double bandShape(const Band& band, double s, double theta, double m) const;
+  double strandShape(const Strand& strand, double s, double theta, double m) const;
+  /** \brief Distance (on the surface, metric factor m around) to the strand's centre polyline,
+   *  only looked for within \a extra beyond its reach; +inf when farther. */
+  double strandDistance(const Strand& strand, double s, double theta, double m, double extra) const;
+  /** \brief Distance to the nearest bead centre, looked for within bead radius + \a extra. */
+  double beadDistance(const BeadRow& row, double s, double theta, double m, double extra) const;
+  /** \brief sqrt(a^2 (rho^2 + rho_theta^2) + rho^2 rho_s^2) at the largest rho, a and slopes. */
+  double areaBound(double slope_s, double slope_theta) const;
+  double beadShape(const BeadRow& row, double s, double theta, double m) const;
+
+  double length_;
+  double curvature_;
+  std::vector<double> profile_;
+  double semi_major_, semi_minor_;
+  double mean_ellipse_radius_;
+  double max_base_radius_;
+  double min_base_radius_;
+  double max_rho_;          ///< largest base radius plus decoration height
+  double base_slope_s_;     ///< bound of |d base / ds|
+  double base_slope_theta_; ///< bound of |d base / d theta|
+  double smallest_feature_;
+  std::vector<Band> bands_;
+  std::vector<Strand> strands_;
+  std::vector<BeadRow> bead_rows_;
+  std::size_t part_count_;
+};
+
+/** \brief theta wrapped to [-pi, pi). */
+double wrapAngle(double theta);
+}  // namespace detail
+}  // namespace pcl_decoration

@@ -1,0 +1,651 @@
+/**
+ * \file io.cpp
+ * \brief Loading the tools' inputs: PCD / PLY point clouds and PLY triangle meshes (sampled by area).
+ *
+ * PCL's readers trust the file header: on an empty or garbage PCD file PCDReader dereferences
+ * past its buffers (a crash), and a header announcing 10^9 points makes both readers allocate
+ * gigabytes before noticing the body is missing. So each header is parsed and checked here first
+ * (keywords, field sizes, point counts against the bytes that follow), and only a sane file is
+ * handed to PCL.
+ */
+
+#include <pcl_decoration/io.h>
+
+#include <pcl/common/io.h>
+#include <pcl/console/print.h>
+#include <pcl/io/pcd_io.h>
+#include <pcl/io/ply_io.h>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <random>
+#include <sstream>
+#include <vector>
+
+namespace pcl_decoration
+{
+namespace
+{
+/** \brief Headers longer than this are not headers. */
+constexpr std::size_t kMaxHeaderBytes = 1 << 16;
+/** \brief More points than this in a header is taken for garbage. */
+constexpr std::uint64_t kMaxPoints = std::uint64_t(1) << 34;
+
+std::string
+lowerCase(std::string text)
+{
+  std::transform(text.begin(), text.end(), text.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return text;
+}
+
+/** \brief The header lines of a text-headed file, up to and including the line starting with
+ *  \a last_keyword; \a body_offset is the byte after it. False when there is none in the first
+ *  kMaxHeaderBytes or the header holds a NUL byte (binary garbage). */
+bool
+readHeaderLines(const std::string& path, const std::string& last_keyword, std::vector<std::string>& lines,
+                std::uint64_t& body_offset)
+{
+  std::ifstream file(path, std::ios::binary);
+  if (!file)
+    return false;
+  std::string line;
+  std::uint64_t offset = 0;
+  while (offset < kMaxHeaderBytes && std::getline(file, line))
+  {
+    offset += line.size() + 1;
+    if (line.find('\0') != std::string::npos)
+      return false;
+    if (!line.empty() && line.back() == '\r')
+      line.pop_back();
+    lines.push_back(line);
+    std::istringstream words(line);
+    std::string keyword;
+    words >> keyword;
+    if (keyword == last_keyword)
+    {
+      body_offset = offset;
+      return true;
+    }
+  }
+  return false;
+}
+
+/** \brief Reads one unsigned integer word, false unless the whole word is a number. */
+bool
+parseCount(const std::string& word, std::uint64_t& value)
+{
+  if (word.empty() || word.find_first_not_of("0123456789") != std::string::npos || word.size() > 15)
+    return false;
+  value = std::stoull(word);
+  return true;
+}
+
+/** \brief Number of words on the last non-blank line after \a body_offset (PCL's ASCII reader
+ *  accepts a last point cut short with a mere warning). */
+std::uint64_t
+lastLineWordCount(const std::string& path, std::uint64_t body_offset)
+{
+  std::ifstream file(path, std::ios::binary | std::ios::ate);
+  const std::uint64_t end = static_cast<std::uint64_t>(file.tellg());
+  const std::uint64_t start = std::max(body_offset, end > kMaxHeaderBytes ? end - kMaxHeaderBytes : 0);
+  std::string tail(end - std::min(end, start), '\0');
+  file.seekg(static_cast<std::streamoff>(start));
+  file.read(&tail[0], static_cast<std::streamsize>(tail.size()));
+  const std::size_t last = tail.find_last_not_of(" \t\r\n");
+  if (last == std::string::npos)
+    return 0;
+  const std::size_t newline = tail.find_last_of('\n', last);
+  const std::size_t begin = newline == std::string::npos ? 0 : newline + 1;
+  std::istringstream words(tail.substr(begin, last + 1 - begin));
+  std::uint64_t count = 0;
+  for (std::string word; words >> word;)
+    ++count;
+  return count;
+}
+
+/** \brief Checks a PCD header (format of PCL's PCD v0.7) against the size of the file; \a points
+ *  is the number of points it announces. */
+bool
+checkPcdHeader(const std::string& path, std::uint64_t file_size, std::uint64_t& points, std::string& error)
+{
+  std::vector<std::string> lines;
+  std::uint64_t body_offset = 0;
+  if (!readHeaderLines(path, "DATA", lines, body_offset))
+  {
+    error = "not a PCD file (no PCD header ending in a DATA line)";
+    return false;
+  }
+  std::vector<std::string> fields, types;
+  std::vector<std::uint64_t> sizes, counts;
+  std::uint64_t width = 0, height = 1;
+  points = 0;
+  bool have_width = false, have_points = false;
+  std::string data;
+  for (const std::string& line : lines)
+  {
+    std::istringstream words(line);
+    std::string keyword, word;
+    words >> keyword;
+    if (keyword.empty() || keyword[0] == '#')
+      continue;
+    std::vector<std::string> values;
+    while (words >> word)
+      values.push_back(word);
+    auto parseCounts = [&values](std::vector<std::uint64_t>& out) {
+      for (const std::string& v : values)
+      {
+        std::uint64_t n = 0;
+        if (!parseCount(v, n))
+          return false;
+        out.push_back(n);
+      }
+      return true;
+    };
+    bool ok = true;
+    if (keyword == "VERSION" || keyword == "VIEWPOINT")
+      continue;
+    else if (keyword == "FIELDS" || keyword == "COLUMNS")
+      fields = values;
+    else if (keyword == "SIZE")
+      ok = parseCounts(sizes);
+    else if (keyword == "TYPE")
+      types = values;
+    else if (keyword == "COUNT")
+      ok = parseCounts(counts);
+    else if (keyword == "WIDTH")
+      ok = have_width = values.size() == 1 && parseCount(values[0], width);
+    else if (keyword == "HEIGHT")
+      ok = values.size() == 1 && parseCount(values[0], height);
+    else if (keyword == "POINTS")
+      ok = have_points = values.size() == 1 && parseCount(values[0], points);
+    else if (keyword == "DATA")
+      ok = values.size() == 1 && !(data = values[0]).empty();
+    else
+      ok = false;
+    if (!ok)
+    {
+      error = "malformed PCD header line '" + line + "'";
+      return false;
+    }
+  }
+  if (counts.empty())
+    counts.assign(fields.size(), 1);
+  if (fields.empty() || sizes.size() != fields.size() || types.size() != fields.size() ||
+      counts.size() != fields.size() || !have_width)
+  {
+    error = "malformed PCD header (FIELDS, SIZE, TYPE, COUNT or WIDTH missing or inconsistent)";
+    return false;
+  }
+  std::uint64_t point_step = 0, values_per_point = 0;
+  for (std::size_t f = 0; f < fields.size(); ++f)
+  {
+    const std::uint64_t s = sizes[f];
+    const bool size_ok = (types[f] == "F" && (s == 4 || s == 8)) ||
+                         ((types[f] == "I" || types[f] == "U") && (s == 1 || s == 2 || s == 4 || s == 8));
+    if (!size_ok || counts[f] == 0 || counts[f] > 4096)
+    {
+      error = "malformed PCD header (field '" + fields[f] + "' has an invalid TYPE, SIZE or COUNT)";
+      return false;
+    }
+    point_step += s * counts[f];
+    values_per_point += counts[f];
+  }
+  if (!have_points)
+    points = width * height;
+  if (width > kMaxPoints || height > kMaxPoints || points != width * height)
+  {
+    error = "malformed PCD header (POINTS is not WIDTH x HEIGHT)";
+    return false;
+  }
+  if (points == 0)
+  {
+    error = "the file has no points";
+    return false;
+  }
+  const std::uint64_t body = file_size - std::min(file_size, body_offset);
+  bool complete = true;
+  if (data == "ascii")  // at least one character per value, and a complete last line
+    complete = body >= points * values_per_point && lastLineWordCount(path, body_offset) == values_per_point;
+  else if (data == "binary")
+    complete = body >= points * point_step;
+  else if (data == "binary_compressed")
+  {
+    std::uint32_t sizes_of_block[2] = {0, 0};
+    std::ifstream file(path, std::ios::binary);
+    file.seekg(static_cast<std::streamoff>(body_offset));
+    complete = body >= 8 && file.read(reinterpret_cast<char*>(sizes_of_block), 8) &&
+               body >= 8 + std::uint64_t(sizes_of_block[0]) && sizes_of_block[1] == points * point_step;
+  }
+  else
+  {
+    error = "unknown PCD DATA type '" + data + "'";
+    return false;
+  }
+  if (!complete)
+  {
+    error = "truncated PCD file (the header announces " + std::to_string(points) +
+            " points, the file is too short for them)";
+    return false;
+  }
+  return true;
+}
+
+/** \brief Size in bytes of a PLY scalar type name, 0 when it is not one. */
+std::uint64_t
+plyTypeSize(const std::string& type)
+{
+  static const std::map<std::string, std::uint64_t> sizes{
+      {"char", 1},  {"uchar", 1},  {"int8", 1},   {"uint8", 1},   {"short", 2},  {"ushort", 2},
+      {"int16", 2}, {"uint16", 2}, {"int", 4},    {"uint", 4},    {"int32", 4},  {"uint32", 4},
+      {"float", 4}, {"float32", 4}, {"double", 8}, {"float64", 8}};
+  const auto it = sizes.find(type);
+  return it == sizes.end() ? 0 : it->second;
+}
+
+/** \brief Checks a PLY header against the size of the file; \a has_faces tells whether it declares
+ *  a non-empty face element, \a vertices the number of vertices it announces. */
+bool
+checkPlyHeader(const std::string& path, std::uint64_t file_size, std::uint64_t& vertices, bool& has_faces,
+               std::string& error)
+{
+  std::vector<std::string> lines;
+  std::uint64_t body_offset = 0;
+  if (!readHeaderLines(path, "end_header", lines, body_offset) || lines.empty() || lines[0] != "ply")
+  {
+    error = "not a PLY file (no 'ply' header ending in end_header)";
+    return false;
+  }
+  struct Element
+  {
+    std::string name;
+    std::uint64_t count = 0;
+    std::uint64_t min_bytes = 0;  ///< per item in binary, lists counted as empty (faces: triangles)
+    std::uint64_t properties = 0;
+    std::vector<std::string> names;
+  };
+  std::vector<Element> elements;
+  std::string format;
+  for (std::size_t l = 1; l < lines.size(); ++l)
+  {
+    std::istringstream words(lines[l]);
+    std::vector<std::string> w;
+    std::string word;
+    while (words >> word)
+      w.push_back(word);
+    bool ok = true;
+    if (w.empty() || w[0] == "comment" || w[0] == "obj_info" || w[0] == "end_header")
+      continue;
+    if (w[0] == "format")
+    {
+      ok = w.size() == 3 && (w[1] == "ascii" || w[1] == "binary_little_endian" || w[1] == "binary_big_endian");
+      format = ok ? w[1] : "";
+    }
+    else if (w[0] == "element")
+    {
+      Element element;
+      ok = w.size() == 3 && parseCount(w[2], element.count) && element.count <= kMaxPoints;
+      element.name = ok ? w[1] : "";
+      elements.push_back(element);
+    }
+    else if (w[0] == "property" && !elements.empty())
+    {
+      Element& element = elements.back();
+      if (w.size() == 5 && w[1] == "list")
+      {
+        ok = plyTypeSize(w[2]) > 0 && plyTypeSize(w[3]) > 0;
+        // A face is a polygon: at least 3 vertex indices after the count.
+        const bool polygon = element.name == "face" && (w[4] == "vertex_indices" || w[4] == "vertex_index");
+        element.min_bytes += plyTypeSize(w[2]) + (polygon ? 3 * plyTypeSize(w[3]) : 0);
+      }
+      else
+      {
+        ok = w.size() == 3 && plyTypeSize(w[1]) > 0;
+        element.min_bytes += plyTypeSize(w[1]);
+      }
+      element.names.push_back(w.back());
+      ++element.properties;
+    }
+    else
+      ok = false;
+    if (!ok)
+    {
+      error = "malformed PLY header line '" + lines[l] + "'";
+      return false;
+    }
+  }
+  const auto vertex = std::find_if(elements.begin(), elements.end(),
+                                   [](const Element& e) { return e.name == "vertex"; });
+  if (format.empty() || vertex == elements.end())
+  {
+    error = "malformed PLY header (no format or no vertex element)";
+    return false;
+  }
+  for (const char* axis : {"x", "y", "z"})
+    if (std::find(vertex->names.begin(), vertex->names.end(), axis) == vertex->names.end())
+    {
+      error = std::string("the PLY vertices have no '") + axis + "' property";
+      return false;
+    }
+  if (vertex->count == 0)
+  {
+    error = "the file has no points";
+    return false;
+  }
+  std::uint64_t needed = 0;
+  for (const Element& e : elements)
+    needed += e.count * (format == "ascii" ? e.properties : e.min_bytes);  // ascii: a character per value
+  if (file_size - std::min(file_size, body_offset) < needed)
+  {
+    error = "truncated PLY file (the header announces " + std::to_string(vertex->count) +
+            " vertices, the file is too short for them)";
+    return false;
+  }
+  vertices = vertex->count;
+  has_faces = std::any_of(elements.begin(), elements.end(),
+                          [](const Element& e) { return e.name == "face" && e.count > 0; });
+  return true;
+}
+
+/** \brief Reads field \a field (first element) of point \a index of \a cloud as a double. */
+double
+fieldValue(const pcl::PCLPointCloud2& cloud, const pcl::PCLPointField& field, std::size_t index)
+{
+  const std::size_t row = index / cloud.width, column = index % cloud.width;
+  const std::uint8_t* at = cloud.data.data() + row * cloud.row_step + column * cloud.point_step + field.offset;
+  auto read = [at](auto value) {
+    std::memcpy(&value, at, sizeof(value));
+    return static_cast<double>(value);
+  };
+  switch (field.datatype)
+  {
+    case pcl::PCLPointField::INT8: return read(std::int8_t());
+    case pcl::PCLPointField::UINT8: return read(std::uint8_t());
+    case pcl::PCLPointField::INT16: return read(std::int16_t());
+    case pcl::PCLPointField::UINT16: return read(std::uint16_t());
+    case pcl::PCLPointField::INT32: return read(std::int32_t());
+    case pcl::PCLPointField::UINT32: return read(std::uint32_t());
+    case pcl::PCLPointField::INT64: return read(std::int64_t());
+    case pcl::PCLPointField::UINT64: return read(std::uint64_t());
+    case pcl::PCLPointField::FLOAT32: return read(float());
+    case pcl::PCLPointField::FLOAT64: return read(double());
+    default: return std::numeric_limits<double>::quiet_NaN();
+  }
+}
+
+/** \brief The field named \a name, or nullptr. */
+const pcl::PCLPointField*
+findField(const pcl::PCLPointCloud2& cloud, const std::string& name)
+{
+  const int index = pcl::getFieldIndex(cloud, name);
+  return index < 0 ? nullptr : &cloud.fields[index];
+}
+
+/** \brief True when the binary blob really holds width x height points with fields inside them. */
+bool
+consistentBlob(const pcl::PCLPointCloud2& cloud)
+{
+  const std::uint64_t points = std::uint64_t(cloud.width) * cloud.height;
+  if (points == 0 || cloud.point_step == 0 || std::uint64_t(cloud.row_step) < std::uint64_t(cloud.width) * cloud.point_step ||
+      cloud.data.size() < std::uint64_t(cloud.row_step) * cloud.height)
+    return false;
+  return std::all_of(cloud.fields.begin(), cloud.fields.end(), [&cloud](const pcl::PCLPointField& f) {
+    return f.offset + pcl::getFieldSize(f.datatype) <= cloud.point_step;
+  });
+}
+
+/** \brief x y z (and label when present) of a blob into \a cloud, same points, same order. */
+bool
+blobToLabelledCloud(const pcl::PCLPointCloud2& blob, pcl::PointCloud<pcl::PointXYZL>& cloud, bool& has_label,
+                    std::string& error)
+{
+  const pcl::PCLPointField* x = findField(blob, "x");
+  const pcl::PCLPointField* y = findField(blob, "y");
+  const pcl::PCLPointField* z = findField(blob, "z");
+  const pcl::PCLPointField* label = findField(blob, "label");
+  if (!x || !y || !z)
+  {
+    error = "the file has no x, y and z fields";
+    return false;
+  }
+  if (!consistentBlob(blob))
+  {
+    error = "the file's point data is inconsistent with its header";
+    return false;
+  }
+  has_label = label != nullptr;
+  const std::size_t n = std::size_t(blob.width) * blob.height;
+  cloud.resize(n);
+  cloud.width = blob.width;
+  cloud.height = blob.height;
+  cloud.is_dense = true;
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    pcl::PointXYZL& p = cloud[i];
+    p.x = static_cast<float>(fieldValue(blob, *x, i));
+    p.y = static_cast<float>(fieldValue(blob, *y, i));
+    p.z = static_cast<float>(fieldValue(blob, *z, i));
+    const double l = label ? fieldValue(blob, *label, i) : 0.;
+    p.label = (std::isfinite(l) && l > 0. && l <= double(std::numeric_limits<std::uint32_t>::max()))
+                  ? static_cast<std::uint32_t>(l)
+                  : 0u;
+    cloud.is_dense = cloud.is_dense && std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+  }
+  return true;
+}
+
+/** \brief Runs a PCL reader silenced (its warnings about the camera element PCL writes into its
+ *  own PLY files, its several lines on a malformed body: the caller reports one line instead).
+ *  Catches whatever it throws. */
+template <typename Reader>
+int
+quietRead(Reader read, std::string& error)
+{
+  const pcl::console::VERBOSITY_LEVEL level = pcl::console::getVerbosityLevel();
+  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+  int result = -1;
+  try
+  {
+    result = read();
+  }
+  catch (const std::exception& e)
+  {
+    error = e.what();
+  }
+  catch (...)
+  {
+    error = "unknown exception";
+  }
+  pcl::console::setVerbosityLevel(level);
+  return result;
+}
+
+/** \brief A uniform double in [0, 1) from 53 random bits (the same on every platform). */
+double
+unitUniform(std::mt19937& generator)
+{
+  const std::uint64_t high = generator() >> 5, low = generator() >> 6;
+  return (static_cast<double>(high) * 67108864.0 + static_cast<double>(low)) / 9007199254740992.0;
+}
+}  // namespace
+
+bool
+sampleMeshSurface(const pcl::PolygonMesh& mesh, std::size_t count, std::uint32_t seed,
+                  pcl::PointCloud<pcl::PointXYZ>& cloud)
+{
+  cloud.clear();
+  const pcl::PCLPointField* fx = findField(mesh.cloud, "x");
+  const pcl::PCLPointField* fy = findField(mesh.cloud, "y");
+  const pcl::PCLPointField* fz = findField(mesh.cloud, "z");
+  if (!fx || !fy || !fz || !consistentBlob(mesh.cloud))
+  {
+    PCL_ERROR("[pcl_decoration::sampleMeshSurface] the mesh has no valid x y z vertices.\n");
+    return false;
+  }
+  const std::size_t vertex_count = std::size_t(mesh.cloud.width) * mesh.cloud.height;
+  std::vector<Eigen::Vector3d> vertices(vertex_count);
+  for (std::size_t i = 0; i < vertex_count; ++i)
+    vertices[i] = Eigen::Vector3d(fieldValue(mesh.cloud, *fx, i), fieldValue(mesh.cloud, *fy, i),
+                                  fieldValue(mesh.cloud, *fz, i));
+
+  // Triangles (polygons as fans) with their areas; degenerate or invalid ones are left out.
+  std::vector<Eigen::Vector3i> triangles;
+  std::vector<double> cumulative_area;
+  double total_area = 0.;
+  for (const pcl::Vertices& polygon : mesh.polygons)
+  {
+    const auto& v = polygon.vertices;
+    const bool valid = v.size() >= 3 && std::all_of(v.begin(), v.end(), [vertex_count](pcl::index_t index) {
+                         return index >= 0 && static_cast<std::size_t>(index) < vertex_count;
+                       });
+    if (!valid)
+      continue;
+    for (std::size_t k = 1; k + 1 < v.size(); ++k)
+    {
+      const Eigen::Vector3d& a = vertices[v[0]];
+      const double area = 0.5 * (vertices[v[k]] - a).cross(vertices[v[k + 1]] - a).norm();
+      if (!(area > 0.) || !std::isfinite(area))
+        continue;
+      total_area += area;
+      triangles.emplace_back(v[0], v[k], v[k + 1]);
+      cumulative_area.push_back(total_area);
+    }
+  }
+  if (triangles.empty() || count == 0 || count > std::numeric_limits<std::uint32_t>::max())
+  {
+    PCL_ERROR("[pcl_decoration::sampleMeshSurface] %s.\n",
+              triangles.empty() ? "the mesh has no usable triangle" : "the number of points must be in 1..2^32-1");
+    return false;
+  }
+
+  std::mt19937 generator(seed);
+  try
+  {
+    cloud.resize(count);
+  }
+  catch (const std::exception&)  // bad_alloc, length_error
+  {
+    PCL_ERROR("[pcl_decoration::sampleMeshSurface] cannot allocate %zu points.\n", count);
+    cloud.clear();
+    return false;
+  }
+  for (std::size_t i = 0; i < count; ++i)
+  {
+    const double r = unitUniform(generator) * total_area;
+    const std::size_t t = std::min<std::size_t>(
+        std::upper_bound(cumulative_area.begin(), cumulative_area.end(), r) - cumulative_area.begin(),
+        triangles.size() - 1);
+    // Uniform on the triangle: sqrt of the first variate for the distance from corner a.
+    const double s = std::sqrt(unitUniform(generator)), u = unitUniform(generator);
+    const Eigen::Vector3d p = (1. - s) * vertices[triangles[t][0]] + s * (1. - u) * vertices[triangles[t][1]] +
+                              s * u * vertices[triangles[t][2]];
+    cloud[i].getVector3fMap() = p.cast<float>();
+  }
+  cloud.width = static_cast<std::uint32_t>(count);
+  cloud.height = 1;
+  cloud.is_dense = true;
+  return true;
+}
+
+namespace
+{
+/** \brief loadInputCloud without its guard against exceptions (bad_alloc on absurd sizes). */
+bool
+loadInputCloudUnguarded(const std::string& path, pcl::PointCloud<pcl::PointXYZL>& cloud, InputCloudInfo& info,
+                        std::size_t mesh_samples, std::uint32_t seed)
+{
+  auto fail = [&](const std::string& message) {
+    info.error = path + ": " + message;
+    cloud.clear();
+    return false;
+  };
+
+  std::error_code ec;
+  const std::filesystem::path file(path);
+  if (!std::filesystem::exists(file, ec))
+    return fail("no such file");
+  if (!std::filesystem::is_regular_file(file, ec))
+    return fail("not a regular file");
+  const std::uint64_t file_size = std::filesystem::file_size(file, ec);
+  if (ec)
+    return fail("cannot read the file size: " + ec.message());
+  if (file_size == 0)
+    return fail("empty file");
+  if (!std::ifstream(path, std::ios::binary))
+    return fail("cannot open the file");
+
+  const std::string extension = lowerCase(file.extension().string());
+  std::string error;
+  if (extension == ".pcd")
+  {
+    std::uint64_t points = 0;
+    if (!checkPcdHeader(path, file_size, points, error))
+      return fail(error);
+    pcl::PCLPointCloud2 blob;
+    pcl::PCDReader reader;
+    // PCL's ASCII reader returns what it could read of a truncated file: count the points.
+    if (quietRead([&] { return reader.read(path, blob); }, error) < 0 ||
+        std::uint64_t(blob.width) * blob.height != points)
+      return fail("truncated or malformed PCD file" + (error.empty() ? std::string() : ": " + error));
+    if (!blobToLabelledCloud(blob, cloud, info.has_label, error))
+      return fail(error);
+    return true;
+  }
+  if (extension == ".ply")
+  {
+    bool has_faces = false;
+    std::uint64_t vertices = 0;
+    if (!checkPlyHeader(path, file_size, vertices, has_faces, error))
+      return fail(error);
+    pcl::PolygonMesh mesh;
+    pcl::PLYReader reader;
+    if (quietRead([&] { return reader.read(path, mesh); }, error) < 0 ||
+        std::uint64_t(mesh.cloud.width) * mesh.cloud.height != vertices)
+      return fail("truncated or malformed PLY file" + (error.empty() ? std::string() : ": " + error));
+    if (has_faces || !mesh.polygons.empty())
+    {
+      if (mesh_samples == 0)
+        return fail("a mesh needs a positive number of surface samples");
+      pcl::PointCloud<pcl::PointXYZ> samples;
+      if (!sampleMeshSurface(mesh, mesh_samples, seed, samples))
+        return fail("the mesh has no usable triangle");
+      pcl::copyPointCloud(samples, cloud);  // labels 0
+      info.from_mesh = true;
+      return true;
+    }
+    if (!blobToLabelledCloud(mesh.cloud, cloud, info.has_label, error))
+      return fail(error);
+    return true;
+  }
+  return fail("unknown file type '" + extension + "' (expected .pcd or .ply)");
+}
+}  // namespace
+
+bool
+loadInputCloud(const std::string& path, pcl::PointCloud<pcl::PointXYZL>& cloud, InputCloudInfo& info,
+               std::size_t mesh_samples, std::uint32_t seed)
+{
+  cloud.clear();
+  info = InputCloudInfo();
+  try
+  {
+    return loadInputCloudUnguarded(path, cloud, info, mesh_samples, seed);
+  }
+  catch (const std::exception& e)
+  {
+    info = InputCloudInfo();
+    info.error = path + ": " + e.what();
+  }
+  cloud.clear();
+  return false;
+}
+}  // namespace pcl_decoration

@@ -1,0 +1,634 @@
+// Tests of evaluation.h (Evaluation.*) and io.h (Io.*).
+
+#include <pcl_decoration/evaluation.h>
+#include <pcl_decoration/io.h>
+
+#include <pcl/PolygonMesh.h>
+#include <pcl/common/io.h>
+#include <pcl/common/point_tests.h>
+#include <pcl/conversions.h>
+#include <pcl/io/pcd_io.h>
+#include <pcl/io/ply_io.h>
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <limits>
+#include <map>
+#include <random>
+#include <regex>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace
+{
+namespace fs = std::filesystem;
+
+/** A per-test temporary folder (tests run in parallel processes under ctest). */
+class TempFolder
+{
+public:
+  TempFolder()
+  {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    path_ = fs::temp_directory_path() /
+            ("pcl_decoration_" + std::string(info->test_suite_name()) + "_" + info->name() + "_" +
+             std::to_string(::getpid()));
+    fs::create_directories(path_);
+  }
+  ~TempFolder()
+  {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  std::string operator/(const std::string& name) const { return (path_ / name).string(); }
+
+private:
+  fs::path path_;
+};
+
+/** A random labelled cloud with some NaN-free coordinates (fixed seed). */
+pcl::PointCloud<pcl::PointXYZL>
+randomLabelledCloud(std::size_t n, std::uint32_t seed)
+{
+  std::mt19937 generator(seed);
+  std::uniform_real_distribution<float> coordinate(-5.f, 5.f);
+  std::uniform_int_distribution<std::uint32_t> label(0, 4);
+  pcl::PointCloud<pcl::PointXYZL> cloud;
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    pcl::PointXYZL p;
+    p.x = coordinate(generator);
+    p.y = coordinate(generator);
+    p.z = coordinate(generator);
+    p.label = label(generator);
+    cloud.push_back(p);
+  }
+  return cloud;
+}
+
+void
+writeBytes(const std::string& path, const std::string& bytes)
+{
+  std::ofstream(path, std::ios::binary) << bytes;
+}
+
+std::string
+readBytes(const std::string& path)
+{
+  std::ifstream file(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>());
+}
+
+/** Expects loadInputCloud to fail cleanly on \a path: false, an error naming the file, an empty cloud. */
+void
+expectLoadFails(const std::string& path)
+{
+  pcl::PointCloud<pcl::PointXYZL> cloud = randomLabelledCloud(3, 1);  // must be emptied
+  pcl_decoration::InputCloudInfo info;
+  EXPECT_FALSE(pcl_decoration::loadInputCloud(path, cloud, info)) << path;
+  EXPECT_FALSE(info.error.empty()) << path;
+  EXPECT_NE(info.error.find(path), std::string::npos) << info.error;
+  EXPECT_EQ(info.error.find('\n'), std::string::npos) << info.error;
+  EXPECT_TRUE(cloud.empty()) << path;
+}
+
+/** Distance from \a p to the triangle (a, b, c), by projection on its plane and clamping to the
+ *  edges (an independent computation from the sampler's). */
+double
+pointTriangleDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                      const Eigen::Vector3d& c)
+{
+  const Eigen::Vector3d n = (b - a).cross(c - a).normalized();
+  const Eigen::Vector3d q = p - n.dot(p - a) * n;
+  const auto inside = [&](const Eigen::Vector3d& u, const Eigen::Vector3d& v) {
+    return n.dot((v - u).cross(q - u)) >= -1e-12;
+  };
+  if (inside(a, b) && inside(b, c) && inside(c, a))
+    return (p - q).norm();
+  const auto segment = [&](const Eigen::Vector3d& u, const Eigen::Vector3d& v) {
+    const double t = std::clamp((p - u).dot(v - u) / (v - u).squaredNorm(), 0., 1.);
+    return (p - (u + t * (v - u))).norm();
+  };
+  return std::min({segment(a, b), segment(b, c), segment(c, a)});
+}
+
+/** A small closed mesh: a tetrahedron with faces of different areas. */
+pcl::PolygonMesh
+tetrahedron(std::vector<Eigen::Vector3d>& corners)
+{
+  corners = {{0., 0., 0.}, {4., 0., 0.}, {0., 2., 0.}, {0., 0., 1.}};
+  pcl::PointCloud<pcl::PointXYZ> vertices;
+  for (const Eigen::Vector3d& c : corners)
+    vertices.push_back(pcl::PointXYZ(c.x(), c.y(), c.z()));
+  pcl::PolygonMesh mesh;
+  pcl::toPCLPointCloud2(vertices, mesh.cloud);
+  for (const std::vector<int>& f : std::vector<std::vector<int>>{{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}})
+  {
+    pcl::Vertices polygon;
+    polygon.vertices.assign(f.begin(), f.end());
+    mesh.polygons.push_back(polygon);
+  }
+  return mesh;
+}
+
+std::string
+evaluateTool()
+{
+  return std::string(PCL_DECORATION_BINARY_DIR) + "/pcl_decoration_evaluate";
+}
+
+/** Exit status of a shell command. */
+int
+run(const std::string& command)
+{
+  const int status = std::system(command.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// Evaluation
+
+TEST(Evaluation, HandCountedExample)
+{
+  // index:            0  1  2  3  4  5  6  7  8  9
+  const std::vector<std::uint32_t> gt{0, 0, 1, 1, 1, 2, 2, 0, 0, 0};
+  const std::vector<std::uint32_t> pred{0, 1, 1, 0, 1, 3, 0, 0, 0, 0};
+  // Decoration in gt: 2..6 (N = 5); missed: 3 and 6 (U_N = 2); over: 1 (O_N = 1); both: 2, 4, 5.
+  const pcl_decoration::SegmentationScore s = pcl_decoration::evaluateLabels(gt, pred);
+  EXPECT_EQ(s.points, 10u);
+  EXPECT_EQ(s.N, 5u);
+  EXPECT_EQ(s.U_N, 2u);
+  EXPECT_EQ(s.O_N, 1u);
+  EXPECT_DOUBLE_EQ(s.undetected_ratio, 2. / 5.);
+  EXPECT_DOUBLE_EQ(s.overdetected_ratio, 1. / 5.);
+  EXPECT_DOUBLE_EQ(s.ER, 3. / 5.);
+  EXPECT_DOUBLE_EQ(s.accuracy, 2. / 5.);
+  EXPECT_DOUBLE_EQ(s.IoU, 3. / 6.);
+  EXPECT_DOUBLE_EQ(s.F1, 6. / 9.);
+  EXPECT_EQ(s.gt_parts, 2u);
+  EXPECT_EQ(s.predicted_parts, 2u);
+}
+
+TEST(Evaluation, RandomLabelsMatchSetCounts)
+{
+  std::mt19937 generator(7);
+  std::uniform_int_distribution<std::uint32_t> label(0, 3);
+  std::vector<std::uint32_t> gt(5000), pred(5000);
+  std::set<std::size_t> gt_set, pred_set;
+  std::set<std::uint32_t> gt_labels, pred_labels;
+  for (std::size_t i = 0; i < gt.size(); ++i)
+  {
+    gt[i] = label(generator) < 2 ? 0 : label(generator);  // about 3/8 decorated
+    pred[i] = label(generator) < 2 ? 0 : label(generator);
+    if (gt[i])
+      gt_set.insert(i), gt_labels.insert(gt[i]);
+    if (pred[i])
+      pred_set.insert(i), pred_labels.insert(pred[i]);
+  }
+  std::vector<std::size_t> both, missed, extra;
+  std::set_intersection(gt_set.begin(), gt_set.end(), pred_set.begin(), pred_set.end(), std::back_inserter(both));
+  std::set_difference(gt_set.begin(), gt_set.end(), pred_set.begin(), pred_set.end(), std::back_inserter(missed));
+  std::set_difference(pred_set.begin(), pred_set.end(), gt_set.begin(), gt_set.end(), std::back_inserter(extra));
+
+  const pcl_decoration::SegmentationScore s = pcl_decoration::evaluateLabels(gt, pred);
+  EXPECT_EQ(s.N, gt_set.size());
+  EXPECT_EQ(s.U_N, missed.size());
+  EXPECT_EQ(s.O_N, extra.size());
+  const double union_size = gt_set.size() + pred_set.size() - both.size();
+  EXPECT_DOUBLE_EQ(s.IoU, both.size() / union_size);
+  EXPECT_NEAR(s.F1, 2. * s.IoU / (1. + s.IoU), 1e-12);  // F1 = 2 IoU / (1 + IoU)
+  EXPECT_DOUBLE_EQ(s.ER, s.undetected_ratio + s.overdetected_ratio);
+  EXPECT_DOUBLE_EQ(s.accuracy, 1. - s.ER);
+  EXPECT_EQ(s.gt_parts, gt_labels.size());
+  EXPECT_EQ(s.predicted_parts, pred_labels.size());
+}
+
+TEST(Evaluation, PerfectLabellingIgnoresPartNumbers)
+{
+  const std::vector<std::uint32_t> gt{0, 1, 1, 2, 0, 3};
+  const std::vector<std::uint32_t> pred{0, 5, 5, 5, 0, 1};  // same decoration points, other parts
+  const pcl_decoration::SegmentationScore s = pcl_decoration::evaluateLabels(gt, pred);
+  EXPECT_EQ(s.U_N + s.O_N, 0u);
+  EXPECT_EQ(s.ER, 0.);
+  EXPECT_EQ(s.accuracy, 1.);
+  EXPECT_EQ(s.IoU, 1.);
+  EXPECT_EQ(s.F1, 1.);
+  EXPECT_EQ(s.gt_parts, 3u);
+  EXPECT_EQ(s.predicted_parts, 2u);
+}
+
+TEST(Evaluation, NoGroundTruthDecoration)
+{
+  const std::vector<std::uint32_t> none(4, 0);
+  const pcl_decoration::SegmentationScore clean = pcl_decoration::evaluateLabels(none, none);
+  EXPECT_EQ(clean.N, 0u);
+  EXPECT_EQ(clean.ER, 0.);
+  EXPECT_EQ(clean.IoU, 1.);
+
+  const pcl_decoration::SegmentationScore over = pcl_decoration::evaluateLabels(none, {0, 1, 0, 0});
+  EXPECT_EQ(over.O_N, 1u);
+  EXPECT_TRUE(std::isinf(over.ER));
+  EXPECT_TRUE(std::isinf(over.overdetected_ratio));
+  EXPECT_EQ(over.IoU, 0.);
+  EXPECT_EQ(over.F1, 0.);
+  // JSON has no infinity: the line stays valid JSON.
+  EXPECT_NE(over.toJson().find("\"ER\": null"), std::string::npos) << over.toJson();
+  EXPECT_EQ(over.toJson().find("inf"), std::string::npos) << over.toJson();
+}
+
+TEST(Evaluation, DifferentSizesThrow)
+{
+  EXPECT_THROW(pcl_decoration::evaluateLabels({0, 1}, {0, 1, 1}), std::invalid_argument);
+}
+
+TEST(Evaluation, JsonLineCarriesEveryFigure)
+{
+  const pcl_decoration::SegmentationScore s =
+      pcl_decoration::evaluateLabels({0, 0, 1, 1, 1, 2, 2, 0, 0, 0}, {0, 1, 1, 0, 1, 3, 0, 0, 0, 0});
+  const std::string json = s.toJson();
+  EXPECT_EQ(json.find('\n'), std::string::npos);
+  ASSERT_EQ(json.front(), '{');
+  ASSERT_EQ(json.back(), '}');
+  // SPEC §4 order first, then the extras.
+  const std::vector<std::string> keys{"N",        "U_N",    "O_N",   "ER",   "accuracy", "IoU",
+                                      "F1",       "undetected_ratio", "overdetected_ratio", "points",
+                                      "gt_parts", "predicted_parts"};
+  std::size_t previous = 0;
+  std::map<std::string, double> values;
+  for (const std::string& key : keys)
+  {
+    const std::regex pattern("\"" + key + "\": ([-0-9.e+]+)");
+    std::smatch match;
+    ASSERT_TRUE(std::regex_search(json, match, pattern)) << key << " in " << json;
+    EXPECT_GE(static_cast<std::size_t>(match.position(0)), previous) << key;
+    previous = match.position(0);
+    values[key] = std::stod(match[1]);
+  }
+  EXPECT_EQ(values["N"], s.N);
+  EXPECT_EQ(values["U_N"], s.U_N);
+  EXPECT_EQ(values["O_N"], s.O_N);
+  EXPECT_NEAR(values["ER"], s.ER, 1e-9);
+  EXPECT_NEAR(values["accuracy"], s.accuracy, 1e-9);
+  EXPECT_NEAR(values["IoU"], s.IoU, 1e-9);
+  EXPECT_NEAR(values["F1"], s.F1, 1e-9);
+  EXPECT_NEAR(values["undetected_ratio"], s.undetected_ratio, 1e-9);
+  EXPECT_NEAR(values["overdetected_ratio"], s.overdetected_ratio, 1e-9);
+  EXPECT_EQ(values["points"], s.points);
+  EXPECT_EQ(values["gt_parts"], s.gt_parts);
+  EXPECT_EQ(values["predicted_parts"], s.predicted_parts);
+}
+
+TEST(Evaluation, CloudsMustBeTheSamePoints)
+{
+  const pcl::PointCloud<pcl::PointXYZL> gt = randomLabelledCloud(200, 3);
+  pcl::PointCloud<pcl::PointXYZL> pred = gt;
+  for (auto& p : pred)
+    p.label = p.label ? 0 : 1;  // everything wrong
+  const pcl_decoration::SegmentationScore s = pcl_decoration::evaluateClouds(gt, pred);
+  EXPECT_EQ(s.U_N, s.N);
+  EXPECT_EQ(s.O_N, gt.size() - s.N);
+
+  pcl::PointCloud<pcl::PointXYZL> shorter = pred;
+  shorter.resize(199);
+  EXPECT_THROW(pcl_decoration::evaluateClouds(gt, shorter), std::invalid_argument);
+
+  pcl::PointCloud<pcl::PointXYZL> moved = pred;
+  moved[57].y += 1e-3f;
+  try
+  {
+    pcl_decoration::evaluateClouds(gt, moved);
+    ADD_FAILURE() << "a moved point was accepted";
+  }
+  catch (const std::invalid_argument& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("57"), std::string::npos) << e.what();  // names the point
+  }
+  EXPECT_NO_THROW(pcl_decoration::evaluateClouds(gt, moved, 1e-2));
+
+  // NaN matches NaN, not a number.
+  pcl::PointCloud<pcl::PointXYZL> gt_nan = gt, pred_nan = pred;
+  gt_nan[3].x = pred_nan[3].x = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_NO_THROW(pcl_decoration::evaluateClouds(gt_nan, pred_nan));
+  EXPECT_THROW(pcl_decoration::evaluateClouds(gt_nan, pred), std::invalid_argument);
+}
+
+TEST(Evaluation, ToolPrintsJsonAndRefusesBadInput)
+{
+  if (!fs::exists(evaluateTool()))
+    GTEST_SKIP() << evaluateTool() << " is not built";
+  const TempFolder folder;
+  const pcl::PointCloud<pcl::PointXYZL> gt = randomLabelledCloud(300, 5);
+  pcl::PointCloud<pcl::PointXYZL> pred = gt;
+  pred[0].label = gt[0].label ? 0 : 2;
+  pcl::io::savePCDFileBinary(folder / "gt.pcd", gt);
+  pcl::io::savePCDFileBinary(folder / "pred.pcd", pred);
+  const std::string out = folder / "out.txt", err = folder / "err.txt";
+  const std::string redirect = " >" + out + " 2>" + err;
+
+  ASSERT_EQ(run(evaluateTool() + " " + (folder / "gt.pcd") + " " + (folder / "pred.pcd") + redirect), 0);
+  const std::string json = readBytes(out);
+  const pcl_decoration::SegmentationScore expected = pcl_decoration::evaluateClouds(gt, pred);
+  EXPECT_EQ(json, expected.toJson() + "\n");
+
+  // Different points, a missing file, no label field: one line on stderr, non-zero exit.
+  pcl::PointCloud<pcl::PointXYZL> other = pred;
+  other[10].z += 1.f;
+  pcl::io::savePCDFileBinary(folder / "other.pcd", other);
+  pcl::PointCloud<pcl::PointXYZ> unlabelled;
+  pcl::copyPointCloud(gt, unlabelled);
+  pcl::io::savePCDFileBinary(folder / "unlabelled.pcd", unlabelled);
+  pcl::PointCloud<pcl::PointXYZL> fewer = pred;
+  fewer.resize(100);
+  pcl::io::savePCDFileBinary(folder / "fewer.pcd", fewer);
+  for (const std::string bad : {"other.pcd", "missing.pcd", "unlabelled.pcd", "fewer.pcd"})
+  {
+    EXPECT_NE(run(evaluateTool() + " " + (folder / "gt.pcd") + " " + (folder / bad) + redirect), 0) << bad;
+    const std::string message = readBytes(err);
+    EXPECT_FALSE(message.empty()) << bad;
+    EXPECT_EQ(std::count(message.begin(), message.end(), '\n'), 1) << message;
+    EXPECT_TRUE(readBytes(out).empty()) << bad;
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Io
+
+TEST(Io, PcdRoundTripWithLabel)
+{
+  const TempFolder folder;
+  pcl::PointCloud<pcl::PointXYZL> original = randomLabelledCloud(500, 11);
+  original[7].x = std::numeric_limits<float>::quiet_NaN();  // kept, in place
+  const std::vector<std::pair<std::string, int>> formats{{"ascii.pcd", 0}, {"binary.pcd", 1}, {"compressed.pcd", 2}};
+  for (const auto& [name, format] : formats)
+  {
+    const std::string path = folder / name;
+    if (format == 0)
+      pcl::io::savePCDFileASCII(path, original);
+    else if (format == 1)
+      pcl::io::savePCDFileBinary(path, original);
+    else
+      pcl::io::savePCDFileBinaryCompressed(path, original);
+    pcl::PointCloud<pcl::PointXYZL> loaded;
+    pcl_decoration::InputCloudInfo info;
+    ASSERT_TRUE(pcl_decoration::loadInputCloud(path, loaded, info)) << info.error;
+    EXPECT_TRUE(info.has_label);
+    EXPECT_FALSE(info.from_mesh);
+    EXPECT_TRUE(info.error.empty());
+    ASSERT_EQ(loaded.size(), original.size());
+    EXPECT_FALSE(loaded.is_dense);
+    for (std::size_t i = 0; i < original.size(); ++i)
+    {
+      EXPECT_EQ(loaded[i].label, original[i].label);
+      if (i == 7)
+        EXPECT_TRUE(std::isnan(loaded[i].x));
+      else
+        EXPECT_NEAR((loaded[i].getVector3fMap() - original[i].getVector3fMap()).norm(), 0.f, 1e-5f) << name;
+    }
+  }
+}
+
+TEST(Io, PcdAndPlyWithoutLabel)
+{
+  const TempFolder folder;
+  const pcl::PointCloud<pcl::PointXYZL> labelled = randomLabelledCloud(300, 12);
+  pcl::PointCloud<pcl::PointXYZ> original;
+  pcl::copyPointCloud(labelled, original);
+  pcl::io::savePCDFileBinary(folder / "plain.pcd", original);
+  pcl::io::savePLYFileBinary(folder / "plain.ply", original);
+  for (const std::string name : {"plain.pcd", "plain.ply"})
+  {
+    pcl::PointCloud<pcl::PointXYZL> loaded;
+    pcl_decoration::InputCloudInfo info;
+    ASSERT_TRUE(pcl_decoration::loadInputCloud(folder / name, loaded, info)) << info.error;
+    EXPECT_FALSE(info.has_label);
+    EXPECT_FALSE(info.from_mesh);
+    ASSERT_EQ(loaded.size(), original.size());
+    for (std::size_t i = 0; i < original.size(); ++i)
+    {
+      EXPECT_EQ(loaded[i].label, 0u);
+      EXPECT_EQ(loaded[i].getVector3fMap(), original[i].getVector3fMap()) << name << " point " << i;
+    }
+  }
+}
+
+TEST(Io, PlyCloudWithLabel)
+{
+  const TempFolder folder;
+  const pcl::PointCloud<pcl::PointXYZL> original = randomLabelledCloud(250, 13);
+  pcl::io::savePLYFileBinary(folder / "labelled.ply", original);
+  pcl::PointCloud<pcl::PointXYZL> loaded;
+  pcl_decoration::InputCloudInfo info;
+  ASSERT_TRUE(pcl_decoration::loadInputCloud(folder / "labelled.ply", loaded, info)) << info.error;
+  EXPECT_TRUE(info.has_label);
+  ASSERT_EQ(loaded.size(), original.size());
+  for (std::size_t i = 0; i < original.size(); ++i)
+  {
+    EXPECT_EQ(loaded[i].label, original[i].label);
+    EXPECT_EQ(loaded[i].getVector3fMap(), original[i].getVector3fMap());
+  }
+}
+
+TEST(Io, PlyMeshIsSampledOnItsTriangles)
+{
+  const TempFolder folder;
+  std::vector<Eigen::Vector3d> corners;
+  const pcl::PolygonMesh mesh = tetrahedron(corners);
+  pcl::io::savePLYFile(folder / "ascii.ply", mesh);
+  pcl::io::savePLYFileBinary(folder / "binary.ply", mesh);
+  const std::vector<Eigen::Vector3i> faces{{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  std::vector<double> areas;
+  for (const Eigen::Vector3i& f : faces)
+    areas.push_back(0.5 * (corners[f[1]] - corners[f[0]]).cross(corners[f[2]] - corners[f[0]]).norm());
+  const double total_area = areas[0] + areas[1] + areas[2] + areas[3];
+
+  const std::size_t samples = 4000;
+  for (const std::string name : {"ascii.ply", "binary.ply"})
+  {
+    pcl::PointCloud<pcl::PointXYZL> cloud;
+    pcl_decoration::InputCloudInfo info;
+    ASSERT_TRUE(pcl_decoration::loadInputCloud(folder / name, cloud, info, samples, 3)) << info.error;
+    EXPECT_TRUE(info.from_mesh);
+    EXPECT_FALSE(info.has_label);
+    ASSERT_EQ(cloud.size(), samples);
+    // Every point on a triangle; the share of each triangle follows its area.
+    std::vector<double> hits(faces.size(), 0.);
+    for (const pcl::PointXYZL& p : cloud)
+    {
+      EXPECT_EQ(p.label, 0u);
+      const Eigen::Vector3d q = p.getVector3fMap().cast<double>();
+      std::vector<double> distances;
+      for (const Eigen::Vector3i& f : faces)
+        distances.push_back(pointTriangleDistance(q, corners[f[0]], corners[f[1]], corners[f[2]]));
+      const auto nearest = std::min_element(distances.begin(), distances.end());
+      EXPECT_LT(*nearest, 1e-5) << q.transpose();
+      hits[nearest - distances.begin()] += 1.;
+    }
+    for (std::size_t f = 0; f < faces.size(); ++f)
+    {
+      const double p = areas[f] / total_area;
+      const double sigma = std::sqrt(samples * p * (1. - p));
+      EXPECT_NEAR(hits[f], samples * p, 4. * sigma) << "face " << f;
+    }
+  }
+}
+
+TEST(Io, MeshSamplingIsDeterministicPerSeed)
+{
+  std::vector<Eigen::Vector3d> corners;
+  const pcl::PolygonMesh mesh = tetrahedron(corners);
+  pcl::PointCloud<pcl::PointXYZ> a, b, c;
+  ASSERT_TRUE(pcl_decoration::sampleMeshSurface(mesh, 1000, 42, a));
+  ASSERT_TRUE(pcl_decoration::sampleMeshSurface(mesh, 1000, 42, b));
+  ASSERT_TRUE(pcl_decoration::sampleMeshSurface(mesh, 1000, 43, c));
+  std::size_t same_as_other_seed = 0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+  {
+    EXPECT_EQ(a[i].getVector3fMap(), b[i].getVector3fMap());
+    same_as_other_seed += a[i].getVector3fMap() == c[i].getVector3fMap();
+  }
+  EXPECT_LT(same_as_other_seed, 5u);
+}
+
+TEST(Io, DegenerateMeshHasNoSamples)
+{
+  pcl::PointCloud<pcl::PointXYZ> vertices;
+  vertices.push_back(pcl::PointXYZ(0, 0, 0));
+  vertices.push_back(pcl::PointXYZ(1, 0, 0));
+  vertices.push_back(pcl::PointXYZ(2, 0, 0));  // collinear
+  pcl::PolygonMesh mesh;
+  pcl::toPCLPointCloud2(vertices, mesh.cloud);
+  pcl::Vertices flat, out_of_range, too_small;
+  flat.vertices = {0, 1, 2};
+  out_of_range.vertices = {0, 1, 7};
+  too_small.vertices = {0, 1};
+  mesh.polygons = {flat, out_of_range, too_small};
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  cloud.push_back(pcl::PointXYZ(1, 1, 1));
+  EXPECT_FALSE(pcl_decoration::sampleMeshSurface(mesh, 100, 1, cloud));
+  EXPECT_TRUE(cloud.empty());
+}
+
+TEST(Io, AbsurdSampleCountsFailCleanly)
+{
+  const TempFolder folder;
+  std::vector<Eigen::Vector3d> corners;
+  const pcl::PolygonMesh mesh = tetrahedron(corners);
+  pcl::io::savePLYFileBinary(folder / "mesh.ply", mesh);
+  for (const std::size_t count : {std::size_t(0), std::numeric_limits<std::size_t>::max() / 2})
+  {
+    pcl::PointCloud<pcl::PointXYZ> samples;
+    EXPECT_FALSE(pcl_decoration::sampleMeshSurface(mesh, count, 1, samples));
+    EXPECT_TRUE(samples.empty());
+    pcl::PointCloud<pcl::PointXYZL> cloud;
+    pcl_decoration::InputCloudInfo info;
+    EXPECT_FALSE(pcl_decoration::loadInputCloud(folder / "mesh.ply", cloud, info, count));
+    EXPECT_FALSE(info.error.empty());
+    EXPECT_TRUE(cloud.empty());
+  }
+}
+
+TEST(Io, RealMeshLoadsAndSamples)
+{
+  const std::string path = "/work/shared/data/real/zenobia_right_forearm.ply";
+  if (!fs::exists(path))
+    GTEST_SKIP() << path << " is absent";
+  pcl::PointCloud<pcl::PointXYZL> cloud;
+  pcl_decoration::InputCloudInfo info;
+  ASSERT_TRUE(pcl_decoration::loadInputCloud(path, cloud, info, 20000, 1)) << info.error;
+  EXPECT_TRUE(info.from_mesh);
+  ASSERT_EQ(cloud.size(), 20000u);
+  // Samples lie inside the box of the mesh's vertices, read independently with PCL, and fill it.
+  pcl::PolygonMesh mesh;
+  ASSERT_EQ(pcl::io::loadPLYFile(path, mesh), 0);
+  EXPECT_GT(mesh.polygons.size(), 10000u);
+  pcl::PointCloud<pcl::PointXYZ> vertices;
+  pcl::fromPCLPointCloud2(mesh.cloud, vertices);
+  Eigen::Array3f low = Eigen::Array3f::Constant(std::numeric_limits<float>::max()), high = -low;
+  for (const auto& v : vertices)
+    low = low.min(v.getArray3fMap()), high = high.max(v.getArray3fMap());
+  Eigen::Array3f sample_low = Eigen::Array3f::Constant(std::numeric_limits<float>::max()), sample_high = -sample_low;
+  for (const auto& p : cloud)
+  {
+    ASSERT_TRUE(pcl::isFinite(p));
+    EXPECT_TRUE((p.getArray3fMap() >= low - 1e-6f).all() && (p.getArray3fMap() <= high + 1e-6f).all());
+    sample_low = sample_low.min(p.getArray3fMap()), sample_high = sample_high.max(p.getArray3fMap());
+  }
+  EXPECT_TRUE(((sample_high - sample_low) > 0.9f * (high - low)).all());
+}
+
+TEST(Io, BadFilesFailCleanly)
+{
+  const TempFolder folder;
+  expectLoadFails(folder / "missing.pcd");
+  expectLoadFails(folder / "missing.ply");
+  writeBytes(folder / "empty.pcd", "");
+  writeBytes(folder / "empty.ply", "");
+  expectLoadFails(folder / "empty.pcd");
+  expectLoadFails(folder / "empty.ply");
+
+  std::mt19937 generator(99);
+  std::string garbage(4096, '\0');
+  for (char& c : garbage)
+    c = static_cast<char>(generator() & 0xff);
+  writeBytes(folder / "garbage.pcd", garbage);
+  writeBytes(folder / "garbage.ply", garbage);
+  writeBytes(folder / "text.pcd", "this is not a point cloud\n");
+  writeBytes(folder / "text.ply", "ply\nthis is not a header\n");
+  expectLoadFails(folder / "garbage.pcd");
+  expectLoadFails(folder / "garbage.ply");
+  expectLoadFails(folder / "text.pcd");
+  expectLoadFails(folder / "text.ply");
+
+  // Truncated bodies of every format.
+  const pcl::PointCloud<pcl::PointXYZL> cloud = randomLabelledCloud(1000, 4);
+  pcl::io::savePCDFileASCII(folder / "a.pcd", cloud);
+  pcl::io::savePCDFileBinary(folder / "b.pcd", cloud);
+  pcl::io::savePCDFileBinaryCompressed(folder / "c.pcd", cloud);
+  pcl::io::savePLYFileBinary(folder / "d.ply", cloud);
+  pcl::io::savePLYFileASCII(folder / "e.ply", cloud);
+  std::vector<Eigen::Vector3d> corners;
+  pcl::io::savePLYFileBinary(folder / "f.ply", tetrahedron(corners));
+  for (const std::string name : {"a.pcd", "b.pcd", "c.pcd", "d.ply", "e.ply", "f.ply"})
+  {
+    const std::string whole = readBytes(folder / name);
+    const std::size_t keyword = std::min(whole.find("\nDATA "), whole.find("\nend_header"));
+    ASSERT_NE(keyword, std::string::npos) << name;
+    const std::size_t body = whole.find('\n', keyword + 1) + 1;
+    writeBytes(folder / ("header_" + name), whole.substr(0, body));          // no body at all
+    writeBytes(folder / ("half_" + name), whole.substr(0, (body + whole.size()) / 2));
+    writeBytes(folder / ("short_" + name), whole.substr(0, whole.size() - 5));  // the last point cut
+    for (const std::string prefix : {"header_", "half_", "short_"})
+      expectLoadFails(folder / (prefix + name));
+  }
+
+  // Headers announcing far more than the file holds, or nothing.
+  writeBytes(folder / "huge.pcd", "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1000000000\n"
+                                  "HEIGHT 1\nPOINTS 1000000000\nDATA binary\n0123456789");
+  writeBytes(folder / "huge.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 1000000000\nproperty float x\n"
+                                  "property float y\nproperty float z\nend_header\n0123456789");
+  writeBytes(folder / "zero.pcd", "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 0\n"
+                                  "HEIGHT 1\nPOINTS 0\nDATA ascii\n");
+  writeBytes(folder / "zero.ply", "ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\n"
+                                  "property float z\nend_header\n");
+  writeBytes(folder / "noxyz.pcd", "VERSION .7\nFIELDS a b\nSIZE 4 4\nTYPE F F\nCOUNT 1 1\nWIDTH 1\n"
+                                   "HEIGHT 1\nPOINTS 1\nDATA ascii\n1 2\n");
+  for (const std::string name : {"huge.pcd", "huge.ply", "zero.pcd", "zero.ply", "noxyz.pcd"})
+    expectLoadFails(folder / name);
+
+  // Not a file, not a known type.
+  expectLoadFails(folder / "");
+  writeBytes(folder / "cloud.xyz", "1 2 3\n");
+  expectLoadFails(folder / "cloud.xyz");
+}
