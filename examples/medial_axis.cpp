@@ -1,0 +1,269 @@
+/**
+ * \file medial_axis.cpp
+ * \brief pcl_decoration_medial_axis: the medial axis of a limb (paper §3.1, SPEC §2).
+ *
+ *   pcl_decoration_medial_axis IN OUT [--ply POLY.ply] [--method l1|centred|pca] [options]
+ *
+ * IN is a .pcd or .ply point cloud, or a .ply triangle mesh (its surface is sampled first). OUT
+ * gets the ordered samples c_i of the principal branch as a binary PCD of AxisPoint: x y z, the
+ * frame (tangent, normal, binormal), the local radius and the arc length. --ply also writes every
+ * branch as a polyline PLY (vertices x y z radius, edges) for viewers. On bad input the program
+ * prints one line naming the problem, exits non-zero and writes nothing.
+ *
+ * The program is a tutorial of one stage, MedialAxisEstimation: the L1-medial skeleton of a
+ * voxel-evened copy of the cloud (L1MedialSkeleton), refined by cross-section centring over all
+ * points (CrossSectionCentring), resampled at equal arc length with frames that never flip.
+ */
+
+#include <pcl_decoration/io.h>
+#include <pcl_decoration/medial_axis_estimation.h>
+
+#include <pcl/common/io.h>
+#include <pcl/console/print.h>
+#include <pcl/io/pcd_io.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <functional>
+#include <iostream>
+#include <map>
+#include <stdexcept>
+#include <string>
+
+namespace
+{
+void
+printUsage (const char* program, const pcl_decoration::MedialAxisParameters& d)
+{
+  std::cout
+      << "usage: " << program << " IN OUT [options]\n"
+      << "  IN   .pcd or .ply point cloud, or .ply triangle mesh (surface sampled)\n"
+      << "  OUT  .pcd of the ordered axis samples (x y z tangent normal binormal radius arc_length)\n"
+      << "options (lengths in the cloud's units; 0 = derived from the cloud):\n"
+      << "  --ply FILE             also write every branch as a polyline PLY\n"
+      << "  --method M             l1 (the paper's L1 skeleton), centred (default: L1 + cross-section\n"
+      << "                         centring), pca (centring from the principal axis)\n"
+      << "  --step S               arc length between samples (default 0: 0.1 R)\n"
+      << "  --frame-neighbours K   normals averaged for N_i (default " << d.frame_neighbours << ")\n"
+      << "  --working-points N     voxel-evened copy for the skeleton (default " << d.working_point_count << ")\n"
+      << "  --min-elongation E     smallest ratio of the two largest PCA eigenvalues (default " << d.min_elongation << ")\n"
+      << "  --samples N            skeleton samples (default " << d.sample_count << ")\n"
+      << "  --mu MU                skeleton repulsion, [0, 0.5) (default " << d.repulsion << ")\n"
+      << "  --h0 H                 skeleton initial neighbourhood (default 0: 2 d_bb / cbrt(|Q|))\n"
+      << "  --growth G             h += G h0 per stage (default " << d.neighbourhood_growth << ")\n"
+      << "  --linearity S          sigma of a sample on a curve (default " << d.linearity << ")\n"
+      << "  --linear-fraction F    fraction of such samples that stops (default " << d.linear_fraction << ")\n"
+      << "  --max-stages N         (default " << d.max_stages << ")\n"
+      << "  --max-iterations N     per stage (default " << d.max_iterations << ")\n"
+      << "  --tolerance T          a stage ends when no sample moves T h0 (default " << d.convergence_tolerance << ")\n"
+      << "  --twig-length L        skeleton twigs pruned at forks (default 0: 2 R)\n"
+      << "  --passes N             centring passes (default " << d.centring_passes << ")\n"
+      << "  --slab T               slab thickness (default 0: 0.5 R)\n"
+      << "  --bandwidth B          smoothing of the centres along the axis (default 0: R)\n"
+      << "  --end-percentile P     projection percentile the free ends reach (default " << d.end_percentile << ")\n"
+      << "  --trim T               circle-fit trimming, robust sigmas (default " << d.trim_threshold << ")\n"
+      << "  --no-angular-weighting fit sections without inverse angular density weights\n"
+      << "  --fork-margin L        length next to a fork not refined (default 0: 2 R)\n"
+      << "  --mesh-samples N       points sampled on a mesh IN (default 100000)\n"
+      << "  --seed N               seed of the mesh sampling (default 1)\n"
+      << "  --help\n";
+}
+
+/** \brief Parse the whole of \a text as a number, or throw naming the option. */
+double
+number (const std::string& option, const std::string& text)
+{
+  std::size_t used = 0;
+  double value = 0.;
+  try
+  {
+    value = std::stod (text, &used);
+  }
+  catch (const std::exception&)
+  {
+    used = 0;
+  }
+  if (used == 0 || used != text.size () || !std::isfinite (value))
+    throw std::invalid_argument ("option " + option + " needs a number, got '" + text + "'");
+  return value;
+}
+
+int
+integer (const std::string& option, const std::string& text)
+{
+  const double value = number (option, text);
+  if (value != std::floor (value) || std::abs (value) > 1e9)
+    throw std::invalid_argument ("option " + option + " needs an integer, got '" + text + "'");
+  return static_cast<int> (value);
+}
+
+/** \brief Every branch as one polyline PLY: vertices (x y z radius) and the edges between them. */
+bool
+writePolylinePly (const std::string& path, const std::vector<pcl::PointCloud<pcl_decoration::AxisPoint>>& branches)
+{
+  std::size_t vertices = 0, edges = 0;
+  for (const auto& branch : branches)
+  {
+    vertices += branch.size ();
+    edges += branch.empty () ? 0 : branch.size () - 1;
+  }
+  std::ofstream out (path);
+  out << "ply\nformat ascii 1.0\ncomment pcl_decoration medial axis, one polyline per branch\n"
+      << "element vertex " << vertices << "\nproperty float x\nproperty float y\nproperty float z\n"
+      << "property float radius\nelement edge " << edges << "\nproperty int vertex1\nproperty int vertex2\n"
+      << "end_header\n";
+  for (const auto& branch : branches)
+    for (const auto& c : branch)
+      out << c.x << ' ' << c.y << ' ' << c.z << ' ' << c.radius << '\n';
+  std::size_t first = 0;
+  for (const auto& branch : branches)
+  {
+    for (std::size_t i = 1; i < branch.size (); ++i)
+      out << first + i - 1 << ' ' << first + i << '\n';
+    first += branch.size ();
+  }
+  out.close ();
+  return static_cast<bool> (out);
+}
+}  // namespace
+
+int
+main (int argc, char** argv)
+{
+  pcl_decoration::MedialAxisParameters parameters;
+  std::string in, out, ply;
+  std::size_t mesh_samples = 100000;
+  std::uint32_t seed = 1;
+  try
+  {
+    std::vector<std::string> positional;
+    for (int i = 1; i < argc; ++i)
+    {
+      const std::string arg = argv[i];
+      if (arg == "--help" || arg == "-h")
+      {
+        printUsage (argv[0], parameters);
+        return 0;
+      }
+      if (arg == "--no-angular-weighting")
+      {
+        parameters.angular_weighting = false;
+        continue;
+      }
+      if (arg.rfind ("--", 0) != 0)
+      {
+        positional.push_back (arg);
+        continue;
+      }
+      if (i + 1 >= argc)
+        throw std::invalid_argument ("option " + arg + " needs a value");
+      const std::string value = argv[++i];
+      auto& p = parameters;
+      const std::map<std::string, std::function<void ()>> setters{
+          {"--ply", [&] { ply = value; }},
+          {"--method",
+           [&] {
+             if (value == "l1")
+               p.method = pcl_decoration::MedialAxisMethod::L1Skeleton;
+             else if (value == "centred")
+               p.method = pcl_decoration::MedialAxisMethod::Centred;
+             else if (value == "pca")
+               p.method = pcl_decoration::MedialAxisMethod::PcaCentred;
+             else
+               throw std::invalid_argument ("--method must be l1, centred or pca, got '" + value + "'");
+           }},
+          {"--step", [&] { p.step = static_cast<float> (number (arg, value)); }},
+          {"--frame-neighbours", [&] { p.frame_neighbours = integer (arg, value); }},
+          {"--working-points", [&] { p.working_point_count = integer (arg, value); }},
+          {"--min-elongation", [&] { p.min_elongation = static_cast<float> (number (arg, value)); }},
+          {"--samples", [&] { p.sample_count = integer (arg, value); }},
+          {"--mu", [&] { p.repulsion = static_cast<float> (number (arg, value)); }},
+          {"--h0", [&] { p.initial_neighbourhood = static_cast<float> (number (arg, value)); }},
+          {"--growth", [&] { p.neighbourhood_growth = static_cast<float> (number (arg, value)); }},
+          {"--linearity", [&] { p.linearity = static_cast<float> (number (arg, value)); }},
+          {"--linear-fraction", [&] { p.linear_fraction = static_cast<float> (number (arg, value)); }},
+          {"--max-stages", [&] { p.max_stages = integer (arg, value); }},
+          {"--max-iterations", [&] { p.max_iterations = integer (arg, value); }},
+          {"--tolerance", [&] { p.convergence_tolerance = static_cast<float> (number (arg, value)); }},
+          {"--twig-length", [&] { p.twig_length = static_cast<float> (number (arg, value)); }},
+          {"--passes", [&] { p.centring_passes = integer (arg, value); }},
+          {"--slab", [&] { p.slab_thickness = static_cast<float> (number (arg, value)); }},
+          {"--bandwidth", [&] { p.smoothing_bandwidth = static_cast<float> (number (arg, value)); }},
+          {"--end-percentile", [&] { p.end_percentile = static_cast<float> (number (arg, value)); }},
+          {"--trim", [&] { p.trim_threshold = static_cast<float> (number (arg, value)); }},
+          {"--fork-margin", [&] { p.fork_margin = static_cast<float> (number (arg, value)); }},
+          {"--mesh-samples",
+           [&] {
+             const int n = integer (arg, value);
+             if (n < 10)
+               throw std::invalid_argument ("--mesh-samples must be at least 10");
+             mesh_samples = static_cast<std::size_t> (n);
+           }},
+          {"--seed", [&] { seed = static_cast<std::uint32_t> (integer (arg, value)); }},
+      };
+      const auto setter = setters.find (arg);
+      if (setter == setters.end ())
+        throw std::invalid_argument ("unknown option " + arg + " (see --help)");
+      setter->second ();
+    }
+    if (positional.size () != 2)
+      throw std::invalid_argument ("expected IN and OUT (see --help)");
+    in = positional[0];
+    out = positional[1];
+  }
+  catch (const std::exception& e)
+  {
+    std::cerr << "error: " << e.what () << "\n";
+    return 2;
+  }
+
+  // 1. The input: a point cloud, or a mesh sampled to one.
+  pcl::PointCloud<pcl::PointXYZL>::Ptr labelled (new pcl::PointCloud<pcl::PointXYZL>);
+  pcl_decoration::InputCloudInfo info;
+  if (!pcl_decoration::loadInputCloud (in, *labelled, info, mesh_samples, seed))
+  {
+    std::cerr << "error: " << info.error << "\n";
+    return 1;
+  }
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud (new pcl::PointCloud<pcl::PointXYZ>);
+  pcl::copyPointCloud (*labelled, *cloud);
+
+  // 2. The axis. The class reports failures with PCL_ERROR; the tool prints its own single line.
+  pcl::console::setVerbosityLevel (pcl::console::L_ALWAYS);
+  pcl_decoration::MedialAxisEstimation<pcl::PointXYZ> mae;
+  mae.setInputCloud (cloud);
+  mae.setParameters (parameters);
+  pcl::PointCloud<pcl_decoration::AxisPoint> axis;
+  mae.compute (axis);
+  if (axis.empty ())
+  {
+    std::cerr << "error: no medial axis in '" << in << "': " << mae.getErrorMessage () << "\n";
+    return 1;
+  }
+
+  // 3. The outputs.
+  if (pcl::io::savePCDFileBinary (out, axis) != 0)
+  {
+    std::cerr << "error: cannot write '" << out << "'\n";
+    std::remove (out.c_str ());
+    return 1;
+  }
+  if (!ply.empty () && !writePolylinePly (ply, mae.getBranches ()))
+  {
+    std::cerr << "error: cannot write '" << ply << "'\n";
+    std::remove (out.c_str ());
+    std::remove (ply.c_str ());
+    return 1;
+  }
+  const pcl_decoration::MedialAxisStatistics& s = mae.getStatistics ();
+  std::printf ("%s: %zu points%s -> %zu axis samples, length %.4g, radius %.4g (min %.4g, max %.4g), %zu branch(es)\n",
+               in.c_str (), s.points, info.from_mesh ? " (sampled mesh)" : "", axis.size (), axis.back ().arc_length,
+               s.radius, [&] { float r = axis[0].radius; for (const auto& c : axis) r = std::min (r, c.radius); return r; }(),
+               [&] { float r = 0.f; for (const auto& c : axis) r = std::max (r, c.radius); return r; }(),
+               mae.getBranches ().size ());
+  std::printf ("skeleton: %zu working points, %zu samples, %d stages, %d iterations, %.3f s%s; centring: %d passes, %.3f s; total %.3f s\n",
+               s.working_points, s.samples, s.stages, s.iterations, s.skeleton_seconds,
+               s.pca_fallback ? " (failed: PCA start)" : "", s.centring_passes, s.centring_seconds, s.total_seconds);
+  return 0;
+}

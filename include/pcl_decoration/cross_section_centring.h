@@ -1,0 +1,116 @@
+#pragma once
+/**
+ * \file cross_section_centring.h
+ * \brief Refinement of medial-axis branches by cross-section centring (SPEC §2 and §6: beyond the
+ *        paper's L1 skeleton, which on limbs 7-9 radii long shrinks at the ends and tilts there).
+ */
+
+#include <pcl_decoration/medial_branch.h>
+
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include <vector>
+
+namespace pcl_decoration
+{
+/** \brief Moves axis branches to the centres of the limb's cross-sections and measures the local radius.
+ *
+ * One pass: every point is projected on the current axis (nearest vertex of a densely resampled
+ * copy of all branches, then along its tangent), giving its branch, arc length s and distance from
+ * the axis. Each branch is cut into slabs \a slab_thickness thick along s; in the cross-section
+ * plane of every slab a circle is fitted to the slab's points by an algebraic (Kasa) least-squares
+ * fit, trimmed (points whose distance from the circle exceeds \a trim_threshold robust standard
+ * deviations -- strays, cords, beads -- are dropped and the fit repeated) and weighted by the inverse
+ * angular density around the centre, so that one-sidedly sampled and elliptic sections stay centred
+ * (for a centrally symmetric section under uniform angular weight the fitted centre is the
+ * section's centre). The slab centres are smoothed along s by local quadratic regression with
+ * bandwidth \a smoothing_bandwidth (no shrinkage on bends), and the branch is rebuilt from them.
+ * Free ends reach the \a end_percentile of the points' projection (points within 2 radii of the
+ * axis), so that the axis covers the whole limb; the slab next to a free end is not fitted (the
+ * end cut of the tube is oblique to a tilted axis, its section partial), the smoothed curve is
+ * continued there by its local quadratic (end tangent and curvature). Within \a fork_margin of a
+ * fork the sections mix branches: no slab is fitted there, the branch continues straight along
+ * the tangent of its refined part (so each branch reaches the fork along its own centreline). A
+ * fork whose other branches were dropped (too few points) becomes a free end for the next pass.
+ * Each vertex finally gets the local radius: the angular-weighted mean distance of its slab's
+ * inliers from the centre (the mean polar radius), smoothed like the centres.
+ * After the passes a last pass measures the radii on the final axis; with 0 passes the branches
+ * are only measured and extended along their end segments, not moved (the pure L1 axis).
+ *
+ * \code
+ * pcl_decoration::CrossSectionCentring centring;
+ * centring.setInputCloud (cloud);   // pcl::PointCloud<pcl::PointXYZ>::ConstPtr, finite points
+ * centring.setPasses (4);
+ * std::vector<pcl_decoration::MedialBranch> branches = initial_branches;
+ * centring.compute (branches);      // refined in place, with radii
+ * \endcode
+ */
+class CrossSectionCentring
+{
+public:
+  using PointCloud = pcl::PointCloud<pcl::PointXYZ>;
+
+  /** \brief The cloud (finite points). */
+  void setInputCloud (const PointCloud::ConstPtr& cloud) { input_ = cloud; }
+  PointCloud::ConstPtr getInputCloud () const { return input_; }
+
+  /** \brief Centring passes (default 4; 0: measure and extend only). */
+  void setPasses (int passes) { passes_ = passes; }
+  int getPasses () const { return passes_; }
+
+  /** \brief Slab thickness along the axis (default 0: 0.5 R, R the median radius of the slabs). */
+  void setSlabThickness (float thickness) { slab_thickness_ = thickness; }
+  float getSlabThickness () const { return slab_thickness_; }
+
+  /** \brief Bandwidth of the smoothing of the centres along the axis (default 0: 1.0 R). */
+  void setSmoothingBandwidth (float bandwidth) { smoothing_bandwidth_ = bandwidth; }
+  float getSmoothingBandwidth () const { return smoothing_bandwidth_; }
+
+  /** \brief Percentile of the projection the free ends are extended to (default 0.99; the start to 1 - it). */
+  void setEndPercentile (float percentile) { end_percentile_ = percentile; }
+  float getEndPercentile () const { return end_percentile_; }
+
+  /** \brief Trimming of the circle fit, in robust standard deviations of the residual (default 2.5). */
+  void setTrimThreshold (float threshold) { trim_threshold_ = threshold; }
+  float getTrimThreshold () const { return trim_threshold_; }
+
+  /** \brief Weight the fit by inverse angular density (default true). */
+  void setAngularWeighting (bool weighting) { angular_weighting_ = weighting; }
+  bool getAngularWeighting () const { return angular_weighting_; }
+
+  /** \brief Length of a branch next to a fork that is not moved (default 0: 2 R). */
+  void setForkMargin (float margin) { fork_margin_ = margin; }
+  float getForkMargin () const { return fork_margin_; }
+
+  /** \brief Refine \a branches in place (each gets radii). False, branches untouched, on bad input
+   *  or when fewer than half of the cross-sections of a pass are tube-like (not a limb). */
+  bool
+  compute (std::vector<MedialBranch>& branches);
+
+  /** \brief Median radius of the slabs of the last pass. */
+  float getMeanRadius () const { return radius_; }
+  /** \brief Fraction of slabs whose cross-section was tube-like (enough inliers all around) in the last pass. */
+  float getValidSlabFraction () const { return valid_fraction_; }
+  /** \brief Passes run by the last compute () (the final measuring pass included). */
+  int getPassCount () const { return pass_count_; }
+
+private:
+  /** \brief One pass over all branches; \a refine false only measures. */
+  bool
+  centre (std::vector<MedialBranch>& branches, bool refine);
+
+  PointCloud::ConstPtr input_;
+  int passes_ = 4;
+  float slab_thickness_ = 0.f;
+  float smoothing_bandwidth_ = 0.f;
+  float end_percentile_ = 0.99f;
+  float trim_threshold_ = 2.5f;
+  bool angular_weighting_ = true;
+  float fork_margin_ = 0.f;
+
+  float radius_ = 0.f;
+  float valid_fraction_ = 0.f;
+  int pass_count_ = 0;
+};
+}  // namespace pcl_decoration

@@ -1,0 +1,350 @@
+#include <pcl_decoration/cross_section_centring.h>
+#include <pcl_decoration/l1_medial_skeleton.h>
+#include <pcl_decoration/medial_axis_estimation.h>
+
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <sstream>
+
+namespace pcl_decoration
+{
+namespace
+{
+using Clock = std::chrono::steady_clock;
+
+double
+secondsSince (Clock::time_point start)
+{
+  return std::chrono::duration<double> (Clock::now () - start).count ();
+}
+
+/** \brief Voxel keys of the points for a voxel size (21 bits per axis). */
+std::vector<std::pair<std::uint64_t, std::uint32_t>>
+voxelKeys (const Eigen::Matrix3Xf& p, const Eigen::Vector3f& origin, float voxel)
+{
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> keys (p.cols ());
+  for (Eigen::Index i = 0; i < p.cols (); ++i)
+  {
+    const Eigen::Array3f cell = ((p.col (i) - origin) / voxel).array ().floor ().min (2097151.f);
+    keys[i] = {(static_cast<std::uint64_t> (cell (0)) << 42) | (static_cast<std::uint64_t> (cell (1)) << 21) |
+                   static_cast<std::uint64_t> (cell (2)),
+               static_cast<std::uint32_t> (i)};
+  }
+  std::sort (keys.begin (), keys.end ());
+  return keys;
+}
+
+std::size_t
+occupiedVoxels (const std::vector<std::pair<std::uint64_t, std::uint32_t>>& keys)
+{
+  std::size_t count = keys.empty () ? 0 : 1;
+  for (std::size_t i = 1; i < keys.size (); ++i)
+    count += keys[i].first != keys[i - 1].first;
+  return count;
+}
+
+/** \brief A voxel-evened copy of about \a target points: voxel centroids of a voxel size chosen so
+ *  that about \a target voxels are occupied (of an evenly strided subset of at most 20 x target
+ *  points); voxels with fewer than a fifth of the median occupancy (isolated strays) are dropped. */
+pcl::PointCloud<pcl::PointXYZ>::Ptr
+voxelEvenedCopy (const pcl::PointCloud<pcl::PointXYZ>& cloud, int target)
+{
+  const std::size_t stride = std::max<std::size_t> (1, cloud.size () / (20 * static_cast<std::size_t> (target)));
+  const Eigen::Index n = static_cast<Eigen::Index> ((cloud.size () + stride - 1) / stride);
+  Eigen::Matrix3Xf p (3, n);
+  for (Eigen::Index i = 0; i < n; ++i)
+    p.col (i) = cloud[i * stride].getVector3fMap ();
+  const Eigen::Vector3f origin = p.rowwise ().minCoeff ();
+  const float diagonal = (p.rowwise ().maxCoeff () - origin).norm ();
+  // On a surface the occupied voxel count goes as 1 / voxel^2.
+  float voxel = std::max (diagonal / std::sqrt (static_cast<float> (target)), diagonal / 2e6f);
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> keys;
+  for (int round = 0; round < 3; ++round)
+  {
+    keys = voxelKeys (p, origin, voxel);
+    const float ratio = static_cast<float> (occupiedVoxels (keys)) / static_cast<float> (target);
+    if (round == 2 || std::abs (ratio - 1.f) < 0.15f)
+      break;
+    voxel = std::max (voxel * std::sqrt (ratio), diagonal / 2e6f);
+  }
+  std::vector<std::pair<std::size_t, std::size_t>> runs;  // [begin, end) of each voxel in keys
+  for (std::size_t i = 0; i < keys.size ();)
+  {
+    std::size_t j = i;
+    while (j < keys.size () && keys[j].first == keys[i].first)
+      ++j;
+    runs.emplace_back (i, j);
+    i = j;
+  }
+  std::vector<std::size_t> occupancy;
+  for (const auto& run : runs)
+    occupancy.push_back (run.second - run.first);
+  std::nth_element (occupancy.begin (), occupancy.begin () + occupancy.size () / 2, occupancy.end ());
+  const std::size_t minimum = std::max<std::size_t> (1, occupancy[occupancy.size () / 2] / 5);
+  pcl::PointCloud<pcl::PointXYZ>::Ptr evened (new pcl::PointCloud<pcl::PointXYZ>);
+  for (const auto& run : runs)
+  {
+    if (run.second - run.first < minimum)
+      continue;
+    Eigen::Vector3f sum = Eigen::Vector3f::Zero ();
+    for (std::size_t k = run.first; k < run.second; ++k)
+      sum += p.col (keys[k].second);
+    sum /= static_cast<float> (run.second - run.first);
+    evened->push_back (pcl::PointXYZ (sum.x (), sum.y (), sum.z ()));
+  }
+  return evened;
+}
+
+/** \brief The principal axis of the cloud as one branch, between the projection's percentiles. */
+MedialBranch
+principalAxisBranch (const Eigen::Matrix3Xf& p, const Eigen::Vector3f& direction, float percentile)
+{
+  std::vector<float> s (p.cols ());
+  Eigen::Map<Eigen::VectorXf> (s.data (), p.cols ()) = p.transpose () * direction;
+  const std::size_t k_lo = static_cast<std::size_t> ((1.f - percentile) * static_cast<float> (s.size () - 1));
+  const std::size_t k_hi = static_cast<std::size_t> (percentile * static_cast<float> (s.size () - 1));
+  std::nth_element (s.begin (), s.begin () + k_lo, s.end ());
+  const float lo = s[k_lo];
+  std::nth_element (s.begin (), s.begin () + k_hi, s.end ());
+  const float hi = s[k_hi];
+  MedialBranch branch;
+  for (int k = 0; k <= 16; ++k)
+    branch.points.push_back ((lo + (hi - lo) * static_cast<float> (k) / 16.f) * direction);
+  return branch;
+}
+
+/** \brief An axis branch as AxisPoints: resampled every \a step, with frames, radius and arc length. */
+pcl::PointCloud<AxisPoint>
+toAxisCloud (const MedialBranch& branch, float step, int frame_neighbours)
+{
+  const MedialBranch resampled = resampleBranch (branch, step);
+  std::vector<Eigen::Vector3f> tangents, normals, binormals;
+  computeAxisFrames (resampled.points, frame_neighbours, tangents, normals, binormals);
+  const Eigen::VectorXf arc = arcLengths (resampled.points);
+  pcl::PointCloud<AxisPoint> cloud;
+  cloud.resize (resampled.points.size ());
+  for (std::size_t i = 0; i < resampled.points.size (); ++i)
+  {
+    AxisPoint& sample = cloud[i];
+    sample.getVector3fMap () = resampled.points[i];
+    Eigen::Map<Eigen::Vector3f> (sample.tangent) = tangents[i];
+    Eigen::Map<Eigen::Vector3f> (sample.normal) = normals[i];
+    Eigen::Map<Eigen::Vector3f> (sample.binormal) = binormals[i];
+    sample.radius = resampled.radii.empty () ? 0.f : resampled.radii[i];
+    sample.arc_length = arc (i);
+  }
+  return cloud;
+}
+
+/** \brief The first nonsensical parameter, named, or an empty string. */
+std::string
+invalidParameter (const MedialAxisParameters& p)
+{
+  const auto bad = [] (const char* name, double value, const char* range) {
+    std::ostringstream line;
+    line << "invalid parameter " << name << " = " << value << " (must be " << range << ")";
+    return line.str ();
+  };
+  if (!(p.step >= 0.f))
+    return bad ("step", p.step, ">= 0");
+  if (p.frame_neighbours < 1)
+    return bad ("frame neighbours", p.frame_neighbours, ">= 1");
+  if (p.working_point_count < 100)
+    return bad ("working point count", p.working_point_count, ">= 100");
+  if (!(p.min_elongation >= 1.f))
+    return bad ("minimum elongation", p.min_elongation, ">= 1");
+  if (p.sample_count < 10)
+    return bad ("sample count", p.sample_count, ">= 10");
+  if (!(p.repulsion >= 0.f && p.repulsion < 0.5f))
+    return bad ("repulsion mu", p.repulsion, "in [0, 0.5)");
+  if (!(p.initial_neighbourhood >= 0.f))
+    return bad ("initial neighbourhood h0", p.initial_neighbourhood, ">= 0");
+  if (!(p.neighbourhood_growth > 0.f))
+    return bad ("neighbourhood growth", p.neighbourhood_growth, "> 0");
+  if (!(p.linearity > 0.f && p.linearity <= 1.f))
+    return bad ("linearity", p.linearity, "in (0, 1]");
+  if (!(p.linear_fraction > 0.f && p.linear_fraction <= 1.f))
+    return bad ("linear fraction", p.linear_fraction, "in (0, 1]");
+  if (p.max_stages < 1)
+    return bad ("max stages", p.max_stages, ">= 1");
+  if (p.max_iterations < 1)
+    return bad ("max iterations", p.max_iterations, ">= 1");
+  if (!(p.convergence_tolerance > 0.f))
+    return bad ("convergence tolerance", p.convergence_tolerance, "> 0");
+  if (!(p.twig_length >= 0.f))
+    return bad ("twig length", p.twig_length, ">= 0");
+  if (p.centring_passes < 0)
+    return bad ("centring passes", p.centring_passes, ">= 0");
+  if (!(p.slab_thickness >= 0.f))
+    return bad ("slab thickness", p.slab_thickness, ">= 0");
+  if (!(p.smoothing_bandwidth >= 0.f))
+    return bad ("smoothing bandwidth", p.smoothing_bandwidth, ">= 0");
+  if (!(p.end_percentile > 0.5f && p.end_percentile <= 1.f))
+    return bad ("end percentile", p.end_percentile, "in (0.5, 1]");
+  if (!(p.trim_threshold > 0.f))
+    return bad ("trim threshold", p.trim_threshold, "> 0");
+  if (!(p.fork_margin >= 0.f))
+    return bad ("fork margin", p.fork_margin, ">= 0");
+  return std::string ();
+}
+
+std::string
+describe (const char* what, double value)
+{
+  std::ostringstream line;
+  line << what << value;
+  return line.str ();
+}
+}  // namespace
+
+namespace detail
+{
+bool
+estimateMedialAxis (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const MedialAxisParameters& parameters,
+                    const pcl::search::Search<pcl::PointXYZ>::Ptr& search,
+                    std::vector<pcl::PointCloud<AxisPoint>>& branches, int& principal,
+                    MedialAxisStatistics& statistics, std::string& error)
+{
+  const Clock::time_point start = Clock::now ();
+  branches.clear ();
+  principal = -1;
+  statistics = MedialAxisStatistics ();
+  statistics.points = cloud->size ();
+  error = invalidParameter (parameters);
+  if (!error.empty ())
+    return false;
+  if (cloud->size () < 10)
+  {
+    error = describe ("fewer than 10 finite points: ", static_cast<double> (cloud->size ()));
+    return false;
+  }
+  const Eigen::Matrix3Xf p = cloud->getMatrixXfMap (3, 4, 0);
+  const Eigen::Matrix3d covariance = (p.cast<double> () * p.cast<double> ().transpose ()) / static_cast<double> (p.cols ());
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig (covariance);
+  const Eigen::Vector3d lambda = eig.eigenvalues ();  // ascending
+  if (!(lambda (2) > 0.))
+  {
+    error = "all points coincide";
+    return false;
+  }
+  if (lambda (0) < 1e-4 * lambda (1))
+  {
+    error = "the cloud is planar: no tube around an axis";
+    return false;
+  }
+  if (lambda (2) < parameters.min_elongation * lambda (1))
+  {
+    error = describe ("the cloud is not elongated (a sphere or blob has no limb axis): eigenvalue ratio ",
+                      lambda (2) / lambda (1));
+    return false;
+  }
+  Eigen::Vector3f direction = eig.eigenvectors ().col (2).cast<float> ();
+  Eigen::Index largest;
+  direction.cwiseAbs ().maxCoeff (&largest);
+  if (direction (largest) < 0.f)
+    direction = -direction;
+
+  // The skeleton, or the principal axis.
+  std::vector<MedialBranch> axis;
+  if (parameters.method != MedialAxisMethod::PcaCentred)
+  {
+    const pcl::PointCloud<pcl::PointXYZ>::Ptr evened = voxelEvenedCopy (*cloud, parameters.working_point_count);
+    statistics.working_points = evened->size ();
+    L1MedialSkeleton skeleton;
+    skeleton.setInputCloud (evened);
+    skeleton.setSearchMethod (search);
+    skeleton.setSampleCount (parameters.sample_count);
+    skeleton.setRepulsion (parameters.repulsion);
+    skeleton.setInitialNeighbourhood (parameters.initial_neighbourhood);
+    skeleton.setNeighbourhoodGrowth (parameters.neighbourhood_growth);
+    skeleton.setLinearity (parameters.linearity);
+    skeleton.setLinearFraction (parameters.linear_fraction);
+    skeleton.setMaxStages (parameters.max_stages);
+    skeleton.setMaxIterations (parameters.max_iterations);
+    skeleton.setConvergenceTolerance (parameters.convergence_tolerance);
+    skeleton.setTwigLength (parameters.twig_length);
+    const bool found = skeleton.compute (axis);
+    statistics.samples = skeleton.getSamples ().size ();
+    statistics.stages = skeleton.getStageCount ();
+    statistics.iterations = skeleton.getIterationCount ();
+    float longest = 0.f;
+    for (const MedialBranch& branch : axis)
+      longest = std::max (longest, branch.length ());
+    if (!found || !(longest > skeleton.getSkeletonRadius ()))
+    {
+      axis.clear ();
+      if (parameters.method == MedialAxisMethod::L1Skeleton)
+      {
+        error = "the L1-medial skeleton found no branch";
+        return false;
+      }
+      statistics.pca_fallback = true;
+    }
+    statistics.skeleton_seconds = secondsSince (start);
+  }
+  if (axis.empty ())
+    axis.push_back (principalAxisBranch (p, direction, parameters.end_percentile));
+
+  // Centring (or, for the pure L1 axis, only the radii and the extension to the ends).
+  const Clock::time_point centring_start = Clock::now ();
+  CrossSectionCentring centring;
+  centring.setInputCloud (cloud);
+  centring.setPasses (parameters.method == MedialAxisMethod::L1Skeleton ? 0 : parameters.centring_passes);
+  centring.setSlabThickness (parameters.slab_thickness);
+  centring.setSmoothingBandwidth (parameters.smoothing_bandwidth);
+  centring.setEndPercentile (parameters.end_percentile);
+  centring.setTrimThreshold (parameters.trim_threshold);
+  centring.setAngularWeighting (parameters.angular_weighting);
+  centring.setForkMargin (parameters.fork_margin);
+  const bool centred = centring.compute (axis);
+  statistics.centring_passes = centring.getPassCount ();
+  statistics.centring_seconds = secondsSince (centring_start);
+  statistics.radius = centring.getMeanRadius ();
+  statistics.valid_slab_fraction = centring.getValidSlabFraction ();
+  if (!centred)
+  {
+    error = describe ("no tube-like cross-sections around the axis: fraction of valid slabs ",
+                      centring.getValidSlabFraction ());
+    return false;
+  }
+  const float radius = centring.getMeanRadius ();
+  float longest = 0.f;
+  for (std::size_t b = 0; b < axis.size (); ++b)
+    if (axis[b].length () > longest)
+    {
+      longest = axis[b].length ();
+      principal = static_cast<int> (b);
+    }
+  if (!(longest >= 2.f * radius))
+  {
+    error = describe ("the axis is shorter than 2 radii: length / radius ", longest / radius);
+    principal = -1;
+    return false;
+  }
+  // Orient every branch along the cloud's principal direction, then sample it.
+  const float step = parameters.step > 0.f ? parameters.step : 0.1f * radius;
+  for (MedialBranch& branch : axis)
+  {
+    if ((branch.points.back () - branch.points.front ()).dot (direction) < 0.f)
+    {
+      std::reverse (branch.points.begin (), branch.points.end ());
+      std::reverse (branch.radii.begin (), branch.radii.end ());
+      std::swap (branch.start_at_fork, branch.end_at_fork);
+    }
+    branches.push_back (toAxisCloud (branch, step, parameters.frame_neighbours));
+  }
+  statistics.total_seconds = secondsSince (start);
+  return true;
+}
+}  // namespace detail
+}  // namespace pcl_decoration
+
+template class pcl_decoration::MedialAxisEstimation<pcl::PointXYZ>;
+template class pcl_decoration::MedialAxisEstimation<pcl::PointXYZI>;
+template class pcl_decoration::MedialAxisEstimation<pcl::PointXYZRGB>;
+template class pcl_decoration::MedialAxisEstimation<pcl::PointNormal>;
+template class pcl_decoration::MedialAxisEstimation<pcl::PointXYZL>;
