@@ -19,4 +19,5 @@ pcl_decoration_add_test(test_visualization test_render.cpp)
 add_test(NAME InstallConsumer
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(InstallConsumer PROPERTIES TIMEOUT 900)
+pcl_decoration_add_test(test_profiles test_profiles.cpp)
 pcl_decoration_add_test(test_medial_axis test_medial_axis.cpp)

@@ -1,0 +1,368 @@
+#pragma once
+
+#include <pcl_decoration/rectangular_surface_classification.h>
+
+#include <pcl/common/point_tests.h>
+#include <pcl/console/print.h>
+#include <pcl/search/kdtree.h>
+
+#include <Eigen/Core>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace pcl_decoration
+{
+template <typename PointT>
+double
+estimatePointSpacing(const typename pcl::PointCloud<PointT>::ConstPtr& cloud, const pcl::Indices& indices,
+                     std::size_t sample_count)
+{
+  if (!cloud)
+    return 0.;
+  auto finite = std::make_shared<pcl::Indices>();
+  finite->reserve(indices.size());
+  for (const auto index : indices)
+    if (index >= 0 && static_cast<std::size_t>(index) < cloud->size() && pcl::isFinite((*cloud)[index]))
+      finite->push_back(index);
+  if (finite->size() < 2 || sample_count == 0)
+    return 0.;
+
+  pcl::search::KdTree<PointT> tree(false);
+  tree.setInputCloud(cloud, finite);
+  const std::size_t step = (finite->size() + sample_count - 1) / sample_count;
+  std::vector<float> nearest;
+  nearest.reserve(finite->size() / step + 1);
+  pcl::Indices neighbours(2);
+  std::vector<float> sqr_distances(2);
+  for (std::size_t k = 0; k < finite->size(); k += step)
+    if (tree.nearestKSearch((*cloud)[(*finite)[k]], 2, neighbours, sqr_distances) == 2)
+      nearest.push_back(sqr_distances[1]);
+  if (nearest.empty())
+    return 0.;
+  auto middle = nearest.begin() + nearest.size() / 2;
+  std::nth_element(nearest.begin(), middle, nearest.end());
+  return std::sqrt(static_cast<double>(*middle));
+}
+
+template <typename PointT>
+bool
+RectangularSurfaceClassification<PointT>::prepareAxis(std::vector<AxisFrame>& frames) const
+{
+  if (!axis_ || axis_->size() < 2)
+  {
+    PCL_ERROR("[pcl_decoration::%s::compute] The axis needs at least two samples (has %zu).\n",
+              getClassName().c_str(), axis_ ? axis_->size() : std::size_t(0));
+    return false;
+  }
+  const std::size_t n = axis_->size();
+  frames.assign(n, AxisFrame());
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    const AxisPoint& a = (*axis_)[i];
+    if (!pcl::isFinite(a))
+    {
+      PCL_ERROR("[pcl_decoration::%s::compute] Axis sample %zu is not finite.\n", getClassName().c_str(), i);
+      return false;
+    }
+    frames[i].c = a.getVector3fMap().template cast<double>();
+  }
+  bool arc_length_valid = true;
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    const AxisPoint& a = (*axis_)[i];
+    AxisFrame& f = frames[i];
+    // Tangent: the sample's, else the direction of the polyline there.
+    f.t = Eigen::Map<const Eigen::Vector3f>(a.tangent).template cast<double>();
+    if (!f.t.allFinite() || f.t.norm() < 1e-12)
+      f.t = frames[std::min(i + 1, n - 1)].c - frames[i > 0 ? i - 1 : 0].c;
+    if (!f.t.allFinite() || f.t.norm() < 1e-12)
+    {
+      PCL_ERROR("[pcl_decoration::%s::compute] Axis sample %zu has no tangent.\n", getClassName().c_str(), i);
+      return false;
+    }
+    f.t.normalize();
+    f.n = Eigen::Map<const Eigen::Vector3f>(a.normal).template cast<double>();
+    f.n -= f.n.dot(f.t) * f.t;
+    if (!f.n.allFinite() || f.n.norm() < 1e-6)
+    {
+      PCL_ERROR("[pcl_decoration::%s::compute] Axis sample %zu has no normal N_i across its tangent.\n",
+                getClassName().c_str(), i);
+      return false;
+    }
+    f.n.normalize();
+    // B_i = N_i x T_i (paper §3.1), keeping the handedness of the given binormal if it has one.
+    f.b = f.n.cross(f.t);
+    const Eigen::Vector3d given_b = Eigen::Map<const Eigen::Vector3f>(a.binormal).template cast<double>();
+    if (given_b.allFinite() && given_b.dot(f.b) < 0.)
+      f.b = -f.b;
+    f.radius = std::isfinite(a.radius) && a.radius > 0.f ? a.radius : 0.;
+    f.s = a.arc_length;
+    if (!std::isfinite(a.arc_length) || (i > 0 && !(f.s > frames[i - 1].s)))
+      arc_length_valid = false;
+  }
+  if (!arc_length_valid)
+  {
+    PCL_WARN("[pcl_decoration::%s::compute] The axis' arc_length is not increasing; using the polyline "
+             "length instead.\n",
+             getClassName().c_str());
+    frames[0].s = 0.;
+    for (std::size_t i = 1; i < n; ++i)
+      frames[i].s = frames[i - 1].s + (frames[i].c - frames[i - 1].c).norm();
+  }
+  return true;
+}
+
+template <typename PointT>
+std::size_t
+RectangularSurfaceClassification<PointT>::nearestAxisSample(const std::vector<AxisFrame>& frames,
+                                                            const Eigen::Vector3d& p,
+                                                            std::vector<double>& bounds) const
+{
+  // Lower bound of the distance to any sample of each chunk; scan the most promising chunk first,
+  // then every chunk that may still hold a nearer sample. Ties go to the lower sample index.
+  const std::size_t chunks = chunk_spheres_.size();
+  std::size_t first = 0;
+  double first_bound = std::numeric_limits<double>::infinity();
+  bounds.resize(chunks);
+  for (std::size_t k = 0; k < chunks; ++k)
+  {
+    bounds[k] = std::max(0., (p - chunk_spheres_[k].head<3>()).norm() - chunk_spheres_[k][3]);
+    if (bounds[k] < first_bound)
+    {
+      first_bound = bounds[k];
+      first = k;
+    }
+  }
+  std::size_t best = 0;
+  double best_sqr = std::numeric_limits<double>::infinity();
+  const auto scan = [&](std::size_t k) {
+    const std::size_t end = std::min(frames.size(), (k + 1) * chunk_size_);
+    for (std::size_t i = k * chunk_size_; i < end; ++i)
+    {
+      const double sqr = (p - frames[i].c).squaredNorm();
+      if (sqr < best_sqr || (sqr == best_sqr && i < best))
+      {
+        best_sqr = sqr;
+        best = i;
+      }
+    }
+  };
+  scan(first);
+  for (std::size_t k = 0; k < chunks; ++k)
+    if (k != first && bounds[k] * bounds[k] <= best_sqr)
+      scan(k);
+  return best;
+}
+
+template <typename PointT>
+Eigen::Vector2d
+RectangularSurfaceClassification<PointT>::expandAlongAxis(const std::vector<AxisFrame>& frames, std::size_t i,
+                                                          const Eigen::Vector3d& p) const
+{
+  const Eigen::Vector3d q = p - frames[i].c;
+  const double along = q.dot(frames[i].t);
+  const bool forward = along >= 0.;
+  if ((forward && i + 1 == frames.size()) || (!forward && i == 0))
+  {
+    // Beyond an end: straight continuation of the end sample's tangent.
+    return {frames[i].s + along, (q - along * frames[i].t).norm()};
+  }
+  const AxisFrame& a = frames[forward ? i : i - 1];
+  const AxisFrame& b = frames[forward ? i + 1 : i];
+  // Foot point c(tau) = c_a + tau (c_b - c_a) with (p - c(tau)) . T(tau) = 0, T(tau) = T_a + tau (T_b - T_a):
+  // a quadratic A + B tau + C tau^2 = 0 on [0, 1].
+  const Eigen::Vector3d dc = b.c - a.c;
+  const Eigen::Vector3d dt = b.t - a.t;
+  const Eigen::Vector3d qa = p - a.c;
+  const double A = qa.dot(a.t);
+  const double B = qa.dot(dt) - dc.dot(a.t);
+  const double C = -dc.dot(dt);
+  const double f1 = A + B + C;
+  double tau;
+  if (A * f1 > 0.)  // no sign change: the foot is at the nearer end
+    tau = std::abs(A) <= std::abs(f1) ? 0. : 1.;
+  else
+  {
+    const double linear = A == f1 ? 0. : A / (A - f1);
+    tau = linear;
+    const double disc = B * B - 4. * A * C;
+    if (std::abs(C) > 1e-12 * std::abs(B) && disc >= 0.)
+    {
+      const double root = std::sqrt(disc);
+      const double r1 = (-B + root) / (2. * C);
+      const double r2 = (-B - root) / (2. * C);
+      tau = std::abs(r1 - linear) <= std::abs(r2 - linear) ? r1 : r2;
+    }
+    tau = std::clamp(tau, 0., 1.);
+  }
+  const Eigen::Vector3d foot = a.c + tau * dc;
+  return {a.s + tau * (b.s - a.s), (p - foot).norm()};
+}
+
+template <typename PointT>
+void
+RectangularSurfaceClassification<PointT>::findCorners(int m)
+{
+  corners_.assign(profiles_->rings.size() * static_cast<std::size_t>(m), -1);
+  for (std::size_t i = 0; i < profiles_->rings.size(); ++i)
+  {
+    const Profile& ring = profiles_->rings[i];
+    if (ring.l.empty())
+      continue;
+    for (int j = 0; j < m; ++j)
+    {
+      // Radial line j is at l = j P / m: the nearest samples in l are on either side of it.
+      const float target = static_cast<float>(j * ring.period / m);
+      const std::size_t after = std::lower_bound(ring.l.begin(), ring.l.end(), target) - ring.l.begin();
+      const std::size_t before = (after + ring.size() - 1) % ring.size();
+      const auto gap = [&](std::size_t r) {
+        const double d = std::abs(static_cast<double>(ring.l[r]) - target);
+        return std::min(d, ring.period - d);
+      };
+      const std::size_t next = after % ring.size();
+      const std::size_t nearest = gap(before) <= gap(next) ? before : next;
+      corners_[i * m + j] = ring.indices[nearest];
+    }
+  }
+}
+
+template <typename PointT>
+void
+RectangularSurfaceClassification<PointT>::compute(SurfaceCloud& output)
+{
+  output.clear();
+  output.width = output.height = 0;
+  profiles_ = std::make_shared<RectangularSurfaceProfiles>();
+  corners_.clear();
+  if (!initCompute())
+  {
+    PCL_ERROR("[pcl_decoration::%s::compute] No input cloud.\n", getClassName().c_str());
+    return;
+  }
+  if (input_->empty() || indices_->empty())
+  {
+    PCL_ERROR("[pcl_decoration::%s::compute] The input cloud is empty.\n", getClassName().c_str());
+    deinitCompute();
+    return;
+  }
+  if (sector_count_ < 0 || !(point_spacing_ >= 0.) || !std::isfinite(point_spacing_))
+  {
+    PCL_ERROR("[pcl_decoration::%s::compute] Invalid parameter: sector count %d, point spacing %g.\n",
+              getClassName().c_str(), sector_count_, point_spacing_);
+    deinitCompute();
+    return;
+  }
+  std::vector<AxisFrame> frames;
+  if (!prepareAxis(frames))
+  {
+    deinitCompute();
+    return;
+  }
+  chunk_size_ = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(std::sqrt(double(frames.size())))));
+  chunk_spheres_.clear();
+  for (std::size_t start = 0; start < frames.size(); start += chunk_size_)
+  {
+    const std::size_t end = std::min(frames.size(), start + chunk_size_);
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    for (std::size_t i = start; i < end; ++i)
+      centre += frames[i].c;
+    centre /= double(end - start);
+    double radius = 0.;
+    for (std::size_t i = start; i < end; ++i)
+      radius = std::max(radius, (frames[i].c - centre).norm());
+    chunk_spheres_.emplace_back(centre.x(), centre.y(), centre.z(), radius);
+  }
+
+  // Pass 1: ring, angle and the distances of every finite point.
+  const std::size_t count = indices_->size();
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  std::vector<double> theta(count, 0.);
+  output.resize(count);
+  std::vector<std::vector<float>> ring_distances(frames.size());
+  std::vector<double> bounds;
+  for (std::size_t k = 0; k < count; ++k)
+  {
+    RectangularSurfacePoint& out = output[k];
+    const PointT& point = (*input_)[(*indices_)[k]];
+    if (!pcl::isFinite(point))
+    {
+      out.ring = out.sector = -1;
+      out.u_l = out.u_d = out.v_l = out.v_d = nan;
+      continue;
+    }
+    const Eigen::Vector3d p = point.getVector3fMap().template cast<double>();
+    const std::size_t i = nearestAxisSample(frames, p, bounds);
+    const AxisFrame& f = frames[i];
+    const Eigen::Vector3d q = p - f.c;
+    const Eigen::Vector3d radial = q - q.dot(f.t) * f.t;
+    double angle = std::atan2(radial.dot(f.b), radial.dot(f.n));
+    if (angle < 0.)
+      angle += 2. * M_PI;
+    theta[k] = angle;
+    const Eigen::Vector2d v = expandAlongAxis(frames, i, p);
+    out.ring = static_cast<std::int32_t>(i);
+    out.u_d = static_cast<float>(radial.norm());
+    out.v_l = static_cast<float>(v[0]);
+    out.v_d = static_cast<float>(v[1]);
+    ring_distances[i].push_back(out.u_d);
+  }
+
+  // Ring radii R_i: the axis' radius, else the median distance of the ring's points.
+  const auto median = [](std::vector<float> values) {
+    if (values.empty())
+      return 0.;
+    auto middle = values.begin() + values.size() / 2;
+    std::nth_element(values.begin(), middle, values.end());
+    return static_cast<double>(*middle);
+  };
+  std::vector<float> all_radii;
+  for (const auto& f : frames)
+    if (f.radius > 0.)
+      all_radii.push_back(static_cast<float>(f.radius));
+  std::vector<double> ring_radius(frames.size());
+  for (std::size_t i = 0; i < frames.size(); ++i)
+    ring_radius[i] = frames[i].radius > 0. ? frames[i].radius : median(ring_distances[i]);
+  if (all_radii.empty())
+    for (const auto& distances : ring_distances)
+      all_radii.insert(all_radii.end(), distances.begin(), distances.end());
+  const double limb_radius = median(all_radii);
+  for (auto& r : ring_radius)
+    if (!(r > 0.))
+      r = limb_radius > 0. ? limb_radius : 1.;
+
+  // Sector count m: a strip about 4 point spacings wide unless set.
+  double spacing = point_spacing_;
+  if (spacing == 0.)
+    spacing = estimatePointSpacing<PointT>(input_, *indices_);
+  int m = sector_count_;
+  if (m == 0)
+    m = spacing > 0. && limb_radius > 0. ? std::max(8, static_cast<int>(std::lround(2. * M_PI * limb_radius / (4. * spacing))))
+                                         : 8;
+
+  // Pass 2: sectors and u_l.
+  std::vector<double> ring_periods(frames.size());
+  for (std::size_t i = 0; i < frames.size(); ++i)
+    ring_periods[i] = 2. * M_PI * ring_radius[i];
+  const double sector_angle = 2. * M_PI / m;
+  for (std::size_t k = 0; k < count; ++k)
+  {
+    RectangularSurfacePoint& out = output[k];
+    if (out.ring < 0)
+      continue;
+    out.sector = std::min(m - 1, static_cast<int>(theta[k] / sector_angle));
+    out.u_l = static_cast<float>(theta[k] * ring_radius[out.ring]);
+  }
+  output.width = static_cast<std::uint32_t>(count);
+  output.height = 1;
+  output.is_dense = true;
+  output.header = input_->header;
+
+  makeRectangularSurfaceProfiles(output, *indices_, ring_periods, m, *profiles_);
+  profiles_->point_spacing = spacing;
+  findCorners(m);
+  output.is_dense = profiles_->unassigned.empty();
+  deinitCompute();
+}
+}  // namespace pcl_decoration

@@ -1,0 +1,112 @@
+#include <pcl_decoration/impl/rectangular_surface_classification.hpp>
+
+#include <pcl/point_types.h>
+
+#include <numeric>
+
+namespace pcl_decoration
+{
+namespace
+{
+/** \brief One sample of a profile before sorting. */
+struct ProfileSample
+{
+  float l;
+  float d;
+  pcl::index_t index;
+};
+
+/** \brief \a samples sorted by l (ties by input index) into \a profile. */
+void
+fillProfile(std::vector<ProfileSample>& samples, double period, Profile& profile)
+{
+  std::sort(samples.begin(), samples.end(), [](const ProfileSample& a, const ProfileSample& b) {
+    return a.l < b.l || (a.l == b.l && a.index < b.index);
+  });
+  profile.period = period;
+  profile.l.resize(samples.size());
+  profile.d.resize(samples.size());
+  profile.indices.resize(samples.size());
+  for (std::size_t r = 0; r < samples.size(); ++r)
+  {
+    profile.l[r] = samples[r].l;
+    profile.d[r] = samples[r].d;
+    profile.indices[r] = samples[r].index;
+  }
+}
+}  // namespace
+
+bool
+makeRectangularSurfaceProfiles(const pcl::PointCloud<RectangularSurfacePoint>& surface,
+                               const pcl::Indices& indices, const std::vector<double>& ring_periods,
+                               int sector_count, RectangularSurfaceProfiles& profiles)
+{
+  if (!indices.empty() && indices.size() != surface.size())
+  {
+    PCL_ERROR("[pcl_decoration::makeRectangularSurfaceProfiles] %zu surface entries for %zu indices.\n",
+              surface.size(), indices.size());
+    return false;
+  }
+  int max_sector = -1;
+  for (const auto& entry : surface)
+    max_sector = std::max(max_sector, entry.sector);
+  const int m = sector_count > 0 ? sector_count : max_sector + 1;
+  const auto assigned = [](const RectangularSurfacePoint& e) {
+    return e.ring >= 0 && e.sector >= 0 && std::isfinite(e.u_l) && std::isfinite(e.u_d) && std::isfinite(e.v_l) &&
+           std::isfinite(e.v_d);
+  };
+  std::vector<std::vector<ProfileSample>> ring_members(ring_periods.size()), strip_members(std::max(m, 0));
+  pcl::Indices unassigned;
+  for (std::size_t k = 0; k < surface.size(); ++k)
+  {
+    const RectangularSurfacePoint& e = surface[k];
+    if (!assigned(e))
+    {
+      unassigned.push_back(indices.empty() ? static_cast<pcl::index_t>(k) : indices[k]);
+      continue;
+    }
+    if (static_cast<std::size_t>(e.ring) >= ring_periods.size() || e.sector >= m)
+    {
+      PCL_ERROR("[pcl_decoration::makeRectangularSurfaceProfiles] Entry %zu has ring %d / sector %d, out of "
+                "range (%zu rings, %d sectors).\n",
+                k, e.ring, e.sector, ring_periods.size(), m);
+      return false;
+    }
+    const pcl::index_t index = indices.empty() ? static_cast<pcl::index_t>(k) : indices[k];
+    ring_members[e.ring].push_back({e.u_l, e.u_d, index});
+    strip_members[e.sector].push_back({e.v_l, e.v_d, index});
+  }
+  for (const double period : ring_periods)
+    if (!(period > 0.) || !std::isfinite(period))
+    {
+      PCL_ERROR("[pcl_decoration::makeRectangularSurfaceProfiles] A ring period is not positive.\n");
+      return false;
+    }
+  std::sort(unassigned.begin(), unassigned.end());
+
+  profiles.rings.assign(ring_periods.size(), Profile());
+  profiles.strips.assign(strip_members.size(), Profile());
+  for (std::size_t i = 0; i < ring_members.size(); ++i)
+    fillProfile(ring_members[i], ring_periods[i], profiles.rings[i]);
+  for (std::size_t j = 0; j < strip_members.size(); ++j)
+    fillProfile(strip_members[j], 0., profiles.strips[j]);
+  profiles.unassigned = std::move(unassigned);
+  return true;
+}
+}  // namespace pcl_decoration
+
+template class pcl_decoration::RectangularSurfaceClassification<pcl::PointXYZ>;
+template class pcl_decoration::RectangularSurfaceClassification<pcl::PointXYZI>;
+template class pcl_decoration::RectangularSurfaceClassification<pcl::PointXYZRGB>;
+template class pcl_decoration::RectangularSurfaceClassification<pcl::PointNormal>;
+template class pcl_decoration::RectangularSurfaceClassification<pcl::PointXYZL>;
+
+#define PCL_DECORATION_INSTANTIATE_SPACING(T)                                                                      \
+  template double pcl_decoration::estimatePointSpacing<T>(const pcl::PointCloud<T>::ConstPtr&, const pcl::Indices&, \
+                                                          std::size_t);
+PCL_DECORATION_INSTANTIATE_SPACING(pcl::PointXYZ)
+PCL_DECORATION_INSTANTIATE_SPACING(pcl::PointXYZI)
+PCL_DECORATION_INSTANTIATE_SPACING(pcl::PointXYZRGB)
+PCL_DECORATION_INSTANTIATE_SPACING(pcl::PointNormal)
+PCL_DECORATION_INSTANTIATE_SPACING(pcl::PointXYZL)
+#undef PCL_DECORATION_INSTANTIATE_SPACING
