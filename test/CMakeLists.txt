@@ -21,3 +21,4 @@ add_test(NAME InstallConsumer
 set_tests_properties(InstallConsumer PROPERTIES TIMEOUT 900)
 pcl_decoration_add_test(test_profiles test_profiles.cpp)
 pcl_decoration_add_test(test_medial_axis test_medial_axis.cpp)
+pcl_decoration_add_test(test_base_surface test_base_surface.cpp)

@@ -1,0 +1,275 @@
+/**
+ * \file base_surface.cpp
+ * \brief pcl_decoration_base_surface: decoration labels by height above a robust base surface
+ *        (beyond the paper; SPEC §1, §6), one stage after the other.
+ *
+ *   pcl_decoration_base_surface IN OUT [--base BASE.pcd] [options]
+ *
+ * IN is a .pcd or .ply point cloud, or a .ply triangle mesh (its surface is sampled first). OUT
+ * gets the same points in the same order as a binary PCD with fields x y z label (0 background,
+ * 1 decoration; the parts come from clustering later). --base also writes the fitted base surface
+ * as points (x y z) at every input point's (s, theta): the body with the decoration taken off.
+ * When IN has a label field, one JSON line compares the labels with it. On bad input the program
+ * prints one line naming the problem, exits non-zero and writes nothing.
+ *
+ * The program is a tutorial of the stages:
+ *   IN -> MedialAxisEstimation (axis) -> BSplineSurfaceFitting (robust base surface: the radius
+ *   over (s, theta), a periodic cubic B-spline with trimmed reweighting) -> HeightRefinement
+ *   (heights above the base, blobs, half of the local peak) -> labels.
+ */
+
+#include <pcl_decoration/bspline_surface_fitting.h>
+#include <pcl_decoration/evaluation.h>
+#include <pcl_decoration/height_refinement.h>
+#include <pcl_decoration/io.h>
+#include <pcl_decoration/medial_axis_estimation.h>
+
+#include <pcl/common/io.h>
+#include <pcl/console/print.h>
+#include <pcl/io/pcd_io.h>
+
+#include <chrono>
+#include <cstdio>
+#include <functional>
+#include <iostream>
+#include <map>
+#include <stdexcept>
+#include <string>
+
+namespace
+{
+using Clock = std::chrono::steady_clock;
+
+double
+secondsSince (Clock::time_point start)
+{
+  return std::chrono::duration<double> (Clock::now () - start).count ();
+}
+
+void
+printUsage (const char* program, const pcl_decoration::BSplineSurfaceParameters& b,
+            const pcl_decoration::HeightRefinementParameters& h)
+{
+  std::cout
+      << "usage: " << program << " IN OUT [options]\n"
+      << "  IN   .pcd or .ply point cloud, or .ply triangle mesh (surface sampled)\n"
+      << "  OUT  .pcd of the same points, x y z label (1 decoration, 0 background)\n"
+      << "options (lengths in the cloud's units; 0 = derived from the cloud's radius R and noise sigma):\n"
+      << "  --base FILE            also write the fitted base surface at every point's (s, theta)\n"
+      << "  --knot-spacing L       base: knot spacing along the axis (default 0: 0.75 R)\n"
+      << "  --angular-knots N      base: knot intervals around the limb (default " << b.angular_knots << ")\n"
+      << "  --smoothness S         base: relative second-difference penalty (default " << b.smoothness << ")\n"
+      << "  --upper-cut C          base: trim residuals above C sigma (default " << b.upper_cut << ")\n"
+      << "  --lower-cut C          base: trim residuals below -C sigma (default " << b.lower_cut << ")\n"
+      << "  --max-rounds N         base: reweighting rounds (default " << b.max_rounds << ")\n"
+      << "  --smoothing-k K        heights averaged to find blobs (default " << h.smoothing_neighbours << ")\n"
+      << "  --label-k K            neighbours of the label and the stray test (default " << h.label_neighbours << ")\n"
+      << "  --blob-threshold H     smoothed height of blob points (default 0: max(4 sigma / sqrt(K), 0.012 R))\n"
+      << "  --min-blob-area A      (default 0: 0.01 R^2)\n"
+      << "  --min-peak H           (default 0: max(3 sigma, 0.02 R))\n"
+      << "  --peak-radius L        local peak reach (default 0: 0.3 R)\n"
+      << "  --peak-percentile Q    (default " << h.peak_percentile << ")\n"
+      << "  --peak-fraction F      decoration above F times the local peak (default " << h.peak_fraction << ")\n"
+      << "  --stray-factor F       strays: neighbour distance above F times the median (default " << h.stray_factor << ")\n"
+      << "  --mesh-samples N       points sampled on a mesh input (default 100000)\n"
+      << "  --help                 this text\n";
+}
+
+double
+number (const std::string& option, const std::string& value)
+{
+  std::size_t used = 0;
+  double x = 0.;
+  try
+  {
+    x = std::stod (value, &used);
+  }
+  catch (const std::exception&)
+  {
+    used = 0;
+  }
+  if (used != value.size ())
+    throw std::invalid_argument (option + " expects a number, got '" + value + "'");
+  return x;
+}
+
+int
+integer (const std::string& option, const std::string& value)
+{
+  const double x = number (option, value);
+  if (x != static_cast<int> (x))
+    throw std::invalid_argument (option + " expects an integer, got '" + value + "'");
+  return static_cast<int> (x);
+}
+}  // namespace
+
+int
+main (int argc, char** argv)
+{
+  pcl_decoration::BSplineSurfaceParameters base_parameters;
+  pcl_decoration::HeightRefinementParameters height_parameters;
+  std::string in, out, base_out;
+  std::size_t mesh_samples = 100000;
+  try
+  {
+    std::vector<std::string> positional;
+    for (int i = 1; i < argc; ++i)
+    {
+      const std::string arg = argv[i];
+      if (arg == "--help" || arg == "-h")
+      {
+        printUsage (argv[0], base_parameters, height_parameters);
+        return 0;
+      }
+      if (arg.rfind ("--", 0) != 0)
+      {
+        positional.push_back (arg);
+        continue;
+      }
+      if (i + 1 >= argc)
+        throw std::invalid_argument (arg + " needs a value");
+      const std::string value = argv[++i];
+      auto& b = base_parameters;
+      auto& h = height_parameters;
+      const std::map<std::string, std::function<void ()>> setters{
+          {"--base", [&] { base_out = value; }},
+          {"--knot-spacing", [&] { b.knot_spacing = number (arg, value); }},
+          {"--angular-knots", [&] { b.angular_knots = integer (arg, value); }},
+          {"--smoothness", [&] { b.smoothness = number (arg, value); }},
+          {"--upper-cut", [&] { b.upper_cut = number (arg, value); }},
+          {"--lower-cut", [&] { b.lower_cut = number (arg, value); }},
+          {"--max-rounds", [&] { b.max_rounds = integer (arg, value); }},
+          {"--smoothing-k", [&] { h.smoothing_neighbours = integer (arg, value); }},
+          {"--label-k", [&] { h.label_neighbours = integer (arg, value); }},
+          {"--blob-threshold", [&] { h.blob_threshold = number (arg, value); }},
+          {"--min-blob-area", [&] { h.min_blob_area = number (arg, value); }},
+          {"--min-peak", [&] { h.min_peak = number (arg, value); }},
+          {"--peak-radius", [&] { h.peak_radius = number (arg, value); }},
+          {"--peak-percentile", [&] { h.peak_percentile = number (arg, value); }},
+          {"--peak-fraction", [&] { h.peak_fraction = number (arg, value); }},
+          {"--stray-factor", [&] { h.stray_factor = number (arg, value); }},
+          {"--mesh-samples",
+           [&] {
+             const int n = integer (arg, value);
+             if (n < 10)
+               throw std::invalid_argument ("--mesh-samples must be at least 10");
+             mesh_samples = static_cast<std::size_t> (n);
+           }},
+      };
+      const auto setter = setters.find (arg);
+      if (setter == setters.end ())
+        throw std::invalid_argument ("unknown option " + arg + " (see --help)");
+      setter->second ();
+    }
+    if (positional.size () != 2)
+      throw std::invalid_argument ("expected IN and OUT (see --help)");
+    in = positional[0];
+    out = positional[1];
+  }
+  catch (const std::exception& e)
+  {
+    std::cerr << "error: " << e.what () << "\n";
+    return 2;
+  }
+
+  // 1. The input: a point cloud, or a mesh sampled to one.
+  pcl::PointCloud<pcl::PointXYZL>::Ptr labelled (new pcl::PointCloud<pcl::PointXYZL>);
+  pcl_decoration::InputCloudInfo info;
+  if (!pcl_decoration::loadInputCloud (in, *labelled, info, mesh_samples))
+  {
+    std::cerr << "error: " << info.error << "\n";
+    return 1;
+  }
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud (new pcl::PointCloud<pcl::PointXYZ>);
+  pcl::copyPointCloud (*labelled, *cloud);
+  // The classes report failures with PCL_ERROR; the tool prints its own single line.
+  pcl::console::setVerbosityLevel (pcl::console::L_ALWAYS);
+
+  // 2. The axis: ordered samples with frames (T, N, B) and the radius.
+  Clock::time_point start = Clock::now ();
+  pcl_decoration::MedialAxisEstimation<pcl::PointXYZ> mae;
+  mae.setInputCloud (cloud);
+  pcl::PointCloud<pcl_decoration::AxisPoint>::Ptr axis (new pcl::PointCloud<pcl_decoration::AxisPoint>);
+  mae.compute (*axis);
+  if (axis->empty ())
+  {
+    std::cerr << "error: no medial axis in '" << in << "': " << mae.getErrorMessage () << "\n";
+    return 1;
+  }
+  const double axis_seconds = secondsSince (start);
+
+  // 3. The base surface: radius over (s, theta), robust to the decoration.
+  start = Clock::now ();
+  pcl_decoration::BSplineSurfaceFitting<pcl::PointXYZ> fitting;
+  fitting.setInputCloud (cloud);
+  fitting.setAxis (axis);
+  fitting.setParameters (base_parameters);
+  auto base = std::make_shared<pcl_decoration::BSplineSurface> ();
+  fitting.compute (*base);
+  if (base->empty ())
+  {
+    std::cerr << "error: no base surface for '" << in << "': " << fitting.getErrorMessage () << "\n";
+    return 1;
+  }
+  const double fit_seconds = secondsSince (start);
+
+  // 4. Heights above the base, blobs, labels.
+  start = Clock::now ();
+  pcl_decoration::HeightRefinement<pcl::PointXYZ> refinement;
+  refinement.setInputCloud (cloud);
+  refinement.setBaseSurface (base);
+  refinement.setCoordinates (fitting.getCoordinates ());  // spares projecting the points again
+  refinement.setParameters (height_parameters);
+  pcl::Indices decoration;
+  refinement.segment (decoration);
+  if (refinement.getLabels ().size () != cloud->size ())
+  {
+    std::cerr << "error: no height labels for '" << in << "': " << refinement.getErrorMessage () << "\n";
+    return 1;
+  }
+  const double refine_seconds = secondsSince (start);
+
+  // 5. The outputs: every input point with its label, and optionally the base surface.
+  pcl::PointCloud<pcl::PointXYZL> result;
+  pcl::copyPointCloud (*cloud, result);
+  for (std::size_t i = 0; i < result.size (); ++i)
+    result[i].label = refinement.getLabels ()[i];
+  if (pcl::io::savePCDFileBinary (out, result) != 0)
+  {
+    std::cerr << "error: cannot write '" << out << "'\n";
+    std::remove (out.c_str ());
+    return 1;
+  }
+  if (!base_out.empty ())
+  {
+    pcl::PointCloud<pcl::PointXYZ> surface;
+    for (const Eigen::Vector3f& c : fitting.getCoordinates ())
+      if (c.allFinite ())
+      {
+        const Eigen::Vector3f p = base->point (c (0), c (1)).cast<float> ();
+        surface.push_back (pcl::PointXYZ (p.x (), p.y (), p.z ()));
+      }
+    if (pcl::io::savePCDFileBinary (base_out, surface) != 0)
+    {
+      std::cerr << "error: cannot write '" << base_out << "'\n";
+      std::remove (out.c_str ());
+      std::remove (base_out.c_str ());
+      return 1;
+    }
+  }
+  std::printf ("%s: %zu points, radius %.4g, noise %.3g (%.2f %% of R), %d fit rounds, %d blobs, %zu decoration "
+               "points (%.1f %%)\n",
+               in.c_str (), cloud->size (), base->getRadius (), base->getNoiseLevel (),
+               100. * base->getNoiseLevel () / base->getRadius (), fitting.getRoundCount (), refinement.getBlobCount (),
+               decoration.size (), 100. * static_cast<double> (decoration.size ()) / static_cast<double> (cloud->size ()));
+  std::printf ("time: axis %.3f s, base surface %.3f s, heights and labels %.3f s\n", axis_seconds, fit_seconds,
+               refine_seconds);
+  if (info.has_label)
+  {
+    std::vector<std::uint32_t> truth (labelled->size ());
+    for (std::size_t i = 0; i < truth.size (); ++i)
+      truth[i] = (*labelled)[i].label != 0;
+    std::cout << pcl_decoration::evaluateLabels (truth, refinement.getLabels ()).toJson () << "\n";
+  }
+  return 0;
+}

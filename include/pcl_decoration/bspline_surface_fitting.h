@@ -1,0 +1,164 @@
+#pragma once
+/**
+ * \file bspline_surface_fitting.h
+ * \brief Robust least-squares fit of a limb's smooth base surface, a cubic B-spline of the radius
+ *        over (s, theta), periodic around the limb (paper §3.4 and §4; SPEC §2, §6; beyond the paper).
+ */
+
+#include <pcl_decoration/bspline_surface.h>
+#include <pcl_decoration/point_types.h>
+
+#include <pcl/pcl_base.h>
+#include <pcl/point_cloud.h>
+
+#include <Eigen/Core>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace pcl_decoration
+{
+/** \brief All parameters of BSplineSurfaceFitting. Zero lengths mean: derive from the cloud. */
+struct BSplineSurfaceParameters
+{
+  double knot_spacing = 0.;   ///< knot spacing along s; 0: 0.75 R
+  int angular_knots = 12;     ///< knot intervals around the limb (periodic)
+  double smoothness = 1e-3;   ///< second-difference penalty, relative to the mean diagonal of the normal equations
+  double upper_cut = 2.5;     ///< residuals above +upper_cut sigma get weight 0 (decoration)
+  double lower_cut = 6.;      ///< residuals below -lower_cut sigma get weight 0 (holes' rims, inner strays)
+  int max_rounds = 10;        ///< trimmed reweighting rounds at most
+};
+
+namespace detail
+{
+/** \brief The non-template core of BSplineSurfaceFitting: the trimmed, reweighted fit of the
+ *  surface's spline to the coordinates (s, theta, r) (columns; all finite), points with
+ *  \a excluded set never used. Sets the grid, coefficients, radius and noise level of \a surface,
+ *  the height r - rho of every point, its final weight (1 kept, 0 trimmed or excluded) and the
+ *  number of rounds run. Returns false with \a error set (one line) on failure. */
+bool
+fitBaseSurface (const Eigen::Matrix3Xd& coordinates, const std::vector<char>& excluded,
+                const BSplineSurfaceParameters& parameters, BSplineSurface& surface, Eigen::VectorXd& heights,
+                Eigen::VectorXd& weights, int& rounds, std::string& error);
+}  // namespace detail
+
+/** \brief Fits the smooth base surface of a decorated limb: the radius rho(s, theta) over the axis
+ *  parameters (arc length s, angle theta in the axis' (N, B) frame) as a least-squares
+ *  tensor-product cubic B-spline, open along s and periodic in theta, with a small
+ *  second-difference (P-spline) penalty, solved on sparse normal equations (Eigen::SimplicialLDLT).
+ *
+ * The paper (§3.4, §4) fits a B-spline surface to the background to fill the holes the decoration
+ * leaves (Debian's PCL has no on_nurbs, SPEC §2). Fitted first and robustly, the same surface
+ * gives every point's height above the body (HeightRefinement). Robustness (SPEC §6): trimmed
+ * reweighting: after each fit, points whose residual r - rho lies above +2.5 sigma (decoration) or
+ * below -6 sigma get weight 0, sigma = 1.4826 MAD of the kept residuals, until at most 0.05 % of
+ * the points change (or 10 rounds); points of the decoration mask (e.g. the template method's
+ * detections) never count. Knots every 0.75 R along s and 12 around; R is the median distance of
+ * the points from the axis, so the defaults hold in any unit. A stiff fit could not follow an
+ * elliptic section; the small default penalty only bridges the gaps (holes, masked decoration).
+ *
+ * The axis comes from MedialAxisEstimation (or any source: ordered samples with frames). The
+ * classification of the same points by RectangularSurfaceClassification is optional: its ring
+ * index is the nearest axis sample, which spares the search (its v_l and v_d are this fit's s and r).
+ *
+ * Output: the surface (evaluate radius, point, normal at (s, theta); getNoiseLevel () is sigma),
+ * and per entry k (input point (*indices_)[k], as in pcl::Feature) the coordinates (s, theta, r)
+ * and the height above the surface (NaN for non-finite points).
+ *
+ * \code
+ * pcl_decoration::BSplineSurfaceFitting<pcl::PointXYZ> fitting;
+ * fitting.setInputCloud (cloud);
+ * fitting.setAxis (axis);                       // from MedialAxisEstimation
+ * fitting.setDecorationMask (template_hits);    // optional
+ * pcl_decoration::BSplineSurface base;
+ * fitting.compute (base);                       // empty on bad input
+ * const std::vector<float>& h = fitting.getHeights ();
+ * double sigma = base.getNoiseLevel ();
+ * \endcode
+ */
+template <typename PointT>
+class BSplineSurfaceFitting : public pcl::PCLBase<PointT>
+{
+public:
+  using Ptr = std::shared_ptr<BSplineSurfaceFitting<PointT>>;
+  using ConstPtr = std::shared_ptr<const BSplineSurfaceFitting<PointT>>;
+  using AxisCloud = pcl::PointCloud<AxisPoint>;
+  using AxisCloudConstPtr = typename AxisCloud::ConstPtr;
+  using SurfaceCloud = pcl::PointCloud<RectangularSurfacePoint>;
+  using SurfaceCloudConstPtr = typename SurfaceCloud::ConstPtr;
+
+  BSplineSurfaceFitting () = default;
+
+  /** \brief The medial axis: ordered samples with frames (at least two). */
+  void setAxis (const AxisCloudConstPtr& axis) { axis_ = axis; }
+  AxisCloudConstPtr getAxis () const { return axis_; }
+  /** \brief Optional: the classification of the same cloud and indices (entry k for (*indices_)[k]);
+   *  its rings spare the nearest-sample search (default none). */
+  void setSurfaceClassification (const SurfaceCloudConstPtr& surface) { surface_ = surface; }
+  SurfaceCloudConstPtr getSurfaceClassification () const { return surface_; }
+  /** \brief Optional: input indices of known decoration, never used in the fit (default none). */
+  void setDecorationMask (const pcl::IndicesConstPtr& mask) { mask_ = mask; }
+  pcl::IndicesConstPtr getDecorationMask () const { return mask_; }
+
+  /** \brief All parameters at once (see BSplineSurfaceParameters). */
+  void setParameters (const BSplineSurfaceParameters& parameters) { parameters_ = parameters; }
+  const BSplineSurfaceParameters& getParameters () const { return parameters_; }
+  /** \brief Knot spacing along s (default 0: 0.75 R). */
+  void setKnotSpacing (double spacing) { parameters_.knot_spacing = spacing; }
+  double getKnotSpacing () const { return parameters_.knot_spacing; }
+  /** \brief Knot intervals around the limb (default 12). */
+  void setAngularKnots (int count) { parameters_.angular_knots = count; }
+  int getAngularKnots () const { return parameters_.angular_knots; }
+  /** \brief Relative second-difference penalty (default 1e-3). */
+  void setSmoothness (double smoothness) { parameters_.smoothness = smoothness; }
+  double getSmoothness () const { return parameters_.smoothness; }
+  /** \brief Upper trim, in sigma (default 2.5). */
+  void setUpperCut (double cut) { parameters_.upper_cut = cut; }
+  double getUpperCut () const { return parameters_.upper_cut; }
+  /** \brief Lower trim, in sigma (default 6). */
+  void setLowerCut (double cut) { parameters_.lower_cut = cut; }
+  double getLowerCut () const { return parameters_.lower_cut; }
+  /** \brief Reweighting rounds at most (default 10). */
+  void setMaxRounds (int rounds) { parameters_.max_rounds = rounds; }
+  int getMaxRounds () const { return parameters_.max_rounds; }
+
+  /** \brief Fit the base surface. On bad input (no cloud or axis, too few usable points, a
+   *  nonsensical parameter) PCL_ERROR, an empty \a surface and empty per-point results. */
+  void compute (BSplineSurface& surface);
+
+  /** \brief Per entry: height above the fitted surface (NaN for non-finite points). */
+  const std::vector<float>& getHeights () const { return heights_; }
+  /** \brief Per entry: (s, theta, r) (NaN for non-finite points). */
+  const std::vector<Eigen::Vector3f>& getCoordinates () const { return coordinates_; }
+  /** \brief Input indices of the points the final fit used (not trimmed, not masked), ascending. */
+  const pcl::Indices& getInliers () const { return inliers_; }
+  /** \brief Reweighting rounds of the last compute (). */
+  int getRoundCount () const { return rounds_; }
+  /** \brief One line naming the problem of the last failed compute () (empty after success). */
+  const std::string& getErrorMessage () const { return error_; }
+
+  static std::string getClassName () { return "BSplineSurfaceFitting"; }
+
+protected:
+  using pcl::PCLBase<PointT>::input_;
+  using pcl::PCLBase<PointT>::indices_;
+  using pcl::PCLBase<PointT>::initCompute;
+  using pcl::PCLBase<PointT>::deinitCompute;
+
+  AxisCloudConstPtr axis_;
+  SurfaceCloudConstPtr surface_;
+  pcl::IndicesConstPtr mask_;
+  BSplineSurfaceParameters parameters_;
+
+  std::vector<float> heights_;
+  std::vector<Eigen::Vector3f> coordinates_;
+  pcl::Indices inliers_;
+  int rounds_ = 0;
+  std::string error_;
+};
+}  // namespace pcl_decoration
+
+// The template bodies are in impl/bspline_surface_fitting.hpp, instantiated in
+// src/bspline_surface_fitting.cpp for pcl::PointXYZ, PointXYZI, PointXYZRGB, PointNormal and
+// PointXYZL; include the .hpp for other point types.

@@ -1,0 +1,187 @@
+#pragma once
+/**
+ * \file height_refinement.h
+ * \brief Decoration labels by height above a limb's robust base surface (beyond the paper; SPEC §1,
+ *        §6): blobs of raised points, each labelled where it stands above half its local peak height.
+ */
+
+#include <pcl_decoration/bspline_surface.h>
+
+#include <pcl/pcl_base.h>
+#include <pcl/point_cloud.h>
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace pcl_decoration
+{
+/** \brief All parameters of HeightRefinement. Zero lengths mean: derive from the base surface
+ *  (its radius R and noise level sigma). */
+struct HeightRefinementParameters
+{
+  int smoothing_neighbours = 24; ///< k_s: neighbours (the point included) averaged to find blobs and fitted for the label
+  int label_neighbours = 8;      ///< k_l: neighbours averaged for the label, and the stray test's neighbour
+  double blob_threshold = 0.;    ///< smoothed height of blob points; 0: max(4 sigma / sqrt(k_s), 0.012 R)
+  double min_blob_area = 0.;     ///< smallest blob area; 0: 0.01 R^2 (seeded blobs: no minimum)
+  double min_peak = 0.;          ///< smallest blob peak; 0: max(3 sigma, 0.02 R)
+  double peak_radius = 0.;       ///< reach of the local peak (strip length); 0: 0.3 R
+  double peak_percentile = 0.95; ///< percentile of the smoothed heights that is a (local) peak
+  double peak_fraction = 0.5;    ///< a point is decoration above this fraction of its local peak
+  double stray_factor = 4.;      ///< strays: k_l-th neighbour farther than this times the median
+};
+
+namespace detail
+{
+/** \brief The non-template core of HeightRefinement, on n finite points: their positions and
+ *  chart coordinates (s, theta) (columns), their heights above the base, the smallest base radius
+ *  (for the chart grid) and the seed flags. Fills per point the labels (0/1), smoothed heights and
+ *  stray flags; returns the number of accepted blobs, or -1 with \a error set on failure. */
+int
+refineByHeight (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, const Eigen::VectorXd& heights,
+                double min_base_radius, const std::vector<char>& seeds, double radius, double sigma,
+                const HeightRefinementParameters& parameters, std::vector<std::uint32_t>& labels,
+                std::vector<float>& smoothed, std::vector<char>& strays, std::string& error);
+}  // namespace detail
+
+/** \brief Labels decoration points by their height above a robust base surface of the limb
+ *  (BSplineSurfaceFitting): a method beyond the paper that the default pipeline runs after the
+ *  template method (paper §3.3-3.4) to bring the error ratio (paper §4.1) near the labelling floor.
+ *
+ * The ground truth marks a point as decoration where its decoration stands above half its own
+ * peak height (SPEC §2). So (SPEC §6), with R the surface's radius and sigma its noise level:
+ * 1. every point's height above the base is averaged over its k_s = 24 nearest neighbours (SPEC §6
+ *    suggests about 16; 24 measured better on the presets, e.g. ER 0.107 -> 0.101 on "beads");
+ * 2. points whose smoothed height exceeds max(4 sigma / sqrt(k_s), 0.012 R) form blobs (connected
+ *    through the neighbourhoods);
+ * 3. a blob counts if it covers at least 0.01 R^2 (point areas from the neighbour distances; a
+ *    blob holding a seed, e.g. a template detection, needs no minimum area) and its peak (95th
+ *    percentile of its smoothed heights) exceeds max(3 sigma, 0.02 R);
+ * 4. a point of a counted blob is decoration where its height exceeds half of its local peak. Its
+ *    height: averaged over k_l = 8 neighbours where that is above half of the blob's maximum; else,
+ *    as a noisy point on a slope lies off its true spot along the normal, the height at its foot
+ *    on the plane through its k_s neighbours (a linear fit of their heights over that plane). Its
+ *    local peak (the ground truth's peak is that of the decoration's own profile): the 95th
+ *    percentile of the blob's smoothed heights in a strip from the point uphill along the gradient
+ *    of the smoothed height, 0.3 R long and 0.05 R wide (a disc of 0.3 R where there is no
+ *    gradient); so a small bead next to a tall one keeps its own peak, and an ornamented band the
+ *    peak at the point's own angle;
+ * 5. strays (k_l-th neighbour distance above 4 times the median) are never decoration and never
+ *    averaged in.
+ * Blobs the template method missed are found as well: seeds are optional. Neighbours are the
+ * nearest in 3D among the points of the surrounding cells of a grid on the chart (s, theta): exact
+ * k-nearest neighbours for a tube (a chart distance never exceeds the 3D one there), deterministic,
+ * and several times faster than a kd-tree.
+ *
+ * Output per entry k (input point (*indices_)[k], as in pcl::Feature): label 0/1 (the parts come
+ * from clustering later), the height above the base and its smoothed value (NaN for non-finite
+ * points, which are background). segment () returns the decoration's input indices.
+ *
+ * \code
+ * pcl_decoration::HeightRefinement<pcl::PointXYZ> refinement;
+ * refinement.setInputCloud (cloud);
+ * refinement.setBaseSurface (base);        // BSplineSurface::ConstPtr from BSplineSurfaceFitting
+ * refinement.setCoordinates (fitting.getCoordinates ());  // optional, saves time
+ * refinement.setSeeds (template_hits);     // optional
+ * pcl::Indices decoration;
+ * refinement.segment (decoration);
+ * const std::vector<std::uint32_t>& labels = refinement.getLabels ();
+ * \endcode
+ */
+template <typename PointT>
+class HeightRefinement : public pcl::PCLBase<PointT>
+{
+public:
+  using Ptr = std::shared_ptr<HeightRefinement<PointT>>;
+  using ConstPtr = std::shared_ptr<const HeightRefinement<PointT>>;
+
+  HeightRefinement () = default;
+
+  /** \brief The base surface (with its axis, radius and noise level). */
+  void setBaseSurface (const BSplineSurface::ConstPtr& surface) { surface_ = surface; }
+  BSplineSurface::ConstPtr getBaseSurface () const { return surface_; }
+  /** \brief Optional: every entry's coordinates (s, theta, r) around the surface's axis, e.g.
+   *  BSplineSurfaceFitting::getCoordinates () of the same cloud and indices; spares projecting every
+   *  point again (default none: the points are projected; NaN entries count as non-finite). */
+  void setCoordinates (const std::vector<Eigen::Vector3f>& coordinates) { coordinates_ = coordinates; }
+  const std::vector<Eigen::Vector3f>& getCoordinates () const { return coordinates_; }
+  /** \brief Optional: input indices of seed decoration (the template method's detections; default none). */
+  void setSeeds (const pcl::IndicesConstPtr& seeds) { seeds_ = seeds; }
+  pcl::IndicesConstPtr getSeeds () const { return seeds_; }
+
+  /** \brief All parameters at once (see HeightRefinementParameters). */
+  void setParameters (const HeightRefinementParameters& parameters) { parameters_ = parameters; }
+  const HeightRefinementParameters& getParameters () const { return parameters_; }
+  /** \brief k_s, neighbours averaged to find blobs and fitted for the label (default 24). */
+  void setSmoothingNeighbours (int k) { parameters_.smoothing_neighbours = k; }
+  int getSmoothingNeighbours () const { return parameters_.smoothing_neighbours; }
+  /** \brief k_l, neighbours averaged for the label and the stray test (default 8). */
+  void setLabelNeighbours (int k) { parameters_.label_neighbours = k; }
+  int getLabelNeighbours () const { return parameters_.label_neighbours; }
+  /** \brief Smoothed height of blob points (default 0: max(4 sigma / sqrt(k_s), 0.012 R)). */
+  void setBlobThreshold (double height) { parameters_.blob_threshold = height; }
+  double getBlobThreshold () const { return parameters_.blob_threshold; }
+  /** \brief Smallest blob area (default 0: 0.01 R^2). */
+  void setMinBlobArea (double area) { parameters_.min_blob_area = area; }
+  double getMinBlobArea () const { return parameters_.min_blob_area; }
+  /** \brief Smallest blob peak (default 0: max(3 sigma, 0.02 R)). */
+  void setMinPeak (double height) { parameters_.min_peak = height; }
+  double getMinPeak () const { return parameters_.min_peak; }
+  /** \brief Reach of the local peak: the strip's length, six times its width (default 0: 0.3 R). */
+  void setPeakRadius (double radius) { parameters_.peak_radius = radius; }
+  double getPeakRadius () const { return parameters_.peak_radius; }
+  /** \brief Percentile that is a peak (default 0.95). */
+  void setPeakPercentile (double percentile) { parameters_.peak_percentile = percentile; }
+  double getPeakPercentile () const { return parameters_.peak_percentile; }
+  /** \brief Fraction of the local peak above which a point is decoration (default 0.5). */
+  void setPeakFraction (double fraction) { parameters_.peak_fraction = fraction; }
+  double getPeakFraction () const { return parameters_.peak_fraction; }
+  /** \brief Stray factor on the median k_l-th neighbour distance (default 4). */
+  void setStrayFactor (double factor) { parameters_.stray_factor = factor; }
+  double getStrayFactor () const { return parameters_.stray_factor; }
+
+  /** \brief Label the points; \a decoration gets the input indices labelled 1, ascending. On bad
+   *  input (no cloud, no surface, too few points, a nonsensical parameter) PCL_ERROR and empty results. */
+  void segment (pcl::Indices& decoration);
+
+  /** \brief Per entry: 1 decoration, 0 background. */
+  const std::vector<std::uint32_t>& getLabels () const { return labels_; }
+  /** \brief Per entry: height above the base surface (NaN for non-finite points). */
+  const std::vector<float>& getHeights () const { return heights_; }
+  /** \brief Per entry: height averaged over k_s neighbours (NaN for non-finite points). */
+  const std::vector<float>& getSmoothedHeights () const { return smoothed_; }
+  /** \brief Input indices of the strays, ascending. */
+  const pcl::Indices& getStrays () const { return strays_; }
+  /** \brief Blobs accepted by the last segment (). */
+  int getBlobCount () const { return blobs_; }
+  /** \brief One line naming the problem of the last failed segment () (empty after success). */
+  const std::string& getErrorMessage () const { return error_; }
+
+  static std::string getClassName () { return "HeightRefinement"; }
+
+protected:
+  using pcl::PCLBase<PointT>::input_;
+  using pcl::PCLBase<PointT>::indices_;
+  using pcl::PCLBase<PointT>::initCompute;
+  using pcl::PCLBase<PointT>::deinitCompute;
+
+  BSplineSurface::ConstPtr surface_;
+  std::vector<Eigen::Vector3f> coordinates_;
+  pcl::IndicesConstPtr seeds_;
+  HeightRefinementParameters parameters_;
+
+  std::vector<std::uint32_t> labels_;
+  std::vector<float> heights_;
+  std::vector<float> smoothed_;
+  pcl::Indices strays_;
+  int blobs_ = 0;
+  std::string error_;
+};
+}  // namespace pcl_decoration
+
+// The template bodies are in impl/height_refinement.hpp, instantiated in src/height_refinement.cpp
+// for pcl::PointXYZ, PointXYZI, PointXYZRGB, PointNormal and PointXYZL; include the .hpp for
+// other point types.

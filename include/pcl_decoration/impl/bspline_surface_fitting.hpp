@@ -1,0 +1,104 @@
+#pragma once
+
+#include <pcl_decoration/bspline_surface_fitting.h>
+
+#include <pcl/common/point_tests.h>
+#include <pcl/console/print.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace pcl_decoration
+{
+template <typename PointT>
+void
+BSplineSurfaceFitting<PointT>::compute (BSplineSurface& surface)
+{
+  surface = BSplineSurface ();
+  heights_.clear ();
+  coordinates_.clear ();
+  inliers_.clear ();
+  rounds_ = 0;
+  error_.clear ();
+  const auto fail = [&] (const std::string& message) {
+    error_ = message;
+    PCL_ERROR ("[pcl_decoration::%s::compute] %s\n", getClassName ().c_str (), message.c_str ());
+    surface = BSplineSurface ();
+    heights_.clear ();
+    coordinates_.clear ();
+    inliers_.clear ();
+  };
+  if (!input_)
+  {
+    fail ("no input cloud");
+    return;
+  }
+  if (!initCompute ())
+  {
+    fail ("no usable input (empty cloud or indices)");
+    return;
+  }
+  if (!axis_ || !surface.setAxis (*axis_))
+  {
+    fail ("no usable axis (needs at least two finite samples with frames)");
+    deinitCompute ();
+    return;
+  }
+  const std::size_t count = indices_->size ();
+  if (surface_ && surface_->size () != count)
+  {
+    fail ("the surface classification has " + std::to_string (surface_->size ()) + " entries for " +
+          std::to_string (count) + " points");
+    deinitCompute ();
+    return;
+  }
+
+  // Coordinates of the finite points.
+  std::vector<char> masked (input_->size (), 0);
+  if (mask_)
+    for (const auto index : *mask_)
+      if (index >= 0 && static_cast<std::size_t> (index) < input_->size ())
+        masked[index] = 1;
+  const float nan = std::numeric_limits<float>::quiet_NaN ();
+  coordinates_.assign (count, Eigen::Vector3f::Constant (nan));
+  std::vector<std::size_t> finite;
+  finite.reserve (count);
+  for (std::size_t k = 0; k < count; ++k)
+  {
+    const PointT& p = (*input_)[(*indices_)[k]];
+    if (!pcl::isFinite (p))
+      continue;
+    const int ring = surface_ ? (*surface_)[k].ring : -1;
+    const Eigen::Vector3d c = surface.project (p.getVector3fMap ().template cast<double> (), ring);
+    if (!c.allFinite ())
+      continue;
+    coordinates_[k] = c.cast<float> ();
+    finite.push_back (k);
+  }
+  Eigen::Matrix3Xd c (3, static_cast<Eigen::Index> (finite.size ()));
+  std::vector<char> excluded (finite.size ());
+  for (std::size_t f = 0; f < finite.size (); ++f)
+  {
+    c.col (static_cast<Eigen::Index> (f)) = coordinates_[finite[f]].template cast<double> ();
+    excluded[f] = masked[(*indices_)[finite[f]]];
+  }
+  Eigen::VectorXd heights, weights;
+  std::string error;
+  if (!detail::fitBaseSurface (c, excluded, parameters_, surface, heights, weights, rounds_, error))
+  {
+    fail (error);
+    deinitCompute ();
+    return;
+  }
+  heights_.assign (count, nan);
+  for (std::size_t f = 0; f < finite.size (); ++f)
+  {
+    heights_[finite[f]] = static_cast<float> (heights (static_cast<Eigen::Index> (f)));
+    if (weights (static_cast<Eigen::Index> (f)) > 0.)
+      inliers_.push_back ((*indices_)[finite[f]]);
+  }
+  std::sort (inliers_.begin (), inliers_.end ());
+  deinitCompute ();
+}
+}  // namespace pcl_decoration

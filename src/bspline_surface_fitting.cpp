@@ -1,0 +1,299 @@
+#include <pcl_decoration/impl/bspline_surface_fitting.hpp>
+
+#include <pcl/point_types.h>
+
+#include <Eigen/SparseCholesky>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace pcl_decoration
+{
+namespace
+{
+/** \brief Median of \a values (copied). */
+double
+median (std::vector<double> values)
+{
+  if (values.empty ())
+    return 0.;
+  const auto middle = values.begin () + values.size () / 2;
+  std::nth_element (values.begin (), middle, values.end ());
+  return *middle;
+}
+
+/** \brief Robust noise level: 1.4826 MAD of the residuals of the points with a positive weight. */
+double
+robustSigma (const Eigen::VectorXd& residuals, const Eigen::VectorXd& weights)
+{
+  std::vector<double> kept;
+  kept.reserve (static_cast<std::size_t> (residuals.size ()));
+  for (Eigen::Index k = 0; k < residuals.size (); ++k)
+    if (weights (k) > 0.)
+      kept.push_back (residuals (k));
+  const double centre = median (kept);
+  for (double& e : kept)
+    e = std::abs (e - centre);
+  return 1.4826 * median (kept);
+}
+
+/** \brief Second-difference operator on the coefficient grid (i_s, i_theta), along s (open) and
+ *  around theta (periodic), stacked: the P-spline penalty is its Gram matrix. */
+Eigen::SparseMatrix<double>
+secondDifferences (int rows_s, int columns_theta)
+{
+  std::vector<Eigen::Triplet<double>> triplets;
+  int row = 0;
+  const auto at = [columns_theta] (int i, int j) { return i * columns_theta + (j + columns_theta) % columns_theta; };
+  const auto difference = [&] (int a, int b, int c) {
+    triplets.emplace_back (row, a, 1.);
+    triplets.emplace_back (row, b, -2.);
+    triplets.emplace_back (row, c, 1.);
+    ++row;
+  };
+  for (int i = 0; i < rows_s; ++i)
+    for (int j = 0; j < columns_theta; ++j)
+    {
+      if (i > 0 && i + 1 < rows_s)
+        difference (at (i - 1, j), at (i, j), at (i + 1, j));
+      difference (at (i, j - 1), at (i, j), at (i, j + 1));
+    }
+  Eigen::SparseMatrix<double> d (row, rows_s * columns_theta);
+  d.setFromTriplets (triplets.begin (), triplets.end ());
+  return d;
+}
+
+/** \brief The normal equations of the weighted least-squares spline fit, kept per grid cell (the
+ *  points of a cell share their 16 basis functions), so that a reweighting round only adds or
+ *  removes the points whose weight changed. */
+class CellNormalEquations
+{
+public:
+  CellNormalEquations (const BSplineSurface& surface, const Eigen::Matrix3Xd& coordinates)
+  : coordinates_ (coordinates)
+  , rows_ (surface.getIntervalsS () + 3)
+  , columns_ (surface.getIntervalsTheta ())
+  , gram_ (static_cast<std::size_t> (surface.getIntervalsS () * columns_), Eigen::Matrix<double, 16, 16>::Zero ())
+  , moment_ (gram_.size (), Eigen::Matrix<double, 16, 1>::Zero ())
+  , cell_ (static_cast<std::size_t> (coordinates.cols ()))
+  , along_ (4, coordinates.cols ())
+  , around_ (4, coordinates.cols ())
+  {
+    Eigen::Vector4d a, b;
+    for (Eigen::Index k = 0; k < coordinates.cols (); ++k)
+    {
+      cell_[k] = surface.basisFactors (coordinates (0, k), coordinates (1, k), a, b);
+      along_.col (k) = a;
+      around_.col (k) = b;
+    }
+    const Eigen::SparseMatrix<double> d = secondDifferences (rows_, columns_);
+    penalty_ = d.transpose () * d;
+  }
+
+  /** \brief Add point k with weight w (a negative w removes it). */
+  void
+  add (Eigen::Index k, double w)
+  {
+    Eigen::Matrix<double, 16, 1> v;
+    for (int a = 0; a < 4; ++a)
+      v.segment<4> (4 * a) = along_ (a, k) * around_.col (k);
+    gram_[cell_[k]].selfadjointView<Eigen::Lower> ().rankUpdate (v, w);
+    moment_[cell_[k]] += (w * coordinates_ (2, k)) * v;
+  }
+
+  /** \brief The coefficients minimising the weighted squares plus the penalty. */
+  bool
+  solve (double smoothness, Eigen::VectorXd& coefficients) const
+  {
+    const int n = rows_ * columns_;
+    std::vector<Eigen::Triplet<double>> triplets;
+    triplets.reserve (gram_.size () * 256);
+    Eigen::VectorXd rhs = Eigen::VectorXd::Zero (n);
+    double trace = 0.;
+    int index[16];
+    for (std::size_t cell = 0; cell < gram_.size (); ++cell)
+    {
+      const int i = static_cast<int> (cell) / columns_, j = static_cast<int> (cell) % columns_;
+      for (int a = 0; a < 4; ++a)
+        for (int c = 0; c < 4; ++c)
+          index[4 * a + c] = (i + a) * columns_ + (j + c) % columns_;
+      const Eigen::Matrix<double, 16, 16> g = gram_[cell].selfadjointView<Eigen::Lower> ();
+      for (int a = 0; a < 16; ++a)
+      {
+        rhs (index[a]) += moment_[cell] (a);
+        trace += g (a, a);
+        for (int b = 0; b < 16; ++b)
+          triplets.emplace_back (index[a], index[b], g (a, b));
+      }
+    }
+    if (!(trace > 0.))
+      return false;
+    Eigen::SparseMatrix<double> system (n, n);
+    system.setFromTriplets (triplets.begin (), triplets.end ());
+    const double scale = trace / n;
+    Eigen::SparseMatrix<double> identity (n, n);
+    identity.setIdentity ();
+    system += (smoothness * scale) * penalty_ + (1e-9 * scale) * identity;
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver (system);
+    if (solver.info () != Eigen::Success)
+      return false;
+    const Eigen::VectorXd solution = solver.solve (rhs);
+    if (solver.info () != Eigen::Success || !solution.allFinite ())
+      return false;
+    coefficients = solution;
+    return true;
+  }
+
+  /** \brief Residuals r - rho of all points for the coefficients. */
+  Eigen::VectorXd
+  residuals (const Eigen::VectorXd& coefficients) const
+  {
+    Eigen::VectorXd e (coordinates_.cols ());
+    for (Eigen::Index k = 0; k < coordinates_.cols (); ++k)
+    {
+      const int i = cell_[k] / columns_, j = cell_[k] % columns_;
+      double rho = 0.;
+      for (int a = 0; a < 4; ++a)
+      {
+        const double* row = coefficients.data () + (i + a) * columns_;
+        double sum = 0.;
+        for (int c = 0; c < 4; ++c)
+          sum += around_ (c, k) * row[(j + c) % columns_];
+        rho += along_ (a, k) * sum;
+      }
+      e (k) = coordinates_ (2, k) - rho;
+    }
+    return e;
+  }
+
+private:
+  const Eigen::Matrix3Xd& coordinates_;
+  int rows_, columns_;
+  std::vector<Eigen::Matrix<double, 16, 16>, Eigen::aligned_allocator<Eigen::Matrix<double, 16, 16>>> gram_;
+  std::vector<Eigen::Matrix<double, 16, 1>, Eigen::aligned_allocator<Eigen::Matrix<double, 16, 1>>> moment_;
+  std::vector<int> cell_;
+  Eigen::Matrix4Xd along_, around_;
+  Eigen::SparseMatrix<double> penalty_;
+};
+
+/** \brief The first nonsensical parameter, named, or an empty string. */
+std::string
+invalidParameter (const BSplineSurfaceParameters& p)
+{
+  const auto bad = [] (const char* name, double value, const char* range) {
+    std::ostringstream line;
+    line << "invalid parameter " << name << " = " << value << " (must be " << range << ")";
+    return line.str ();
+  };
+  if (!(p.knot_spacing >= 0.) || !std::isfinite (p.knot_spacing))
+    return bad ("knot spacing", p.knot_spacing, ">= 0");
+  if (p.angular_knots < 3)
+    return bad ("angular knots", p.angular_knots, ">= 3");
+  if (!(p.smoothness >= 0.) || !std::isfinite (p.smoothness))
+    return bad ("smoothness", p.smoothness, ">= 0");
+  if (!(p.upper_cut > 0.))
+    return bad ("upper cut", p.upper_cut, "> 0");
+  if (!(p.lower_cut > 0.))
+    return bad ("lower cut", p.lower_cut, "> 0");
+  if (p.max_rounds < 1)
+    return bad ("max rounds", p.max_rounds, ">= 1");
+  return std::string ();
+}
+}  // namespace
+
+namespace detail
+{
+bool
+fitBaseSurface (const Eigen::Matrix3Xd& coordinates, const std::vector<char>& excluded,
+                const BSplineSurfaceParameters& parameters, BSplineSurface& surface, Eigen::VectorXd& heights,
+                Eigen::VectorXd& weights, int& rounds, std::string& error)
+{
+  rounds = 0;
+  error = invalidParameter (parameters);
+  if (!error.empty ())
+    return false;
+  const Eigen::Index n = coordinates.cols ();
+  weights = Eigen::VectorXd::Zero (n);
+  for (Eigen::Index k = 0; k < n; ++k)
+    weights (k) = excluded[static_cast<std::size_t> (k)] ? 0. : 1.;
+  const int angular = parameters.angular_knots;
+  if (weights.sum () < 4. * 16. * angular)
+  {
+    error = "too few usable points for the base surface: " + std::to_string (static_cast<long> (weights.sum ()));
+    return false;
+  }
+  std::vector<double> r;
+  r.reserve (static_cast<std::size_t> (n));
+  for (Eigen::Index k = 0; k < n; ++k)
+    r.push_back (coordinates (2, k));
+  const double radius = median (r);
+  if (!(radius > 0.))
+  {
+    error = "the points lie on the axis (median radius 0)";
+    return false;
+  }
+  const double s_min = coordinates.row (0).minCoeff (), s_max = coordinates.row (0).maxCoeff ();
+  const double spacing = parameters.knot_spacing > 0. ? parameters.knot_spacing : 0.75 * radius;
+  const double intervals = std::ceil ((s_max - s_min) / spacing);
+  if (!(intervals < 1e5))
+  {
+    error = "the knot spacing is too small for the limb's length";
+    return false;
+  }
+  surface.setGrid (s_min, s_max, std::max (1, static_cast<int> (intervals)), angular, radius);
+  surface.setRadius (radius);
+
+  // Trimmed reweighting (SPEC §6): refit, re-estimate sigma, re-trim, until the kept set is stable
+  // (at most 0.05 % of the points change).
+  CellNormalEquations equations (surface, coordinates);
+  for (Eigen::Index k = 0; k < n; ++k)
+    if (weights (k) > 0.)
+      equations.add (k, 1.);
+  Eigen::VectorXd coefficients;
+  for (rounds = 1; rounds <= parameters.max_rounds; ++rounds)
+  {
+    if (!equations.solve (parameters.smoothness, coefficients))
+    {
+      error = "the base surface's normal equations cannot be solved";
+      return false;
+    }
+    heights = equations.residuals (coefficients);
+    const double sigma = robustSigma (heights, weights);
+    if (rounds == parameters.max_rounds)
+      break;
+    std::size_t changed = 0;
+    Eigen::VectorXd next (n);
+    for (Eigen::Index k = 0; k < n; ++k)
+    {
+      next (k) = !excluded[static_cast<std::size_t> (k)] && heights (k) <= parameters.upper_cut * sigma &&
+                         heights (k) >= -parameters.lower_cut * sigma
+                     ? 1.
+                     : 0.;
+      if (next (k) != weights (k))
+      {
+        equations.add (k, next (k) - weights (k));
+        ++changed;
+      }
+    }
+    if (changed * 2000 <= static_cast<std::size_t> (n))  // stable: at most 0.05 % of the points changed
+      break;
+    if (next.sum () < 16. * angular)
+    {
+      error = "too few points left on the base surface after trimming";
+      return false;
+    }
+    weights = next;
+  }
+  surface.setCoefficients (coefficients);
+  surface.setNoiseLevel (robustSigma (heights, weights));
+  return true;
+}
+}  // namespace detail
+}  // namespace pcl_decoration
+
+template class pcl_decoration::BSplineSurfaceFitting<pcl::PointXYZ>;
+template class pcl_decoration::BSplineSurfaceFitting<pcl::PointXYZI>;
+template class pcl_decoration::BSplineSurfaceFitting<pcl::PointXYZRGB>;
+template class pcl_decoration::BSplineSurfaceFitting<pcl::PointNormal>;
+template class pcl_decoration::BSplineSurfaceFitting<pcl::PointXYZL>;

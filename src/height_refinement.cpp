@@ -1,0 +1,461 @@
+#include <pcl_decoration/impl/height_refinement.hpp>
+
+#include <pcl/point_types.h>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <sstream>
+#include <unordered_map>
+
+namespace pcl_decoration
+{
+namespace
+{
+/** \brief The q-quantile of \a values (reordered), 0 when empty. */
+float
+percentile (std::vector<float>& values, double q)
+{
+  if (values.empty ())
+    return 0.f;
+  const std::size_t k = std::min (values.size () - 1, static_cast<std::size_t> (q * static_cast<double> (values.size () - 1) + 0.5));
+  std::nth_element (values.begin (), values.begin () + k, values.end ());
+  return values[k];
+}
+
+/** \brief Union-find root with path halving. */
+int
+findRoot (std::vector<int>& parent, int i)
+{
+  while (parent[i] != i)
+  {
+    parent[i] = parent[parent[i]];
+    i = parent[i];
+  }
+  return i;
+}
+
+/** \brief Mean height over the first \a count neighbours of point \a i that are not strays (the
+ *  point's own height if all are). */
+float
+neighbourhoodHeight (const Eigen::VectorXd& heights, const std::vector<int>& neighbours, const std::vector<char>& strays,
+                     std::size_t i, int k, int count)
+{
+  double sum = 0.;
+  int used = 0;
+  for (int j = 0; j < count; ++j)
+  {
+    const int g = neighbours[i * k + j];
+    if (!strays[g])
+    {
+      sum += heights (g);
+      ++used;
+    }
+  }
+  return static_cast<float> (used > 0 ? sum / used : heights (static_cast<Eigen::Index> (i)));
+}
+
+/** \brief The k nearest neighbours (3D distance, nearest first, ties by index; the point itself
+ *  first) of every point, row-major n x k, with squared distances. Candidates come from the cells
+ *  around the point's cell on a grid over the chart (s, theta), the block widened until the k-th
+ *  distance lies within it: a chart distance (arc length at the smallest base radius) never
+ *  exceeds the 3D distance on a tube, so the result is the exact k nearest. */
+void
+surfaceNeighbours (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, double min_base_radius, int k,
+                   std::vector<int>& neighbours, std::vector<float>& sqr_distances)
+{
+  const Eigen::Index n = points.cols ();
+  const double s_min = chart.row (0).minCoeff (), length = std::max (chart.row (0).maxCoeff () - s_min, 1e-12);
+  // Cells about 1.5 times the k-th neighbour distance of the mean density.
+  const double mean_area = length * 2. * M_PI * min_base_radius / static_cast<double> (n);
+  const double cell = std::max (1.5 * std::sqrt (k * mean_area / M_PI), 1e-12 * length);
+  const long cells_s = static_cast<long> (length / cell) + 1;
+  const long cells_theta = std::max (1L, static_cast<long> (2. * M_PI * min_base_radius / cell));
+  const auto cellOf = [&] (Eigen::Index i) {
+    const long is = std::min (cells_s - 1, static_cast<long> ((chart (0, i) - s_min) / cell));
+    const long it = std::min (cells_theta - 1, static_cast<long> (chart (1, i) / (2. * M_PI) * cells_theta));
+    return std::make_pair (is, std::max (0L, it));
+  };
+  // Counting sort of the points by cell.
+  std::vector<std::size_t> start (static_cast<std::size_t> (cells_s * cells_theta) + 1, 0);
+  std::vector<long> point_cell (n);
+  for (Eigen::Index i = 0; i < n; ++i)
+  {
+    const auto c = cellOf (i);
+    point_cell[i] = c.first * cells_theta + c.second;
+    ++start[point_cell[i] + 1];
+  }
+  std::partial_sum (start.begin (), start.end (), start.begin ());
+  std::vector<int> order (n);
+  {
+    std::vector<std::size_t> fill (start.begin (), start.end () - 1);
+    for (Eigen::Index i = 0; i < n; ++i)
+      order[fill[point_cell[i]]++] = static_cast<int> (i);
+  }
+  Eigen::Matrix3Xf sorted (3, n);  // the points in cell order: candidates are read contiguously
+  for (Eigen::Index m = 0; m < n; ++m)
+    sorted.col (m) = points.col (order[m]);
+  // Cell-level pruning: a lower bound of the 3D distance to a cell from the chart (90 %, for the
+  // compression on the inside of a bend).
+  const double cell_arc = 2. * M_PI * min_base_radius / cells_theta;
+  const auto gap = [] (long offset, double inside, double width) {
+    return offset > 0 ? (offset - inside) * width : offset < 0 ? (-offset - 1 + inside) * width : 0.;
+  };
+  neighbours.assign (static_cast<std::size_t> (n) * k, 0);
+  sqr_distances.assign (static_cast<std::size_t> (n) * k, 0.f);
+  const long widest = std::max (cells_s, cells_theta);
+  const long cell_count = cells_s * cells_theta;
+#pragma omp parallel
+  {
+    // The k best so far, sorted by (squared distance, index): a candidate beyond the k-th costs one comparison.
+    std::vector<std::pair<float, int>> best;
+    std::vector<std::pair<double, long>> blocks;
+#pragma omp for schedule(dynamic, 16)
+    for (long c0 = 0; c0 < cell_count; ++c0)
+      for (std::size_t q = start[c0]; q < start[c0 + 1]; ++q)
+      {
+        const long is = c0 / cells_theta, it = c0 % cells_theta;
+        const Eigen::Vector3f p = sorted.col (static_cast<Eigen::Index> (q));
+        const double inside_s = (chart (0, order[q]) - s_min) / cell - static_cast<double> (is);
+        const double inside_t = chart (1, order[q]) / (2. * M_PI) * cells_theta - static_cast<double> (it);
+        for (long reach = 1;; ++reach)
+        {
+          best.assign (k, {std::numeric_limits<float>::infinity (), std::numeric_limits<int>::max ()});
+          const auto scan = [&] (long c) {
+            for (std::size_t m = start[c]; m < start[c + 1]; ++m)
+            {
+              const std::pair<float, int> candidate ((sorted.col (static_cast<Eigen::Index> (m)) - p).squaredNorm (),
+                                                     order[m]);
+              if (!(candidate < best[k - 1]))
+                continue;
+              int slot = k - 1;
+              for (; slot > 0 && candidate < best[slot - 1]; --slot)
+                best[slot] = best[slot - 1];
+              best[slot] = candidate;
+            }
+          };
+          // The own cell, then the others nearest first, each skipped when its lower bound exceeds the k-th.
+          blocks.clear ();
+          const long t_span = std::min (2 * reach + 1, cells_theta);
+          for (long a = std::max (0L, is - reach); a <= std::min (cells_s - 1, is + reach); ++a)
+            for (long b = 0; b < t_span; ++b)
+            {
+              const long c = a * cells_theta + ((it - reach + b) % cells_theta + cells_theta) % cells_theta;
+              double lower = 0.;
+              if (t_span == 2 * reach + 1)
+              {
+                const double gs = gap (a - is, inside_s, cell), gt = gap (b - reach, inside_t, cell_arc);
+                lower = 0.81 * (gs * gs + gt * gt);
+              }
+              blocks.emplace_back (c == c0 ? -1. : lower, c);
+            }
+          std::sort (blocks.begin (), blocks.end ());
+          for (const auto& [lower, c] : blocks)
+            if (!(lower > best[k - 1].first))
+              scan (c);
+          const float bound = static_cast<float> (reach * cell);
+          if (reach >= widest || best[k - 1].first <= bound * bound)
+            break;  // (the whole grid holds n > k points)
+        }
+        const std::size_t row = static_cast<std::size_t> (order[q]) * k;
+        for (int j = 0; j < k; ++j)
+        {
+          neighbours[row + j] = best[j].second;
+          sqr_distances[row + j] = best[j].first;
+        }
+      }
+  }
+}
+
+/** \brief Height at the foot of point \a i on its neighbourhood: a noisy point on a slope lies off
+ *  its true spot along the normal, so the mean height around it is that of a spot shifted
+ *  tangentially. A plane through the neighbours (PCA) gives the foot; a linear least-squares fit
+ *  of the neighbours' heights over that plane, evaluated at the foot, gives its height. Falls back
+ *  to the mean on a degenerate neighbourhood. */
+float
+footHeight (const Eigen::Matrix3Xf& points, const Eigen::VectorXd& heights, const std::vector<int>& neighbours,
+            const std::vector<char>& strays, std::size_t i, int k, int count)
+{
+  Eigen::Vector3f mean = Eigen::Vector3f::Zero ();
+  int used = 0;
+  for (int j = 0; j < count; ++j)
+  {
+    const int g = neighbours[i * k + j];
+    if (!strays[g])
+    {
+      mean += points.col (g);
+      ++used;
+    }
+  }
+  const float fallback = neighbourhoodHeight (heights, neighbours, strays, i, k, count);
+  if (used < 4)
+    return fallback;
+  mean /= static_cast<float> (used);
+  Eigen::Matrix3f covariance = Eigen::Matrix3f::Zero ();
+  for (int j = 0; j < count; ++j)
+  {
+    const int g = neighbours[i * k + j];
+    if (!strays[g])
+    {
+      const Eigen::Vector3f d = points.col (g) - mean;
+      covariance += d * d.transpose ();
+    }
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f> eigen;
+  eigen.computeDirect (covariance);
+  const Eigen::Vector3f t1 = eigen.eigenvectors ().col (2), t2 = eigen.eigenvectors ().col (1);
+  Eigen::Matrix3d normal = Eigen::Matrix3d::Zero ();
+  Eigen::Vector3d rhs = Eigen::Vector3d::Zero ();
+  for (int j = 0; j < count; ++j)
+  {
+    const int g = neighbours[i * k + j];
+    if (strays[g])
+      continue;
+    const Eigen::Vector3f d = points.col (g) - mean;
+    const Eigen::Vector3d x (1., d.dot (t1), d.dot (t2));
+    normal += x * x.transpose ();
+    rhs += heights (g) * x;
+  }
+  Eigen::LDLT<Eigen::Matrix3d> solver (normal);
+  if (solver.info () != Eigen::Success || !(solver.vectorD ().minCoeff () > 1e-12 * normal.trace ()))
+    return fallback;
+  const Eigen::Vector3d c = solver.solve (rhs);
+  const Eigen::Vector3f d = points.col (static_cast<Eigen::Index> (i)) - mean;
+  const float value = static_cast<float> (c (0) + c (1) * d.dot (t1) + c (2) * d.dot (t2));
+  return std::isfinite (value) ? value : fallback;
+}
+
+std::string
+invalidParameter (const HeightRefinementParameters& p)
+{
+  const auto bad = [] (const char* name, double value, const char* range) {
+    std::ostringstream line;
+    line << "invalid parameter " << name << " = " << value << " (must be " << range << ")";
+    return line.str ();
+  };
+  if (!(p.blob_threshold >= 0.))
+    return bad ("blob threshold", p.blob_threshold, ">= 0");
+  if (!(p.min_blob_area >= 0.))
+    return bad ("minimum blob area", p.min_blob_area, ">= 0");
+  if (!(p.min_peak >= 0.))
+    return bad ("minimum peak", p.min_peak, ">= 0");
+  if (!(p.peak_radius >= 0.))
+    return bad ("peak radius", p.peak_radius, ">= 0");
+  if (!(p.peak_percentile >= 0. && p.peak_percentile <= 1.))
+    return bad ("peak percentile", p.peak_percentile, "in [0, 1]");
+  if (!(p.peak_fraction > 0. && p.peak_fraction < 1.))
+    return bad ("peak fraction", p.peak_fraction, "in (0, 1)");
+  if (!(p.stray_factor > 1.))
+    return bad ("stray factor", p.stray_factor, "> 1");
+  return std::string ();
+}
+}  // namespace
+
+namespace detail
+{
+int
+refineByHeight (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, const Eigen::VectorXd& heights,
+                double min_base_radius, const std::vector<char>& seeds, double radius, double sigma,
+                const HeightRefinementParameters& parameters, std::vector<std::uint32_t>& labels,
+                std::vector<float>& smoothed, std::vector<char>& strays, std::string& error)
+{
+  error = invalidParameter (parameters);
+  const int ks = parameters.smoothing_neighbours, kl = parameters.label_neighbours;
+  const int k = std::max (ks, kl + 1);
+  const std::size_t n = static_cast<std::size_t> (heights.size ());
+  if (error.empty () && (ks < 2 || kl < 1))
+    error = "invalid neighbour counts (smoothing >= 2, label >= 1)";
+  if (error.empty () && n <= static_cast<std::size_t> (k))
+    error = "too few finite points: " + std::to_string (n);
+  if (error.empty () && !(radius > 0. && min_base_radius > 0.))
+    error = "the base surface has no positive radius";
+  if (!error.empty ())
+    return -1;
+  std::vector<int> neighbours;
+  std::vector<float> sqr_distances;
+  surfaceNeighbours (points, chart, min_base_radius, k, neighbours, sqr_distances);
+  labels.assign (n, 0);
+  smoothed.assign (n, 0.f);
+  strays.assign (n, 0);
+
+  // Strays: the kl-th other neighbour far beyond the median.
+  std::vector<float> far (n);
+  for (std::size_t i = 0; i < n; ++i)
+    far[i] = sqr_distances[i * k + kl];
+  std::vector<float> sorted = far;
+  const float median = percentile (sorted, 0.5);
+  const float limit = static_cast<float> (parameters.stray_factor * parameters.stray_factor) * median;
+  for (std::size_t i = 0; i < n; ++i)
+    strays[i] = far[i] > limit;
+
+  // Smoothed heights and blob points.
+  const double blob_threshold =
+      parameters.blob_threshold > 0. ? parameters.blob_threshold : std::max (4. * sigma / std::sqrt (ks), 0.012 * radius);
+  const double min_area = parameters.min_blob_area > 0. ? parameters.min_blob_area : 0.01 * radius * radius;
+  const double min_peak = parameters.min_peak > 0. ? parameters.min_peak : std::max (3. * sigma, 0.02 * radius);
+  const double peak_radius = parameters.peak_radius > 0. ? parameters.peak_radius : 0.3 * radius;
+  std::vector<char> raised (n, 0);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    smoothed[i] = neighbourhoodHeight (heights, neighbours, strays, i, k, ks);
+    raised[i] = !strays[i] && smoothed[i] > blob_threshold;
+  }
+
+  // Blobs: connected raised points (through their ks neighbourhoods).
+  std::vector<int> parent (n);
+  std::iota (parent.begin (), parent.end (), 0);
+  for (std::size_t i = 0; i < n; ++i)
+    if (raised[i])
+      for (int j = 1; j < ks; ++j)
+      {
+        const int g = neighbours[i * k + j];
+        if (!raised[g])
+          continue;
+        const int a = findRoot (parent, static_cast<int> (i)), b = findRoot (parent, g);
+        if (a != b)
+          parent[std::max (a, b)] = std::min (a, b);
+      }
+  std::vector<int> blob (n, -1);
+  std::vector<int> root_blob (n, -1);
+  int blob_count = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (raised[i])
+    {
+      const int root = findRoot (parent, static_cast<int> (i));
+      if (root_blob[root] < 0)
+        root_blob[root] = blob_count++;
+      blob[i] = root_blob[root];
+    }
+  std::vector<double> area (blob_count, 0.);
+  std::vector<char> seeded (blob_count, 0);
+  std::vector<std::vector<float>> blob_heights (blob_count);
+  for (std::size_t i = 0; i < n; ++i)
+    if (blob[i] >= 0)
+    {
+      // Area per point from the density of its neighbourhood: (ks - 1) others within d.
+      area[blob[i]] += M_PI * sqr_distances[i * k + ks - 1] / (ks - 1);
+      seeded[blob[i]] = seeded[blob[i]] || seeds[i];
+      blob_heights[blob[i]].push_back (smoothed[i]);
+    }
+  std::vector<char> accepted (blob_count, 0);
+  int accepted_count = 0;
+  for (int b = 0; b < blob_count; ++b)
+  {
+    accepted[b] = (area[b] >= min_area || seeded[b]) && percentile (blob_heights[b], parameters.peak_percentile) > min_peak;
+    accepted_count += accepted[b];
+  }
+
+  // Local peaks. The ground truth's peak is that of the decoration's own profile through the point
+  // (a bevel's top at the same angle of an ornamented band, a bead's own apex): the percentile of
+  // the blob's smoothed heights in an uphill strip from the point, along the gradient of the
+  // smoothed height, peak_radius long and a sixth of it wide (narrow: an ornament varies the peak
+  // around the limb); a disc where there is no gradient.
+  // Points above the fraction of their blob's maximum need no local peak.
+  const double cell = peak_radius / 3.;
+  const int around = std::max (1, static_cast<int> (std::lround (2. * M_PI * radius / cell)));
+  const double cell_theta = 2. * M_PI / around;
+  const double s_min = chart.row (0).minCoeff ();
+  const auto cellKey = [&] (int b, long is, long it) {
+    it = ((it % around) + around) % around;
+    return (static_cast<std::int64_t> (b) << 40) | (static_cast<std::int64_t> (is) << 20) | it;
+  };
+  const auto offset = [&] (std::size_t i, std::size_t j) {
+    double dt = chart (1, j) - chart (1, i);
+    dt -= 2. * M_PI * std::round (dt / (2. * M_PI));
+    return Eigen::Vector2d (chart (0, j) - chart (0, i), dt * radius);
+  };
+  std::unordered_map<std::int64_t, std::vector<int>> members;
+  std::vector<std::pair<long, long>> point_index (n);
+  std::vector<float> blob_max (blob_count, 0.f);
+  for (std::size_t i = 0; i < n; ++i)
+    if (blob[i] >= 0 && accepted[blob[i]])
+    {
+      point_index[i] = {static_cast<long> ((chart (0, i) - s_min) / cell), static_cast<long> (chart (1, i) / cell_theta)};
+      members[cellKey (blob[i], point_index[i].first, point_index[i].second)].push_back (static_cast<int> (i));
+      blob_max[blob[i]] = std::max (blob_max[blob[i]], smoothed[i]);
+    }
+  const int reach = static_cast<int> (std::ceil (peak_radius / std::min (cell, cell_theta * radius)));
+  const double half_width = peak_radius / 12.;
+#pragma omp parallel
+  {
+    std::vector<float> gathered;
+#pragma omp for schedule(dynamic, 64)
+    for (std::ptrdiff_t pi = 0; pi < static_cast<std::ptrdiff_t> (n); ++pi)
+    {
+      const std::size_t i = static_cast<std::size_t> (pi);
+      if (blob[i] < 0 || !accepted[blob[i]] || strays[i])
+        continue;
+      const float label_height = neighbourhoodHeight (heights, neighbours, strays, i, k, kl);
+      if (label_height > parameters.peak_fraction * blob_max[blob[i]])
+      {
+        labels[i] = 1;
+        continue;
+      }
+      // Gradient of the smoothed height over the neighbourhood (least squares in the chart).
+      Eigen::Matrix2d a = Eigen::Matrix2d::Zero ();
+      Eigen::Vector2d b = Eigen::Vector2d::Zero ();
+      for (int j = 1; j < ks; ++j)
+      {
+        const std::size_t g = static_cast<std::size_t> (neighbours[i * k + j]);
+        if (strays[g])
+          continue;
+        const Eigen::Vector2d d = offset (i, g);
+        a += d * d.transpose ();
+        b += (smoothed[g] - smoothed[i]) * d;
+      }
+      Eigen::Vector2d up = Eigen::Vector2d::Zero ();
+      if (a.determinant () > 1e-9 * a.trace () * a.trace ())
+        up = a.ldlt ().solve (b);
+      const bool strip = up.norm () > 0.;
+      if (strip)
+        up.normalize ();
+      // Cells of the strip's bounding box (of the disc without a gradient).
+      int ds_lo = -reach, ds_hi = reach, dt_lo = -reach, dt_hi = reach;
+      if (strip)
+      {
+        const Eigen::Vector2d tip = peak_radius * up, back = -half_width * up;
+        const double margin = half_width;
+        ds_lo = static_cast<int> (std::floor ((std::min (tip (0), back (0)) - margin) / cell)) - 1;
+        ds_hi = static_cast<int> (std::ceil ((std::max (tip (0), back (0)) + margin) / cell)) + 1;
+        dt_lo = static_cast<int> (std::floor ((std::min (tip (1), back (1)) - margin) / (cell_theta * radius))) - 1;
+        dt_hi = static_cast<int> (std::ceil ((std::max (tip (1), back (1)) + margin) / (cell_theta * radius))) + 1;
+      }
+      if (dt_hi - dt_lo + 1 > around)  // a thin limb: every column once
+      {
+        dt_lo = 0;
+        dt_hi = around - 1;
+      }
+      gathered.clear ();
+      for (int ds = ds_lo; ds <= ds_hi; ++ds)
+        for (int dt = dt_lo; dt <= dt_hi; ++dt)
+        {
+          const auto found = members.find (cellKey (blob[i], point_index[i].first + ds, point_index[i].second + dt));
+          if (found == members.end ())
+            continue;
+          for (const int m : found->second)
+          {
+            const Eigen::Vector2d d = offset (i, static_cast<std::size_t> (m));
+            const double along = d.dot (up), across = std::abs (d (0) * up (1) - d (1) * up (0));
+            if (strip ? (along >= -half_width && along <= peak_radius && across <= half_width)
+                      : d.squaredNorm () <= peak_radius * peak_radius)
+              gathered.push_back (smoothed[m]);
+          }
+        }
+      labels[i] = footHeight (points, heights, neighbours, strays, i, k, ks) >
+                  parameters.peak_fraction * percentile (gathered, parameters.peak_percentile);
+    }
+  }
+  return accepted_count;
+}
+}  // namespace detail
+}  // namespace pcl_decoration
+
+template class pcl_decoration::HeightRefinement<pcl::PointXYZ>;
+template class pcl_decoration::HeightRefinement<pcl::PointXYZI>;
+template class pcl_decoration::HeightRefinement<pcl::PointXYZRGB>;
+template class pcl_decoration::HeightRefinement<pcl::PointNormal>;
+template class pcl_decoration::HeightRefinement<pcl::PointXYZL>;

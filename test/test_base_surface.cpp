@@ -1,0 +1,518 @@
+// Tests of the robust base surface (BSplineSurface, BSplineSurfaceFitting) and the height labelling
+// (HeightRefinement) against the generator's ground truth: the true background surface, the
+// ground-truth labels and the labelling floor (SPEC §2, §6), on the presets and fresh variations,
+// with the axis from MedialAxisEstimation (the real pipeline) and from the true centreline.
+#include <pcl_decoration/bspline_surface_fitting.h>
+#include <pcl_decoration/evaluation.h>
+#include <pcl_decoration/height_refinement.h>
+#include <pcl_decoration/medial_axis_estimation.h>
+#include <pcl_decoration/synthetic_limb.h>
+
+#include <gtest/gtest.h>
+
+#include <pcl/common/io.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace
+{
+using pcl_decoration::AxisPoint;
+using pcl_decoration::BSplineSurface;
+using pcl_decoration::BSplineSurfaceFitting;
+using pcl_decoration::HeightRefinement;
+using pcl_decoration::SyntheticLimb;
+using pcl_decoration::SyntheticLimbParameters;
+using Cloud = pcl::PointCloud<pcl::PointXYZL>;
+using AxisCloud = pcl::PointCloud<AxisPoint>;
+
+double
+median (std::vector<double> values)
+{
+  if (values.empty ())
+    return std::numeric_limits<double>::quiet_NaN ();
+  std::nth_element (values.begin (), values.begin () + values.size () / 2, values.end ());
+  return values[values.size () / 2];
+}
+
+/** \brief One run of the stages on a generated limb, with its ground truth. */
+struct LimbRun
+{
+  std::shared_ptr<SyntheticLimb> limb;
+  Cloud::Ptr cloud{new Cloud};
+  AxisCloud::Ptr axis{new AxisCloud};
+  BSplineSurface::Ptr base{new BSplineSurface};
+  std::vector<Eigen::Vector3f> coordinates;
+  pcl::Indices inliers;
+  pcl::Indices decoration;
+  pcl::Indices strays;
+  std::vector<float> heights;
+  std::vector<std::uint32_t> labels;
+  pcl_decoration::SegmentationScore score;
+
+  double radius () const { return limb->meanRadius (); }
+  /** \brief Median distance of the fitted base at the points' (s, theta) from the true background, in R. */
+  double
+  baseError (const std::vector<char>* only = nullptr) const
+  {
+    std::vector<double> error;
+    for (std::size_t i = 0; i < coordinates.size (); i += 5)
+      if (coordinates[i].allFinite () && (!only || (*only)[i]))
+        error.push_back (limb->distanceToBackground (base->point (coordinates[i] (0), coordinates[i] (1))) / radius ());
+    return median (error);
+  }
+  double floor () const { return limb->labellingFloor (*cloud); }
+};
+
+LimbRun
+generate (const SyntheticLimbParameters& parameters, bool true_axis = false)
+{
+  LimbRun run;
+  run.limb = std::make_shared<SyntheticLimb> (parameters);
+  run.limb->generate (*run.cloud);
+  if (true_axis)
+    run.limb->centreline (*run.axis);
+  else
+  {
+    pcl_decoration::MedialAxisEstimation<pcl::PointXYZL> mae;
+    mae.setInputCloud (run.cloud);
+    mae.compute (*run.axis);
+  }
+  return run;
+}
+
+void
+segment (LimbRun& run, const pcl::IndicesConstPtr& mask = nullptr, const pcl::IndicesConstPtr& seeds = nullptr,
+         bool reuse_coordinates = true)
+{
+  BSplineSurfaceFitting<pcl::PointXYZL> fitting;
+  fitting.setInputCloud (run.cloud);
+  fitting.setAxis (run.axis);
+  fitting.setDecorationMask (mask);
+  fitting.compute (*run.base);
+  run.coordinates = fitting.getCoordinates ();
+  run.inliers = fitting.getInliers ();
+  HeightRefinement<pcl::PointXYZL> refinement;
+  refinement.setInputCloud (run.cloud);
+  refinement.setBaseSurface (run.base);
+  if (reuse_coordinates)
+    refinement.setCoordinates (run.coordinates);
+  refinement.setSeeds (seeds);
+  refinement.segment (run.decoration);
+  run.heights = refinement.getHeights ();
+  run.labels = refinement.getLabels ();
+  run.strays = refinement.getStrays ();
+  std::vector<std::uint32_t> truth (run.cloud->size ());
+  for (std::size_t i = 0; i < truth.size (); ++i)
+    truth[i] = (*run.cloud)[i].label != 0;
+  run.score = pcl_decoration::evaluateLabels (truth, run.labels);
+}
+
+/** \brief Fresh variations: other units, seeds, radii, ellipses, densities, overlaps. */
+std::vector<std::pair<std::string, SyntheticLimbParameters>>
+variations ()
+{
+  std::vector<std::pair<std::string, SyntheticLimbParameters>> list;
+  SyntheticLimbParameters p = SyntheticLimbParameters::preset ("arm");
+  p.units = "mm";
+  p.seed = 21;
+  list.emplace_back ("arm mm seed 21", p);
+  p = SyntheticLimbParameters::preset ("thin_bands");
+  p.units = "m";
+  p.radius = 2.5;
+  p.seed = 22;
+  list.emplace_back ("thin_bands m radius 2.5", p);
+  p = SyntheticLimbParameters::preset ("beads");
+  p.ellipse_ratio = 0.85;
+  p.seed = 23;
+  list.emplace_back ("beads elliptic 0.85", p);
+  p = SyntheticLimbParameters::preset ("elliptic");
+  p.point_count = 60000;
+  p.seed = 24;
+  list.emplace_back ("elliptic 60k", p);
+  p = SyntheticLimbParameters::preset ("arm");
+  p.overlap_fraction = 0.3;
+  p.density_variation = 0.5;
+  p.seed = 25;
+  list.emplace_back ("arm overlap density", p);
+  return list;
+}
+
+/** \brief A limb with a band over the whole circumference almost a radius wide, and small beads next to it. */
+SyntheticLimbParameters
+wideBandAndBeads ()
+{
+  SyntheticLimbParameters p = SyntheticLimbParameters::preset ("beads");
+  pcl_decoration::BandDecoration band;
+  band.position = 0.25;
+  band.width = 0.95;
+  band.height = 0.2;
+  band.bevel = 0.12;
+  p.bands.push_back (band);
+  p.bead_rows[0].count = 12;
+  p.bead_rows[0].height = 0.06;
+  p.bead_rows[0].bead_radius = 0.12;
+  p.bead_rows[0].path = {{0.4, 0.}, {0.4, 2. * M_PI}};
+  p.seed = 31;
+  return p;
+}
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// BSplineSurface
+
+TEST (BSplineSurface, FollowsTheTrueBackgroundOnEveryPreset)
+{
+  for (const std::string& name : SyntheticLimbParameters::presetNames ())
+  {
+    SCOPED_TRACE (name);
+    LimbRun run = generate (SyntheticLimbParameters::preset (name));
+    ASSERT_GE (run.axis->size (), 2u);
+    segment (run);
+    ASSERT_FALSE (run.base->empty ());
+    EXPECT_LT (run.baseError (), 0.005);
+    // The robust noise level is the generator's 1 % noise.
+    EXPECT_NEAR (run.base->getNoiseLevel () / run.radius (), 0.01, 0.002);
+  }
+}
+
+TEST (BSplineSurface, TrueCentrelineGivesTheSameBase)
+{
+  LimbRun run = generate (SyntheticLimbParameters::preset ("elliptic"), true);
+  segment (run);
+  EXPECT_LT (run.baseError (), 0.005);
+}
+
+TEST (BSplineSurface, WideBandAroundTheLimbDoesNotPullItUp)
+{
+  LimbRun run = generate (wideBandAndBeads ());
+  segment (run);
+  // Under the decoration (ground-truth decoration points) the base stays on the true background.
+  std::vector<char> under (run.cloud->size ());
+  for (std::size_t i = 0; i < under.size (); ++i)
+    under[i] = (*run.cloud)[i].label == 1;
+  EXPECT_LT (run.baseError (&under), 0.005);
+  EXPECT_LT (run.baseError (), 0.005);
+}
+
+TEST (BSplineSurface, DecorationMaskIsHonoured)
+{
+  LimbRun run = generate (SyntheticLimbParameters::preset ("arm"), true);
+  auto mask = std::make_shared<pcl::Indices> ();
+  for (std::size_t i = 0; i < run.cloud->size (); ++i)
+    if ((*run.cloud)[i].label != 0)
+      mask->push_back (static_cast<pcl::index_t> (i));
+  segment (run, mask);
+  for (const auto index : run.inliers)
+    ASSERT_EQ ((*run.cloud)[index].label, 0u) << "masked point " << index << " used in the fit";
+  EXPECT_LT (run.baseError (), 0.005);
+}
+
+TEST (BSplineSurface, EvaluationIsConsistent)
+{
+  LimbRun run = generate (SyntheticLimbParameters::preset ("elliptic"), true);
+  segment (run);
+  const BSplineSurface& base = *run.base;
+  const double r = run.radius ();
+  for (double s = 0.5 * r; s < 7.5 * r; s += 0.7 * r)
+    for (double theta = 0.1; theta < 2. * M_PI; theta += 0.9)
+    {
+      const Eigen::Vector3d p = base.point (s, theta);
+      // The coordinates of a base point are (s, theta, rho) and its height is 0.
+      const Eigen::Vector3d c = base.project (p);
+      EXPECT_NEAR (c (0), s, 1e-6 * r);
+      EXPECT_NEAR (std::remainder (c (1) - theta, 2. * M_PI), 0., 1e-6);
+      EXPECT_NEAR (c (2), base.radius (s, theta), 1e-6 * r);
+      EXPECT_NEAR (base.height (p), 0., 1e-6 * r);
+      // Periodic in theta.
+      EXPECT_NEAR (base.radius (s, theta + 2. * M_PI), base.radius (s, theta), 1e-9 * r);
+      // The normal is a unit vector orthogonal to the surface's tangents, pointing outwards.
+      const Eigen::Vector3d n = base.normal (s, theta);
+      EXPECT_NEAR (n.norm (), 1., 1e-9);
+      const Eigen::Vector3d ds = base.point (s + 1e-3 * r, theta) - base.point (s - 1e-3 * r, theta);
+      const Eigen::Vector3d dt = base.point (s, theta + 1e-3) - base.point (s, theta - 1e-3);
+      EXPECT_LT (std::abs (n.dot (ds.normalized ())), 1e-3);
+      EXPECT_LT (std::abs (n.dot (dt.normalized ())), 1e-3);
+      EXPECT_GT (base.height (p + 0.1 * r * n), 0.09 * r);
+    }
+}
+
+TEST (BSplineSurface, ScaleFree)
+{
+  SyntheticLimbParameters p = SyntheticLimbParameters::preset ("thin_bands");
+  LimbRun cm = generate (p, true);
+  p.units = "mm";
+  LimbRun mm = generate (p, true);
+  segment (cm);
+  segment (mm);
+  EXPECT_NEAR (mm.base->getNoiseLevel () / cm.base->getNoiseLevel (), 10., 0.05);
+  EXPECT_NEAR (mm.base->getRadius () / cm.base->getRadius (), 10., 0.01);
+  EXPECT_LT (mm.baseError (), 0.005);
+  EXPECT_EQ (mm.decoration.size (), cm.decoration.size ());
+}
+
+TEST (BSplineSurface, BadInputGivesAnEmptySurface)
+{
+  BSplineSurface base;
+  BSplineSurfaceFitting<pcl::PointXYZ> fitting;
+  fitting.compute (base);  // no cloud
+  EXPECT_TRUE (base.empty ());
+  EXPECT_FALSE (fitting.getErrorMessage ().empty ());
+
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud (new pcl::PointCloud<pcl::PointXYZ>);
+  fitting.setInputCloud (cloud);
+  fitting.compute (base);  // empty cloud
+  EXPECT_TRUE (base.empty ());
+
+  SyntheticLimb limb (SyntheticLimbParameters::preset ("plain"));
+  Cloud labelled;
+  limb.generate (labelled);
+  pcl::copyPointCloud (labelled, *cloud);
+  fitting.setInputCloud (cloud);
+  fitting.compute (base);  // no axis
+  EXPECT_TRUE (base.empty ());
+  AxisCloud::Ptr axis (new AxisCloud);
+  limb.centreline (*axis);
+  AxisCloud::Ptr single (new AxisCloud);
+  single->push_back ((*axis)[0]);
+  fitting.setAxis (single);
+  fitting.compute (base);  // one axis sample
+  EXPECT_TRUE (base.empty ());
+  EXPECT_TRUE (fitting.getHeights ().empty ());
+
+  fitting.setAxis (axis);
+  fitting.setAngularKnots (2);
+  fitting.compute (base);  // nonsensical parameter
+  EXPECT_TRUE (base.empty ());
+  EXPECT_NE (fitting.getErrorMessage ().find ("angular"), std::string::npos);
+  fitting.setAngularKnots (12);
+
+  // Non-finite points get NaN heights; the others are fitted as without them.
+  const std::size_t n = cloud->size ();
+  for (std::size_t i = 0; i < n; i += 100)
+    (*cloud)[i].x = std::numeric_limits<float>::quiet_NaN ();
+  fitting.compute (base);
+  ASSERT_FALSE (base.empty ());
+  ASSERT_EQ (fitting.getHeights ().size (), n);
+  for (std::size_t i = 0; i < n; ++i)
+    ASSERT_EQ (std::isnan (fitting.getHeights ()[i]), i % 100 == 0);
+
+  // Only non-finite points.
+  pcl::PointCloud<pcl::PointXYZ>::Ptr nan (new pcl::PointCloud<pcl::PointXYZ>);
+  nan->resize (1000, pcl::PointXYZ (std::nanf (""), 0.f, 0.f));
+  fitting.setInputCloud (nan);
+  fitting.compute (base);
+  EXPECT_TRUE (base.empty ());
+}
+
+// ---------------------------------------------------------------------------------------------
+// HeightRefinement
+
+TEST (HeightRefinement, PresetsWithinThreeHundredthsOfTheLabellingFloor)
+{
+  for (const std::string& name : SyntheticLimbParameters::presetNames ())
+  {
+    if (name == "plain")
+      continue;
+    SCOPED_TRACE (name);
+    LimbRun run = generate (SyntheticLimbParameters::preset (name));
+    segment (run);
+    const double floor = run.floor ();
+    EXPECT_LE (run.score.ER, floor + 0.03) << "floor " << floor;
+    if (name == "arm")
+      EXPECT_LE (run.score.ER, 0.05);
+  }
+}
+
+TEST (HeightRefinement, FreshVariationsWithinThreeHundredthsOfTheFloor)
+{
+  for (const auto& [name, parameters] : variations ())
+  {
+    SCOPED_TRACE (name);
+    LimbRun run = generate (parameters);
+    segment (run);
+    const double floor = run.floor ();
+    EXPECT_LE (run.score.ER, floor + 0.03) << "floor " << floor;
+    EXPECT_LT (run.baseError (), 0.005);
+  }
+}
+
+TEST (HeightRefinement, TrueCentrelineAlsoNearTheFloor)
+{
+  LimbRun run = generate (SyntheticLimbParameters::preset ("arm"), true);
+  segment (run);
+  EXPECT_LE (run.score.ER, 0.05);
+}
+
+TEST (HeightRefinement, PlainTubeFlagsAlmostNothing)
+{
+  SyntheticLimbParameters p = SyntheticLimbParameters::preset ("plain");
+  LimbRun plain = generate (p);
+  segment (plain);
+  EXPECT_LE (plain.decoration.size (), plain.cloud->size () / 1000);
+  p.ellipse_ratio = 0.8;
+  p.stray_fraction = 0.003;
+  p.density_variation = 0.5;
+  p.seed = 41;
+  LimbRun elliptic = generate (p);
+  segment (elliptic);
+  EXPECT_LE (elliptic.decoration.size (), elliptic.cloud->size () / 1000);
+}
+
+TEST (HeightRefinement, SmallBeadsNextToATallBandKeepTheirOwnPeak)
+{
+  LimbRun run = generate (wideBandAndBeads ());
+  segment (run);
+  EXPECT_LE (run.score.ER, run.floor () + 0.03);
+  // The beads (label 2) alone: labelled by half of their own height, not of the band's.
+  std::size_t n = 0, wrong = 0;
+  for (std::size_t i = 0; i < run.cloud->size (); ++i)
+  {
+    const pcl_decoration::SurfaceSample sample = run.limb->nearestSurfacePoint ((*run.cloud)[i].getVector3fMap ().cast<double> ());
+    if (run.limb->labelAt (sample.s, sample.theta) != 2 && (*run.cloud)[i].label != 2)
+      continue;
+    ++n;
+    wrong += ((*run.cloud)[i].label == 2) != (run.labels[i] != 0);
+  }
+  ASSERT_GT (n, 100u);
+  EXPECT_LT (static_cast<double> (wrong) / static_cast<double> (n), 0.25);
+}
+
+TEST (HeightRefinement, SeedsHelpAndMissedBlobsAreFound)
+{
+  LimbRun run = generate (SyntheticLimbParameters::preset ("arm"));
+  // Template-like seeds: a part of the bracelet only (label 1), every third point.
+  auto seeds = std::make_shared<pcl::Indices> ();
+  for (std::size_t i = 0; i < run.cloud->size (); i += 3)
+    if ((*run.cloud)[i].label == 1)
+      seeds->push_back (static_cast<pcl::index_t> (i));
+  segment (run, seeds, seeds);
+  EXPECT_LE (run.score.ER, run.floor () + 0.03);
+  // The cord (label 2), which no seed touches, is found too.
+  std::size_t cord = 0, found = 0;
+  for (std::size_t i = 0; i < run.cloud->size (); ++i)
+    if ((*run.cloud)[i].label == 2)
+    {
+      ++cord;
+      found += run.labels[i] != 0;
+    }
+  ASSERT_GT (cord, 0u);
+  EXPECT_GT (static_cast<double> (found) / static_cast<double> (cord), 0.9);
+}
+
+TEST (HeightRefinement, StraysAreNeverDecoration)
+{
+  SyntheticLimbParameters p = SyntheticLimbParameters::preset ("arm");
+  p.stray_fraction = 0.01;
+  p.seed = 51;
+  LimbRun run = generate (p);
+  segment (run);
+  for (const auto index : run.strays)
+    ASSERT_EQ (run.labels[index], 0u);
+  // Far strays (0.25 R or more off the surface) are recognised; most strays are background.
+  std::size_t far = 0, recognised = 0, strays = 0, labelled = 0;
+  std::vector<char> is_stray (run.cloud->size (), 0);
+  for (const auto index : run.strays)
+    is_stray[index] = 1;
+  for (std::size_t i = 0; i < run.cloud->size (); ++i)
+  {
+    const double d = run.limb->nearestSurfacePoint ((*run.cloud)[i].getVector3fMap ().cast<double> ()).distance;
+    if (d < 0.08 * run.radius ())
+      continue;
+    ++strays;
+    labelled += run.labels[i] != 0;
+    if (d > 0.25 * run.radius ())
+    {
+      ++far;
+      recognised += is_stray[i];
+    }
+  }
+  ASSERT_GT (far, 100u);
+  EXPECT_GT (static_cast<double> (recognised) / static_cast<double> (far), 0.9);
+  EXPECT_LT (static_cast<double> (labelled) / static_cast<double> (strays), 0.1);
+  EXPECT_LE (run.score.ER, run.floor () + 0.03);
+}
+
+TEST (HeightRefinement, DeterministicAnyThreadCount)
+{
+  LimbRun a = generate (SyntheticLimbParameters::preset ("beads"), true);
+  LimbRun b = a;
+  b.base.reset (new BSplineSurface);
+#ifdef _OPENMP
+  const int threads = omp_get_max_threads ();
+  omp_set_num_threads (1);
+#endif
+  segment (a);
+#ifdef _OPENMP
+  omp_set_num_threads (std::max (2, threads));
+#endif
+  segment (b);
+#ifdef _OPENMP
+  omp_set_num_threads (threads);
+#endif
+  EXPECT_EQ (a.labels, b.labels);
+  EXPECT_EQ (a.decoration, b.decoration);
+  ASSERT_EQ (a.heights.size (), b.heights.size ());
+  for (std::size_t i = 0; i < a.heights.size (); ++i)
+    ASSERT_EQ (a.heights[i], b.heights[i]);
+}
+
+TEST (HeightRefinement, OwnProjectionAgreesWithTheFittingsCoordinates)
+{
+  LimbRun a = generate (SyntheticLimbParameters::preset ("arm"), true);
+  LimbRun b = a;
+  b.base.reset (new BSplineSurface);
+  segment (a);
+  segment (b, nullptr, nullptr, false);
+  ASSERT_EQ (a.labels.size (), b.labels.size ());
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < a.labels.size (); ++i)
+    differ += a.labels[i] != b.labels[i];
+  EXPECT_LE (differ, a.labels.size () / 1000);
+}
+
+TEST (HeightRefinement, BadInputGivesEmptyResults)
+{
+  HeightRefinement<pcl::PointXYZ> refinement;
+  pcl::Indices decoration{1, 2, 3};
+  refinement.segment (decoration);  // no cloud
+  EXPECT_TRUE (decoration.empty ());
+  EXPECT_FALSE (refinement.getErrorMessage ().empty ());
+
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud (new pcl::PointCloud<pcl::PointXYZ>);
+  cloud->resize (100, pcl::PointXYZ (1.f, 2.f, 3.f));
+  refinement.setInputCloud (cloud);
+  refinement.segment (decoration);  // no surface
+  EXPECT_TRUE (decoration.empty ());
+  refinement.setBaseSurface (std::make_shared<BSplineSurface> ());
+  refinement.segment (decoration);  // empty surface
+  EXPECT_TRUE (decoration.empty ());
+  EXPECT_TRUE (refinement.getLabels ().empty ());
+
+  LimbRun run = generate (SyntheticLimbParameters::preset ("plain"), true);
+  segment (run);
+  pcl::PointCloud<pcl::PointXYZ>::Ptr few (new pcl::PointCloud<pcl::PointXYZ>);
+  for (std::size_t i = 0; i < 10; ++i)
+    few->push_back (pcl::PointXYZ ((*run.cloud)[i].x, (*run.cloud)[i].y, (*run.cloud)[i].z));
+  refinement.setInputCloud (few);
+  refinement.setBaseSurface (run.base);
+  refinement.segment (decoration);  // too few points
+  EXPECT_TRUE (decoration.empty ());
+  EXPECT_FALSE (refinement.getErrorMessage ().empty ());
+
+  refinement.setCoordinates (std::vector<Eigen::Vector3f> (3));  // coordinates of other points
+  refinement.segment (decoration);
+  EXPECT_TRUE (decoration.empty ());
+  refinement.setCoordinates (std::vector<Eigen::Vector3f> ());
+
+  refinement.setPeakFraction (1.5);  // nonsensical parameter
+  pcl::copyPointCloud (*run.cloud, *cloud);
+  refinement.setInputCloud (cloud);
+  refinement.segment (decoration);
+  EXPECT_TRUE (decoration.empty ());
+  EXPECT_NE (refinement.getErrorMessage ().find ("peak fraction"), std::string::npos);
+}
