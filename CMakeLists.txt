@@ -33,7 +33,10 @@ target_include_directories(pcl_decoration PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(pcl_decoration PUBLIC
   pcl_common pcl_io pcl_search pcl_kdtree pcl_octree pcl_filters pcl_features pcl_segmentation
-  pcl_surface pcl_sample_consensus)
+  pcl_surface pcl_sample_consensus
+  # Debian's FLANN headers (included by PCL's kd-tree) call LZ4 inline: any program that
+  # instantiates a pcl::Feature or a KdTreeFLANN itself needs liblz4 at link time.
+  lz4)
 if(OpenMP_CXX_FOUND)
   target_link_libraries(pcl_decoration PUBLIC OpenMP::OpenMP_CXX)
 endif()
