@@ -28,6 +28,8 @@
  * Errors (missing file, no label field, different points) print one line on stderr and exit 1.
  */
 
+#include "tool_support.h"
+
 #include <pcl_decoration/evaluation.h>
 #include <pcl_decoration/io.h>
 
@@ -42,11 +44,8 @@ bool
 loadLabelled(const std::string& path, const char* role, pcl::PointCloud<pcl::PointXYZL>& cloud)
 {
   pcl_decoration::InputCloudInfo info;
-  if (!pcl_decoration::loadInputCloud(path, cloud, info))
-  {
-    std::cerr << "pcl_decoration_evaluate: " << role << ": " << info.error << "\n";
+  if (!pcl_decoration_tools::loadInput(path, cloud, info, "pcl_decoration_evaluate: " + std::string(role) + ": "))
     return false;
-  }
   if (!info.has_label)
   {
     std::cerr << "pcl_decoration_evaluate: " << role << ": " << path << " has no label field\n";

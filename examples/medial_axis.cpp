@@ -15,24 +15,26 @@
  * points (CrossSectionCentring), resampled at equal arc length with frames that never flip.
  */
 
+#include "tool_support.h"
+
 #include <pcl_decoration/io.h>
 #include <pcl_decoration/medial_axis_estimation.h>
 
 #include <pcl/common/io.h>
 #include <pcl/console/print.h>
-#include <pcl/io/pcd_io.h>
 
-#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <functional>
 #include <iostream>
-#include <map>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
 namespace
 {
+namespace tools = pcl_decoration_tools;
+
 void
 printUsage (const char* program, const pcl_decoration::MedialAxisParameters& d)
 {
@@ -70,32 +72,22 @@ printUsage (const char* program, const pcl_decoration::MedialAxisParameters& d)
       << "  --help\n";
 }
 
-/** \brief Parse the whole of \a text as a number, or throw naming the option. */
+/** \brief The whole of \a text as a number, or throw naming the option. */
 double
 number (const std::string& option, const std::string& text)
 {
-  std::size_t used = 0;
-  double value = 0.;
-  try
-  {
-    value = std::stod (text, &used);
-  }
-  catch (const std::exception&)
-  {
-    used = 0;
-  }
-  if (used == 0 || used != text.size () || !std::isfinite (value))
-    throw std::invalid_argument ("option " + option + " needs a number, got '" + text + "'");
-  return value;
+  if (const std::optional<double> value = tools::strictNumber (text))
+    return *value;
+  throw std::invalid_argument ("option " + option + " needs a number, got '" + text + "'");
 }
 
 int
 integer (const std::string& option, const std::string& text)
 {
-  const double value = number (option, text);
-  if (value != std::floor (value) || std::abs (value) > 1e9)
-    throw std::invalid_argument ("option " + option + " needs an integer, got '" + text + "'");
-  return static_cast<int> (value);
+  if (const std::optional<long long> value = tools::strictWhole (text, -1000000000, 1000000000))
+    return static_cast<int> (*value);
+  number (option, text);  // throws its message when the text is no number at all
+  throw std::invalid_argument ("option " + option + " needs an integer, got '" + text + "'");
 }
 
 /** \brief Every branch as one polyline PLY: vertices (x y z radius) and the edges between them. */
@@ -137,75 +129,66 @@ main (int argc, char** argv)
   std::uint32_t seed = 1;
   try
   {
-    std::vector<std::string> positional;
-    for (int i = 1; i < argc; ++i)
-    {
-      const std::string arg = argv[i];
-      if (arg == "--help" || arg == "-h")
-      {
-        printUsage (argv[0], parameters);
-        return 0;
-      }
-      if (arg == "--no-angular-weighting")
-      {
-        parameters.angular_weighting = false;
-        continue;
-      }
-      if (arg.rfind ("--", 0) != 0)
-      {
-        positional.push_back (arg);
-        continue;
-      }
-      if (i + 1 >= argc)
-        throw std::invalid_argument ("option " + arg + " needs a value");
-      const std::string value = argv[++i];
-      auto& p = parameters;
-      const std::map<std::string, std::function<void ()>> setters{
-          {"--ply", [&] { ply = value; }},
-          {"--method",
-           [&] {
-             if (value == "l1")
-               p.method = pcl_decoration::MedialAxisMethod::L1Skeleton;
-             else if (value == "centred")
-               p.method = pcl_decoration::MedialAxisMethod::Centred;
-             else if (value == "pca")
-               p.method = pcl_decoration::MedialAxisMethod::PcaCentred;
-             else
-               throw std::invalid_argument ("--method must be l1, centred or pca, got '" + value + "'");
-           }},
-          {"--step", [&] { p.step = static_cast<float> (number (arg, value)); }},
-          {"--frame-neighbours", [&] { p.frame_neighbours = integer (arg, value); }},
-          {"--working-points", [&] { p.working_point_count = integer (arg, value); }},
-          {"--min-elongation", [&] { p.min_elongation = static_cast<float> (number (arg, value)); }},
-          {"--samples", [&] { p.sample_count = integer (arg, value); }},
-          {"--mu", [&] { p.repulsion = static_cast<float> (number (arg, value)); }},
-          {"--h0", [&] { p.initial_neighbourhood = static_cast<float> (number (arg, value)); }},
-          {"--growth", [&] { p.neighbourhood_growth = static_cast<float> (number (arg, value)); }},
-          {"--linearity", [&] { p.linearity = static_cast<float> (number (arg, value)); }},
-          {"--linear-fraction", [&] { p.linear_fraction = static_cast<float> (number (arg, value)); }},
-          {"--max-stages", [&] { p.max_stages = integer (arg, value); }},
-          {"--max-iterations", [&] { p.max_iterations = integer (arg, value); }},
-          {"--tolerance", [&] { p.convergence_tolerance = static_cast<float> (number (arg, value)); }},
-          {"--twig-length", [&] { p.twig_length = static_cast<float> (number (arg, value)); }},
-          {"--passes", [&] { p.centring_passes = integer (arg, value); }},
-          {"--slab", [&] { p.slab_thickness = static_cast<float> (number (arg, value)); }},
-          {"--bandwidth", [&] { p.smoothing_bandwidth = static_cast<float> (number (arg, value)); }},
-          {"--end-percentile", [&] { p.end_percentile = static_cast<float> (number (arg, value)); }},
-          {"--trim", [&] { p.trim_threshold = static_cast<float> (number (arg, value)); }},
-          {"--fork-margin", [&] { p.fork_margin = static_cast<float> (number (arg, value)); }},
-          {"--mesh-samples",
-           [&] {
-             const int n = integer (arg, value);
-             if (n < 10)
-               throw std::invalid_argument ("--mesh-samples must be at least 10");
-             mesh_samples = static_cast<std::size_t> (n);
-           }},
-          {"--seed", [&] { seed = static_cast<std::uint32_t> (integer (arg, value)); }},
+    auto& p = parameters;
+    using Handler = std::function<void (const std::string&, const std::string&)>;
+    const auto real = [] (float& field) -> Handler {
+      return [&field] (const std::string& option, const std::string& value) {
+        field = static_cast<float> (number (option, value));
       };
-      const auto setter = setters.find (arg);
-      if (setter == setters.end ())
-        throw std::invalid_argument ("unknown option " + arg + " (see --help)");
-      setter->second ();
+    };
+    const auto whole = [] (int& field) -> Handler {
+      return [&field] (const std::string& option, const std::string& value) { field = integer (option, value); };
+    };
+    const tools::OptionTable table{
+        {{"--no-angular-weighting", [&] { p.angular_weighting = false; }}},
+        {{"--ply", [&] (const std::string&, const std::string& value) { ply = value; }},
+         {"--method",
+          [&] (const std::string&, const std::string& value) {
+            if (value == "l1")
+              p.method = pcl_decoration::MedialAxisMethod::L1Skeleton;
+            else if (value == "centred")
+              p.method = pcl_decoration::MedialAxisMethod::Centred;
+            else if (value == "pca")
+              p.method = pcl_decoration::MedialAxisMethod::PcaCentred;
+            else
+              throw std::invalid_argument ("--method must be l1, centred or pca, got '" + value + "'");
+          }},
+         {"--step", real (p.step)},
+         {"--frame-neighbours", whole (p.frame_neighbours)},
+         {"--working-points", whole (p.working_point_count)},
+         {"--min-elongation", real (p.min_elongation)},
+         {"--samples", whole (p.sample_count)},
+         {"--mu", real (p.repulsion)},
+         {"--h0", real (p.initial_neighbourhood)},
+         {"--growth", real (p.neighbourhood_growth)},
+         {"--linearity", real (p.linearity)},
+         {"--linear-fraction", real (p.linear_fraction)},
+         {"--max-stages", whole (p.max_stages)},
+         {"--max-iterations", whole (p.max_iterations)},
+         {"--tolerance", real (p.convergence_tolerance)},
+         {"--twig-length", real (p.twig_length)},
+         {"--passes", whole (p.centring_passes)},
+         {"--slab", real (p.slab_thickness)},
+         {"--bandwidth", real (p.smoothing_bandwidth)},
+         {"--end-percentile", real (p.end_percentile)},
+         {"--trim", real (p.trim_threshold)},
+         {"--fork-margin", real (p.fork_margin)},
+         {"--mesh-samples",
+          [&] (const std::string& option, const std::string& value) {
+            const int n = integer (option, value);
+            if (n < 10)
+              throw std::invalid_argument ("--mesh-samples must be at least 10");
+            mesh_samples = static_cast<std::size_t> (n);
+          }},
+         {"--seed",
+          [&] (const std::string& option, const std::string& value) {
+            seed = static_cast<std::uint32_t> (integer (option, value));
+          }}}};
+    std::vector<std::string> positional;
+    if (tools::walkOptions (argc, argv, table, positional, tools::OptionStyle::DoubleDash))
+    {
+      printUsage (argv[0], parameters);
+      return 0;
     }
     if (positional.size () != 2)
       throw std::invalid_argument ("expected IN and OUT (see --help)");
@@ -221,11 +204,8 @@ main (int argc, char** argv)
   // 1. The input: a point cloud, or a mesh sampled to one.
   pcl::PointCloud<pcl::PointXYZL>::Ptr labelled (new pcl::PointCloud<pcl::PointXYZL>);
   pcl_decoration::InputCloudInfo info;
-  if (!pcl_decoration::loadInputCloud (in, *labelled, info, mesh_samples, seed))
-  {
-    std::cerr << "error: " << info.error << "\n";
+  if (!tools::loadInput (in, *labelled, info, "error: ", mesh_samples, seed))
     return 1;
-  }
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud (new pcl::PointCloud<pcl::PointXYZ>);
   pcl::copyPointCloud (*labelled, *cloud);
 
@@ -243,10 +223,9 @@ main (int argc, char** argv)
   }
 
   // 3. The outputs.
-  if (pcl::io::savePCDFileBinary (out, axis) != 0)
+  if (!tools::savePCD (out, axis))
   {
     std::cerr << "error: cannot write '" << out << "'\n";
-    std::remove (out.c_str ());
     return 1;
   }
   if (!ply.empty () && !writePolylinePly (ply, mae.getBranches ()))

@@ -19,6 +19,8 @@
  * xvfb-run -a where there is none).
  */
 
+#include "tool_support.h"
+
 #include <pcl_decoration/differentiation_graph_feature.h>
 #include <pcl_decoration/io.h>
 #include <pcl_decoration/medial_axis_estimation.h>
@@ -60,6 +62,8 @@ POINT_CLOUD_REGISTER_POINT_STRUCT(pcl_decoration_example::ProfilePoint,
 
 namespace
 {
+namespace tools = pcl_decoration_tools;
+
 void
 printHelp(const char* program)
 {
@@ -79,33 +83,6 @@ printHelp(const char* program)
             << "  --strip J         strip plotted (default 0)\n"
             << "  --mesh-points N   points sampled from a mesh input (default 100000)\n"
             << "  --help            this text\n";
-}
-
-double
-parseNumber(const std::string& option, const std::string& text)
-{
-  std::size_t used = 0;
-  double value = 0.;
-  try
-  {
-    value = std::stod(text, &used);
-  }
-  catch (const std::exception&)
-  {
-    used = 0;
-  }
-  if (text.empty() || used != text.size() || !std::isfinite(value))
-    throw std::invalid_argument(option + " needs a number, not '" + text + "'");
-  return value;
-}
-
-long
-parseWhole(const std::string& option, const std::string& text, long min)
-{
-  const double value = parseNumber(option, text);
-  if (value != std::floor(value) || value < min || value > 2147483647.)
-    throw std::invalid_argument(option + " needs a whole number >= " + std::to_string(min) + ", not '" + text + "'");
-  return static_cast<long>(value);
 }
 
 struct Options
@@ -147,42 +124,24 @@ main(int argc, char** argv)
   Options options;
   try
   {
+    using Value = const std::string&;
+    const tools::OptionTable table{
+        {{"--signed", [&] { options.signed_angle = true; }}},
+        {{"--axis", [&](Value, Value v) { options.axis = v; }},
+         {"--png", [&](Value, Value v) { options.png = v; }},
+         {"--sectors", [&](Value o, Value v) { options.sectors = tools::parseCount(o, v, 0); }},
+         {"--spacing", [&](Value o, Value v) { options.spacing = tools::parseNumber(o, v); }},
+         {"--radius", [&](Value o, Value v) { options.radius = tools::parseNumber(o, v); }},
+         {"--ring", [&](Value o, Value v) { options.ring = tools::parseCount(o, v, 0); }},
+         {"--strip", [&](Value o, Value v) { options.strip = tools::parseCount(o, v, 0); }},
+         {"--mesh-points",
+          [&](Value o, Value v) { options.mesh_points = static_cast<std::size_t>(tools::parseCount(o, v, 1)); }}},
+        ""};
     std::vector<std::string> positional;
-    for (int a = 1; a < argc; ++a)
+    if (tools::walkOptions(argc, argv, table, positional))
     {
-      const std::string arg = argv[a];
-      const auto value = [&]() -> std::string {
-        if (a + 1 >= argc)
-          throw std::invalid_argument(arg + " needs a value");
-        return argv[++a];
-      };
-      if (arg == "--help" || arg == "-h")
-      {
-        printHelp(argv[0]);
-        return 0;
-      }
-      else if (arg == "--axis")
-        options.axis = value();
-      else if (arg == "--png")
-        options.png = value();
-      else if (arg == "--sectors")
-        options.sectors = static_cast<int>(parseWhole(arg, value(), 0));
-      else if (arg == "--spacing")
-        options.spacing = parseNumber(arg, value());
-      else if (arg == "--radius")
-        options.radius = parseNumber(arg, value());
-      else if (arg == "--signed")
-        options.signed_angle = true;
-      else if (arg == "--ring")
-        options.ring = parseWhole(arg, value(), 0);
-      else if (arg == "--strip")
-        options.strip = parseWhole(arg, value(), 0);
-      else if (arg == "--mesh-points")
-        options.mesh_points = static_cast<std::size_t>(parseWhole(arg, value(), 1));
-      else if (!arg.empty() && arg[0] == '-')
-        throw std::invalid_argument("unknown option " + arg);
-      else
-        positional.push_back(arg);
+      printHelp(argv[0]);
+      return 0;
     }
     if (positional.size() != 2)
       throw std::invalid_argument("expected IN and OUT (see --help)");
@@ -202,11 +161,8 @@ main(int argc, char** argv)
   // Input: any cloud (or mesh), reduced to x y z.
   pcl::PointCloud<pcl::PointXYZL> labelled;
   pcl_decoration::InputCloudInfo info;
-  if (!pcl_decoration::loadInputCloud(options.in, labelled, info, options.mesh_points))
-  {
-    std::cerr << "error: " << info.error << "\n";
+  if (!tools::loadInput(options.in, labelled, info, "error: ", options.mesh_points))
     return 1;
-  }
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
   pcl::copyPointCloud(labelled, *cloud);
 
@@ -310,9 +266,8 @@ main(int argc, char** argv)
     o.alpha_u = alpha[k].alpha_u;
     o.alpha_v = alpha[k].alpha_v;
   }
-  if (pcl::io::savePCDFileBinary(options.out, out) != 0)
+  if (!tools::savePCD(options.out, out))
   {
-    std::remove(options.out.c_str());
     std::cerr << "error: cannot write '" << options.out << "'\n";
     return 1;
   }

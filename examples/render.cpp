@@ -21,6 +21,8 @@
  * Errors print one line on stderr, exit 1, and write no file.
  */
 
+#include "tool_support.h"
+
 #include <pcl_decoration/io.h>
 #include <pcl_decoration/visualization/labelled_cloud_renderer.h>
 
@@ -84,11 +86,8 @@ main(int argc, char** argv)
   // 1. The labelled cloud (labels 0 when the file has none).
   pcl::PointCloud<pcl::PointXYZL> cloud;
   pcl_decoration::InputCloudInfo info;
-  if (!pcl_decoration::loadInputCloud(positional[0], cloud, info))
-  {
-    std::cerr << "pcl_decoration_render: " << info.error << "\n";
+  if (!pcl_decoration_tools::loadInput(positional[0], cloud, info, "pcl_decoration_render: "))
     return 1;
-  }
 
   // 2. The picture.
   if (!pcl_decoration::visualization::renderLabelledCloud(cloud, positional[1], options))

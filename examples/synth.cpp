@@ -21,12 +21,12 @@
  * best a segmentation can expect on this cloud.
  */
 
+#include "tool_support.h"
+
 #include <pcl_decoration/synthetic_limb.h>
 
 #include <pcl/common/time.h>
-#include <pcl/io/pcd_io.h>
 
-#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <limits>
@@ -36,6 +36,8 @@
 
 namespace
 {
+namespace tools = pcl_decoration_tools;
+
 void printHelp(const char* program)
 {
   std::cout << "Usage: " << program << " OUT.pcd [options]\n"
@@ -52,51 +54,9 @@ void printHelp(const char* program)
             << "  --help            this text\n";
 }
 
-/** Write a binary PCD; on failure (PCL throws on an unopenable path) remove any partial file. */
-template <typename PointT>
-bool savePCD(const std::string& path, const pcl::PointCloud<PointT>& cloud)
-{
-  bool ok = false;
-  try {
-    ok = pcl::io::savePCDFileBinary(path, cloud) == 0;
-  }
-  catch (const std::exception&) {
-    ok = false;
-  }
-  if (!ok)
-    std::remove(path.c_str());
-  return ok;
-}
-
 bool endsWith(const std::string& s, const std::string& tail)
 {
   return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
-}
-
-/** A whole-string number, or throw std::invalid_argument naming the option. */
-double parseNumber(const std::string& option, const std::string& text)
-{
-  std::size_t used = 0;
-  double value = 0.;
-  try {
-    value = std::stod(text, &used);
-  }
-  catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != text.size() || text.empty() || !std::isfinite(value))
-    throw std::invalid_argument(option + " needs a number, not '" + text + "'");
-  return value;
-}
-
-unsigned long long parseWhole(const std::string& option, const std::string& text, unsigned long long min,
-                              unsigned long long max)
-{
-  const double value = parseNumber(option, text);
-  if (value < static_cast<double>(min) || value > static_cast<double>(max) || value != std::floor(value))
-    throw std::invalid_argument(option + " needs a whole number in [" + std::to_string(min) + ", " +
-                                std::to_string(max) + "], not '" + text + "'");
-  return static_cast<unsigned long long>(value);
 }
 }  // namespace
 
@@ -142,13 +102,13 @@ int main(int argc, char** argv)
       preset = values["--preset"];
     parameters = pcl_decoration::SyntheticLimbParameters::preset(preset);
     if (values.count("--points"))
-      parameters.point_count = parseWhole("--points", values["--points"], 1, 100000000ull);
+      parameters.point_count = tools::parseWhole("--points", values["--points"], 1, 100000000ull);
     if (values.count("--seed"))
-      parameters.seed = static_cast<std::uint32_t>(parseWhole("--seed", values["--seed"], 0, 4294967295ull));
+      parameters.seed = static_cast<std::uint32_t>(tools::parseWhole("--seed", values["--seed"], 0, 4294967295ull));
     if (values.count("--units"))
       parameters.units = values["--units"];
     if (values.count("--noise")) {
-      parameters.noise = parseNumber("--noise", values["--noise"]);
+      parameters.noise = tools::parseNumber("--noise", values["--noise"]);
       if (parameters.noise < 0.)
         throw std::invalid_argument("--noise must not be negative");
     }
@@ -176,9 +136,9 @@ int main(int argc, char** argv)
     limb.centreline(axis);
 
     // 4. Binary PCD; no partial output on failure.
-    if (!savePCD(output, cloud))
+    if (!tools::savePCD(output, cloud))
       throw std::runtime_error("cannot write " + output);
-    if (!axis_output.empty() && !savePCD(axis_output, axis)) {
+    if (!axis_output.empty() && !tools::savePCD(axis_output, axis)) {
       std::remove(output.c_str());
       throw std::runtime_error("cannot write " + axis_output);
     }

@@ -12,6 +12,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test_support.h"
+
 #include <Eigen/Geometry>
 
 #include <unistd.h>
@@ -34,28 +36,8 @@ namespace
 {
 namespace fs = std::filesystem;
 
-/** A per-test temporary folder (tests run in parallel processes under ctest). */
-class TempFolder
-{
-public:
-  TempFolder()
-  {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() /
-            ("pcl_decoration_" + std::string(info->test_suite_name()) + "_" + info->name() + "_" +
-             std::to_string(::getpid()));
-    fs::create_directories(path_);
-  }
-  ~TempFolder()
-  {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  std::string operator/(const std::string& name) const { return (path_ / name).string(); }
-
-private:
-  fs::path path_;
-};
+using pcl_decoration_test::TempFolder;
+using pcl_decoration_test::toolPath;
 
 /** A random labelled cloud with some NaN-free coordinates (fixed seed). */
 pcl::PointCloud<pcl::PointXYZL>
@@ -140,12 +122,6 @@ tetrahedron(std::vector<Eigen::Vector3d>& corners)
     mesh.polygons.push_back(polygon);
   }
   return mesh;
-}
-
-std::string
-evaluateTool()
-{
-  return std::string(PCL_DECORATION_BINARY_DIR) + "/pcl_decoration_evaluate";
 }
 
 /** Exit status of a shell command. */
@@ -326,8 +302,8 @@ TEST(Evaluation, CloudsMustBeTheSamePoints)
 
 TEST(Evaluation, ToolPrintsJsonAndRefusesBadInput)
 {
-  if (!fs::exists(evaluateTool()))
-    GTEST_SKIP() << evaluateTool() << " is not built";
+  if (!fs::exists(toolPath("evaluate")))
+    GTEST_SKIP() << toolPath("evaluate") << " is not built";
   const TempFolder folder;
   const pcl::PointCloud<pcl::PointXYZL> gt = randomLabelledCloud(300, 5);
   pcl::PointCloud<pcl::PointXYZL> pred = gt;
@@ -337,7 +313,7 @@ TEST(Evaluation, ToolPrintsJsonAndRefusesBadInput)
   const std::string out = folder / "out.txt", err = folder / "err.txt";
   const std::string redirect = " >" + out + " 2>" + err;
 
-  ASSERT_EQ(run(evaluateTool() + " " + (folder / "gt.pcd") + " " + (folder / "pred.pcd") + redirect), 0);
+  ASSERT_EQ(run(toolPath("evaluate") + " " + (folder / "gt.pcd") + " " + (folder / "pred.pcd") + redirect), 0);
   const std::string json = readBytes(out);
   const pcl_decoration::SegmentationScore expected = pcl_decoration::evaluateClouds(gt, pred);
   EXPECT_EQ(json, expected.toJson() + "\n");
@@ -354,7 +330,7 @@ TEST(Evaluation, ToolPrintsJsonAndRefusesBadInput)
   pcl::io::savePCDFileBinary(folder / "fewer.pcd", fewer);
   for (const std::string bad : {"other.pcd", "missing.pcd", "unlabelled.pcd", "fewer.pcd"})
   {
-    EXPECT_NE(run(evaluateTool() + " " + (folder / "gt.pcd") + " " + (folder / bad) + redirect), 0) << bad;
+    EXPECT_NE(run(toolPath("evaluate") + " " + (folder / "gt.pcd") + " " + (folder / bad) + redirect), 0) << bad;
     const std::string message = readBytes(err);
     EXPECT_FALSE(message.empty()) << bad;
     EXPECT_EQ(std::count(message.begin(), message.end(), '\n'), 1) << message;

@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test_support.h"
+
 #include <Eigen/Geometry>
 
 #include <algorithm>
@@ -31,6 +33,7 @@ using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 using AxisCloud = pcl::PointCloud<AxisPoint>;
 using SurfaceCloud = pcl::PointCloud<RectangularSurfacePoint>;
 using AlphaCloud = pcl::PointCloud<TangentVariation>;
+using pcl_decoration_test::median;
 
 /** A tube around the centreline of a circular arc of curvature \a kappa (0: straight) in the x-z
  *  plane, s in [0, length]: C(s), T(s), N(s) = the in-plane normal, B = N x T. \a roll turns N and
@@ -138,18 +141,23 @@ sampleTube(const Tube& tube, std::size_t count, double noise, std::uint32_t seed
 }
 
 double
-median(std::vector<double> values)
-{
-  auto middle = values.begin() + values.size() / 2;
-  std::nth_element(values.begin(), middle, values.end());
-  return *middle;
-}
-
-double
 circularDifference(double a, double b, double period)
 {
   const double d = std::fmod(std::abs(a - b), period);
   return std::min(d, period - d);
+}
+
+/** The classification of \a cloud around \a axis by \a rsc, with \a sectors radial lines (0: the default). */
+SurfaceCloud
+classify(RectangularSurfaceClassification<pcl::PointXYZ>& rsc, const Cloud::Ptr& cloud, const AxisCloud::Ptr& axis,
+         int sectors = 0)
+{
+  rsc.setInputCloud(cloud);
+  rsc.setAxis(axis);
+  rsc.setSectorCount(sectors);
+  SurfaceCloud surface;
+  rsc.compute(surface);
+  return surface;
 }
 
 /** Classification and differentiation graph of a cloud with default parameters. */
@@ -162,10 +170,7 @@ struct Pipeline
 
   Pipeline(const Cloud::Ptr& cloud, const AxisCloud::Ptr& axis, int sectors = 0)
   {
-    rsc.setInputCloud(cloud);
-    rsc.setAxis(axis);
-    rsc.setSectorCount(sectors);
-    rsc.compute(surface);
+    surface = classify(rsc, cloud, axis, sectors);
     dg.setInputCloud(cloud);
     dg.setProfiles(rsc.getProfiles());
     dg.compute(alpha);
@@ -183,11 +188,7 @@ TEST(RectangularSurface, AnalyticCoordinatesOnAStraightCylinder)
   const double step = tube.radius / 10.;
   const AxisCloud::Ptr axis = tube.axis(step);
   RectangularSurfaceClassification<pcl::PointXYZ> rsc;
-  rsc.setInputCloud(cloud);
-  rsc.setAxis(axis);
-  rsc.setSectorCount(24);
-  SurfaceCloud surface;
-  rsc.compute(surface);
+  const SurfaceCloud surface = classify(rsc, cloud, axis, 24);
   ASSERT_EQ(surface.size(), cloud->size());
   EXPECT_TRUE(rsc.getUnassignedIndices().empty());
   ASSERT_EQ(rsc.getRingCount(), axis->size());
@@ -222,10 +223,7 @@ TEST(RectangularSurface, AnalyticCoordinatesOnABentCylinder)
   const double step = tube.radius / 10.;
   const AxisCloud::Ptr axis = tube.axis(step);
   RectangularSurfaceClassification<pcl::PointXYZ> rsc;
-  rsc.setInputCloud(cloud);
-  rsc.setAxis(axis);
-  SurfaceCloud surface;
-  rsc.compute(surface);
+  const SurfaceCloud surface = classify(rsc, cloud, axis);
   ASSERT_EQ(surface.size(), cloud->size());
   const double R = tube.radius;
   double worst_v_l = 0., worst_v_d = 0., worst_u_l = 0., worst_u_d = 0.;
@@ -260,10 +258,7 @@ TEST(RectangularSurface, GroupsAreSortedCompleteAndPointsBeyondTheEndsJoinTheEnd
     if (a.arc_length > 0.999f && a.arc_length < 7.001f)
       axis->push_back(a);
   RectangularSurfaceClassification<pcl::PointXYZ> rsc;
-  rsc.setInputCloud(cloud);
-  rsc.setAxis(axis);
-  SurfaceCloud surface;
-  rsc.compute(surface);
+  const SurfaceCloud surface = classify(rsc, cloud, axis);
   ASSERT_EQ(surface.size(), cloud->size());
   std::vector<int> seen(cloud->size(), 0);
   for (std::size_t i = 0; i < rsc.getRingCount(); ++i)
@@ -388,10 +383,7 @@ TEST(DifferentiationGraph, BadInput)
   Tube tube;
   const Cloud::Ptr cloud = sampleTube(tube, 2000, 0.005, 13);
   RectangularSurfaceClassification<pcl::PointXYZ> rsc;
-  rsc.setInputCloud(cloud);
-  rsc.setAxis(tube.axis(0.1));
-  SurfaceCloud surface;
-  rsc.compute(surface);
+  const SurfaceCloud surface = classify(rsc, cloud, tube.axis(0.1));
 
   DifferentiationGraphFeature<pcl::PointXYZ, TangentVariation> dg;
   AlphaCloud alpha;
@@ -700,10 +692,7 @@ TEST(RectangularSurface, ProfilesRebuiltFromTheSurfaceCloudMatch)
   Tube tube;
   const Cloud::Ptr cloud = sampleTube(tube, 5000, 0.01, 41);
   RectangularSurfaceClassification<pcl::PointXYZ> rsc;
-  rsc.setInputCloud(cloud);
-  rsc.setAxis(tube.axis(0.1));
-  SurfaceCloud surface;
-  rsc.compute(surface);
+  const SurfaceCloud surface = classify(rsc, cloud, tube.axis(0.1));
   std::vector<double> periods;
   for (std::size_t i = 0; i < rsc.getRingCount(); ++i)
     periods.push_back(rsc.getRingPeriod(i));

@@ -8,11 +8,12 @@
 
 #include <gtest/gtest.h>
 
+#include "test_support.h"
+
 #include <vtkImageData.h>
 #include <vtkNew.h>
 #include <vtkPNGReader.h>
 
-#include <unistd.h>
 
 #include <array>
 #include <cmath>
@@ -29,28 +30,8 @@ namespace
 namespace fs = std::filesystem;
 using Colour = std::array<unsigned char, 3>;
 
-/** A per-test temporary folder (tests run in parallel processes under ctest). */
-class TempFolder
-{
-public:
-  TempFolder()
-  {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() /
-            ("pcl_decoration_" + std::string(info->test_suite_name()) + "_" + info->name() + "_" +
-             std::to_string(::getpid()));
-    fs::create_directories(path_);
-  }
-  ~TempFolder()
-  {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  std::string operator/(const std::string& name) const { return (path_ / name).string(); }
-
-private:
-  fs::path path_;
-};
+using pcl_decoration_test::TempFolder;
+using pcl_decoration_test::toolPath;
 
 bool
 haveDisplay()
@@ -280,7 +261,7 @@ TEST(Render, NothingToDrawWritesNoFile)
 TEST(Render, ToolRendersUnlabelledCloudAndRefusesMissingInput)
 {
   REQUIRE_DISPLAY();
-  const std::string tool = std::string(PCL_DECORATION_BINARY_DIR) + "/pcl_decoration_render";
+  const std::string tool = toolPath("render");
   if (!fs::exists(tool))
     GTEST_SKIP() << tool << " is not built";
   const TempFolder folder;

@@ -1,0 +1,79 @@
+/**
+ * \file test_support.h
+ * \brief Helpers shared by the unit tests (test/test_*.cpp): a per-test temporary folder, the
+ *        path of a built tool, the median of some values. Include it as "test_support.h"; it needs gtest and the compile
+ *        definition PCL_DECORATION_BINARY_DIR that pcl_decoration_add_test sets.
+ *
+ * \code
+ *   TEST(Io, RoundTrip)
+ *   {
+ *     const pcl_decoration_test::TempFolder folder;          // removed when the test ends
+ *     const std::string path = folder / "cloud.pcd";
+ *     const std::string tool = pcl_decoration_test::toolPath ("evaluate");  // <build>/pcl_decoration_evaluate
+ *     EXPECT_EQ (pcl_decoration_test::median ({3., 1., 2.}), 2.);
+ *   }
+ * \endcode
+ */
+
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <limits>
+#include <string>
+#include <system_error>
+#include <vector>
+
+namespace pcl_decoration_test
+{
+/** A per-test temporary folder named after the test and the process (tests run in parallel
+ *  processes under ctest), created empty-or-existing and removed with everything in it. */
+class TempFolder
+{
+public:
+  TempFolder()
+  {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    path_ = std::filesystem::temp_directory_path() /
+            ("pcl_decoration_" + std::string(info->test_suite_name()) + "_" + info->name() + "_" +
+             std::to_string(::getpid()));
+    std::filesystem::create_directories(path_);
+  }
+  ~TempFolder()
+  {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  TempFolder(const TempFolder&) = delete;
+  TempFolder& operator=(const TempFolder&) = delete;
+
+  /** The path of \a name inside the folder. */
+  std::string operator/(const std::string& name) const { return (path_ / name).string(); }
+
+private:
+  std::filesystem::path path_;
+};
+
+/** The path of the example program pcl_decoration_<name> in the build folder. */
+inline std::string
+toolPath(const std::string& name)
+{
+  return std::string(PCL_DECORATION_BINARY_DIR) + "/pcl_decoration_" + name;
+}
+
+/** The median of \a values: the middle one of an odd count, the upper middle one of an even count;
+ *  NaN when there are none. */
+inline double
+median(std::vector<double> values)
+{
+  if (values.empty())
+    return std::numeric_limits<double>::quiet_NaN();
+  const auto middle = values.begin() + values.size() / 2;
+  std::nth_element(values.begin(), middle, values.end());
+  return *middle;
+}
+}  // namespace pcl_decoration_test
