@@ -1,0 +1,397 @@
+/**
+ * \file benchmarks/segmentation.cpp
+ * \brief pcl_decoration_bench_segmentation: accuracy and time of the template method
+ *        (DecorationSegmentationPipeline, --method template, default parameters) on the synthetic
+ *        presets and on variations it was not tuned on (units, radii, bends, noise, seeds), with the
+ *        labelling floor beside every error ratio; and, on the same clouds, what a PCL user would try
+ *        instead: pcl::DifferenceOfNormalsEstimation thresholding + Euclidean clusters, and
+ *        pcl::RegionGrowing (largest region = background), each the best of a small grid.
+ *
+ *   pcl_decoration_bench_segmentation [--quick] [--no-baselines] [--rule literal] [--extend]
+ *                                     [--threshold T] [--level L] [--seed S]
+ *
+ * Targets (issue 5): ER <= 0.15 on arm, <= 0.35 on the other decorated presets, <= 0.2 % of the
+ * points flagged on the plain tube.
+ */
+
+// PCL's own classes first, before pcl_decoration/point_types.h defines PCL_NO_PRECOMPILE: the
+// baselines then use the instantiations in PCL's libraries (their kd-tree set-up would otherwise
+// need FLANN's LZ4 at link time).
+#include <pcl/common/io.h>
+#include <pcl/common/time.h>
+#include <pcl/features/don.h>
+#include <pcl/features/normal_3d_omp.h>
+#include <pcl/search/kdtree.h>
+#include <pcl/segmentation/extract_clusters.h>
+#include <pcl/segmentation/region_growing.h>
+
+#include <pcl_decoration/decoration_segmentation_pipeline.h>
+#include <pcl_decoration/evaluation.h>
+#include <pcl_decoration/synthetic_limb.h>
+
+#include <boost/iterator/counting_iterator.hpp>
+
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+namespace
+{
+using pcl_decoration::SyntheticLimbParameters;
+
+struct Case
+{
+  std::string name;
+  SyntheticLimbParameters parameters;
+};
+
+/** \brief The presets, then variations of them (fresh seeds throughout). */
+std::vector<Case>
+cases(std::uint32_t seed, bool quick)
+{
+  std::vector<Case> list;
+  for (const auto& name : SyntheticLimbParameters::presetNames())
+  {
+    auto p = SyntheticLimbParameters::preset(name);
+    p.seed = seed;
+    list.push_back({name, p});
+  }
+  if (quick)
+    return list;
+  const auto variation = [&](const std::string& preset, const std::string& what, auto change) {
+    auto p = SyntheticLimbParameters::preset(preset);
+    p.seed = seed + 100;
+    change(p);
+    list.push_back({preset + "/" + what, p});
+  };
+  variation("arm", "mm", [](SyntheticLimbParameters& p) { p.units = "mm"; });
+  variation("arm", "m_r2cm", [](SyntheticLimbParameters& p) { p.units = "m"; p.radius = 2.; });
+  variation("arm", "bend1.0", [](SyntheticLimbParameters& p) { p.bend = 1.0; });
+  variation("arm", "noise0.5%", [](SyntheticLimbParameters& p) { p.noise = 0.005; });
+  variation("arm", "noise2%", [](SyntheticLimbParameters& p) { p.noise = 0.02; });
+  variation("arm", "60k", [](SyntheticLimbParameters& p) { p.point_count = 60000; });
+  variation("thin_bands", "mm_r6cm", [](SyntheticLimbParameters& p) { p.units = "mm"; p.radius = 6.; });
+  variation("beads", "bend0.8", [](SyntheticLimbParameters& p) { p.bend = 0.8; });
+  variation("elliptic", "noise1.5%", [](SyntheticLimbParameters& p) { p.noise = 0.015; });
+  variation("plain", "m_bend1.0", [](SyntheticLimbParameters& p) { p.units = "m"; p.bend = 1.0; });
+  variation("plain", "noise2%", [](SyntheticLimbParameters& p) { p.noise = 0.02; });
+  return list;
+}
+
+std::vector<std::uint32_t>
+groundTruth(const pcl::PointCloud<pcl::PointXYZL>& cloud)
+{
+  std::vector<std::uint32_t> labels;
+  for (const auto& p : cloud)
+    labels.push_back(p.label);
+  return labels;
+}
+
+/** \brief Euclidean clusters of \a indices of \a cloud, at least \a min_size points each. */
+std::vector<pcl::PointIndices>
+clusters(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const pcl::Indices& indices, double tolerance,
+         int min_size)
+{
+  std::vector<pcl::PointIndices> parts;
+  if (indices.empty())
+    return parts;
+  pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
+  ec.setInputCloud(cloud);
+  ec.setIndices(pcl::IndicesPtr(new pcl::Indices(indices)));
+  ec.setClusterTolerance(tolerance);
+  ec.setMinClusterSize(min_size);
+  ec.setMaxClusterSize(std::numeric_limits<int>::max());
+  ec.extract(parts);
+  return parts;
+}
+
+/** \brief Best ER of the DoN baseline over a small grid: DoN magnitude between normals at a small
+ *  and a large scale above a threshold, then Euclidean clusters. */
+pcl_decoration::SegmentationScore
+donBaseline(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const std::vector<std::uint32_t>& truth,
+            double h, double R, std::string& best)
+{
+  pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>(false));
+  tree->setInputCloud(cloud);
+  pcl_decoration::SegmentationScore best_score;
+  best_score.U_N = best_score.O_N = std::numeric_limits<std::size_t>::max() / 2;
+  const auto normals_at = [&](double radius) {
+    pcl::NormalEstimationOMP<pcl::PointXYZ, pcl::PointNormal> ne;
+    ne.setInputCloud(cloud);
+    ne.setSearchMethod(tree);
+    ne.setViewPoint(std::numeric_limits<float>::max(), std::numeric_limits<float>::max(),
+                    std::numeric_limits<float>::max());
+    ne.setRadiusSearch(radius);
+    pcl::PointCloud<pcl::PointNormal>::Ptr normals(new pcl::PointCloud<pcl::PointNormal>);
+    ne.compute(*normals);
+    return normals;
+  };
+  const auto normals_large = normals_at(0.3 * R);
+  for (const double small : {3., 6.})
+  {
+    const auto normals_small = normals_at(small * h);
+    pcl::DifferenceOfNormalsEstimation<pcl::PointXYZ, pcl::PointNormal, pcl::PointNormal> don;
+    don.setInputCloud(cloud);
+    don.setNormalScaleSmall(normals_small);
+    don.setNormalScaleLarge(normals_large);
+    // As in PCL's DoN tutorial: the output is a copy of the input, filled in by computeFeature.
+    pcl::PointCloud<pcl::PointNormal> result;
+    pcl::copyPointCloud(*cloud, result);
+    if (!don.initCompute())
+      continue;
+    don.computeFeature(result);
+    for (const double threshold : {0.05, 0.1, 0.15, 0.2, 0.3})
+    {
+      pcl::Indices flagged;
+      for (std::size_t k = 0; k < result.size(); ++k)
+        if (std::isfinite(result[k].curvature) && result[k].curvature > threshold)
+          flagged.push_back(static_cast<pcl::index_t>(k));
+      const auto parts = clusters(cloud, flagged, 3. * h, 20);
+      const auto score = pcl_decoration::evaluateLabels(truth, pcl_decoration::partLabels(parts, cloud->size()));
+      // U_N + O_N orders like ER and still works on a plain tube (N = 0).
+      if (score.U_N + score.O_N < best_score.U_N + best_score.O_N)
+      {
+        best_score = score;
+        char text[64];
+        std::snprintf(text, sizeof(text), "small %.0fh, t %.2f", small, threshold);
+        best = text;
+      }
+    }
+  }
+  return best_score;
+}
+
+/** \brief Best ER of pcl::RegionGrowing over a small grid: the largest region is the background,
+ *  every other region (and every unassigned point) decoration. */
+pcl_decoration::SegmentationScore
+regionGrowingBaseline(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const std::vector<std::uint32_t>& truth,
+                      double h, std::string& best)
+{
+  pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>(false));
+  tree->setInputCloud(cloud);
+  pcl::NormalEstimationOMP<pcl::PointXYZ, pcl::Normal> ne;
+  ne.setInputCloud(cloud);
+  ne.setSearchMethod(tree);
+  ne.setRadiusSearch(4. * h);
+  pcl::PointCloud<pcl::Normal>::Ptr normals(new pcl::PointCloud<pcl::Normal>);
+  ne.compute(*normals);
+  pcl_decoration::SegmentationScore best_score;
+  best_score.U_N = best_score.O_N = std::numeric_limits<std::size_t>::max() / 2;
+  for (const double angle : {5., 10., 20., 30.})
+    for (const double curvature : {0.05, 0.2})
+    {
+      pcl::RegionGrowing<pcl::PointXYZ, pcl::Normal> rg;
+      rg.setInputCloud(cloud);
+      rg.setInputNormals(normals);
+      rg.setSearchMethod(tree);
+      rg.setNumberOfNeighbours(16);
+      rg.setMinClusterSize(20);
+      rg.setSmoothnessThreshold(static_cast<float>(angle / 180. * M_PI));
+      rg.setCurvatureThreshold(static_cast<float>(curvature));
+      std::vector<pcl::PointIndices> regions;
+      rg.extract(regions);
+      std::vector<std::uint32_t> labels(cloud->size(), 1);
+      std::size_t largest = 0;
+      for (std::size_t k = 1; k < regions.size(); ++k)
+        if (regions[k].indices.size() > regions[largest].indices.size())
+          largest = k;
+      if (!regions.empty())
+        for (const auto index : regions[largest].indices)
+          labels[index] = 0;
+      const auto score = pcl_decoration::evaluateLabels(truth, labels);
+      if (score.U_N + score.O_N < best_score.U_N + best_score.O_N)
+      {
+        best_score = score;
+        char text[64];
+        std::snprintf(text, sizeof(text), "angle %.0f deg, curv %.2f", angle, curvature);
+        best = text;
+      }
+    }
+  return best_score;
+}
+}  // namespace
+
+int
+main(int argc, char** argv)
+{
+  bool quick = false, baselines = true, true_axis = false, diagnose = false;
+  double radius_h = 0.;
+  std::uint32_t seed = 7;
+  pcl_decoration::DecorationSegmentationParameters parameters;
+  for (int a = 1; a < argc; ++a)
+  {
+    const std::string arg = argv[a];
+    const bool has_value = a + 1 < argc;
+    if (arg == "--quick")
+      quick = true;
+    else if (arg == "--no-baselines")
+      baselines = false;
+    else if (arg == "--true-axis")
+      true_axis = true;
+    else if (arg == "--extend")
+      parameters.segmentation.extend_to_minimum = true;
+    else if (arg == "--rule" && has_value)
+      parameters.segmentation.rule = std::string(argv[++a]) == "literal" ? pcl_decoration::CandidateRule::EveryAreaEdge
+                                                                         : pcl_decoration::CandidateRule::FootAndTop;
+    else if (arg == "--threshold" && has_value)
+      parameters.segmentation.threshold = std::stod(argv[++a]);
+    else if (arg == "--level" && has_value)
+      parameters.segmentation.level = std::stod(argv[++a]);
+    else if (arg == "--seed" && has_value)
+      seed = static_cast<std::uint32_t>(std::stoul(argv[++a]));
+    else if (arg == "--sigmas" && has_value)
+      parameters.segmentation.level_sigmas = std::stod(argv[++a]);
+    else if (arg == "--min-step" && has_value)
+      parameters.segmentation.min_step = std::stod(argv[++a]);
+    else if (arg == "--radius-h" && has_value)
+      radius_h = std::stod(argv[++a]);
+    else if (arg == "--no-rings")
+      parameters.segmentation.use_rings = false;
+    else if (arg == "--no-strips")
+      parameters.segmentation.use_strips = false;
+    else if (arg == "--part-fraction" && has_value)
+      parameters.part_height_fraction = std::stod(argv[++a]);
+    else if (arg == "--diagnose")
+      diagnose = true;
+    else if (arg == "--no-modification")
+      parameters.modification = false;
+    else
+    {
+      std::fprintf(stderr, "unknown option %s\n", arg.c_str());
+      return 2;
+    }
+  }
+
+  std::printf("%-22s %7s %7s %7s %7s %6s %6s %8s | %-28s | %-28s\n", "case", "points", "floor", "ER", "IoU", "parts",
+              "true", "time s", "DoN+clusters ER (IoU)", "RegionGrowing ER (IoU)");
+  bool targets_met = true;
+  for (const Case& c : cases(seed, quick))
+  {
+    const pcl_decoration::SyntheticLimb limb(c.parameters);
+    pcl::PointCloud<pcl::PointXYZL> labelled;
+    limb.generate(labelled);
+    const double floor = limb.labellingFloor(labelled);
+    pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+    pcl::copyPointCloud(labelled, *cloud);
+    const auto truth = groundTruth(labelled);
+
+    pcl_decoration::DecorationSegmentationPipeline<pcl::PointXYZ> pipeline;
+    pipeline.setInputCloud(cloud);
+    auto case_parameters = parameters;
+    if (radius_h > 0.)
+    {
+      // An explicit graph radius of radius_h point spacings (the default is 8).
+      case_parameters.point_spacing = pcl_decoration::estimatePointSpacing<pcl::PointXYZ>(
+          cloud, pcl::Indices(boost::counting_iterator<int>(0), boost::counting_iterator<int>(int(cloud->size()))));
+      case_parameters.graph_radius = radius_h * case_parameters.point_spacing;
+    }
+    pipeline.setParameters(case_parameters);
+    if (true_axis)
+    {
+      pcl::PointCloud<pcl_decoration::AxisPoint>::Ptr axis(new pcl::PointCloud<pcl_decoration::AxisPoint>);
+      limb.centreline(*axis);
+      pipeline.setAxis(axis);
+    }
+    std::vector<pcl::PointIndices> parts;
+    pipeline.segment(parts);
+    const auto score = pcl_decoration::evaluateLabels(truth, pcl_decoration::partLabels(parts, cloud->size()));
+    const bool plain = limb.partCount() == 0;
+    std::string flagged;
+    if (plain)
+    {
+      std::size_t count = 0;
+      for (const auto& part : parts)
+        count += part.indices.size();
+      const double fraction = 100. * count / cloud->size();
+      char text[64];
+      std::snprintf(text, sizeof(text), "flagged %.3f %%", fraction);
+      flagged = text;
+      targets_met = targets_met && (c.name != "plain" || fraction <= 0.2);
+    }
+    else if (c.name == "arm")
+      targets_met = targets_met && score.ER <= 0.15;
+    else if (c.name.find('/') == std::string::npos)
+      targets_met = targets_met && score.ER <= 0.35;
+
+    std::string don_text = "-", rg_text = "-";
+    if (baselines)
+    {
+      const double h = pipeline.getPointSpacing();
+      const double R = pipeline.getAxis().empty() ? 10. * h : pipeline.getAxis()[pipeline.getAxis().size() / 2].radius;
+      std::string don_best, rg_best;
+      const auto don = donBaseline(cloud, truth, h, R, don_best);
+      const auto rg = regionGrowingBaseline(cloud, truth, h, rg_best);
+      char text[128];
+      const auto describe = [&](const pcl_decoration::SegmentationScore& score, const std::string& best) {
+        if (plain)
+          std::snprintf(text, sizeof(text), "flagged %.3f %% %s", 100. * score.O_N / cloud->size(), best.c_str());
+        else
+          std::snprintf(text, sizeof(text), "%6.3f (%.3f) %s", score.ER, score.IoU, best.c_str());
+        return std::string(text);
+      };
+      don_text = describe(don, don_best);
+      rg_text = describe(rg, rg_best);
+    }
+    if (plain)
+      std::printf("%-22s %7zu %7s %-15s %6zu %6zu %8.2f | %-28s | %-28s\n", c.name.c_str(), cloud->size(), "-",
+                  flagged.c_str(), parts.size(), limb.partCount(), pipeline.getTimings().total, don_text.c_str(),
+                  rg_text.c_str());
+    else
+      std::printf("%-22s %7zu %7.3f %7.3f %7.3f %6zu %6zu %8.2f | %-28s | %-28s\n", c.name.c_str(), cloud->size(),
+                  floor, score.ER, score.IoU, parts.size(), limb.partCount(), pipeline.getTimings().total,
+                  don_text.c_str(), rg_text.c_str());
+    const auto& t = pipeline.getTimings();
+    std::printf("    U_N/N %.3f O_N/N %.3f | stages: axis %.2f, classification %.2f, graph %.2f, template %.2f, "
+                "SOR %.2f, clusters %.2f s\n",
+                score.undetected_ratio, score.overdetected_ratio, t.axis, t.classification, t.graph, t.segmentation,
+                t.modification, t.clustering);
+    if (diagnose)
+    {
+      const auto& tds = pipeline.getTemplateSegmentation();
+      for (int group = 0; group < 2; ++group)
+      {
+        const auto& graphs = group == 0 ? tds.getRingGraphs() : tds.getStripGraphs();
+        std::vector<float> magnitudes;
+        std::size_t candidates = 0, accepted = 0, regions = 0, starts = 0;
+        for (std::size_t k = 0; k < graphs.size(); ++k)
+        {
+          for (const float a : graphs[k].alpha)
+            if (std::isfinite(a))
+              magnitudes.push_back(std::abs(a));
+          const auto& cs = group == 0 ? tds.getRingCandidates(k) : tds.getStripCandidates(k);
+          candidates += cs.size();
+          for (const auto& candidate : cs)
+          {
+            accepted += candidate.mu > tds.getThreshold();
+            starts += candidate.start;
+          }
+          regions += (group == 0 ? tds.getRingRegions(k) : tds.getStripRegions(k)).size();
+        }
+        std::sort(magnitudes.begin(), magnitudes.end());
+        const auto q = [&](double f) { return magnitudes.empty() ? 0.f : magnitudes[std::size_t(f * (magnitudes.size() - 1))]; };
+        std::printf("    %s: |alpha| p50 %.3f p90 %.3f p99 %.3f p99.9 %.3f; candidates %zu (starts %zu) accepted %zu regions %zu\n",
+                    group == 0 ? "rings " : "strips", q(0.5), q(0.9), q(0.99), q(0.999), candidates, starts, accepted, regions);
+      }
+      for (std::size_t j = 0; j < tds.getStripCount() && j < 48; j += 6)
+      {
+        std::printf("    strip %zu:", j);
+        for (const auto& c : tds.getStripCandidates(j))
+          std::printf(" %s%.2f(mu %.2f st %.2f)", c.start ? "S" : "E", c.l / limb.meanRadius(), c.mu, c.step / limb.meanRadius());
+        std::printf("\n");
+      }
+      const auto tscore = pcl_decoration::evaluateLabels(truth, [&] {
+        std::vector<std::uint32_t> l(cloud->size(), 0);
+        for (auto i : pipeline.getTemplateDecoration()) l[i] = 1;
+        return l; }());
+      std::printf("    template only: ER %.3f U %.3f O %.3f; h %.4g r %.4g levels %.3f %.3f\n", tscore.ER, tscore.undetected_ratio,
+                  tscore.overdetected_ratio, tds.getScale().spacing, tds.getScale().radius, tds.getScale().ring_level, tds.getScale().strip_level);
+    }
+    std::fflush(stdout);
+  }
+  std::printf("targets (arm ER <= 0.15, other presets ER <= 0.35, plain <= 0.2 %% flagged): %s\n",
+              targets_met ? "met" : "MISSED");
+  return 0;
+}

@@ -1,0 +1,373 @@
+/**
+ * \file segment.cpp
+ * \brief pcl_decoration_segment: the end-to-end tool (SPEC §4). Separates the decoration of a
+ *        scanned limb from its smooth body and labels its parts.
+ *
+ *   pcl_decoration_synth arm.pcd --preset arm
+ *   pcl_decoration_segment arm.pcd arm_labels.pcd --evaluate --render arm_labels.png
+ *
+ * INPUT: a .pcd or .ply point cloud (x y z; other fields ignored, except "label" for --evaluate)
+ * or a .ply triangle mesh (its surface is sampled first, --mesh-points). OUTPUT: a binary .pcd
+ * with x y z label, the same points in the same order as the input (for a mesh: the sampled
+ * points), label 0 for background and 1..K for the decoration parts, largest first.
+ *
+ * Methods (--method): "template", the paper's method (DecorationSegmentationPipeline with
+ * SegmentationMethod::Template), the default for now. A later "refined" method (the base-surface
+ * refinement) plugs in at parseMethod() and in DecorationSegmentationParameters::method.
+ */
+
+#include <pcl_decoration/decoration_segmentation_pipeline.h>
+#include <pcl_decoration/evaluation.h>
+#include <pcl_decoration/io.h>
+#include <pcl_decoration/visualization/labelled_cloud_renderer.h>
+
+#include <pcl/common/io.h>
+#include <pcl/console/print.h>
+#include <pcl/io/pcd_io.h>
+
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <iostream>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace
+{
+using pcl_decoration::DecorationSegmentationParameters;
+
+double
+parseNumber(const std::string& option, const std::string& text)
+{
+  std::size_t used = 0;
+  double value = 0.;
+  try
+  {
+    value = std::stod(text, &used);
+  }
+  catch (const std::exception&)
+  {
+    used = 0;
+  }
+  if (text.empty() || used != text.size() || !std::isfinite(value))
+    throw std::invalid_argument(option + " needs a number, not '" + text + "'");
+  return value;
+}
+
+double
+parseNonNegative(const std::string& option, const std::string& text)
+{
+  const double value = parseNumber(option, text);
+  if (value < 0.)
+    throw std::invalid_argument(option + " must not be negative, not '" + text + "'");
+  return value;
+}
+
+int
+parseCount(const std::string& option, const std::string& text, int min)
+{
+  const double value = parseNumber(option, text);
+  if (value != std::floor(value) || value < min || value > 2147483647.)
+    throw std::invalid_argument(option + " needs a whole number >= " + std::to_string(min) + ", not '" + text + "'");
+  return static_cast<int>(value);
+}
+
+/** \brief The segmentation methods; a later "refined" method is added here. */
+pcl_decoration::SegmentationMethod
+parseMethod(const std::string& text)
+{
+  if (text == "template")
+    return pcl_decoration::SegmentationMethod::Template;
+  throw std::invalid_argument("--method must be 'template', not '" + text + "'");
+}
+
+struct Options
+{
+  std::string in, out, render;
+  bool evaluate = false;
+  std::size_t mesh_points = 100000;
+  DecorationSegmentationParameters parameters;
+};
+
+void
+printHelp(const char* program)
+{
+  const DecorationSegmentationParameters d;
+  const auto& t = d.segmentation;
+  std::cout
+      << "Usage: " << program << " INPUT OUTPUT [options]\n"
+      << "Separate the decoration of a scanned limb from its body (paper §3, SPEC §4).\n"
+      << "INPUT: .pcd/.ply point cloud or .ply mesh. OUTPUT: binary .pcd, x y z label, input order;\n"
+      << "label 0 background, 1..K decoration parts, largest first. Lengths 0 = derived from the\n"
+      << "cloud (h = median point spacing, R = limb radius), so defaults work in m, cm and mm.\n"
+      << "General:\n"
+      << "  --method NAME           template (the paper's method; default template)\n"
+      << "  --evaluate              compare with the input's label field, print one JSON line\n"
+      << "  --render PNG            picture of the result (needs X: run under xvfb-run -a)\n"
+      << "  --mesh-points N         points sampled from a mesh input (default 100000)\n"
+      << "Medial axis (MedialAxisEstimation):\n"
+      << "  --axis-method M         centred | l1 | pca (default centred)\n"
+      << "  --axis-step S           arc length between axis samples (default 0: 0.1 R)\n"
+      << "  --axis-frame-neighbours K   normals averaged for N_i (default " << d.axis.frame_neighbours << ")\n"
+      << "  --axis-working-points N     voxel-evened copy for the skeleton (default " << d.axis.working_point_count << ")\n"
+      << "  --axis-min-elongation E     smallest PCA eigenvalue ratio (default " << d.axis.min_elongation << ")\n"
+      << "  --axis-samples N            skeleton samples (default " << d.axis.sample_count << ")\n"
+      << "  --axis-repulsion MU         skeleton repulsion (default " << d.axis.repulsion << ")\n"
+      << "  --axis-h0 H                 skeleton initial neighbourhood (default 0: 2 d_bb / cbrt|Q|)\n"
+      << "  --axis-growth G             h growth per stage, fraction of h0 (default " << d.axis.neighbourhood_growth << ")\n"
+      << "  --axis-linearity S          skeleton sigma threshold (default " << d.axis.linearity << ")\n"
+      << "  --axis-linear-fraction F    fraction of linear samples that stops it (default " << d.axis.linear_fraction << ")\n"
+      << "  --axis-max-stages N         skeleton stages (default " << d.axis.max_stages << ")\n"
+      << "  --axis-max-iterations N     skeleton iterations per stage (default " << d.axis.max_iterations << ")\n"
+      << "  --axis-twig-length L        twigs pruned at forks (default 0: 2 R)\n"
+      << "  --axis-centring-passes N    cross-section centring passes (default " << d.axis.centring_passes << ")\n"
+      << "  --axis-slab T               centring slab thickness (default 0: 0.5 R)\n"
+      << "  --axis-bandwidth B          centring smoothing bandwidth (default 0: R)\n"
+      << "  --axis-end-percentile P     percentile the free ends reach (default " << d.axis.end_percentile << ")\n"
+      << "  --axis-trim T               centring trim, robust deviations (default " << d.axis.trim_threshold << ")\n"
+      << "  --axis-no-angular-weighting centring without inverse angular density weights\n"
+      << "  --axis-fork-margin L        length next to a fork left unrefined (default 0: 2 R)\n"
+      << "Rectangular surfaces and differentiation graph:\n"
+      << "  --sectors M             radial lines m (default 0: strips about 4 h wide)\n"
+      << "  --spacing H             median point spacing h (default 0: estimated)\n"
+      << "  --graph-radius R        neighbour radius of the graph (default 0: 12 h)\n"
+      << "Template segmentation (TemplateDecorationSegmentation):\n"
+      << "  --threshold T           smallest similarity mu_k of a start/end (default " << t.threshold << ")\n"
+      << "  --rule R                foot-top | literal (default foot-top: a concave foot next to a\n"
+      << "                          convex top; literal: both edges of every concave area)\n"
+      << "  --extend-to-minimum     extend start and end to the nearest E_min (paper §3.4; default off)\n"
+      << "  --level L               smallest bend |alpha| in radians (default 0: from the noise)\n"
+      << "  --level-sigmas K        default level = K robust deviations of alpha (default " << t.level_sigmas << ")\n"
+      << "  --min-level L           default level at least L radians (default " << t.min_level << ")\n"
+      << "  --min-step D            smallest level difference across an edge (default 0: 1.5 h)\n"
+      << "  --ramp-half-width A     standard form a (default 0: 2 h)\n"
+      << "  --window-half-width B   standard form b (default 0: a + 2 r)\n"
+      << "  --step-height D         standard form d_l (default 0: 4 h)\n"
+      << "  --half-samples N        template samples 2N+1 (default " << t.half_samples << ")\n"
+      << "  --edge-width W          largest foot-to-top distance (default 0: 2 r)\n"
+      << "  --max-region-length L   longest region along a profile (default 0: R)\n"
+      << "  --no-rings              no detection in the u-direction (rings)\n"
+      << "  --no-strips             no detection in the v-direction (strips)\n"
+      << "Modification and parts (pcl::StatisticalOutlierRemoval, pcl::EuclideanClusterExtraction):\n"
+      << "  --no-modification       skip the two SOR passes of §3.4\n"
+      << "  --sor-k K               SOR neighbours (default " << d.sor_mean_k << ")\n"
+      << "  --sor-stddev S          SOR standard deviation multiplier (default " << d.sor_stddev << ")\n"
+      << "  --cluster-tolerance D   clustering distance (default 0: 3 h)\n"
+      << "  --min-cluster-size N    smallest part in points (default " << d.min_cluster_size << ")\n"
+      << "  --part-height-fraction F  beyond the paper: a part keeps the points whose regions reach F\n"
+      << "                          of its peak height (default " << d.part_height_fraction << "; 0: off)\n"
+      << "  --help                  this text\n";
+}
+
+Options
+parseOptions(int argc, char** argv, bool& help)
+{
+  Options options;
+  auto& p = options.parameters;
+  auto& t = p.segmentation;
+  std::vector<std::string> positional;
+  for (int a = 1; a < argc; ++a)
+  {
+    const std::string arg = argv[a];
+    const auto value = [&]() -> std::string {
+      if (a + 1 >= argc)
+        throw std::invalid_argument(arg + " needs a value");
+      return argv[++a];
+    };
+    const std::map<std::string, std::function<void()>> flags{
+        {"--evaluate", [&] { options.evaluate = true; }},
+        {"--extend-to-minimum", [&] { t.extend_to_minimum = true; }},
+        {"--no-rings", [&] { t.use_rings = false; }},
+        {"--no-strips", [&] { t.use_strips = false; }},
+        {"--no-modification", [&] { p.modification = false; }},
+        {"--axis-no-angular-weighting", [&] { p.axis.angular_weighting = false; }}};
+    const auto real = [&](float& target) {
+      return [&target, &arg](const std::string& v) { target = static_cast<float>(parseNonNegative(arg, v)); };
+    };
+    const auto whole = [&](int& target, int min) {
+      return [&target, &arg, min](const std::string& v) { target = parseCount(arg, v, min); };
+    };
+    const std::map<std::string, std::function<void(const std::string&)>> valued{
+        {"--method", [&](const std::string& v) { p.method = parseMethod(v); }},
+        {"--render", [&](const std::string& v) { options.render = v; }},
+        {"--mesh-points", [&](const std::string& v) { options.mesh_points = parseCount(arg, v, 1); }},
+        {"--axis-method",
+         [&](const std::string& v) {
+           if (v == "centred")
+             p.axis.method = pcl_decoration::MedialAxisMethod::Centred;
+           else if (v == "l1")
+             p.axis.method = pcl_decoration::MedialAxisMethod::L1Skeleton;
+           else if (v == "pca")
+             p.axis.method = pcl_decoration::MedialAxisMethod::PcaCentred;
+           else
+             throw std::invalid_argument("--axis-method must be centred, l1 or pca, not '" + v + "'");
+         }},
+        {"--axis-step", [&](const std::string& v) { p.axis.step = static_cast<float>(parseNonNegative(arg, v)); }},
+        {"--axis-frame-neighbours", whole(p.axis.frame_neighbours, 1)},
+        {"--axis-working-points", whole(p.axis.working_point_count, 10)},
+        {"--axis-min-elongation", real(p.axis.min_elongation)},
+        {"--axis-samples", whole(p.axis.sample_count, 2)},
+        {"--axis-repulsion", real(p.axis.repulsion)},
+        {"--axis-h0", real(p.axis.initial_neighbourhood)},
+        {"--axis-growth", real(p.axis.neighbourhood_growth)},
+        {"--axis-linearity", real(p.axis.linearity)},
+        {"--axis-linear-fraction", real(p.axis.linear_fraction)},
+        {"--axis-max-stages", whole(p.axis.max_stages, 1)},
+        {"--axis-max-iterations", whole(p.axis.max_iterations, 1)},
+        {"--axis-twig-length", real(p.axis.twig_length)},
+        {"--axis-centring-passes", whole(p.axis.centring_passes, 0)},
+        {"--axis-slab", real(p.axis.slab_thickness)},
+        {"--axis-bandwidth", real(p.axis.smoothing_bandwidth)},
+        {"--axis-end-percentile", real(p.axis.end_percentile)},
+        {"--axis-trim", real(p.axis.trim_threshold)},
+        {"--axis-fork-margin", real(p.axis.fork_margin)},
+        {"--part-height-fraction",
+         [&](const std::string& v) {
+           p.part_height_fraction = parseNonNegative(arg, v);
+           if (!(p.part_height_fraction < 1.))
+             throw std::invalid_argument("--part-height-fraction must be below 1");
+         }},
+        {"--sectors", [&](const std::string& v) { p.sector_count = parseCount(arg, v, 0); }},
+        {"--spacing", [&](const std::string& v) { p.point_spacing = parseNonNegative(arg, v); }},
+        {"--graph-radius", [&](const std::string& v) { p.graph_radius = parseNonNegative(arg, v); }},
+        {"--threshold", [&](const std::string& v) { t.threshold = parseNumber(arg, v); }},
+        {"--rule",
+         [&](const std::string& v) {
+           if (v == "foot-top")
+             t.rule = pcl_decoration::CandidateRule::FootAndTop;
+           else if (v == "literal")
+             t.rule = pcl_decoration::CandidateRule::EveryAreaEdge;
+           else
+             throw std::invalid_argument("--rule must be foot-top or literal, not '" + v + "'");
+         }},
+        {"--level", [&](const std::string& v) { t.level = parseNonNegative(arg, v); }},
+        {"--level-sigmas", [&](const std::string& v) { t.level_sigmas = parseNonNegative(arg, v); }},
+        {"--min-level", [&](const std::string& v) { t.min_level = parseNonNegative(arg, v); }},
+        {"--min-step", [&](const std::string& v) { t.min_step = parseNonNegative(arg, v); }},
+        {"--ramp-half-width", [&](const std::string& v) { t.ramp_half_width = parseNonNegative(arg, v); }},
+        {"--window-half-width", [&](const std::string& v) { t.window_half_width = parseNonNegative(arg, v); }},
+        {"--step-height", [&](const std::string& v) { t.step_height = parseNonNegative(arg, v); }},
+        {"--half-samples", [&](const std::string& v) { t.half_samples = parseCount(arg, v, 1); }},
+        {"--edge-width", [&](const std::string& v) { t.edge_width = parseNonNegative(arg, v); }},
+        {"--max-region-length", [&](const std::string& v) { t.max_region_length = parseNonNegative(arg, v); }},
+        {"--sor-k", [&](const std::string& v) { p.sor_mean_k = parseCount(arg, v, 1); }},
+        {"--sor-stddev",
+         [&](const std::string& v) {
+           p.sor_stddev = parseNumber(arg, v);
+           if (!(p.sor_stddev > 0.))
+             throw std::invalid_argument("--sor-stddev must be positive");
+         }},
+        {"--cluster-tolerance", [&](const std::string& v) { p.cluster_tolerance = parseNonNegative(arg, v); }},
+        {"--min-cluster-size", [&](const std::string& v) { p.min_cluster_size = parseCount(arg, v, 1); }}};
+    if (arg == "--help" || arg == "-h")
+    {
+      help = true;
+      return options;
+    }
+    if (const auto flag = flags.find(arg); flag != flags.end())
+      flag->second();
+    else if (const auto option = valued.find(arg); option != valued.end())
+      option->second(value());
+    else if (!arg.empty() && arg[0] == '-')
+      throw std::invalid_argument("unknown option " + arg + " (see --help)");
+    else
+      positional.push_back(arg);
+  }
+  if (positional.size() != 2)
+    throw std::invalid_argument("expected INPUT and OUTPUT (see --help)");
+  options.in = positional[0];
+  options.out = positional[1];
+  return options;
+}
+}  // namespace
+
+int
+main(int argc, char** argv)
+{
+  Options options;
+  try
+  {
+    bool help = false;
+    options = parseOptions(argc, argv, help);
+    if (help)
+    {
+      printHelp(argv[0]);
+      return 0;
+    }
+  }
+  catch (const std::invalid_argument& e)
+  {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  }
+  // The tool reports every failure in one line of its own.
+  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+
+  pcl::PointCloud<pcl::PointXYZL> input;
+  pcl_decoration::InputCloudInfo info;
+  if (!pcl_decoration::loadInputCloud(options.in, input, info, options.mesh_points))
+  {
+    std::cerr << "error: " << info.error << "\n";
+    return 1;
+  }
+  if (options.evaluate && !info.has_label)
+  {
+    std::cerr << "error: --evaluate needs a label field in '" << options.in << "'\n";
+    return 1;
+  }
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+  pcl::copyPointCloud(input, *cloud);
+
+  pcl_decoration::DecorationSegmentationPipeline<pcl::PointXYZ> pipeline;
+  pipeline.setInputCloud(cloud);
+  pipeline.setParameters(options.parameters);
+  std::vector<pcl::PointIndices> parts;
+  pipeline.segment(parts);
+  if (!pipeline.getErrorMessage().empty())
+  {
+    std::cerr << "error: " << pipeline.getErrorMessage() << "\n";
+    return 1;
+  }
+  const std::vector<std::uint32_t> labels = pcl_decoration::partLabels(parts, cloud->size());
+
+  pcl::PointCloud<pcl::PointXYZL> output;
+  pcl::copyPointCloud(*cloud, output);
+  for (std::size_t k = 0; k < output.size(); ++k)
+    output[k].label = labels[k];
+
+  // The picture first: a failure leaves no output file.
+  if (!options.render.empty() && !pcl_decoration::visualization::renderLabelledCloud(output, options.render))
+  {
+    std::cerr << "error: cannot render '" << options.render << "' (no X display? run under xvfb-run -a)\n";
+    return 1;
+  }
+  if (pcl::io::savePCDFileBinary(options.out, output) != 0)
+  {
+    std::remove(options.out.c_str());
+    std::cerr << "error: cannot write '" << options.out << "'\n";
+    return 1;
+  }
+
+  std::size_t decoration = 0;
+  for (const auto& part : parts)
+    decoration += part.indices.size();
+  const auto& tds = pipeline.getTemplateSegmentation().getScale();
+  std::printf("points %zu%s, decoration %zu in %zu parts; h %.4g, graph radius %.4g, levels %.3f (rings) %.3f "
+              "(strips), axis samples %zu\n",
+              cloud->size(), info.from_mesh ? " (sampled from the mesh)" : "", decoration, parts.size(),
+              pipeline.getPointSpacing(), tds.radius, tds.ring_level, tds.strip_level, pipeline.getAxis().size());
+  const auto& t = pipeline.getTimings();
+  std::printf("time: axis %.3f s, classification %.3f s, graph %.3f s, template %.3f s, SOR %.3f s, clusters %.3f s, "
+              "total %.3f s\n",
+              t.axis, t.classification, t.graph, t.segmentation, t.modification, t.clustering, t.total);
+  if (options.evaluate)
+  {
+    std::vector<std::uint32_t> truth(input.size());
+    for (std::size_t k = 0; k < input.size(); ++k)
+      truth[k] = input[k].label;
+    std::printf("%s\n", pcl_decoration::evaluateLabels(truth, labels).toJson().c_str());
+  }
+  return 0;
+}

@@ -1,0 +1,264 @@
+#pragma once
+
+#include <pcl_decoration/decoration_segmentation_pipeline.h>
+#include <pcl_decoration/differentiation_graph_feature.h>
+#include <pcl_decoration/rectangular_surface_classification.h>
+#include <pcl_decoration/impl/template_decoration_segmentation.hpp>
+
+#include <pcl/common/io.h>
+#include <pcl/common/time.h>
+#include <pcl/console/print.h>
+#include <pcl/filters/statistical_outlier_removal.h>
+#include <pcl/search/kdtree.h>
+#include <pcl/segmentation/extract_clusters.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iterator>
+
+namespace pcl_decoration
+{
+template <typename PointT>
+bool
+DecorationSegmentationPipeline<PointT>::fail(const std::string& message)
+{
+  error_ = message;
+  PCL_ERROR("[pcl_decoration::%s::segment] %s\n", getClassName().c_str(), message.c_str());
+  return false;
+}
+
+template <typename PointT>
+void
+DecorationSegmentationPipeline<PointT>::segment(std::vector<pcl::PointIndices>& parts)
+{
+  parts.clear();
+  axis_.clear();
+  template_decoration_.clear();
+  modified_decoration_.clear();
+  timings_ = DecorationSegmentationTimings();
+  error_.clear();
+  spacing_ = 0.;
+  if (!initCompute())
+  {
+    fail("No input cloud.");
+    return;
+  }
+  const DecorationSegmentationParameters& p = parameters_;
+  if (p.sector_count < 0 || !(p.point_spacing >= 0.) || !(p.graph_radius >= 0.) || p.sor_mean_k < 1 ||
+      !(p.sor_stddev > 0.) || !(p.cluster_tolerance >= 0.) || p.min_cluster_size < 1 ||
+      !(p.part_height_fraction >= 0.) || !(p.part_height_fraction < 1.) ||
+      !std::isfinite(p.point_spacing + p.graph_radius + p.sor_stddev + p.cluster_tolerance))
+  {
+    fail("A parameter is out of range (counts must be positive, lengths must not be negative).");
+    deinitCompute();
+    return;
+  }
+  pcl::Indices finite;
+  for (const auto index : *indices_)
+  {
+    const PointT& point = (*input_)[index];
+    if (std::isfinite(point.x) && std::isfinite(point.y) && std::isfinite(point.z))
+      finite.push_back(index);
+  }
+  if (finite.size() < 10)
+  {
+    fail("Too few finite points (" + std::to_string(finite.size()) + ").");
+    deinitCompute();
+    return;
+  }
+  const pcl::IndicesPtr finite_ptr(new pcl::Indices(finite));
+  pcl::StopWatch total_watch, watch;
+
+  // 1. The medial axis.
+  if (given_axis_)
+    axis_ = *given_axis_;
+  else
+  {
+    MedialAxisEstimation<PointT> mae;
+    mae.setInputCloud(input_);
+    mae.setIndices(finite_ptr);
+    mae.setParameters(p.axis);
+    mae.compute(axis_);
+    if (axis_.size() < 2)
+    {
+      fail("No usable medial axis: " + mae.getErrorMessage());
+      deinitCompute();
+      return;
+    }
+  }
+  timings_.axis = watch.getTimeSeconds();
+
+  // 2. Rings, strips and their expanded profiles.
+  watch.reset();
+  RectangularSurfaceClassification<PointT> rsc;
+  rsc.setInputCloud(input_);
+  rsc.setIndices(finite_ptr);
+  rsc.setAxis(typename AxisCloud::ConstPtr(new AxisCloud(axis_)));
+  rsc.setSectorCount(p.sector_count);
+  rsc.setPointSpacing(p.point_spacing);
+  pcl::PointCloud<RectangularSurfacePoint> surface;
+  rsc.compute(surface);
+  if (surface.size() != finite.size() || !rsc.getProfiles())
+  {
+    fail("The points cannot be classified around the axis.");
+    deinitCompute();
+    return;
+  }
+  spacing_ = rsc.getProfiles()->point_spacing;
+  timings_.classification = watch.getTimeSeconds();
+
+  // 3. The signed differentiation graphs.
+  watch.reset();
+  DifferentiationGraphFeature<PointT, TangentVariation> dg;
+  dg.setInputCloud(input_);
+  dg.setIndices(finite_ptr);
+  dg.setProfiles(rsc.getProfiles());
+  dg.setRadiusSearch(p.graph_radius > 0. ? p.graph_radius : 12. * spacing_);
+  dg.setSignedAngle(true);
+  pcl::PointCloud<TangentVariation> alpha;
+  dg.compute(alpha);
+  if (alpha.size() != finite.size())
+  {
+    fail("The differentiation graphs cannot be computed.");
+    deinitCompute();
+    return;
+  }
+  timings_.graph = watch.getTimeSeconds();
+
+  // 4. The template segmentation (paper §3.3).
+  watch.reset();
+  segmentation_.setInputCloud(input_);
+  segmentation_.setIndices(finite_ptr);
+  segmentation_.setParameters(p.segmentation);
+  segmentation_.setDifferentiationGraphs(dg.getRingGraphs(), dg.getStripGraphs(), dg.getUsedRadius(), spacing_);
+  segmentation_.setNegative(false);
+  segmentation_.filter(template_decoration_);
+  if (!segmentation_.getErrorMessage().empty())
+  {
+    fail(segmentation_.getErrorMessage());
+    deinitCompute();
+    return;
+  }
+  std::sort(template_decoration_.begin(), template_decoration_.end());
+  timings_.segmentation = watch.getTimeSeconds();
+
+  // 5. The modification of §3.4, then the parts.
+  watch.reset();
+  if (p.modification)
+    modify(finite);
+  else
+    modified_decoration_ = template_decoration_;
+  timings_.modification = watch.getTimeSeconds();
+  watch.reset();
+  cluster(parts);
+  timings_.clustering = watch.getTimeSeconds();
+  timings_.total = total_watch.getTimeSeconds();
+  deinitCompute();
+}
+
+namespace detail
+{
+/** \brief pcl::StatisticalOutlierRemoval on the sub-cloud \a subset of \a cloud (its own
+ *  neighbourhoods): the input indices of its inliers and of its outliers. */
+template <typename PointT>
+void
+statisticalOutliers(const pcl::PointCloud<PointT>& cloud, const pcl::Indices& subset, int mean_k, double stddev,
+                    pcl::Indices& inliers, pcl::Indices& outliers)
+{
+  inliers.clear();
+  outliers.clear();
+  if (subset.size() <= static_cast<std::size_t>(mean_k))
+  {
+    inliers = subset;  // too few points for statistics: nothing is an outlier
+    return;
+  }
+  typename pcl::PointCloud<PointT>::Ptr part(new pcl::PointCloud<PointT>);
+  pcl::copyPointCloud(cloud, subset, *part);
+  pcl::StatisticalOutlierRemoval<PointT> sor(true);
+  sor.setInputCloud(part);
+  sor.setMeanK(mean_k);
+  sor.setStddevMulThresh(stddev);
+  pcl::Indices kept;
+  sor.filter(kept);
+  for (const auto k : kept)
+    inliers.push_back(subset[k]);
+  for (const auto k : *sor.getRemovedIndices())
+    outliers.push_back(subset[k]);
+  std::sort(inliers.begin(), inliers.end());
+  std::sort(outliers.begin(), outliers.end());
+}
+}  // namespace detail
+
+template <typename PointT>
+void
+DecorationSegmentationPipeline<PointT>::modify(const pcl::Indices& finite)
+{
+  // The background: the finite points that are not decoration (both lists ascending).
+  pcl::Indices background;
+  std::set_difference(finite.begin(), finite.end(), template_decoration_.begin(), template_decoration_.end(),
+                      std::back_inserter(background));
+  pcl::Indices kept, outliers;
+  detail::statisticalOutliers(*input_, background, parameters_.sor_mean_k, parameters_.sor_stddev, kept, outliers);
+  // SOR on the union of the outliers and the decoration: the modified decoration.
+  pcl::Indices candidates, removed;
+  std::set_union(outliers.begin(), outliers.end(), template_decoration_.begin(), template_decoration_.end(),
+                 std::back_inserter(candidates));
+  detail::statisticalOutliers(*input_, candidates, parameters_.sor_mean_k, parameters_.sor_stddev,
+                              modified_decoration_, removed);
+}
+
+template <typename PointT>
+void
+DecorationSegmentationPipeline<PointT>::cluster(std::vector<pcl::PointIndices>& parts) const
+{
+  parts.clear();
+  if (modified_decoration_.empty())
+    return;
+  const double tolerance = parameters_.cluster_tolerance > 0. ? parameters_.cluster_tolerance : 3. * spacing_;
+  pcl::EuclideanClusterExtraction<PointT> ec;
+  ec.setInputCloud(input_);
+  ec.setIndices(pcl::IndicesPtr(new pcl::Indices(modified_decoration_)));  // finite points only
+  ec.setSearchMethod(typename pcl::search::KdTree<PointT>::Ptr(new pcl::search::KdTree<PointT>(false)));
+  ec.setClusterTolerance(tolerance);
+  ec.setMinClusterSize(parameters_.min_cluster_size);
+  ec.setMaxClusterSize(std::numeric_limits<int>::max());
+  ec.extract(parts);
+  // Each part keeps the points standing at least part_height_fraction of its peak (points the SOR
+  // added, with no region, are kept).
+  const double fraction = parameters_.part_height_fraction;
+  const std::vector<float>& heights = segmentation_.getRegionHeights();
+  if (fraction > 0. && heights.size() == input_->size())
+  {
+    std::vector<pcl::PointIndices> kept;
+    for (auto& part : parts)
+    {
+      std::vector<float> h;
+      for (const auto i : part.indices)
+        if (heights[i] > 0.f)
+          h.push_back(heights[i]);
+      if (!h.empty())
+      {
+        const auto q = h.begin() + static_cast<std::ptrdiff_t>(0.9 * (h.size() - 1));
+        std::nth_element(h.begin(), q, h.end());
+        const double bar = fraction * *q;
+        pcl::Indices high;
+        for (const auto i : part.indices)
+          if (!(heights[i] > 0.f) || heights[i] >= bar)
+            high.push_back(i);
+        part.indices.swap(high);
+      }
+      if (part.indices.size() >= static_cast<std::size_t>(parameters_.min_cluster_size))
+        kept.push_back(std::move(part));
+    }
+    parts.swap(kept);
+  }
+  // Largest first; equal sizes by their smallest index, so the order never depends on the sort.
+  for (auto& part : parts)
+    std::sort(part.indices.begin(), part.indices.end());
+  std::sort(parts.begin(), parts.end(), [](const pcl::PointIndices& x, const pcl::PointIndices& y) {
+    if (x.indices.size() != y.indices.size())
+      return x.indices.size() > y.indices.size();
+    return x.indices.front() < y.indices.front();
+  });
+}
+}  // namespace pcl_decoration
