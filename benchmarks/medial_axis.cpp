@@ -50,7 +50,7 @@ axisError (const pcl::PointCloud<pcl_decoration::AxisPoint>& axis, const pcl::Po
 int
 main (int argc, char** argv)
 {
-  int repeat = 3;
+  int repeat = 5;
   std::string preset = "arm";
   for (int i = 1; i + 1 < argc; i += 2)
   {
@@ -60,7 +60,7 @@ main (int argc, char** argv)
     else if (arg == "--preset")
       preset = argv[i + 1];
   }
-  std::printf ("MedialAxisEstimation on the '%s' preset (1 %% noise, 0.5 %% strays, one-sided density), best of %d runs\n",
+  std::printf ("MedialAxisEstimation on the '%s' preset (1 %% noise, 0.5 %% strays, one-sided density), median of %d runs\n",
                preset.c_str (), repeat);
   std::printf ("%-8s %-24s %9s %8s %8s %7s %6s %7s %7s %8s %9s %8s %6s %9s %9s\n", "points", "method", "finite", "working",
                "samples", "stages", "iters", "L1 [s]", "passes", "cent[s]", "total[s]", "cpu [s]", "axis", "mean [R]", "max [R]");
@@ -79,10 +79,9 @@ main (int argc, char** argv)
     for (const auto method : {pcl_decoration::MedialAxisMethod::L1Skeleton, pcl_decoration::MedialAxisMethod::Centred,
                               pcl_decoration::MedialAxisMethod::PcaCentred})
     {
-      pcl_decoration::MedialAxisStatistics best;
-      best.total_seconds = std::numeric_limits<double>::max ();
+      // Every run's statistics and CPU time; the row shows the run of median wall-clock time.
+      std::vector<std::pair<pcl_decoration::MedialAxisStatistics, double>> runs;
       pcl::PointCloud<pcl_decoration::AxisPoint> axis;
-      double cpu = std::numeric_limits<double>::max ();
       for (int r = 0; r < repeat; ++r)
       {
         const std::clock_t cpu_start = std::clock ();
@@ -90,10 +89,11 @@ main (int argc, char** argv)
         mae.setInputCloud (cloud);
         mae.setMethod (method);
         mae.compute (axis);
-        cpu = std::min (cpu, static_cast<double> (std::clock () - cpu_start) / CLOCKS_PER_SEC);
-        if (mae.getStatistics ().total_seconds < best.total_seconds)
-          best = mae.getStatistics ();
+        runs.emplace_back (mae.getStatistics (), static_cast<double> (std::clock () - cpu_start) / CLOCKS_PER_SEC);
       }
+      std::sort (runs.begin (), runs.end (),
+                 [] (const auto& a, const auto& b) { return a.first.total_seconds < b.first.total_seconds; });
+      const auto& [best, cpu] = runs[runs.size () / 2];
       const auto [mean, worst] = axisError (axis, truth, limb.meanRadius ());
       const char* name = method == pcl_decoration::MedialAxisMethod::L1Skeleton ? "pure L1 (paper)"
                          : method == pcl_decoration::MedialAxisMethod::Centred  ? "L1 + centring (default)"
@@ -104,6 +104,6 @@ main (int argc, char** argv)
     }
   }
   std::printf ("targets: default axis <= 0.5 s at 90k points, <= 3 s at 1M points (Release, 2 cores);\n"
-               "times are wall-clock, best of the runs; cpu is the process CPU time of the best run, all threads\n");
+               "times are wall-clock, the median run; cpu is the process CPU time of that run, all threads\n");
   return 0;
 }
