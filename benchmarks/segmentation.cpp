@@ -1,17 +1,25 @@
 /**
  * \file benchmarks/segmentation.cpp
- * \brief pcl_decoration_bench_segmentation: accuracy and time of the template method
- *        (DecorationSegmentationPipeline, --method template, default parameters) on the synthetic
+ * \brief pcl_decoration_bench_segmentation: accuracy and time of the refined default
+ *        (DecorationSegmentationPipeline, SegmentationMethod::Refined) beside the template method
+ *        (SegmentationMethod::Template), default parameters, on the synthetic
  *        presets and on variations it was not tuned on (units, radii, bends, noise, seeds), with the
  *        labelling floor beside every error ratio; and, on the same clouds, what a PCL user would try
  *        instead: pcl::DifferenceOfNormalsEstimation thresholding + Euclidean clusters, and
  *        pcl::RegionGrowing (largest region = background), each the best of a small grid.
  *
  *   pcl_decoration_bench_segmentation [--quick] [--no-baselines] [--rule literal] [--extend]
- *                                     [--threshold T] [--level L] [--seed S]
+ *                                     [--threshold T] [--level L] [--seed S] [--case NAME]
+ *                                     [--min-cluster-size N] [--cluster-h F]
  *
- * Targets (issue 5): ER <= 0.15 on arm, <= 0.35 on the other decorated presets, <= 0.2 % of the
- * points flagged on the plain tube.
+ * Columns: labelling floor; refined ER, IoU, parts found; template ER, IoU, parts found; true
+ * parts; the refined method with the §3.4 SOR passes switched on (refined_modification) and the
+ * height refinement's own labels before clustering, to decide whether SOR helps after it; the
+ * per-stage time of the refined default.
+ *
+ * Targets: refined (issue 6) ER <= floor + 0.03 everywhere, ER <= 0.05 on arm, <= 0.1 % of the
+ * points flagged on the plain tube, base surface + refinement <= 0.2 s on 90k points; template
+ * (issue 5) ER <= 0.15 on arm, <= 0.35 on the other decorated presets, <= 0.2 % flagged on plain.
  */
 
 // PCL's own classes first, before pcl_decoration/point_types.h defines PCL_NO_PRECOMPILE: the
@@ -78,6 +86,17 @@ cases(std::uint32_t seed, bool quick)
   variation("elliptic", "noise1.5%", [](SyntheticLimbParameters& p) { p.noise = 0.015; });
   variation("plain", "m_bend1.0", [](SyntheticLimbParameters& p) { p.units = "m"; p.bend = 1.0; });
   variation("plain", "noise2%", [](SyntheticLimbParameters& p) { p.noise = 0.02; });
+  variation("beads", "ellipse0.8", [](SyntheticLimbParameters& p) { p.ellipse_ratio = 0.8; });
+  variation("elliptic", "45k", [](SyntheticLimbParameters& p) { p.point_count = 45000; });
+  variation("arm", "overlap+density", [](SyntheticLimbParameters& p) {
+    p.overlap_fraction = 0.3;
+    p.density_variation = 0.5;
+  });
+  variation("thin_bands", "m_r2", [](SyntheticLimbParameters& p) { p.units = "m"; p.radius = 2.; });
+  variation("plain", "ellipse0.8_strays", [](SyntheticLimbParameters& p) {
+    p.ellipse_ratio = 0.8;
+    p.stray_fraction = 0.002;
+  });
   return list;
 }
 
@@ -218,8 +237,9 @@ int
 main(int argc, char** argv)
 {
   bool quick = false, baselines = true, true_axis = false, diagnose = false;
-  double radius_h = 0.;
+  double radius_h = 0., cluster_h = 0.;
   std::uint32_t seed = 7;
+  std::string only;  // --case: run only the cases whose name contains this
   pcl_decoration::DecorationSegmentationParameters parameters;
   for (int a = 1; a < argc; ++a)
   {
@@ -258,6 +278,12 @@ main(int argc, char** argv)
       diagnose = true;
     else if (arg == "--no-modification")
       parameters.modification = false;
+    else if (arg == "--min-cluster-size" && has_value)
+      parameters.min_cluster_size = std::stoi(argv[++a]);
+    else if (arg == "--cluster-h" && has_value)
+      cluster_h = std::stod(argv[++a]);
+    else if (arg == "--case" && has_value)
+      only = argv[++a];
     else
     {
       std::fprintf(stderr, "unknown option %s\n", arg.c_str());
@@ -265,11 +291,16 @@ main(int argc, char** argv)
     }
   }
 
-  std::printf("%-22s %7s %7s %7s %7s %6s %6s %8s | %-28s | %-28s\n", "case", "points", "floor", "ER", "IoU", "parts",
-              "true", "time s", "DoN+clusters ER (IoU)", "RegionGrowing ER (IoU)");
-  bool targets_met = true;
+  std::printf("%-26s %7s %6s | %6s %6s %5s | %6s %6s %5s | %4s | %8s %8s | %6s %6s | %-26s | %-26s\n", "case", "points",
+              "floor", "refER", "refIoU", "parts", "tplER", "tplIoU", "parts", "true", "ref+SOR", "heightER", "ref s",
+              "tpl s", "DoN+clusters ER (IoU)", "RegionGrowing ER (IoU)");
+  bool template_met = true, refined_met = true;
+  double worst_excess = -1., refined_stages = 0.;
+  std::size_t arm_points = 0;
   for (const Case& c : cases(seed, quick))
   {
+    if (c.name.find(only) == std::string::npos)
+      continue;
     const pcl_decoration::SyntheticLimb limb(c.parameters);
     pcl::PointCloud<pcl::PointXYZL> labelled;
     limb.generate(labelled);
@@ -283,38 +314,68 @@ main(int argc, char** argv)
     auto case_parameters = parameters;
     if (radius_h > 0.)
     {
-      // An explicit graph radius of radius_h point spacings (the default is 8).
+      // An explicit graph radius of radius_h point spacings (the default is 12).
       case_parameters.point_spacing = pcl_decoration::estimatePointSpacing<pcl::PointXYZ>(
           cloud, pcl::Indices(boost::counting_iterator<int>(0), boost::counting_iterator<int>(int(cloud->size()))));
       case_parameters.graph_radius = radius_h * case_parameters.point_spacing;
     }
-    pipeline.setParameters(case_parameters);
+    if (cluster_h > 0.)  // an explicit clustering distance of cluster_h point spacings (the default is 3)
+      case_parameters.cluster_tolerance =
+          cluster_h * pcl_decoration::estimatePointSpacing<pcl::PointXYZ>(
+                          cloud, pcl::Indices(boost::counting_iterator<int>(0),
+                                              boost::counting_iterator<int>(int(cloud->size()))));
     if (true_axis)
     {
       pcl::PointCloud<pcl_decoration::AxisPoint>::Ptr axis(new pcl::PointCloud<pcl_decoration::AxisPoint>);
       limb.centreline(*axis);
       pipeline.setAxis(axis);
     }
-    std::vector<pcl::PointIndices> parts;
-    pipeline.segment(parts);
-    const auto score = pcl_decoration::evaluateLabels(truth, pcl_decoration::partLabels(parts, cloud->size()));
+    // One run per variant; the refined default last, so that the pipeline keeps its results.
+    const auto run = [&](pcl_decoration::SegmentationMethod method, bool sor, std::vector<pcl::PointIndices>& parts) {
+      auto q = case_parameters;
+      q.method = method;
+      q.refined_modification = sor;
+      pipeline.setParameters(q);
+      pipeline.segment(parts);
+      return pcl_decoration::evaluateLabels(truth, pcl_decoration::partLabels(parts, cloud->size()));
+    };
+    std::vector<pcl::PointIndices> template_parts, sor_parts, parts;
+    const auto template_score = run(pcl_decoration::SegmentationMethod::Template, false, template_parts);
+    const auto template_timings = pipeline.getTimings();
+    const auto sor_score = run(pcl_decoration::SegmentationMethod::Refined, true, sor_parts);
+    const auto score = run(pcl_decoration::SegmentationMethod::Refined, false, parts);
+    std::vector<std::uint32_t> height_labels(cloud->size(), 0);
+    for (const auto i : pipeline.getRefinedDecoration())
+      height_labels[i] = 1;
+    const auto height_score = pcl_decoration::evaluateLabels(truth, height_labels);
+    const auto& t = pipeline.getTimings();
     const bool plain = limb.partCount() == 0;
-    std::string flagged;
+    const auto flagged = [&](const std::vector<pcl::PointIndices>& found) {
+      std::size_t count = 0;
+      for (const auto& part : found)
+        count += part.indices.size();
+      return 100. * count / cloud->size();
+    };
+    const bool preset = c.name.find('/') == std::string::npos;
     if (plain)
     {
-      std::size_t count = 0;
-      for (const auto& part : parts)
-        count += part.indices.size();
-      const double fraction = 100. * count / cloud->size();
-      char text[64];
-      std::snprintf(text, sizeof(text), "flagged %.3f %%", fraction);
-      flagged = text;
-      targets_met = targets_met && (c.name != "plain" || fraction <= 0.2);
+      template_met = template_met && (c.name != "plain" || flagged(template_parts) <= 0.2);
+      refined_met = refined_met && flagged(parts) <= 0.1;
     }
-    else if (c.name == "arm")
-      targets_met = targets_met && score.ER <= 0.15;
-    else if (c.name.find('/') == std::string::npos)
-      targets_met = targets_met && score.ER <= 0.35;
+    else
+    {
+      if (c.name == "arm")
+        template_met = template_met && template_score.ER <= 0.15;
+      else if (preset)
+        template_met = template_met && template_score.ER <= 0.35;
+      refined_met = refined_met && score.ER <= floor + 0.03 && (c.name != "arm" || score.ER <= 0.05);
+      worst_excess = std::max(worst_excess, score.ER - floor);
+    }
+    if (c.name == "arm")
+    {
+      refined_stages = t.base_surface + t.refinement;
+      arm_points = cloud->size();
+    }
 
     std::string don_text = "-", rg_text = "-";
     if (baselines)
@@ -336,18 +397,20 @@ main(int argc, char** argv)
       rg_text = describe(rg, rg_best);
     }
     if (plain)
-      std::printf("%-22s %7zu %7s %-15s %6zu %6zu %8.2f | %-28s | %-28s\n", c.name.c_str(), cloud->size(), "-",
-                  flagged.c_str(), parts.size(), limb.partCount(), pipeline.getTimings().total, don_text.c_str(),
+      std::printf("%-26s %7zu %6s | %12.3f%% %5zu | %12.3f%% %5zu | %4zu | %7.3f%% %7.3f%% | %6.2f %6.2f | %-26s | %-26s\n",
+                  c.name.c_str(), cloud->size(), "-", flagged(parts), parts.size(), flagged(template_parts),
+                  template_parts.size(), limb.partCount(), flagged(sor_parts),
+                  100. * height_score.O_N / cloud->size(), t.total, template_timings.total, don_text.c_str(),
                   rg_text.c_str());
     else
-      std::printf("%-22s %7zu %7.3f %7.3f %7.3f %6zu %6zu %8.2f | %-28s | %-28s\n", c.name.c_str(), cloud->size(),
-                  floor, score.ER, score.IoU, parts.size(), limb.partCount(), pipeline.getTimings().total,
-                  don_text.c_str(), rg_text.c_str());
-    const auto& t = pipeline.getTimings();
-    std::printf("    U_N/N %.3f O_N/N %.3f | stages: axis %.2f, classification %.2f, graph %.2f, template %.2f, "
-                "SOR %.2f, clusters %.2f s\n",
+      std::printf("%-26s %7zu %6.3f | %6.3f %6.3f %5zu | %6.3f %6.3f %5zu | %4zu | %8.3f %8.3f | %6.2f %6.2f | %-26s | %-26s\n",
+                  c.name.c_str(), cloud->size(), floor, score.ER, score.IoU, parts.size(), template_score.ER,
+                  template_score.IoU, template_parts.size(), limb.partCount(), sor_score.ER, height_score.ER, t.total,
+                  template_timings.total, don_text.c_str(), rg_text.c_str());
+    std::printf("    refined U_N/N %.3f O_N/N %.3f | stages: axis %.3f, classification %.3f, graph %.3f, template %.3f, "
+                "base surface %.3f, refinement %.3f, SOR %.3f, clusters %.3f s\n",
                 score.undetected_ratio, score.overdetected_ratio, t.axis, t.classification, t.graph, t.segmentation,
-                t.modification, t.clustering);
+                t.base_surface, t.refinement, t.modification, t.clustering);
     if (diagnose)
     {
       const auto& tds = pipeline.getTemplateSegmentation();
@@ -391,7 +454,12 @@ main(int argc, char** argv)
     }
     std::fflush(stdout);
   }
-  std::printf("targets (arm ER <= 0.15, other presets ER <= 0.35, plain <= 0.2 %% flagged): %s\n",
-              targets_met ? "met" : "MISSED");
+  std::printf("refined targets (ER <= floor + 0.03 everywhere, <= 0.05 on arm, plain <= 0.1 %% flagged): %s; "
+              "worst ER - floor %.3f\n",
+              refined_met ? "met" : "MISSED", worst_excess);
+  std::printf("refined base surface + refinement on arm (%zu points): %.3f s (target <= 0.2 s)\n", arm_points,
+              refined_stages);
+  std::printf("template targets (arm ER <= 0.15, other presets ER <= 0.35, plain <= 0.2 %% flagged): %s\n",
+              template_met ? "met" : "MISSED");
   return 0;
 }

@@ -16,7 +16,10 @@
  *   IN -> MedialAxisEstimation (axis) -> BSplineSurfaceFitting (robust base surface: the radius
  *   over (s, theta), a periodic cubic B-spline with trimmed reweighting) -> HeightRefinement
  *   (heights above the base, blobs, half of the local peak) -> labels.
+ * Option parsing, loading and saving: tool_support.h.
  */
+
+#include "tool_support.h"
 
 #include <pcl_decoration/bspline_surface_fitting.h>
 #include <pcl_decoration/evaluation.h>
@@ -26,9 +29,9 @@
 
 #include <pcl/common/io.h>
 #include <pcl/console/print.h>
-#include <pcl/io/pcd_io.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <functional>
 #include <iostream>
@@ -75,30 +78,15 @@ printUsage (const char* program, const pcl_decoration::BSplineSurfaceParameters&
       << "  --help                 this text\n";
 }
 
-double
-number (const std::string& option, const std::string& value)
-{
-  std::size_t used = 0;
-  double x = 0.;
-  try
-  {
-    x = std::stod (value, &used);
-  }
-  catch (const std::exception&)
-  {
-    used = 0;
-  }
-  if (used != value.size ())
-    throw std::invalid_argument (option + " expects a number, got '" + value + "'");
-  return x;
-}
+namespace tools = pcl_decoration_tools;
 
+/** \brief A whole number of any sign (the classes check the range). */
 int
 integer (const std::string& option, const std::string& value)
 {
-  const double x = number (option, value);
-  if (x != static_cast<int> (x))
-    throw std::invalid_argument (option + " expects an integer, got '" + value + "'");
+  const double x = tools::parseNumber (option, value);
+  if (x != std::floor (x) || std::abs (x) > 2147483647.)
+    throw std::invalid_argument (option + " needs a whole number, not '" + value + "'");
   return static_cast<int> (x);
 }
 }  // namespace
@@ -113,53 +101,45 @@ main (int argc, char** argv)
   try
   {
     std::vector<std::string> positional;
-    for (int i = 1; i < argc; ++i)
+    auto& b = base_parameters;
+    auto& h = height_parameters;
+    using Value = std::function<void (const std::string&, const std::string&)>;
+    const auto real = [] (double& target) -> Value {
+      return [&target] (const std::string& o, const std::string& v) { target = tools::parseNumber (o, v); };
+    };
+    const auto whole = [] (int& target) -> Value {
+      return [&target] (const std::string& o, const std::string& v) { target = integer (o, v); };
+    };
+    tools::OptionTable table;
+    table.values = {
+        {"--base", [&] (const std::string&, const std::string& v) { base_out = v; }},
+        {"--knot-spacing", real (b.knot_spacing)},
+        {"--angular-knots", whole (b.angular_knots)},
+        {"--smoothness", real (b.smoothness)},
+        {"--upper-cut", real (b.upper_cut)},
+        {"--lower-cut", real (b.lower_cut)},
+        {"--max-rounds", whole (b.max_rounds)},
+        {"--smoothing-k", whole (h.smoothing_neighbours)},
+        {"--label-k", whole (h.label_neighbours)},
+        {"--blob-threshold", real (h.blob_threshold)},
+        {"--min-blob-area", real (h.min_blob_area)},
+        {"--min-peak", real (h.min_peak)},
+        {"--peak-radius", real (h.peak_radius)},
+        {"--peak-percentile", real (h.peak_percentile)},
+        {"--peak-fraction", real (h.peak_fraction)},
+        {"--stray-factor", real (h.stray_factor)},
+        {"--mesh-samples",
+         [&] (const std::string& o, const std::string& v) {
+           const int n = integer (o, v);
+           if (n < 10)
+             throw std::invalid_argument ("--mesh-samples must be at least 10");
+           mesh_samples = static_cast<std::size_t> (n);
+         }},
+    };
+    if (tools::walkOptions (argc, argv, table, positional, tools::OptionStyle::DoubleDash))
     {
-      const std::string arg = argv[i];
-      if (arg == "--help" || arg == "-h")
-      {
-        printUsage (argv[0], base_parameters, height_parameters);
-        return 0;
-      }
-      if (arg.rfind ("--", 0) != 0)
-      {
-        positional.push_back (arg);
-        continue;
-      }
-      if (i + 1 >= argc)
-        throw std::invalid_argument (arg + " needs a value");
-      const std::string value = argv[++i];
-      auto& b = base_parameters;
-      auto& h = height_parameters;
-      const std::map<std::string, std::function<void ()>> setters{
-          {"--base", [&] { base_out = value; }},
-          {"--knot-spacing", [&] { b.knot_spacing = number (arg, value); }},
-          {"--angular-knots", [&] { b.angular_knots = integer (arg, value); }},
-          {"--smoothness", [&] { b.smoothness = number (arg, value); }},
-          {"--upper-cut", [&] { b.upper_cut = number (arg, value); }},
-          {"--lower-cut", [&] { b.lower_cut = number (arg, value); }},
-          {"--max-rounds", [&] { b.max_rounds = integer (arg, value); }},
-          {"--smoothing-k", [&] { h.smoothing_neighbours = integer (arg, value); }},
-          {"--label-k", [&] { h.label_neighbours = integer (arg, value); }},
-          {"--blob-threshold", [&] { h.blob_threshold = number (arg, value); }},
-          {"--min-blob-area", [&] { h.min_blob_area = number (arg, value); }},
-          {"--min-peak", [&] { h.min_peak = number (arg, value); }},
-          {"--peak-radius", [&] { h.peak_radius = number (arg, value); }},
-          {"--peak-percentile", [&] { h.peak_percentile = number (arg, value); }},
-          {"--peak-fraction", [&] { h.peak_fraction = number (arg, value); }},
-          {"--stray-factor", [&] { h.stray_factor = number (arg, value); }},
-          {"--mesh-samples",
-           [&] {
-             const int n = integer (arg, value);
-             if (n < 10)
-               throw std::invalid_argument ("--mesh-samples must be at least 10");
-             mesh_samples = static_cast<std::size_t> (n);
-           }},
-      };
-      const auto setter = setters.find (arg);
-      if (setter == setters.end ())
-        throw std::invalid_argument ("unknown option " + arg + " (see --help)");
-      setter->second ();
+      printUsage (argv[0], base_parameters, height_parameters);
+      return 0;
     }
     if (positional.size () != 2)
       throw std::invalid_argument ("expected IN and OUT (see --help)");
@@ -175,11 +155,8 @@ main (int argc, char** argv)
   // 1. The input: a point cloud, or a mesh sampled to one.
   pcl::PointCloud<pcl::PointXYZL>::Ptr labelled (new pcl::PointCloud<pcl::PointXYZL>);
   pcl_decoration::InputCloudInfo info;
-  if (!pcl_decoration::loadInputCloud (in, *labelled, info, mesh_samples))
-  {
-    std::cerr << "error: " << info.error << "\n";
+  if (!tools::loadInput (in, *labelled, info, "error: ", mesh_samples))
     return 1;
-  }
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud (new pcl::PointCloud<pcl::PointXYZ>);
   pcl::copyPointCloud (*labelled, *cloud);
   // The classes report failures with PCL_ERROR; the tool prints its own single line.
@@ -234,10 +211,9 @@ main (int argc, char** argv)
   pcl::copyPointCloud (*cloud, result);
   for (std::size_t i = 0; i < result.size (); ++i)
     result[i].label = refinement.getLabels ()[i];
-  if (pcl::io::savePCDFileBinary (out, result) != 0)
+  if (!tools::savePCD (out, result))
   {
     std::cerr << "error: cannot write '" << out << "'\n";
-    std::remove (out.c_str ());
     return 1;
   }
   if (!base_out.empty ())
@@ -249,11 +225,10 @@ main (int argc, char** argv)
         const Eigen::Vector3f p = base->point (c (0), c (1)).cast<float> ();
         surface.push_back (pcl::PointXYZ (p.x (), p.y (), p.z ()));
       }
-    if (pcl::io::savePCDFileBinary (base_out, surface) != 0)
+    if (!tools::savePCD (base_out, surface))
     {
       std::cerr << "error: cannot write '" << base_out << "'\n";
       std::remove (out.c_str ());
-      std::remove (base_out.c_str ());
       return 1;
     }
   }

@@ -11,10 +11,13 @@
  * with x y z label, the same points in the same order as the input (for a mesh: the sampled
  * points), label 0 for background and 1..K for the decoration parts, largest first.
  *
- * Methods (--method): "template", the paper's method (DecorationSegmentationPipeline with
- * SegmentationMethod::Template), the default for now. A later "refined" method (the base-surface
- * refinement) plugs in at parseMethod() and in DecorationSegmentationParameters::method.
+ * Methods (--method): "refined", the default (SegmentationMethod::Refined: the template method,
+ * then a robust B-spline base surface fitted with its detections masked, then the decoration
+ * relabelled by height above that surface; beyond the paper), and "template", the paper's method
+ * (SegmentationMethod::Template). Option parsing, loading and saving: tool_support.h.
  */
+
+#include "tool_support.h"
 
 #include <pcl_decoration/decoration_segmentation_pipeline.h>
 #include <pcl_decoration/evaluation.h>
@@ -23,7 +26,6 @@
 
 #include <pcl/common/io.h>
 #include <pcl/console/print.h>
-#include <pcl/io/pcd_io.h>
 
 #include <cmath>
 #include <cstdio>
@@ -38,23 +40,9 @@ namespace
 {
 using pcl_decoration::DecorationSegmentationParameters;
 
-double
-parseNumber(const std::string& option, const std::string& text)
-{
-  std::size_t used = 0;
-  double value = 0.;
-  try
-  {
-    value = std::stod(text, &used);
-  }
-  catch (const std::exception&)
-  {
-    used = 0;
-  }
-  if (text.empty() || used != text.size() || !std::isfinite(value))
-    throw std::invalid_argument(option + " needs a number, not '" + text + "'");
-  return value;
-}
+namespace tools = pcl_decoration_tools;
+using tools::parseCount;
+using tools::parseNumber;
 
 double
 parseNonNegative(const std::string& option, const std::string& text)
@@ -65,22 +53,15 @@ parseNonNegative(const std::string& option, const std::string& text)
   return value;
 }
 
-int
-parseCount(const std::string& option, const std::string& text, int min)
-{
-  const double value = parseNumber(option, text);
-  if (value != std::floor(value) || value < min || value > 2147483647.)
-    throw std::invalid_argument(option + " needs a whole number >= " + std::to_string(min) + ", not '" + text + "'");
-  return static_cast<int>(value);
-}
-
-/** \brief The segmentation methods; a later "refined" method is added here. */
+/** \brief The segmentation methods. */
 pcl_decoration::SegmentationMethod
 parseMethod(const std::string& text)
 {
+  if (text == "refined")
+    return pcl_decoration::SegmentationMethod::Refined;
   if (text == "template")
     return pcl_decoration::SegmentationMethod::Template;
-  throw std::invalid_argument("--method must be 'template', not '" + text + "'");
+  throw std::invalid_argument("--method must be 'refined' or 'template', not '" + text + "'");
 }
 
 struct Options
@@ -96,6 +77,8 @@ printHelp(const char* program)
 {
   const DecorationSegmentationParameters d;
   const auto& t = d.segmentation;
+  const auto& b = d.base_surface;
+  const auto& r = d.refinement;
   std::cout
       << "Usage: " << program << " INPUT OUTPUT [options]\n"
       << "Separate the decoration of a scanned limb from its body (paper §3, SPEC §4).\n"
@@ -103,7 +86,8 @@ printHelp(const char* program)
       << "label 0 background, 1..K decoration parts, largest first. Lengths 0 = derived from the\n"
       << "cloud (h = median point spacing, R = limb radius), so defaults work in m, cm and mm.\n"
       << "General:\n"
-      << "  --method NAME           template (the paper's method; default template)\n"
+      << "  --method NAME           refined (template, base surface, height refinement; beyond the\n"
+      << "                          paper) | template (the paper's method) (default refined)\n"
       << "  --evaluate              compare with the input's label field, print one JSON line\n"
       << "  --render PNG            picture of the result (needs X: run under xvfb-run -a)\n"
       << "  --mesh-points N         points sampled from a mesh input (default 100000)\n"
@@ -151,13 +135,33 @@ printHelp(const char* program)
       << "  --no-rings              no detection in the u-direction (rings)\n"
       << "  --no-strips             no detection in the v-direction (strips)\n"
       << "Modification and parts (pcl::StatisticalOutlierRemoval, pcl::EuclideanClusterExtraction):\n"
-      << "  --no-modification       skip the two SOR passes of §3.4\n"
+      << "  --no-modification       skip the two SOR passes of §3.4 (template method)\n"
       << "  --sor-k K               SOR neighbours (default " << d.sor_mean_k << ")\n"
       << "  --sor-stddev S          SOR standard deviation multiplier (default " << d.sor_stddev << ")\n"
-      << "  --cluster-tolerance D   clustering distance (default 0: 3 h)\n"
+      << "  --cluster-tolerance D   clustering distance (default 0: 3 h; refined 4 h)\n"
       << "  --min-cluster-size N    smallest part in points (default " << d.min_cluster_size << ")\n"
       << "  --part-height-fraction F  beyond the paper: a part keeps the points whose regions reach F\n"
       << "                          of its peak height (default " << d.part_height_fraction << "; 0: off)\n"
+      << "  (refined: the SOR passes are off and --part-height-fraction is not used, see below)\n"
+      << "Base surface (BSplineSurfaceFitting; --method refined):\n"
+      << "  --knot-spacing D        knot spacing along the axis (default 0: 0.75 R)\n"
+      << "  --angular-knots N       knot intervals around the limb (default " << b.angular_knots << ")\n"
+      << "  --smoothness L          second-difference penalty, relative (default " << b.smoothness << ")\n"
+      << "  --upper-cut K           residuals above +K sigma trimmed (default " << b.upper_cut << ")\n"
+      << "  --lower-cut K           residuals below -K sigma trimmed (default " << b.lower_cut << ")\n"
+      << "  --max-rounds N          trimmed reweighting rounds at most (default " << b.max_rounds << ")\n"
+      << "Height refinement (HeightRefinement; --method refined):\n"
+      << "  --smoothing-neighbours K  k_s, neighbours averaged for blobs (default " << r.smoothing_neighbours << ")\n"
+      << "  --label-neighbours K    k_l, neighbours averaged for the label (default " << r.label_neighbours << ")\n"
+      << "  --blob-threshold D      smoothed height of blob points (default 0: max(4 sigma / sqrt k_s, 0.012 R))\n"
+      << "  --min-blob-area A       smallest blob area (default 0: 0.01 R^2)\n"
+      << "  --min-peak D            smallest blob peak (default 0: max(3 sigma, 0.02 R))\n"
+      << "  --peak-radius D         reach of the local peak (default 0: 0.3 R)\n"
+      << "  --peak-percentile P     percentile that is a peak (default " << r.peak_percentile << ")\n"
+      << "  --peak-fraction F       decoration above F of the local peak (default " << r.peak_fraction << ")\n"
+      << "  --stray-factor F        strays: k_l-th neighbour beyond F x median (default " << r.stray_factor << ")\n"
+      << "  --refined-modification  run the SOR passes of §3.4 after the refinement too (default off:\n"
+      << "                          measured, they cost accuracy there)\n"
       << "  --help                  this text\n";
 }
 
@@ -167,34 +171,33 @@ parseOptions(int argc, char** argv, bool& help)
   Options options;
   auto& p = options.parameters;
   auto& t = p.segmentation;
-  std::vector<std::string> positional;
-  for (int a = 1; a < argc; ++a)
-  {
-    const std::string arg = argv[a];
-    const auto value = [&]() -> std::string {
-      if (a + 1 >= argc)
-        throw std::invalid_argument(arg + " needs a value");
-      return argv[++a];
-    };
-    const std::map<std::string, std::function<void()>> flags{
+  auto& b = p.base_surface;
+  auto& r = p.refinement;
+  using Value = std::function<void(const std::string&, const std::string&)>;
+  const auto real = [](float& target) -> Value {
+    return [&target](const std::string& o, const std::string& v) { target = static_cast<float>(parseNonNegative(o, v)); };
+  };
+  const auto length = [](double& target) -> Value {
+    return [&target](const std::string& o, const std::string& v) { target = parseNonNegative(o, v); };
+  };
+  const auto whole = [](int& target, int min) -> Value {
+    return [&target, min](const std::string& o, const std::string& v) { target = parseCount(o, v, min); };
+  };
+  tools::OptionTable table;
+  table.switches = {
         {"--evaluate", [&] { options.evaluate = true; }},
         {"--extend-to-minimum", [&] { t.extend_to_minimum = true; }},
         {"--no-rings", [&] { t.use_rings = false; }},
         {"--no-strips", [&] { t.use_strips = false; }},
         {"--no-modification", [&] { p.modification = false; }},
-        {"--axis-no-angular-weighting", [&] { p.axis.angular_weighting = false; }}};
-    const auto real = [&](float& target) {
-      return [&target, &arg](const std::string& v) { target = static_cast<float>(parseNonNegative(arg, v)); };
-    };
-    const auto whole = [&](int& target, int min) {
-      return [&target, &arg, min](const std::string& v) { target = parseCount(arg, v, min); };
-    };
-    const std::map<std::string, std::function<void(const std::string&)>> valued{
-        {"--method", [&](const std::string& v) { p.method = parseMethod(v); }},
-        {"--render", [&](const std::string& v) { options.render = v; }},
-        {"--mesh-points", [&](const std::string& v) { options.mesh_points = parseCount(arg, v, 1); }},
+        {"--axis-no-angular-weighting", [&] { p.axis.angular_weighting = false; }},
+        {"--refined-modification", [&] { p.refined_modification = true; }}};
+  table.values = {
+        {"--method", [&](const std::string&, const std::string& v) { p.method = parseMethod(v); }},
+        {"--render", [&](const std::string&, const std::string& v) { options.render = v; }},
+        {"--mesh-points", [&](const std::string& arg, const std::string& v) { options.mesh_points = parseCount(arg, v, 1); }},
         {"--axis-method",
-         [&](const std::string& v) {
+         [&](const std::string& arg, const std::string& v) {
            if (v == "centred")
              p.axis.method = pcl_decoration::MedialAxisMethod::Centred;
            else if (v == "l1")
@@ -204,7 +207,7 @@ parseOptions(int argc, char** argv, bool& help)
            else
              throw std::invalid_argument("--axis-method must be centred, l1 or pca, not '" + v + "'");
          }},
-        {"--axis-step", [&](const std::string& v) { p.axis.step = static_cast<float>(parseNonNegative(arg, v)); }},
+        {"--axis-step", [&](const std::string& arg, const std::string& v) { p.axis.step = static_cast<float>(parseNonNegative(arg, v)); }},
         {"--axis-frame-neighbours", whole(p.axis.frame_neighbours, 1)},
         {"--axis-working-points", whole(p.axis.working_point_count, 10)},
         {"--axis-min-elongation", real(p.axis.min_elongation)},
@@ -224,17 +227,17 @@ parseOptions(int argc, char** argv, bool& help)
         {"--axis-trim", real(p.axis.trim_threshold)},
         {"--axis-fork-margin", real(p.axis.fork_margin)},
         {"--part-height-fraction",
-         [&](const std::string& v) {
+         [&](const std::string& arg, const std::string& v) {
            p.part_height_fraction = parseNonNegative(arg, v);
            if (!(p.part_height_fraction < 1.))
              throw std::invalid_argument("--part-height-fraction must be below 1");
          }},
-        {"--sectors", [&](const std::string& v) { p.sector_count = parseCount(arg, v, 0); }},
-        {"--spacing", [&](const std::string& v) { p.point_spacing = parseNonNegative(arg, v); }},
-        {"--graph-radius", [&](const std::string& v) { p.graph_radius = parseNonNegative(arg, v); }},
-        {"--threshold", [&](const std::string& v) { t.threshold = parseNumber(arg, v); }},
+        {"--sectors", [&](const std::string& arg, const std::string& v) { p.sector_count = parseCount(arg, v, 0); }},
+        {"--spacing", [&](const std::string& arg, const std::string& v) { p.point_spacing = parseNonNegative(arg, v); }},
+        {"--graph-radius", [&](const std::string& arg, const std::string& v) { p.graph_radius = parseNonNegative(arg, v); }},
+        {"--threshold", [&](const std::string& arg, const std::string& v) { t.threshold = parseNumber(arg, v); }},
         {"--rule",
-         [&](const std::string& v) {
+         [&](const std::string& arg, const std::string& v) {
            if (v == "foot-top")
              t.rule = pcl_decoration::CandidateRule::FootAndTop;
            else if (v == "literal")
@@ -242,39 +245,44 @@ parseOptions(int argc, char** argv, bool& help)
            else
              throw std::invalid_argument("--rule must be foot-top or literal, not '" + v + "'");
          }},
-        {"--level", [&](const std::string& v) { t.level = parseNonNegative(arg, v); }},
-        {"--level-sigmas", [&](const std::string& v) { t.level_sigmas = parseNonNegative(arg, v); }},
-        {"--min-level", [&](const std::string& v) { t.min_level = parseNonNegative(arg, v); }},
-        {"--min-step", [&](const std::string& v) { t.min_step = parseNonNegative(arg, v); }},
-        {"--ramp-half-width", [&](const std::string& v) { t.ramp_half_width = parseNonNegative(arg, v); }},
-        {"--window-half-width", [&](const std::string& v) { t.window_half_width = parseNonNegative(arg, v); }},
-        {"--step-height", [&](const std::string& v) { t.step_height = parseNonNegative(arg, v); }},
-        {"--half-samples", [&](const std::string& v) { t.half_samples = parseCount(arg, v, 1); }},
-        {"--edge-width", [&](const std::string& v) { t.edge_width = parseNonNegative(arg, v); }},
-        {"--max-region-length", [&](const std::string& v) { t.max_region_length = parseNonNegative(arg, v); }},
-        {"--sor-k", [&](const std::string& v) { p.sor_mean_k = parseCount(arg, v, 1); }},
+        {"--level", [&](const std::string& arg, const std::string& v) { t.level = parseNonNegative(arg, v); }},
+        {"--level-sigmas", [&](const std::string& arg, const std::string& v) { t.level_sigmas = parseNonNegative(arg, v); }},
+        {"--min-level", [&](const std::string& arg, const std::string& v) { t.min_level = parseNonNegative(arg, v); }},
+        {"--min-step", [&](const std::string& arg, const std::string& v) { t.min_step = parseNonNegative(arg, v); }},
+        {"--ramp-half-width", [&](const std::string& arg, const std::string& v) { t.ramp_half_width = parseNonNegative(arg, v); }},
+        {"--window-half-width", [&](const std::string& arg, const std::string& v) { t.window_half_width = parseNonNegative(arg, v); }},
+        {"--step-height", [&](const std::string& arg, const std::string& v) { t.step_height = parseNonNegative(arg, v); }},
+        {"--half-samples", [&](const std::string& arg, const std::string& v) { t.half_samples = parseCount(arg, v, 1); }},
+        {"--edge-width", [&](const std::string& arg, const std::string& v) { t.edge_width = parseNonNegative(arg, v); }},
+        {"--max-region-length", [&](const std::string& arg, const std::string& v) { t.max_region_length = parseNonNegative(arg, v); }},
+        {"--sor-k", [&](const std::string& arg, const std::string& v) { p.sor_mean_k = parseCount(arg, v, 1); }},
         {"--sor-stddev",
-         [&](const std::string& v) {
+         [&](const std::string& arg, const std::string& v) {
            p.sor_stddev = parseNumber(arg, v);
            if (!(p.sor_stddev > 0.))
              throw std::invalid_argument("--sor-stddev must be positive");
          }},
-        {"--cluster-tolerance", [&](const std::string& v) { p.cluster_tolerance = parseNonNegative(arg, v); }},
-        {"--min-cluster-size", [&](const std::string& v) { p.min_cluster_size = parseCount(arg, v, 1); }}};
-    if (arg == "--help" || arg == "-h")
-    {
-      help = true;
-      return options;
-    }
-    if (const auto flag = flags.find(arg); flag != flags.end())
-      flag->second();
-    else if (const auto option = valued.find(arg); option != valued.end())
-      option->second(value());
-    else if (!arg.empty() && arg[0] == '-')
-      throw std::invalid_argument("unknown option " + arg + " (see --help)");
-    else
-      positional.push_back(arg);
-  }
+        {"--cluster-tolerance", [&](const std::string& arg, const std::string& v) { p.cluster_tolerance = parseNonNegative(arg, v); }},
+        {"--min-cluster-size", [&](const std::string& arg, const std::string& v) { p.min_cluster_size = parseCount(arg, v, 1); }},
+        {"--knot-spacing", length(b.knot_spacing)},
+        {"--angular-knots", whole(b.angular_knots, 3)},
+        {"--smoothness", length(b.smoothness)},
+        {"--upper-cut", length(b.upper_cut)},
+        {"--lower-cut", length(b.lower_cut)},
+        {"--max-rounds", whole(b.max_rounds, 1)},
+        {"--smoothing-neighbours", whole(r.smoothing_neighbours, 1)},
+        {"--label-neighbours", whole(r.label_neighbours, 1)},
+        {"--blob-threshold", length(r.blob_threshold)},
+        {"--min-blob-area", length(r.min_blob_area)},
+        {"--min-peak", length(r.min_peak)},
+        {"--peak-radius", length(r.peak_radius)},
+        {"--peak-percentile", length(r.peak_percentile)},
+        {"--peak-fraction", length(r.peak_fraction)},
+        {"--stray-factor", length(r.stray_factor)}};
+  std::vector<std::string> positional;
+  help = tools::walkOptions(argc, argv, table, positional);
+  if (help)
+    return options;
   if (positional.size() != 2)
     throw std::invalid_argument("expected INPUT and OUTPUT (see --help)");
   options.in = positional[0];
@@ -307,11 +315,8 @@ main(int argc, char** argv)
 
   pcl::PointCloud<pcl::PointXYZL> input;
   pcl_decoration::InputCloudInfo info;
-  if (!pcl_decoration::loadInputCloud(options.in, input, info, options.mesh_points))
-  {
-    std::cerr << "error: " << info.error << "\n";
+  if (!tools::loadInput(options.in, input, info, "error: ", options.mesh_points))
     return 1;
-  }
   if (options.evaluate && !info.has_label)
   {
     std::cerr << "error: --evaluate needs a label field in '" << options.in << "'\n";
@@ -343,9 +348,8 @@ main(int argc, char** argv)
     std::cerr << "error: cannot render '" << options.render << "' (no X display? run under xvfb-run -a)\n";
     return 1;
   }
-  if (pcl::io::savePCDFileBinary(options.out, output) != 0)
+  if (!tools::savePCD(options.out, output))
   {
-    std::remove(options.out.c_str());
     std::cerr << "error: cannot write '" << options.out << "'\n";
     return 1;
   }
@@ -359,9 +363,10 @@ main(int argc, char** argv)
               cloud->size(), info.from_mesh ? " (sampled from the mesh)" : "", decoration, parts.size(),
               pipeline.getPointSpacing(), tds.radius, tds.ring_level, tds.strip_level, pipeline.getAxis().size());
   const auto& t = pipeline.getTimings();
-  std::printf("time: axis %.3f s, classification %.3f s, graph %.3f s, template %.3f s, SOR %.3f s, clusters %.3f s, "
-              "total %.3f s\n",
-              t.axis, t.classification, t.graph, t.segmentation, t.modification, t.clustering, t.total);
+  std::printf("time: axis %.3f s, classification %.3f s, graph %.3f s, template %.3f s, base surface %.3f s, "
+              "refinement %.3f s, SOR %.3f s, clusters %.3f s, total %.3f s\n",
+              t.axis, t.classification, t.graph, t.segmentation, t.base_surface, t.refinement, t.modification,
+              t.clustering, t.total);
   if (options.evaluate)
   {
     std::vector<std::uint32_t> truth(input.size());

@@ -97,12 +97,13 @@ preset(const std::string& name, std::uint32_t seed)
   return p;
 }
 
-/** \brief The pipeline with default parameters on a limb: its score and its parts. */
+/** \brief The pipeline with default parameters but \a method on a limb: its score and its parts. */
 SegmentationScore
-segmentLimb(const Limb& limb, std::vector<pcl::PointIndices>& parts)
+segmentLimb(const Limb& limb, std::vector<pcl::PointIndices>& parts, SegmentationMethod method)
 {
   DecorationSegmentationPipeline<pcl::PointXYZ> pipeline;
   pipeline.setInputCloud(limb.cloud);
+  pipeline.setMethod(method);
   pipeline.segment(parts);
   EXPECT_TRUE(pipeline.getErrorMessage().empty()) << pipeline.getErrorMessage();
   return evaluateLabels(limb.truth, partLabels(parts, limb.cloud->size()));
@@ -334,7 +335,10 @@ TEST(TemplateSegmentation, BadInputGivesEmptyOutput)
 
 // --- The pipeline: parts, invariants, accuracy -------------------------------------------------
 
-TEST(Pipeline, EveryPointOneLabelPartsLargestFirstAndDeterministic)
+/** \brief Every point at most one label, only finite points in parts, parts largest first,
+ *  timings adding up, the same parts with one thread: for \a method on an arm with NaN points. */
+void
+expectPartsInvariantsAndDeterminism(SegmentationMethod method)
 {
   Limb limb(preset("arm", 31));
   // A few NaN points: they must stay background and never reach the clustering.
@@ -343,6 +347,7 @@ TEST(Pipeline, EveryPointOneLabelPartsLargestFirstAndDeterministic)
   std::vector<pcl::PointIndices> parts, again;
   DecorationSegmentationPipeline<pcl::PointXYZ> pipeline;
   pipeline.setInputCloud(limb.cloud);
+  pipeline.setMethod(method);
   pipeline.segment(parts);
   ASSERT_FALSE(parts.empty());
   std::vector<int> count(limb.cloud->size(), 0);
@@ -360,7 +365,9 @@ TEST(Pipeline, EveryPointOneLabelPartsLargestFirstAndDeterministic)
   const auto labels = partLabels(parts, limb.cloud->size());
   EXPECT_EQ(labels.size(), limb.cloud->size());
   const auto& t = pipeline.getTimings();
-  EXPECT_GE(t.total, t.axis + t.classification + t.graph + t.segmentation + t.modification + t.clustering - 1e-3);
+  EXPECT_GE(t.total, t.axis + t.classification + t.graph + t.segmentation + t.base_surface + t.refinement +
+                         t.modification + t.clustering - 1e-3);
+  EXPECT_EQ(method == SegmentationMethod::Refined, t.base_surface > 0. && t.refinement > 0.);
 #ifdef _OPENMP
   const int threads = omp_get_max_threads();
   omp_set_num_threads(1);
@@ -374,13 +381,18 @@ TEST(Pipeline, EveryPointOneLabelPartsLargestFirstAndDeterministic)
     EXPECT_EQ(parts[k].indices, again[k].indices);
 }
 
+TEST(Pipeline, EveryPointOneLabelPartsLargestFirstAndDeterministic)
+{
+  expectPartsInvariantsAndDeterminism(SegmentationMethod::Template);
+}
+
 TEST(Pipeline, ArmPresetMeetsTarget)
 {
   for (const std::uint32_t seed : {41u, 42u})
   {
     const Limb limb(preset("arm", seed));
     std::vector<pcl::PointIndices> parts;
-    const auto score = segmentLimb(limb, parts);
+    const auto score = segmentLimb(limb, parts, SegmentationMethod::Template);
     const double floor = limb.limb.labellingFloor(limb.labelled);
     EXPECT_LE(score.ER, 0.15) << "seed " << seed << ", floor " << floor;
     EXPECT_GE(score.ER, floor - 0.02);  // nothing beats the floor but chance
@@ -394,7 +406,7 @@ TEST(Pipeline, OtherDecoratedPresetsMeetTarget)
   {
     const Limb limb(preset(name, 43));
     std::vector<pcl::PointIndices> parts;
-    const auto score = segmentLimb(limb, parts);
+    const auto score = segmentLimb(limb, parts, SegmentationMethod::Template);
     EXPECT_LE(score.ER, 0.35) << name << ", floor " << limb.limb.labellingFloor(limb.labelled);
   }
 }
@@ -407,7 +419,7 @@ TEST(Pipeline, BeadsPresetAtMeasuredLevel)
 {
   const Limb limb(preset("beads", 43));
   std::vector<pcl::PointIndices> parts;
-  const auto score = segmentLimb(limb, parts);
+  const auto score = segmentLimb(limb, parts, SegmentationMethod::Template);
   EXPECT_LE(score.ER, 0.5) << "floor " << limb.limb.labellingFloor(limb.labelled);
   EXPECT_EQ(parts.empty(), false);
 }
@@ -418,7 +430,7 @@ TEST(Pipeline, PlainTubeIsAlmostNeverFlagged)
   {
     const Limb limb(preset("plain", seed));
     std::vector<pcl::PointIndices> parts;
-    segmentLimb(limb, parts);
+    segmentLimb(limb, parts, SegmentationMethod::Template);
     std::size_t flagged = 0;
     for (const auto& part : parts)
       flagged += part.indices.size();
@@ -447,7 +459,7 @@ TEST(Pipeline, VariationsNotTunedOn)
     variations[k].change(p);
     const Limb limb(p);
     std::vector<pcl::PointIndices> parts;
-    const auto score = segmentLimb(limb, parts);
+    const auto score = segmentLimb(limb, parts, SegmentationMethod::Template);
     EXPECT_LE(score.ER, variations[k].max_er) << "variation " << k << " of " << variations[k].preset;
   }
   // The plain tube in metres, bent further: still (almost) nothing flagged.
@@ -456,7 +468,7 @@ TEST(Pipeline, VariationsNotTunedOn)
   p.bend = 0.9;
   const Limb limb(p);
   std::vector<pcl::PointIndices> parts;
-  segmentLimb(limb, parts);
+  segmentLimb(limb, parts, SegmentationMethod::Template);
   std::size_t flagged = 0;
   for (const auto& part : parts)
     flagged += part.indices.size();
@@ -494,4 +506,104 @@ TEST(Pipeline, BadInputGivesNoPartsAndAMessage)
   pipeline.segment(parts);
   EXPECT_TRUE(parts.empty());
   EXPECT_FALSE(pipeline.getErrorMessage().empty());
+}
+
+// --- The refined default: template, base surface, height refinement ----------------------------
+
+TEST(PipelineRefined, IsTheDefaultAndKeepsTheInvariants)
+{
+  EXPECT_EQ(DecorationSegmentationPipeline<pcl::PointXYZ>().getMethod(), SegmentationMethod::Refined);
+  EXPECT_EQ(DecorationSegmentationParameters().method, SegmentationMethod::Refined);
+  expectPartsInvariantsAndDeterminism(SegmentationMethod::Refined);
+}
+
+/** \brief Number of parts that overlap a true part by more than half of it. */
+std::size_t
+partsFound(const Limb& limb, const std::vector<pcl::PointIndices>& parts)
+{
+  const auto labels = partLabels(parts, limb.cloud->size());
+  std::uint32_t true_parts = 0;
+  for (const auto t : limb.truth)
+    true_parts = std::max(true_parts, t);
+  std::size_t found = 0;
+  for (std::uint32_t k = 1; k <= true_parts; ++k)
+  {
+    std::size_t size = 0, hit = 0;
+    for (std::size_t i = 0; i < labels.size(); ++i)
+      if (limb.truth[i] == k)
+      {
+        ++size;
+        hit += labels[i] > 0 ? 1 : 0;
+      }
+    found += 2 * hit > size ? 1 : 0;
+  }
+  return found;
+}
+
+TEST(PipelineRefined, DecoratedPresetsWithinTheLabellingFloor)
+{
+  for (const std::string name : {"arm", "thin_bands", "beads", "elliptic"})
+  {
+    const Limb limb(preset(name, 43));
+    std::vector<pcl::PointIndices> parts;
+    const auto score = segmentLimb(limb, parts, SegmentationMethod::Refined);
+    const double floor = limb.limb.labellingFloor(limb.labelled);
+    EXPECT_LE(score.ER, floor + 0.03) << name << ", floor " << floor;
+    EXPECT_GE(score.ER, floor - 0.02) << name;  // nothing beats the floor but chance
+    if (name == "arm")
+      EXPECT_LE(score.ER, 0.05) << "floor " << floor;
+    // Every true part is mostly covered (beads: a row is one part in the truth only where its
+    // beads touch, so at least as many covered parts as the truth's parts minus none).
+    std::uint32_t true_parts = 0;
+    for (const auto t : limb.truth)
+      true_parts = std::max(true_parts, t);
+    EXPECT_EQ(partsFound(limb, parts), true_parts) << name;
+  }
+}
+
+TEST(PipelineRefined, PlainTubeAlmostNeverFlagged)
+{
+  for (const std::uint32_t seed : {44u, 45u})
+  {
+    const Limb limb(preset("plain", seed));
+    std::vector<pcl::PointIndices> parts;
+    segmentLimb(limb, parts, SegmentationMethod::Refined);
+    std::size_t flagged = 0;
+    for (const auto& part : parts)
+      flagged += part.indices.size();
+    EXPECT_LE(flagged, 0.001 * limb.cloud->size()) << "seed " << seed;
+  }
+}
+
+TEST(PipelineRefined, VariationsNotTunedOn)
+{
+  const std::vector<std::pair<std::string, std::function<void(SyntheticLimbParameters&)>>> variations{
+      {"arm", [](SyntheticLimbParameters& p) { p.units = "mm"; }},
+      {"arm", [](SyntheticLimbParameters& p) { p.units = "m"; p.radius = 2.5; p.bend = 0.9; }},
+      {"arm", [](SyntheticLimbParameters& p) { p.overlap_fraction = 0.3; p.density_variation = 0.5; }},
+      {"thin_bands", [](SyntheticLimbParameters& p) { p.units = "mm"; p.radius = 6.; p.point_count = 45000; }},
+      {"beads", [](SyntheticLimbParameters& p) { p.ellipse_ratio = 0.8; }},
+      {"elliptic", [](SyntheticLimbParameters& p) { p.noise = 0.005; p.point_count = 45000; }}};
+  for (std::size_t k = 0; k < variations.size(); ++k)
+  {
+    auto p = preset(variations[k].first, 70 + static_cast<std::uint32_t>(k));
+    variations[k].second(p);
+    const Limb limb(p);
+    std::vector<pcl::PointIndices> parts;
+    const auto score = segmentLimb(limb, parts, SegmentationMethod::Refined);
+    const double floor = limb.limb.labellingFloor(limb.labelled);
+    EXPECT_LE(score.ER, floor + 0.03) << "variation " << k << " of " << variations[k].first << ", floor " << floor;
+  }
+  // The plain tube in metres, elliptic, with strays: (almost) nothing flagged.
+  auto p = preset("plain", 80);
+  p.units = "m";
+  p.ellipse_ratio = 0.8;
+  p.stray_fraction = 0.002;
+  const Limb limb(p);
+  std::vector<pcl::PointIndices> parts;
+  segmentLimb(limb, parts, SegmentationMethod::Refined);
+  std::size_t flagged = 0;
+  for (const auto& part : parts)
+    flagged += part.indices.size();
+  EXPECT_LE(flagged, 0.001 * limb.cloud->size());
 }

@@ -7,6 +7,9 @@
  *        (pcl::EuclideanClusterExtraction), with a timing per stage.
  */
 
+#include <pcl_decoration/bspline_surface.h>
+#include <pcl_decoration/bspline_surface_fitting.h>
+#include <pcl_decoration/height_refinement.h>
 #include <pcl_decoration/medial_axis_estimation.h>
 #include <pcl_decoration/point_types.h>
 #include <pcl_decoration/template_decoration_segmentation.h>
@@ -24,16 +27,17 @@ namespace pcl_decoration
 /** \brief The decoration method of the pipeline. */
 enum class SegmentationMethod
 {
-  Template  ///< the paper's template method (§3.3-3.4), TemplateDecorationSegmentation
-  // Refined: the robust base-surface refinement (SPEC §1, next issue) plugs in here: a stage
-  // after the template segmentation that relabels by height above a fitted base surface.
+  Template, ///< the paper's template method (§3.3-3.4), TemplateDecorationSegmentation
+  /** beyond the paper (SPEC §1, §6), the default: the template method, then a robust base surface
+   *  (BSplineSurfaceFitting, the template detections masked), then HeightRefinement seeded by them */
+  Refined
 };
 
 /** \brief All parameters of DecorationSegmentationPipeline beyond those of its stages. Zero
  *  lengths mean: derive from the cloud (h the median point spacing). */
 struct DecorationSegmentationParameters
 {
-  SegmentationMethod method = SegmentationMethod::Template;
+  SegmentationMethod method = SegmentationMethod::Refined;
   MedialAxisParameters axis;                 ///< MedialAxisEstimation (when no axis is given)
   int sector_count = 0;                      ///< RectangularSurfaceClassification m; 0: strips ~4 h wide
   double point_spacing = 0.;                 ///< h; 0: estimated
@@ -42,13 +46,23 @@ struct DecorationSegmentationParameters
   bool modification = true;                  ///< the SOR modification of §3.4
   int sor_mean_k = 16;                       ///< neighbours of both SOR filters
   double sor_stddev = 3.;                    ///< standard deviation multiplier of both SOR filters
-  double cluster_tolerance = 0.;             ///< Euclidean clustering distance; 0: 3 h
+  /** \brief Euclidean clustering distance; 0: 3 h (Template), 4 h (Refined: the refinement labels
+   *  a blob's whole flank, also on a sparsely scanned side where 3 h splits it; measured on
+   *  elliptic at 45k points: 6 parts, ER 0.083 at 3 h; 3 parts, ER 0.047 at 4 h; no preset worse). */
+  double cluster_tolerance = 0.;
   int min_cluster_size = 20;                 ///< smallest decoration part (points)
   /** \brief Beyond the paper: in each part, drop the points whose regions stand lower than this
    *  fraction of the part's peak height (90th percentile of its region heights). A ring or strip
    *  that cuts a bead's flank sees a low bump and would label its upper half; the ground truth is
    *  the half height of the bead itself. 0 disables. */
   double part_height_fraction = 0.3;
+  BSplineSurfaceParameters base_surface;     ///< BSplineSurfaceFitting (Refined only)
+  HeightRefinementParameters refinement;     ///< HeightRefinement (Refined only)
+  /** \brief The SOR modification of §3.4 after the refinement (Refined only). Off by default:
+   *  measured (benchmarks/segmentation.cpp, 21 cases) it never helps after the refinement and
+   *  hurts where decoration is thin or small: ER thin_bands 0.064 -> 0.074, beads 0.106 -> 0.127,
+   *  beads bent 0.117 -> 0.140 (SOR on the background drops the decoration's rim points). */
+  bool refined_modification = false;
 };
 
 /** \brief Wall-clock seconds of each stage of the last segment(). */
@@ -58,6 +72,8 @@ struct DecorationSegmentationTimings
   double classification = 0.;  ///< RectangularSurfaceClassification
   double graph = 0.;           ///< DifferentiationGraphFeature
   double segmentation = 0.;    ///< TemplateDecorationSegmentation
+  double base_surface = 0.;    ///< BSplineSurfaceFitting (Refined; 0 otherwise)
+  double refinement = 0.;      ///< HeightRefinement (Refined; 0 otherwise)
   double modification = 0.;    ///< the two StatisticalOutlierRemoval passes
   double clustering = 0.;      ///< EuclideanClusterExtraction
   double total = 0.;
@@ -77,6 +93,15 @@ partLabels(const std::vector<pcl::PointIndices>& parts, std::size_t point_count)
  *  pcl::StatisticalOutlierRemoval on (outliers + decoration) the modified decoration ->
  *  pcl::EuclideanClusterExtraction on it (finite indices only) gives the parts; beyond the paper,
  *  each part keeps the points whose regions reach half its peak height (part_height_fraction).
+ *
+ *  SegmentationMethod::Refined (the default; beyond the paper, SPEC §1, §6) inserts two stages
+ *  after the template segmentation: BSplineSurfaceFitting fits the limb's robust base surface with
+ *  the template detections masked, and HeightRefinement, seeded by them, labels every point by
+ *  its height above that surface (half of the blob's local peak). Its decoration then goes straight
+ *  to pcl::EuclideanClusterExtraction (finite indices only): the SOR passes of §3.4 are off after
+ *  the refinement by default (refined_modification, measured) and part_height_fraction is not
+ *  applied (the refinement's own half-peak rule replaces it). SegmentationMethod::Template is the
+ *  paper's method as before.
  *
  *  Every stage's parameters are in DecorationSegmentationParameters; the stage objects are
  *  inspectable after segment() (candidates, graphs, axis). Bad input (no or empty cloud, no usable
@@ -103,7 +128,7 @@ public:
   /** \brief All parameters at once. */
   void setParameters(const DecorationSegmentationParameters& parameters) { parameters_ = parameters; }
   const DecorationSegmentationParameters& getParameters() const { return parameters_; }
-  /** \brief The method (default SegmentationMethod::Template). */
+  /** \brief The method (default SegmentationMethod::Refined). */
   void setMethod(SegmentationMethod method) { parameters_.method = method; }
   SegmentationMethod getMethod() const { return parameters_.method; }
   /** \brief An axis from elsewhere (skips MedialAxisEstimation); nullptr: estimate it (default). */
@@ -117,7 +142,7 @@ public:
   /** \brief Standard deviation multiplier of the SOR filters (default 3). */
   void setSORStddevMul(double multiplier) { parameters_.sor_stddev = multiplier; }
   double getSORStddevMul() const { return parameters_.sor_stddev; }
-  /** \brief Euclidean clustering distance (default 0: 3 h). */
+  /** \brief Euclidean clustering distance (default 0: 3 h, Refined 4 h). */
   void setClusterTolerance(double tolerance) { parameters_.cluster_tolerance = tolerance; }
   double getClusterTolerance() const { return parameters_.cluster_tolerance; }
   /** \brief Smallest decoration part in points (default 20). */
@@ -128,6 +153,16 @@ public:
   void setPartHeightFraction(double fraction) { parameters_.part_height_fraction = fraction; }
   double getPartHeightFraction() const { return parameters_.part_height_fraction; }
 
+  /** \brief Parameters of the base surface fit (Refined; defaults of BSplineSurfaceParameters). */
+  void setBaseSurfaceParameters(const BSplineSurfaceParameters& parameters) { parameters_.base_surface = parameters; }
+  const BSplineSurfaceParameters& getBaseSurfaceParameters() const { return parameters_.base_surface; }
+  /** \brief Parameters of the height refinement (Refined; defaults of HeightRefinementParameters). */
+  void setRefinementParameters(const HeightRefinementParameters& parameters) { parameters_.refinement = parameters; }
+  const HeightRefinementParameters& getRefinementParameters() const { return parameters_.refinement; }
+  /** \brief The SOR modification after the refinement (default false, see DecorationSegmentationParameters). */
+  void setRefinedModification(bool modification) { parameters_.refined_modification = modification; }
+  bool getRefinedModification() const { return parameters_.refined_modification; }
+
   /** \brief Run every stage; \a parts: the decoration parts, largest first, each sorted by index. */
   void segment(std::vector<pcl::PointIndices>& parts);
 
@@ -136,6 +171,10 @@ public:
   const TemplateDecorationSegmentation<PointT>& getTemplateSegmentation() const { return segmentation_; }
   /** \brief Decoration found by the template method, before the modification (ascending). */
   const pcl::Indices& getTemplateDecoration() const { return template_decoration_; }
+  /** \brief Decoration labelled by the height refinement (Refined; ascending; empty otherwise). */
+  const pcl::Indices& getRefinedDecoration() const { return refined_decoration_; }
+  /** \brief The base surface of the last Refined segment() (nullptr otherwise). */
+  BSplineSurface::ConstPtr getBaseSurface() const { return base_; }
   /** \brief Decoration after the modification, before clustering (ascending). */
   const pcl::Indices& getModifiedDecoration() const { return modified_decoration_; }
   /** \brief Median point spacing h used. */
@@ -153,8 +192,11 @@ protected:
   using pcl::PCLBase<PointT>::deinitCompute;
 
 private:
-  /** \brief The modification of §3.4 on the template decoration (both SOR passes). */
-  void modify(const pcl::Indices& finite);
+  /** \brief The modification of §3.4 on \a decoration (both SOR passes), into modified_decoration_. */
+  void modify(const pcl::Indices& finite, const pcl::Indices& decoration);
+  /** \brief The base surface and the height refinement seeded by the template decoration, into
+   *  refined_decoration_; false (error set) on failure. */
+  bool refine(const pcl::IndicesPtr& finite, const pcl::PointCloud<RectangularSurfacePoint>::ConstPtr& surface);
   /** \brief Euclidean clusters of the modified decoration, largest first. */
   void cluster(std::vector<pcl::PointIndices>& parts) const;
   bool fail(const std::string& message);
@@ -163,7 +205,8 @@ private:
   AxisCloud::ConstPtr given_axis_;
   AxisCloud axis_;
   TemplateDecorationSegmentation<PointT> segmentation_;
-  pcl::Indices template_decoration_, modified_decoration_;
+  pcl::Indices template_decoration_, refined_decoration_, modified_decoration_;
+  BSplineSurface::ConstPtr base_;
   double spacing_ = 0.;
   DecorationSegmentationTimings timings_;
   std::string error_;

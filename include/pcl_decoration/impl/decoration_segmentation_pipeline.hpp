@@ -34,7 +34,9 @@ DecorationSegmentationPipeline<PointT>::segment(std::vector<pcl::PointIndices>& 
   parts.clear();
   axis_.clear();
   template_decoration_.clear();
+  refined_decoration_.clear();
   modified_decoration_.clear();
+  base_.reset();
   timings_ = DecorationSegmentationTimings();
   error_.clear();
   spacing_ = 0.;
@@ -96,9 +98,9 @@ DecorationSegmentationPipeline<PointT>::segment(std::vector<pcl::PointIndices>& 
   rsc.setAxis(typename AxisCloud::ConstPtr(new AxisCloud(axis_)));
   rsc.setSectorCount(p.sector_count);
   rsc.setPointSpacing(p.point_spacing);
-  pcl::PointCloud<RectangularSurfacePoint> surface;
-  rsc.compute(surface);
-  if (surface.size() != finite.size() || !rsc.getProfiles())
+  const pcl::PointCloud<RectangularSurfacePoint>::Ptr surface(new pcl::PointCloud<RectangularSurfacePoint>);
+  rsc.compute(*surface);
+  if (surface->size() != finite.size() || !rsc.getProfiles())
   {
     fail("The points cannot be classified around the axis.");
     deinitCompute();
@@ -142,12 +144,21 @@ DecorationSegmentationPipeline<PointT>::segment(std::vector<pcl::PointIndices>& 
   std::sort(template_decoration_.begin(), template_decoration_.end());
   timings_.segmentation = watch.getTimeSeconds();
 
-  // 5. The modification of §3.4, then the parts.
+  // 5. Refined: the base surface and the height refinement (timed inside).
+  if (p.method == SegmentationMethod::Refined && !refine(finite_ptr, surface))
+  {
+    deinitCompute();
+    return;
+  }
+
+  // 6. The modification of §3.4, then the parts.
   watch.reset();
-  if (p.modification)
-    modify(finite);
+  const bool refined = p.method == SegmentationMethod::Refined;
+  const pcl::Indices& decoration = refined ? refined_decoration_ : template_decoration_;
+  if (refined ? p.refined_modification : p.modification)
+    modify(finite, decoration);
   else
-    modified_decoration_ = template_decoration_;
+    modified_decoration_ = decoration;
   timings_.modification = watch.getTimeSeconds();
   watch.reset();
   cluster(parts);
@@ -190,18 +201,55 @@ statisticalOutliers(const pcl::PointCloud<PointT>& cloud, const pcl::Indices& su
 }  // namespace detail
 
 template <typename PointT>
+bool
+DecorationSegmentationPipeline<PointT>::refine(const pcl::IndicesPtr& finite,
+                                               const pcl::PointCloud<RectangularSurfacePoint>::ConstPtr& surface)
+{
+  pcl::StopWatch watch;
+  const pcl::IndicesConstPtr seeds(new pcl::Indices(template_decoration_));
+  BSplineSurfaceFitting<PointT> fitting;
+  fitting.setInputCloud(input_);
+  fitting.setIndices(finite);
+  fitting.setAxis(typename BSplineSurfaceFitting<PointT>::AxisCloudConstPtr(new AxisCloud(axis_)));
+  fitting.setSurfaceClassification(surface);
+  fitting.setDecorationMask(seeds);
+  fitting.setParameters(parameters_.base_surface);
+  const BSplineSurface::Ptr base(new BSplineSurface);
+  fitting.compute(*base);
+  if (!fitting.getErrorMessage().empty())
+    return fail("No base surface: " + fitting.getErrorMessage());
+  base_ = base;
+  timings_.base_surface = watch.getTimeSeconds();
+
+  watch.reset();
+  HeightRefinement<PointT> refinement;
+  refinement.setInputCloud(input_);
+  refinement.setIndices(finite);
+  refinement.setBaseSurface(base_);
+  refinement.setCoordinates(fitting.getCoordinates());
+  refinement.setSeeds(seeds);
+  refinement.setParameters(parameters_.refinement);
+  refinement.segment(refined_decoration_);
+  if (!refinement.getErrorMessage().empty())
+    return fail("No height refinement: " + refinement.getErrorMessage());
+  std::sort(refined_decoration_.begin(), refined_decoration_.end());
+  timings_.refinement = watch.getTimeSeconds();
+  return true;
+}
+
+template <typename PointT>
 void
-DecorationSegmentationPipeline<PointT>::modify(const pcl::Indices& finite)
+DecorationSegmentationPipeline<PointT>::modify(const pcl::Indices& finite, const pcl::Indices& decoration)
 {
   // The background: the finite points that are not decoration (both lists ascending).
   pcl::Indices background;
-  std::set_difference(finite.begin(), finite.end(), template_decoration_.begin(), template_decoration_.end(),
+  std::set_difference(finite.begin(), finite.end(), decoration.begin(), decoration.end(),
                       std::back_inserter(background));
   pcl::Indices kept, outliers;
   detail::statisticalOutliers(*input_, background, parameters_.sor_mean_k, parameters_.sor_stddev, kept, outliers);
   // SOR on the union of the outliers and the decoration: the modified decoration.
   pcl::Indices candidates, removed;
-  std::set_union(outliers.begin(), outliers.end(), template_decoration_.begin(), template_decoration_.end(),
+  std::set_union(outliers.begin(), outliers.end(), decoration.begin(), decoration.end(),
                  std::back_inserter(candidates));
   detail::statisticalOutliers(*input_, candidates, parameters_.sor_mean_k, parameters_.sor_stddev,
                               modified_decoration_, removed);
@@ -214,7 +262,9 @@ DecorationSegmentationPipeline<PointT>::cluster(std::vector<pcl::PointIndices>& 
   parts.clear();
   if (modified_decoration_.empty())
     return;
-  const double tolerance = parameters_.cluster_tolerance > 0. ? parameters_.cluster_tolerance : 3. * spacing_;
+  const bool refined = parameters_.method == SegmentationMethod::Refined;
+  const double tolerance =
+      parameters_.cluster_tolerance > 0. ? parameters_.cluster_tolerance : (refined ? 4. : 3.) * spacing_;
   pcl::EuclideanClusterExtraction<PointT> ec;
   ec.setInputCloud(input_);
   ec.setIndices(pcl::IndicesPtr(new pcl::Indices(modified_decoration_)));  // finite points only
@@ -225,7 +275,7 @@ DecorationSegmentationPipeline<PointT>::cluster(std::vector<pcl::PointIndices>& 
   ec.extract(parts);
   // Each part keeps the points standing at least part_height_fraction of its peak (points the SOR
   // added, with no region, are kept).
-  const double fraction = parameters_.part_height_fraction;
+  const double fraction = refined ? 0. : parameters_.part_height_fraction;
   const std::vector<float>& heights = segmentation_.getRegionHeights();
   if (fraction > 0. && heights.size() == input_->size())
   {
