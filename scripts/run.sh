@@ -1,10 +1,13 @@
 #!/usr/bin/env bash
 # The main job: installs what is missing and builds (scripts/setup.sh), generates the default
-# decorated limb, renders it, and scores its labels against themselves (a smoke test of the
-# evaluation: ER 0, accuracy 1). Outputs go to out/ (or $OUT_DIR).
-#   out/default.pcd  the synthetic "arm" limb, fields x y z label (ground truth)
-#   out/default.png  front and back views, background grey, decoration parts in colour
-# Until the segmentation pipeline exists, the evaluation compares the ground truth with itself.
+# decorated limb, renders it, segments it with the default method (refined: template, base
+# surface, height refinement), scores the result against the ground truth and renders it.
+# Outputs go to out/ (or $OUT_DIR).
+#   out/default.pcd    the synthetic "arm" limb, fields x y z label (ground truth)
+#   out/default.png    front and back views of the ground truth, decoration parts in colour
+#   out/segmented.pcd  the segmentation, x y z label (0 background, 1..K parts, largest first)
+#   out/segmented.png  front and back views of the segmentation
+# The segmentation's last stdout line is the JSON score (ER, IoU, ... against the truth).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -15,4 +18,5 @@ mkdir -p "$out_dir"
 
 "$build_dir/pcl_decoration_synth" "$out_dir/default.pcd" --preset arm
 bash scripts/with_display.sh "$build_dir/pcl_decoration_render" "$out_dir/default.pcd" "$out_dir/default.png"
-"$build_dir/pcl_decoration_evaluate" "$out_dir/default.pcd" "$out_dir/default.pcd"
+bash scripts/with_display.sh "$build_dir/pcl_decoration_segment" "$out_dir/default.pcd" "$out_dir/segmented.pcd" \
+  --evaluate --render "$out_dir/segmented.png"
