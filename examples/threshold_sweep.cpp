@@ -72,6 +72,8 @@ main(int argc, char** argv)
   std::string in, out, png;
   double from = 0.05, to = 0.6, step = 0.05;
   pcl_decoration::DecorationSegmentationParameters parameters;
+  // The curve is the paper's (Fig. 17): sweep the template method, not the refined default.
+  parameters.method = pcl_decoration::SegmentationMethod::Template;
   try
   {
     std::vector<std::string> positional;
