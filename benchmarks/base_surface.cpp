@@ -5,7 +5,7 @@
  *        90k points, default parameters, axis from MedialAxisEstimation. Prints per case the error
  *        ratio ER beside the labelling floor, the base surface's error against the true background
  *        (median and 95th percentile, in mean radii), and the time of fit + refinement.
- *        (wall clock, best of --repeat runs, and the process CPU time of the same run: the
+ *        (wall clock, median of --repeat runs, and the median process CPU time: the
  *        machine may be shared). Targets: ER <= floor + 0.03 everywhere, ER <= 0.05 on "arm", <= 0.1 % flagged on "plain",
  *        base error median <= 0.005 R, fit + refinement <= 0.2 s at 90k points (Release, 2 cores).
  *
@@ -103,7 +103,7 @@ quantile (std::vector<double> values, double q)
 int
 main (int argc, char** argv)
 {
-  int repeat = 3;
+  int repeat = 5;
   bool true_axis = false;
   for (int i = 1; i < argc; ++i)
   {
@@ -113,7 +113,7 @@ main (int argc, char** argv)
     else if (arg == "--true-axis")
       true_axis = true;
   }
-  std::printf ("BSplineSurfaceFitting + HeightRefinement, default parameters, axis: %s, best of %d runs\n",
+  std::printf ("BSplineSurfaceFitting + HeightRefinement, default parameters, axis: %s, median of %d runs\n",
                true_axis ? "true centreline" : "MedialAxisEstimation", repeat);
   std::printf ("%-26s %7s %7s %7s %7s %7s %8s %9s %9s %9s %8s %8s %8s %8s\n", "case", "points", "U_N/N", "O_N/N", "ER", "floor", "ER-floor", "flagged%",
                "base med", "base p95", "fit [s]", "ref [s]", "sum [s]", "cpu [s]");
@@ -132,7 +132,7 @@ main (int argc, char** argv)
       mae.setInputCloud (cloud);
       mae.compute (*axis);
     }
-    double fit_seconds = std::numeric_limits<double>::max (), refine_seconds = fit_seconds, cpu_seconds = fit_seconds;
+    std::vector<double> fit_runs, refine_runs, cpu_runs;  // every run; the medians are printed
     pcl_decoration::BSplineSurfaceFitting<pcl::PointXYZL> fitting;
     auto base = std::make_shared<pcl_decoration::BSplineSurface> ();
     pcl_decoration::HeightRefinement<pcl::PointXYZL> refinement;
@@ -150,10 +150,12 @@ main (int argc, char** argv)
       refinement.setCoordinates (fitting.getCoordinates ());
       refinement.segment (decoration);
       const Clock::time_point refined = Clock::now ();
-      cpu_seconds = std::min (cpu_seconds, static_cast<double> (std::clock () - cpu_start) / CLOCKS_PER_SEC);
-      fit_seconds = std::min (fit_seconds, std::chrono::duration<double> (fitted - start).count ());
-      refine_seconds = std::min (refine_seconds, std::chrono::duration<double> (refined - fitted).count ());
+      cpu_runs.push_back (static_cast<double> (std::clock () - cpu_start) / CLOCKS_PER_SEC);
+      fit_runs.push_back (std::chrono::duration<double> (fitted - start).count ());
+      refine_runs.push_back (std::chrono::duration<double> (refined - fitted).count ());
     }
+    const double fit_seconds = quantile (fit_runs, 0.5), refine_seconds = quantile (refine_runs, 0.5),
+                 cpu_seconds = quantile (cpu_runs, 0.5);
     std::vector<std::uint32_t> truth (cloud->size ()), predicted (cloud->size (), 0);
     for (std::size_t i = 0; i < cloud->size (); ++i)
       truth[i] = (*cloud)[i].label != 0;
