@@ -150,6 +150,7 @@ public:
   residuals (const Eigen::VectorXd& coefficients) const
   {
     Eigen::VectorXd e (coordinates_.cols ());
+#pragma omp parallel for schedule(static)
     for (Eigen::Index k = 0; k < coordinates_.cols (); ++k)
     {
       const int i = cell_[k] / columns_, j = cell_[k] % columns_;

@@ -62,20 +62,23 @@ BSplineSurfaceFitting<PointT>::compute (BSplineSurface& surface)
         masked[index] = 1;
   const float nan = std::numeric_limits<float>::quiet_NaN ();
   coordinates_.assign (count, Eigen::Vector3f::Constant (nan));
-  std::vector<std::size_t> finite;
-  finite.reserve (count);
-  for (std::size_t k = 0; k < count; ++k)
+  // Each point is projected on its own (any thread count gives the same coordinates).
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t k = 0; k < static_cast<std::ptrdiff_t> (count); ++k)
   {
     const PointT& p = (*input_)[(*indices_)[k]];
     if (!pcl::isFinite (p))
       continue;
     const int ring = surface_ ? (*surface_)[k].ring : -1;
     const Eigen::Vector3d c = surface.project (p.getVector3fMap ().template cast<double> (), ring);
-    if (!c.allFinite ())
-      continue;
-    coordinates_[k] = c.cast<float> ();
-    finite.push_back (k);
+    if (c.allFinite ())
+      coordinates_[k] = c.cast<float> ();
   }
+  std::vector<std::size_t> finite;
+  finite.reserve (count);
+  for (std::size_t k = 0; k < count; ++k)
+    if (coordinates_[k].allFinite ())
+      finite.push_back (k);
   Eigen::Matrix3Xd c (3, static_cast<Eigen::Index> (finite.size ()));
   std::vector<char> excluded (finite.size ());
   for (std::size_t f = 0; f < finite.size (); ++f)
