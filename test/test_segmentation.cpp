@@ -108,6 +108,19 @@ segmentLimb(const Limb& limb, std::vector<pcl::PointIndices>& parts, Segmentatio
   EXPECT_TRUE(pipeline.getErrorMessage().empty()) << pipeline.getErrorMessage();
   return evaluateLabels(limb.truth, partLabels(parts, limb.cloud->size()));
 }
+
+/** \brief Fraction of the points of a plain tube (no decoration) that \a method puts in a part. */
+double
+flaggedOnPlainTube(std::uint32_t seed, SegmentationMethod method)
+{
+  const Limb limb(preset("plain", seed));
+  std::vector<pcl::PointIndices> parts;
+  segmentLimb(limb, parts, method);
+  std::size_t flagged = 0;
+  for (const auto& part : parts)
+    flagged += part.indices.size();
+  return static_cast<double>(flagged) / static_cast<double>(limb.cloud->size());
+}
 }  // namespace
 
 // --- The standard form and Eq. 2 -------------------------------------------------------------
@@ -428,13 +441,7 @@ TEST(Pipeline, PlainTubeIsAlmostNeverFlagged)
 {
   for (const std::uint32_t seed : {44u, 45u})
   {
-    const Limb limb(preset("plain", seed));
-    std::vector<pcl::PointIndices> parts;
-    segmentLimb(limb, parts, SegmentationMethod::Template);
-    std::size_t flagged = 0;
-    for (const auto& part : parts)
-      flagged += part.indices.size();
-    EXPECT_LE(flagged, 0.002 * limb.cloud->size()) << "seed " << seed;
+    EXPECT_LE(flaggedOnPlainTube(seed, SegmentationMethod::Template), 0.002) << "seed " << seed;
   }
 }
 
@@ -565,13 +572,7 @@ TEST(PipelineRefined, PlainTubeAlmostNeverFlagged)
 {
   for (const std::uint32_t seed : {44u, 45u})
   {
-    const Limb limb(preset("plain", seed));
-    std::vector<pcl::PointIndices> parts;
-    segmentLimb(limb, parts, SegmentationMethod::Refined);
-    std::size_t flagged = 0;
-    for (const auto& part : parts)
-      flagged += part.indices.size();
-    EXPECT_LE(flagged, 0.001 * limb.cloud->size()) << "seed " << seed;
+    EXPECT_LE(flaggedOnPlainTube(seed, SegmentationMethod::Refined), 0.001) << "seed " << seed;
   }
 }
 
