@@ -9,7 +9,10 @@
  *        machine may be shared). Targets: ER <= floor + 0.03 everywhere, ER <= 0.05 on "arm", <= 0.1 % flagged on "plain",
  *        base error median <= 0.005 R, fit + refinement <= 0.2 s at 90k points (Release, 2 cores).
  *
- *   pcl_decoration_bench_base_surface [--repeat N] [--true-axis]
+ *   pcl_decoration_bench_base_surface [--repeat N] [--true-axis] [--case NAME]
+ *
+ * --case runs only the named case (e.g. under callgrind: instruction counts do not depend on the
+ * machine's load).
  */
 
 #include <pcl_decoration/bspline_surface_fitting.h>
@@ -105,6 +108,7 @@ main (int argc, char** argv)
 {
   int repeat = 5;
   bool true_axis = false;
+  std::string only;
   for (int i = 1; i < argc; ++i)
   {
     const std::string arg = argv[i];
@@ -112,6 +116,8 @@ main (int argc, char** argv)
       repeat = std::max (1, std::atoi (argv[++i]));
     else if (arg == "--true-axis")
       true_axis = true;
+    else if (arg == "--case" && i + 1 < argc)
+      only = argv[++i];
   }
   std::printf ("BSplineSurfaceFitting + HeightRefinement, default parameters, axis: %s, median of %d runs\n",
                true_axis ? "true centreline" : "MedialAxisEstimation", repeat);
@@ -119,6 +125,8 @@ main (int argc, char** argv)
                "base med", "base p95", "fit [s]", "ref [s]", "sum [s]", "cpu [s]");
   for (const Case& c : cases ())
   {
+    if (!only.empty () && c.name != only)
+      continue;
     const pcl_decoration::SyntheticLimb limb (c.parameters);
     pcl::PointCloud<pcl::PointXYZL>::Ptr cloud (new pcl::PointCloud<pcl::PointXYZL>);
     limb.generate (*cloud);

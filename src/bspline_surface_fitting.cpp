@@ -98,7 +98,7 @@ public:
     Eigen::Matrix<double, 16, 1> v;
     for (int a = 0; a < 4; ++a)
       v.segment<4> (4 * a) = along_ (a, k) * around_.col (k);
-    gram_[cell_[k]].selfadjointView<Eigen::Lower> ().rankUpdate (v, w);
+    gram_[cell_[k]].noalias () += (w * v) * v.transpose ();
     moment_[cell_[k]] += (w * coordinates_ (2, k)) * v;
   }
 
@@ -118,7 +118,7 @@ public:
       for (int a = 0; a < 4; ++a)
         for (int c = 0; c < 4; ++c)
           index[4 * a + c] = (i + a) * columns_ + (j + c) % columns_;
-      const Eigen::Matrix<double, 16, 16> g = gram_[cell].selfadjointView<Eigen::Lower> ();
+      const Eigen::Matrix<double, 16, 16>& g = gram_[cell];
       for (int a = 0; a < 16; ++a)
       {
         rhs (index[a]) += moment_[cell] (a);

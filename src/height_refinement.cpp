@@ -6,6 +6,8 @@
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
+#include <cstdint>
+#include <cstring>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -59,117 +61,175 @@ neighbourhoodHeight (const Eigen::VectorXd& heights, const std::vector<int>& nei
   return static_cast<float> (used > 0 ? sum / used : heights (static_cast<Eigen::Index> (i)));
 }
 
-/** \brief The k nearest neighbours (3D distance, nearest first, ties by index; the point itself
- *  first) of every point, row-major n x k, with squared distances. Candidates come from the cells
- *  around the point's cell on a grid over the chart (s, theta), the block widened until the k-th
- *  distance lies within it: a chart distance (arc length at the smallest base radius) never
- *  exceeds the 3D distance on a tube, so the result is the exact k nearest. */
-void
-surfaceNeighbours (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, double min_base_radius, int k,
-                   std::vector<int>& neighbours, std::vector<float>& sqr_distances)
+/** \brief Points sorted into a grid of cells over the chart (s, theta): cell (i_s, i_theta) holds
+ *  the points [start[c], start[c + 1]) of the sorted order, c = i_s * cells_theta + i_theta, with
+ *  their coordinates stored by component so that a cell's distances are computed in one sweep.
+ *  Cells are longer along s where the chart's s is compressed in 3D (the inside of a bend), so that
+ *  a block of cells clears the same 3D distance, `inner` per cell, in both directions. */
+struct ChartGrid
 {
-  const Eigen::Index n = points.cols ();
-  const double s_min = chart.row (0).minCoeff (), length = std::max (chart.row (0).maxCoeff () - s_min, 1e-12);
-  // Cells about 1.5 times the k-th neighbour distance of the mean density.
-  const double mean_area = length * 2. * M_PI * min_base_radius / static_cast<double> (n);
-  const double cell = std::max (1.5 * std::sqrt (k * mean_area / M_PI), 1e-12 * length);
-  const long cells_s = static_cast<long> (length / cell) + 1;
-  const long cells_theta = std::max (1L, static_cast<long> (2. * M_PI * min_base_radius / cell));
-  const auto cellOf = [&] (Eigen::Index i) {
-    const long is = std::min (cells_s - 1, static_cast<long> ((chart (0, i) - s_min) / cell));
-    const long it = std::min (cells_theta - 1, static_cast<long> (chart (1, i) / (2. * M_PI) * cells_theta));
-    return std::make_pair (is, std::max (0L, it));
-  };
-  // Counting sort of the points by cell.
-  std::vector<std::size_t> start (static_cast<std::size_t> (cells_s * cells_theta) + 1, 0);
-  std::vector<long> point_cell (n);
-  for (Eigen::Index i = 0; i < n; ++i)
+  static constexpr double chord_clearance = 0.98;
+  double s_min = 0., cell = 1., cell_arc = 1.;  ///< cell lengths along s and around (at the smallest radius)
+  double inner = 1.;                            ///< 3D distance cleared by each ring of cells
+  long cells_s = 1, cells_theta = 1;
+  std::vector<std::size_t> start;
+  std::vector<int> order;     ///< point index of each sorted slot
+  Eigen::ArrayXf x, y, z;     ///< coordinates of the sorted points
+
+  ChartGrid (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, double min_base_radius, double clearance,
+             int k)
   {
-    const auto c = cellOf (i);
-    point_cell[i] = c.first * cells_theta + c.second;
-    ++start[point_cell[i] + 1];
-  }
-  std::partial_sum (start.begin (), start.end (), start.begin ());
-  std::vector<int> order (n);
-  {
+    const Eigen::Index n = points.cols ();
+    s_min = chart.row (0).minCoeff ();
+    const double length = std::max (chart.row (0).maxCoeff () - s_min, 1e-12);
+    // Cells about 0.75 times the k-th neighbour distance of the mean density: the first block, two
+    // cells around, then clears 1.35 times that distance with fewer candidates than one of larger cells.
+    const double mean_area = length * 2. * M_PI * min_base_radius / static_cast<double> (n);
+    const double side = std::max (0.75 * std::sqrt (k * mean_area / M_PI), 1e-12 * length);
+    cells_theta = std::max (1L, static_cast<long> (2. * M_PI * min_base_radius / side));
+    cell_arc = 2. * M_PI * min_base_radius / static_cast<double> (cells_theta);
+    inner = chord_clearance * side;  // around: a chord is at most 2 % shorter than its arc here
+    cell = inner / clearance;
+    cells_s = static_cast<long> (length / cell) + 1;
+    // Counting sort of the points by cell.
+    start.assign (static_cast<std::size_t> (cells_s * cells_theta) + 1, 0);
+    std::vector<long> point_cell (static_cast<std::size_t> (n));
+    for (Eigen::Index i = 0; i < n; ++i)
+    {
+      point_cell[i] = cellOf (chart.col (i));
+      ++start[point_cell[i] + 1];
+    }
+    std::partial_sum (start.begin (), start.end (), start.begin ());
+    order.resize (static_cast<std::size_t> (n));
     std::vector<std::size_t> fill (start.begin (), start.end () - 1);
     for (Eigen::Index i = 0; i < n; ++i)
       order[fill[point_cell[i]]++] = static_cast<int> (i);
+    x.resize (n);
+    y.resize (n);
+    z.resize (n);
+    for (Eigen::Index m = 0; m < n; ++m)
+    {
+      x (m) = points (0, order[m]);
+      y (m) = points (1, order[m]);
+      z (m) = points (2, order[m]);
+    }
   }
-  Eigen::Matrix3Xf sorted (3, n);  // the points in cell order: candidates are read contiguously
-  for (Eigen::Index m = 0; m < n; ++m)
-    sorted.col (m) = points.col (order[m]);
-  // Cell-level pruning: a lower bound of the 3D distance to a cell from the chart (90 %, for the
-  // compression on the inside of a bend).
-  const double cell_arc = 2. * M_PI * min_base_radius / cells_theta;
-  const auto gap = [] (long offset, double inside, double width) {
-    return offset > 0 ? (offset - inside) * width : offset < 0 ? (-offset - 1 + inside) * width : 0.;
-  };
-  neighbours.assign (static_cast<std::size_t> (n) * k, 0);
-  sqr_distances.assign (static_cast<std::size_t> (n) * k, 0.f);
-  const long widest = std::max (cells_s, cells_theta);
-  const long cell_count = cells_s * cells_theta;
-#pragma omp parallel
+
+  /** \brief Fractional cell coordinates of a chart position. */
+  Eigen::Vector2d
+  cellPosition (const Eigen::Vector2d& c) const
   {
-    // The k best so far, sorted by (squared distance, index): a candidate beyond the k-th costs one comparison.
-    std::vector<std::pair<float, int>> best;
-    std::vector<std::pair<double, long>> blocks;
-#pragma omp for schedule(dynamic, 16)
-    for (long c0 = 0; c0 < cell_count; ++c0)
-      for (std::size_t q = start[c0]; q < start[c0 + 1]; ++q)
-      {
-        const long is = c0 / cells_theta, it = c0 % cells_theta;
-        const Eigen::Vector3f p = sorted.col (static_cast<Eigen::Index> (q));
-        const double inside_s = (chart (0, order[q]) - s_min) / cell - static_cast<double> (is);
-        const double inside_t = chart (1, order[q]) / (2. * M_PI) * cells_theta - static_cast<double> (it);
-        for (long reach = 1;; ++reach)
-        {
-          best.assign (k, {std::numeric_limits<float>::infinity (), std::numeric_limits<int>::max ()});
-          const auto scan = [&] (long c) {
-            for (std::size_t m = start[c]; m < start[c + 1]; ++m)
-            {
-              const std::pair<float, int> candidate ((sorted.col (static_cast<Eigen::Index> (m)) - p).squaredNorm (),
-                                                     order[m]);
-              if (!(candidate < best[k - 1]))
-                continue;
-              int slot = k - 1;
-              for (; slot > 0 && candidate < best[slot - 1]; --slot)
-                best[slot] = best[slot - 1];
-              best[slot] = candidate;
-            }
-          };
-          // The own cell, then the others nearest first, each skipped when its lower bound exceeds the k-th.
-          blocks.clear ();
-          const long t_span = std::min (2 * reach + 1, cells_theta);
-          for (long a = std::max (0L, is - reach); a <= std::min (cells_s - 1, is + reach); ++a)
-            for (long b = 0; b < t_span; ++b)
-            {
-              const long c = a * cells_theta + ((it - reach + b) % cells_theta + cells_theta) % cells_theta;
-              double lower = 0.;
-              if (t_span == 2 * reach + 1)
-              {
-                const double gs = gap (a - is, inside_s, cell), gt = gap (b - reach, inside_t, cell_arc);
-                lower = 0.81 * (gs * gs + gt * gt);
-              }
-              blocks.emplace_back (c == c0 ? -1. : lower, c);
-            }
-          std::sort (blocks.begin (), blocks.end ());
-          for (const auto& [lower, c] : blocks)
-            if (!(lower > best[k - 1].first))
-              scan (c);
-          const float bound = static_cast<float> (reach * cell);
-          if (reach >= widest || best[k - 1].first <= bound * bound)
-            break;  // (the whole grid holds n > k points)
-        }
-        const std::size_t row = static_cast<std::size_t> (order[q]) * k;
-        for (int j = 0; j < k; ++j)
-        {
-          neighbours[row + j] = best[j].second;
-          sqr_distances[row + j] = best[j].first;
-        }
-      }
+    return {(c (0) - s_min) / cell, c (1) / (2. * M_PI) * static_cast<double> (cells_theta)};
   }
+
+  long
+  cellOf (const Eigen::Vector2d& c) const
+  {
+    const Eigen::Vector2d f = cellPosition (c);
+    const long is = std::clamp (static_cast<long> (f (0)), 0L, cells_s - 1);
+    const long it = std::clamp (static_cast<long> (f (1)), 0L, cells_theta - 1);
+    return is * cells_theta + it;
+  }
+};
+
+/** \brief A candidate neighbour as one sortable key: the bits of its (non-negative) squared
+ *  distance, which order like the distances, above its index, so ties go to the smaller index. */
+std::uint64_t
+neighbourKey (float sqr_distance, int index)
+{
+  std::uint32_t bits;
+  std::memcpy (&bits, &sqr_distance, sizeof bits);
+  return (static_cast<std::uint64_t> (bits) << 32) | static_cast<std::uint32_t> (index);
 }
+
+float
+keyDistance (std::uint64_t key)
+{
+  const auto bits = static_cast<std::uint32_t> (key >> 32);
+  float value;
+  std::memcpy (&value, &bits, sizeof value);
+  return value;
+}
+
+/** \brief The candidates of a block of cells, gathered once for all the points of its centre cell. */
+struct CandidateBlock
+{
+  Eigen::ArrayXf x, y, z, distance;
+  std::vector<int> index;
+  std::vector<std::uint64_t> keys;
+
+  /** \brief Gather the cells within Chebyshev distance \a reach of cell (is, it), cyclic around theta. */
+  void
+  gather (const ChartGrid& grid, long is, long it, long reach)
+  {
+    const long ct = grid.cells_theta;
+    const bool wraps = 2 * reach + 1 >= ct;
+    // Column ranges of one row: [it - reach, it + reach] split at the seam, or the whole row.
+    std::pair<long, long> ranges[2] = {{0, ct - 1}, {0, -1}};
+    if (!wraps)
+    {
+      const long lo = it - reach, hi = it + reach;
+      if (lo < 0)
+        ranges[0] = {0, hi}, ranges[1] = {lo + ct, ct - 1};
+      else if (hi >= ct)
+        ranges[0] = {lo, ct - 1}, ranges[1] = {0, hi - ct};
+      else
+        ranges[0] = {lo, hi};
+    }
+    std::size_t count = 0;
+    const long a0 = std::max (0L, is - reach), a1 = std::min (grid.cells_s - 1, is + reach);
+    for (long a = a0; a <= a1; ++a)
+      for (const auto& [lo, hi] : ranges)
+        if (lo <= hi)
+          count += grid.start[a * ct + hi + 1] - grid.start[a * ct + lo];
+    const Eigen::Index size = static_cast<Eigen::Index> (count);
+    x.resize (size);
+    y.resize (size);
+    z.resize (size);
+    distance.resize (size);
+    index.resize (count);
+    keys.resize (count);
+    Eigen::Index at = 0;
+    for (long a = a0; a <= a1; ++a)
+      for (const auto& [lo, hi] : ranges)
+        if (lo <= hi)
+        {
+          const auto first = static_cast<Eigen::Index> (grid.start[a * ct + lo]);
+          const auto length = static_cast<Eigen::Index> (grid.start[a * ct + hi + 1]) - first;
+          x.segment (at, length) = grid.x.segment (first, length);
+          y.segment (at, length) = grid.y.segment (first, length);
+          z.segment (at, length) = grid.z.segment (first, length);
+          std::copy_n (grid.order.begin () + first, length, index.begin () + at);
+          at += length;
+        }
+  }
+
+  /** \brief The k nearest of the gathered candidates to p, sorted, and the k-th squared distance
+   *  (infinite when fewer than k were gathered). Candidates farther than \a bound (squared; an
+   *  upper bound of the k-th distance, e.g. from a nearby point by the triangle inequality) are
+   *  passed over; all are taken when fewer than k lie within it. */
+  float
+  nearest (float px, float py, float pz, int k, float bound = std::numeric_limits<float>::infinity ())
+  {
+    const std::size_t count = index.size ();
+    if (count < static_cast<std::size_t> (k))
+      return std::numeric_limits<float>::infinity ();
+    distance = (x - px).square () + (y - py).square () + (z - pz).square ();
+    std::size_t kept = 0;
+    for (std::size_t m = 0; m < count; ++m)
+      if (distance (static_cast<Eigen::Index> (m)) <= bound)
+        keys[kept++] = neighbourKey (distance (static_cast<Eigen::Index> (m)), index[m]);
+    if (kept < static_cast<std::size_t> (k))
+    {
+      kept = count;
+      for (std::size_t m = 0; m < count; ++m)
+        keys[m] = neighbourKey (distance (static_cast<Eigen::Index> (m)), index[m]);
+    }
+    std::nth_element (keys.begin (), keys.begin () + (k - 1), keys.begin () + static_cast<std::ptrdiff_t> (kept));
+    std::sort (keys.begin (), keys.begin () + (k - 1));
+    return keyDistance (keys[k - 1]);
+  }
+};
 
 /** \brief Height at the foot of point \a i on its neighbourhood: a noisy point on a slope lies off
  *  its true spot along the normal, so the mean height around it is that of a spot shifted
@@ -257,9 +317,87 @@ invalidParameter (const HeightRefinementParameters& p)
 
 namespace detail
 {
+/* The candidates of a point are the points of the cells around its own on a grid over the chart
+ * (s, theta), gathered once per cell; the block is widened until the k-th distance lies within its
+ * clearance: a chart distance (arc length at the smallest base radius) exceeds the 3D distance by
+ * at most 1 / clearance, so the result is the exact k nearest. */
+void
+surfaceNeighbours (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, double min_base_radius,
+                   double clearance, int k, std::vector<int>& neighbours, std::vector<float>& sqr_distances)
+{
+  const Eigen::Index n = points.cols ();
+  const ChartGrid grid (points, chart, min_base_radius, clearance, k);
+  neighbours.assign (static_cast<std::size_t> (n) * k, 0);
+  sqr_distances.assign (static_cast<std::size_t> (n) * k, 0.f);
+  const long widest = std::max (grid.cells_s, grid.cells_theta);
+  const long cell_count = grid.cells_s * grid.cells_theta;
+  const double inner = grid.inner;
+  const long first_reach = 2;
+#pragma omp parallel
+  {
+    CandidateBlock block, wider;
+#pragma omp for schedule(dynamic, 8)
+    for (long c = 0; c < cell_count; ++c)
+    {
+      if (grid.start[c] == grid.start[c + 1])
+        continue;
+      const long is = c / grid.cells_theta, it = c % grid.cells_theta;
+      block.gather (grid, is, it, first_reach);
+      // The previous point's k-th distance plus the distance between the two bounds this one's.
+      float previous_kth = std::numeric_limits<float>::infinity ();
+      for (std::size_t q = grid.start[c]; q < grid.start[c + 1]; ++q)
+      {
+        const auto m = static_cast<Eigen::Index> (q);
+        float bound = std::numeric_limits<float>::infinity ();
+        if (q > grid.start[c] && std::isfinite (previous_kth))
+        {
+          const float step = std::sqrt ((grid.x (m) - grid.x (m - 1)) * (grid.x (m) - grid.x (m - 1)) +
+                                        (grid.y (m) - grid.y (m - 1)) * (grid.y (m) - grid.y (m - 1)) +
+                                        (grid.z (m) - grid.z (m - 1)) * (grid.z (m) - grid.z (m - 1)));
+          bound = 1.001f * (std::sqrt (previous_kth) + step) * (std::sqrt (previous_kth) + step);
+        }
+        CandidateBlock* used = &block;
+        float kth = block.nearest (grid.x (m), grid.y (m), grid.z (m), k, bound);
+        for (long reach = first_reach + 1; !(kth <= static_cast<float> ((reach - 1) * inner * (reach - 1) * inner)) && reach - 1 < widest; ++reach)
+        {
+          wider.gather (grid, is, it, reach);
+          kth = wider.nearest (grid.x (m), grid.y (m), grid.z (m), k);
+          used = &wider;
+        }
+        previous_kth = used == &block ? kth : std::numeric_limits<float>::infinity ();
+        const std::size_t row = static_cast<std::size_t> (grid.order[q]) * k;
+        for (int j = 0; j < k; ++j)
+        {
+          neighbours[row + j] = static_cast<int> (used->keys[j] & 0xffffffffu);
+          sqr_distances[row + j] = keyDistance (used->keys[j]);
+        }
+      }
+    }
+  }
+}
+
+double
+chartClearance (const BSplineSurface& surface, double max_radius)
+{
+  // Curvature of the axis: turn of the tangent over a step of about a tenth of the radius.
+  const double s0 = surface.getMinS (), s1 = surface.getMaxS ();
+  const double step = std::max ((s1 - s0) / 1000., 0.1 * surface.getRadius ());
+  double kappa = 0.;
+  Eigen::Matrix3d a, b;
+  surface.centre (s0, a);
+  for (double s = s0 + step; s <= s1 + 0.5 * step; s += step)
+  {
+    surface.centre (s, b);
+    kappa = std::max (kappa, (b.col (0) - a.col (0)).norm () / step);
+    a = b;
+  }
+  const double clearance = 1. - kappa * std::max (max_radius, 0.);
+  return std::isfinite (clearance) ? std::clamp (clearance, 0.25, 1.) : 0.25;
+}
+
 int
 refineByHeight (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, const Eigen::VectorXd& heights,
-                double min_base_radius, const std::vector<char>& seeds, double radius, double sigma,
+                double min_base_radius, double clearance, const std::vector<char>& seeds, double radius, double sigma,
                 const HeightRefinementParameters& parameters, std::vector<std::uint32_t>& labels,
                 std::vector<float>& smoothed, std::vector<char>& strays, std::string& error)
 {
@@ -271,13 +409,13 @@ refineByHeight (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, c
     error = "invalid neighbour counts (smoothing >= 2, label >= 1)";
   if (error.empty () && n <= static_cast<std::size_t> (k))
     error = "too few finite points: " + std::to_string (n);
-  if (error.empty () && !(radius > 0. && min_base_radius > 0.))
+  if (error.empty () && !(radius > 0. && min_base_radius > 0. && clearance > 0. && clearance <= 1.))
     error = "the base surface has no positive radius";
   if (!error.empty ())
     return -1;
   std::vector<int> neighbours;
   std::vector<float> sqr_distances;
-  surfaceNeighbours (points, chart, min_base_radius, k, neighbours, sqr_distances);
+  surfaceNeighbours (points, chart, min_base_radius, clearance, k, neighbours, sqr_distances);
   labels.assign (n, 0);
   smoothed.assign (n, 0.f);
   strays.assign (n, 0);
@@ -365,7 +503,10 @@ refineByHeight (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, c
   };
   const auto offset = [&] (std::size_t i, std::size_t j) {
     double dt = chart (1, j) - chart (1, i);
-    dt -= 2. * M_PI * std::round (dt / (2. * M_PI));
+    if (dt >= M_PI)  // both angles in [0, 2 pi): one turn at most
+      dt -= 2. * M_PI;
+    else if (dt <= -M_PI)
+      dt += 2. * M_PI;
     return Eigen::Vector2d (chart (0, j) - chart (0, i), dt * radius);
   };
   std::unordered_map<std::int64_t, std::vector<int>> members;

@@ -437,6 +437,66 @@ TEST (HeightRefinement, StraysAreNeverDecoration)
   EXPECT_LE (run.score.ER, run.floor () + 0.03);
 }
 
+/* The chart-grid neighbour search is exact: the same k nearest (3D distance) as a brute-force scan,
+ * on a strongly bent limb (where the chart distance on the inside of the bend exceeds the 3D
+ * distance), with an overlapping second scan pass (near-duplicate points) and strays. */
+TEST (HeightRefinement, SurfaceNeighboursAreTheExactNearest)
+{
+  SyntheticLimbParameters parameters = SyntheticLimbParameters::preset ("arm");
+  parameters.point_count = 12000;
+  parameters.bend = 1.2;
+  parameters.overlap_fraction = 0.3;
+  parameters.seed = 21;
+  LimbRun run = generate (parameters, true);
+  segment (run);
+  const int k = 24;
+  std::vector<int> kept;
+  double min_base_radius = std::numeric_limits<double>::max ();
+  for (std::size_t i = 0; i < run.coordinates.size (); ++i)
+    if (run.coordinates[i].allFinite ())
+    {
+      kept.push_back (static_cast<int> (i));
+      min_base_radius = std::min (min_base_radius, run.base->radius (run.coordinates[i] (0), run.coordinates[i] (1)));
+    }
+  ASSERT_GT (kept.size (), 10000u);
+  const auto n = static_cast<Eigen::Index> (kept.size ());
+  Eigen::Matrix3Xf points (3, n);
+  Eigen::Matrix2Xd chart (2, n);
+  for (Eigen::Index c = 0; c < n; ++c)
+  {
+    points.col (c) = (*run.cloud)[kept[c]].getVector3fMap ();
+    chart.col (c) = run.coordinates[kept[c]].head<2> ().cast<double> ();
+  }
+  std::vector<int> neighbours;
+  std::vector<float> sqr_distances;
+  double max_radius = 0.;
+  for (const int i : kept)
+    max_radius = std::max (max_radius, static_cast<double> (run.coordinates[i] (2)));
+  const double clearance = pcl_decoration::detail::chartClearance (*run.base, max_radius);
+  EXPECT_LT (clearance, 0.9);  // the bend compresses the inside
+  pcl_decoration::detail::surfaceNeighbours (points, chart, min_base_radius, clearance, k, neighbours, sqr_distances);
+  ASSERT_EQ (neighbours.size (), static_cast<std::size_t> (n * k));
+  // Every 7th point against all points: the same distances (to rounding), and the same neighbours
+  // wherever the distance is not tied (to rounding) with the next or previous.
+  std::size_t wrong_distance = 0, wrong_neighbour = 0;
+  std::vector<std::pair<double, int>> all (static_cast<std::size_t> (n));
+  for (Eigen::Index i = 0; i < n; i += 7)
+  {
+    for (Eigen::Index j = 0; j < n; ++j)
+      all[j] = {(points.col (j) - points.col (i)).cast<double> ().squaredNorm (), static_cast<int> (j)};
+    std::partial_sort (all.begin (), all.begin () + k + 1, all.end ());
+    for (int j = 0; j < k; ++j)
+    {
+      const double tolerance = 1e-5 * all[k].first + 1e-12;
+      wrong_distance += std::abs (sqr_distances[i * k + j] - all[j].first) > tolerance;
+      const bool tied = (j > 0 && all[j].first - all[j - 1].first <= tolerance) || all[j + 1].first - all[j].first <= tolerance;
+      wrong_neighbour += !tied && neighbours[i * k + j] != all[j].second;
+    }
+  }
+  EXPECT_EQ (wrong_distance, 0u);
+  EXPECT_EQ (wrong_neighbour, 0u);
+}
+
 TEST (HeightRefinement, DeterministicAnyThreadCount)
 {
   LimbRun a = generate (SyntheticLimbParameters::preset ("beads"), true);

@@ -36,13 +36,29 @@ struct HeightRefinementParameters
 
 namespace detail
 {
+/** \brief The exact k nearest neighbours (3D distance) of every one of n points on a tube, found
+ *  through a grid over their chart coordinates (s, theta) (arc length at \a min_base_radius, the
+ *  smallest base radius): row-major n x k, nearest first, ties by index, the point itself first,
+ *  with their squared distances. \a clearance in (0, 1]: a lower bound of the ratio of the 3D
+ *  distance to the distance along s (chartClearance). Needs n > k. */
+void
+surfaceNeighbours (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, double min_base_radius,
+                   double clearance, int k, std::vector<int>& neighbours, std::vector<float>& sqr_distances);
+
+/** \brief A lower bound of the ratio of the 3D distance between two points to their distance
+ *  along s, for points up to \a max_radius from the axis of \a surface: on the inside of a bend of
+ *  curvature kappa the surface is compressed along s by 1 - kappa r. Returns
+ *  1 - kappa_max max_radius, in [0.25, 1]. */
+double
+chartClearance (const BSplineSurface& surface, double max_radius);
+
 /** \brief The non-template core of HeightRefinement, on n finite points: their positions and
  *  chart coordinates (s, theta) (columns), their heights above the base, the smallest base radius
  *  (for the chart grid) and the seed flags. Fills per point the labels (0/1), smoothed heights and
  *  stray flags; returns the number of accepted blobs, or -1 with \a error set on failure. */
 int
 refineByHeight (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, const Eigen::VectorXd& heights,
-                double min_base_radius, const std::vector<char>& seeds, double radius, double sigma,
+                double min_base_radius, double clearance, const std::vector<char>& seeds, double radius, double sigma,
                 const HeightRefinementParameters& parameters, std::vector<std::uint32_t>& labels,
                 std::vector<float>& smoothed, std::vector<char>& strays, std::string& error);
 }  // namespace detail

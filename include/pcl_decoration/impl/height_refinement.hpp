@@ -61,7 +61,7 @@ HeightRefinement<PointT>::segment (pcl::Indices& decoration)
   labels_.assign (count, 0);
   std::vector<std::size_t> entry;
   std::vector<Eigen::Vector3d> coordinates;
-  double min_base_radius = std::numeric_limits<double>::max ();
+  double min_base_radius = std::numeric_limits<double>::max (), max_radius = 0.;
   for (std::size_t e = 0; e < count; ++e)
   {
     const PointT& p = (*input_)[(*indices_)[e]];
@@ -73,6 +73,7 @@ HeightRefinement<PointT>::segment (pcl::Indices& decoration)
       continue;
     const double rho = surface_->radius (c (0), c (1));
     min_base_radius = std::min (min_base_radius, rho);
+    max_radius = std::max (max_radius, c (2));
     entry.push_back (e);
     coordinates.emplace_back (c (0), c (1), c (2) - rho);
   }
@@ -99,7 +100,8 @@ HeightRefinement<PointT>::segment (pcl::Indices& decoration)
   std::vector<float> smoothed;
   std::vector<char> strays;
   std::string error;
-  blobs_ = detail::refineByHeight (points, chart, heights, min_base_radius, seeds, surface_->getRadius (),
+  blobs_ = detail::refineByHeight (points, chart, heights, min_base_radius,
+                                   detail::chartClearance (*surface_, max_radius), seeds, surface_->getRadius (),
                                    surface_->getNoiseLevel (), parameters_, labels, smoothed, strays, error);
   if (blobs_ < 0)
   {
