@@ -242,6 +242,89 @@ decorationRegions(const std::vector<DecorationCandidate>& candidates, double thr
   return regions;
 }
 
+RegionHeights
+regionHeights(const DifferentiationGraph& graph, const DecorationRegion& region, double background_width,
+              double smoothing)
+{
+  RegionHeights result;
+  const double length = region.end - region.start;
+  if (!(length >= 0.) || !(background_width > 0.))
+    return result;
+  // Position of every sample measured from the start (unrolled round a ring towards the region).
+  std::vector<std::pair<double, std::size_t>> inside;
+  std::vector<double> x, d;
+  for (std::size_t k = 0; k < graph.size(); ++k)
+  {
+    double offset = wrapped(graph.l[k], region.start, graph.period);
+    if (graph.periodic() && offset > length && offset - length > graph.period - offset)
+      offset -= graph.period;  // nearer before the start than after the end
+    if (offset >= 0. && offset <= length)
+      inside.emplace_back(offset, k);
+    else if (offset >= -background_width && offset <= length + background_width && std::isfinite(graph.d[k]))
+    {
+      x.push_back(offset);
+      d.push_back(graph.d[k]);
+    }
+  }
+  std::sort(inside.begin(), inside.end());
+  for (const auto& sample : inside)
+    result.samples.push_back(sample.second);
+  result.heights.assign(inside.size(), 0.f);
+  // The background line, refitted without the samples standing clearly above it.
+  std::vector<unsigned char> used(x.size(), 1);
+  Eigen::Vector2d line = Eigen::Vector2d::Zero();
+  bool fitted = false;
+  for (int pass = 0; pass < 4; ++pass)
+  {
+    Eigen::Matrix2d normal = Eigen::Matrix2d::Zero();
+    Eigen::Vector2d rhs = Eigen::Vector2d::Zero();
+    std::size_t count = 0;
+    for (std::size_t t = 0; t < x.size(); ++t)
+      if (used[t])
+      {
+        const Eigen::Vector2d row(1., x[t]);
+        normal += row * row.transpose();
+        rhs += row * d[t];
+        ++count;
+      }
+    if (count < 4)
+      break;
+    line = normal.ldlt().solve(rhs);
+    fitted = true;
+    std::vector<double> deviation;
+    for (std::size_t t = 0; t < x.size(); ++t)
+      if (used[t])
+        deviation.push_back(std::abs(d[t] - line[0] - line[1] * x[t]));
+    std::nth_element(deviation.begin(), deviation.begin() + deviation.size() / 2, deviation.end());
+    const double sigma = 1.4826 * deviation[deviation.size() / 2];
+    for (std::size_t t = 0; t < x.size(); ++t)
+      used[t] = d[t] - line[0] - line[1] * x[t] <= 2. * sigma ? 1 : 0;
+  }
+  if (!fitted || inside.empty())
+    return result;
+  for (std::size_t t = 0; t < inside.size(); ++t)
+    result.heights[t] = static_cast<float>(graph.d[inside[t].second] - line[0] - line[1] * inside[t].first);
+  // The peak: the largest mean over a sliding window of the smoothing width (two pointers).
+  double sum = 0.;
+  std::size_t lo = 0, hi = 0;
+  result.peak = -std::numeric_limits<float>::infinity();
+  for (std::size_t t = 0; t < inside.size(); ++t)
+  {
+    while (hi < inside.size() && inside[hi].first <= inside[t].first + 0.5 * smoothing)
+      sum += result.heights[hi++];
+    while (inside[lo].first < inside[t].first - 0.5 * smoothing)
+      sum -= result.heights[lo++];
+    result.peak = std::max(result.peak, static_cast<float>(sum / static_cast<double>(hi - lo)));
+  }
+  result.measured = std::isfinite(result.peak);
+  if (!result.measured)
+  {
+    result.heights.assign(inside.size(), 0.f);
+    result.peak = 0.f;
+  }
+  return result;
+}
+
 void
 markRegions(const DifferentiationGraph& graph, const std::vector<DecorationRegion>& regions,
             std::vector<unsigned char>& flags, std::vector<float>* heights)

@@ -259,6 +259,41 @@ TEST(TemplateSegmentation, RegionWrapsRoundARing)
   }
 }
 
+TEST(TemplateSegmentation, RegionHeightsAboveATiltedBackground)
+{
+  // A band on a tilted background d = 0.3 + 0.05 l, with a taller band 0.3 further on (inside
+  // the background window: the refits must leave it out), noise 0.002.
+  const double h = 0.01, lo = 4., hi = 4.6, height = 0.1, bevel = 0.1;
+  Profile profile = bandProfile(lo, hi, height, bevel, 0.25 * h, 0.002, 0., 9);
+  for (std::size_t k = 0; k < profile.size(); ++k)
+  {
+    const double l = profile.l[k];
+    if (l > hi + 0.1 && l < hi + 0.3)
+      profile.d[k] += 0.2f;
+    profile.d[k] += static_cast<float>(0.3 + 0.05 * l);
+  }
+  DifferentiationGraph graph;
+  static_cast<Profile&>(graph) = profile;
+  graph.alpha.assign(profile.size(), 0.f);
+  const DecorationRegion region{lo + 0.5 * bevel, hi - 0.5 * bevel, 0.f};
+  const RegionHeights rh = regionHeights(graph, region, 12. * h, 6. * h);
+  ASSERT_TRUE(rh.measured);
+  ASSERT_EQ(rh.samples.size(), rh.heights.size());
+  ASSERT_FALSE(rh.samples.empty());
+  EXPECT_NEAR(rh.peak, height, 0.005);
+  for (std::size_t t = 0; t < rh.samples.size(); ++t)
+  {
+    const double l = profile.l[rh.samples[t]];
+    EXPECT_GE(l, region.start - 1e-6);
+    EXPECT_LE(l, region.end + 1e-6);
+    const double truth = height * std::min({1., (l - lo) / bevel, (hi - l) / bevel});
+    EXPECT_NEAR(rh.heights[t], truth, 0.01) << "l " << l;
+  }
+  // Without background samples on either side nothing is measured.
+  const DecorationRegion everything{-1., 20., 0.f};
+  EXPECT_FALSE(regionHeights(graph, everything, 12. * h, 6. * h).measured);
+}
+
 // --- The FilterIndices contract ---------------------------------------------------------------
 
 TEST(TemplateSegmentation, NegativeIsTheComplementAndRemovedIndicesMatch)
@@ -317,6 +352,70 @@ TEST(TemplateSegmentation, NegativeIsTheComplementAndRemovedIndicesMatch)
   for (const auto& point : organised)
     finite += std::isfinite(point.x);
   EXPECT_EQ(finite, decoration.size());
+}
+
+TEST(TemplateSegmentation, LocalHalfPeakRuleKeepsTheBeadsOwnHalfHeight)
+{
+  // On a ring of beads the union of ring and strip regions also labels every bead's flanks (a
+  // profile cutting a bead off its crest sees a lower bump); the local half-peak rule removes
+  // them, and removes only marked points.
+  const Limb limb(preset("beads", 23));
+  pcl::PointCloud<AxisPoint>::Ptr axis(new pcl::PointCloud<AxisPoint>);
+  limb.limb.centreline(*axis);
+  RectangularSurfaceClassification<pcl::PointXYZ> rsc;
+  rsc.setInputCloud(limb.cloud);
+  rsc.setAxis(axis);
+  pcl::PointCloud<RectangularSurfacePoint> surface;
+  rsc.compute(surface);
+  TemplateDecorationSegmentation<pcl::PointXYZ> tds;
+  tds.setInputCloud(limb.cloud);
+  tds.setProfiles(rsc.getProfiles());
+  EXPECT_EQ(tds.getPeakFraction(), 0.5);
+  const auto score = [&](const pcl::Indices& decoration) {
+    std::vector<std::uint32_t> labels(limb.cloud->size(), 0);
+    for (const auto i : decoration)
+      labels[i] = 1;
+    return evaluateLabels(limb.truth, labels);
+  };
+  pcl::Indices with_rule, union_only;
+  tds.filter(with_rule);
+  const std::vector<float> heights = tds.getPointHeights(), peaks = tds.getLocalPeaks();
+  tds.setPeakFraction(0.);
+  tds.filter(union_only);
+  ASSERT_EQ(heights.size(), limb.cloud->size());
+  EXPECT_TRUE(std::includes(union_only.begin(), union_only.end(), with_rule.begin(), with_rule.end()));
+  // Every kept point reaches half its local peak, every dropped one does not.
+  for (const auto i : with_rule)
+    if (std::isfinite(heights[i]))  // NaN: held only by regions with too little background
+      EXPECT_GE(heights[i], 0.5f * peaks[i]);
+  std::size_t dropped = 0;
+  for (const auto i : union_only)
+    if (!std::binary_search(with_rule.begin(), with_rule.end(), i))
+    {
+      ++dropped;
+      EXPECT_LT(heights[i], 0.5f * peaks[i]);
+    }
+  EXPECT_GT(dropped, 0u);
+  // The local peaks are the beads' height (0.13 R), measured.
+  std::vector<float> kept_peaks;
+  for (const auto i : with_rule)
+    if (peaks[i] > 0.f)
+      kept_peaks.push_back(peaks[i]);
+  std::nth_element(kept_peaks.begin(), kept_peaks.begin() + kept_peaks.size() / 2, kept_peaks.end());
+  EXPECT_NEAR(kept_peaks[kept_peaks.size() / 2], 0.13 * limb.limb.meanRadius(), 0.03 * limb.limb.meanRadius());
+  // Mostly flanks go: the over-detection falls by more than half, the under-detection rises less.
+  const auto before = score(union_only), after = score(with_rule);
+  EXPECT_LT(after.overdetected_ratio, 0.5 * before.overdetected_ratio);
+  EXPECT_LT(after.undetected_ratio - before.undetected_ratio,
+            0.5 * (before.overdetected_ratio - after.overdetected_ratio));
+  EXPECT_LT(after.ER, before.ER);
+  // A peak fraction above 1 is refused.
+  tds.setPeakFraction(1.5);
+  pcl::Indices out{1};
+  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+  tds.filter(out);
+  EXPECT_TRUE(out.empty());
+  EXPECT_FALSE(tds.getErrorMessage().empty());
 }
 
 TEST(TemplateSegmentation, BadInputGivesEmptyOutput)
@@ -424,17 +523,19 @@ TEST(Pipeline, OtherDecoratedPresetsMeetTarget)
   }
 }
 
-// Known shortfall: on the beads preset the template method measures ER 0.42-0.47 (target 0.35):
-// rings and strips that cut a bead's flank see a low bump and label its upper half, and rings
-// through the row do not resolve the gaps between beads. This test
-// holds the measured level so that it cannot get worse unnoticed.
-TEST(Pipeline, BeadsPresetAtMeasuredLevel)
+// The beads preset: rings and strips that cut a bead's flank see a low bump and label its upper
+// half; the local half-peak rule of TemplateDecorationSegmentation removes those flanks (ER
+// 0.43-0.50 without it, 0.13-0.16 with it on seeds 7 and 11-13).
+TEST(Pipeline, BeadsPresetMeetsTarget)
 {
-  const Limb limb(preset("beads", 43));
-  std::vector<pcl::PointIndices> parts;
-  const auto score = segmentLimb(limb, parts, SegmentationMethod::Template);
-  EXPECT_LE(score.ER, 0.5) << "floor " << limb.limb.labellingFloor(limb.labelled);
-  EXPECT_EQ(parts.empty(), false);
+  for (const std::uint32_t seed : {43u, 46u})
+  {
+    const Limb limb(preset("beads", seed));
+    std::vector<pcl::PointIndices> parts;
+    const auto score = segmentLimb(limb, parts, SegmentationMethod::Template);
+    EXPECT_LE(score.ER, 0.35) << "seed " << seed << ", floor " << limb.limb.labellingFloor(limb.labelled);
+    EXPECT_FALSE(parts.empty());
+  }
 }
 
 TEST(Pipeline, PlainTubeIsAlmostNeverFlagged)
@@ -459,7 +560,8 @@ TEST(Pipeline, VariationsNotTunedOn)
       {"arm", [](SyntheticLimbParameters& p) { p.bend = 0.9; }, 0.2},
       {"arm", [](SyntheticLimbParameters& p) { p.noise = 0.015; }, 0.25},
       {"thin_bands", [](SyntheticLimbParameters& p) { p.units = "mm"; p.radius = 6.; }, 0.35},
-      {"elliptic", [](SyntheticLimbParameters& p) { p.noise = 0.005; }, 0.35}};
+      {"elliptic", [](SyntheticLimbParameters& p) { p.noise = 0.005; }, 0.35},
+      {"beads", [](SyntheticLimbParameters& p) { p.units = "mm"; p.radius = 2.; p.bend = 0.6; }, 0.35}};
   for (std::size_t k = 0; k < variations.size(); ++k)
   {
     auto p = preset(variations[k].preset, 50 + static_cast<std::uint32_t>(k));

@@ -107,6 +107,28 @@ std::vector<DecorationRegion>
 decorationRegions(const std::vector<DecorationCandidate>& candidates, double threshold, double period,
                   double max_length, bool extend_to_minimum);
 
+/** \brief The heights of the samples of one decoration region above the profile's background
+ *  under it (beyond the paper, for the local half-peak rule of TemplateDecorationSegmentation). */
+struct RegionHeights
+{
+  std::vector<std::size_t> samples;  ///< graph samples inside the region, in the order of l
+  std::vector<float> heights;        ///< height of each above the background line (profile units)
+  float peak = 0.f;                  ///< largest mean height over a window of the smoothing width
+  bool measured = false;             ///< false: too few background samples, heights and peak 0
+};
+
+/** \brief The samples of \a graph inside \a region and their heights above its background: a
+ *  line d = c + g l through the samples within \a background_width outside the region on both
+ *  sides, fitted by least squares and refitted three times without the samples more than two
+ *  robust deviations (1.4826 MAD) above it (a neighbouring decoration only ever stands above the
+ *  background). The peak is the largest mean height over a window of \a smoothing (full width)
+ *  along l, robust to single noisy samples; each sample's own height is not smoothed (a mean over
+ *  a convex cross-section would lower its rim). Unmeasured with fewer than four background
+ *  samples. */
+RegionHeights
+regionHeights(const DifferentiationGraph& graph, const DecorationRegion& region, double background_width,
+              double smoothing);
+
 /** \brief Set flags[graph.indices[k]] for every sample k of \a graph inside one of \a regions;
  *  with \a heights, raise heights[graph.indices[k]] to the region's height. */
 void

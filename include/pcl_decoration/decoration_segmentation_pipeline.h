@@ -52,10 +52,10 @@ struct DecorationSegmentationParameters
   double cluster_tolerance = 0.;
   int min_cluster_size = 20;                 ///< smallest decoration part (points)
   /** \brief Beyond the paper: in each part, drop the points whose regions stand lower than this
-   *  fraction of the part's peak height (90th percentile of its region heights). A ring or strip
-   *  that cuts a bead's flank sees a low bump and would label its upper half; the ground truth is
-   *  the half height of the bead itself. 0 disables. */
-  double part_height_fraction = 0.3;
+   *  fraction of the part's peak height (90th percentile of its region heights). 0 disables (the
+   *  default): the local half-peak rule of TemplateDecorationSegmentation (peak_fraction) does this
+   *  job point by point; on top of it 0.3 only loses true points (beads, seed 7: ER 0.15 -> 0.22). */
+  double part_height_fraction = 0.;
   BSplineSurfaceParameters base_surface;     ///< BSplineSurfaceFitting (Refined only)
   HeightRefinementParameters refinement;     ///< HeightRefinement (Refined only)
   /** \brief The SOR modification of §3.4 after the refinement (Refined only). Off by default:
@@ -91,8 +91,9 @@ partLabels(const std::vector<pcl::PointIndices>& parts, std::size_t point_count)
  *  DifferentiationGraphFeature (signed) -> TemplateDecorationSegmentation -> the modification of
  *  §3.4: pcl::StatisticalOutlierRemoval on the background gives its outliers,
  *  pcl::StatisticalOutlierRemoval on (outliers + decoration) the modified decoration ->
- *  pcl::EuclideanClusterExtraction on it (finite indices only) gives the parts; beyond the paper,
- *  each part keeps the points whose regions reach half its peak height (part_height_fraction).
+ *  pcl::EuclideanClusterExtraction on it (finite indices only) gives the parts; optionally, each
+ *  part keeps the points whose regions reach a fraction of its peak height (part_height_fraction,
+ *  off by default: the template segmentation's local half-peak rule replaces it).
  *
  *  SegmentationMethod::Refined (the default; beyond the paper, SPEC §1, §6) inserts two stages
  *  after the template segmentation: BSplineSurfaceFitting fits the limb's robust base surface with
@@ -149,7 +150,7 @@ public:
   void setMinClusterSize(int size) { parameters_.min_cluster_size = size; }
   int getMinClusterSize() const { return parameters_.min_cluster_size; }
 
-  /** \brief Fraction of a part's peak height its points must reach (default 0.3; 0: off). */
+  /** \brief Fraction of a part's peak height its points must reach (default 0: off). */
   void setPartHeightFraction(double fraction) { parameters_.part_height_fraction = fraction; }
   double getPartHeightFraction() const { return parameters_.part_height_fraction; }
 

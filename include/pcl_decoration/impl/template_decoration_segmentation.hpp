@@ -4,9 +4,11 @@
 #include <pcl_decoration/impl/rectangular_surface_classification.hpp>
 
 #include <pcl/console/print.h>
+#include <pcl/search/kdtree.h>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace pcl_decoration
 {
@@ -28,8 +30,11 @@ TemplateDecorationSegmentation<PointT>::prepare()
       !(p.level_sigmas >= 0.) || !(p.min_level >= 0.) || !(p.min_step >= 0.) || !std::isfinite(p.min_step) ||
       (p.level == 0. && !(p.level_sigmas > 0. || p.min_level > 0.)) ||
       !(p.radius >= 0.) || !(p.ramp_half_width >= 0.) || !(p.window_half_width >= 0.) || !(p.step_height >= 0.) ||
-      !(p.edge_width >= 0.) || !(p.max_region_length >= 0.))
-    return fail("A parameter is out of range (level must be positive, lengths must not be negative).");
+      !(p.edge_width >= 0.) || !(p.max_region_length >= 0.) || !(p.peak_fraction >= 0.) ||
+      !(p.peak_fraction <= 1.) || !(p.peak_smoothing >= 0.) || !(p.peak_radius >= 0.) ||
+      !std::isfinite(p.peak_smoothing + p.peak_radius))
+    return fail("A parameter is out of range (level must be positive, lengths must not be negative, "
+                "the peak fraction must lie in [0, 1]).");
 
   // The profiles or graphs must belong to the input cloud.
   const auto valid = [this](const auto& group) {
@@ -70,6 +75,8 @@ TemplateDecorationSegmentation<PointT>::prepare()
   scale_.form.half_samples = p.half_samples;
   scale_.edge_width = p.edge_width > 0. ? p.edge_width : 2. * r;
   scale_.min_step = p.min_step > 0. ? p.min_step : 1.5 * h;
+  scale_.peak_smoothing = p.peak_smoothing > 0. ? p.peak_smoothing : 6. * h;
+  scale_.peak_radius = p.peak_radius > 0. ? p.peak_radius : r;
   if (!(scale_.form.b > scale_.form.a))
     return fail("The template window b must be wider than the ramp a.");
   return true;
@@ -130,6 +137,84 @@ TemplateDecorationSegmentation<PointT>::levelOf(const Graphs& graphs) const
 
 template <typename PointT>
 void
+TemplateDecorationSegmentation<PointT>::applyPeakRule(std::vector<unsigned char>& decoration)
+{
+  const std::size_t n = input_->size();
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  point_heights_.assign(n, nan);
+  local_peaks_.assign(n, 0.f);
+  // Per point: its largest height, the largest peak of its ring and of its strip regions, and
+  // which directions hold it (bit 0 rings, bit 1 strips).
+  std::vector<float> peaks[2] = {std::vector<float>(n, 0.f), std::vector<float>(n, 0.f)};
+  std::vector<unsigned char> directions(n, 0);
+  const auto measure = [&](const Graphs& graphs, const std::vector<std::vector<DecorationRegion>>& regions, int group) {
+    for (std::size_t g = 0; g < graphs.size(); ++g)
+      for (const DecorationRegion& region : regions[g])
+      {
+        const RegionHeights rh = regionHeights(graphs[g], region, scale_.radius, scale_.peak_smoothing);
+        if (!rh.measured)
+          continue;  // too little background to judge: its points stay decoration
+        for (std::size_t t = 0; t < rh.samples.size(); ++t)
+        {
+          const auto index = graphs[g].indices[rh.samples[t]];
+          directions[index] |= static_cast<unsigned char>(1 << group);
+          peaks[group][index] = std::max(peaks[group][index], rh.peak);
+          if (!(point_heights_[index] >= rh.heights[t]))
+            point_heights_[index] = rh.heights[t];
+        }
+      }
+  };
+  measure(*rings_, ring_regions_, 0);
+  measure(*strips_, strip_regions_, 1);
+
+  // The finite marked points, and a search tree per direction over the points it holds.
+  pcl::Indices marked, held_by[2];
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    const PointT& point = (*input_)[i];
+    if (!decoration[i] || !directions[i] || !std::isfinite(point.x) || !std::isfinite(point.y) || !std::isfinite(point.z))
+      continue;
+    marked.push_back(static_cast<pcl::index_t>(i));
+    for (int group = 0; group < 2; ++group)
+      if (directions[i] & (1 << group))
+        held_by[group].push_back(static_cast<pcl::index_t>(i));
+  }
+  if (marked.empty())
+    return;
+  using Tree = pcl::search::KdTree<PointT>;
+  const std::shared_ptr<Tree> trees[2] = {std::make_shared<Tree>(false), std::make_shared<Tree>(false)};
+  for (int group = 0; group < 2; ++group)
+    if (!held_by[group].empty())
+      trees[group]->setInputCloud(input_, pcl::IndicesConstPtr(new pcl::Indices(held_by[group])));
+  std::vector<unsigned char> keep(marked.size(), 1);
+  const auto count = static_cast<std::ptrdiff_t>(marked.size());
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::ptrdiff_t m = 0; m < count; ++m)
+  {
+    const auto index = marked[m];
+    float peak = std::max(peaks[0][index], peaks[1][index]);
+    const int held = directions[index];
+    const int other = held == 1 ? 1 : 0;
+    if (held != 3 && !held_by[other].empty())
+    {
+      // Held by one direction only: the other direction's regions nearby may cross the blob
+      // through its crest, where this profile only cut its flank.
+      pcl::Indices neighbours;
+      std::vector<float> distances;
+      trees[other]->radiusSearch((*input_)[index], scale_.peak_radius, neighbours, distances);
+      for (const auto k : neighbours)
+        peak = std::max(peak, peaks[other][k]);
+    }
+    local_peaks_[index] = peak;
+    keep[m] = point_heights_[index] >= parameters_.peak_fraction * peak ? 1 : 0;
+  }
+  for (std::size_t m = 0; m < marked.size(); ++m)
+    if (!keep[m])
+      decoration[marked[m]] = 0;
+}
+
+template <typename PointT>
+void
 TemplateDecorationSegmentation<PointT>::applyFilter(pcl::Indices& indices)
 {
   indices.clear();
@@ -142,6 +227,8 @@ TemplateDecorationSegmentation<PointT>::applyFilter(pcl::Indices& indices)
   rings_.reset();
   strips_.reset();
   heights_.clear();
+  point_heights_.clear();
+  local_peaks_.clear();
   if (!prepare())
     return;
 
@@ -212,6 +299,8 @@ TemplateDecorationSegmentation<PointT>::applyFilter(pcl::Indices& indices)
     markRegions((*rings_)[i], ring_regions_[i], decoration, &heights_);
   for (std::size_t j = 0; j < strips_->size(); ++j)
     markRegions((*strips_)[j], strip_regions_[j], decoration, &heights_);
+  if (parameters_.peak_fraction > 0.)
+    applyPeakRule(decoration);
 
   indices.reserve(indices_->size());
   for (const auto index : *indices_)
