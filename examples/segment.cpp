@@ -15,20 +15,34 @@
  * then a robust B-spline base surface fitted with its detections masked, then the decoration
  * relabelled by height above that surface; beyond the paper), and "template", the paper's method
  * (SegmentationMethod::Template). Option parsing, loading and saving: tool_support.h.
+ *
+ * With the refined method's base surface (paper §3.4, §5):
+ *   --filled FILE  the completed background as a binary .pcd, x y z label: the background points
+ *                  (label 0, input order) and the points BaseSurfaceHoleFilling generated on the
+ *                  base surface where decoration was removed and the scan had holes (label 1);
+ *   --parts DIR    per part k (k = 1..K, as in OUTPUT): DIR/part_00k.pcd, its closed solid as points
+ *                  with normals (DecorationSolid: the part's points on top, the base surface under
+ *                  it, the rim), and DIR/part_00k.ply, the solid's watertight triangle mesh.
+ * Every result is computed before any file is written; on any failure nothing is left behind.
  */
 
 #include "tool_support.h"
 
+#include <pcl_decoration/base_surface_hole_filling.h>
 #include <pcl_decoration/decoration_segmentation_pipeline.h>
+#include <pcl_decoration/decoration_solid.h>
 #include <pcl_decoration/evaluation.h>
 #include <pcl_decoration/io.h>
+#include <pcl_decoration/polygon_mesh_checks.h>
 #include <pcl_decoration/visualization/labelled_cloud_renderer.h>
 
 #include <pcl/common/io.h>
 #include <pcl/console/print.h>
+#include <pcl/io/ply_io.h>
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <functional>
 #include <iostream>
 #include <map>
@@ -66,7 +80,7 @@ parseMethod(const std::string& text)
 
 struct Options
 {
-  std::string in, out, render;
+  std::string in, out, render, filled, parts;
   bool evaluate = false;
   std::size_t mesh_points = 100000;
   DecorationSegmentationParameters parameters;
@@ -91,6 +105,12 @@ printHelp(const char* program)
       << "  --evaluate              compare with the input's label field, print one JSON line\n"
       << "  --render PNG            picture of the result (needs X: run under xvfb-run -a)\n"
       << "  --mesh-points N         points sampled from a mesh input (default 100000)\n"
+      << "  --filled FILE           the completed background (--method refined): binary .pcd, x y z label,\n"
+      << "                          label 0 the background points (input order), 1 the points generated on\n"
+      << "                          the base surface where decoration was removed or the scan had holes\n"
+      << "  --parts DIR             per part k (--method refined): DIR/part_00k.pcd, its closed solid as\n"
+      << "                          points with normals (part on top, base surface under it, the rim), and\n"
+      << "                          DIR/part_00k.ply, the solid's watertight triangle mesh (DIR is created)\n"
       << "Medial axis (MedialAxisEstimation):\n"
       << "  --axis-method M         centred | l1 | pca (default centred)\n"
       << "  --axis-step S           arc length between axis samples (default 0: 0.1 R)\n"
@@ -195,6 +215,8 @@ parseOptions(int argc, char** argv, bool& help)
   table.values = {
         {"--method", [&](const std::string&, const std::string& v) { p.method = parseMethod(v); }},
         {"--render", [&](const std::string&, const std::string& v) { options.render = v; }},
+        {"--filled", [&](const std::string&, const std::string& v) { options.filled = v; }},
+        {"--parts", [&](const std::string&, const std::string& v) { options.parts = v; }},
         {"--mesh-points", [&](const std::string& arg, const std::string& v) { options.mesh_points = parseCount(arg, v, 1); }},
         {"--axis-method",
          [&](const std::string& arg, const std::string& v) {
@@ -287,7 +309,151 @@ parseOptions(int argc, char** argv, bool& help)
     throw std::invalid_argument("expected INPUT and OUTPUT (see --help)");
   options.in = positional[0];
   options.out = positional[1];
+  if ((!options.filled.empty () || !options.parts.empty ()) && p.method != pcl_decoration::SegmentationMethod::Refined)
+    throw std::invalid_argument ("--filled and --parts need the base surface of --method refined");
   return options;
+}
+
+/** \brief One part's solid. */
+struct Solid
+{
+  pcl::PointCloud<pcl::PointNormal> points;
+  pcl::PolygonMesh mesh;
+};
+
+/** \brief The completed background: background points (label 0), then generated ones (label 1).
+ *  False, with a one-line error on stderr, when the filling fails. */
+bool
+fillBackground (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const std::vector<std::uint32_t>& labels,
+                const pcl_decoration::BSplineSurface::ConstPtr& base, pcl::PointCloud<pcl::PointXYZL>& filled)
+{
+  pcl::IndicesPtr background (new pcl::Indices);
+  for (std::size_t k = 0; k < labels.size (); ++k)
+    if (labels[k] == 0)
+      background->push_back (static_cast<pcl::index_t> (k));
+  pcl_decoration::BaseSurfaceHoleFilling<pcl::PointXYZ> filling;
+  filling.setInputCloud (cloud);
+  filling.setIndices (background);
+  filling.setBaseSurface (base);
+  pcl::PointCloud<pcl::PointNormal> generated;
+  filling.fill (generated);
+  if (!filling.getErrorMessage ().empty ())
+  {
+    std::cerr << "error: hole filling: " << filling.getErrorMessage () << "\n";
+    return false;
+  }
+  filled.clear ();
+  for (const auto k : *background)
+  {
+    pcl::PointXYZL q;
+    q.getVector3fMap () = (*cloud)[k].getVector3fMap ();
+    q.label = 0;
+    filled.push_back (q);
+  }
+  for (const auto& p : generated)
+  {
+    pcl::PointXYZL q;
+    q.getVector3fMap () = p.getVector3fMap ();
+    q.label = 1;
+    filled.push_back (q);
+  }
+  std::printf ("filled: %zu background points, %zu generated on the base surface\n", background->size (),
+               generated.size ());
+  return true;
+}
+
+/** \brief The solid of every part. False, with a one-line error on stderr, when one fails. */
+bool
+partSolids (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const std::vector<pcl::PointIndices>& parts,
+            const std::vector<std::uint32_t>& labels, const pcl_decoration::BSplineSurface::ConstPtr& base,
+            std::vector<Solid>& solids)
+{
+  pcl::IndicesPtr background (new pcl::Indices);
+  for (std::size_t k = 0; k < labels.size (); ++k)
+    if (labels[k] == 0)
+      background->push_back (static_cast<pcl::index_t> (k));
+  solids.assign (parts.size (), Solid ());
+  for (std::size_t p = 0; p < parts.size (); ++p)
+  {
+    pcl_decoration::DecorationSolid<pcl::PointXYZ> solid;
+    solid.setInputCloud (cloud);
+    solid.setIndices (pcl::IndicesPtr (new pcl::Indices (parts[p].indices)));
+    solid.setSurroundingIndices (background);
+    solid.setBaseSurface (base);
+    solid.compute (solids[p].points, solids[p].mesh);
+    if (!solid.getErrorMessage ().empty ())
+    {
+      std::cerr << "error: solid of part " << p + 1 << ": " << solid.getErrorMessage () << "\n";
+      return false;
+    }
+    const pcl_decoration::MeshTopology topology = pcl_decoration::checkClosedSurface (solids[p].mesh);
+    std::printf ("part %zu: %zu points; solid %zu points, %zu triangles, %s, volume %.6g\n", p + 1,
+                 parts[p].indices.size (), solids[p].points.size (), solids[p].mesh.polygons.size (),
+                 topology.closed () ? "closed" : "NOT closed", pcl_decoration::meshVolume (solids[p].mesh));
+  }
+  return true;
+}
+
+/** \brief Writes the files (OUTPUT, --filled, --parts); on a failure removes every file it wrote (and
+ *  the parts folder when it made it) and names the file in one line on stderr. */
+bool
+writeOutputs (const Options& options, const pcl::PointCloud<pcl::PointXYZL>& output,
+              const pcl::PointCloud<pcl::PointXYZL>& filled, const std::vector<Solid>& solids)
+{
+  std::vector<std::string> written;
+  bool made_folder = false;
+  const auto undo = [&] (const std::string& what) {
+    for (const auto& path : written)
+      std::remove (path.c_str ());
+    std::error_code ec;
+    if (made_folder)
+      std::filesystem::remove (options.parts, ec);
+    std::cerr << "error: cannot write '" << what << "'\n";
+    return false;
+  };
+  if (!tools::savePCD (options.out, output))
+    return undo (options.out);
+  written.push_back (options.out);
+  if (!options.filled.empty ())
+  {
+    if (!tools::savePCD (options.filled, filled))
+      return undo (options.filled);
+    written.push_back (options.filled);
+  }
+  if (options.parts.empty ())
+    return true;
+  std::error_code ec;
+  if (!std::filesystem::is_directory (options.parts, ec))
+  {
+    made_folder = std::filesystem::create_directories (options.parts, ec);
+    if (!made_folder)
+      return undo (options.parts);
+  }
+  for (std::size_t p = 0; p < solids.size (); ++p)
+  {
+    char name[32];
+    std::snprintf (name, sizeof (name), "part_%03zu", p + 1);
+    const std::string base = (std::filesystem::path (options.parts) / name).string ();
+    if (!tools::savePCD (base + ".pcd", solids[p].points))
+      return undo (base + ".pcd");
+    written.push_back (base + ".pcd");
+    bool ok = false;
+    try
+    {
+      ok = pcl::io::savePLYFileBinary (base + ".ply", solids[p].mesh) == 0;
+    }
+    catch (const std::exception&)
+    {
+      ok = false;
+    }
+    if (!ok)
+    {
+      std::remove ((base + ".ply").c_str ());
+      return undo (base + ".ply");
+    }
+    written.push_back (base + ".ply");
+  }
+  return true;
 }
 }  // namespace
 
@@ -342,17 +508,22 @@ main(int argc, char** argv)
   for (std::size_t k = 0; k < output.size(); ++k)
     output[k].label = labels[k];
 
+  // The filled background and the solids (--method refined), before any file is written.
+  pcl::PointCloud<pcl::PointXYZL> filled;
+  std::vector<Solid> solids;
+  if (!options.filled.empty() && !fillBackground(cloud, labels, pipeline.getBaseSurface(), filled))
+    return 1;
+  if (!options.parts.empty() && !partSolids(cloud, parts, labels, pipeline.getBaseSurface(), solids))
+    return 1;
+
   // The picture first: a failure leaves no output file.
   if (!options.render.empty() && !pcl_decoration::visualization::renderLabelledCloud(output, options.render))
   {
     std::cerr << "error: cannot render '" << options.render << "' (no X display? run under xvfb-run -a)\n";
     return 1;
   }
-  if (!tools::savePCD(options.out, output))
-  {
-    std::cerr << "error: cannot write '" << options.out << "'\n";
+  if (!writeOutputs(options, output, filled, solids))
     return 1;
-  }
 
   std::size_t decoration = 0;
   for (const auto& part : parts)
