@@ -25,13 +25,9 @@
 // PCL's own classes first, before pcl_decoration/point_types.h defines PCL_NO_PRECOMPILE: the
 // baselines then use the instantiations in PCL's libraries (their kd-tree set-up would otherwise
 // need FLANN's LZ4 at link time).
-#include <pcl/common/io.h>
+#include "pcl_reference.h"
+
 #include <pcl/common/time.h>
-#include <pcl/features/don.h>
-#include <pcl/features/normal_3d_omp.h>
-#include <pcl/search/kdtree.h>
-#include <pcl/segmentation/extract_clusters.h>
-#include <pcl/segmentation/region_growing.h>
 
 #include <pcl_decoration/decoration_segmentation_pipeline.h>
 #include <pcl_decoration/evaluation.h>
@@ -109,66 +105,24 @@ groundTruth(const pcl::PointCloud<pcl::PointXYZL>& cloud)
   return labels;
 }
 
-/** \brief Euclidean clusters of \a indices of \a cloud, at least \a min_size points each. */
-std::vector<pcl::PointIndices>
-clusters(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const pcl::Indices& indices, double tolerance,
-         int min_size)
-{
-  std::vector<pcl::PointIndices> parts;
-  if (indices.empty())
-    return parts;
-  pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
-  ec.setInputCloud(cloud);
-  ec.setIndices(pcl::IndicesPtr(new pcl::Indices(indices)));
-  ec.setClusterTolerance(tolerance);
-  ec.setMinClusterSize(min_size);
-  ec.setMaxClusterSize(std::numeric_limits<int>::max());
-  ec.extract(parts);
-  return parts;
-}
-
 /** \brief Best ER of the DoN baseline over a small grid: DoN magnitude between normals at a small
  *  and a large scale above a threshold, then Euclidean clusters. */
 pcl_decoration::SegmentationScore
 donBaseline(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const std::vector<std::uint32_t>& truth,
             double h, double R, std::string& best)
 {
-  pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>(false));
-  tree->setInputCloud(cloud);
+  const auto tree = pcl_reference::kdTree(cloud);
   pcl_decoration::SegmentationScore best_score;
   best_score.U_N = best_score.O_N = std::numeric_limits<std::size_t>::max() / 2;
-  const auto normals_at = [&](double radius) {
-    pcl::NormalEstimationOMP<pcl::PointXYZ, pcl::PointNormal> ne;
-    ne.setInputCloud(cloud);
-    ne.setSearchMethod(tree);
-    ne.setViewPoint(std::numeric_limits<float>::max(), std::numeric_limits<float>::max(),
-                    std::numeric_limits<float>::max());
-    ne.setRadiusSearch(radius);
-    pcl::PointCloud<pcl::PointNormal>::Ptr normals(new pcl::PointCloud<pcl::PointNormal>);
-    ne.compute(*normals);
-    return normals;
-  };
-  const auto normals_large = normals_at(0.3 * R);
+  const auto normals_large = pcl_reference::normalsAt<pcl::PointNormal>(cloud, tree, 0.3 * R);
   for (const double small : {3., 6.})
   {
-    const auto normals_small = normals_at(small * h);
-    pcl::DifferenceOfNormalsEstimation<pcl::PointXYZ, pcl::PointNormal, pcl::PointNormal> don;
-    don.setInputCloud(cloud);
-    don.setNormalScaleSmall(normals_small);
-    don.setNormalScaleLarge(normals_large);
-    // As in PCL's DoN tutorial: the output is a copy of the input, filled in by computeFeature.
-    pcl::PointCloud<pcl::PointNormal> result;
-    pcl::copyPointCloud(*cloud, result);
-    if (!don.initCompute())
-      continue;
-    don.computeFeature(result);
+    const auto normals_small = pcl_reference::normalsAt<pcl::PointNormal>(cloud, tree, small * h);
     for (const double threshold : {0.05, 0.1, 0.15, 0.2, 0.3})
     {
-      pcl::Indices flagged;
-      for (std::size_t k = 0; k < result.size(); ++k)
-        if (std::isfinite(result[k].curvature) && result[k].curvature > threshold)
-          flagged.push_back(static_cast<pcl::index_t>(k));
-      const auto parts = clusters(cloud, flagged, 3. * h, 20);
+      const pcl::Indices flagged =
+          pcl_reference::differenceOfNormalsAbove(cloud, normals_small, normals_large, threshold);
+      const auto parts = pcl_reference::euclideanClusters(cloud, flagged, 3. * h, 20);
       const auto score = pcl_decoration::evaluateLabels(truth, pcl_decoration::partLabels(parts, cloud->size()));
       // U_N + O_N orders like ER and still works on a plain tube (N = 0).
       if (score.U_N + score.O_N < best_score.U_N + best_score.O_N)
@@ -189,38 +143,15 @@ pcl_decoration::SegmentationScore
 regionGrowingBaseline(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const std::vector<std::uint32_t>& truth,
                       double h, std::string& best)
 {
-  pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>(false));
-  tree->setInputCloud(cloud);
-  pcl::NormalEstimationOMP<pcl::PointXYZ, pcl::Normal> ne;
-  ne.setInputCloud(cloud);
-  ne.setSearchMethod(tree);
-  ne.setRadiusSearch(4. * h);
-  pcl::PointCloud<pcl::Normal>::Ptr normals(new pcl::PointCloud<pcl::Normal>);
-  ne.compute(*normals);
+  const auto tree = pcl_reference::kdTree(cloud);
+  const auto normals = pcl_reference::normalsAt<pcl::Normal>(cloud, tree, 4. * h);
   pcl_decoration::SegmentationScore best_score;
   best_score.U_N = best_score.O_N = std::numeric_limits<std::size_t>::max() / 2;
   for (const double angle : {5., 10., 20., 30.})
     for (const double curvature : {0.05, 0.2})
     {
-      pcl::RegionGrowing<pcl::PointXYZ, pcl::Normal> rg;
-      rg.setInputCloud(cloud);
-      rg.setInputNormals(normals);
-      rg.setSearchMethod(tree);
-      rg.setNumberOfNeighbours(16);
-      rg.setMinClusterSize(20);
-      rg.setSmoothnessThreshold(static_cast<float>(angle / 180. * M_PI));
-      rg.setCurvatureThreshold(static_cast<float>(curvature));
-      std::vector<pcl::PointIndices> regions;
-      rg.extract(regions);
-      std::vector<std::uint32_t> labels(cloud->size(), 1);
-      std::size_t largest = 0;
-      for (std::size_t k = 1; k < regions.size(); ++k)
-        if (regions[k].indices.size() > regions[largest].indices.size())
-          largest = k;
-      if (!regions.empty())
-        for (const auto index : regions[largest].indices)
-          labels[index] = 0;
-      const auto score = pcl_decoration::evaluateLabels(truth, labels);
+      const auto score =
+          pcl_decoration::evaluateLabels(truth, pcl_reference::regionGrowingLabels(cloud, tree, normals, angle, curvature));
       if (score.U_N + score.O_N < best_score.U_N + best_score.O_N)
       {
         best_score = score;

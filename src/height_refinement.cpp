@@ -436,6 +436,7 @@ refineByHeight (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, c
   const double min_area = parameters.min_blob_area > 0. ? parameters.min_blob_area : 0.01 * radius * radius;
   const double min_peak = parameters.min_peak > 0. ? parameters.min_peak : std::max (3. * sigma, 0.02 * radius);
   const double peak_radius = parameters.peak_radius > 0. ? parameters.peak_radius : 0.3 * radius;
+  const double peak_members = 50.;  // heights per strip for its percentile (the 90k presets: 20-40)
   std::vector<char> raised (n, 0);
   for (std::size_t i = 0; i < n; ++i)
   {
@@ -509,6 +510,21 @@ refineByHeight (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, c
       dt += 2. * M_PI;
     return Eigen::Vector2d (chart (0, j) - chart (0, i), dt * radius);
   };
+  // A strip's percentile needs a few hundred heights, not all: on a denser scan only every
+  // stride-th blob point (by a hash of its index: spatially random, deterministic) is a member, so
+  // that a strip holds about peak_members of them whatever the density (the cost stays linear).
+  const double strip_area = peak_radius * peak_radius / 6.;
+  double point_area = 0.;
+  std::size_t blob_points = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (blob[i] >= 0 && accepted[blob[i]])
+    {
+      point_area += M_PI * sqr_distances[i * k + ks - 1] / (ks - 1);
+      ++blob_points;
+    }
+  const std::uint64_t stride = blob_points > 0 ? std::max<std::uint64_t> (1, static_cast<std::uint64_t> (
+                                                          strip_area / (point_area / blob_points) / peak_members))
+                                               : 1;
   std::unordered_map<std::int64_t, std::vector<int>> members;
   std::vector<std::pair<long, long>> point_index (n);
   std::vector<float> blob_max (blob_count, 0.f);
@@ -516,7 +532,8 @@ refineByHeight (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, c
     if (blob[i] >= 0 && accepted[blob[i]])
     {
       point_index[i] = {static_cast<long> ((chart (0, i) - s_min) / cell), static_cast<long> (chart (1, i) / cell_theta)};
-      members[cellKey (blob[i], point_index[i].first, point_index[i].second)].push_back (static_cast<int> (i));
+      if ((static_cast<std::uint64_t> (i) * 0x9E3779B97F4A7C15ull >> 32) % stride == 0)
+        members[cellKey (blob[i], point_index[i].first, point_index[i].second)].push_back (static_cast<int> (i));
       blob_max[blob[i]] = std::max (blob_max[blob[i]], smoothed[i]);
     }
   const int reach = static_cast<int> (std::ceil (peak_radius / std::min (cell, cell_theta * radius)));
