@@ -154,6 +154,10 @@ printHelp(const char* program)
       << "  --max-region-length L   longest region along a profile (default 0: R)\n"
       << "  --no-rings              no detection in the u-direction (rings)\n"
       << "  --no-strips             no detection in the v-direction (strips)\n"
+      << "  --template-peak-fraction F   beyond the paper: keep a detected point at F of its local\n"
+      << "                          peak height (default " << t.peak_fraction << "; 0: off, the plain union)\n"
+      << "  --template-peak-smoothing W  window of a region's peak height (default 0: 6 h)\n"
+      << "  --template-peak-radius D     radius for the other direction's peaks (default 0: r)\n"
       << "Modification and parts (pcl::StatisticalOutlierRemoval, pcl::EuclideanClusterExtraction):\n"
       << "  --no-modification       skip the two SOR passes of §3.4 (template method)\n"
       << "  --sor-k K               SOR neighbours (default " << d.sor_mean_k << ")\n"
@@ -268,6 +272,13 @@ parseOptions(int argc, char** argv, bool& help)
              throw std::invalid_argument("--rule must be foot-top or literal, not '" + v + "'");
          }},
         {"--level", [&](const std::string& arg, const std::string& v) { t.level = parseNonNegative(arg, v); }},
+        {"--template-peak-fraction", [&](const std::string& arg, const std::string& v) {
+           t.peak_fraction = parseNonNegative(arg, v);
+           if (!(t.peak_fraction <= 1.))
+             throw std::invalid_argument("--template-peak-fraction must not exceed 1");
+         }},
+        {"--template-peak-smoothing", length(t.peak_smoothing)},
+        {"--template-peak-radius", length(t.peak_radius)},
         {"--level-sigmas", [&](const std::string& arg, const std::string& v) { t.level_sigmas = parseNonNegative(arg, v); }},
         {"--min-level", [&](const std::string& arg, const std::string& v) { t.min_level = parseNonNegative(arg, v); }},
         {"--min-step", [&](const std::string& arg, const std::string& v) { t.min_step = parseNonNegative(arg, v); }},
