@@ -6,6 +6,7 @@
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
+#include <memory>
 #include <cstdint>
 #include <cstring>
 #include <cmath>
@@ -76,16 +77,24 @@ struct ChartGrid
   std::vector<int> order;     ///< point index of each sorted slot
   Eigen::ArrayXf x, y, z;     ///< coordinates of the sorted points
 
+  /** \brief Cells about 0.75 times the k-th neighbour distance on a surface of the mean density:
+   *  the first block, two cells around, then clears 1.5 times that distance with fewer candidates
+   *  than one ring of larger cells. */
+  static double
+  nominalSide (const Eigen::Matrix2Xd& chart, double min_base_radius, int k)
+  {
+    const double length = std::max (chart.row (0).maxCoeff () - chart.row (0).minCoeff (), 1e-12);
+    const double mean_area = length * 2. * M_PI * min_base_radius / static_cast<double> (chart.cols ());
+    return std::max (0.75 * std::sqrt (k * mean_area / M_PI), 1e-12 * length);
+  }
+
+  /** \brief The grid of cells \a side long around (at the smallest radius), longer along s by 1 / clearance. */
   ChartGrid (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, double min_base_radius, double clearance,
-             int k)
+             double side)
   {
     const Eigen::Index n = points.cols ();
     s_min = chart.row (0).minCoeff ();
     const double length = std::max (chart.row (0).maxCoeff () - s_min, 1e-12);
-    // Cells about 0.75 times the k-th neighbour distance of the mean density: the first block, two
-    // cells around, then clears 1.35 times that distance with fewer candidates than one of larger cells.
-    const double mean_area = length * 2. * M_PI * min_base_radius / static_cast<double> (n);
-    const double side = std::max (0.75 * std::sqrt (k * mean_area / M_PI), 1e-12 * length);
     cells_theta = std::max (1L, static_cast<long> (2. * M_PI * min_base_radius / side));
     cell_arc = 2. * M_PI * min_base_radius / static_cast<double> (cells_theta);
     inner = chord_clearance * side;  // around: a chord is at most 2 % shorter than its arc here
@@ -313,6 +322,29 @@ invalidParameter (const HeightRefinementParameters& p)
     return bad ("stray factor", p.stray_factor, "> 1");
   return std::string ();
 }
+/** \brief The k nearest of sorted point \a q in cell \a c (its keys sorted in the block returned in \a used,
+ *  if given) and its k-th squared distance: from \a block, its cell's candidates within
+ *  first_reach, widened ring by ring (into \a wider) until the k-th distance lies within the
+ *  block's clearance. \a bound: an upper bound of the k-th squared distance, or infinity. */
+float
+kNearest (const ChartGrid& grid, Eigen::Index q, long c, int k, long first_reach, CandidateBlock& block,
+          CandidateBlock& wider, float bound, const CandidateBlock** used)
+{
+  const long widest = std::max (grid.cells_s, grid.cells_theta);
+  const float x = grid.x (q), y = grid.y (q), z = grid.z (q);
+  float kth = block.nearest (x, y, z, k, bound);
+  const CandidateBlock* held = &block;
+  for (long reach = first_reach; !(kth <= static_cast<float> (reach * grid.inner * reach * grid.inner)) && reach < widest; ++reach)
+  {
+    wider.gather (grid, c / grid.cells_theta, c % grid.cells_theta, reach + 1);
+    kth = wider.nearest (x, y, z, k);
+    held = &wider;
+  }
+  if (used)
+    *used = held;
+  return kth;
+}
+
 }  // namespace
 
 namespace detail
@@ -326,13 +358,33 @@ surfaceNeighbours (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart
                    double clearance, int k, std::vector<int>& neighbours, std::vector<float>& sqr_distances)
 {
   const Eigen::Index n = points.cols ();
-  const ChartGrid grid (points, chart, min_base_radius, clearance, k);
+  const long first_reach = 2;
+  // The k-th distance exceeds the surface estimate where the noise thickens the shell (a dense scan
+  // of a noisy surface): the cells are sized so that 90 % of a sample of points need no wider block.
+  // The result is exact whatever the cells; only the cost depends on them.
+  double side = ChartGrid::nominalSide (chart, min_base_radius, k);
+  auto grid_ptr = std::make_unique<ChartGrid> (points, chart, min_base_radius, clearance, side);
+  {
+    std::vector<float> sample;
+    CandidateBlock block, wider;
+    const Eigen::Index step = std::max<Eigen::Index> (1, n / 256);
+    for (Eigen::Index q = 0; q < n; q += step)
+    {
+      const long c = grid_ptr->cellOf (chart.col (grid_ptr->order[q]));
+      block.gather (*grid_ptr, c / grid_ptr->cells_theta, c % grid_ptr->cells_theta, first_reach);
+      sample.push_back (std::sqrt (kNearest (*grid_ptr, q, c, k, first_reach, block, wider, std::numeric_limits<float>::infinity (), nullptr)));
+    }
+    const double needed = static_cast<double> (percentile (sample, 0.9)) / (first_reach * ChartGrid::chord_clearance);
+    if (std::isfinite (needed) && needed > 1.05 * side)
+    {
+      side = needed;
+      grid_ptr = std::make_unique<ChartGrid> (points, chart, min_base_radius, clearance, side);
+    }
+  }
+  const ChartGrid& grid = *grid_ptr;
   neighbours.assign (static_cast<std::size_t> (n) * k, 0);
   sqr_distances.assign (static_cast<std::size_t> (n) * k, 0.f);
-  const long widest = std::max (grid.cells_s, grid.cells_theta);
   const long cell_count = grid.cells_s * grid.cells_theta;
-  const double inner = grid.inner;
-  const long first_reach = 2;
 #pragma omp parallel
   {
     CandidateBlock block, wider;
@@ -341,8 +393,7 @@ surfaceNeighbours (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart
     {
       if (grid.start[c] == grid.start[c + 1])
         continue;
-      const long is = c / grid.cells_theta, it = c % grid.cells_theta;
-      block.gather (grid, is, it, first_reach);
+      block.gather (grid, c / grid.cells_theta, c % grid.cells_theta, first_reach);
       // The previous point's k-th distance plus the distance between the two bounds this one's.
       float previous_kth = std::numeric_limits<float>::infinity ();
       for (std::size_t q = grid.start[c]; q < grid.start[c + 1]; ++q)
@@ -356,14 +407,8 @@ surfaceNeighbours (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart
                                         (grid.z (m) - grid.z (m - 1)) * (grid.z (m) - grid.z (m - 1)));
           bound = 1.001f * (std::sqrt (previous_kth) + step) * (std::sqrt (previous_kth) + step);
         }
-        CandidateBlock* used = &block;
-        float kth = block.nearest (grid.x (m), grid.y (m), grid.z (m), k, bound);
-        for (long reach = first_reach + 1; !(kth <= static_cast<float> ((reach - 1) * inner * (reach - 1) * inner)) && reach - 1 < widest; ++reach)
-        {
-          wider.gather (grid, is, it, reach);
-          kth = wider.nearest (grid.x (m), grid.y (m), grid.z (m), k);
-          used = &wider;
-        }
+        const CandidateBlock* used = nullptr;
+        const float kth = kNearest (grid, m, c, k, first_reach, block, wider, bound, &used);
         previous_kth = used == &block ? kth : std::numeric_limits<float>::infinity ();
         const std::size_t row = static_cast<std::size_t> (grid.order[q]) * k;
         for (int j = 0; j < k; ++j)
