@@ -228,7 +228,7 @@ main (int argc, char** argv)
     if (!tools::savePCD (base_out, surface))
     {
       std::cerr << "error: cannot write '" << base_out << "'\n";
-      std::remove (out.c_str ());
+      tools::removeFile (out);
       return 1;
     }
   }

@@ -231,8 +231,8 @@ main (int argc, char** argv)
   if (!ply.empty () && !writePolylinePly (ply, mae.getBranches ()))
   {
     std::cerr << "error: cannot write '" << ply << "'\n";
-    std::remove (out.c_str ());
-    std::remove (ply.c_str ());
+    tools::removeFile (out);
+    tools::removeFile (ply);
     return 1;
   }
   const pcl_decoration::MedialAxisStatistics& s = mae.getStatistics ();

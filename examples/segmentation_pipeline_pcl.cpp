@@ -20,6 +20,8 @@
 #include <pcl/search/kdtree.h>
 #include <pcl/segmentation/extract_clusters.h>
 
+#include "tool_support.h"
+
 #include <pcl_decoration/differentiation_graph_feature.h>
 #include <pcl_decoration/io.h>
 #include <pcl_decoration/medial_axis_estimation.h>
@@ -34,12 +36,25 @@
 int
 main(int argc, char** argv)
 {
-  if (argc != 3 || std::string(argv[1]) == "--help")
+  const bool help = argc == 2 && (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h");
+  if (help || argc != 3)
   {
+    // Help on stdout (exit 0); a wrong command line is one line on stderr (exit 2).
+    if (!help)
+    {
+      std::cerr << "error: expected INPUT and OUTPUT.pcd (see --help)\n";
+      return 2;
+    }
     std::cout << "Usage: " << argv[0] << " INPUT OUTPUT.pcd\n"
               << "The decoration segmentation step by step (paper §3), the §3.4 modification in plain PCL.\n";
-    return argc == 2 ? 0 : 2;
+    return 0;
   }
+  for (const char* arg : {argv[1], argv[2]})
+    if (arg[0] == '-')
+    {
+      std::cerr << "error: unknown option " << arg << " (see --help)\n";
+      return 2;
+    }
   pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
   using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 
@@ -77,6 +92,11 @@ main(int argc, char** argv)
   rsc.setAxis(axis);
   pcl::PointCloud<pcl_decoration::RectangularSurfacePoint> surface;
   rsc.compute(surface);
+  if (surface.size() != finite->size())
+  {
+    std::cerr << "error: the points cannot be classified around the axis\n";
+    return 1;
+  }
   const double h = rsc.getProfiles()->point_spacing;
 
   // 3. The signed differentiation graphs (§3.2), radius 12 h.
@@ -88,6 +108,11 @@ main(int argc, char** argv)
   dg.setRadiusSearch(12. * h);
   pcl::PointCloud<pcl_decoration::TangentVariation> alpha;
   dg.compute(alpha);
+  if (alpha.size() != finite->size())
+  {
+    std::cerr << "error: the differentiation graphs cannot be computed\n";
+    return 1;
+  }
 
   // 4. The template segmentation (§3.3): decoration and background, a FilterIndices.
   pcl_decoration::TemplateDecorationSegmentation<pcl::PointXYZ> tds;
@@ -149,9 +174,8 @@ main(int argc, char** argv)
   for (std::size_t k = 0; k < parts.size(); ++k)
     for (const auto index : parts[k].indices)
       output[index].label = static_cast<std::uint32_t>(k + 1);
-  if (pcl::io::savePCDFileBinary(argv[2], output) != 0)
+  if (!pcl_decoration_tools::savePCD(argv[2], output))  // PCL throws on an unopenable path
   {
-    std::remove(argv[2]);
     std::cerr << "error: cannot write '" << argv[2] << "'\n";
     return 1;
   }

@@ -139,7 +139,7 @@ int main(int argc, char** argv)
     if (!tools::savePCD(output, cloud))
       throw std::runtime_error("cannot write " + output);
     if (!axis_output.empty() && !tools::savePCD(axis_output, axis)) {
-      std::remove(output.c_str());
+      tools::removeFile(output);
       throw std::runtime_error("cannot write " + axis_output);
     }
     std::cout << "wrote " << cloud.size() << " points (" << limb.partCount() << " decoration parts, preset "

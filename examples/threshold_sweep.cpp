@@ -12,6 +12,8 @@
  * SOR modification and the clustering (DecorationSegmentationPipeline with the axis given).
  */
 
+#include "tool_support.h"
+
 #include <pcl_decoration/decoration_segmentation_pipeline.h>
 #include <pcl_decoration/evaluation.h>
 #include <pcl_decoration/io.h>
@@ -205,7 +207,7 @@ main(int argc, char** argv)
   file.close();
   if (!file)
   {
-    std::remove(out.c_str());
+    pcl_decoration_tools::removeFile(out);
     std::cerr << "error: cannot write '" << out << "'\n";
     return 1;
   }

@@ -18,6 +18,7 @@
  *   if (!tools::loadInput (in, cloud, info, "error: "))    // prints "error: <why>" on stderr
  *     return 1;
  *   if (!tools::savePCD (out, result))                     // binary PCD; no file left on failure
+ *     tools::removeFile (other_output);                    // a file, never a folder
  *     ...
  *   const tools::OptionTable table{{{"--signed", [&] { signed_angle = true; }}},
  *                                  {{"--sectors", [&] (const std::string& o, const std::string& v) {
@@ -36,6 +37,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <functional>
 #include <iostream>
 #include <map>
@@ -192,6 +194,16 @@ loadInput (const std::string& path, pcl::PointCloud<pcl::PointXYZL>& cloud, pcl_
   return false;
 }
 
+/** \brief Removes the (partial) output file \a path, never a directory (std::remove would take an
+ *  empty one: an output path that names a folder must leave the folder alone). */
+inline void
+removeFile (const std::string& path)
+{
+  std::error_code ec;
+  if (!std::filesystem::is_directory (path, ec))
+    std::remove (path.c_str ());
+}
+
 /** \brief Writes \a cloud as a binary PCD. On failure (PCL throws on an unopenable path, returns
  *  non-zero on a failed write) removes whatever was written and returns false; prints nothing. */
 template <typename PointT>
@@ -208,7 +220,7 @@ savePCD (const std::string& path, const pcl::PointCloud<PointT>& cloud)
     ok = false;
   }
   if (!ok)
-    std::remove (path.c_str ());
+    removeFile (path);
   return ok;
 }
 }  // namespace pcl_decoration_tools

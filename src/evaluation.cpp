@@ -120,6 +120,8 @@ SegmentationScore
 evaluateClouds(const pcl::PointCloud<pcl::PointXYZL>& ground_truth,
                const pcl::PointCloud<pcl::PointXYZL>& predicted, double tolerance)
 {
+  if (!(tolerance >= 0.))  // NaN would let every point match
+    throw std::invalid_argument("evaluateClouds: the tolerance must be a number >= 0");
   if (ground_truth.size() != predicted.size())
   {
     std::ostringstream message;

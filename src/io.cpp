@@ -5,8 +5,8 @@
  * PCL's readers trust the file header: on an empty or garbage PCD file PCDReader dereferences
  * past its buffers (a crash), and a header announcing 10^9 points makes both readers allocate
  * gigabytes before noticing the body is missing. So each header is parsed and checked here first
- * (keywords, field sizes, point counts against the bytes that follow), and only a sane file is
- * handed to PCL.
+ * (keywords, field sizes, point counts against the bytes that follow; in an ASCII body every word
+ * must be a number, as PCL reads any other word as 0), and only a sane file is handed to PCL.
  */
 
 #include <pcl_decoration/io.h>
@@ -22,6 +22,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -111,6 +112,27 @@ lastLineWordCount(const std::string& path, std::uint64_t body_offset)
   for (std::string word; words >> word;)
     ++count;
   return count;
+}
+
+/** \brief True when every word after \a body_offset is a number (std::strtod syntax: "nan" and
+ *  "inf" too). PCL's ASCII readers turn a word that is no number into 0 without a word of warning;
+ *  \a bad gets the first such word. */
+bool
+asciiBodyIsNumeric(const std::string& path, std::uint64_t body_offset, std::string& bad)
+{
+  std::ifstream file(path, std::ios::binary);
+  file.seekg(static_cast<std::streamoff>(body_offset));
+  for (std::string word; file >> word;)
+  {
+    char* end = nullptr;
+    std::strtod(word.c_str(), &end);
+    if (word.empty() || end != word.c_str() + word.size())
+    {
+      bad = word.size() > 20 ? word.substr(0, 20) + "..." : word;
+      return false;
+    }
+  }
+  return true;
 }
 
 /** \brief Checks a PCD header (format of PCL's PCD v0.7) against the size of the file; \a points
@@ -214,6 +236,12 @@ checkPcdHeader(const std::string& path, std::uint64_t file_size, std::uint64_t& 
   }
   const std::uint64_t body = file_size - std::min(file_size, body_offset);
   bool complete = true;
+  std::string bad_word;
+  if (data == "ascii" && !asciiBodyIsNumeric(path, body_offset, bad_word))
+  {
+    error = "malformed PCD file: '" + bad_word + "' is not a number";
+    return false;
+  }
   if (data == "ascii")  // at least one character per value, and a complete last line
     complete = body >= points * values_per_point && lastLineWordCount(path, body_offset) == values_per_point;
   else if (data == "binary")
@@ -348,6 +376,12 @@ checkPlyHeader(const std::string& path, std::uint64_t file_size, std::uint64_t& 
   {
     error = "truncated PLY file (the header announces " + std::to_string(vertex->count) +
             " vertices, the file is too short for them)";
+    return false;
+  }
+  std::string bad_word;
+  if (format == "ascii" && !asciiBodyIsNumeric(path, body_offset, bad_word))
+  {
+    error = "malformed PLY file: '" + bad_word + "' is not a number";
     return false;
   }
   vertices = vertex->count;
@@ -616,7 +650,8 @@ loadInputCloudUnguarded(const std::string& path, pcl::PointCloud<pcl::PointXYZL>
       if (mesh_samples == 0)
         return fail("a mesh needs a positive number of surface samples");
       pcl::PointCloud<pcl::PointXYZ> samples;
-      if (!sampleMeshSurface(mesh, mesh_samples, seed, samples))
+      // Silenced: its PCL_ERROR would be a second line on the tool's stderr (info.error says it).
+      if (quietRead([&] { return sampleMeshSurface(mesh, mesh_samples, seed, samples) ? 0 : -1; }, error) < 0)
         return fail("the mesh has no usable triangle");
       pcl::copyPointCloud(samples, cloud);  // labels 0
       info.from_mesh = true;

@@ -149,46 +149,48 @@ invalidParameter (const MedialAxisParameters& p)
     line << "invalid parameter " << name << " = " << value << " (must be " << range << ")";
     return line.str ();
   };
-  if (!(p.step >= 0.f))
-    return bad ("step", p.step, ">= 0");
-  if (p.frame_neighbours < 1)
-    return bad ("frame neighbours", p.frame_neighbours, ">= 1");
-  if (p.working_point_count < 100)
-    return bad ("working point count", p.working_point_count, ">= 100");
+  // Upper bounds too: a huge count would allocate or loop without end (2^31 centring passes), an
+  // infinite length has no meaning.
+  if (!(p.step >= 0.f) || !std::isfinite (p.step))
+    return bad ("step", p.step, ">= 0 and finite");
+  if (p.frame_neighbours < 1 || p.frame_neighbours > 1000)
+    return bad ("frame neighbours", p.frame_neighbours, "in [1, 1000]");
+  if (p.working_point_count < 100 || p.working_point_count > 10000000)
+    return bad ("working point count", p.working_point_count, "in [100, 1e7]");
   if (!(p.min_elongation >= 1.f))
     return bad ("minimum elongation", p.min_elongation, ">= 1");
-  if (p.sample_count < 10)
-    return bad ("sample count", p.sample_count, ">= 10");
+  if (p.sample_count < 10 || p.sample_count > 100000)
+    return bad ("sample count", p.sample_count, "in [10, 1e5]");
   if (!(p.repulsion >= 0.f && p.repulsion < 0.5f))
     return bad ("repulsion mu", p.repulsion, "in [0, 0.5)");
-  if (!(p.initial_neighbourhood >= 0.f))
-    return bad ("initial neighbourhood h0", p.initial_neighbourhood, ">= 0");
-  if (!(p.neighbourhood_growth > 0.f))
-    return bad ("neighbourhood growth", p.neighbourhood_growth, "> 0");
+  if (!(p.initial_neighbourhood >= 0.f) || !std::isfinite (p.initial_neighbourhood))
+    return bad ("initial neighbourhood h0", p.initial_neighbourhood, ">= 0 and finite");
+  if (!(p.neighbourhood_growth > 0.f) || !std::isfinite (p.neighbourhood_growth))
+    return bad ("neighbourhood growth", p.neighbourhood_growth, "> 0 and finite");
   if (!(p.linearity > 0.f && p.linearity <= 1.f))
     return bad ("linearity", p.linearity, "in (0, 1]");
   if (!(p.linear_fraction > 0.f && p.linear_fraction <= 1.f))
     return bad ("linear fraction", p.linear_fraction, "in (0, 1]");
-  if (p.max_stages < 1)
-    return bad ("max stages", p.max_stages, ">= 1");
-  if (p.max_iterations < 1)
-    return bad ("max iterations", p.max_iterations, ">= 1");
+  if (p.max_stages < 1 || p.max_stages > 1000)
+    return bad ("max stages", p.max_stages, "in [1, 1000]");
+  if (p.max_iterations < 1 || p.max_iterations > 1000)
+    return bad ("max iterations", p.max_iterations, "in [1, 1000]");
   if (!(p.convergence_tolerance > 0.f))
     return bad ("convergence tolerance", p.convergence_tolerance, "> 0");
-  if (!(p.twig_length >= 0.f))
-    return bad ("twig length", p.twig_length, ">= 0");
-  if (p.centring_passes < 0)
-    return bad ("centring passes", p.centring_passes, ">= 0");
-  if (!(p.slab_thickness >= 0.f))
-    return bad ("slab thickness", p.slab_thickness, ">= 0");
-  if (!(p.smoothing_bandwidth >= 0.f))
-    return bad ("smoothing bandwidth", p.smoothing_bandwidth, ">= 0");
+  if (!(p.twig_length >= 0.f) || !std::isfinite (p.twig_length))
+    return bad ("twig length", p.twig_length, ">= 0 and finite");
+  if (p.centring_passes < 0 || p.centring_passes > 100)
+    return bad ("centring passes", p.centring_passes, "in [0, 100]");
+  if (!(p.slab_thickness >= 0.f) || !std::isfinite (p.slab_thickness))
+    return bad ("slab thickness", p.slab_thickness, ">= 0 and finite");
+  if (!(p.smoothing_bandwidth >= 0.f) || !std::isfinite (p.smoothing_bandwidth))
+    return bad ("smoothing bandwidth", p.smoothing_bandwidth, ">= 0 and finite");
   if (!(p.end_percentile > 0.5f && p.end_percentile <= 1.f))
     return bad ("end percentile", p.end_percentile, "in (0.5, 1]");
   if (!(p.trim_threshold > 0.f))
     return bad ("trim threshold", p.trim_threshold, "> 0");
-  if (!(p.fork_margin >= 0.f))
-    return bad ("fork margin", p.fork_margin, ">= 0");
+  if (!(p.fork_margin >= 0.f) || !std::isfinite (p.fork_margin))
+    return bad ("fork margin", p.fork_margin, ">= 0 and finite");
   return std::string ();
 }
 
@@ -326,7 +328,9 @@ estimateMedialAxis (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const
     return false;
   }
   // Orient every branch along the cloud's principal direction, then sample it.
-  const float step = parameters.step > 0.f ? parameters.step : 0.1f * radius;
+  // A given step of at least 1e-5 of the longest branch (at most 10^5 samples): a tiny step would
+  // ask for more samples than memory holds.
+  const float step = parameters.step > 0.f ? std::max (parameters.step, 1e-5f * longest) : 0.1f * radius;
   for (MedialBranch& branch : axis)
   {
     if ((branch.points.back () - branch.points.front ()).dot (direction) < 0.f)

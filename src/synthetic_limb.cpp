@@ -331,7 +331,10 @@ void SyntheticLimb::centreline(pcl::PointCloud<AxisPoint>& axis, double step) co
 {
   const double scale = unitScale();
   const double length = model_->surface.length();
-  const double h = (std::isfinite(step) && step > 0.) ? step / scale : 0.1;
+  // At most kMaxCentrelineSamples samples: a smaller step is widened (a step of 1e-300 would ask
+  // for more samples than memory holds, and overflow the count).
+  constexpr double kMaxCentrelineSamples = 1e6;
+  const double h = std::max((std::isfinite(step) && step > 0.) ? step / scale : 0.1, length / kMaxCentrelineSamples);
   const std::size_t count = static_cast<std::size_t>(std::floor(length / h + 1e-9)) + 1;
   const bool add_end = (count - 1) * h < length - 1e-9 * length;
   axis.clear();

@@ -115,8 +115,10 @@ double LimbRandom::normal()
 // ---------------------------------------------------------------------------------------------
 LimbSurface::LimbSurface(const SyntheticLimbParameters& p)
 {
-  require(finite(p.radius) && p.radius > 0., "radius must be positive");
-  require(finite(p.length) && p.length > 0., "length must be positive");
+  // Upper bounds too: a longer limb, a larger radius or more repeats than these are nonsense that
+  // would hang the polyline refinement (length 1e30) or overflow the coordinates.
+  require(finite(p.radius) && p.radius > 0. && p.radius <= 1e6, "radius must lie in (0, 1e6] cm");
+  require(finite(p.length) && p.length > 0. && p.length <= 1000., "length must lie in (0, 1000] radii");
   require(!p.radius_profile.empty(), "radius_profile is empty");
   for (double r : p.radius_profile)
     require(finite(r) && r >= 0.1 && r <= 10., "radius_profile values must lie in [0.1, 10]");
@@ -171,8 +173,8 @@ LimbSurface::LimbSurface(const SyntheticLimbParameters& p)
                 b.height <= 2. && finite(b.bevel) && b.bevel >= 0.,
             "a band needs a finite position, a positive width, a height in (0, 2] and a bevel >= 0");
     require(finite(b.ornament_amplitude) && b.ornament_amplitude >= 0. && b.ornament_amplitude < 1. &&
-                b.ornament_count >= 0,
-            "a band's ornament amplitude must lie in [0, 1) and its count be >= 0");
+                b.ornament_count >= 0 && b.ornament_count <= 1000,
+            "a band's ornament amplitude must lie in [0, 1) and its count in [0, 1000]");
     require(finite(b.gap) && b.gap >= 0. && b.gap < kTwoPi && finite(b.gap_center),
             "a band's gap must lie in [0, 2 pi)");
     Band band;
@@ -206,7 +208,8 @@ LimbSurface::LimbSurface(const SyntheticLimbParameters& p)
     for (const auto& path : st.paths) {
       require(path.size() >= 2, "a strand path needs at least two points");
       for (const Eigen::Vector2d& q : path)
-        require(q.allFinite(), "a strand path has a non-finite point");
+        require(q.allFinite() && std::abs(q.x()) <= 10. && std::abs(q.y()) <= 100.,
+                "a strand path point must be finite, |s| <= 10 lengths, |theta| <= 100 rad");
       const std::vector<Eigen::Vector2d> fine = refinePolyline(path, length_);
       for (std::size_t i = 0; i + 1 < fine.size(); ++i) {
         Segment seg{fine[i], fine[i + 1], std::min(fine[i].x(), fine[i + 1].x()) - reach,
@@ -227,11 +230,12 @@ LimbSurface::LimbSurface(const SyntheticLimbParameters& p)
     smallest_feature_ = std::min(smallest_feature_, 0.25 * strand.half_width);
   }
   for (const BeadRowDecoration& br : p.bead_rows) {
-    require(!br.path.empty() && br.count >= 1 && finite(br.bead_radius) && br.bead_radius > 0. &&
-                finite(br.height) && br.height > 0.,
-            "a bead row needs a path, a count >= 1, a positive bead radius and height");
+    require(!br.path.empty() && br.count >= 1 && br.count <= 100000 && finite(br.bead_radius) &&
+                br.bead_radius > 0. && br.bead_radius <= 100. && finite(br.height) && br.height > 0.,
+            "a bead row needs a path, a count in [1, 1e5], a bead radius in (0, 100] and a positive height");
     for (const Eigen::Vector2d& q : br.path)
-      require(q.allFinite(), "a bead row path has a non-finite point");
+      require(q.allFinite() && std::abs(q.x()) <= 10. && std::abs(q.y()) <= 100.,
+              "a bead row path point must be finite, |s| <= 10 lengths, |theta| <= 100 rad");
     BeadRow row;
     row.bead_radius = br.bead_radius;
     row.height = std::min(br.height, kMaximumBeadAspect * br.bead_radius);
@@ -295,6 +299,8 @@ double LimbSurface::profileRadius(double s) const
   const int n = static_cast<int>(profile_.size());
   if (n == 1)
     return profile_[0];
+  if (std::isnan(s))  // floor(NaN) cast to int would index far outside the stations
+    return std::numeric_limits<double>::quiet_NaN();
   const double x = std::clamp(s / length_, 0., 1.) * (n - 1);
   const int i = std::min(static_cast<int>(std::floor(x)), n - 2);
   const double t = x - i;

@@ -45,8 +45,8 @@ SegmentationScore evaluateLabels(const std::vector<std::uint32_t>& ground_truth,
                                  const std::vector<std::uint32_t>& predicted);
 
 /** \brief Score two labelled clouds of the same points. Throws std::invalid_argument when their
- *  point counts differ or any point's coordinates differ by more than \a tolerance (absolute,
- *  per coordinate; NaN matches NaN). */
+ *  point counts differ, any point's coordinates differ by more than \a tolerance (absolute,
+ *  per coordinate; NaN matches NaN), or \a tolerance is negative or NaN. */
 SegmentationScore evaluateClouds(const pcl::PointCloud<pcl::PointXYZL>& ground_truth,
                                  const pcl::PointCloud<pcl::PointXYZL>& predicted,
                                  double tolerance = 1e-6);

@@ -24,7 +24,11 @@ enum class MedialAxisMethod
   PcaCentred   ///< cross-section centring from the principal axis of the cloud (no skeleton; one branch)
 };
 
-/** \brief All parameters of MedialAxisEstimation. Zero lengths mean: derive from the cloud. */
+/** \brief All parameters of MedialAxisEstimation. Zero lengths mean: derive from the cloud.
+ *  compute () refuses (an error, an empty axis) a NaN, an infinite or negative length and a count
+ *  out of its range: frame_neighbours 1..1000, working_point_count 100..1e7, sample_count 10..1e5,
+ *  max_stages and max_iterations 1..1000, centring_passes 0..100. A given step below 1e-5 of the
+ *  axis' length is widened to that. */
 struct MedialAxisParameters
 {
   MedialAxisMethod method = MedialAxisMethod::Centred;

@@ -61,7 +61,9 @@ bool makeRectangularSurfaceProfiles(const pcl::PointCloud<RectangularSurfacePoin
 
 /** \brief Median nearest-neighbour distance h of the finite points among \a indices of \a cloud,
  *  over an evenly spread, deterministic subset of at most \a sample_count query points (the
- *  neighbours come from all of them). Returns 0 when fewer than two finite points exist. */
+ *  neighbours come from all of them). The nearest neighbour is the nearest point at a positive
+ *  distance (exact duplicates are skipped, up to 63 of them). Returns 0 when fewer than two
+ *  distinct finite points exist. */
 template <typename PointT>
 double
 estimatePointSpacing(const typename pcl::PointCloud<PointT>::ConstPtr& cloud, const pcl::Indices& indices,
@@ -117,15 +119,19 @@ public:
   using Ptr = std::shared_ptr<RectangularSurfaceClassification<PointT>>;
   using ConstPtr = std::shared_ptr<const RectangularSurfaceClassification<PointT>>;
 
+  /** \brief The largest sector count (a strip per 2^16th of a turn: far finer than any scan). */
+  static constexpr int kMaxSectorCount = 65536;
+
   RectangularSurfaceClassification() = default;
 
   /** \brief The medial axis: ordered samples c_i, at least two, with finite positions and frames. */
   void setAxis(const AxisCloudConstPtr& axis) { axis_ = axis; }
   AxisCloudConstPtr getAxis() const { return axis_; }
 
-  /** \brief Number m of radial lines (sectors, strips). Default 0: round(2 pi R / (4 h)), at
-   *  least 8, with R the median axis radius and h the median point spacing, so that a strip is
-   *  about 4 point spacings wide (SPEC §6). */
+  /** \brief Number m of radial lines (sectors, strips), at most kMaxSectorCount (more is an error).
+   *  Default 0: round(2 pi R / (4 h)), at least 8 and at most kMaxSectorCount, with R the median
+   *  axis radius and h the median point spacing, so that a strip is about 4 point spacings wide
+   *  (SPEC §6). */
   void setSectorCount(int m) { sector_count_ = m; }
   int getSectorCount() const { return sector_count_; }
 

@@ -30,7 +30,7 @@ struct BandDecoration
   double height = 0.15;           ///< peak height above the base surface (radius units)
   double bevel = 0.15;            ///< width of each bevelled edge (radius units)
   double ornament_amplitude = 0.; ///< relative modulation of the top, 0 = plain
-  int ornament_count = 0;         ///< ornament repeats around the limb
+  int ornament_count = 0;         ///< ornament repeats around the limb, 0..1000
   double gap = 0.;                ///< angular width of an opening (radians)
   double gap_center = 0.;         ///< angle of the opening's centre (radians)
 };
@@ -51,7 +51,7 @@ struct StrandDecoration
 struct BeadRowDecoration
 {
   std::vector<Eigen::Vector2d> path;
-  int count = 8;
+  int count = 8;                  ///< beads, 1..1e5 (bead_radius at most 100)
   double bead_radius = 0.15;
   double height = 0.12;
 };
@@ -70,8 +70,8 @@ struct ScanHole
 struct SyntheticLimbParameters
 {
   // Shape of the limb.
-  double radius = 4.0;        ///< mean radius R, in centimetres
-  double length = 8.0;        ///< length of the centreline, radius units
+  double radius = 4.0;        ///< mean radius R, in centimetres (0, 1e6]
+  double length = 8.0;        ///< length of the centreline, radius units (0, 1000]
   std::vector<double> radius_profile{1.0}; ///< relative radius at evenly spaced stations along the limb, smoothly interpolated
   double bend = 0.0;          ///< total turning angle of the centreline (radians), a circular arc
   double ellipse_ratio = 1.0; ///< minor / major semi-axis of the cross-section
@@ -179,8 +179,9 @@ public:
   /** \brief Sample the labelled cloud (deterministic for a seed). */
   void generate(pcl::PointCloud<pcl::PointXYZL>& cloud) const;
 
-  /** \brief The true centreline, sampled every \a step (output units; <= 0: R / 10), with its
-   *  frames and base radius (mean of the cross-section's polar radius). */
+  /** \brief The true centreline, sampled every \a step (output units; <= 0 or not finite: R / 10;
+   *  at least length / 10^6, so at most 10^6 + 2 samples), with its frames and base radius (mean of
+   *  the cross-section's polar radius). */
   void centreline(pcl::PointCloud<AxisPoint>& axis, double step = 0.) const;
 
   /** \brief Point of the true surface (decorations included) at (s, theta), s in output units. */

@@ -34,11 +34,24 @@ estimatePointSpacing(const typename pcl::PointCloud<PointT>::ConstPtr& cloud, co
   const std::size_t step = (finite->size() + sample_count - 1) / sample_count;
   std::vector<float> nearest;
   nearest.reserve(finite->size() / step + 1);
-  pcl::Indices neighbours(2);
-  std::vector<float> sqr_distances(2);
+  // The nearest *distinct* point: exact duplicates (a point saved twice, overlapping scan passes)
+  // are at distance 0 and would make h 0. Look further (up to 64 neighbours) past them.
+  pcl::Indices neighbours;
+  std::vector<float> sqr_distances;
   for (std::size_t k = 0; k < finite->size(); k += step)
-    if (tree.nearestKSearch((*cloud)[(*finite)[k]], 2, neighbours, sqr_distances) == 2)
-      nearest.push_back(sqr_distances[1]);
+    for (int wanted = 2; wanted <= 64; wanted *= 4)
+    {
+      const int found = tree.nearestKSearch((*cloud)[(*finite)[k]], wanted, neighbours, sqr_distances);
+      const auto distinct = std::find_if(sqr_distances.begin(), sqr_distances.begin() + std::max(found, 0),
+                                         [](float d) { return d > 0.f; });
+      if (distinct != sqr_distances.begin() + std::max(found, 0))
+      {
+        nearest.push_back(*distinct);
+        break;
+      }
+      if (found < wanted)
+        break;  // every other point coincides with this one
+    }
   if (nearest.empty())
     return 0.;
   auto middle = nearest.begin() + nearest.size() / 2;
@@ -247,10 +260,11 @@ RectangularSurfaceClassification<PointT>::compute(SurfaceCloud& output)
     deinitCompute();
     return;
   }
-  if (sector_count_ < 0 || !(point_spacing_ >= 0.) || !std::isfinite(point_spacing_))
+  if (sector_count_ < 0 || sector_count_ > kMaxSectorCount || !(point_spacing_ >= 0.) ||
+      !std::isfinite(point_spacing_))
   {
-    PCL_ERROR("[pcl_decoration::%s::compute] Invalid parameter: sector count %d, point spacing %g.\n",
-              getClassName().c_str(), sector_count_, point_spacing_);
+    PCL_ERROR("[pcl_decoration::%s::compute] Invalid parameter: sector count %d (0..%d), point spacing %g.\n",
+              getClassName().c_str(), sector_count_, kMaxSectorCount, point_spacing_);
     deinitCompute();
     return;
   }
@@ -336,10 +350,13 @@ RectangularSurfaceClassification<PointT>::compute(SurfaceCloud& output)
   double spacing = point_spacing_;
   if (spacing == 0.)
     spacing = estimatePointSpacing<PointT>(input_, *indices_);
+  // (In double and clamped before the cast: a tiny given spacing must not overflow the count.)
   int m = sector_count_;
   if (m == 0)
-    m = spacing > 0. && limb_radius > 0. ? std::max(8, static_cast<int>(std::lround(2. * M_PI * limb_radius / (4. * spacing))))
-                                         : 8;
+    m = spacing > 0. && limb_radius > 0.
+            ? static_cast<int>(std::lround(std::clamp(2. * M_PI * limb_radius / (4. * spacing), 8.,
+                                                      static_cast<double>(kMaxSectorCount))))
+            : 8;
 
   // Pass 2: sectors and u_l.
   std::vector<double> ring_periods(frames.size());

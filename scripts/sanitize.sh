@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Builds the whole suite (library, tools, benchmarks, tests) under AddressSanitizer and
+# UndefinedBehaviorSanitizer (g++, -fno-sanitize-recover=undefined: every finding fails its test)
+# in its own build folder, build-asan/ (or $SANITIZE_BUILD_DIR), and runs ctest there once.
+# Debian's PCL and VTK are not instrumented; that is fine for ASan (their memory is still checked
+# where our code touches it). Leak reports from inside the uninstrumented libraries are suppressed
+# narrowly in scripts/sanitizers/lsan.supp (each entry says why).
+#   bash scripts/sanitize.sh            # JOBS=2 to limit the parallelism
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build_dir=${SANITIZE_BUILD_DIR:-build-asan}
+jobs=${JOBS:-$(nproc)}
+flags="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
+start=$(date +%s)
+echo "sanitize: configuring $build_dir (g++, -O1 -g1, asserts on, $flags)"
+cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Sanitize \
+  -DCMAKE_C_FLAGS_SANITIZE="-O1 -g1 $flags" -DCMAKE_CXX_FLAGS_SANITIZE="-O1 -g1 $flags" \
+  -DCMAKE_EXE_LINKER_FLAGS_SANITIZE="$flags" -DCMAKE_SHARED_LINKER_FLAGS_SANITIZE="$flags" >/dev/null
+echo "sanitize: building everything with -j $jobs"
+cmake --build "$build_dir" -j "$jobs" >/dev/null
+built=$(date +%s)
+echo "sanitize: built in $((built - start)) s; running ctest once under ASan + UBSan"
+# detect_leaks: LSan on, with the narrow suppressions; abort_on_error gives a core-free failure;
+# the install test is left out: it builds an outside, uninstrumented project against the
+# instrumented library (a link against the ASan runtime it does not load), which tests packaging, not memory.
+export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
+export LSAN_OPTIONS="suppressions=$PWD/scripts/sanitizers/lsan.supp:print_suppressions=0${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
+status=0
+bash scripts/with_display.sh ctest --test-dir "$build_dir" --output-on-failure -j "$jobs" -E '^InstallConsumer$' \
+  --timeout 3000 || status=$?
+echo "sanitize: ctest took $(( $(date +%s) - built )) s (total $(( $(date +%s) - start )) s), exit $status"
+exit $status

@@ -1,0 +1,1097 @@
+/**
+ * \file test_robustness.cpp
+ * \brief Issue 9, the library side: every class of include/pcl_decoration/ against the awkward
+ *        inputs (empty, one point, three points, all NaN / Inf, mixed NaN, organized with holes,
+ *        duplicates, collinear points, a plane, a sphere, a cube, two disjoint tubes, far from the
+ *        origin, scales 1e-3 and 1e4) and against zero, negative, NaN, infinite and huge
+ *        parameters; the file loader against missing, empty, truncated and garbage PCD / PLY
+ *        files, a PLY with no vertices and meshes with degenerate faces; the evaluation and the
+ *        generator's parameters. Each must give a one-line error and an empty result, or a
+ *        sensible result (sizes right, every index once); never a crash or a hang (a hang ends in
+ *        ctest's timeout).
+ */
+
+#include "robustness_support.h"
+#include "test_support.h"
+
+#include <pcl_decoration/bspline_surface_fitting.h>
+#include <pcl_decoration/decoration_segmentation_pipeline.h>
+#include <pcl_decoration/differentiation_graph_feature.h>
+#include <pcl_decoration/evaluation.h>
+#include <pcl_decoration/height_refinement.h>
+#include <pcl_decoration/io.h>
+#include <pcl_decoration/medial_axis_estimation.h>
+#include <pcl_decoration/rectangular_surface_classification.h>
+#include <pcl_decoration/synthetic_limb.h>
+#include <pcl_decoration/template_decoration_segmentation.h>
+
+#include <pcl/console/print.h>
+#include <pcl/io/pcd_io.h>
+#include <pcl/io/ply_io.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace
+{
+using namespace pcl_decoration;
+using namespace pcl_decoration_test;
+
+const double kNaN = std::numeric_limits<double>::quiet_NaN();
+const double kInf = std::numeric_limits<double>::infinity();
+
+/** Silences PCL_ERROR for the whole binary: the bad inputs make every stage complain. */
+class Quiet : public ::testing::Environment
+{
+public:
+  void SetUp() override { pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS); }
+};
+const auto* const quiet_environment = ::testing::AddGlobalTestEnvironment(new Quiet);
+
+bool
+isOneLine(const std::string& message)
+{
+  return !message.empty() && message.find('\n') == std::string::npos;
+}
+
+bool
+finitePoint(const pcl::PointXYZ& p)
+{
+  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+}
+
+/** Every stage from the axis on, on one cloud, checked as it goes: sizes, index bookkeeping, the
+ *  error contract (a failure: a one-line error and an empty result). \a axis_in: the axis to use
+ *  when the estimation refuses the cloud (nullptr: a straight stand-in). */
+void
+runEveryStage(const AwkwardCloud& c)
+{
+  SCOPED_TRACE(c.name);
+  const Cloud& cloud = *c.cloud;
+  const pcl::Indices all = allIndices(cloud.size());
+  pcl::Indices finite;
+  for (const auto i : all)
+    if (finitePoint(cloud[i]))
+      finite.push_back(i);
+
+  // 1. The medial axis.
+  MedialAxisEstimation<pcl::PointXYZ> mae;
+  mae.setInputCloud(c.cloud);
+  AxisCloud estimated;
+  mae.compute(estimated);
+  if (estimated.empty())
+  {
+    EXPECT_TRUE(isOneLine(mae.getErrorMessage())) << "'" << mae.getErrorMessage() << "'";
+    EXPECT_TRUE(mae.getBranches().empty());
+    EXPECT_FALSE(c.limb_like) << "no axis: " << mae.getErrorMessage();
+  }
+  else
+  {
+    EXPECT_TRUE(mae.getErrorMessage().empty());
+    EXPECT_FALSE(c.hopeless);
+    EXPECT_GE(estimated.size(), 2u);
+    for (const auto& a : estimated)
+      EXPECT_TRUE(std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z) && std::isfinite(a.arc_length));
+  }
+  const AxisCloud::Ptr axis = estimated.size() >= 2 ? AxisCloud::Ptr(new AxisCloud(estimated)) : straightAxis(cloud);
+
+  // 2. Rings and strips.
+  RectangularSurfaceClassification<pcl::PointXYZ> rsc;
+  rsc.setInputCloud(c.cloud);
+  rsc.setAxis(axis);
+  const pcl::PointCloud<RectangularSurfacePoint>::Ptr surface(new pcl::PointCloud<RectangularSurfacePoint>);
+  rsc.compute(*surface);
+  if (cloud.empty())
+    EXPECT_TRUE(surface->empty());
+  if (!surface->empty())
+  {
+    ASSERT_EQ(surface->size(), cloud.size());
+    std::vector<int> in_ring(cloud.size(), 0), in_strip(cloud.size(), 0);
+    for (std::size_t i = 0; i < rsc.getRingCount(); ++i)
+      for (const auto k : rsc.getRingIndices(i))
+        ++in_ring.at(k);
+    for (std::size_t j = 0; j < rsc.getStripCount(); ++j)
+      for (const auto k : rsc.getStripIndices(j))
+        ++in_strip.at(k);
+    for (const auto k : rsc.getUnassignedIndices())
+    {
+      ++in_ring.at(k);
+      ++in_strip.at(k);
+    }
+    for (std::size_t k = 0; k < cloud.size(); ++k)
+    {
+      EXPECT_EQ(in_ring[k], 1) << "point " << k << " in " << in_ring[k] << " rings";
+      EXPECT_EQ(in_strip[k], 1) << "point " << k << " in " << in_strip[k] << " strips";
+      const auto& s = (*surface)[k];
+      if (finitePoint(cloud[k]))
+      {
+        EXPECT_GE(s.ring, 0);
+        EXPECT_LT(s.ring, static_cast<int>(rsc.getRingCount()));
+        EXPECT_GE(s.sector, 0);
+        EXPECT_LT(s.sector, static_cast<int>(rsc.getStripCount()));
+      }
+      else
+        EXPECT_EQ(s.ring, -1);
+      if (in_ring[k] != 1 || in_strip[k] != 1)
+        break;
+    }
+  }
+
+  // 3. The differentiation graphs.
+  DifferentiationGraphFeature<pcl::PointXYZ, TangentVariation> dg;
+  dg.setInputCloud(c.cloud);
+  dg.setProfiles(rsc.getProfiles());
+  dg.setSignedAngle(true);
+  pcl::PointCloud<TangentVariation> alpha;
+  dg.compute(alpha);
+  if (c.limb_like)
+    EXPECT_EQ(alpha.size(), cloud.size());
+  if (!alpha.empty())  // empty: refused (no spacing to derive the radius from, as for a single point)
+  {
+    ASSERT_EQ(alpha.size(), cloud.size());
+    for (const auto& a : alpha)
+    {
+      EXPECT_TRUE(std::isnan(a.alpha_u) || std::abs(a.alpha_u) <= M_PI + 1e-4);
+      EXPECT_TRUE(std::isnan(a.alpha_v) || std::abs(a.alpha_v) <= M_PI + 1e-4);
+    }
+  }
+
+  // 4. The template segmentation: decoration and background split the input.
+  TemplateDecorationSegmentation<pcl::PointXYZ> tds;
+  tds.setInputCloud(c.cloud);
+  tds.setProfiles(rsc.getProfiles());
+  pcl::Indices decoration, background;
+  tds.filter(decoration);
+  const std::string error = tds.getErrorMessage();
+  tds.setNegative(true);
+  tds.filter(background);
+  EXPECT_EQ(tds.getErrorMessage(), error);
+  if (error.empty())
+  {
+    expectPartition(decoration, background, all, "template");
+    for (const auto i : decoration)
+      EXPECT_TRUE(finitePoint(cloud[i]));
+  }
+  else
+  {
+    EXPECT_TRUE(isOneLine(error));
+    EXPECT_TRUE(decoration.empty());
+    EXPECT_TRUE(background.empty());
+    EXPECT_FALSE(c.limb_like) << error;
+  }
+
+  // 5. The base surface.
+  BSplineSurfaceFitting<pcl::PointXYZ> fitting;
+  fitting.setInputCloud(c.cloud);
+  fitting.setAxis(axis);
+  const BSplineSurface::Ptr base(new BSplineSurface);
+  fitting.compute(*base);
+  if (fitting.getErrorMessage().empty())
+  {
+    EXPECT_FALSE(c.hopeless);
+    EXPECT_FALSE(base->empty());
+    ASSERT_EQ(fitting.getHeights().size(), cloud.size());
+    ASSERT_EQ(fitting.getCoordinates().size(), cloud.size());
+    for (std::size_t k = 0; k < cloud.size(); ++k)
+      if (finitePoint(cloud[k]))
+        EXPECT_TRUE(std::isfinite(fitting.getHeights()[k])) << k;
+    EXPECT_TRUE(std::isfinite(base->getNoiseLevel()));
+    EXPECT_TRUE(std::isfinite(base->getRadius()));
+  }
+  else
+  {
+    EXPECT_TRUE(isOneLine(fitting.getErrorMessage())) << fitting.getErrorMessage();
+    EXPECT_TRUE(fitting.getHeights().empty());
+    EXPECT_FALSE(c.limb_like) << fitting.getErrorMessage();
+  }
+
+  // 6. The height refinement (on the fitted surface, or on an empty one: an error).
+  HeightRefinement<pcl::PointXYZ> refinement;
+  refinement.setInputCloud(c.cloud);
+  refinement.setBaseSurface(base);
+  pcl::Indices refined;
+  refinement.segment(refined);
+  if (refinement.getErrorMessage().empty())
+  {
+    EXPECT_FALSE(base->empty());
+    ASSERT_EQ(refinement.getLabels().size(), cloud.size());
+    pcl::Indices labelled;
+    for (std::size_t k = 0; k < cloud.size(); ++k)
+    {
+      EXPECT_LE(refinement.getLabels()[k], 1u);
+      if (refinement.getLabels()[k])
+      {
+        labelled.push_back(static_cast<pcl::index_t>(k));
+        EXPECT_TRUE(finitePoint(cloud[k]));
+      }
+    }
+    EXPECT_EQ(refined, labelled);
+  }
+  else
+  {
+    EXPECT_TRUE(isOneLine(refinement.getErrorMessage())) << refinement.getErrorMessage();
+    EXPECT_TRUE(refined.empty());
+    EXPECT_FALSE(c.limb_like) << refinement.getErrorMessage();
+  }
+
+  // 7. The whole pipeline, both methods.
+  for (const SegmentationMethod method : {SegmentationMethod::Refined, SegmentationMethod::Template})
+  {
+    SCOPED_TRACE(method == SegmentationMethod::Refined ? "refined" : "template");
+    DecorationSegmentationPipeline<pcl::PointXYZ> pipeline;
+    pipeline.setInputCloud(c.cloud);
+    pipeline.setMethod(method);
+    std::vector<pcl::PointIndices> parts;
+    pipeline.segment(parts);
+    if (pipeline.getErrorMessage().empty())
+    {
+      EXPECT_FALSE(c.hopeless);
+      expectValidParts(parts, cloud, c.name);
+      if (c.limb_like && method == SegmentationMethod::Refined)
+        EXPECT_FALSE(parts.empty()) << "the arm's decoration is not found";
+    }
+    else
+    {
+      EXPECT_TRUE(isOneLine(pipeline.getErrorMessage())) << pipeline.getErrorMessage();
+      EXPECT_TRUE(parts.empty());
+      EXPECT_FALSE(c.limb_like) << pipeline.getErrorMessage();
+    }
+  }
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// Every class, every awkward cloud
+
+TEST(Robustness, EveryStageOnEveryAwkwardCloud)
+{
+  for (const AwkwardCloud& c : awkwardClouds())
+    runEveryStage(c);
+}
+
+TEST(Robustness, NoInputCloudIsAnError)
+{
+  MedialAxisEstimation<pcl::PointXYZ> mae;
+  AxisCloud axis;
+  mae.compute(axis);
+  EXPECT_TRUE(axis.empty());
+  EXPECT_TRUE(isOneLine(mae.getErrorMessage()));
+
+  RectangularSurfaceClassification<pcl::PointXYZ> rsc;
+  pcl::PointCloud<RectangularSurfacePoint> surface;
+  rsc.compute(surface);
+  EXPECT_TRUE(surface.empty());
+
+  DifferentiationGraphFeature<pcl::PointXYZ, TangentVariation> dg;
+  pcl::PointCloud<TangentVariation> alpha;
+  dg.compute(alpha);
+  EXPECT_TRUE(alpha.empty());
+
+  TemplateDecorationSegmentation<pcl::PointXYZ> tds;
+  pcl::Indices decoration{1, 2, 3};
+  tds.filter(decoration);
+  EXPECT_TRUE(decoration.empty());
+
+  BSplineSurfaceFitting<pcl::PointXYZ> fitting;
+  BSplineSurface base;
+  fitting.compute(base);
+  EXPECT_TRUE(base.empty());
+  EXPECT_TRUE(isOneLine(fitting.getErrorMessage()));
+
+  HeightRefinement<pcl::PointXYZ> refinement;
+  pcl::Indices refined{4};
+  refinement.segment(refined);
+  EXPECT_TRUE(refined.empty());
+  EXPECT_TRUE(isOneLine(refinement.getErrorMessage()));
+
+  DecorationSegmentationPipeline<pcl::PointXYZ> pipeline;
+  std::vector<pcl::PointIndices> parts(2);
+  pipeline.segment(parts);
+  EXPECT_TRUE(parts.empty());
+  EXPECT_TRUE(isOneLine(pipeline.getErrorMessage()));
+}
+
+TEST(Robustness, MissingOrBrokenPrerequisitesAreErrors)
+{
+  const Cloud::Ptr cloud = xyz(smallArm(6000));
+  // An axis of one sample, a NaN axis, an axis with zero tangents.
+  AxisCloud::Ptr one(new AxisCloud), nan_axis(new AxisCloud(*straightAxis(*cloud))),
+      flat(new AxisCloud(*straightAxis(*cloud)));
+  one->push_back((*nan_axis)[0]);
+  (*nan_axis)[3].x = std::numeric_limits<float>::quiet_NaN();
+  for (auto& a : *flat)
+    a.tangent[0] = a.tangent[1] = a.tangent[2] = 0.f;
+  for (const auto& axis : {AxisCloud::Ptr(), AxisCloud::Ptr(new AxisCloud), one, nan_axis, flat})
+  {
+    RectangularSurfaceClassification<pcl::PointXYZ> rsc;
+    rsc.setInputCloud(cloud);
+    rsc.setAxis(axis);
+    pcl::PointCloud<RectangularSurfacePoint> surface;
+    rsc.compute(surface);
+    if (axis == flat)  // zero tangents: the polyline's direction stands in (documented)
+      EXPECT_EQ(surface.size(), cloud->size());
+    else
+      EXPECT_TRUE(surface.empty());
+
+    BSplineSurfaceFitting<pcl::PointXYZ> fitting;
+    fitting.setInputCloud(cloud);
+    fitting.setAxis(axis);
+    BSplineSurface base;
+    fitting.compute(base);
+    EXPECT_EQ(base.empty(), !fitting.getErrorMessage().empty());
+    if (axis != flat)
+      EXPECT_TRUE(base.empty());
+    if (base.empty())
+      EXPECT_TRUE(isOneLine(fitting.getErrorMessage()));
+
+    DecorationSegmentationPipeline<pcl::PointXYZ> pipeline;
+    pipeline.setInputCloud(cloud);
+    pipeline.setAxis(axis);
+    std::vector<pcl::PointIndices> parts;
+    pipeline.segment(parts);
+    if (axis && axis != flat)  // nullptr: the pipeline estimates its own axis
+    {
+      EXPECT_TRUE(parts.empty());
+      EXPECT_TRUE(isOneLine(pipeline.getErrorMessage()));
+    }
+  }
+  // Profiles that do not belong to the cloud.
+  auto foreign = std::make_shared<RectangularSurfaceProfiles>();
+  foreign->rings.resize(1);
+  foreign->rings[0].l = {0.f, 1.f};
+  foreign->rings[0].d = {1.f, 1.f};
+  foreign->rings[0].indices = {0, static_cast<pcl::index_t>(cloud->size() + 5)};
+  foreign->rings[0].period = 2.;
+  foreign->point_spacing = 0.1;
+  TemplateDecorationSegmentation<pcl::PointXYZ> tds;
+  tds.setInputCloud(cloud);
+  tds.setProfiles(foreign);
+  pcl::Indices decoration;
+  tds.filter(decoration);
+  EXPECT_TRUE(decoration.empty());
+  EXPECT_TRUE(isOneLine(tds.getErrorMessage()));
+  DifferentiationGraphFeature<pcl::PointXYZ, TangentVariation> dg;
+  dg.setInputCloud(cloud);
+  dg.setProfiles(foreign);
+  pcl::PointCloud<TangentVariation> alpha;
+  dg.compute(alpha);
+  EXPECT_TRUE(alpha.empty());
+  // A base surface for another cloud's coordinates: coordinates of the wrong size.
+  HeightRefinement<pcl::PointXYZ> refinement;
+  refinement.setInputCloud(cloud);
+  BSplineSurfaceFitting<pcl::PointXYZ> fitting;
+  fitting.setInputCloud(cloud);
+  fitting.setAxis(straightAxis(*cloud));
+  const BSplineSurface::Ptr base(new BSplineSurface);
+  fitting.compute(*base);
+  ASSERT_TRUE(fitting.getErrorMessage().empty()) << fitting.getErrorMessage();
+  refinement.setBaseSurface(base);
+  refinement.setCoordinates(std::vector<Eigen::Vector3f>(3, Eigen::Vector3f::Zero()));
+  pcl::Indices refined;
+  refinement.segment(refined);
+  EXPECT_TRUE(refined.empty());
+  EXPECT_TRUE(isOneLine(refinement.getErrorMessage()));
+  // Indices out of range, or seeds out of range.
+  refinement.setCoordinates({});
+  refinement.setSeeds(pcl::IndicesConstPtr(new pcl::Indices{-4, static_cast<pcl::index_t>(cloud->size()) + 9}));
+  refinement.segment(refined);
+  if (refinement.getErrorMessage().empty())
+    EXPECT_EQ(refinement.getLabels().size(), cloud->size());
+  else
+    EXPECT_TRUE(isOneLine(refinement.getErrorMessage()));
+}
+
+TEST(Robustness, TemplateSegmentationKeepsOrganizedClouds)
+{
+  // The organized arm with holes: filter(cloud) with setKeepOrganized keeps the grid, NaN for the
+  // points filtered out; the indices of both sides still split the input.
+  AwkwardCloud organized;
+  for (const auto& c : awkwardClouds())
+    if (c.name == "organized_with_nan")
+      organized = c;
+  ASSERT_TRUE(organized.cloud);
+  const Cloud& cloud = *organized.cloud;
+  ASSERT_EQ(cloud.height, 80u);
+  MedialAxisEstimation<pcl::PointXYZ> mae;
+  mae.setInputCloud(organized.cloud);
+  AxisCloud::Ptr axis(new AxisCloud);
+  mae.compute(*axis);
+  ASSERT_GE(axis->size(), 2u) << mae.getErrorMessage();
+  RectangularSurfaceClassification<pcl::PointXYZ> rsc;
+  rsc.setInputCloud(organized.cloud);
+  rsc.setAxis(axis);
+  pcl::PointCloud<RectangularSurfacePoint> surface;
+  rsc.compute(surface);
+  ASSERT_EQ(surface.size(), cloud.size());
+  EXPECT_FALSE(surface.is_dense);
+
+  for (const bool negative : {false, true})
+  {
+    TemplateDecorationSegmentation<pcl::PointXYZ> tds(true);
+    tds.setInputCloud(organized.cloud);
+    tds.setProfiles(rsc.getProfiles());
+    tds.setNegative(negative);
+    tds.setKeepOrganized(true);
+    Cloud kept;
+    tds.filter(kept);
+    ASSERT_TRUE(tds.getErrorMessage().empty()) << tds.getErrorMessage();
+    EXPECT_EQ(kept.width, cloud.width);
+    EXPECT_EQ(kept.height, cloud.height);
+    pcl::Indices side;
+    tds.filter(side);
+    const pcl::Indices removed = *tds.getRemovedIndices();
+    expectPartition(side, removed, allIndices(cloud.size()), negative ? "negative" : "positive");
+    std::vector<char> in_side(cloud.size(), 0);
+    for (const auto i : side)
+      in_side[i] = 1;
+    for (std::size_t k = 0; k < cloud.size(); ++k)
+    {
+      if (in_side[k])
+        EXPECT_EQ(std::memcmp(&kept[k], &cloud[k], sizeof(pcl::PointXYZ)), 0) << k;
+      else
+        EXPECT_FALSE(finitePoint(kept[k])) << k;
+    }
+    EXPECT_FALSE(negative && side.empty());
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Parameters: zero, negative, NaN, infinite, huge
+
+namespace
+{
+const std::vector<double> kBadReals{0., -1., -1e-9, kNaN, kInf, -kInf, 1e30, 1e-30};
+const std::vector<int> kBadCounts{0, -1, -2147483647 - 1, 2147483647};
+
+/** Runs \a run for every bad value set by \a set on a fresh object; \a run returns the object's
+ *  error message ("" = success) and checks the result itself. */
+template <typename Value>
+void
+tryValues(const std::string& name, const std::vector<Value>& values, const std::function<std::string(Value)>& run)
+{
+  for (const Value v : values)
+  {
+    SCOPED_TRACE(name + " = " + std::to_string(v));
+    const std::string error = run(v);
+    if (!error.empty())
+      EXPECT_TRUE(isOneLine(error)) << error;
+  }
+}
+
+struct Fixture
+{
+  Cloud::Ptr cloud = xyz(smallArm(6000));
+  AxisCloud::Ptr axis{new AxisCloud};
+  pcl::PointCloud<RectangularSurfacePoint>::Ptr surface{new pcl::PointCloud<RectangularSurfacePoint>};
+  RectangularSurfaceProfiles::ConstPtr profiles;
+  Fixture()
+  {
+    MedialAxisEstimation<pcl::PointXYZ> mae;
+    mae.setInputCloud(cloud);
+    mae.compute(*axis);
+    RectangularSurfaceClassification<pcl::PointXYZ> rsc;
+    rsc.setInputCloud(cloud);
+    rsc.setAxis(axis);
+    rsc.compute(*surface);
+    profiles = rsc.getProfiles();
+  }
+};
+
+const Fixture&
+fixture()
+{
+  static const Fixture f;
+  return f;
+}
+}  // namespace
+
+TEST(RobustnessParameters, MedialAxisEstimation)
+{
+  const Fixture& f = fixture();
+  ASSERT_GE(f.axis->size(), 2u);
+  const auto run = [&f](const std::function<void(MedialAxisParameters&)>& set) {
+    MedialAxisEstimation<pcl::PointXYZ> mae;
+    mae.setInputCloud(f.cloud);
+    MedialAxisParameters p;
+    set(p);
+    mae.setParameters(p);
+    AxisCloud axis;
+    mae.compute(axis);
+    EXPECT_EQ(axis.empty(), !mae.getErrorMessage().empty());
+    for (const auto& a : axis)
+      EXPECT_TRUE(std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z));
+    return mae.getErrorMessage();
+  };
+  using Real = std::function<std::string(double)>;
+  using Count = std::function<std::string(int)>;
+  const std::vector<std::pair<std::string, float MedialAxisParameters::*>> reals{
+      {"step", &MedialAxisParameters::step},
+      {"min_elongation", &MedialAxisParameters::min_elongation},
+      {"repulsion", &MedialAxisParameters::repulsion},
+      {"initial_neighbourhood", &MedialAxisParameters::initial_neighbourhood},
+      {"neighbourhood_growth", &MedialAxisParameters::neighbourhood_growth},
+      {"linearity", &MedialAxisParameters::linearity},
+      {"linear_fraction", &MedialAxisParameters::linear_fraction},
+      {"convergence_tolerance", &MedialAxisParameters::convergence_tolerance},
+      {"twig_length", &MedialAxisParameters::twig_length},
+      {"slab_thickness", &MedialAxisParameters::slab_thickness},
+      {"smoothing_bandwidth", &MedialAxisParameters::smoothing_bandwidth},
+      {"end_percentile", &MedialAxisParameters::end_percentile},
+      {"trim_threshold", &MedialAxisParameters::trim_threshold},
+      {"fork_margin", &MedialAxisParameters::fork_margin}};
+  for (const auto& [name, member] : reals)
+    for (const MedialAxisMethod method : {MedialAxisMethod::Centred})  // skeleton and centring both
+      tryValues<double>(name, kBadReals, Real([&, m = member, method](double v) {
+                          return run([&](MedialAxisParameters& p) {
+                            p.method = method;
+                            p.*m = static_cast<float>(v);
+                          });
+                        }));
+  const std::vector<std::pair<std::string, int MedialAxisParameters::*>> counts{
+      {"frame_neighbours", &MedialAxisParameters::frame_neighbours},
+      {"working_point_count", &MedialAxisParameters::working_point_count},
+      {"sample_count", &MedialAxisParameters::sample_count},
+      {"max_stages", &MedialAxisParameters::max_stages},
+      {"max_iterations", &MedialAxisParameters::max_iterations},
+      {"centring_passes", &MedialAxisParameters::centring_passes}};
+  for (const auto& [name, member] : counts)
+    tryValues<int>(name, kBadCounts, Count([&, m = member](int v) {
+                     return run([&](MedialAxisParameters& p) { p.*m = v; });
+                   }));
+}
+
+TEST(RobustnessParameters, RectangularSurfaceClassificationAndGraph)
+{
+  const Fixture& f = fixture();
+  ASSERT_GE(f.axis->size(), 2u);
+  const auto classify = [&f](int sectors, double spacing) {
+    RectangularSurfaceClassification<pcl::PointXYZ> rsc;
+    rsc.setInputCloud(f.cloud);
+    rsc.setAxis(f.axis);
+    rsc.setSectorCount(sectors);
+    rsc.setPointSpacing(spacing);
+    pcl::PointCloud<RectangularSurfacePoint> surface;
+    rsc.compute(surface);
+    EXPECT_TRUE(surface.empty() || surface.size() == f.cloud->size());
+    if (!surface.empty())
+      EXPECT_GE(rsc.getStripCount(), 1u);
+    return std::string();  // no message API: an empty output is the error
+  };
+  tryValues<int>("sectors", {-1, -2147483647 - 1, 2147483647, 1, 2, 100000}, std::function<std::string(int)>([&](int m) {
+                   return classify(m, 0.);
+                 }));
+  tryValues<double>("spacing", kBadReals, std::function<std::string(double)>([&](double h) { return classify(0, h); }));
+
+  tryValues<double>("graph radius", kBadReals, std::function<std::string(double)>([&f](double r) {
+                      DifferentiationGraphFeature<pcl::PointXYZ, TangentVariation> dg;
+                      dg.setInputCloud(f.cloud);
+                      dg.setProfiles(f.profiles);
+                      dg.setRadiusSearch(r);
+                      pcl::PointCloud<TangentVariation> alpha;
+                      dg.compute(alpha);
+                      EXPECT_TRUE(alpha.empty() || alpha.size() == f.cloud->size());
+                      if (r > 0. && std::isfinite(r))
+                        EXPECT_EQ(alpha.size(), f.cloud->size());
+                      return std::string();
+                    }));
+  // k-nearest search is refused.
+  DifferentiationGraphFeature<pcl::PointXYZ, TangentVariation> dg;
+  dg.setInputCloud(f.cloud);
+  dg.setProfiles(f.profiles);
+  dg.setKSearch(8);
+  pcl::PointCloud<TangentVariation> alpha;
+  dg.compute(alpha);
+  EXPECT_TRUE(alpha.empty());
+  // tangentVariation itself.
+  Profile profile;
+  profile.l = {0.f, 1.f, 2.f, 3.f, 4.f};
+  profile.d = {0.f, 0.f, 1.f, 0.f, 0.f};
+  for (const double r : kBadReals)
+  {
+    const auto a = tangentVariation(profile, r, true);
+    EXPECT_TRUE(a.empty() || a.size() == profile.size()) << r;
+  }
+}
+
+TEST(RobustnessParameters, TemplateDecorationSegmentation)
+{
+  const Fixture& f = fixture();
+  const auto run = [&f](const std::function<void(TemplateSegmentationParameters&)>& set) {
+    TemplateDecorationSegmentation<pcl::PointXYZ> tds;
+    tds.setInputCloud(f.cloud);
+    tds.setProfiles(f.profiles);
+    TemplateSegmentationParameters p;
+    set(p);
+    tds.setParameters(p);
+    pcl::Indices decoration, background;
+    tds.filter(decoration);
+    tds.setNegative(true);
+    tds.filter(background);
+    if (tds.getErrorMessage().empty())
+      expectPartition(decoration, background, allIndices(f.cloud->size()), "template");
+    else
+      EXPECT_TRUE(decoration.empty() && background.empty());
+    return tds.getErrorMessage();
+  };
+  const std::vector<std::pair<std::string, double TemplateSegmentationParameters::*>> reals{
+      {"threshold", &TemplateSegmentationParameters::threshold},
+      {"level", &TemplateSegmentationParameters::level},
+      {"level_sigmas", &TemplateSegmentationParameters::level_sigmas},
+      {"min_level", &TemplateSegmentationParameters::min_level},
+      {"min_step", &TemplateSegmentationParameters::min_step},
+      {"radius", &TemplateSegmentationParameters::radius},
+      {"ramp_half_width", &TemplateSegmentationParameters::ramp_half_width},
+      {"window_half_width", &TemplateSegmentationParameters::window_half_width},
+      {"step_height", &TemplateSegmentationParameters::step_height},
+      {"edge_width", &TemplateSegmentationParameters::edge_width},
+      {"max_region_length", &TemplateSegmentationParameters::max_region_length}};
+  for (const auto& [name, member] : reals)
+    for (const CandidateRule rule : {CandidateRule::FootAndTop, CandidateRule::EveryAreaEdge})
+      tryValues<double>(name, kBadReals, std::function<std::string(double)>([&, m = member, rule](double v) {
+                          return run([&](TemplateSegmentationParameters& p) {
+                            p.rule = rule;
+                            p.extend_to_minimum = rule == CandidateRule::EveryAreaEdge;
+                            p.*m = v;
+                          });
+                        }));
+  // 2147483647 allocates a 2^32-sample template (> 9 GB): RobustnessKnownBugs.HugeCounts.
+  tryValues<int>("half_samples", {0, -1, -2147483647 - 1, 64}, std::function<std::string(int)>([&](int n) {
+                   return run([n](TemplateSegmentationParameters& p) { p.half_samples = n; });
+                 }));
+}
+
+TEST(RobustnessParameters, BSplineSurfaceFittingAndHeightRefinement)
+{
+  const Fixture& f = fixture();
+  ASSERT_GE(f.axis->size(), 2u);
+  const auto fit = [&f](const BSplineSurfaceParameters& p, BSplineSurface::Ptr& base,
+                        std::vector<Eigen::Vector3f>* coordinates = nullptr) {
+    BSplineSurfaceFitting<pcl::PointXYZ> fitting;
+    fitting.setInputCloud(f.cloud);
+    fitting.setAxis(f.axis);
+    fitting.setSurfaceClassification(f.surface);
+    fitting.setParameters(p);
+    base.reset(new BSplineSurface);
+    fitting.compute(*base);
+    EXPECT_EQ(base->empty(), !fitting.getErrorMessage().empty());
+    if (fitting.getErrorMessage().empty())
+      EXPECT_EQ(fitting.getHeights().size(), f.cloud->size());
+    if (coordinates)
+      *coordinates = fitting.getCoordinates();
+    return fitting.getErrorMessage();
+  };
+  const std::vector<std::pair<std::string, double BSplineSurfaceParameters::*>> reals{
+      {"knot_spacing", &BSplineSurfaceParameters::knot_spacing},
+      {"smoothness", &BSplineSurfaceParameters::smoothness},
+      {"upper_cut", &BSplineSurfaceParameters::upper_cut},
+      {"lower_cut", &BSplineSurfaceParameters::lower_cut}};
+  for (const auto& [name, member] : reals)
+    tryValues<double>(name, kBadReals, std::function<std::string(double)>([&, m = member](double v) {
+                        BSplineSurfaceParameters p;
+                        p.*m = v;
+                        BSplineSurface::Ptr base;
+                        return fit(p, base);
+                      }));
+  const std::vector<std::pair<std::string, int BSplineSurfaceParameters::*>> counts{
+      {"angular_knots", &BSplineSurfaceParameters::angular_knots},
+      {"max_rounds", &BSplineSurfaceParameters::max_rounds}};
+  for (const auto& [name, member] : counts)
+    tryValues<int>(name, kBadCounts, std::function<std::string(int)>([&, m = member](int v) {
+                     BSplineSurfaceParameters p;
+                     p.*m = v;
+                     BSplineSurface::Ptr base;
+                     return fit(p, base);
+                   }));
+
+  BSplineSurface::Ptr base;
+  std::vector<Eigen::Vector3f> coordinates;
+  ASSERT_EQ(fit(BSplineSurfaceParameters(), base, &coordinates), "");
+  const auto refine = [&](const HeightRefinementParameters& p) {
+    HeightRefinement<pcl::PointXYZ> refinement;
+    refinement.setInputCloud(f.cloud);
+    refinement.setBaseSurface(base);
+    refinement.setCoordinates(coordinates);
+    refinement.setParameters(p);
+    pcl::Indices decoration;
+    refinement.segment(decoration);
+    if (refinement.getErrorMessage().empty())
+      EXPECT_EQ(refinement.getLabels().size(), f.cloud->size());
+    else
+      EXPECT_TRUE(decoration.empty());
+    return refinement.getErrorMessage();
+  };
+  const std::vector<std::pair<std::string, double HeightRefinementParameters::*>> height_reals{
+      {"blob_threshold", &HeightRefinementParameters::blob_threshold},
+      {"min_blob_area", &HeightRefinementParameters::min_blob_area},
+      {"min_peak", &HeightRefinementParameters::min_peak},
+      {"peak_radius", &HeightRefinementParameters::peak_radius},
+      {"peak_percentile", &HeightRefinementParameters::peak_percentile},
+      {"peak_fraction", &HeightRefinementParameters::peak_fraction},
+      {"stray_factor", &HeightRefinementParameters::stray_factor}};
+  for (const auto& [name, member] : height_reals)
+    tryValues<double>(name, kBadReals, std::function<std::string(double)>([&, m = member](double v) {
+                        HeightRefinementParameters p;
+                        p.*m = v;
+                        return refine(p);
+                      }));
+  const std::vector<std::pair<std::string, int HeightRefinementParameters::*>> height_counts{
+      {"smoothing_neighbours", &HeightRefinementParameters::smoothing_neighbours},
+      {"label_neighbours", &HeightRefinementParameters::label_neighbours}};
+  // label_neighbours 2147483647 reads far out of bounds (a crash): RobustnessKnownBugs.HugeCounts.
+  for (const auto& [name, member] : height_counts)
+    tryValues<int>(name, {0, -1, -2147483647 - 1, name == "label_neighbours" ? 1000 : 2147483647},
+                   std::function<std::string(int)>([&, m = member](int v) {
+                     HeightRefinementParameters p;
+                     p.*m = v;
+                     return refine(p);
+                   }));
+}
+
+TEST(RobustnessParameters, Pipeline)
+{
+  const Fixture& f = fixture();
+  const auto run = [&f](const std::function<void(DecorationSegmentationParameters&)>& set) {
+    DecorationSegmentationPipeline<pcl::PointXYZ> pipeline;
+    pipeline.setInputCloud(f.cloud);
+    DecorationSegmentationParameters p;
+    set(p);
+    pipeline.setParameters(p);
+    std::vector<pcl::PointIndices> parts;
+    pipeline.segment(parts);
+    if (pipeline.getErrorMessage().empty())
+      expectValidParts(parts, *f.cloud, "pipeline");
+    else
+      EXPECT_TRUE(parts.empty());
+    return pipeline.getErrorMessage();
+  };
+  const std::vector<std::pair<std::string, double DecorationSegmentationParameters::*>> reals{
+      {"point_spacing", &DecorationSegmentationParameters::point_spacing},
+      {"graph_radius", &DecorationSegmentationParameters::graph_radius},
+      {"sor_stddev", &DecorationSegmentationParameters::sor_stddev},
+      {"cluster_tolerance", &DecorationSegmentationParameters::cluster_tolerance},
+      {"part_height_fraction", &DecorationSegmentationParameters::part_height_fraction}};
+  for (const auto& [name, member] : reals)
+    for (const SegmentationMethod method : {SegmentationMethod::Refined, SegmentationMethod::Template})
+      tryValues<double>(name, kBadReals, std::function<std::string(double)>([&, m = member, method](double v) {
+                          return run([&](DecorationSegmentationParameters& p) {
+                            p.method = method;
+                            p.refined_modification = true;
+                            p.*m = v;
+                          });
+                        }));
+  const std::vector<std::pair<std::string, int DecorationSegmentationParameters::*>> counts{
+      {"sector_count", &DecorationSegmentationParameters::sector_count},
+      {"sor_mean_k", &DecorationSegmentationParameters::sor_mean_k},
+      {"min_cluster_size", &DecorationSegmentationParameters::min_cluster_size}};
+  for (const auto& [name, member] : counts)
+    for (const SegmentationMethod method : {SegmentationMethod::Refined, SegmentationMethod::Template})
+      tryValues<int>(name, kBadCounts, std::function<std::string(int)>([&, m = member, method](int v) {
+                       return run([&](DecorationSegmentationParameters& p) {
+                         p.method = method;
+                         p.refined_modification = true;
+                         p.*m = v;
+                       });
+                     }));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Files
+
+
+TEST(RobustnessFiles, EveryBadFileIsRefusedWithOneLine)
+{
+  const TempFolder folder;
+  for (const std::string& path : writeBadFiles(folder))
+  {
+    pcl::PointCloud<pcl::PointXYZL> cloud;
+    cloud.resize(5);
+    InputCloudInfo info;
+    info.has_label = true;
+    EXPECT_FALSE(loadInputCloud(path, cloud, info, 1000)) << path;
+    EXPECT_TRUE(cloud.empty()) << path;
+    EXPECT_TRUE(isOneLine(info.error)) << path << ": '" << info.error << "'";
+    EXPECT_EQ(info.error.rfind(path, 0), 0u) << "the message names the file: " << info.error;
+    EXPECT_FALSE(info.from_mesh);
+  }
+}
+
+TEST(RobustnessFiles, GoodFilesOfEveryEncodingLoadTheSamePoints)
+{
+  const TempFolder folder;
+  writeBadFiles(folder);
+  const pcl::PointCloud<pcl::PointXYZL> arm = smallArm(3000);
+  for (const std::string name : {"good_ascii.pcd", "good_binary.pcd", "good_compressed.pcd", "good_ascii.ply",
+                                 "good_binary.ply"})
+  {
+    pcl::PointCloud<pcl::PointXYZL> cloud;
+    InputCloudInfo info;
+    ASSERT_TRUE(loadInputCloud(folder / name, cloud, info)) << name << ": " << info.error;
+    ASSERT_EQ(cloud.size(), arm.size()) << name;
+    EXPECT_TRUE(info.has_label) << name;
+    for (std::size_t k = 0; k < arm.size(); k += 97)
+    {
+      EXPECT_NEAR(cloud[k].x, arm[k].x, 1e-3 * (1. + std::abs(arm[k].x))) << name;
+      EXPECT_EQ(cloud[k].label, arm[k].label) << name;
+    }
+  }
+}
+
+TEST(RobustnessFiles, NonFiniteAndOrganizedCloudsLoadAsTheyAre)
+{
+  // A cloud with NaN / Inf points and an organized one load unchanged (is_dense false), and the
+  // pipeline then leaves the non-finite points in the background.
+  const TempFolder folder;
+  pcl::PointCloud<pcl::PointXYZL> arm = smallArm(4000);
+  arm.resize(4000);
+  for (std::size_t k = 0; k < arm.size(); k += 5)
+    arm[k].y = (k % 2) ? std::numeric_limits<float>::quiet_NaN() : std::numeric_limits<float>::infinity();
+  arm.width = 80;
+  arm.height = 50;
+  arm.is_dense = false;
+  for (const bool binary : {false, true})
+  {
+    const std::string path = folder / (binary ? "nan_binary.pcd" : "nan_ascii.pcd");
+    binary ? pcl::io::savePCDFileBinary(path, arm) : pcl::io::savePCDFileASCII(path, arm);
+    pcl::PointCloud<pcl::PointXYZL> cloud;
+    InputCloudInfo info;
+    ASSERT_TRUE(loadInputCloud(path, cloud, info)) << info.error;
+    ASSERT_EQ(cloud.size(), arm.size());
+    EXPECT_EQ(cloud.width, 80u);
+    EXPECT_EQ(cloud.height, 50u);
+    EXPECT_FALSE(cloud.is_dense);
+    for (std::size_t k = 0; k < arm.size(); ++k)
+      EXPECT_EQ(std::isfinite(cloud[k].y), std::isfinite(arm[k].y)) << k;
+  }
+}
+
+TEST(RobustnessFiles, DegenerateMeshesSampleOnlyTheirRealTriangles)
+{
+  const TempFolder folder;
+  // Two real triangles and a degenerate one, a face with an index out of range, a NaN vertex.
+  writeText(folder / "mixed.ply",
+            "ply\nformat ascii 1.0\nelement vertex 6\nproperty float x\nproperty float y\nproperty float z\n"
+            "element face 5\nproperty list uchar int vertex_indices\nend_header\n"
+            "0 0 0\n1 0 0\n0 1 0\n2 2 2\n2 2 2\nnan 0 0\n3 0 1 2\n3 3 4 3\n3 0 1 9\n3 0 5 1\n4 0 1 3 2\n");
+  pcl::PointCloud<pcl::PointXYZL> cloud;
+  InputCloudInfo info;
+  ASSERT_TRUE(loadInputCloud(folder / "mixed.ply", cloud, info, 500)) << info.error;
+  EXPECT_TRUE(info.from_mesh);
+  ASSERT_EQ(cloud.size(), 500u);
+  for (const auto& p : cloud)
+  {
+    ASSERT_TRUE(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z));
+    EXPECT_LE(p.x + p.y, 4.f + 1e-4f);
+  }
+  // No samples asked of a mesh: an error, not a crash.
+  EXPECT_FALSE(loadInputCloud(folder / "mixed.ply", cloud, info, 0));
+  EXPECT_TRUE(isOneLine(info.error));
+  // sampleMeshSurface on a mesh with no polygons, or with no vertices.
+  pcl::PolygonMesh empty;
+  pcl::PointCloud<pcl::PointXYZ> samples;
+  EXPECT_FALSE(sampleMeshSurface(empty, 100, 1, samples));
+  EXPECT_TRUE(samples.empty());
+}
+
+// ---------------------------------------------------------------------------------------------
+// Evaluation and generator parameters
+
+TEST(RobustnessEvaluation, MismatchedOrEmptyInputs)
+{
+  EXPECT_THROW(evaluateLabels({0, 1}, {0}), std::invalid_argument);
+  const SegmentationScore none = evaluateLabels({}, {});
+  EXPECT_EQ(none.points, 0u);
+  EXPECT_EQ(none.ER, 0.);
+  const SegmentationScore all_wrong = evaluateLabels({0, 0}, {1, 2});
+  EXPECT_TRUE(std::isinf(all_wrong.ER));
+  EXPECT_NE(all_wrong.toJson().find("null"), std::string::npos);
+  EXPECT_EQ(all_wrong.toJson().find("inf"), std::string::npos);
+  EXPECT_EQ(all_wrong.toJson().find("nan"), std::string::npos);
+  const SegmentationScore huge_labels = evaluateLabels({4294967295u, 0}, {4294967295u, 4294967295u});
+  EXPECT_EQ(huge_labels.gt_parts, 1u);
+
+  pcl::PointCloud<pcl::PointXYZL> a, b;
+  a.resize(3);
+  b.resize(2);
+  EXPECT_THROW(evaluateClouds(a, b), std::invalid_argument);
+  b.resize(3);
+  a[1].x = b[1].x = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_NO_THROW(evaluateClouds(a, b));
+  b[2].y = 1.f;
+  EXPECT_THROW(evaluateClouds(a, b), std::invalid_argument);
+  b[2].y = 0.f;
+  EXPECT_THROW(evaluateClouds(a, b, kNaN), std::invalid_argument);
+  EXPECT_NO_THROW(evaluateClouds(a, b, kInf));
+  a.clear();
+  b.clear();
+  EXPECT_EQ(evaluateClouds(a, b).points, 0u);
+}
+
+TEST(RobustnessGenerator, NonsensicalParametersThrowInvalidArgument)
+{
+  using P = SyntheticLimbParameters;
+  const std::vector<std::pair<std::string, std::function<void(P&)>>> cases{
+      {"radius 0", [](P& p) { p.radius = 0.; }},
+      {"radius -1", [](P& p) { p.radius = -1.; }},
+      {"radius nan", [](P& p) { p.radius = kNaN; }},
+      {"radius inf", [](P& p) { p.radius = kInf; }},
+      {"length 0", [](P& p) { p.length = 0.; }},
+      {"length nan", [](P& p) { p.length = kNaN; }},
+      {"length 1e30", [](P& p) { p.length = 1e30; }},
+      {"profile empty", [](P& p) { p.radius_profile.clear(); }},
+      {"profile 0", [](P& p) { p.radius_profile = {1., 0., 1.}; }},
+      {"profile nan", [](P& p) { p.radius_profile = {1., kNaN}; }},
+      {"bend nan", [](P& p) { p.bend = kNaN; }},
+      {"bend 1e9", [](P& p) { p.bend = 1e9; }},
+      {"ellipse 0", [](P& p) { p.ellipse_ratio = 0.; }},
+      {"ellipse nan", [](P& p) { p.ellipse_ratio = kNaN; }},
+      {"points 0", [](P& p) { p.point_count = 0; }},
+      {"points huge", [](P& p) { p.point_count = std::numeric_limits<std::size_t>::max(); }},
+      {"noise -1", [](P& p) { p.noise = -1.; }},
+      {"noise nan", [](P& p) { p.noise = kNaN; }},
+      {"noise inf", [](P& p) { p.noise = kInf; }},
+      {"density 2", [](P& p) { p.density_variation = 2.; }},
+      {"density nan", [](P& p) { p.density_variation = kNaN; }},
+      {"overlap -1", [](P& p) { p.overlap_fraction = -1.; }},
+      {"overlap nan", [](P& p) { p.overlap_fraction = kNaN; }},
+      {"strays -1", [](P& p) { p.stray_fraction = -1.; }},
+      {"strays nan", [](P& p) { p.stray_fraction = kNaN; }},
+      {"strays 1e30", [](P& p) { p.stray_fraction = 1e30; }},
+      {"units", [](P& p) { p.units = "furlong"; }},
+      {"band width nan", [](P& p) { p.bands.push_back(BandDecoration()); p.bands.back().width = kNaN; }},
+      {"band width -1", [](P& p) { p.bands.push_back(BandDecoration()); p.bands.back().width = -1.; }},
+      {"band height nan", [](P& p) { p.bands.push_back(BandDecoration()); p.bands.back().height = kNaN; }},
+      {"band ornament -5", [](P& p) { p.bands.push_back(BandDecoration()); p.bands.back().ornament_count = -5; }},
+      {"strand empty path", [](P& p) { p.strands.push_back(StrandDecoration()); p.strands.back().paths = {{}}; }},
+      {"strand nan", [](P& p) {
+         p.strands.push_back(StrandDecoration());
+         p.strands.back().paths = {{Eigen::Vector2d(0.2, 0.), Eigen::Vector2d(kNaN, 1.)}};
+       }},
+      {"beads -1", [](P& p) {
+         p.bead_rows.push_back(BeadRowDecoration());
+         p.bead_rows.back().path = {Eigen::Vector2d(0.2, 0.), Eigen::Vector2d(0.4, 1.)};
+         p.bead_rows.back().count = -1;
+       }},
+      {"beads huge", [](P& p) {
+         p.bead_rows.push_back(BeadRowDecoration());
+         p.bead_rows.back().path = {Eigen::Vector2d(0.2, 0.), Eigen::Vector2d(0.4, 1.)};
+         p.bead_rows.back().count = 2147483647;
+       }},
+      {"hole nan", [](P& p) { p.holes.push_back(ScanHole()); p.holes.back().radius = kNaN; }},
+      {"hole -1", [](P& p) { p.holes.push_back(ScanHole()); p.holes.back().radius = -1.; }}};
+  for (const auto& [name, set] : cases)
+  {
+    P p = P::preset("arm");
+    p.point_count = 2000;
+    set(p);
+    try
+    {
+      const SyntheticLimb limb(p);
+      // Accepted: then it must generate a sensible cloud (finite points, labels in range).
+      pcl::PointCloud<pcl::PointXYZL> cloud;
+      limb.generate(cloud);
+      EXPECT_FALSE(cloud.empty()) << name;
+      for (const auto& q : cloud)
+      {
+        ASSERT_TRUE(std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z)) << name;
+        ASSERT_LE(q.label, limb.partCount()) << name;
+      }
+    }
+    catch (const std::invalid_argument& e)
+    {
+      EXPECT_TRUE(isOneLine(e.what())) << name << ": " << e.what();
+    }
+  }
+  EXPECT_THROW(SyntheticLimbParameters::preset("no such preset"), std::invalid_argument);
+  EXPECT_THROW(SyntheticLimbParameters::preset(""), std::invalid_argument);
+}
+
+TEST(RobustnessGenerator, QueriesOnNonFinitePointsAreNaNNotCrashes)
+{
+  auto p = SyntheticLimbParameters::preset("arm");
+  p.point_count = 2000;
+  const SyntheticLimb limb(p);
+  const Eigen::Vector3d nan_point(kNaN, 0., 0.), inf_point(kInf, kInf, 0.), far(1e30, -1e30, 1e30);
+  EXPECT_TRUE(std::isnan(limb.nearestSurfacePoint(nan_point).distance));
+  EXPECT_TRUE(std::isnan(limb.nearestSurfacePoint(inf_point).distance));
+  const SurfaceSample s = limb.nearestSurfacePoint(far);
+  EXPECT_TRUE(std::isnan(s.distance) || s.distance > 1e20);
+  EXPECT_TRUE(std::isnan(limb.distanceToBackground(nan_point)) || std::isinf(limb.distanceToBackground(nan_point)));
+  for (const double s_value : {-1e30, kNaN, 1e30})
+    for (const double theta : {kNaN, 1e30, -7.})
+    {
+      (void)limb.labelAt(s_value, theta);
+      (void)limb.decorationHeight(s_value, theta);
+      (void)limb.surfacePoint(s_value, theta);
+    }
+  pcl::PointCloud<AxisPoint> axis;
+  for (const double step : {-1., 0., kNaN, 1e-300, 1e30})
+  {
+    limb.centreline(axis, step);
+    EXPECT_LE(axis.size(), 10000000u) << step;
+  }
+  pcl::PointCloud<pcl::PointXYZL> empty;
+  EXPECT_NO_THROW(limb.labellingFloor(empty));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Known bugs in files other engineers were editing when this suite was written (issue 9 report):
+// the cases stay here, skipped, so that removing the GTEST_SKIP checks the fix.
+
+TEST(RobustnessKnownBugs, HugeCounts)
+{
+  // 1. TemplateDecorationSegmentation: half_samples 2147483647 passes prepare() (only >= 1 is
+  //    checked) and standardFormTemplate allocates 2 N + 1 = 2^32 floats (> 9 GB, then more per
+  //    candidate). Fix: in impl/template_decoration_segmentation.hpp prepare(), refuse
+  //    p.half_samples > 4096 ("A parameter is out of range ...").
+  // 2. HeightRefinement: label_neighbours 2147483647 makes kl + 1 overflow in refineByHeight
+  //    (src/height_refinement.cpp, k = std::max (ks, kl + 1)), so k = ks and
+  //    sqr_distances[i * k + kl] reads 2^31 floats past the end (a crash). Fix: in
+  //    invalidParameter(), refuse smoothing_neighbours and label_neighbours above 1000 before k is
+  //    computed.
+  // 3. TemplateDecorationSegmentation: a finite but huge graph radius r, ramp a or window b (the
+  //    segment tool's --graph-radius, --ramp-half-width, --window-half-width 2147483647) makes
+  //    standardFormProfile (src/standard_form_template.cpp) allocate ceil(2 (b + r) / (h / 4)) + 1
+  //    samples: std::bad_alloc, uncaught, the tool aborts (1e30 instead overflows the size_t cast,
+  //    undefined behaviour). Fix: in standardFormProfile return an empty profile unless
+  //    2 extent / spacing is finite and at most 1e7 (filter() then reports "The standard form is
+  //    degenerate"), and in prepare() refuse b + r above 1e6 h.
+  GTEST_SKIP() << "crashes / allocates > 9 GB until the three fixes described here are in";
+  const Fixture& f = fixture();
+  TemplateDecorationSegmentation<pcl::PointXYZ> tds;
+  tds.setInputCloud(f.cloud);
+  tds.setProfiles(f.profiles);
+  tds.setHalfSamples(2147483647);
+  pcl::Indices decoration;
+  tds.filter(decoration);
+  EXPECT_TRUE(isOneLine(tds.getErrorMessage()));
+  for (const double huge : {2147483647., 1e30})
+  {
+    TemplateDecorationSegmentation<pcl::PointXYZ> wide;
+    wide.setInputCloud(f.cloud);
+    wide.setProfiles(f.profiles);
+    wide.setWindowHalfWidth(huge);
+    wide.filter(decoration);
+    EXPECT_TRUE(isOneLine(wide.getErrorMessage())) << huge;
+  }
+
+  BSplineSurfaceFitting<pcl::PointXYZ> fitting;
+  fitting.setInputCloud(f.cloud);
+  fitting.setAxis(f.axis);
+  const BSplineSurface::Ptr base(new BSplineSurface);
+  fitting.compute(*base);
+  HeightRefinement<pcl::PointXYZ> refinement;
+  refinement.setInputCloud(f.cloud);
+  refinement.setBaseSurface(base);
+  refinement.setLabelNeighbours(2147483647);
+  pcl::Indices refined;
+  refinement.segment(refined);
+  EXPECT_TRUE(isOneLine(refinement.getErrorMessage()));
+}

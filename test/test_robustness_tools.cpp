@@ -1,0 +1,351 @@
+/**
+ * \file test_robustness_tools.cpp
+ * \brief Issue 9, the tools: every program of examples/ (run as built, under `timeout`) against
+ *        the bad files (missing, empty, truncated and garbage PCD and PLY, a PLY with no
+ *        vertices, degenerate meshes), the awkward clouds written as PCD (one point, NaN, a plane,
+ *        a sphere, ...), bad option values (zero, negative, NaN, huge) and an unwritable output.
+ *        A failure must be a non-zero exit, exactly one line on stderr and no output file; a
+ *        success a complete output file. Never a crash (a signal), never a hang (timeout's 124).
+ */
+
+#include "robustness_support.h"
+#include "test_support.h"
+
+#include <pcl_decoration/io.h>
+
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace
+{
+using namespace pcl_decoration_test;
+namespace fs = std::filesystem;
+
+/** Seconds a tool may take on one small input before it counts as hung. */
+constexpr int kToolTimeout = 120;
+
+struct Run
+{
+  int status = -1;     ///< exit code; 128 + n for signal n; 124 for a timeout
+  std::string stderr_text;
+};
+
+std::string
+quote(const std::string& text)
+{
+  std::string out = "'";
+  for (const char c : text)
+    out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+/** Runs tool pcl_decoration_<name> with \a arguments (already quoted) under timeout, stdout
+ *  discarded, stderr captured. */
+Run
+runTool(const std::string& name, const std::string& arguments, const TempFolder& folder)
+{
+  const std::string err = folder / "stderr.txt";
+  const std::string command = "timeout -k 10 " + std::to_string(kToolTimeout) + " " + quote(toolPath(name)) + " " +
+                              arguments + " >/dev/null 2>" + quote(err);
+  const int status = std::system(command.c_str());
+  Run run;
+  run.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  run.stderr_text = readText(err);
+  return run;
+}
+
+std::size_t
+lineCount(const std::string& text)
+{
+  std::size_t lines = 0;
+  std::size_t start = 0;
+  while (start < text.size())
+  {
+    const std::size_t end = text.find('\n', start);
+    const std::string line = text.substr(start, end == std::string::npos ? std::string::npos : end - start);
+    if (line.find_first_not_of(" \t\r") != std::string::npos)
+      ++lines;
+    if (end == std::string::npos)
+      break;
+    start = end + 1;
+  }
+  return lines;
+}
+
+/** A failure as issue 9 wants it: an ordinary non-zero exit (no signal, no timeout), one line on
+ *  stderr, and none of \a outputs left behind. */
+void
+expectCleanFailure(const Run& run, const std::vector<std::string>& outputs, const std::string& what)
+{
+  EXPECT_NE(run.status, 0) << what;
+  EXPECT_NE(run.status, 124) << what << ": timed out (a hang?)";
+  EXPECT_LT(run.status, 124) << what << ": killed by a signal (a crash?): " << run.stderr_text;
+  EXPECT_EQ(lineCount(run.stderr_text), 1u) << what << ": stderr is\n" << run.stderr_text;
+  for (const std::string& out : outputs)
+    EXPECT_FALSE(fs::exists(out)) << what << ": left " << out;
+}
+
+/** Either a clean failure or a success with every output complete (loadable when a cloud). */
+void
+expectCleanOutcome(const Run& run, const std::vector<std::string>& outputs, const std::string& what,
+                   std::size_t expected_points = 0)
+{
+  if (run.status != 0)
+  {
+    expectCleanFailure(run, outputs, what);
+    return;
+  }
+  for (const std::string& out : outputs)
+  {
+    ASSERT_TRUE(fs::exists(out)) << what << ": no " << out;
+    if (fs::path(out).extension() == ".pcd")
+    {
+      pcl::PointCloud<pcl::PointXYZL> cloud;
+      pcl_decoration::InputCloudInfo info;
+      EXPECT_TRUE(pcl_decoration::loadInputCloud(out, cloud, info)) << what << ": " << info.error;
+      if (expected_points > 0)
+        EXPECT_EQ(cloud.size(), expected_points) << what;
+    }
+    else
+      EXPECT_GT(fs::file_size(out), 0u) << what;
+  }
+}
+
+bool
+toolsBuilt()
+{
+  for (const char* name : {"segment", "synth", "evaluate", "render", "medial_axis", "profiles", "base_surface",
+                           "segmentation_pipeline_pcl", "threshold_sweep"})
+    if (!fs::exists(toolPath(name)))
+      return false;
+  return true;
+}
+
+/** Every tool's command line for input \a in and output \a out (the outputs it may write). */
+struct ToolCall
+{
+  std::string tool;
+  std::string arguments;
+  std::vector<std::string> outputs;
+};
+
+std::vector<ToolCall>
+callsOn(const std::string& in, const TempFolder& folder)
+{
+  const std::string pcd = folder / "out.pcd", ply = folder / "out.ply", csv = folder / "out.csv",
+                    png = folder / "out.png", base = folder / "base.pcd";
+  return {{"segment", quote(in) + " " + quote(pcd), {pcd}},
+          {"segment", "--method template " + quote(in) + " " + quote(pcd), {pcd}},
+          {"medial_axis", quote(in) + " " + quote(pcd) + " --ply " + quote(ply), {pcd, ply}},
+          {"profiles", quote(in) + " " + quote(pcd), {pcd}},
+          {"base_surface", quote(in) + " " + quote(pcd) + " --base " + quote(base), {pcd, base}},
+          {"segmentation_pipeline_pcl", quote(in) + " " + quote(pcd), {pcd}},
+          {"threshold_sweep", quote(in) + " " + quote(csv) + " --from 0.3 --to 0.6 --step 0.3", {csv}},
+          {"evaluate", quote(in) + " " + quote(in), {}},
+          {"render", quote(in) + " " + quote(png), {png}}};
+}
+
+void
+removeOutputs(const ToolCall& call)
+{
+  for (const std::string& out : call.outputs)
+    fs::remove(out);
+}
+}  // namespace
+
+TEST(RobustnessTools, EveryToolRefusesEveryBadFile)
+{
+  if (!toolsBuilt())
+    GTEST_SKIP() << "the tools are not built";
+  const TempFolder folder;
+  for (const std::string& bad : writeBadFiles(folder))
+    for (const ToolCall& call : callsOn(bad, folder))
+    {
+      removeOutputs(call);
+      expectCleanFailure(runTool(call.tool, call.arguments, folder), call.outputs,
+                         call.tool + " on " + fs::path(bad).filename().string());
+    }
+}
+
+namespace
+{
+/** The tools in \a tools (and their variants of callsOn) on every awkward cloud written as a PCD. */
+void
+toolsOnAwkwardClouds(const std::vector<std::string>& tools)
+{
+  if (!toolsBuilt())
+    GTEST_SKIP() << "the tools are not built";
+  const TempFolder folder;
+  for (const AwkwardCloud& c : awkwardClouds())
+  {
+    if (c.name == "empty")
+      continue;  // PCL writes no PCD of an empty cloud; the empty files are in the bad-file test
+    const std::string in = folder / (c.name + ".pcd");
+    pcl::io::savePCDFileBinary(in, *c.cloud);
+    for (const ToolCall& call : callsOn(in, folder))
+    {
+      if (std::find(tools.begin(), tools.end(), call.tool) == tools.end())
+        continue;  // evaluate, threshold_sweep and render need labels or a display: files are tested above
+      removeOutputs(call);
+      const std::string what = call.tool + " " + call.arguments;
+      const Run run = runTool(call.tool, call.arguments, folder);
+      if (c.hopeless)
+        expectCleanFailure(run, call.outputs, what);
+      else
+        expectCleanOutcome(run, call.outputs, what,
+                           call.tool == "segment" || call.tool == "segmentation_pipeline_pcl" ? c.cloud->size() : 0);
+      if (c.limb_like && (call.tool == "segment" || call.tool == "segmentation_pipeline_pcl"))
+        EXPECT_EQ(run.status, 0) << what << ": " << run.stderr_text;
+    }
+  }
+}
+}  // namespace
+
+TEST(RobustnessTools, SegmentToolsOnEveryAwkwardCloud)
+{
+  toolsOnAwkwardClouds({"segment", "segmentation_pipeline_pcl"});
+}
+
+TEST(RobustnessTools, StageToolsOnEveryAwkwardCloud)
+{
+  toolsOnAwkwardClouds({"medial_axis", "profiles", "base_surface"});
+}
+
+namespace
+{
+/** Every option of \a tool in \a names with each bad value, on a small arm: refused (exit 2, one
+ *  line, no output) or run to a complete output. */
+void
+tryOptionValues(const std::string& tool, const std::vector<std::string>& names)
+{
+  if (!toolsBuilt())
+    GTEST_SKIP() << "the tools are not built";
+  const TempFolder folder;
+  const std::string in = folder / "arm.pcd";
+  pcl::io::savePCDFileBinary(in, smallArm(3000));
+  const std::string out = folder / (tool == "threshold_sweep" ? "out.csv" : "out.pcd");
+  for (const std::string& option : names)
+    for (const std::string value : {"0", "-1", "nan", "1e300", "2147483647", "x"})
+    {
+      // Known bugs (RobustnessKnownBugs.HugeCounts in test_robustness.cpp): > 9 GB / a crash.
+      // --graph-radius, --ramp-half-width, --window-half-width 2147483647: std::bad_alloc (the
+      // standard form is sampled every h / 4 over the window, 2^33 / h samples).
+      if (value == "2147483647" && (option == "--half-samples" || option == "--label-neighbours" || option == "--label-k" ||
+                                    option == "--graph-radius" || option == "--ramp-half-width" ||
+                                    option == "--window-half-width"))
+        continue;
+      fs::remove(out);
+      const std::string arguments = quote(in) + " " + quote(out) + " " + option + " " + quote(value);
+      expectCleanOutcome(runTool(tool, arguments, folder), {out}, tool + " " + option + " '" + value + "'");
+    }
+}
+}  // namespace
+
+TEST(RobustnessTools, SegmentOptionValues)
+{
+  tryOptionValues("segment",
+                  {"--sectors", "--spacing", "--graph-radius", "--threshold", "--level", "--level-sigmas", "--min-level",
+                   "--min-step", "--ramp-half-width", "--window-half-width", "--step-height", "--half-samples",
+                   "--edge-width", "--max-region-length", "--sor-k", "--sor-stddev", "--cluster-tolerance",
+                   "--min-cluster-size", "--part-height-fraction", "--knot-spacing", "--angular-knots",
+                   "--smoothness", "--upper-cut", "--lower-cut", "--max-rounds", "--smoothing-neighbours",
+                   "--label-neighbours", "--blob-threshold", "--min-blob-area", "--min-peak", "--peak-radius",
+                   "--peak-percentile", "--peak-fraction", "--stray-factor", "--mesh-points", "--method", "--rule"});
+}
+
+TEST(RobustnessTools, SegmentAxisOptionValues)
+{
+  tryOptionValues("segment",
+                  {"--axis-step", "--axis-frame-neighbours", "--axis-working-points", "--axis-min-elongation",
+                   "--axis-samples", "--axis-repulsion", "--axis-h0", "--axis-growth", "--axis-linearity",
+                   "--axis-linear-fraction", "--axis-max-stages", "--axis-max-iterations", "--axis-twig-length",
+                   "--axis-centring-passes", "--axis-slab", "--axis-bandwidth", "--axis-end-percentile",
+                   "--axis-trim", "--axis-fork-margin", "--axis-method"});
+}
+
+TEST(RobustnessTools, MedialAxisOptionValues)
+{
+  tryOptionValues("medial_axis",
+                  {"--step", "--frame-neighbours", "--working-points", "--min-elongation", "--samples", "--mu", "--h0",
+                   "--growth", "--linearity", "--linear-fraction", "--max-stages", "--max-iterations", "--tolerance",
+                   "--twig-length", "--passes", "--slab", "--bandwidth", "--end-percentile", "--trim",
+                   "--fork-margin", "--mesh-samples", "--seed", "--method"});
+}
+
+TEST(RobustnessTools, ProfilesBaseSurfaceAndSweepOptionValues)
+{
+  tryOptionValues("profiles", {"--sectors", "--spacing", "--radius", "--ring", "--strip", "--mesh-points"});
+  tryOptionValues("base_surface",
+                  {"--knot-spacing", "--angular-knots", "--smoothness", "--upper-cut", "--lower-cut", "--max-rounds",
+                   "--smoothing-k", "--label-k", "--blob-threshold", "--min-blob-area", "--min-peak",
+                   "--peak-radius", "--peak-percentile", "--peak-fraction", "--stray-factor", "--mesh-samples"});
+  tryOptionValues("threshold_sweep", {"--from", "--to", "--step", "--rule"});
+}
+
+TEST(RobustnessTools, CommandLineMistakesAndGeneratorOptions)
+{
+  if (!toolsBuilt())
+    GTEST_SKIP() << "the tools are not built";
+  const TempFolder folder;
+  const std::string in = folder / "arm.pcd";
+  pcl::io::savePCDFileBinary(in, smallArm(3000));
+  const std::string pcd = folder / "out.pcd";
+  // Missing values, unknown options, missing operands.
+  for (const std::string tool : {"segment", "medial_axis", "profiles", "base_surface", "threshold_sweep", "synth",
+                                 "evaluate", "render", "segmentation_pipeline_pcl"})
+  {
+    fs::remove(pcd);
+    expectCleanFailure(runTool(tool, quote(in) + " " + quote(pcd) + " --no-such-option 3", folder), {pcd},
+                       tool + " --no-such-option");
+    expectCleanFailure(runTool(tool, "", folder), {}, tool + " with no arguments");
+    if (tool != "synth")  // synth's one operand is its output
+      expectCleanFailure(runTool(tool, quote(in), folder), {}, tool + " with one argument");
+  }
+  // The generator tool.
+  const std::string synth_out = folder / "synth.pcd";
+  for (const std::string arguments :
+       {"--points 0", "--points -5", "--points nan", "--points 1e300", "--points 1.5", "--noise -1", "--noise nan",
+        "--noise 1e300", "--seed -1", "--seed 1e20", "--units furlong", "--preset nope", "--points"})
+  {
+    fs::remove(synth_out);
+    expectCleanFailure(runTool("synth", quote(synth_out) + " " + arguments, folder), {synth_out},
+                       "synth " + arguments);
+  }
+}
+
+TEST(RobustnessTools, UnwritableOutputsLeaveNothingBehind)
+{
+  if (!toolsBuilt())
+    GTEST_SKIP() << "the tools are not built";
+  const TempFolder folder;
+  const std::string in = folder / "arm.pcd";
+  pcl::io::savePCDFileBinary(in, smallArm(6000));
+  const std::string nowhere = folder / "no_such_folder/out.pcd", nowhere_csv = folder / "no_such_folder/out.csv";
+  fs::create_directories(folder / "a_folder.pcd");
+  for (const std::string& out : {nowhere, folder / "a_folder.pcd"})
+  {
+    for (const std::string tool : {"segment", "medial_axis", "profiles", "base_surface", "segmentation_pipeline_pcl"})
+      expectCleanFailure(runTool(tool, quote(in) + " " + quote(out), folder), {nowhere}, tool + " -> " + out);
+    expectCleanFailure(runTool("synth", quote(out) + " --points 2000", folder), {nowhere}, "synth -> " + out);
+    EXPECT_TRUE(fs::is_directory(folder / "a_folder.pcd"));
+  }
+  expectCleanFailure(runTool("threshold_sweep", quote(in) + " " + quote(nowhere_csv), folder), {nowhere_csv},
+                     "threshold_sweep -> nowhere");
+  // A second output that cannot be written takes the first one with it.
+  const std::string pcd = folder / "out.pcd";
+  fs::remove(pcd);
+  expectCleanFailure(runTool("medial_axis", quote(in) + " " + quote(pcd) + " --ply " + quote(nowhere), folder), {pcd},
+                     "medial_axis --ply nowhere");
+  fs::remove(pcd);
+  expectCleanFailure(runTool("base_surface", quote(in) + " " + quote(pcd) + " --base " + quote(nowhere), folder),
+                     {pcd}, "base_surface --base nowhere");
+  fs::remove(pcd);
+  expectCleanFailure(runTool("synth", quote(pcd) + " --points 2000 --axis " + quote(nowhere), folder), {pcd},
+                     "synth --axis nowhere");
+}
