@@ -448,6 +448,10 @@ refineByHeight (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, c
 {
   error = invalidParameter (parameters);
   const int ks = parameters.smoothing_neighbours, kl = parameters.label_neighbours;
+  if (error.empty () && (ks > 1000 || kl > 1000))
+    error = "invalid neighbour counts (at most 1000)";
+  if (!error.empty ())
+    return -1;
   const int k = std::max (ks, kl + 1);
   const std::size_t n = static_cast<std::size_t> (heights.size ());
   if (error.empty () && (ks < 2 || kl < 1))

@@ -15,6 +15,8 @@ standardFormProfile(const StandardForm& form, double radius, double spacing, boo
   if (!(form.a > 0.) || !(form.b > form.a) || !(form.level > 0.) || !(radius > 0.) || !(spacing > 0.))
     return profile;
   const double extent = form.b + radius;
+  if (!(2. * extent / spacing <= 1e7))  // a window or radius absurdly wide for the spacing
+    return profile;
   const auto count = static_cast<std::size_t>(std::ceil(2. * extent / spacing)) + 1;
   profile.l.resize(count);
   profile.d.resize(count);

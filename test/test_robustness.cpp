@@ -662,7 +662,7 @@ TEST(RobustnessParameters, TemplateDecorationSegmentation)
                             p.*m = v;
                           });
                         }));
-  // 2147483647 allocates a 2^32-sample template (> 9 GB): RobustnessKnownBugs.HugeCounts.
+  // 2147483647: RobustnessParameters.HugeCountsAreRefused.
   tryValues<int>("half_samples", {0, -1, -2147483647 - 1, 64}, std::function<std::string(int)>([&](int n) {
                    return run([n](TemplateSegmentationParameters& p) { p.half_samples = n; });
                  }));
@@ -745,7 +745,7 @@ TEST(RobustnessParameters, BSplineSurfaceFittingAndHeightRefinement)
   const std::vector<std::pair<std::string, int HeightRefinementParameters::*>> height_counts{
       {"smoothing_neighbours", &HeightRefinementParameters::smoothing_neighbours},
       {"label_neighbours", &HeightRefinementParameters::label_neighbours}};
-  // label_neighbours 2147483647 reads far out of bounds (a crash): RobustnessKnownBugs.HugeCounts.
+  // label_neighbours 2147483647: RobustnessParameters.HugeCountsAreRefused.
   for (const auto& [name, member] : height_counts)
     tryValues<int>(name, {0, -1, -2147483647 - 1, name == "label_neighbours" ? 1000 : 2147483647},
                    std::function<std::string(int)>([&, m = member](int v) {
@@ -1041,29 +1041,12 @@ TEST(RobustnessGenerator, QueriesOnNonFinitePointsAreNaNNotCrashes)
   EXPECT_NO_THROW(limb.labellingFloor(empty));
 }
 
-// ---------------------------------------------------------------------------------------------
-// Known bugs in files other engineers were editing when this suite was written (issue 9 report):
-// the cases stay here, skipped, so that removing the GTEST_SKIP checks the fix.
-
-TEST(RobustnessKnownBugs, HugeCounts)
+// Counts and lengths far beyond any scan are refused with one line: a 2^32-sample template, a
+// 2^31-neighbour refinement and a window wider than 1e7 samples used to allocate without bound or
+// read out of bounds.
+TEST(RobustnessParameters, HugeCountsAreRefused)
 {
-  // 1. TemplateDecorationSegmentation: half_samples 2147483647 passes prepare() (only >= 1 is
-  //    checked) and standardFormTemplate allocates 2 N + 1 = 2^32 floats (> 9 GB, then more per
-  //    candidate). Fix: in impl/template_decoration_segmentation.hpp prepare(), refuse
-  //    p.half_samples > 4096 ("A parameter is out of range ...").
-  // 2. HeightRefinement: label_neighbours 2147483647 makes kl + 1 overflow in refineByHeight
-  //    (src/height_refinement.cpp, k = std::max (ks, kl + 1)), so k = ks and
-  //    sqr_distances[i * k + kl] reads 2^31 floats past the end (a crash). Fix: in
-  //    invalidParameter(), refuse smoothing_neighbours and label_neighbours above 1000 before k is
-  //    computed.
-  // 3. TemplateDecorationSegmentation: a finite but huge graph radius r, ramp a or window b (the
-  //    segment tool's --graph-radius, --ramp-half-width, --window-half-width 2147483647) makes
-  //    standardFormProfile (src/standard_form_template.cpp) allocate ceil(2 (b + r) / (h / 4)) + 1
-  //    samples: std::bad_alloc, uncaught, the tool aborts (1e30 instead overflows the size_t cast,
-  //    undefined behaviour). Fix: in standardFormProfile return an empty profile unless
-  //    2 extent / spacing is finite and at most 1e7 (filter() then reports "The standard form is
-  //    degenerate"), and in prepare() refuse b + r above 1e6 h.
-  GTEST_SKIP() << "crashes / allocates > 9 GB until the three fixes described here are in";
+
   const Fixture& f = fixture();
   TemplateDecorationSegmentation<pcl::PointXYZ> tds;
   tds.setInputCloud(f.cloud);

@@ -233,11 +233,10 @@ tryOptionValues(const std::string& tool, const std::vector<std::string>& names)
   for (const std::string& option : names)
     for (const std::string value : {"0", "-1", "nan", "1e300", "2147483647", "x"})
     {
-      // Known bugs (RobustnessKnownBugs.HugeCounts in test_robustness.cpp): > 9 GB / a crash.
-      // --graph-radius, --ramp-half-width, --window-half-width 2147483647: std::bad_alloc (the
-      // standard form is sampled every h / 4 over the window, 2^33 / h samples).
-      if (value == "2147483647" && (option == "--half-samples" || option == "--label-neighbours" || option == "--label-k" ||
-                                    option == "--graph-radius" || option == "--ramp-half-width" ||
+      // A graph radius, ramp or window of 2^31 units spans every profile whole: each point's graph
+      // then sweeps the whole profile, far too slow for a test (the library refuses a standard form
+      // of more than 1e7 samples: RobustnessParameters.HugeCountsAreRefused).
+      if (value == "2147483647" && (option == "--graph-radius" || option == "--ramp-half-width" ||
                                     option == "--window-half-width"))
         continue;
       fs::remove(out);

@@ -26,7 +26,7 @@ TemplateDecorationSegmentation<PointT>::prepare()
     return fail("The input cloud is empty.");
   if (!profiles_ && !given_rings_)
     return fail("No profiles: call setProfiles or setDifferentiationGraphs.");
-  if (!std::isfinite(p.threshold) || !(p.level >= 0.) || !std::isfinite(p.level) || p.half_samples < 1 ||
+  if (!std::isfinite(p.threshold) || !(p.level >= 0.) || !std::isfinite(p.level) || p.half_samples < 1 || p.half_samples > 4096 ||
       !(p.level_sigmas >= 0.) || !(p.min_level >= 0.) || !(p.min_step >= 0.) || !std::isfinite(p.min_step) ||
       (p.level == 0. && !(p.level_sigmas > 0. || p.min_level > 0.)) ||
       !(p.radius >= 0.) || !(p.ramp_half_width >= 0.) || !(p.window_half_width >= 0.) || !(p.step_height >= 0.) ||
