@@ -195,21 +195,7 @@ main (int argc, char** argv)
     return 1;
   }
   const double fill_time = watch.getTimeSeconds ();
-  pcl::PointCloud<pcl::PointXYZL> filled;
-  for (const auto k : *background)
-  {
-    pcl::PointXYZL q;
-    q.getVector3fMap () = (*cloud)[k].getVector3fMap ();
-    q.label = 0;
-    filled.push_back (q);
-  }
-  for (const auto& p : generated)
-  {
-    pcl::PointXYZL q;
-    q.getVector3fMap () = p.getVector3fMap ();
-    q.label = 1;
-    filled.push_back (q);
-  }
+  const pcl::PointCloud<pcl::PointXYZL> filled = pcl_decoration::completedBackground (*cloud, *background, generated);
   std::printf ("%zu points, %zu parts; background %zu points, %zu generated (mean spacing %.4g) in %.3f s\n",
                cloud->size (), parts.size (), background->size (), generated.size (), filling.getMeanSpacing (),
                fill_time);

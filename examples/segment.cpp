@@ -353,21 +353,7 @@ fillBackground (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const std
     std::cerr << "error: hole filling: " << filling.getErrorMessage () << "\n";
     return false;
   }
-  filled.clear ();
-  for (const auto k : *background)
-  {
-    pcl::PointXYZL q;
-    q.getVector3fMap () = (*cloud)[k].getVector3fMap ();
-    q.label = 0;
-    filled.push_back (q);
-  }
-  for (const auto& p : generated)
-  {
-    pcl::PointXYZL q;
-    q.getVector3fMap () = p.getVector3fMap ();
-    q.label = 1;
-    filled.push_back (q);
-  }
+  filled = pcl_decoration::completedBackground (*cloud, *background, generated);
   std::printf ("filled: %zu background points, %zu generated on the base surface\n", background->size (),
                generated.size ());
   return true;

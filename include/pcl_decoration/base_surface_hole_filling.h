@@ -144,6 +144,27 @@ private:
   double mean_spacing_ = 0.;
   std::string error_;
 };
+/** \brief The completed background as one labelled cloud: the \a background points of \a cloud
+ *  (label 0, in the order of the indices), then the \a generated points (label 1). */
+template <typename PointT>
+pcl::PointCloud<pcl::PointXYZL>
+completedBackground (const pcl::PointCloud<PointT>& cloud, const pcl::Indices& background,
+                     const pcl::PointCloud<pcl::PointNormal>& generated)
+{
+  pcl::PointCloud<pcl::PointXYZL> filled;
+  filled.reserve (background.size () + generated.size ());
+  const auto add = [&filled] (const Eigen::Vector3f& position, std::uint32_t label) {
+    pcl::PointXYZL q;
+    q.getVector3fMap () = position;
+    q.label = label;
+    filled.push_back (q);
+  };
+  for (const auto k : background)
+    add (cloud[k].getVector3fMap (), 0);
+  for (const auto& p : generated)
+    add (p.getVector3fMap (), 1);
+  return filled;
+}
 }  // namespace pcl_decoration
 
 // The template body is in impl/base_surface_hole_filling.hpp, instantiated in
