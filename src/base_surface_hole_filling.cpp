@@ -1,4 +1,5 @@
 #include <pcl_decoration/impl/base_surface_hole_filling.hpp>
+#include <pcl_decoration/impl/unit_hash.h>
 
 #include <pcl/point_types.h>
 
@@ -19,18 +20,11 @@ constexpr double kTwoPi = 2. * M_PI;
  *  outside those. */
 constexpr double kLargeHole = 8.;
 
-/** \brief A deterministic uniform number in [0, 1) from a cell and a salt (splitmix64 finaliser). */
+/** \brief Uniform in [0, 1) for cell (a, b), the seed and a counter. */
 double
 unitHash (std::uint64_t a, std::uint64_t b, std::uint32_t seed, std::uint64_t salt)
 {
-  std::uint64_t x = a * 0x9E3779B97F4A7C15ull ^ (b + 0x632BE59BD9B4E019ull) * 0xC2B2AE3D27D4EB4Full ^
-                    (static_cast<std::uint64_t> (seed) << 32 | salt) * 0x165667B19E3779F9ull;
-  x ^= x >> 30;
-  x *= 0xBF58476D1CE4E5B9ull;
-  x ^= x >> 27;
-  x *= 0x94D049BB133111EBull;
-  x ^= x >> 31;
-  return static_cast<double> (x >> 11) * (1. / 9007199254740992.);
+  return detail::unitHash (a, b, static_cast<std::uint64_t> (seed) << 32 | salt);
 }
 
 /** \brief The chart grid: fine cells (rows along s, columns around theta, periodic) grouped in

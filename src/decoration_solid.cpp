@@ -1,4 +1,5 @@
 #include <pcl_decoration/impl/decoration_solid.hpp>
+#include <pcl_decoration/impl/unit_hash.h>
 
 #include <pcl/conversions.h>
 #include <pcl/point_types.h>
@@ -15,18 +16,7 @@ namespace
 {
 constexpr double kTwoPi = 2. * M_PI;
 
-/** \brief A deterministic uniform number in [0, 1) (splitmix64 finaliser of the arguments). */
-double
-unitHash (std::uint64_t a, std::uint64_t b)
-{
-  std::uint64_t x = a * 0x9E3779B97F4A7C15ull ^ (b + 0x632BE59BD9B4E019ull) * 0xC2B2AE3D27D4EB4Full;
-  x ^= x >> 30;
-  x *= 0xBF58476D1CE4E5B9ull;
-  x ^= x >> 27;
-  x *= 0x94D049BB133111EBull;
-  x ^= x >> 31;
-  return static_cast<double> (x >> 11) * (1. / 9007199254740992.);
-}
+using detail::unitHash;
 
 /** \brief A grid of cells over the chart: rows along s from s0, columns around theta (periodic). */
 struct CellGrid
