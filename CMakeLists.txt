@@ -13,6 +13,7 @@ endif()
 option(PCL_DECORATION_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PCL_DECORATION_BUILD_EXAMPLES "Build the example programs" ON)
 option(PCL_DECORATION_BUILD_BENCHMARKS "Build the benchmark programs" ON)
+option(PCL_DECORATION_FUZZ "Build the libFuzzer target fuzz/segment_fuzzer (clang only; scripts/fuzz.sh)" OFF)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -72,6 +73,10 @@ endif()
 if(PCL_DECORATION_BUILD_TESTS)
   enable_testing()
   add_subdirectory(test)
+endif()
+
+if(PCL_DECORATION_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 # ---------------------------------------------------------------------------------------------

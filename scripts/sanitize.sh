@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Builds the whole suite (library, tools, benchmarks, tests) under AddressSanitizer and
+# Builds the whole suite (library, tools, tests; the benchmarks are left out: they test no contract) under AddressSanitizer and
 # UndefinedBehaviorSanitizer (g++, -fno-sanitize-recover=undefined: every finding fails its test)
 # in its own build folder, build-asan/ (or $SANITIZE_BUILD_DIR), and runs ctest there once.
 # Debian's PCL and VTK are not instrumented; that is fine for ASan (their memory is still checked
@@ -13,7 +13,7 @@ jobs=${JOBS:-$(nproc)}
 flags="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
 start=$(date +%s)
 echo "sanitize: configuring $build_dir (g++, -O1 -g1, asserts on, $flags)"
-cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Sanitize \
+cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Sanitize -DPCL_DECORATION_BUILD_BENCHMARKS=OFF \
   -DCMAKE_C_FLAGS_SANITIZE="-O1 -g1 $flags" -DCMAKE_CXX_FLAGS_SANITIZE="-O1 -g1 $flags" \
   -DCMAKE_EXE_LINKER_FLAGS_SANITIZE="$flags" -DCMAKE_SHARED_LINKER_FLAGS_SANITIZE="$flags" >/dev/null
 echo "sanitize: building everything with -j $jobs"
