@@ -30,6 +30,16 @@ percentile (std::vector<float>& values, double q)
   return values[k];
 }
 
+/** \brief Squared distance between points \a i and \a j, computed as the neighbour search does
+ *  (the same float operations in the same order: the same bits). */
+float
+sqrDistance (const Eigen::Matrix3Xf& points, std::size_t i, int j)
+{
+  const auto a = static_cast<Eigen::Index> (i), b = static_cast<Eigen::Index> (j);
+  const float dx = points (0, b) - points (0, a), dy = points (1, b) - points (1, a), dz = points (2, b) - points (2, a);
+  return dx * dx + dy * dy + dz * dz;
+}
+
 /** \brief Union-find root with path halving. */
 int
 findRoot (std::vector<int>& parent, int i)
@@ -225,9 +235,12 @@ struct CandidateBlock
       return std::numeric_limits<float>::infinity ();
     distance = (x - px).square () + (y - py).square () + (z - pz).square ();
     std::size_t kept = 0;
-    for (std::size_t m = 0; m < count; ++m)
-      if (distance (static_cast<Eigen::Index> (m)) <= bound)
-        keys[kept++] = neighbourKey (distance (static_cast<Eigen::Index> (m)), index[m]);
+    for (std::size_t m = 0; m < count; ++m)  // branch-free: whether a candidate is within is unpredictable
+    {
+      const float d = distance (static_cast<Eigen::Index> (m));
+      keys[kept] = neighbourKey (d, index[m]);
+      kept += d <= bound;
+    }
     if (kept < static_cast<std::size_t> (k))
     {
       kept = count;
@@ -355,7 +368,7 @@ namespace detail
  * at most 1 / clearance, so the result is the exact k nearest. */
 void
 surfaceNeighbours (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, double min_base_radius,
-                   double clearance, int k, std::vector<int>& neighbours, std::vector<float>& sqr_distances)
+                   double clearance, int k, std::vector<int>& neighbours, std::vector<float>* sqr_distances)
 {
   const Eigen::Index n = points.cols ();
   const long first_reach = 2;
@@ -383,7 +396,8 @@ surfaceNeighbours (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart
   }
   const ChartGrid& grid = *grid_ptr;
   neighbours.assign (static_cast<std::size_t> (n) * k, 0);
-  sqr_distances.assign (static_cast<std::size_t> (n) * k, 0.f);
+  if (sqr_distances)
+    sqr_distances->assign (static_cast<std::size_t> (n) * k, 0.f);
   const long cell_count = grid.cells_s * grid.cells_theta;
 #pragma omp parallel
   {
@@ -412,10 +426,10 @@ surfaceNeighbours (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart
         previous_kth = used == &block ? kth : std::numeric_limits<float>::infinity ();
         const std::size_t row = static_cast<std::size_t> (grid.order[q]) * k;
         for (int j = 0; j < k; ++j)
-        {
           neighbours[row + j] = static_cast<int> (used->keys[j] & 0xffffffffu);
-          sqr_distances[row + j] = keyDistance (used->keys[j]);
-        }
+        if (sqr_distances)
+          for (int j = 0; j < k; ++j)
+            (*sqr_distances)[row + j] = keyDistance (used->keys[j]);
       }
     }
   }
@@ -463,16 +477,20 @@ refineByHeight (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, c
   if (!error.empty ())
     return -1;
   std::vector<int> neighbours;
-  std::vector<float> sqr_distances;
-  surfaceNeighbours (points, chart, min_base_radius, clearance, k, neighbours, sqr_distances);
+  surfaceNeighbours (points, chart, min_base_radius, clearance, k, neighbours);
   labels.assign (n, 0);
   smoothed.assign (n, 0.f);
   strays.assign (n, 0);
+  // Squared distances to the kl-th other neighbour (strays) and to the (ks - 1)-th (the area a
+  // point stands for): the two the refinement needs of the n x k (half the memory to fill).
+  std::vector<float> far (n), spread (n);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    far[i] = sqrDistance (points, i, neighbours[i * k + kl]);
+    spread[i] = sqrDistance (points, i, neighbours[i * k + ks - 1]);
+  }
 
   // Strays: the kl-th other neighbour far beyond the median.
-  std::vector<float> far (n);
-  for (std::size_t i = 0; i < n; ++i)
-    far[i] = sqr_distances[i * k + kl];
   std::vector<float> sorted = far;
   const float median = percentile (sorted, 0.5);
   const float limit = static_cast<float> (parameters.stray_factor * parameters.stray_factor) * median;
@@ -525,7 +543,7 @@ refineByHeight (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, c
     if (blob[i] >= 0)
     {
       // Area per point from the density of its neighbourhood: (ks - 1) others within d.
-      area[blob[i]] += M_PI * sqr_distances[i * k + ks - 1] / (ks - 1);
+      area[blob[i]] += M_PI * spread[i] / (ks - 1);
       seeded[blob[i]] = seeded[blob[i]] || seeds[i];
       blob_heights[blob[i]].push_back (smoothed[i]);
     }
@@ -568,7 +586,7 @@ refineByHeight (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, c
   for (std::size_t i = 0; i < n; ++i)
     if (blob[i] >= 0 && accepted[blob[i]])
     {
-      point_area += M_PI * sqr_distances[i * k + ks - 1] / (ks - 1);
+      point_area += M_PI * spread[i] / (ks - 1);
       ++blob_points;
     }
   const std::uint64_t stride = blob_points > 0 ? std::max<std::uint64_t> (1, static_cast<std::uint64_t> (

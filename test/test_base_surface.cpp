@@ -474,7 +474,7 @@ TEST (HeightRefinement, SurfaceNeighboursAreTheExactNearest)
     max_radius = std::max (max_radius, static_cast<double> (run.coordinates[i] (2)));
   const double clearance = pcl_decoration::detail::chartClearance (*run.base, max_radius);
   EXPECT_LT (clearance, 0.9);  // the bend compresses the inside
-  pcl_decoration::detail::surfaceNeighbours (points, chart, min_base_radius, clearance, k, neighbours, sqr_distances);
+  pcl_decoration::detail::surfaceNeighbours (points, chart, min_base_radius, clearance, k, neighbours, &sqr_distances);
   ASSERT_EQ (neighbours.size (), static_cast<std::size_t> (n * k));
   // Every 7th point against all points: the same distances (to rounding), and the same neighbours
   // wherever the distance is not tied (to rounding) with the next or previous.

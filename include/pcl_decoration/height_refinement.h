@@ -39,11 +39,11 @@ namespace detail
 /** \brief The exact k nearest neighbours (3D distance) of every one of n points on a tube, found
  *  through a grid over their chart coordinates (s, theta) (arc length at \a min_base_radius, the
  *  smallest base radius): row-major n x k, nearest first, ties by index, the point itself first,
- *  with their squared distances. \a clearance in (0, 1]: a lower bound of the ratio of the 3D
- *  distance to the distance along s (chartClearance). Needs n > k. */
+ *  with their squared distances in \a sqr_distances when given. \a clearance in (0, 1]: a lower
+ *  bound of the ratio of the 3D distance to the distance along s (chartClearance). Needs n > k. */
 void
 surfaceNeighbours (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, double min_base_radius,
-                   double clearance, int k, std::vector<int>& neighbours, std::vector<float>& sqr_distances);
+                   double clearance, int k, std::vector<int>& neighbours, std::vector<float>* sqr_distances = nullptr);
 
 /** \brief A lower bound of the ratio of the 3D distance between two points to their distance
  *  along s, for points up to \a max_radius from the axis of \a surface: on the inside of a bend of
