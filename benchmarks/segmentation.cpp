@@ -11,6 +11,7 @@
  *   pcl_decoration_bench_segmentation [--quick] [--no-baselines] [--rule literal] [--extend]
  *                                     [--threshold T] [--level L] [--seed S] [--case NAME]
  *                                     [--min-cluster-size N] [--cluster-h F]
+ *                                     [--axis-method centred|l1|pca] [--axis-working-points N] [--axis-samples N]
  *
  * Columns: labelling floor; refined ER, IoU, parts found; template ER, IoU, parts found; true
  * parts; the refined method with the §3.4 SOR passes switched on (refined_modification) and the
@@ -215,6 +216,22 @@ main(int argc, char** argv)
       cluster_h = std::stod(argv[++a]);
     else if (arg == "--case" && has_value)
       only = argv[++a];
+    else if (arg == "--axis-working-points" && has_value)
+      parameters.axis.working_point_count = std::stoi(argv[++a]);
+    else if (arg == "--axis-samples" && has_value)
+      parameters.axis.sample_count = std::stoi(argv[++a]);
+    else if (arg == "--axis-method" && has_value)
+    {
+      const std::string method = argv[++a];
+      if (method != "centred" && method != "l1" && method != "pca")
+      {
+        std::fprintf(stderr, "--axis-method must be centred, l1 or pca\n");
+        return 2;
+      }
+      parameters.axis.method = method == "l1"    ? pcl_decoration::MedialAxisMethod::L1Skeleton
+                               : method == "pca" ? pcl_decoration::MedialAxisMethod::PcaCentred
+                                                 : pcl_decoration::MedialAxisMethod::Centred;
+    }
     else
     {
       std::fprintf(stderr, "unknown option %s\n", arg.c_str());
