@@ -5,6 +5,7 @@
 #include <Eigen/SparseCholesky>
 
 #include <algorithm>
+#include <numeric>
 #include <cmath>
 #include <sstream>
 
@@ -80,15 +81,36 @@ public:
   , along_ (4, coordinates.cols ())
   , around_ (4, coordinates.cols ())
   {
-    Eigen::Vector4d a, b;
+#pragma omp parallel for schedule(static)
     for (Eigen::Index k = 0; k < coordinates.cols (); ++k)
     {
+      Eigen::Vector4d a, b;
       cell_[k] = surface.basisFactors (coordinates (0, k), coordinates (1, k), a, b);
       along_.col (k) = a;
       around_.col (k) = b;
     }
     const Eigen::SparseMatrix<double> d = secondDifferences (rows_, columns_);
     penalty_ = d.transpose () * d;
+  }
+
+  /** \brief Add every point k with weight w (k) > 0, cells in parallel; each cell sums its points
+   *  in index order, as add () one by one does (the same sums, whatever the thread count). */
+  void
+  addAll (const Eigen::VectorXd& w)
+  {
+    std::vector<std::size_t> start (gram_.size () + 1, 0);
+    for (const int c : cell_)
+      ++start[static_cast<std::size_t> (c) + 1];
+    std::partial_sum (start.begin (), start.end (), start.begin ());
+    std::vector<Eigen::Index> by_cell (cell_.size ());
+    std::vector<std::size_t> fill (start.begin (), start.end () - 1);
+    for (std::size_t k = 0; k < cell_.size (); ++k)
+      by_cell[fill[static_cast<std::size_t> (cell_[k])]++] = static_cast<Eigen::Index> (k);
+#pragma omp parallel for schedule(dynamic, 16)
+    for (std::ptrdiff_t c = 0; c < static_cast<std::ptrdiff_t> (gram_.size ()); ++c)
+      for (std::size_t m = start[c]; m < start[c + 1]; ++m)
+        if (w (by_cell[m]) > 0.)
+          add (by_cell[m], w (by_cell[m]));
   }
 
   /** \brief Add point k with weight w (a negative w removes it). */
@@ -248,9 +270,7 @@ fitBaseSurface (const Eigen::Matrix3Xd& coordinates, const std::vector<char>& ex
   // Trimmed reweighting (SPEC §6): refit, re-estimate sigma, re-trim, until the kept set is stable
   // (at most 0.05 % of the points change).
   CellNormalEquations equations (surface, coordinates);
-  for (Eigen::Index k = 0; k < n; ++k)
-    if (weights (k) > 0.)
-      equations.add (k, 1.);
+  equations.addAll (weights);
   Eigen::VectorXd coefficients;
   for (rounds = 1; rounds <= parameters.max_rounds; ++rounds)
   {

@@ -61,6 +61,8 @@ HeightRefinement<PointT>::segment (pcl::Indices& decoration)
   labels_.assign (count, 0);
   std::vector<std::size_t> entry;
   std::vector<Eigen::Vector3d> coordinates;
+  entry.reserve (count);
+  coordinates.reserve (count);
   double min_base_radius = std::numeric_limits<double>::max (), max_radius = 0.;
   for (std::size_t e = 0; e < count; ++e)
   {
