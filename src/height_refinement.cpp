@@ -484,8 +484,10 @@ refineByHeight (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, c
   // Squared distances to the kl-th other neighbour (strays) and to the (ks - 1)-th (the area a
   // point stands for): the two the refinement needs of the n x k (half the memory to fill).
   std::vector<float> far (n), spread (n);
-  for (std::size_t i = 0; i < n; ++i)
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t pi = 0; pi < static_cast<std::ptrdiff_t> (n); ++pi)
   {
+    const auto i = static_cast<std::size_t> (pi);
     far[i] = sqrDistance (points, i, neighbours[i * k + kl]);
     spread[i] = sqrDistance (points, i, neighbours[i * k + ks - 1]);
   }
@@ -505,8 +507,10 @@ refineByHeight (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, c
   const double peak_radius = parameters.peak_radius > 0. ? parameters.peak_radius : 0.3 * radius;
   const double peak_members = 50.;  // heights per strip for its percentile (the 90k presets: 20-40)
   std::vector<char> raised (n, 0);
-  for (std::size_t i = 0; i < n; ++i)
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t pi = 0; pi < static_cast<std::ptrdiff_t> (n); ++pi)
   {
+    const auto i = static_cast<std::size_t> (pi);
     smoothed[i] = neighbourhoodHeight (heights, neighbours, strays, i, k, ks);
     raised[i] = !strays[i] && smoothed[i] > blob_threshold;
   }
