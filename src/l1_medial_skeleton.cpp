@@ -180,7 +180,10 @@ L1MedialSkeleton::compute (std::vector<MedialBranch>& branches)
         const Eigen::Vector3f xi = x.col (i);
         // Neighbouring samples: sigma_i (theta-weighted PCA) and the repulsion.
         const Eigen::ArrayXf d2 = (x.colwise () - xi).colwise ().squaredNorm ().transpose ();
-        const Eigen::ArrayXf w = (d2 < h2).select ((-d2 * inv_quarter_h2).exp (), 0.f);
+        // exp first, then the cut: inside a select () Eigen evaluates coefficient by coefficient
+        // (scalar expf); alone it is vectorised.
+        Eigen::ArrayXf w = (-d2 * inv_quarter_h2).exp ();
+        w = (d2 < h2).select (w, 0.f);
         const Eigen::Vector3f mean = (x * w.matrix ()) / w.sum ();
         const Eigen::Matrix3Xf centred = x.colwise () - mean;
         const Eigen::Matrix3f covariance = centred * w.matrix ().asDiagonal () * centred.transpose ();
@@ -198,10 +201,9 @@ L1MedialSkeleton::compute (std::vector<MedialBranch>& branches)
         {
           const auto block = sorted_q.middleCols (begin, count);
           const Eigen::ArrayXf q2 = (block.colwise () - xi).colwise ().squaredNorm ().transpose ();
-          const Eigen::ArrayXf alpha = (q2 < h2 && q2 > tiny2)
-                                           .select ((-q2 * inv_quarter_h2).exp () * q2.max (tiny2).rsqrt () *
-                                                        sorted_inv_density.segment (begin, count),
-                                                    0.f);
+          Eigen::ArrayXf alpha =
+              (-q2 * inv_quarter_h2).exp () * q2.max (tiny2).rsqrt () * sorted_inv_density.segment (begin, count);
+          alpha = (q2 < h2 && q2 > tiny2).select (alpha, 0.f);
           numerator = block * alpha.matrix ();
           denominator = alpha.sum ();
         }
