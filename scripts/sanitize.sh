@@ -26,8 +26,14 @@ echo "sanitize: built in $((built - start)) s; running ctest once under ASan + U
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
 export LSAN_OPTIONS="suppressions=$PWD/scripts/sanitizers/lsan.supp:print_suppressions=0${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
+# The rendering tests run without leak detection: at exit, VTK and OpenGL under Xvfb
+# leaves two 56-byte callocs made inside uninstrumented Debian libraries, with no frame of ours on
+# their stacks; its memory errors are still checked.
+no_leak_check='^Render\.'
 status=0
-bash scripts/with_display.sh ctest --test-dir "$build_dir" --output-on-failure -j "$jobs" -E '^InstallConsumer$' \
-  --timeout 3000 || status=$?
+bash scripts/with_display.sh ctest --test-dir "$build_dir" --output-on-failure -j "$jobs" \
+  -E "^InstallConsumer\$|$no_leak_check" --timeout 3000 || status=$?
+ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0" bash scripts/with_display.sh ctest --test-dir "$build_dir" \
+  --output-on-failure -R "$no_leak_check" --timeout 3000 || status=$?
 echo "sanitize: ctest took $(( $(date +%s) - built )) s (total $(( $(date +%s) - start )) s), exit $status"
 exit $status

@@ -569,9 +569,13 @@ refineByHeight (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, c
   const int around = std::max (1, static_cast<int> (std::lround (2. * M_PI * radius / cell)));
   const double cell_theta = 2. * M_PI / around;
   const double s_min = chart.row (0).minCoeff ();
-  const auto cellKey = [&] (int b, long is, long it) {
+  const long cells_s = static_cast<long> ((chart.row (0).maxCoeff () - s_min) / cell) + 1;
+  // One key per (blob, cell); -1 for a row outside the chart (which holds no members).
+  const auto cellKey = [&] (int b, long is, long it) -> std::int64_t {
+    if (is < 0 || is >= cells_s)
+      return -1;
     it = ((it % around) + around) % around;
-    return (static_cast<std::int64_t> (b) << 40) | (static_cast<std::int64_t> (is) << 20) | it;
+    return (static_cast<std::int64_t> (b) * cells_s + is) * around + it;
   };
   const auto offset = [&] (std::size_t i, std::size_t j) {
     double dt = chart (1, j) - chart (1, i);
