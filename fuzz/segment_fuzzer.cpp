@@ -70,6 +70,12 @@ segment(const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud, pcl_decoration::Segmen
 {
   pcl_decoration::DecorationSegmentationPipeline<pcl::PointXYZ> pipeline;
   pipeline.setInputCloud(cloud);
+  // A smaller skeleton (the L1 contraction is a fixed cost of 400 samples, most of an execution
+  // under the sanitizers): the same code paths, several executions per second instead of one.
+  pcl_decoration::DecorationSegmentationParameters parameters = pipeline.getParameters();
+  parameters.axis.working_point_count = 1000;
+  parameters.axis.sample_count = 100;
+  pipeline.setParameters(parameters);
   pipeline.setMethod(method);
   std::vector<pcl::PointIndices> parts;
   pipeline.segment(parts);

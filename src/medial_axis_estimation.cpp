@@ -225,6 +225,13 @@ estimateMedialAxis (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const
     return false;
   }
   const Eigen::Matrix3Xf p = cloud->getMatrixXfMap (3, 4, 0);
+  // Squared distances must fit a float (3.4e38): far beyond any scan in any unit.
+  const float extent = (p.rowwise ().maxCoeff () - p.rowwise ().minCoeff ()).maxCoeff ();
+  if (!(extent <= 1e15f))
+  {
+    error = describe ("the cloud's extent is too large for single-precision distances: ", extent);
+    return false;
+  }
   const Eigen::Matrix3d covariance = (p.cast<double> () * p.cast<double> ().transpose ()) / static_cast<double> (p.cols ());
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig (covariance);
   const Eigen::Vector3d lambda = eig.eigenvalues ();  // ascending

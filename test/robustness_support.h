@@ -209,6 +209,15 @@ awkwardClouds()
     add("two_disjoint_tubes", c);
   }
   add("far_from_origin", transformed(*arm, Eigen::Affine3d(Eigen::Translation3d(1e6, -1e6, 1e6))), true);
+  {
+    // Found by the fuzzer: a fifth of the points at coordinates up to 1e30 (squared distances
+    // overflow a float).
+    Cloud::Ptr c(new Cloud(*arm));
+    std::uniform_real_distribution<double> exponent(-30., 30.);
+    for (std::size_t k = 0; k < c->size(); k += 5)
+      (*c)[k].y = float((k % 2 ? 1. : -1.) * std::pow(10., exponent(rng)));
+    add("coordinates_up_to_1e30", c);
+  }
   add("scale_1e-3", transformed(*arm, Eigen::Affine3d(Eigen::Scaling(1e-3))), true);
   add("scale_1e4", transformed(*arm, Eigen::Affine3d(Eigen::Scaling(1e4))), true);
   {
