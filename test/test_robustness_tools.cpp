@@ -18,6 +18,7 @@
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -230,8 +231,15 @@ tryOptionValues(const std::string& tool, const std::vector<std::string>& names)
   const std::string in = folder / "arm.pcd";
   pcl::io::savePCDFileBinary(in, smallArm(3000));
   const std::string out = folder / (tool == "threshold_sweep" ? "out.csv" : "out.pcd");
+  // Under the sanitizers (scripts/sanitize.sh sets PCL_DECORATION_SANITIZED) each accepted value is
+  // a whole instrumented run: only 0 (the derived default) and the largest int (the allocation
+  // bounds) there; the values refused while parsing are the Release run's.
+  const bool sanitized = std::getenv("PCL_DECORATION_SANITIZED") != nullptr;
+  const std::vector<std::string> values =
+      sanitized ? std::vector<std::string>{"0", "2147483647"}
+                : std::vector<std::string>{"0", "-1", "nan", "1e300", "2147483647", "x"};
   for (const std::string& option : names)
-    for (const std::string value : {"0", "-1", "nan", "1e300", "2147483647", "x"})
+    for (const std::string& value : values)
     {
       // A graph radius, ramp or window of 2^31 units spans every profile whole: each point's graph
       // then sweeps the whole profile, far too slow for a test (the library refuses a standard form
