@@ -325,8 +325,8 @@ invalidParameter (const HeightRefinementParameters& p)
     return bad ("minimum blob area", p.min_blob_area, ">= 0");
   if (!(p.min_peak >= 0.))
     return bad ("minimum peak", p.min_peak, ">= 0");
-  if (!(p.peak_radius >= 0.))
-    return bad ("peak radius", p.peak_radius, ">= 0");
+  if (!(p.peak_radius >= 0.) || !std::isfinite (p.peak_radius))
+    return bad ("peak radius", p.peak_radius, ">= 0 and finite");
   if (!(p.peak_percentile >= 0. && p.peak_percentile <= 1.))
     return bad ("peak percentile", p.peak_percentile, "in [0, 1]");
   if (!(p.peak_fraction > 0. && p.peak_fraction < 1.))
@@ -504,7 +504,12 @@ refineByHeight (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, c
       parameters.blob_threshold > 0. ? parameters.blob_threshold : std::max (4. * sigma / std::sqrt (ks), 0.012 * radius);
   const double min_area = parameters.min_blob_area > 0. ? parameters.min_blob_area : 0.01 * radius * radius;
   const double min_peak = parameters.min_peak > 0. ? parameters.min_peak : std::max (3. * sigma, 0.02 * radius);
-  const double peak_radius = parameters.peak_radius > 0. ? parameters.peak_radius : 0.3 * radius;
+  // A strip longer than the limb's length plus its girth sees nothing more, and one below a
+  // thousandth of the radius holds no neighbour: the bounds keep the cell counts finite (a huge or
+  // tiny given radius would overflow them).
+  const double chart_reach = chart.row (0).maxCoeff () - chart.row (0).minCoeff () + 2. * M_PI * radius;
+  const double peak_radius = std::clamp (parameters.peak_radius > 0. ? parameters.peak_radius : 0.3 * radius,
+                                         1e-3 * radius, chart_reach);
   const double peak_members = 50.;  // heights per strip for its percentile (the 90k presets: 20-40)
   std::vector<char> raised (n, 0);
 #pragma omp parallel for schedule(static)

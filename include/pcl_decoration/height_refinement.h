@@ -28,7 +28,7 @@ struct HeightRefinementParameters
   double blob_threshold = 0.;    ///< smoothed height of blob points; 0: max(4 sigma / sqrt(k_s), 0.012 R)
   double min_blob_area = 0.;     ///< smallest blob area; 0: 0.01 R^2 (seeded blobs: no minimum)
   double min_peak = 0.;          ///< smallest blob peak; 0: max(3 sigma, 0.02 R)
-  double peak_radius = 0.;       ///< reach of the local peak (strip length); 0: 0.3 R
+  double peak_radius = 0.;       ///< reach of the local peak (strip length); 0: 0.3 R; used within [1e-3 R, length + girth]
   double peak_percentile = 0.95; ///< percentile of the smoothed heights that is a (local) peak
   double peak_fraction = 0.5;    ///< a point is decoration above this fraction of its local peak
   double stray_factor = 4.;      ///< strays: k_l-th neighbour farther than this times the median
