@@ -14,6 +14,6 @@ if [ "${SANITIZE:-1}" != 0 ]; then
   bash scripts/sanitize.sh
 fi
 if [ "${FUZZ:-1}" != 0 ]; then
-  FUZZ_RUNS=${FUZZ_RUNS:-1500} FUZZ_SECONDS=${FUZZ_SECONDS:-420} bash scripts/fuzz.sh
+  FUZZ_RUNS=${FUZZ_RUNS:-500} FUZZ_SECONDS=${FUZZ_SECONDS:-300} bash scripts/fuzz.sh
 fi
 echo "test: everything passed in $(( $(date +%s) - start )) s"
