@@ -55,7 +55,7 @@ findRoot (std::vector<int>& parent, int i)
 /** \brief Mean height over the first \a count neighbours of point \a i that are not strays (the
  *  point's own height if all are). */
 float
-neighbourhoodHeight (const Eigen::VectorXd& heights, const std::vector<int>& neighbours, const std::vector<char>& strays,
+neighbourhoodHeight (const Eigen::VectorXd& heights, const detail::NeighbourTable& neighbours, const std::vector<char>& strays,
                      std::size_t i, int k, int count)
 {
   double sum = 0.;
@@ -259,7 +259,7 @@ struct CandidateBlock
  *  of the neighbours' heights over that plane, evaluated at the foot, gives its height. Falls back
  *  to the mean on a degenerate neighbourhood. */
 float
-footHeight (const Eigen::Matrix3Xf& points, const Eigen::VectorXd& heights, const std::vector<int>& neighbours,
+footHeight (const Eigen::Matrix3Xf& points, const Eigen::VectorXd& heights, const detail::NeighbourTable& neighbours,
             const std::vector<char>& strays, std::size_t i, int k, int count)
 {
   Eigen::Vector3f mean = Eigen::Vector3f::Zero ();
@@ -368,7 +368,7 @@ namespace detail
  * at most 1 / clearance, so the result is the exact k nearest. */
 void
 surfaceNeighbours (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, double min_base_radius,
-                   double clearance, int k, std::vector<int>& neighbours, std::vector<float>* sqr_distances)
+                   double clearance, int k, NeighbourTable& neighbours, std::vector<float>* sqr_distances)
 {
   const Eigen::Index n = points.cols ();
   const long first_reach = 2;
@@ -402,28 +402,34 @@ surfaceNeighbours (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart
 #pragma omp parallel
   {
     CandidateBlock block, wider;
+    std::vector<std::pair<Eigen::Index, float>> done;
 #pragma omp for schedule(dynamic, 8)
     for (long c = 0; c < cell_count; ++c)
     {
       if (grid.start[c] == grid.start[c + 1])
         continue;
       block.gather (grid, c / grid.cells_theta, c % grid.cells_theta, first_reach);
-      // The previous point's k-th distance plus the distance between the two bounds this one's.
-      float previous_kth = std::numeric_limits<float>::infinity ();
+      // Another point's k-th distance plus its distance to this one bounds this one's (when its k
+      // nearest are among this block's candidates; a bound too tight only costs a second pass): the
+      // smallest over the points done so far in this cell and the last of the thread's previous one.
+      if (!done.empty ())
+        done.erase (done.begin (), done.end () - 1);
       for (std::size_t q = grid.start[c]; q < grid.start[c + 1]; ++q)
       {
         const auto m = static_cast<Eigen::Index> (q);
-        float bound = std::numeric_limits<float>::infinity ();
-        if (q > grid.start[c] && std::isfinite (previous_kth))
+        float reach_bound = std::numeric_limits<float>::infinity ();
+        for (const auto& [p, r] : done)
         {
-          const float step = std::sqrt ((grid.x (m) - grid.x (m - 1)) * (grid.x (m) - grid.x (m - 1)) +
-                                        (grid.y (m) - grid.y (m - 1)) * (grid.y (m) - grid.y (m - 1)) +
-                                        (grid.z (m) - grid.z (m - 1)) * (grid.z (m) - grid.z (m - 1)));
-          bound = 1.001f * (std::sqrt (previous_kth) + step) * (std::sqrt (previous_kth) + step);
+          const float step = std::sqrt ((grid.x (m) - grid.x (p)) * (grid.x (m) - grid.x (p)) +
+                                        (grid.y (m) - grid.y (p)) * (grid.y (m) - grid.y (p)) +
+                                        (grid.z (m) - grid.z (p)) * (grid.z (m) - grid.z (p)));
+          reach_bound = std::min (reach_bound, r + step);
         }
+        const float bound = 1.001f * reach_bound * reach_bound;
         const CandidateBlock* used = nullptr;
         const float kth = kNearest (grid, m, c, k, first_reach, block, wider, bound, &used);
-        previous_kth = used == &block ? kth : std::numeric_limits<float>::infinity ();
+        if (std::isfinite (kth))
+          done.emplace_back (m, std::sqrt (kth));
         const std::size_t row = static_cast<std::size_t> (grid.order[q]) * k;
         for (int j = 0; j < k; ++j)
           neighbours[row + j] = static_cast<int> (used->keys[j] & 0xffffffffu);
@@ -476,7 +482,7 @@ refineByHeight (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, c
     error = "the base surface has no positive radius";
   if (!error.empty ())
     return -1;
-  std::vector<int> neighbours;
+  NeighbourTable neighbours;
   surfaceNeighbours (points, chart, min_base_radius, clearance, k, neighbours);
   labels.assign (n, 0);
   smoothed.assign (n, 0.f);

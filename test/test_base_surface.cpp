@@ -467,7 +467,7 @@ TEST (HeightRefinement, SurfaceNeighboursAreTheExactNearest)
     points.col (c) = (*run.cloud)[kept[c]].getVector3fMap ();
     chart.col (c) = run.coordinates[kept[c]].head<2> ().cast<double> ();
   }
-  std::vector<int> neighbours;
+  pcl_decoration::detail::NeighbourTable neighbours;
   std::vector<float> sqr_distances;
   double max_radius = 0.;
   for (const int i : kept)

@@ -6,6 +6,7 @@
  */
 
 #include <pcl_decoration/bspline_surface.h>
+#include <pcl_decoration/impl/huge_page_allocator.h>
 
 #include <pcl/pcl_base.h>
 #include <pcl/point_cloud.h>
@@ -36,6 +37,9 @@ struct HeightRefinementParameters
 
 namespace detail
 {
+/** \brief A row-major n x k table of neighbour indices (in huge pages where Linux gives them). */
+using NeighbourTable = std::vector<int, HugePageAllocator<int>>;
+
 /** \brief The exact k nearest neighbours (3D distance) of every one of n points on a tube, found
  *  through a grid over their chart coordinates (s, theta) (arc length at \a min_base_radius, the
  *  smallest base radius): row-major n x k, nearest first, ties by index, the point itself first,
@@ -43,7 +47,7 @@ namespace detail
  *  bound of the ratio of the 3D distance to the distance along s (chartClearance). Needs n > k. */
 void
 surfaceNeighbours (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, double min_base_radius,
-                   double clearance, int k, std::vector<int>& neighbours, std::vector<float>* sqr_distances = nullptr);
+                   double clearance, int k, NeighbourTable& neighbours, std::vector<float>* sqr_distances = nullptr);
 
 /** \brief A lower bound of the ratio of the 3D distance between two points to their distance
  *  along s, for points up to \a max_radius from the axis of \a surface: on the inside of a bend of
