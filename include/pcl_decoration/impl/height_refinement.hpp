@@ -59,39 +59,50 @@ HeightRefinement<PointT>::segment (pcl::Indices& decoration)
   heights_.assign (count, nan);
   smoothed_.assign (count, nan);
   labels_.assign (count, 0);
-  std::vector<std::size_t> entry;
-  std::vector<Eigen::Vector3d> coordinates;
-  entry.reserve (count);
-  coordinates.reserve (count);
-  double min_base_radius = std::numeric_limits<double>::max (), max_radius = 0.;
-  for (std::size_t e = 0; e < count; ++e)
+  // Chart position, height and base radius of each point (NaN where unusable), each on its own.
+  std::vector<Eigen::Vector4d> located (count);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t pe = 0; pe < static_cast<std::ptrdiff_t> (count); ++pe)
   {
+    const auto e = static_cast<std::size_t> (pe);
+    located[e].setConstant (std::numeric_limits<double>::quiet_NaN ());
     const PointT& p = (*input_)[(*indices_)[e]];
     if (!pcl::isFinite (p))
       continue;
     const Eigen::Vector3d c = coordinates_.empty () ? surface_->project (p.getVector3fMap ().template cast<double> ())
                                                     : coordinates_[e].template cast<double> ();
-    if (!c.allFinite ())
-      continue;
-    const double rho = surface_->radius (c (0), c (1));
-    min_base_radius = std::min (min_base_radius, rho);
-    max_radius = std::max (max_radius, c (2));
-    entry.push_back (e);
-    coordinates.emplace_back (c (0), c (1), c (2) - rho);
+    if (c.allFinite ())
+    {
+      const double rho = surface_->radius (c (0), c (1));
+      located[e] << c (0), c (1), c (2), rho;
+    }
   }
+  std::vector<std::size_t> entry;
+  entry.reserve (count);
+  double min_base_radius = std::numeric_limits<double>::max (), max_radius = 0.;
+  for (std::size_t e = 0; e < count; ++e)
+    if (located[e].allFinite ())
+    {
+      entry.push_back (e);
+      min_base_radius = std::min (min_base_radius, located[e] (3));
+      max_radius = std::max (max_radius, located[e] (2));
+    }
   const std::size_t n = entry.size ();
   Eigen::Matrix3Xf points (3, static_cast<Eigen::Index> (n));
   Eigen::Matrix2Xd chart (2, static_cast<Eigen::Index> (n));
   Eigen::VectorXd heights (static_cast<Eigen::Index> (n));
   std::vector<int> position (input_->size (), -1);
-  for (std::size_t f = 0; f < n; ++f)
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t pf = 0; pf < static_cast<std::ptrdiff_t> (n); ++pf)
   {
+    const auto f = static_cast<std::size_t> (pf);
     const Eigen::Index col = static_cast<Eigen::Index> (f);
     points.col (col) = (*input_)[(*indices_)[entry[f]]].getVector3fMap ();
-    chart.col (col) = coordinates[f].head<2> ();
-    heights (col) = coordinates[f] (2);
-    position[(*indices_)[entry[f]]] = static_cast<int> (f);
+    chart.col (col) = located[entry[f]].head<2> ();
+    heights (col) = located[entry[f]] (2) - located[entry[f]] (3);
   }
+  for (std::size_t f = 0; f < n; ++f)  // serial: repeated indices keep their last entry
+    position[(*indices_)[entry[f]]] = static_cast<int> (f);
   std::vector<char> seeds (n, 0);
   if (seeds_)
     for (const auto index : *seeds_)
