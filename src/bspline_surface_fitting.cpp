@@ -24,6 +24,40 @@ median (std::vector<double> values)
   return *middle;
 }
 
+/** \brief The value of rank \a rank (0-based) of \a values, as std::nth_element would place it,
+ *  found by counting: the values go into equal-width buckets between their extremes (the bucket
+ *  index is monotone in the value, so the buckets keep the order), and only the bucket holding the
+ *  rank is selected in. Two linear passes instead of a selection over all of them. */
+double
+valueOfRank (const std::vector<double>& values, std::size_t rank)
+{
+  constexpr std::size_t buckets = 4096;
+  const auto [lowest, highest] = std::minmax_element (values.begin (), values.end ());
+  const double lo = *lowest, width = *highest - lo;
+  if (!(width > 0.) || !std::isfinite (width))
+  {
+    std::vector<double> copy = values;
+    std::nth_element (copy.begin (), copy.begin () + static_cast<std::ptrdiff_t> (rank), copy.end ());
+    return copy[rank];
+  }
+  const double scale = static_cast<double> (buckets) / width;
+  const auto bucketOf = [&] (double v) { return std::min (buckets - 1, static_cast<std::size_t> ((v - lo) * scale)); };
+  std::vector<std::size_t> count (buckets, 0);
+  for (const double v : values)
+    ++count[bucketOf (v)];
+  std::size_t bucket = 0, before = 0;
+  while (before + count[bucket] <= rank)
+    before += count[bucket++];
+  std::vector<double> inside;
+  inside.reserve (count[bucket]);
+  for (const double v : values)
+    if (bucketOf (v) == bucket)
+      inside.push_back (v);
+  const auto at = inside.begin () + static_cast<std::ptrdiff_t> (rank - before);
+  std::nth_element (inside.begin (), at, inside.end ());
+  return *at;
+}
+
 /** \brief Robust noise level: 1.4826 MAD of the residuals of the points with a positive weight. */
 double
 robustSigma (const Eigen::VectorXd& residuals, const Eigen::VectorXd& weights)
@@ -33,10 +67,12 @@ robustSigma (const Eigen::VectorXd& residuals, const Eigen::VectorXd& weights)
   for (Eigen::Index k = 0; k < residuals.size (); ++k)
     if (weights (k) > 0.)
       kept.push_back (residuals (k));
-  const double centre = median (kept);
+  if (kept.empty ())
+    return 0.;
+  const double centre = valueOfRank (kept, kept.size () / 2);
   for (double& e : kept)
     e = std::abs (e - centre);
-  return 1.4826 * median (kept);
+  return 1.4826 * valueOfRank (kept, kept.size () / 2);
 }
 
 /** \brief Second-difference operator on the coefficient grid (i_s, i_theta), along s (open) and
