@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <numeric>
 #include <sstream>
 
 namespace pcl_decoration
@@ -22,19 +23,39 @@ secondsSince (Clock::time_point start)
   return std::chrono::duration<double> (Clock::now () - start).count ();
 }
 
-/** \brief Voxel keys of the points for a voxel size (21 bits per axis). */
+/** \brief Stable LSD radix sort of \a items by their keys (all at most \a max_key), 11 bits a pass. */
+void
+radixSortByKey (std::vector<std::pair<std::uint64_t, std::uint32_t>>& items, std::uint64_t max_key)
+{
+  constexpr int bits = 11;
+  constexpr std::size_t digits = std::size_t (1) << bits;
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> sorted (items.size ());
+  for (int shift = 0; shift < 64 && (max_key >> shift) > 0; shift += bits)
+  {
+    std::vector<std::size_t> start (digits + 1, 0);
+    for (const auto& item : items)
+      ++start[((item.first >> shift) & (digits - 1)) + 1];
+    std::partial_sum (start.begin (), start.end (), start.begin ());
+    for (const auto& item : items)
+      sorted[start[(item.first >> shift) & (digits - 1)]++] = item;
+    items.swap (sorted);
+  }
+}
+
+/** \brief Voxel keys of the points for a voxel size, sorted by (key, index): the key orders the voxels
+ *  by their cell coordinates (x, y, z) lexicographically, at most 2^21 cells per axis. */
 std::vector<std::pair<std::uint64_t, std::uint32_t>>
 voxelKeys (const Eigen::Matrix3Xf& p, const Eigen::Vector3f& origin, float voxel)
 {
+  const Eigen::Array3Xf cells = ((p.colwise () - origin) / voxel).array ().floor ().min (2097151.f);
+  const Eigen::Array3f extent = cells.rowwise ().maxCoeff () + 1.f;
+  const auto across = static_cast<std::uint64_t> (extent (1)), deep = static_cast<std::uint64_t> (extent (2));
   std::vector<std::pair<std::uint64_t, std::uint32_t>> keys (p.cols ());
   for (Eigen::Index i = 0; i < p.cols (); ++i)
-  {
-    const Eigen::Array3f cell = ((p.col (i) - origin) / voxel).array ().floor ().min (2097151.f);
-    keys[i] = {(static_cast<std::uint64_t> (cell (0)) << 42) | (static_cast<std::uint64_t> (cell (1)) << 21) |
-                   static_cast<std::uint64_t> (cell (2)),
+    keys[i] = {(static_cast<std::uint64_t> (cells (0, i)) * across + static_cast<std::uint64_t> (cells (1, i))) * deep +
+                   static_cast<std::uint64_t> (cells (2, i)),
                static_cast<std::uint32_t> (i)};
-  }
-  std::sort (keys.begin (), keys.end ());
+  radixSortByKey (keys, static_cast<std::uint64_t> (extent (0)) * across * deep - 1);  // built in index order: stable
   return keys;
 }
 
@@ -232,7 +253,15 @@ estimateMedialAxis (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const
     error = describe ("the cloud's extent is too large for single-precision distances: ", extent);
     return false;
   }
-  const Eigen::Matrix3d covariance = (p.cast<double> () * p.cast<double> ().transpose ()) / static_cast<double> (p.cols ());
+  // Second moments in double, a block of columns at a time (a whole double copy of a large cloud
+  // would cost more in fresh pages than the sums themselves).
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero ();
+  for (Eigen::Index first = 0; first < p.cols (); first += 4096)
+  {
+    const Eigen::Matrix3Xd block = p.middleCols (first, std::min<Eigen::Index> (4096, p.cols () - first)).cast<double> ();
+    covariance.noalias () += block * block.transpose ();
+  }
+  covariance /= static_cast<double> (p.cols ());
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig (covariance);
   const Eigen::Vector3d lambda = eig.eigenvalues ();  // ascending
   if (!(lambda (2) > 0.))
