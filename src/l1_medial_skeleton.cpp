@@ -27,7 +27,9 @@ farthestPointSamples (const Eigen::Matrix3Xf& q, int count)
   for (int k = 0; k < count; ++k)
   {
     x.col (k) = q.col (next);
-    nearest = nearest.cwiseMin ((q.colwise () - q.col (next)).colwise ().squaredNorm ().transpose ());
+    // Through a map (never resized: GCC 12 otherwise sees a use after free in Eigen's resize path).
+    Eigen::Map<Eigen::VectorXf> (nearest.data (), n) =
+        nearest.cwiseMin ((q.colwise () - q.col (next)).colwise ().squaredNorm ().transpose ());
     nearest.maxCoeff (&next);
   }
   return x;
