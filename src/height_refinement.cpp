@@ -253,6 +253,38 @@ struct CandidateBlock
   }
 };
 
+/** \brief The extent along the second coordinate of the rectangle {a u + c w : a in [a0, a1],
+ *  |c| <= h} (u a unit vector, w = u turned a quarter) within the band s0 <= first coordinate <= s1,
+ *  in \a t_lo, \a t_hi; false when they do not meet. The extremes of a convex polygon cut by a band
+ *  lie at its corners inside the band or where its edges cross the band's sides. */
+bool
+rectangleSpanInBand (const Eigen::Vector2d& u, double a0, double a1, double h, double s0, double s1, double& t_lo,
+                     double& t_hi)
+{
+  const Eigen::Vector2d w (-u (1), u (0));
+  const Eigen::Vector2d corner[4] = {a0 * u - h * w, a1 * u - h * w, a1 * u + h * w, a0 * u + h * w};
+  t_lo = std::numeric_limits<double>::infinity ();
+  t_hi = -t_lo;
+  for (int e = 0; e < 4; ++e)
+  {
+    const Eigen::Vector2d& p = corner[e];
+    const Eigen::Vector2d& q = corner[(e + 1) % 4];
+    if (p (0) >= s0 && p (0) <= s1)
+    {
+      t_lo = std::min (t_lo, p (1));
+      t_hi = std::max (t_hi, p (1));
+    }
+    for (const double side : {s0, s1})
+      if ((p (0) - side) * (q (0) - side) < 0.)
+      {
+        const double t = p (1) + (q (1) - p (1)) * (side - p (0)) / (q (0) - p (0));
+        t_lo = std::min (t_lo, t);
+        t_hi = std::max (t_hi, t);
+      }
+  }
+  return t_lo <= t_hi;
+}
+
 /** \brief Height at the foot of point \a i on its neighbourhood: a noisy point on a slope lies off
  *  its true spot along the normal, so the mean height around it is that of a spot shifted
  *  tangentially. A plane through the neighbours (PCA) gives the foot; a linear least-squares fit
@@ -668,14 +700,30 @@ refineByHeight (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, c
         dt_lo = static_cast<int> (std::floor ((std::min (tip (1), back (1)) - margin) / (cell_theta * radius))) - 1;
         dt_hi = static_cast<int> (std::ceil ((std::max (tip (1), back (1)) + margin) / (cell_theta * radius))) + 1;
       }
-      if (dt_hi - dt_lo + 1 > around)  // a thin limb: every column once
+      const bool every_column = dt_hi - dt_lo + 1 > around;
+      if (every_column)  // a thin limb: every column once
       {
         dt_lo = 0;
         dt_hi = around - 1;
       }
       gathered.clear ();
       for (int ds = ds_lo; ds <= ds_hi; ++ds)
-        for (int dt = dt_lo; dt <= dt_hi; ++dt)
+      {
+        // A strip crosses only some of the box's cells of a row: those of its extent around within
+        // the row's band along s (padded for rounding), one cell more on each side as for the box.
+        int row_lo = dt_lo, row_hi = dt_hi;
+        if (strip && !every_column)
+        {
+          const double pad = 1e-6 * peak_radius;
+          const double band = s_min + static_cast<double> (point_index[i].first + ds) * cell - chart (0, i);
+          double t_lo, t_hi;
+          if (!rectangleSpanInBand (up, -half_width - pad, peak_radius + pad, half_width + pad, band - pad,
+                                    band + cell + pad, t_lo, t_hi))
+            continue;
+          row_lo = std::max (dt_lo, static_cast<int> (std::floor (t_lo / (cell_theta * radius))) - 1);
+          row_hi = std::min (dt_hi, static_cast<int> (std::ceil (t_hi / (cell_theta * radius))) + 1);
+        }
+        for (int dt = row_lo; dt <= row_hi; ++dt)
         {
           const auto found = members.find (cellKey (blob[i], point_index[i].first + ds, point_index[i].second + dt));
           if (found == members.end ())
@@ -689,6 +737,7 @@ refineByHeight (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, c
               gathered.push_back (smoothed[m]);
           }
         }
+      }
       labels[i] = footHeight (points, heights, neighbours, strays, i, k, ks) >
                   parameters.peak_fraction * percentile (gathered, parameters.peak_percentile);
     }
