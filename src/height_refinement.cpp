@@ -225,7 +225,7 @@ struct CandidateBlock
 
   /** \brief The k nearest of the gathered candidates to p, sorted, and the k-th squared distance
    *  (infinite when fewer than k were gathered). Candidates farther than \a bound (squared; an
-   *  upper bound of the k-th distance, e.g. from a nearby point by the triangle inequality) are
+   *  upper bound of the k-th distance, e.g. from the k nearest of a nearby point) are
    *  passed over; all are taken when fewer than k lie within it. */
   float
   nearest (float px, float py, float pz, int k, float bound = std::numeric_limits<float>::infinity ())
@@ -382,7 +382,7 @@ kNearest (const ChartGrid& grid, Eigen::Index q, long c, int k, long first_reach
   for (long reach = first_reach; !(kth <= static_cast<float> (reach * grid.inner * reach * grid.inner)) && reach < widest; ++reach)
   {
     wider.gather (grid, c / grid.cells_theta, c % grid.cells_theta, reach + 1);
-    kth = wider.nearest (x, y, z, k);
+    kth = wider.nearest (x, y, z, k, 1.001f * kth);  // the block's k-th bounds the wider one's
     held = &wider;
   }
   if (used)
@@ -434,34 +434,45 @@ surfaceNeighbours (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart
 #pragma omp parallel
   {
     CandidateBlock block, wider;
-    std::vector<std::pair<Eigen::Index, float>> done;
+    std::vector<Eigen::Index> done;
+    std::vector<float> via (static_cast<std::size_t> (k));
 #pragma omp for schedule(dynamic, 8)
     for (long c = 0; c < cell_count; ++c)
     {
       if (grid.start[c] == grid.start[c + 1])
         continue;
       block.gather (grid, c / grid.cells_theta, c % grid.cells_theta, first_reach);
-      // Another point's k-th distance plus its distance to this one bounds this one's (when its k
-      // nearest are among this block's candidates; a bound too tight only costs a second pass): the
-      // smallest over the points done so far in this cell and the last of the thread's previous one.
+      // The k nearest of a nearby point already done are k points: the k-th of their distances to
+      // this one bounds this one's k-th distance (a bound too loose only costs time, never a miss).
+      // The nearest of the points done so far in this cell and the last of the thread's previous one.
       if (!done.empty ())
         done.erase (done.begin (), done.end () - 1);
       for (std::size_t q = grid.start[c]; q < grid.start[c + 1]; ++q)
       {
         const auto m = static_cast<Eigen::Index> (q);
-        float reach_bound = std::numeric_limits<float>::infinity ();
-        for (const auto& [p, r] : done)
+        const auto sqrTo = [&] (float px, float py, float pz) {
+          return (grid.x (m) - px) * (grid.x (m) - px) + (grid.y (m) - py) * (grid.y (m) - py) +
+                 (grid.z (m) - pz) * (grid.z (m) - pz);
+        };
+        float bound = std::numeric_limits<float>::infinity ();
+        if (!done.empty ())
         {
-          const float step = std::sqrt ((grid.x (m) - grid.x (p)) * (grid.x (m) - grid.x (p)) +
-                                        (grid.y (m) - grid.y (p)) * (grid.y (m) - grid.y (p)) +
-                                        (grid.z (m) - grid.z (p)) * (grid.z (m) - grid.z (p)));
-          reach_bound = std::min (reach_bound, r + step);
+          Eigen::Index closest = done.front ();
+          for (const Eigen::Index p : done)
+            if (sqrTo (grid.x (p), grid.y (p), grid.z (p)) < sqrTo (grid.x (closest), grid.y (closest), grid.z (closest)))
+              closest = p;
+          const std::size_t row = static_cast<std::size_t> (grid.order[static_cast<std::size_t> (closest)]) * k;
+          for (int j = 0; j < k; ++j)
+          {
+            const int g = neighbours[row + j];
+            via[j] = sqrTo (points (0, g), points (1, g), points (2, g));
+          }
+          bound = 1.001f * *std::max_element (via.begin (), via.end ());
         }
-        const float bound = 1.001f * reach_bound * reach_bound;
         const CandidateBlock* used = nullptr;
         const float kth = kNearest (grid, m, c, k, first_reach, block, wider, bound, &used);
         if (std::isfinite (kth))
-          done.emplace_back (m, std::sqrt (kth));
+          done.push_back (m);
         const std::size_t row = static_cast<std::size_t> (grid.order[q]) * k;
         for (int j = 0; j < k; ++j)
           neighbours[row + j] = static_cast<int> (used->keys[j] & 0xffffffffu);
