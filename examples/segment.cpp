@@ -158,7 +158,7 @@ printHelp(const char* program)
       << "                          peak height (default " << t.peak_fraction << "; 0: off, the plain union)\n"
       << "  --template-peak-smoothing W  window of a region's peak height (default 0: 6 h)\n"
       << "  --template-peak-radius D     radius for the other direction's peaks (default 0: r)\n"
-      << "Modification and parts (pcl::StatisticalOutlierRemoval, pcl::EuclideanClusterExtraction):\n"
+      << "Modification and parts (pcl::StatisticalOutlierRemoval, EuclideanClusterExtraction's clusters):\n"
       << "  --no-modification       skip the two SOR passes of §3.4 (template method)\n"
       << "  --sor-k K               SOR neighbours (default " << d.sor_mean_k << ")\n"
       << "  --sor-stddev S          SOR standard deviation multiplier (default " << d.sor_stddev << ")\n"

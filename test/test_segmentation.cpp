@@ -10,6 +10,7 @@
 #include <pcl_decoration/decoration_segmentation_pipeline.h>
 #include <pcl_decoration/differentiation_graph_feature.h>
 #include <pcl_decoration/evaluation.h>
+#include <pcl_decoration/impl/euclidean_clusters.h>
 #include <pcl_decoration/rectangular_surface_classification.h>
 #include <pcl_decoration/standard_form_template.h>
 #include <pcl_decoration/synthetic_limb.h>
@@ -17,6 +18,8 @@
 
 #include <pcl/common/io.h>
 #include <pcl/console/print.h>
+#include <pcl/search/kdtree.h>
+#include <pcl/segmentation/extract_clusters.h>
 
 #include <gtest/gtest.h>
 
@@ -443,6 +446,74 @@ TEST(TemplateSegmentation, BadInputGivesEmptyOutput)
   tds.filter(out);
   EXPECT_TRUE(out.empty());
   EXPECT_FALSE(tds.getErrorMessage().empty());
+}
+
+// --- Euclidean clusters on a grid against pcl::EuclideanClusterExtraction -------------------------
+
+/** \brief PCL's clusters of \a ids in \a cloud, each ascending, in the order of their smallest id. */
+std::vector<pcl::PointIndices>
+pclClusters(const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud, const pcl::Indices& ids, double tolerance, int min_size,
+            int max_size)
+{
+  pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
+  ec.setInputCloud(cloud);
+  ec.setIndices(pcl::IndicesPtr(new pcl::Indices(ids)));
+  ec.setSearchMethod(pcl::search::KdTree<pcl::PointXYZ>::Ptr(new pcl::search::KdTree<pcl::PointXYZ>(false)));
+  ec.setClusterTolerance(tolerance);
+  ec.setMinClusterSize(min_size);
+  ec.setMaxClusterSize(max_size);
+  std::vector<pcl::PointIndices> clusters;
+  ec.extract(clusters);
+  for (auto& c : clusters)
+    std::sort(c.indices.begin(), c.indices.end());
+  std::sort(clusters.begin(), clusters.end(), [](const pcl::PointIndices& a, const pcl::PointIndices& b) {
+    return a.indices.front() < b.indices.front();
+  });
+  return clusters;
+}
+
+TEST(EuclideanClusters, SameSetsAsPclsEuclideanClusterExtraction)
+{
+  // Blobs of points on a noisy sheet, many of them just about a tolerance apart; a subset of the
+  // cloud's indices, as the pipeline passes them.
+  std::mt19937 rng(17);
+  std::normal_distribution<float> noise(0.f, 1.f);
+  std::uniform_real_distribution<float> unit(0.f, 1.f);
+  const pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+  for (int blob = 0; blob < 60; ++blob)
+  {
+    const Eigen::Vector3f centre(20.f * unit(rng), 20.f * unit(rng), 0.f);
+    const int size = 1 + static_cast<int>(200.f * unit(rng) * unit(rng));
+    for (int k = 0; k < size; ++k)
+      cloud->push_back(pcl::PointXYZ(centre.x() + 0.6f * noise(rng), centre.y() + 0.6f * noise(rng), 0.05f * noise(rng)));
+  }
+  pcl::Indices ids;
+  for (int i = 0; i < static_cast<int>(cloud->size()); ++i)
+    if (i % 5 != 3)
+      ids.push_back(i);
+  Eigen::Matrix3Xf points(3, static_cast<Eigen::Index>(ids.size()));
+  for (Eigen::Index c = 0; c < points.cols(); ++c)
+    points.col(c) = (*cloud)[ids[c]].getVector3fMap();
+  std::size_t compared = 0;
+  for (const double tolerance : {0.05, 0.2, 0.45, 1.3})
+    for (const auto& [lo, hi] : {std::pair<int, int>{1, 1 << 30}, {5, 120}})
+    {
+      const auto expected = pclClusters(cloud, ids, tolerance, lo, hi);
+      const auto found = detail::euclideanClusters(points, ids, tolerance, static_cast<std::size_t>(lo),
+                                                   static_cast<std::size_t>(hi));
+      ASSERT_EQ(found.size(), expected.size()) << "tolerance " << tolerance << ", sizes " << lo << "-" << hi;
+      for (std::size_t k = 0; k < found.size(); ++k)
+        EXPECT_EQ(found[k].indices, expected[k].indices);
+      compared += found.size();
+    }
+  EXPECT_GT(compared, 100u);
+  // No tolerance links nothing; a NaN point is its own; mismatched sizes give nothing.
+  EXPECT_EQ(detail::euclideanClusters(points, ids, 0., 1, 1 << 30).size(), ids.size());
+  points(0, 7) = std::numeric_limits<float>::quiet_NaN();
+  const auto with_nan = detail::euclideanClusters(points, ids, 1e6, 1, 1 << 30);
+  ASSERT_EQ(with_nan.size(), 2u);
+  EXPECT_EQ(with_nan[0].indices.size() + with_nan[1].indices.size(), ids.size());
+  EXPECT_TRUE(detail::euclideanClusters(points.leftCols(3), ids, 1., 1, 1 << 30).empty());
 }
 
 // --- The pipeline: parts, invariants, accuracy -------------------------------------------------

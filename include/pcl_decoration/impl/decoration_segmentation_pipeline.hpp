@@ -3,6 +3,7 @@
 #include <pcl_decoration/decoration_segmentation_pipeline.h>
 #include <pcl_decoration/differentiation_graph_feature.h>
 #include <pcl_decoration/rectangular_surface_classification.h>
+#include <pcl_decoration/impl/euclidean_clusters.h>
 #include <pcl_decoration/impl/template_decoration_segmentation.hpp>
 
 #include <pcl/common/io.h>
@@ -10,7 +11,6 @@
 #include <pcl/console/print.h>
 #include <pcl/filters/statistical_outlier_removal.h>
 #include <pcl/search/kdtree.h>
-#include <pcl/segmentation/extract_clusters.h>
 
 #include <algorithm>
 #include <cmath>
@@ -265,14 +265,13 @@ DecorationSegmentationPipeline<PointT>::cluster(std::vector<pcl::PointIndices>& 
   const bool refined = parameters_.method == SegmentationMethod::Refined;
   const double tolerance =
       parameters_.cluster_tolerance > 0. ? parameters_.cluster_tolerance : (refined ? 4. : 3.) * spacing_;
-  pcl::EuclideanClusterExtraction<PointT> ec;
-  ec.setInputCloud(input_);
-  ec.setIndices(pcl::IndicesPtr(new pcl::Indices(modified_decoration_)));  // finite points only
-  ec.setSearchMethod(typename pcl::search::KdTree<PointT>::Ptr(new pcl::search::KdTree<PointT>(false)));
-  ec.setClusterTolerance(tolerance);
-  ec.setMinClusterSize(parameters_.min_cluster_size);
-  ec.setMaxClusterSize(std::numeric_limits<int>::max());
-  ec.extract(parts);
+  // The clusters of pcl::EuclideanClusterExtraction (the same sets), found on a grid.
+  Eigen::Matrix3Xf points(3, static_cast<Eigen::Index>(modified_decoration_.size()));
+  for (Eigen::Index c = 0; c < points.cols(); ++c)
+    points.col(c) = (*input_)[modified_decoration_[c]].getVector3fMap();
+  parts = detail::euclideanClusters(points, modified_decoration_, tolerance,
+                                    static_cast<std::size_t>(parameters_.min_cluster_size),
+                                    std::numeric_limits<std::size_t>::max());
   // Each part keeps the points standing at least part_height_fraction of its peak (points the SOR
   // added, with no region, are kept).
   const double fraction = refined ? 0. : parameters_.part_height_fraction;
