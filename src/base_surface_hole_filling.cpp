@@ -117,10 +117,13 @@ struct Filler
   std::vector<char> clear;         ///< per fine cell: no background point within half the hole radius
   std::vector<float> radius, expected;  ///< per fine cell: hole radius (arc length), points at the density
   std::vector<float> reach;        ///< per density cell: the largest radius of its cells and its neighbours'
-  std::vector<char> raw_hole, raw_clear;  ///< the marks before dropSmallHoles
-  std::vector<float> marked_radius;       ///< the hole radius each cell was marked at
   std::vector<Eigen::Vector2d> generated;
   std::vector<int> gen_head, gen_next;  ///< generated points per fine cell (linked lists)
+
+  Filler (const BSplineSurface& base, const HoleFillingParameters& options, const ChartGrid& cells)
+    : surface (base), parameters (options), grid (cells)
+  {
+  }
 
   double centreS (long i) const { return grid.s0 + (static_cast<double> (i) + 0.5) * grid.ds; }
   double centreTheta (long j) const { return (static_cast<double> (j) + 0.5) * grid.dtheta; }
@@ -318,28 +321,42 @@ Filler::markHoles ()
   // half of it) of it; the unmarked scanned cells are the holes.
   scales ();
   const long cells = grid.rows * grid.cols;
+  // The marks are ORs, so any split of the points gives the same masks: each thread marks its
+  // own share in masks of its own, merged after.
   std::vector<char> covered (cells, 0), near (cells, 0);
-  for (const Eigen::Vector2d& q : bg)
+#pragma omp parallel
   {
-    const long i0 = grid.row (q (0)), j0 = grid.col (q (1));
-    const long k = grid.coarse (i0, j0);
-    const Metric& m = metric[k];
-    const long reach_s = static_cast<long> (std::ceil (reach[k] / (m.along * grid.ds)));
-    const long reach_t = std::min ((grid.cols - 1) / 2, static_cast<long> (std::ceil (reach[k] / (m.around * grid.dtheta))));
-    const long j_first = grid.wrap (j0 - reach_t);
-    const double y_first = (centreTheta (j0 - reach_t) - q (1)) * m.around, y_step = grid.dtheta * m.around;
-    for (long i = std::max (0L, i0 - reach_s); i <= std::min (grid.rows - 1, i0 + reach_s); ++i)
+    std::vector<char> own_covered (cells, 0), own_near (cells, 0);
+#pragma omp for schedule(static) nowait
+    for (std::ptrdiff_t k = 0; k < static_cast<std::ptrdiff_t> (bg.size ()); ++k)
     {
-      const double x = (centreS (i) - q (0)) * m.along;
-      long j = j_first;
-      double y = y_first;
-      for (long n = 0; n <= 2 * reach_t; ++n, y += y_step, j = j + 1 == grid.cols ? 0 : j + 1)
+      const Eigen::Vector2d& q = bg[static_cast<std::size_t> (k)];
+      const long i0 = grid.row (q (0)), j0 = grid.col (q (1));
+      const long coarse = grid.coarse (i0, j0);
+      const Metric& m = metric[coarse];
+      const long reach_s = static_cast<long> (std::ceil (reach[coarse] / (m.along * grid.ds)));
+      const long reach_t = std::min ((grid.cols - 1) / 2, static_cast<long> (std::ceil (reach[coarse] / (m.around * grid.dtheta))));
+      const long j_first = grid.wrap (j0 - reach_t);
+      const double y_first = (centreTheta (j0 - reach_t) - q (1)) * m.around, y_step = grid.dtheta * m.around;
+      for (long i = std::max (0L, i0 - reach_s); i <= std::min (grid.rows - 1, i0 + reach_s); ++i)
       {
-        const long c = i * grid.cols + j;
-        const double d2 = x * x + y * y, r2 = static_cast<double> (radius[c]) * radius[c];
-        covered[c] |= d2 <= r2;
-        near[c] |= d2 <= 0.25 * r2;
+        const double x = (centreS (i) - q (0)) * m.along;
+        long j = j_first;
+        double y = y_first;
+        for (long n = 0; n <= 2 * reach_t; ++n, y += y_step, j = j + 1 == grid.cols ? 0 : j + 1)
+        {
+          const long c = i * grid.cols + j;
+          const double d2 = x * x + y * y, r2 = static_cast<double> (radius[c]) * radius[c];
+          own_covered[c] |= d2 <= r2;
+          own_near[c] |= d2 <= 0.25 * r2;
+        }
       }
+    }
+#pragma omp critical (pcl_decoration_mark_holes)
+    for (long c = 0; c < cells; ++c)
+    {
+      covered[c] |= own_covered[c];
+      near[c] |= own_near[c];
     }
   }
   hole.assign (cells, 0);
@@ -562,7 +579,7 @@ fillChartHoles (const BSplineSurface& surface, const Eigen::Matrix2Xd& chart, co
   grid.ds = (s_hi - s_lo) / static_cast<double> (grid.rows) * (1. + 1e-12);
   grid.dtheta = kTwoPi / static_cast<double> (grid.cols);
 
-  Filler filler{surface, p, grid, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}};
+  Filler filler (surface, p, grid);
   // Scanned rows per density column; background and removed counts per density cell.
   const long cr = grid.coarse_rows, cc = grid.coarse_cols;
   filler.first_row.assign (cc, grid.rows);
