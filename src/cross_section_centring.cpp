@@ -76,10 +76,12 @@ struct AxisProjection
   std::vector<float> distance;
 };
 
-/** \brief Project the columns of \a p on \a branches resampled every \a spacing: the nearest
- *  vertex (blocked matrix product), then along its tangent (beyond the ends too). */
+/** \brief Project the columns of \a p (3 x n, e.g. a map of a cloud's coordinates) on \a branches
+ *  resampled every \a spacing: the nearest vertex (blocked matrix product), then along its tangent
+ *  (beyond the ends too). */
+template <typename Points>
 AxisProjection
-projectOnAxis (const Eigen::Matrix3Xf& p, const std::vector<MedialBranch>& branches, float spacing)
+projectOnAxis (const Points& p, const std::vector<MedialBranch>& branches, float spacing)
 {
   std::vector<Eigen::Vector3f> c, t;
   std::vector<float> s;
@@ -127,6 +129,29 @@ projectOnAxis (const Eigen::Matrix3Xf& p, const std::vector<MedialBranch>& branc
     }
   }
   return projection;
+}
+
+/** \brief The points i of [0, n) with bucket (i) in [0, buckets), into their buckets in ascending
+ *  order: fixed shares of [0, n) sorted side by side (any thread count), joined in order. */
+template <typename Bucket>
+std::vector<std::vector<Eigen::Index>>
+bucketInOrder (Eigen::Index n, int buckets, const Bucket& bucket)
+{
+  constexpr int shares = 8;
+  std::vector<std::vector<std::vector<Eigen::Index>>> share (shares, std::vector<std::vector<Eigen::Index>> (buckets));
+#pragma omp parallel for schedule(static)
+  for (int k = 0; k < shares; ++k)
+    for (Eigen::Index i = n * k / shares; i < n * (k + 1) / shares; ++i)
+    {
+      const int b = bucket (i);
+      if (b >= 0 && b < buckets)
+        share[k][b].push_back (i);
+    }
+  std::vector<std::vector<Eigen::Index>> joined (buckets);
+  for (int b = 0; b < buckets; ++b)
+    for (int k = 0; k < shares; ++k)
+      joined[b].insert (joined[b].end (), share[k][b].begin (), share[k][b].end ());
+  return joined;
 }
 
 /** \brief A circle fitted to one cross-section. */
@@ -248,7 +273,7 @@ bool
 CrossSectionCentring::centre (std::vector<MedialBranch>& branches, bool refine)
 {
   const Eigen::Index n = static_cast<Eigen::Index> (input_->size ());
-  const Eigen::Matrix3Xf p = input_->getMatrixXfMap (3, 4, 0);
+  const auto p = input_->getMatrixXfMap (3, 4, 0);
   float total_length = 0.f;
   for (const MedialBranch& branch : branches)
     total_length += branch.length ();
@@ -268,9 +293,6 @@ CrossSectionCentring::centre (std::vector<MedialBranch>& branches, bool refine)
   const float fork_margin = fork_margin_ > 0.f ? fork_margin_ : 2.f * radius;
   const AxisProjection projection = projectOnAxis (p, branches, thickness);
 
-  std::vector<std::vector<Eigen::Index>> members (branches.size ());
-  for (Eigen::Index i = 0; i < n; ++i)
-    members[projection.branch[i]].push_back (i);
 
   std::vector<float> all_radii;
   int slab_total = 0, slab_valid = 0;
@@ -281,10 +303,13 @@ CrossSectionCentring::centre (std::vector<MedialBranch>& branches, bool refine)
     const Eigen::VectorXf arc = arcLengths (branch.points);
     const float length = arc.tail<1> ()(0);
     // Extent along the branch: the percentiles of the projection at free ends, the fork at forks.
-    std::vector<float> near;
-    for (Eigen::Index i : members[b])
-      if (projection.distance[i] < 2.f * radius)
-        near.push_back (projection.s[i]);
+    const int branch_index = static_cast<int> (b);
+    const std::vector<Eigen::Index> near_points = bucketInOrder (n, 1, [&] (Eigen::Index i) {
+      return projection.branch[i] == branch_index && projection.distance[i] < 2.f * radius ? 0 : -1;
+    })[0];
+    std::vector<float> near (near_points.size ());
+    for (std::size_t k = 0; k < near.size (); ++k)
+      near[k] = projection.s[near_points[k]];
     if (near.size () < 12)
       continue;
     float s_lo = quantile (near, 1.f - end_percentile_), s_hi = quantile (near, end_percentile_);
@@ -296,10 +321,12 @@ CrossSectionCentring::centre (std::vector<MedialBranch>& branches, bool refine)
       continue;
     const int slabs = std::max (1, static_cast<int> (std::ceil ((s_hi - s_lo) / thickness)));
     const float slab = (s_hi - s_lo) / static_cast<float> (slabs);
-    std::vector<std::vector<Eigen::Index>> in_slab (slabs);
-    for (Eigen::Index i : members[b])
-      if (projection.s[i] >= s_lo && projection.s[i] <= s_hi && projection.distance[i] < 3.f * radius)
-        in_slab[std::min (slabs - 1, static_cast<int> ((projection.s[i] - s_lo) / slab))].push_back (i);
+    const std::vector<std::vector<Eigen::Index>> in_slab = bucketInOrder (n, slabs, [&] (Eigen::Index i) {
+      if (projection.branch[i] != branch_index || !(projection.s[i] >= s_lo && projection.s[i] <= s_hi) ||
+          !(projection.distance[i] < 3.f * radius))
+        return -1;
+      return std::min (slabs - 1, static_cast<int> ((projection.s[i] - s_lo) / slab));
+    });
 
     // A circle per slab, in the plane through the axis point at the slab's middle.
     std::vector<SectionFit> fits (slabs);
