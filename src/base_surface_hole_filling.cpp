@@ -321,20 +321,31 @@ Filler::markHoles ()
   // half of it) of it; the unmarked scanned cells are the holes.
   scales ();
   const long cells = grid.rows * grid.cols;
-  // The marks are ORs, so any split of the points gives the same masks: each thread marks its
-  // own share in masks of its own, merged after.
+  // The marks are ORs, so any split of the points gives the same masks: shares of rows of cells,
+  // each marked by its own points (in cell order: the cells a point marks are near the last
+  // one's) in masks of its own over the rows it reaches, merged after.
   std::vector<char> covered (cells, 0), near (cells, 0);
-#pragma omp parallel
+  const auto reachAlong = [this] (long coarse) {
+    return static_cast<long> (std::ceil (reach[coarse] / (metric[coarse].along * grid.ds)));
+  };
+  long farthest = 0;
+  for (long coarse = 0; coarse < grid.coarse_rows * grid.coarse_cols; ++coarse)
+    farthest = std::max (farthest, reachAlong (coarse));
+  constexpr long shares = 8;
+#pragma omp parallel for schedule(dynamic, 1)
+  for (long share = 0; share < shares; ++share)
   {
-    std::vector<char> own_covered (cells, 0), own_near (cells, 0);
-#pragma omp for schedule(static) nowait
-    for (std::ptrdiff_t k = 0; k < static_cast<std::ptrdiff_t> (bg.size ()); ++k)
+    const long row_lo = grid.rows * share / shares, row_hi = grid.rows * (share + 1) / shares;
+    const long span_lo = std::max (0L, row_lo - farthest), span_hi = std::min (grid.rows, row_hi + farthest);
+    const long offset = span_lo * grid.cols, span = (span_hi - span_lo) * grid.cols;
+    std::vector<char> own_covered (span, 0), own_near (span, 0);
+    for (std::size_t k = bg_cells.start[row_lo * grid.cols]; k < bg_cells.start[row_hi * grid.cols]; ++k)
     {
-      const Eigen::Vector2d& q = bg[static_cast<std::size_t> (k)];
+      const Eigen::Vector2d& q = bg[bg_cells.order[k]];
       const long i0 = grid.row (q (0)), j0 = grid.col (q (1));
       const long coarse = grid.coarse (i0, j0);
       const Metric& m = metric[coarse];
-      const long reach_s = static_cast<long> (std::ceil (reach[coarse] / (m.along * grid.ds)));
+      const long reach_s = reachAlong (coarse);
       const long reach_t = std::min ((grid.cols - 1) / 2, static_cast<long> (std::ceil (reach[coarse] / (m.around * grid.dtheta))));
       const long j_first = grid.wrap (j0 - reach_t);
       const double y_first = (centreTheta (j0 - reach_t) - q (1)) * m.around, y_step = grid.dtheta * m.around;
@@ -347,16 +358,16 @@ Filler::markHoles ()
         {
           const long c = i * grid.cols + j;
           const double d2 = x * x + y * y, r2 = static_cast<double> (radius[c]) * radius[c];
-          own_covered[c] |= d2 <= r2;
-          own_near[c] |= d2 <= 0.25 * r2;
+          own_covered[c - offset] |= d2 <= r2;
+          own_near[c - offset] |= d2 <= 0.25 * r2;
         }
       }
     }
 #pragma omp critical (pcl_decoration_mark_holes)
-    for (long c = 0; c < cells; ++c)
+    for (long c = 0; c < span; ++c)
     {
-      covered[c] |= own_covered[c];
-      near[c] |= own_near[c];
+      covered[offset + c] |= own_covered[c];
+      near[offset + c] |= own_near[c];
     }
   }
   hole.assign (cells, 0);
