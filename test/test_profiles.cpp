@@ -3,6 +3,7 @@
 // arc) around an analytic axis, optionally with one raised band with vertical walls.
 #include <pcl_decoration/differentiation_graph_feature.h>
 #include <pcl_decoration/rectangular_surface_classification.h>
+#include <pcl_decoration/impl/nearest_distinct_distance.h>
 
 #include <pcl/point_types.h>
 
@@ -177,6 +178,56 @@ struct Pipeline
   }
 };
 }  // namespace
+
+TEST(PointSpacing, NearestDistinctDistancesOnTheGridAreTheBruteForceOnes)
+{
+  // A noisy tube with duplicated points, a far stray, and a flat sheet (a zero extent): every
+  // query's nearest distinct squared distance, bit for bit as a brute-force scan computes it.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> unit(0.f, 1.f);
+  std::normal_distribution<float> noise(0.f, 0.01f);
+  const auto check = [](const Eigen::Matrix3Xf& points, std::size_t& compared) {
+    std::vector<Eigen::Index> queries;
+    for (Eigen::Index q = 0; q < points.cols(); q += 7)
+      queries.push_back(q);
+    const std::vector<float> found = pcl_decoration::detail::nearestDistinctSqrDistances(points, queries);
+    ASSERT_EQ(found.size(), queries.size());
+    for (std::size_t k = 0; k < queries.size(); ++k)
+    {
+      float best = -1.f;
+      const Eigen::Index q = queries[k];
+      for (Eigen::Index i = 0; i < points.cols(); ++i)
+      {
+        const float dx = points(0, q) - points(0, i), dy = points(1, q) - points(1, i), dz = points(2, q) - points(2, i);
+        const float d = dx * dx + dy * dy + dz * dz;
+        if (d > 0.f && (best < 0.f || d < best))
+          best = d;
+      }
+      EXPECT_EQ(found[k], best) << "query " << q;
+      ++compared;
+    }
+  };
+  std::size_t compared = 0;
+  Eigen::Matrix3Xf tube(3, 6000);
+  for (Eigen::Index i = 0; i < tube.cols(); ++i)
+  {
+    const float t = 6.2831853f * unit(rng), s = 10.f * unit(rng), r = 1.f + noise(rng);
+    tube.col(i) << s, r * std::cos(t), r * std::sin(t);
+  }
+  for (Eigen::Index i = 0; i < 300; ++i)
+    tube.col(i + 300) = tube.col(i);  // duplicates
+  tube.col(5999) << 500.f, -40.f, 3.f;  // a far stray
+  check(tube, compared);
+  Eigen::Matrix3Xf sheet(3, 2000);
+  for (Eigen::Index i = 0; i < sheet.cols(); ++i)
+    sheet.col(i) << 3.f * unit(rng), unit(rng), 0.f;
+  check(sheet, compared);
+  EXPECT_GT(compared, 1100u);
+  // Coincident points have no distinct neighbour.
+  const Eigen::Matrix3Xf same = Eigen::Matrix3Xf::Ones(3, 50);
+  for (const float d : pcl_decoration::detail::nearestDistinctSqrDistances(same, {0, 10, 49}))
+    EXPECT_EQ(d, -1.f);
+}
 
 TEST(RectangularSurface, AnalyticCoordinatesOnAStraightCylinder)
 {

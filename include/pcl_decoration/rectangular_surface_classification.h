@@ -61,9 +61,9 @@ bool makeRectangularSurfaceProfiles(const pcl::PointCloud<RectangularSurfacePoin
 
 /** \brief Median nearest-neighbour distance h of the finite points among \a indices of \a cloud,
  *  over an evenly spread, deterministic subset of at most \a sample_count query points (the
- *  neighbours come from all of them). The nearest neighbour is the nearest point at a positive
- *  distance (exact duplicates are skipped, up to 63 of them). Returns 0 when fewer than two
- *  distinct finite points exist. */
+ *  neighbours come from all of them, found exactly on a grid). The nearest neighbour is the
+ *  nearest point at a positive distance (exact duplicates are skipped). Returns 0 when fewer than
+ *  two distinct finite points exist. */
 template <typename PointT>
 double
 estimatePointSpacing(const typename pcl::PointCloud<PointT>::ConstPtr& cloud, const pcl::Indices& indices,

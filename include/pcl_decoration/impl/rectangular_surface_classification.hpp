@@ -1,10 +1,10 @@
 #pragma once
 
 #include <pcl_decoration/rectangular_surface_classification.h>
+#include <pcl_decoration/impl/nearest_distinct_distance.h>
 
 #include <pcl/common/point_tests.h>
 #include <pcl/console/print.h>
-#include <pcl/search/kdtree.h>
 
 #include <Eigen/Core>
 
@@ -21,37 +21,27 @@ estimatePointSpacing(const typename pcl::PointCloud<PointT>::ConstPtr& cloud, co
 {
   if (!cloud)
     return 0.;
-  auto finite = std::make_shared<pcl::Indices>();
-  finite->reserve(indices.size());
+  pcl::Indices finite;
+  finite.reserve(indices.size());
   for (const auto index : indices)
     if (index >= 0 && static_cast<std::size_t>(index) < cloud->size() && pcl::isFinite((*cloud)[index]))
-      finite->push_back(index);
-  if (finite->size() < 2 || sample_count == 0)
+      finite.push_back(index);
+  if (finite.size() < 2 || sample_count == 0)
     return 0.;
 
-  pcl::search::KdTree<PointT> tree(false);
-  tree.setInputCloud(cloud, finite);
-  const std::size_t step = (finite->size() + sample_count - 1) / sample_count;
-  std::vector<float> nearest;
-  nearest.reserve(finite->size() / step + 1);
+  Eigen::Matrix3Xf points(3, static_cast<Eigen::Index>(finite.size()));
+  for (Eigen::Index c = 0; c < points.cols(); ++c)
+    points.col(c) = (*cloud)[finite[c]].getVector3fMap();
+  const std::size_t step = (finite.size() + sample_count - 1) / sample_count;
+  std::vector<Eigen::Index> queries;
+  for (std::size_t k = 0; k < finite.size(); k += step)
+    queries.push_back(static_cast<Eigen::Index>(k));
   // The nearest *distinct* point: exact duplicates (a point saved twice, overlapping scan passes)
-  // are at distance 0 and would make h 0. Look further (up to 64 neighbours) past them.
-  pcl::Indices neighbours;
-  std::vector<float> sqr_distances;
-  for (std::size_t k = 0; k < finite->size(); k += step)
-    for (int wanted = 2; wanted <= 64; wanted *= 4)
-    {
-      const int found = tree.nearestKSearch((*cloud)[(*finite)[k]], wanted, neighbours, sqr_distances);
-      const auto distinct = std::find_if(sqr_distances.begin(), sqr_distances.begin() + std::max(found, 0),
-                                         [](float d) { return d > 0.f; });
-      if (distinct != sqr_distances.begin() + std::max(found, 0))
-      {
-        nearest.push_back(*distinct);
-        break;
-      }
-      if (found < wanted)
-        break;  // every other point coincides with this one
-    }
+  // are at distance 0 and would make h 0.
+  std::vector<float> nearest;
+  for (const float d : detail::nearestDistinctSqrDistances(points, queries))
+    if (d > 0.f)
+      nearest.push_back(d);
   if (nearest.empty())
     return 0.;
   auto middle = nearest.begin() + nearest.size() / 2;
