@@ -86,10 +86,14 @@ makeRectangularSurfaceProfiles(const pcl::PointCloud<RectangularSurfacePoint>& s
 
   profiles.rings.assign(ring_periods.size(), Profile());
   profiles.strips.assign(strip_members.size(), Profile());
-  for (std::size_t i = 0; i < ring_members.size(); ++i)
-    fillProfile(ring_members[i], ring_periods[i], profiles.rings[i]);
-  for (std::size_t j = 0; j < strip_members.size(); ++j)
-    fillProfile(strip_members[j], 0., profiles.strips[j]);
+  // Each profile on its own (any thread count gives the same profiles).
+  const auto rings = static_cast<std::ptrdiff_t>(ring_members.size());
+#pragma omp parallel for schedule(dynamic)
+  for (std::ptrdiff_t k = 0; k < rings + static_cast<std::ptrdiff_t>(strip_members.size()); ++k)
+    if (k < rings)
+      fillProfile(ring_members[k], ring_periods[k], profiles.rings[k]);
+    else
+      fillProfile(strip_members[k - rings], 0., profiles.strips[k - rings]);
   profiles.unassigned = std::move(unassigned);
   return true;
 }

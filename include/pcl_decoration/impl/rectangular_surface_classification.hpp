@@ -284,34 +284,42 @@ RectangularSurfaceClassification<PointT>::compute(SurfaceCloud& output)
   const float nan = std::numeric_limits<float>::quiet_NaN();
   std::vector<double> theta(count, 0.);
   output.resize(count);
-  std::vector<std::vector<float>> ring_distances(frames.size());
-  std::vector<double> bounds;
-  for (std::size_t k = 0; k < count; ++k)
+  // (Each point on its own: any thread count gives the same output.)
+#pragma omp parallel
   {
-    RectangularSurfacePoint& out = output[k];
-    const PointT& point = (*input_)[(*indices_)[k]];
-    if (!pcl::isFinite(point))
+    std::vector<double> bounds;
+#pragma omp for schedule(static)
+    for (std::ptrdiff_t pk = 0; pk < static_cast<std::ptrdiff_t>(count); ++pk)
     {
-      out.ring = out.sector = -1;
-      out.u_l = out.u_d = out.v_l = out.v_d = nan;
-      continue;
+      const auto k = static_cast<std::size_t>(pk);
+      RectangularSurfacePoint& out = output[k];
+      const PointT& point = (*input_)[(*indices_)[k]];
+      if (!pcl::isFinite(point))
+      {
+        out.ring = out.sector = -1;
+        out.u_l = out.u_d = out.v_l = out.v_d = nan;
+        continue;
+      }
+      const Eigen::Vector3d p = point.getVector3fMap().template cast<double>();
+      const std::size_t i = nearestAxisSample(frames, p, bounds);
+      const AxisFrame& f = frames[i];
+      const Eigen::Vector3d q = p - f.c;
+      const Eigen::Vector3d radial = q - q.dot(f.t) * f.t;
+      double angle = std::atan2(radial.dot(f.b), radial.dot(f.n));
+      if (angle < 0.)
+        angle += 2. * M_PI;
+      theta[k] = angle;
+      const Eigen::Vector2d v = expandAlongAxis(frames, i, p);
+      out.ring = static_cast<std::int32_t>(i);
+      out.u_d = static_cast<float>(radial.norm());
+      out.v_l = static_cast<float>(v[0]);
+      out.v_d = static_cast<float>(v[1]);
     }
-    const Eigen::Vector3d p = point.getVector3fMap().template cast<double>();
-    const std::size_t i = nearestAxisSample(frames, p, bounds);
-    const AxisFrame& f = frames[i];
-    const Eigen::Vector3d q = p - f.c;
-    const Eigen::Vector3d radial = q - q.dot(f.t) * f.t;
-    double angle = std::atan2(radial.dot(f.b), radial.dot(f.n));
-    if (angle < 0.)
-      angle += 2. * M_PI;
-    theta[k] = angle;
-    const Eigen::Vector2d v = expandAlongAxis(frames, i, p);
-    out.ring = static_cast<std::int32_t>(i);
-    out.u_d = static_cast<float>(radial.norm());
-    out.v_l = static_cast<float>(v[0]);
-    out.v_d = static_cast<float>(v[1]);
-    ring_distances[i].push_back(out.u_d);
   }
+  std::vector<std::vector<float>> ring_distances(frames.size());
+  for (std::size_t k = 0; k < count; ++k)
+    if (output[k].ring >= 0)
+      ring_distances[output[k].ring].push_back(output[k].u_d);
 
   // Ring radii R_i: the axis' radius, else the median distance of the ring's points.
   const auto median = [](std::vector<float> values) {
@@ -353,8 +361,10 @@ RectangularSurfaceClassification<PointT>::compute(SurfaceCloud& output)
   for (std::size_t i = 0; i < frames.size(); ++i)
     ring_periods[i] = 2. * M_PI * ring_radius[i];
   const double sector_angle = 2. * M_PI / m;
-  for (std::size_t k = 0; k < count; ++k)
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t pk = 0; pk < static_cast<std::ptrdiff_t>(count); ++pk)
   {
+    const auto k = static_cast<std::size_t>(pk);
     RectangularSurfacePoint& out = output[k];
     if (out.ring < 0)
       continue;
