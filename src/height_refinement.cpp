@@ -631,13 +631,14 @@ refineByHeight (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, c
     it = ((it % around) + around) % around;
     return (static_cast<std::int64_t> (b) * cells_s + is) * around + it;
   };
-  const auto offset = [&] (std::size_t i, std::size_t j) {
-    double dt = chart (1, j) - chart (1, i);
+  // The chart offset from point i to a chart position (s, theta), around at the radius.
+  const auto offset = [&] (std::size_t i, double s, double theta) {
+    double dt = theta - chart (1, i);
     if (dt >= M_PI)  // both angles in [0, 2 pi): one turn at most
       dt -= 2. * M_PI;
     else if (dt <= -M_PI)
       dt += 2. * M_PI;
-    return Eigen::Vector2d (chart (0, j) - chart (0, i), dt * radius);
+    return Eigen::Vector2d (s - chart (0, i), dt * radius);
   };
   // A strip's percentile needs a few hundred heights, not all: on a denser scan only every
   // stride-th blob point (by a hash of its index: spatially random, deterministic) is a member, so
@@ -654,7 +655,14 @@ refineByHeight (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, c
   const std::uint64_t stride = blob_points > 0 ? std::max<std::uint64_t> (1, static_cast<std::uint64_t> (
                                                           strip_area / (point_area / blob_points) / peak_members))
                                                : 1;
-  std::unordered_map<std::int64_t, std::vector<int>> members;
+  // A member's chart position and smoothed height, stored with it (read in cell order, not
+  // scattered over the cloud's arrays).
+  struct Member
+  {
+    double s, theta;
+    float height;
+  };
+  std::unordered_map<std::int64_t, std::vector<Member>> members;
   std::vector<std::pair<long, long>> point_index (n);
   std::vector<float> blob_max (blob_count, 0.f);
   for (std::size_t i = 0; i < n; ++i)
@@ -662,7 +670,7 @@ refineByHeight (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, c
     {
       point_index[i] = {static_cast<long> ((chart (0, i) - s_min) / cell), static_cast<long> (chart (1, i) / cell_theta)};
       if ((static_cast<std::uint64_t> (i) * 0x9E3779B97F4A7C15ull >> 32) % stride == 0)
-        members[cellKey (blob[i], point_index[i].first, point_index[i].second)].push_back (static_cast<int> (i));
+        members[cellKey (blob[i], point_index[i].first, point_index[i].second)].push_back ({chart (0, i), chart (1, i), smoothed[i]});
       blob_max[blob[i]] = std::max (blob_max[blob[i]], smoothed[i]);
     }
   const int reach = static_cast<int> (std::ceil (peak_radius / std::min (cell, cell_theta * radius)));
@@ -690,7 +698,7 @@ refineByHeight (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, c
         const std::size_t g = static_cast<std::size_t> (neighbours[i * k + j]);
         if (strays[g])
           continue;
-        const Eigen::Vector2d d = offset (i, g);
+        const Eigen::Vector2d d = offset (i, chart (0, g), chart (1, g));
         a += d * d.transpose ();
         b += (smoothed[g] - smoothed[i]) * d;
       }
@@ -739,13 +747,13 @@ refineByHeight (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, c
           const auto found = members.find (cellKey (blob[i], point_index[i].first + ds, point_index[i].second + dt));
           if (found == members.end ())
             continue;
-          for (const int m : found->second)
+          for (const Member& m : found->second)
           {
-            const Eigen::Vector2d d = offset (i, static_cast<std::size_t> (m));
+            const Eigen::Vector2d d = offset (i, m.s, m.theta);
             const double along = d.dot (up), across = std::abs (d (0) * up (1) - d (1) * up (0));
             if (strip ? (along >= -half_width && along <= peak_radius && across <= half_width)
                       : d.squaredNorm () <= peak_radius * peak_radius)
-              gathered.push_back (smoothed[m]);
+              gathered.push_back (m.height);
           }
         }
       }
