@@ -1,4 +1,5 @@
 #include <pcl_decoration/impl/euclidean_clusters.h>
+#include <pcl_decoration/impl/union_find.h>
 
 #include <algorithm>
 #include <array>
@@ -13,18 +14,6 @@ namespace detail
 {
 namespace
 {
-/** \brief Union-find root with path halving. */
-int
-findRoot (std::vector<int>& parent, int i)
-{
-  while (parent[i] != i)
-  {
-    parent[i] = parent[parent[i]];
-    i = parent[i];
-  }
-  return i;
-}
-
 using Cell = std::array<std::int64_t, 3>;
 }  // namespace
 

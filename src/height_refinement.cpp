@@ -1,4 +1,5 @@
 #include <pcl_decoration/impl/height_refinement.hpp>
+#include <pcl_decoration/impl/union_find.h>
 
 #include <pcl/point_types.h>
 
@@ -38,18 +39,6 @@ sqrDistance (const Eigen::Matrix3Xf& points, std::size_t i, int j)
   const auto a = static_cast<Eigen::Index> (i), b = static_cast<Eigen::Index> (j);
   const float dx = points (0, b) - points (0, a), dy = points (1, b) - points (1, a), dz = points (2, b) - points (2, a);
   return dx * dx + dy * dy + dz * dz;
-}
-
-/** \brief Union-find root with path halving. */
-int
-findRoot (std::vector<int>& parent, int i)
-{
-  while (parent[i] != i)
-  {
-    parent[i] = parent[parent[i]];
-    i = parent[i];
-  }
-  return i;
 }
 
 /** \brief Mean height over the first \a count neighbours of point \a i that are not strays (the
