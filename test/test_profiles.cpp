@@ -11,6 +11,7 @@
 
 #include "test_support.h"
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
 #include <algorithm>
@@ -503,6 +504,101 @@ TEST(DifferentiationGraph, CoreMeasuresTheTurningAngleOfASyntheticCorner)
   EXPECT_NEAR(mirrored[200], -M_PI / 6., 1e-3);
   const auto unsigned_alpha = pcl_decoration::tangentVariation(profile, 0.3);
   EXPECT_NEAR(unsigned_alpha[200], M_PI / 6., 1e-3);
+}
+
+namespace
+{
+/** \brief Eq. 1 computed directly, for comparison: each side's total-least-squares line through
+ *  the samples within the disc of radius r around p_k (every sample tested; a ring unrolled to
+ *  the samples within half a period). */
+std::vector<double>
+directTangentVariation(const pcl_decoration::Profile& profile, double r)
+{
+  const std::size_t n = profile.size();
+  std::vector<double> alpha(n, std::numeric_limits<double>::quiet_NaN());
+  for (std::size_t k = 0; k < n; ++k)
+  {
+    Eigen::Matrix2Xd side[2] = {Eigen::Matrix2Xd(2, 0), Eigen::Matrix2Xd(2, 0)};
+    for (std::size_t v = 0; v < n; ++v)
+      for (const int turn : profile.periodic() ? std::vector<int>{-1, 0, 1} : std::vector<int>{0})
+      {
+        if (v == k && turn == 0)
+          continue;
+        const double x = double(profile.l[v]) + turn * profile.period - double(profile.l[k]);
+        const double y = double(profile.d[v]) - double(profile.d[k]);
+        const bool before = turn < 0 || (turn == 0 && v < k);
+        if (x * x + y * y <= r * r)  // r < half a period: one copy each
+        {
+          Eigen::Matrix2Xd& m = side[before ? 0 : 1];
+          m.conservativeResize(2, m.cols() + 1);
+          m.col(m.cols() - 1) << x, y;
+        }
+      }
+    Eigen::Vector2d t[2];
+    bool ok = true;
+    for (int s = 0; s < 2 && ok; ++s)
+    {
+      if (side[s].cols() < 2)
+      {
+        ok = false;
+        break;
+      }
+      const Eigen::Vector2d mean = side[s].rowwise().mean();
+      const Eigen::Matrix2Xd centred = side[s].colwise() - mean;
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(centred * centred.transpose());
+      t[s] = eigen.eigenvectors().col(1);
+      if ((s == 0 ? -1. : 1.) * t[s].dot(mean) < 0.)
+        t[s] = -t[s];
+    }
+    if (!ok)
+      continue;
+    const double cross = t[0].x() * t[1].y() - t[0].y() * t[1].x();
+    const double angle = std::atan2(std::abs(cross), t[0].dot(t[1]));
+    alpha[k] = cross < 0. ? -angle : angle;
+  }
+  return alpha;
+}
+}  // namespace
+
+TEST(DifferentiationGraph, CoreIsTheDirectLeastSquaresOnNoisyStepsAndRings)
+{
+  // Noisy profiles with steps taller than the radius (whole windows outside the disc), thin
+  // spikes and a ring (periodic, its windows crossing the seam): the window sums of the core must
+  // give the angles of the direct computation.
+  std::mt19937 rng(23);
+  std::normal_distribution<double> noise(0., 0.02);
+  std::uniform_real_distribution<double> gap(0.002, 0.03);
+  for (const bool ring : {false, true})
+  {
+    pcl_decoration::Profile profile;
+    double l = 0.;
+    for (int k = 0; k < 600; ++k, l += gap(rng))
+    {
+      double d = 4. + noise(rng);
+      if (std::fmod(l, 3.) > 1.2 && std::fmod(l, 3.) < 1.6)
+        d += 0.5;  // a band higher than the radius
+      if (k % 97 == 0)
+        d += 0.2;  // a spike
+      profile.l.push_back(float(l));
+      profile.d.push_back(float(d));
+    }
+    if (ring)
+      profile.period = l;
+    const double r = 0.3;
+    const auto alpha = pcl_decoration::tangentVariation(profile, r, true);
+    const auto expected = directTangentVariation(profile, r);
+    ASSERT_EQ(alpha.size(), expected.size());
+    int defined = 0;
+    for (std::size_t k = 0; k < alpha.size(); ++k)
+    {
+      ASSERT_EQ(std::isnan(alpha[k]), std::isnan(expected[k])) << "sample " << k << (ring ? " (ring)" : "");
+      if (std::isnan(expected[k]))
+        continue;
+      ++defined;
+      EXPECT_NEAR(alpha[k], expected[k], 1e-4) << "sample " << k << (ring ? " (ring)" : "");
+    }
+    EXPECT_GT(defined, 550);
+  }
 }
 
 TEST(DifferentiationGraph, ExactCylinderStaysAtTheFlatLevel)
