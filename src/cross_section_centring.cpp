@@ -293,7 +293,6 @@ CrossSectionCentring::centre (std::vector<MedialBranch>& branches, bool refine)
   const float fork_margin = fork_margin_ > 0.f ? fork_margin_ : 2.f * radius;
   const AxisProjection projection = projectOnAxis (p, branches, thickness);
 
-
   std::vector<float> all_radii;
   int slab_total = 0, slab_valid = 0;
   std::vector<MedialBranch> result;

@@ -447,9 +447,13 @@ surfaceNeighbours (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart
         if (!done.empty ())
         {
           Eigen::Index closest = done.front ();
+          float closest_distance = sqrTo (grid.x (closest), grid.y (closest), grid.z (closest));
           for (const Eigen::Index p : done)
-            if (sqrTo (grid.x (p), grid.y (p), grid.z (p)) < sqrTo (grid.x (closest), grid.y (closest), grid.z (closest)))
-              closest = p;
+          {
+            const float distance = sqrTo (grid.x (p), grid.y (p), grid.z (p));
+            if (distance < closest_distance)
+              closest = p, closest_distance = distance;
+          }
           const std::size_t row = static_cast<std::size_t> (grid.order[static_cast<std::size_t> (closest)]) * k;
           for (int j = 0; j < k; ++j)
           {
