@@ -19,6 +19,17 @@ struct SideSums
 {
   double count = 0., sx = 0., sy = 0., sxx = 0., sxy = 0., syy = 0.;
 
+  /** \brief Take out the sums \a part of some of the points. */
+  void remove(const SideSums& part)
+  {
+    count -= part.count;
+    sx -= part.sx;
+    sy -= part.sy;
+    sxx -= part.sxx;
+    sxy -= part.sxy;
+    syy -= part.syy;
+  }
+
   void remove(double x, double y)
   {
     count -= 1.;
@@ -161,8 +172,8 @@ private:
  *  of it in l): those of the window less those outside the disc of radius r around it. Only
  *  samples farther in l than sqrt(r^2 - Y^2), Y the window's largest |d_v - d_i|, can lie
  *  outside: on a smooth stretch a thin rim at the window's far end, on a step all of it. The rim
- *  is passed over a block at a time where the block's own extent of d keeps it inside; its other
- *  samples are tested one by one. */
+ *  goes a block at a time: passed over where the block's own extent of d keeps it inside, its sums
+ *  taken out at once where its gap in d keeps it outside, else its samples tested one by one. */
 SideSums
 discSums(const UnrolledProfile& profile, Eigen::Index first, Eigen::Index last, Eigen::Index i, double r2,
          WindowExtremes& window)
@@ -173,9 +184,13 @@ discSums(const UnrolledProfile& profile, Eigen::Index first, Eigen::Index last, 
   SideSums sums = profile.windowSums(first, last, i);
   const Eigen::ArrayXd &l = profile.l, &d = profile.d;
   // A margin far above rounding: what passes it lies within r whatever the rounding.
-  const double inner = r2 * (1. - 1e-12);
-  const auto within = [&](double x, double extent) { return x * x + extent * extent <= inner; };
-  const auto extent = [&](double low, double high) { return std::max(high - d(i), d(i) - low); };
+  const double inner = r2 * (1. - 1e-12), outer = r2 * (1. + 1e-12);
+  const auto extent = [&](Eigen::Index b) {
+    return std::max(profile.block_high(b) - d(i), d(i) - profile.block_low(b));
+  };
+  const auto gap = [&](Eigen::Index b) {  // the least |d_v - d_i| over block b
+    return std::max({profile.block_low(b) - d(i), d(i) - profile.block_high(b), 0.});
+  };
   const double window_extent = window.extent(d, i);
   const double sure = inner > window_extent * window_extent ? std::sqrt(inner - window_extent * window_extent)
                                                              : -std::numeric_limits<double>::infinity();
@@ -184,26 +199,41 @@ discSums(const UnrolledProfile& profile, Eigen::Index first, Eigen::Index last, 
     if (!(x * x + y * y <= r2))
       sums.remove(x, y);
   };
+  // Block [start, end) of the rim, its farthest sample at l-distance x_far, its nearest at x_near:
+  // all inside, all outside (its sums taken out at once), or each sample tested.
+  const auto rimBlock = [&](Eigen::Index b, Eigen::Index start, Eigen::Index end, double x_far, double x_near) {
+    if (x_far * x_far + extent(b) * extent(b) <= inner)
+      return;
+    if (x_near * x_near + gap(b) * gap(b) > outer)
+      sums.remove(profile.windowSums(start, end, i));
+    else
+      for (Eigen::Index v = start; v < end; ++v)
+        test(v);
+  };
   const Eigen::Index block_size = UnrolledProfile::block_size;
-  if (last <= i)  // the left side: its rim at its start, the farthest sample first in each block
+  if (last <= i)  // the left side: its rim at its start
     for (Eigen::Index v = first; v < last && l(v) < l(i) - sure;)
     {
-      const Eigen::Index b = v / block_size, end = std::min(last, (b + 1) * block_size);
-      if (within(l(v) - l(i), extent(profile.block_low(b), profile.block_high(b))))
-        v = end;
-      else
-        for (; v < end && l(v) < l(i) - sure; ++v)
-          test(v);
+      const Eigen::Index b = v / block_size;
+      Eigen::Index end = std::min(last, (b + 1) * block_size);
+      while (end > v + 1 && !(l(end - 1) < l(i) - sure))
+        --end;  // the rim's part of the block
+      rimBlock(b, v, end, l(v) - l(i), l(end - 1) - l(i));
+      v = end;
+      if (end < std::min(last, (b + 1) * block_size))
+        break;
     }
-  else  // the right side: its rim at its end, the farthest sample last in each block
+  else  // the right side: its rim at its end
     for (Eigen::Index v = last - 1; v >= first && l(v) > l(i) + sure;)
     {
-      const Eigen::Index b = v / block_size, start = std::max(first, b * block_size);
-      if (within(l(v) - l(i), extent(profile.block_low(b), profile.block_high(b))))
-        v = start - 1;
-      else
-        for (; v >= start && l(v) > l(i) + sure; --v)
-          test(v);
+      const Eigen::Index b = v / block_size;
+      Eigen::Index start = std::max(first, b * block_size);
+      while (start < v && !(l(start) > l(i) + sure))
+        ++start;
+      rimBlock(b, start, v + 1, l(v) - l(i), l(start) - l(i));
+      if (start > std::max(first, b * block_size))
+        break;
+      v = start - 1;
     }
   return sums;
 }
