@@ -61,7 +61,7 @@ printUsage (const char* program, const pcl_decoration::MedialAxisParameters& d)
       << "  --tolerance T          a stage ends when no sample moves T h0 (default " << d.convergence_tolerance << ")\n"
       << "  --twig-length L        skeleton twigs pruned at forks (default 0: 2 R)\n"
       << "  --passes N             centring passes (default " << d.centring_passes << ")\n"
-      << "  --slab T               slab thickness (default 0: 0.5 R)\n"
+      << "  --slab T               slab thickness (default 0: 0.5 R; at least axis length * 100 / N)\n"
       << "  --bandwidth B          smoothing of the centres along the axis (default 0: R)\n"
       << "  --end-percentile P     projection percentile the free ends reach (default " << d.end_percentile << ")\n"
       << "  --trim T               circle-fit trimming, robust sigmas (default " << d.trim_threshold << ")\n"

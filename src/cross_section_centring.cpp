@@ -14,6 +14,7 @@ namespace pcl_decoration
 namespace
 {
 constexpr int kAngularBins = 16;
+constexpr int kMinSlabPoints = 100;  ///< the fewest points a given slab thickness holds on average
 
 /** \brief The median of \a values (reorders a copy). */
 float
@@ -288,7 +289,10 @@ CrossSectionCentring::centre (std::vector<MedialBranch>& branches, bool refine)
     }
   }
   const float radius = radius_;
-  const float thickness = slab_thickness_ > 0.f ? slab_thickness_ : 0.5f * radius;
+  // A given slab is at least as thick as holds kMinSlabPoints points on average: a thinner one (a
+  // unit slip, say) would only cost a slab and a circle fit per few points, and memory per slab.
+  const float thinnest = total_length * static_cast<float> (kMinSlabPoints) / static_cast<float> (std::max<Eigen::Index> (n, 1));
+  const float thickness = slab_thickness_ > 0.f ? std::max (slab_thickness_, thinnest) : 0.5f * radius;
   const float bandwidth = smoothing_bandwidth_ > 0.f ? smoothing_bandwidth_ : radius;
   const float fork_margin = fork_margin_ > 0.f ? fork_margin_ : 2.f * radius;
   const AxisProjection projection = projectOnAxis (p, branches, thickness);

@@ -568,6 +568,38 @@ TEST(RobustnessParameters, MedialAxisEstimation)
                    }));
 }
 
+TEST(RobustnessParameters, TinySlabThicknessIsRaisedToHoldPoints)
+{
+  // A slab of 1e-6 (a unit slip) once meant a slab and a bucket per micro-length: gigabytes and an
+  // abort on a 6000-point arm. It is raised to 100 points per slab on average; the axis stays near
+  // the default one.
+  const Fixture& f = fixture();
+  ASSERT_GE(f.axis->size(), 2u);
+  for (const float thickness : {1e-6f, 1e-4f})
+  {
+    MedialAxisEstimation<pcl::PointXYZ> mae;
+    mae.setInputCloud(f.cloud);
+    MedialAxisParameters p;
+    p.slab_thickness = thickness;
+    mae.setParameters(p);
+    AxisCloud axis;
+    mae.compute(axis);
+    ASSERT_TRUE(mae.getErrorMessage().empty()) << mae.getErrorMessage();
+    ASSERT_GE(axis.size(), 2u);
+    double radius = 0., worst = 0.;
+    for (const auto& a : *f.axis)
+      radius += a.radius / static_cast<double>(f.axis->size());
+    for (const auto& a : axis)
+    {
+      double nearest = std::numeric_limits<double>::infinity();
+      for (const auto& b : *f.axis)
+        nearest = std::min(nearest, static_cast<double>((a.getVector3fMap() - b.getVector3fMap()).norm()));
+      worst = std::max(worst, nearest);
+    }
+    EXPECT_LT(worst, 0.25 * radius) << "slab " << thickness;
+  }
+}
+
 TEST(RobustnessParameters, RectangularSurfaceClassificationAndGraph)
 {
   const Fixture& f = fixture();

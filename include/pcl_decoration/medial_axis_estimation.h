@@ -184,7 +184,7 @@ public:
   /** \brief Centring passes (default 4; ignored by MedialAxisMethod::L1Skeleton). */
   void setCentringPasses (int passes) { parameters_.centring_passes = passes; }
   int getCentringPasses () const { return parameters_.centring_passes; }
-  /** \brief Centring slab thickness (default 0: 0.5 R). */
+  /** \brief Centring slab thickness (default 0: 0.5 R; a given one at least axis length * 100 / N). */
   void setSlabThickness (float thickness) { parameters_.slab_thickness = thickness; }
   float getSlabThickness () const { return parameters_.slab_thickness; }
   /** \brief Centring smoothing bandwidth (default 0: R). */
