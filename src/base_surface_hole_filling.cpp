@@ -42,6 +42,8 @@ struct ChartGrid
     return ((j % cols) + cols) % cols;
   }
   long wrap (long j) const { return ((j % cols) + cols) % cols; }
+  long previous (long j) const { return j == 0 ? cols - 1 : j - 1; }
+  long next (long j) const { return j + 1 == cols ? 0 : j + 1; }
   long coarse (long i, long j) const { return (i / block) * coarse_cols + j / block; }
 };
 
@@ -76,29 +78,21 @@ median (std::vector<double>& values)
   return *middle;
 }
 
-/** \brief Points bucketed by fine cell (compressed rows): the members of cell c are
- *  order[start[c] .. start[c + 1]). */
-struct Buckets
+/** \brief Sorts \a points by fine cell (stably; \a cell_of: each one's cell) and returns where each
+ *  cell's run starts: the members of cell c are points[start[c] .. start[c + 1]). */
+std::vector<std::size_t>
+sortByCell (std::vector<Eigen::Vector2d>& points, const std::vector<long>& cell_of, long cell_count)
 {
-  std::vector<std::size_t> start;
-  std::vector<int> order;
-};
-
-Buckets
-bucket (const std::vector<long>& cell_of, long cell_count)
-{
-  Buckets b;
-  b.start.assign (static_cast<std::size_t> (cell_count) + 1, 0);
+  std::vector<std::size_t> start (static_cast<std::size_t> (cell_count) + 1, 0);
   for (const long c : cell_of)
-    if (c >= 0)
-      ++b.start[c + 1];
-  std::partial_sum (b.start.begin (), b.start.end (), b.start.begin ());
-  b.order.resize (b.start.back ());
-  std::vector<std::size_t> next (b.start.begin (), b.start.end () - 1);
+    ++start[c + 1];
+  std::partial_sum (start.begin (), start.end (), start.begin ());
+  std::vector<Eigen::Vector2d> sorted (points.size ());
+  std::vector<std::size_t> next (start.begin (), start.end () - 1);
   for (std::size_t k = 0; k < cell_of.size (); ++k)
-    if (cell_of[k] >= 0)
-      b.order[next[cell_of[k]]++] = static_cast<int> (k);
-  return b;
+    sorted[next[cell_of[k]]++] = points[k];
+  points = std::move (sorted);
+  return start;
 }
 
 /** \brief Everything the filling steps share. */
@@ -110,8 +104,8 @@ struct Filler
   std::vector<Metric> metric;      ///< per density cell
   std::vector<double> density;     ///< per density cell, smoothed
   std::vector<long> first_row, last_row;  ///< scanned rows per density column
-  std::vector<Eigen::Vector2d> bg; ///< background chart points
-  Buckets bg_cells;
+  std::vector<Eigen::Vector2d> bg; ///< background chart points, by fine cell
+  std::vector<std::size_t> bg_start;  ///< per fine cell: where its run in bg starts
   std::vector<char> hole;          ///< per fine cell: no background point within the hole radius
   std::vector<char> large;         ///< per fine cell: in a hole of at least kLargeHole points
   std::vector<char> clear;         ///< per fine cell: no background point within half the hole radius
@@ -133,18 +127,34 @@ struct Filler
     return i >= first_row[jc] && i <= last_row[jc];
   }
 
-  /** \brief Density at (s, theta): bilinear over the density cell centres (periodic around). */
-  double densityAt (double s, double theta) const
+  /** \brief Two neighbouring density cells (rows or columns) and the weight of the second. */
+  struct Lerp
   {
-    const double cs = grid.ds * grid.block, ct = grid.dtheta * grid.block;
-    const double x = std::clamp ((s - grid.s0) / cs - 0.5, 0., static_cast<double> (grid.coarse_rows - 1));
-    const double y = theta / ct - 0.5;
-    const long i0 = std::min (static_cast<long> (x), grid.coarse_rows - 1), i1 = std::min (i0 + 1, grid.coarse_rows - 1);
+    long first, second;
+    double weight;
+  };
+  /** \brief The density rows around s (clamped at the ends). */
+  Lerp alongLerp (double s) const
+  {
+    const double x = std::clamp ((s - grid.s0) / (grid.ds * grid.block) - 0.5, 0., static_cast<double> (grid.coarse_rows - 1));
+    const long i0 = std::min (static_cast<long> (x), grid.coarse_rows - 1);
+    return {i0, std::min (i0 + 1, grid.coarse_rows - 1), x - i0};
+  }
+  /** \brief The density columns around theta (periodic around). */
+  Lerp aroundLerp (double theta) const
+  {
+    const double y = theta / (grid.dtheta * grid.block) - 0.5;
     const long jf = static_cast<long> (std::floor (y));
-    const double u = x - i0, v = y - jf;
-    const long j0 = ((jf % grid.coarse_cols) + grid.coarse_cols) % grid.coarse_cols, j1 = (j0 + 1) % grid.coarse_cols;
+    const long j0 = ((jf % grid.coarse_cols) + grid.coarse_cols) % grid.coarse_cols;
+    return {j0, (j0 + 1) % grid.coarse_cols, y - jf};
+  }
+  /** \brief Density bilinear over the density cell centres. */
+  double densityAt (const Lerp& a, const Lerp& b) const
+  {
     const auto d = [&] (long i, long j) { return density[i * grid.coarse_cols + j]; };
-    return (1. - u) * ((1. - v) * d (i0, j0) + v * d (i0, j1)) + u * ((1. - v) * d (i1, j0) + v * d (i1, j1));
+    const double u = a.weight, v = b.weight;
+    return (1. - u) * ((1. - v) * d (a.first, b.first) + v * d (a.first, b.second)) +
+           u * ((1. - v) * d (a.second, b.first) + v * d (a.second, b.second));
   }
 
   /** \brief Hole radius (arc length) at a fine cell. */
@@ -198,8 +208,8 @@ struct Filler
   template <typename Callback>
   void visitBackground (long cell, const Callback& callback) const
   {
-    for (std::size_t k = bg_cells.start[cell]; k < bg_cells.start[cell + 1]; ++k)
-      callback (bg[bg_cells.order[k]]);
+    for (std::size_t k = bg_start[cell]; k < bg_start[cell + 1]; ++k)
+      callback (bg[k]);
   }
   template <typename Callback>
   void visitGenerated (long cell, const Callback& callback) const
@@ -288,22 +298,29 @@ Filler::scales ()
   const long cells = grid.rows * grid.cols;
   radius.assign (cells, 0.f);
   expected.assign (cells, 0.f);
+  std::vector<Lerp> around (static_cast<std::size_t> (grid.cols));
+  for (long j = 0; j < grid.cols; ++j)
+    around[j] = aroundLerp (centreTheta (j));
+  std::vector<float> own (grid.coarse_rows * grid.coarse_cols, 0.f);  // the largest radius per density cell
 #pragma omp parallel for schedule(static)
   for (long i = 0; i < grid.rows; ++i)
+  {
+    const Lerp along = alongLerp (centreS (i));
     for (long j = 0; j < grid.cols; ++j)
     {
-      const double rho = std::max (densityAt (centreS (i), centreTheta (j)), 1e-300);
+      const double rho = std::max (densityAt (along, around[j]), 1e-300);
       radius[i * grid.cols + j] = static_cast<float> (parameters.hole_radius / std::sqrt (rho));
       expected[i * grid.cols + j] = static_cast<float> (rho * metric[grid.coarse (i, j)].area * grid.ds * grid.dtheta);
     }
-  // The farthest any cell's radius reaches around each density cell (its own and its neighbours').
-  reach.assign (grid.coarse_rows * grid.coarse_cols, 0.f);
-  std::vector<float> own (reach.size (), 0.f);
-  for (long c = 0; c < cells; ++c)
-  {
-    const long k = grid.coarse (c / grid.cols, c % grid.cols);
-    own[k] = std::max (own[k], radius[c]);
   }
+  for (long i = 0; i < grid.rows; ++i)
+    for (long j = 0; j < grid.cols; ++j)
+    {
+      float& largest = own[grid.coarse (i, j)];
+      largest = std::max (largest, radius[i * grid.cols + j]);
+    }
+  // The farthest any cell's radius reaches around each density cell (its own and its neighbours').
+  reach.assign (own.size (), 0.f);
   for (long ic = 0; ic < grid.coarse_rows; ++ic)
     for (long jc = 0; jc < grid.coarse_cols; ++jc)
       for (long a = std::max (0L, ic - 1); a <= std::min (grid.coarse_rows - 1, ic + 1); ++a)
@@ -312,6 +329,19 @@ Filler::scales ()
           const long k = ic * grid.coarse_cols + jc;
           reach[k] = std::max (reach[k], own[a * grid.coarse_cols + ((b % grid.coarse_cols) + grid.coarse_cols) % grid.coarse_cols]);
         }
+}
+
+/** \brief Marks a run of cells in one row: \a covered where the point lies within the cell's
+ *  radius, \a near within half of it (\a x, \a y: its offsets along and around to their centres). */
+void
+markRun (const double* y, long count, double x, const float* radius, char* covered, char* near)
+{
+  for (long n = 0; n < count; ++n)
+  {
+    const double d2 = x * x + y[n] * y[n], r2 = static_cast<double> (radius[n]) * radius[n];
+    covered[n] |= d2 <= r2;
+    near[n] |= d2 <= 0.25 * r2;
+  }
 }
 
 void
@@ -339,27 +369,40 @@ Filler::markHoles ()
     const long span_lo = std::max (0L, row_lo - farthest), span_hi = std::min (grid.rows, row_hi + farthest);
     const long offset = span_lo * grid.cols, span = (span_hi - span_lo) * grid.cols;
     std::vector<char> own_covered (span, 0), own_near (span, 0);
-    for (std::size_t k = bg_cells.start[row_lo * grid.cols]; k < bg_cells.start[row_hi * grid.cols]; ++k)
+    std::vector<double> across;  // the point's offsets around (arc length) to the columns of its window
+    for (std::size_t k = bg_start[row_lo * grid.cols]; k < bg_start[row_hi * grid.cols]; ++k)
     {
-      const Eigen::Vector2d& q = bg[bg_cells.order[k]];
+      const Eigen::Vector2d& q = bg[k];
       const long i0 = grid.row (q (0)), j0 = grid.col (q (1));
       const long coarse = grid.coarse (i0, j0);
       const Metric& m = metric[coarse];
       const long reach_s = reachAlong (coarse);
       const long reach_t = std::min ((grid.cols - 1) / 2, static_cast<long> (std::ceil (reach[coarse] / (m.around * grid.dtheta))));
       const long j_first = grid.wrap (j0 - reach_t);
-      const double y_first = (centreTheta (j0 - reach_t) - q (1)) * m.around, y_step = grid.dtheta * m.around;
+      across.resize (static_cast<std::size_t> (2 * reach_t + 1));
+      double y = (centreTheta (j0 - reach_t) - q (1)) * m.around;
+      for (double& a : across)
+        a = y, y += grid.dtheta * m.around;
+      // Within the density cells around the point's own (the window reaches no farther), no
+      // cell's radius exceeds reach[coarse]: cells beyond it from the point are passed over (with
+      // a margin far above rounding, so the marks are those of the whole window).
+      const bool bounded = reach_s <= grid.block && reach_t <= grid.block;
+      const double outer2 = bounded ? (1. + 1e-9) * reach[coarse] * reach[coarse] : std::numeric_limits<double>::infinity ();
       for (long i = std::max (0L, i0 - reach_s); i <= std::min (grid.rows - 1, i0 + reach_s); ++i)
       {
         const double x = (centreS (i) - q (0)) * m.along;
-        long j = j_first;
-        double y = y_first;
-        for (long n = 0; n <= 2 * reach_t; ++n, y += y_step, j = j + 1 == grid.cols ? 0 : j + 1)
+        if (!(x * x <= outer2))
+          continue;
+        const double half = std::sqrt (outer2 - x * x);
+        const auto n_lo = std::lower_bound (across.begin (), across.end (), -half) - across.begin ();
+        const auto n_hi = std::upper_bound (across.begin (), across.end (), half) - across.begin ();
+        // Columns j_first + n, split where they wrap around.
+        const long row = i * grid.cols - offset;
+        for (long n = n_lo; n < n_hi;)
         {
-          const long c = i * grid.cols + j;
-          const double d2 = x * x + y * y, r2 = static_cast<double> (radius[c]) * radius[c];
-          own_covered[c - offset] |= d2 <= r2;
-          own_near[c - offset] |= d2 <= 0.25 * r2;
+          const long j = (j_first + n) % grid.cols, run = std::min<long> (n_hi - n, grid.cols - j);
+          markRun (&across[static_cast<std::size_t> (n)], run, x, &radius[row + offset + j], &own_covered[row + j], &own_near[row + j]);
+          n += run;
         }
       }
     }
@@ -372,6 +415,7 @@ Filler::markHoles ()
   }
   hole.assign (cells, 0);
   clear.assign (cells, 0);
+#pragma omp parallel for schedule(static)
   for (long i = 0; i < grid.rows; ++i)
     for (long j = 0; j < grid.cols; ++j)
     {
@@ -392,14 +436,15 @@ Filler::dropSmallHoles ()
   // Connected hole cells (8-neighbours, periodic around); a component whose area holds fewer than
   // min_hole_size points at the local density is a gap of the scan's own sampling.
   const long cells = grid.rows * grid.cols;
-  std::vector<long> component (cells, -1), stack, members;
+  std::vector<char> seen (cells, 0);
+  std::vector<long> stack, members;
   for (long seed = 0; seed < cells; ++seed)
   {
-    if (!hole[seed] || component[seed] >= 0)
+    if (!hole[seed] || seen[seed])
       continue;
     members.clear ();
     stack.assign (1, seed);
-    component[seed] = seed;
+    seen[seed] = 1;
     double expected = 0.;
     while (!stack.empty ())
     {
@@ -408,13 +453,14 @@ Filler::dropSmallHoles ()
       members.push_back (c);
       const long i = c / grid.cols, j = c % grid.cols;
       expected += expectedPoints (i, j);
+      const long around[3] = {grid.previous (j), j, grid.next (j)};
       for (long a = std::max (0L, i - 1); a <= std::min (grid.rows - 1, i + 1); ++a)
-        for (long b = j - 1; b <= j + 1; ++b)
+        for (const long b : around)
         {
-          const long e = a * grid.cols + grid.wrap (b);
-          if (hole[e] && component[e] < 0)
+          const long e = a * grid.cols + b;
+          if (hole[e] && !seen[e])
           {
-            component[e] = seed;
+            seen[e] = 1;
             stack.push_back (e);
           }
         }
@@ -435,10 +481,11 @@ Filler::dropSmallHoles ()
     if (!large[c])
       continue;
     const long i = c / grid.cols, j = c % grid.cols;
+    const long around[3] = {grid.previous (j), j, grid.next (j)};
     for (long a = std::max (0L, i - 1); a <= std::min (grid.rows - 1, i + 1); ++a)
-      for (long b = j - 1; b <= j + 1; ++b)
+      for (const long b : around)
       {
-        const long e = a * grid.cols + grid.wrap (b);
+        const long e = a * grid.cols + b;
         if (!large[e] && clear[e])
           grown.push_back (e);
       }
@@ -614,7 +661,7 @@ fillChartHoles (const BSplineSurface& surface, const Eigen::Matrix2Xd& chart, co
     else
       ++removed_count[grid.coarse (i, j)];
   }
-  filler.bg_cells = bucket (bg_cell, grid.rows * grid.cols);
+  filler.bg_start = sortByCell (filler.bg, bg_cell, grid.rows * grid.cols);
   // Density, holes; then the density again without the holes' area, and the holes at it.
   filler.measureDensity (bg_count, removed_count);
   filler.markHoles ();
