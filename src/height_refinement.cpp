@@ -423,17 +423,17 @@ surfaceNeighbours (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart
 #pragma omp parallel
   {
     CandidateBlock block, wider;
-    std::vector<Eigen::Index> done;
-    std::vector<float> via (static_cast<std::size_t> (k));
+    std::vector<std::pair<Eigen::Index, float>> done;  // a point done and its k-th distance (squared)
 #pragma omp for schedule(dynamic, 8)
     for (long c = 0; c < cell_count; ++c)
     {
       if (grid.start[c] == grid.start[c + 1])
         continue;
       block.gather (grid, c / grid.cells_theta, c % grid.cells_theta, first_reach);
-      // The k nearest of a nearby point already done are k points: the k-th of their distances to
-      // this one bounds this one's k-th distance (a bound too loose only costs time, never a miss).
-      // The nearest of the points done so far in this cell and the last of the thread's previous one.
+      // The k nearest of a nearby point q already done are k points within |p - q| + (q's k-th
+      // distance) of this one p: that bounds p's k-th distance (a bound too loose only costs time,
+      // never a miss). q: the nearest of the points done so far in this cell and the last of the
+      // thread's previous one.
       if (!done.empty ())
         done.erase (done.begin (), done.end () - 1);
       for (std::size_t q = grid.start[c]; q < grid.start[c + 1]; ++q)
@@ -446,26 +446,20 @@ surfaceNeighbours (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart
         float bound = std::numeric_limits<float>::infinity ();
         if (!done.empty ())
         {
-          Eigen::Index closest = done.front ();
-          float closest_distance = sqrTo (grid.x (closest), grid.y (closest), grid.z (closest));
-          for (const Eigen::Index p : done)
+          float closest_distance = std::numeric_limits<float>::infinity (), closest_kth = 0.f;
+          for (const auto& [p, kth] : done)
           {
             const float distance = sqrTo (grid.x (p), grid.y (p), grid.z (p));
             if (distance < closest_distance)
-              closest = p, closest_distance = distance;
+              closest_distance = distance, closest_kth = kth;
           }
-          const std::size_t row = static_cast<std::size_t> (grid.order[static_cast<std::size_t> (closest)]) * k;
-          for (int j = 0; j < k; ++j)
-          {
-            const int g = neighbours[row + j];
-            via[j] = sqrTo (points (0, g), points (1, g), points (2, g));
-          }
-          bound = 1.001f * *std::max_element (via.begin (), via.end ());
+          const float reach = std::sqrt (closest_distance) + std::sqrt (closest_kth);
+          bound = 1.001f * reach * reach;
         }
         const CandidateBlock* used = nullptr;
         const float kth = kNearest (grid, m, c, k, first_reach, block, wider, bound, &used);
         if (std::isfinite (kth))
-          done.push_back (m);
+          done.emplace_back (m, kth);
         const std::size_t row = static_cast<std::size_t> (grid.order[q]) * k;
         for (int j = 0; j < k; ++j)
           neighbours[row + j] = static_cast<int> (used->keys[j] & 0xffffffffu);
