@@ -368,9 +368,21 @@ kNearest (const ChartGrid& grid, Eigen::Index q, long c, int k, long first_reach
   const float x = grid.x (q), y = grid.y (q), z = grid.z (q);
   float kth = block.nearest (x, y, z, k, bound);
   const CandidateBlock* held = &block;
-  for (long reach = first_reach; !(kth <= static_cast<float> (reach * grid.inner * reach * grid.inner)) && reach < widest; ++reach)
+  const auto clears = [&] (long reach) { return kth <= static_cast<float> (reach * grid.inner * reach * grid.inner); };
+  for (long reach = first_reach; !clears (reach) && reach < widest;)
   {
-    wider.gather (grid, c / grid.cells_theta, c % grid.cells_theta, reach + 1);
+    // The k-th distance found bounds the true one: the block that clears it holds the k nearest
+    // (one ring more while fewer than k were found). A stray point far off the surface gets its
+    // block at once, not ring by ring.
+    long next = reach + 1;
+    if (std::isfinite (kth))
+    {
+      next = std::max (next, static_cast<long> (std::min (std::ceil (std::sqrt (kth) / grid.inner), static_cast<double> (widest))));
+      while (next < widest && !clears (next))
+        ++next;
+    }
+    reach = std::min (next, widest);
+    wider.gather (grid, c / grid.cells_theta, c % grid.cells_theta, reach);
     kth = wider.nearest (x, y, z, k, 1.001f * kth);  // the block's k-th bounds the wider one's
     held = &wider;
   }

@@ -467,6 +467,17 @@ TEST (HeightRefinement, SurfaceNeighboursAreTheExactNearest)
     points.col (c) = (*run.cloud)[kept[c]].getVector3fMap ();
     chart.col (c) = run.coordinates[kept[c]].head<2> ().cast<double> ();
   }
+  // Strays: every 250th point moved outwards from the axis by 0.2 to 3 radii (the same chart
+  // position), whose k nearest lie many cells away.
+  std::vector<Eigen::Index> strays;
+  for (Eigen::Index c = 0; c < n; c += 250)
+  {
+    Eigen::Matrix3d frame;
+    const Eigen::Vector3d centre = run.base->centre (chart (0, c), frame);
+    const double factor = 1.2 + 2.8 * static_cast<double> (strays.size () % 7) / 6.;
+    points.col (c) = (centre + factor * (points.col (c).cast<double> () - centre)).cast<float> ();
+    strays.push_back (c);
+  }
   pcl_decoration::detail::NeighbourTable neighbours;
   std::vector<float> sqr_distances;
   double max_radius = 0.;
@@ -476,11 +487,14 @@ TEST (HeightRefinement, SurfaceNeighboursAreTheExactNearest)
   EXPECT_LT (clearance, 0.9);  // the bend compresses the inside
   pcl_decoration::detail::surfaceNeighbours (points, chart, min_base_radius, clearance, k, neighbours, &sqr_distances);
   ASSERT_EQ (neighbours.size (), static_cast<std::size_t> (n * k));
-  // Every 7th point against all points: the same distances (to rounding), and the same neighbours
-  // wherever the distance is not tied (to rounding) with the next or previous.
+  // Every 7th point and every stray against all points: the same distances (to rounding), and the
+  // same neighbours wherever the distance is not tied (to rounding) with the next or previous.
   std::size_t wrong_distance = 0, wrong_neighbour = 0;
   std::vector<std::pair<double, int>> all (static_cast<std::size_t> (n));
+  std::vector<Eigen::Index> checked = strays;
   for (Eigen::Index i = 0; i < n; i += 7)
+    checked.push_back (i);
+  for (const Eigen::Index i : checked)
   {
     for (Eigen::Index j = 0; j < n; ++j)
       all[j] = {(points.col (j) - points.col (i)).cast<double> ().squaredNorm (), static_cast<int> (j)};
