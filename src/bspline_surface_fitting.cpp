@@ -108,22 +108,21 @@ class CellNormalEquations
 {
 public:
   CellNormalEquations (const BSplineSurface& surface, const Eigen::Matrix3Xd& coordinates)
-  : coordinates_ (coordinates)
+  : surface_ (surface)
+  , coordinates_ (coordinates)
   , rows_ (surface.getIntervalsS () + 3)
   , columns_ (surface.getIntervalsTheta ())
   , gram_ (static_cast<std::size_t> (surface.getIntervalsS () * columns_), Eigen::Matrix<double, 16, 16>::Zero ())
   , moment_ (gram_.size (), Eigen::Matrix<double, 16, 1>::Zero ())
   , cell_ (static_cast<std::size_t> (coordinates.cols ()))
-  , along_ (4, coordinates.cols ())
-  , around_ (4, coordinates.cols ())
   {
+    // Only the cells are kept: the factors are recomputed where needed (cheaper than 64 bytes a
+    // point of fresh memory, and the same values).
 #pragma omp parallel for schedule(static)
     for (Eigen::Index k = 0; k < coordinates.cols (); ++k)
     {
-      Eigen::Vector4d a, b;
-      cell_[k] = surface.basisFactors (coordinates (0, k), coordinates (1, k), a, b);
-      along_.col (k) = a;
-      around_.col (k) = b;
+      Eigen::Vector4d along, around;
+      cell_[k] = basis (k, along, around);
     }
     const Eigen::SparseMatrix<double> d = secondDifferences (rows_, columns_);
     penalty_ = d.transpose () * d;
@@ -153,9 +152,11 @@ public:
   void
   add (Eigen::Index k, double w)
   {
+    Eigen::Vector4d along, around;
+    basis (k, along, around);
     Eigen::Matrix<double, 16, 1> v;
     for (int a = 0; a < 4; ++a)
-      v.segment<4> (4 * a) = along_ (a, k) * around_.col (k);
+      v.segment<4> (4 * a) = along (a) * around;
     gram_[cell_[k]].noalias () += (w * v) * v.transpose ();
     moment_[cell_[k]] += (w * coordinates_ (2, k)) * v;
   }
@@ -211,6 +212,8 @@ public:
 #pragma omp parallel for schedule(static)
     for (Eigen::Index k = 0; k < coordinates_.cols (); ++k)
     {
+      Eigen::Vector4d along, around;
+      basis (k, along, around);
       const int i = cell_[k] / columns_, j = cell_[k] % columns_;
       double rho = 0.;
       for (int a = 0; a < 4; ++a)
@@ -218,8 +221,8 @@ public:
         const double* row = coefficients.data () + (i + a) * columns_;
         double sum = 0.;
         for (int c = 0; c < 4; ++c)
-          sum += around_ (c, k) * row[(j + c) % columns_];
-        rho += along_ (a, k) * sum;
+          sum += around (c) * row[(j + c) % columns_];
+        rho += along (a) * sum;
       }
       e (k) = coordinates_ (2, k) - rho;
     }
@@ -227,12 +230,19 @@ public:
   }
 
 private:
+  /** \brief Point k's basis factors along and around; its cell. */
+  int
+  basis (Eigen::Index k, Eigen::Vector4d& along, Eigen::Vector4d& around) const
+  {
+    return surface_.basisFactors (coordinates_ (0, k), coordinates_ (1, k), along, around);
+  }
+
+  const BSplineSurface& surface_;
   const Eigen::Matrix3Xd& coordinates_;
   int rows_, columns_;
   std::vector<Eigen::Matrix<double, 16, 16>, Eigen::aligned_allocator<Eigen::Matrix<double, 16, 16>>> gram_;
   std::vector<Eigen::Matrix<double, 16, 1>, Eigen::aligned_allocator<Eigen::Matrix<double, 16, 1>>> moment_;
   std::vector<int> cell_;
-  Eigen::Matrix4Xd along_, around_;
   Eigen::SparseMatrix<double> penalty_;
 };
 
