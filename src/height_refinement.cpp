@@ -14,7 +14,6 @@
 #include <limits>
 #include <numeric>
 #include <sstream>
-#include <unordered_map>
 
 namespace pcl_decoration
 {
@@ -618,17 +617,21 @@ refineByHeight (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, c
   // smoothed height, peak_radius long and a sixth of it wide (narrow: an ornament varies the peak
   // around the limb); a disc where there is no gradient.
   // Points above the fraction of their blob's maximum need no local peak.
-  const double cell = peak_radius / 3.;
+  // Cells a third of the strip long (larger where that would make more than about 4 per point:
+  // a tiny given radius; the strips find the same members in any cells).
+  const double s_min = chart.row (0).minCoeff (), s_length = chart.row (0).maxCoeff () - s_min;
+  const double most_cells = std::max (4. * static_cast<double> (n), 65536.);
+  double cell = peak_radius / 3.;
+  while ((s_length / cell + 1.) * (2. * M_PI * radius / cell + 1.) > most_cells)
+    cell *= 2.;
   const int around = std::max (1, static_cast<int> (std::lround (2. * M_PI * radius / cell)));
   const double cell_theta = 2. * M_PI / around;
-  const double s_min = chart.row (0).minCoeff ();
-  const long cells_s = static_cast<long> ((chart.row (0).maxCoeff () - s_min) / cell) + 1;
-  // One key per (blob, cell); -1 for a row outside the chart (which holds no members).
-  const auto cellKey = [&] (int b, long is, long it) -> std::int64_t {
+  const long cells_s = static_cast<long> (s_length / cell) + 1;
+  // The cell (is, it), cyclic around; -1 for a row outside the chart (which holds no members).
+  const auto cellIndex = [&] (long is, long it) -> long {
     if (is < 0 || is >= cells_s)
       return -1;
-    it = ((it % around) + around) % around;
-    return (static_cast<std::int64_t> (b) * cells_s + is) * around + it;
+    return is * around + ((it % around) + around) % around;
   };
   // The chart offset from point i to a chart position (s, theta), around at the radius.
   const auto offset = [&] (std::size_t i, double s, double theta) {
@@ -656,12 +659,16 @@ refineByHeight (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, c
                                                : 1;
   // A member's chart position and smoothed height, stored with it (read in cell order, not
   // scattered over the cloud's arrays).
+  // Members by cell (a strip reads the cells it crosses and keeps its own blob's), in index order
+  // within a cell.
   struct Member
   {
     double s, theta;
     float height;
+    int blob;
   };
-  std::unordered_map<std::int64_t, std::vector<Member>> members;
+  std::vector<Member> members;
+  std::vector<long> member_cell;
   std::vector<std::pair<long, long>> point_index (n);
   std::vector<float> blob_max (blob_count, 0.f);
   for (std::size_t i = 0; i < n; ++i)
@@ -669,9 +676,23 @@ refineByHeight (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, c
     {
       point_index[i] = {static_cast<long> ((chart (0, i) - s_min) / cell), static_cast<long> (chart (1, i) / cell_theta)};
       if ((static_cast<std::uint64_t> (i) * 0x9E3779B97F4A7C15ull >> 32) % stride == 0)
-        members[cellKey (blob[i], point_index[i].first, point_index[i].second)].push_back ({chart (0, i), chart (1, i), smoothed[i]});
+      {
+        members.push_back ({chart (0, i), chart (1, i), smoothed[i], blob[i]});
+        member_cell.push_back (cellIndex (point_index[i].first, point_index[i].second));
+      }
       blob_max[blob[i]] = std::max (blob_max[blob[i]], smoothed[i]);
     }
+  std::vector<std::size_t> member_start (static_cast<std::size_t> (cells_s * around) + 1, 0);
+  {
+    for (const long c : member_cell)
+      ++member_start[static_cast<std::size_t> (c) + 1];
+    std::partial_sum (member_start.begin (), member_start.end (), member_start.begin ());
+    std::vector<Member> by_cell (members.size ());
+    std::vector<std::size_t> next (member_start.begin (), member_start.end () - 1);
+    for (std::size_t m = 0; m < members.size (); ++m)
+      by_cell[next[static_cast<std::size_t> (member_cell[m])]++] = members[m];
+    members = std::move (by_cell);
+  }
   const int reach = static_cast<int> (std::ceil (peak_radius / std::min (cell, cell_theta * radius)));
   const double half_width = peak_radius / 12.;
 #pragma omp parallel
@@ -743,11 +764,14 @@ refineByHeight (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, c
         }
         for (int dt = row_lo; dt <= row_hi; ++dt)
         {
-          const auto found = members.find (cellKey (blob[i], point_index[i].first + ds, point_index[i].second + dt));
-          if (found == members.end ())
+          const long c = cellIndex (point_index[i].first + ds, point_index[i].second + dt);
+          if (c < 0)
             continue;
-          for (const Member& m : found->second)
+          for (std::size_t q = member_start[c]; q < member_start[c + 1]; ++q)
           {
+            const Member& m = members[q];
+            if (m.blob != blob[i])
+              continue;
             const Eigen::Vector2d d = offset (i, m.s, m.theta);
             const double along = d.dot (up), across = std::abs (d (0) * up (1) - d (1) * up (0));
             if (strip ? (along >= -half_width && along <= peak_radius && across <= half_width)
