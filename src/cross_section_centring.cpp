@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 namespace pcl_decoration
 {
@@ -132,28 +133,61 @@ projectOnAxis (const Points& p, const std::vector<MedialBranch>& branches, float
   return projection;
 }
 
-/** \brief The points i of [0, n) with bucket (i) in [0, buckets), into their buckets in ascending
- *  order: fixed shares of [0, n) sorted side by side (any thread count), joined in order. */
-template <typename Bucket>
-std::vector<std::vector<Eigen::Index>>
-bucketInOrder (Eigen::Index n, int buckets, const Bucket& bucket)
+/** \brief The points i of [0, n) with bucket (i) in [0, buckets), sorted into their buckets in
+ *  ascending order: bucket b holds member[start[b]] ... member[start[b + 1] - 1]. A counting sort
+ *  in fixed shares of [0, n) (the same result with any thread count), into one flat array. */
+struct Buckets
 {
-  constexpr int shares = 8;
-  std::vector<std::vector<std::vector<Eigen::Index>>> share (shares, std::vector<std::vector<Eigen::Index>> (buckets));
+  std::vector<std::size_t> start;
+  std::vector<int> member;
+
+  template <typename Bucket>
+  Buckets (Eigen::Index n, int buckets, const Bucket& bucket)
+  {
+    constexpr int shares = 8;
+    const auto first = [n] (int k) { return n * k / shares; };
+    // count(b, k): the members of bucket b in share k, then where share k's part of bucket b starts.
+    Eigen::Matrix<std::size_t, Eigen::Dynamic, shares> count = Eigen::Matrix<std::size_t, Eigen::Dynamic, shares>::Zero (buckets, shares);
 #pragma omp parallel for schedule(static)
-  for (int k = 0; k < shares; ++k)
-    for (Eigen::Index i = n * k / shares; i < n * (k + 1) / shares; ++i)
-    {
-      const int b = bucket (i);
-      if (b >= 0 && b < buckets)
-        share[k][b].push_back (i);
-    }
-  std::vector<std::vector<Eigen::Index>> joined (buckets);
-  for (int b = 0; b < buckets; ++b)
     for (int k = 0; k < shares; ++k)
-      joined[b].insert (joined[b].end (), share[k][b].begin (), share[k][b].end ());
-  return joined;
-}
+      for (Eigen::Index i = first (k); i < first (k + 1); ++i)
+      {
+        const int b = bucket (i);
+        if (b >= 0 && b < buckets)
+          ++count (b, k);
+      }
+    start.assign (static_cast<std::size_t> (buckets) + 1, 0);
+    std::size_t total = 0;
+    for (int b = 0; b < buckets; ++b)
+    {
+      start[b] = total;
+      for (int k = 0; k < shares; ++k)
+        total += std::exchange (count (b, k), total);
+    }
+    start[buckets] = total;
+    member.resize (total);
+#pragma omp parallel for schedule(static)
+    for (int k = 0; k < shares; ++k)
+      for (Eigen::Index i = first (k); i < first (k + 1); ++i)
+      {
+        const int b = bucket (i);
+        if (b >= 0 && b < buckets)
+          member[count (b, k)++] = static_cast<int> (i);
+      }
+  }
+
+  std::size_t
+  size (int b) const
+  {
+    return start[b + 1] - start[b];
+  }
+
+  const int*
+  begin (int b) const
+  {
+    return member.data () + start[b];
+  }
+};
 
 /** \brief A circle fitted to one cross-section. */
 struct SectionFit
@@ -307,12 +341,12 @@ CrossSectionCentring::centre (std::vector<MedialBranch>& branches, bool refine)
     const float length = arc.tail<1> ()(0);
     // Extent along the branch: the percentiles of the projection at free ends, the fork at forks.
     const int branch_index = static_cast<int> (b);
-    const std::vector<Eigen::Index> near_points = bucketInOrder (n, 1, [&] (Eigen::Index i) {
+    const Buckets near_points (n, 1, [&] (Eigen::Index i) {
       return projection.branch[i] == branch_index && projection.distance[i] < 2.f * radius ? 0 : -1;
-    })[0];
-    std::vector<float> near (near_points.size ());
+    });
+    std::vector<float> near (near_points.size (0));
     for (std::size_t k = 0; k < near.size (); ++k)
-      near[k] = projection.s[near_points[k]];
+      near[k] = projection.s[near_points.begin (0)[k]];
     if (near.size () < 12)
       continue;
     float s_lo = quantile (near, 1.f - end_percentile_), s_hi = quantile (near, end_percentile_);
@@ -324,7 +358,7 @@ CrossSectionCentring::centre (std::vector<MedialBranch>& branches, bool refine)
       continue;
     const int slabs = std::max (1, static_cast<int> (std::ceil ((s_hi - s_lo) / thickness)));
     const float slab = (s_hi - s_lo) / static_cast<float> (slabs);
-    const std::vector<std::vector<Eigen::Index>> in_slab = bucketInOrder (n, slabs, [&] (Eigen::Index i) {
+    const Buckets in_slab (n, slabs, [&] (Eigen::Index i) {
       if (projection.branch[i] != branch_index || !(projection.s[i] >= s_lo && projection.s[i] <= s_hi) ||
           !(projection.distance[i] < 3.f * radius))
         return -1;
@@ -342,11 +376,11 @@ CrossSectionCentring::centre (std::vector<MedialBranch>& branches, bool refine)
       const Eigen::Vector3f t = tangentAt (branch.points, arc, s_k, 0.5f * thickness);
       plane_u[k] = t.unitOrthogonal ();
       plane_v[k] = t.cross (plane_u[k]);
-      const Eigen::Index count = static_cast<Eigen::Index> (in_slab[k].size ());
+      const Eigen::Index count = static_cast<Eigen::Index> (in_slab.size (k));
       Eigen::ArrayXf u (count), v (count);
       for (Eigen::Index j = 0; j < count; ++j)
       {
-        const Eigen::Vector3f offset = p.col (in_slab[k][j]) - plane_centre[k];
+        const Eigen::Vector3f offset = p.col (in_slab.begin (k)[j]) - plane_centre[k];
         u (j) = offset.dot (plane_u[k]);
         v (j) = offset.dot (plane_v[k]);
       }
