@@ -72,8 +72,10 @@ struct ChartGrid
   double inner = 1.;                            ///< 3D distance cleared by each ring of cells
   long cells_s = 1, cells_theta = 1;
   std::vector<std::size_t> start;
-  std::vector<int> order;     ///< point index of each sorted slot
-  Eigen::ArrayXf x, y, z;     ///< coordinates of the sorted points
+  // Per-point tables in huge pages: fresh memory filled once (a 4 KB page fault per 1000 points
+  // cost more than the sort itself).
+  detail::HugePageVector<int> order;  ///< point index of each sorted slot
+  detail::HugePageVector<float> x, y, z;  ///< coordinates of the sorted points
 
   /** \brief Cells about 0.75 times the k-th neighbour distance on a surface of the mean density:
    *  the first block, two cells around, then clears 1.5 times that distance with fewer candidates
@@ -100,26 +102,34 @@ struct ChartGrid
     cells_s = static_cast<long> (length / cell) + 1;
     // Counting sort of the points by cell.
     start.assign (static_cast<std::size_t> (cells_s * cells_theta) + 1, 0);
-    std::vector<long> point_cell (static_cast<std::size_t> (n));
+    detail::HugePageVector<long> point_cell (static_cast<std::size_t> (n));
+#pragma omp parallel for schedule(static)
     for (Eigen::Index i = 0; i < n; ++i)
-    {
       point_cell[i] = cellOf (chart.col (i));
+    for (Eigen::Index i = 0; i < n; ++i)
       ++start[point_cell[i] + 1];
-    }
     std::partial_sum (start.begin (), start.end (), start.begin ());
     order.resize (static_cast<std::size_t> (n));
     std::vector<std::size_t> fill (start.begin (), start.end () - 1);
     for (Eigen::Index i = 0; i < n; ++i)
       order[fill[point_cell[i]]++] = static_cast<int> (i);
-    x.resize (n);
-    y.resize (n);
-    z.resize (n);
+    x.resize (static_cast<std::size_t> (n));
+    y.resize (static_cast<std::size_t> (n));
+    z.resize (static_cast<std::size_t> (n));
+#pragma omp parallel for schedule(static)
     for (Eigen::Index m = 0; m < n; ++m)
     {
-      x (m) = points (0, order[m]);
-      y (m) = points (1, order[m]);
-      z (m) = points (2, order[m]);
+      x[m] = points (0, order[m]);
+      y[m] = points (1, order[m]);
+      z[m] = points (2, order[m]);
     }
+  }
+
+  /** \brief The run [first, first + length) of a coordinate table. */
+  static Eigen::Map<const Eigen::ArrayXf>
+  run (const detail::HugePageVector<float>& table, std::size_t first, Eigen::Index length)
+  {
+    return Eigen::Map<const Eigen::ArrayXf> (table.data () + first, length);
   }
 
   /** \brief Fractional cell coordinates of a chart position. */
@@ -203,9 +213,9 @@ struct CandidateBlock
         {
           const auto first = static_cast<Eigen::Index> (grid.start[a * ct + lo]);
           const auto length = static_cast<Eigen::Index> (grid.start[a * ct + hi + 1]) - first;
-          x.segment (at, length) = grid.x.segment (first, length);
-          y.segment (at, length) = grid.y.segment (first, length);
-          z.segment (at, length) = grid.z.segment (first, length);
+          x.segment (at, length) = ChartGrid::run (grid.x, first, length);
+          y.segment (at, length) = ChartGrid::run (grid.y, first, length);
+          z.segment (at, length) = ChartGrid::run (grid.z, first, length);
           std::copy_n (grid.order.begin () + first, length, index.begin () + at);
           at += length;
         }
@@ -364,7 +374,7 @@ kNearest (const ChartGrid& grid, Eigen::Index q, long c, int k, long first_reach
           CandidateBlock& wider, float bound, const CandidateBlock** used)
 {
   const long widest = std::max (grid.cells_s, grid.cells_theta);
-  const float x = grid.x (q), y = grid.y (q), z = grid.z (q);
+  const float x = grid.x[q], y = grid.y[q], z = grid.z[q];
   float kth = block.nearest (x, y, z, k, bound);
   const CandidateBlock* held = &block;
   const auto clears = [&] (long reach) { return kth <= static_cast<float> (reach * grid.inner * reach * grid.inner); };
@@ -451,8 +461,8 @@ surfaceNeighbours (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart
       {
         const auto m = static_cast<Eigen::Index> (q);
         const auto sqrTo = [&] (float px, float py, float pz) {
-          return (grid.x (m) - px) * (grid.x (m) - px) + (grid.y (m) - py) * (grid.y (m) - py) +
-                 (grid.z (m) - pz) * (grid.z (m) - pz);
+          return (grid.x[m] - px) * (grid.x[m] - px) + (grid.y[m] - py) * (grid.y[m] - py) +
+                 (grid.z[m] - pz) * (grid.z[m] - pz);
         };
         float bound = std::numeric_limits<float>::infinity ();
         if (!done.empty ())
@@ -460,7 +470,7 @@ surfaceNeighbours (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart
           float closest_distance = std::numeric_limits<float>::infinity (), closest_kth = 0.f;
           for (const auto& [p, kth] : done)
           {
-            const float distance = sqrTo (grid.x (p), grid.y (p), grid.z (p));
+            const float distance = sqrTo (grid.x[p], grid.y[p], grid.z[p]);
             if (distance < closest_distance)
               closest_distance = distance, closest_kth = kth;
           }
@@ -657,10 +667,8 @@ refineByHeight (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, c
   const std::uint64_t stride = blob_points > 0 ? std::max<std::uint64_t> (1, static_cast<std::uint64_t> (
                                                           strip_area / (point_area / blob_points) / peak_members))
                                                : 1;
-  // A member's chart position and smoothed height, stored with it (read in cell order, not
-  // scattered over the cloud's arrays).
-  // Members by cell (a strip reads the cells it crosses and keeps its own blob's), in index order
-  // within a cell.
+  // Members by cell, in index order within a cell, each with its chart position, smoothed height
+  // and blob (a strip reads the cells it crosses in order and keeps its own blob's).
   struct Member
   {
     double s, theta;

@@ -38,7 +38,7 @@ struct HeightRefinementParameters
 namespace detail
 {
 /** \brief A row-major n x k table of neighbour indices (in huge pages where Linux gives them). */
-using NeighbourTable = std::vector<int, HugePageAllocator<int>>;
+using NeighbourTable = HugePageVector<int>;
 
 /** \brief The exact k nearest neighbours (3D distance) of every one of n points on a tube, found
  *  through a grid over their chart coordinates (s, theta) (arc length at \a min_base_radius, the

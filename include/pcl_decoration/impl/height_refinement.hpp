@@ -60,7 +60,7 @@ HeightRefinement<PointT>::segment (pcl::Indices& decoration)
   smoothed_.assign (count, nan);
   labels_.assign (count, 0);
   // Chart position, height and base radius of each point (NaN where unusable), each on its own.
-  std::vector<Eigen::Vector4d> located (count);
+  detail::HugePageVector<Eigen::Vector4d> located (count);  // 32 bytes a point, filled once
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t pe = 0; pe < static_cast<std::ptrdiff_t> (count); ++pe)
   {

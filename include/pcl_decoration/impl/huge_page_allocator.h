@@ -15,6 +15,7 @@
 #include <cstdlib>
 #include <limits>
 #include <new>
+#include <vector>
 
 #if defined(__linux__)
 #include <sys/mman.h>
@@ -78,5 +79,8 @@ operator!= (const HugePageAllocator<T>&, const HugePageAllocator<U>&) noexcept
 {
   return false;
 }
+/** \brief A vector whose blocks of 2 MB and more are transparent huge pages. */
+template <typename T>
+using HugePageVector = std::vector<T, HugePageAllocator<T>>;
 }  // namespace detail
 }  // namespace pcl_decoration
