@@ -1,4 +1,5 @@
 #include <pcl_decoration/impl/bspline_surface_fitting.hpp>
+#include <pcl_decoration/impl/huge_page_allocator.h>
 
 #include <pcl/point_types.h>
 
@@ -13,17 +14,6 @@ namespace pcl_decoration
 {
 namespace
 {
-/** \brief Median of \a values (copied). */
-double
-median (std::vector<double> values)
-{
-  if (values.empty ())
-    return 0.;
-  const auto middle = values.begin () + values.size () / 2;
-  std::nth_element (values.begin (), middle, values.end ());
-  return *middle;
-}
-
 /** \brief The value of rank \a rank (0-based) of \a values, as std::nth_element would place it,
  *  found by counting: the values go into equal-width buckets between their extremes (the bucket
  *  index is monotone in the value, so the buckets keep the order), and only the bucket holding the
@@ -58,11 +48,12 @@ valueOfRank (const std::vector<double>& values, std::size_t rank)
   return *at;
 }
 
-/** \brief Robust noise level: 1.4826 MAD of the residuals of the points with a positive weight. */
+/** \brief Robust noise level: 1.4826 MAD of the residuals of the points with a positive weight
+ *  (\a kept: scratch, reused from round to round). */
 double
-robustSigma (const Eigen::VectorXd& residuals, const Eigen::VectorXd& weights)
+robustSigma (const Eigen::VectorXd& residuals, const Eigen::VectorXd& weights, std::vector<double>& kept)
 {
-  std::vector<double> kept;
+  kept.clear ();
   kept.reserve (static_cast<std::size_t> (residuals.size ()));
   for (Eigen::Index k = 0; k < residuals.size (); ++k)
     if (weights (k) > 0.)
@@ -137,10 +128,10 @@ public:
     for (const int c : cell_)
       ++start[static_cast<std::size_t> (c) + 1];
     std::partial_sum (start.begin (), start.end (), start.begin ());
-    std::vector<Eigen::Index> by_cell (cell_.size ());
+    detail::HugePageVector<int> by_cell (cell_.size ());
     std::vector<std::size_t> fill (start.begin (), start.end () - 1);
     for (std::size_t k = 0; k < cell_.size (); ++k)
-      by_cell[fill[static_cast<std::size_t> (cell_[k])]++] = static_cast<Eigen::Index> (k);
+      by_cell[fill[static_cast<std::size_t> (cell_[k])]++] = static_cast<int> (k);
 #pragma omp parallel for schedule(dynamic, 16)
     for (std::ptrdiff_t c = 0; c < static_cast<std::ptrdiff_t> (gram_.size ()); ++c)
       for (std::size_t m = start[c]; m < start[c + 1]; ++m)
@@ -204,11 +195,11 @@ public:
     return true;
   }
 
-  /** \brief Residuals r - rho of all points for the coefficients. */
-  Eigen::VectorXd
-  residuals (const Eigen::VectorXd& coefficients) const
+  /** \brief Residuals r - rho of all points for the coefficients, in \a e. */
+  void
+  residuals (const Eigen::VectorXd& coefficients, Eigen::VectorXd& e) const
   {
-    Eigen::VectorXd e (coordinates_.cols ());
+    e.resize (coordinates_.cols ());
 #pragma omp parallel for schedule(static)
     for (Eigen::Index k = 0; k < coordinates_.cols (); ++k)
     {
@@ -226,7 +217,6 @@ public:
       }
       e (k) = coordinates_ (2, k) - rho;
     }
-    return e;
   }
 
 private:
@@ -242,7 +232,7 @@ private:
   int rows_, columns_;
   std::vector<Eigen::Matrix<double, 16, 16>, Eigen::aligned_allocator<Eigen::Matrix<double, 16, 16>>> gram_;
   std::vector<Eigen::Matrix<double, 16, 1>, Eigen::aligned_allocator<Eigen::Matrix<double, 16, 1>>> moment_;
-  std::vector<int> cell_;
+  detail::HugePageVector<int> cell_;  ///< fresh per-point memory in huge pages
   Eigen::SparseMatrix<double> penalty_;
 };
 
@@ -283,7 +273,7 @@ fitBaseSurface (const Eigen::Matrix3Xd& coordinates, const std::vector<char>& ex
   if (!error.empty ())
     return false;
   const Eigen::Index n = coordinates.cols ();
-  weights = Eigen::VectorXd::Zero (n);
+  weights.resize (n);
   for (Eigen::Index k = 0; k < n; ++k)
     weights (k) = excluded[static_cast<std::size_t> (k)] ? 0. : 1.;
   const int angular = parameters.angular_knots;
@@ -296,7 +286,7 @@ fitBaseSurface (const Eigen::Matrix3Xd& coordinates, const std::vector<char>& ex
   r.reserve (static_cast<std::size_t> (n));
   for (Eigen::Index k = 0; k < n; ++k)
     r.push_back (coordinates (2, k));
-  const double radius = median (r);
+  const double radius = valueOfRank (r, r.size () / 2);  // the median (n > 0 here)
   if (!(radius > 0.))
   {
     error = "the points lie on the axis (median radius 0)";
@@ -317,7 +307,8 @@ fitBaseSurface (const Eigen::Matrix3Xd& coordinates, const std::vector<char>& ex
   // (at most 0.05 % of the points change).
   CellNormalEquations equations (surface, coordinates);
   equations.addAll (weights);
-  Eigen::VectorXd coefficients;
+  Eigen::VectorXd coefficients, next (n);
+  std::vector<double> scratch;
   for (rounds = 1; rounds <= parameters.max_rounds; ++rounds)
   {
     if (!equations.solve (parameters.smoothness, coefficients))
@@ -325,12 +316,11 @@ fitBaseSurface (const Eigen::Matrix3Xd& coordinates, const std::vector<char>& ex
       error = "the base surface's normal equations cannot be solved";
       return false;
     }
-    heights = equations.residuals (coefficients);
-    const double sigma = robustSigma (heights, weights);
+    equations.residuals (coefficients, heights);
+    const double sigma = robustSigma (heights, weights, scratch);
     if (rounds == parameters.max_rounds)
       break;
     std::size_t changed = 0;
-    Eigen::VectorXd next (n);
     for (Eigen::Index k = 0; k < n; ++k)
     {
       next (k) = !excluded[static_cast<std::size_t> (k)] && heights (k) <= parameters.upper_cut * sigma &&
@@ -350,10 +340,10 @@ fitBaseSurface (const Eigen::Matrix3Xd& coordinates, const std::vector<char>& ex
       error = "too few points left on the base surface after trimming";
       return false;
     }
-    weights = next;
+    weights.swap (next);
   }
   surface.setCoefficients (coefficients);
-  surface.setNoiseLevel (robustSigma (heights, weights));
+  surface.setNoiseLevel (robustSigma (heights, weights, scratch));
   return true;
 }
 }  // namespace detail
