@@ -10,6 +10,7 @@
 #include <pcl_decoration/decoration_segmentation_pipeline.h>
 #include <pcl_decoration/differentiation_graph_feature.h>
 #include <pcl_decoration/evaluation.h>
+#include <pcl_decoration/impl/ball_maximum.h>
 #include <pcl_decoration/impl/euclidean_clusters.h>
 #include <pcl_decoration/rectangular_surface_classification.h>
 #include <pcl_decoration/standard_form_template.h>
@@ -127,6 +128,65 @@ flaggedOnPlainTube(std::uint32_t seed, SegmentationMethod method)
 }  // namespace
 
 // --- The standard form and Eq. 2 -------------------------------------------------------------
+
+TEST(PeakRule, BallMaximumIsTheLargestValueARadiusSearchFinds)
+{
+  // The peak rule's "largest peak within the peak radius" on its grid, against pcl::search::KdTree
+  // radiusSearch over the same points (what the rule used before): a noisy tube with duplicates, a
+  // far stray, values with ties (a region's points share its peak) and a NaN; queries on the tube
+  // and outside its box; a radius of the tube's scale, one far below the spacing (the grid's cells
+  // then grow) and one beyond the whole cloud; a floor above every value.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> unit(0.f, 1.f);
+  std::normal_distribution<float> noise(0.f, 0.02f);
+  const pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+  for (int i = 0; i < 4000; ++i)
+  {
+    const float t = 6.2831853f * unit(rng), s = 10.f * unit(rng), r = 1.f + noise(rng);
+    cloud->push_back(pcl::PointXYZ(s, r * std::cos(t), r * std::sin(t)));
+  }
+  for (int i = 0; i < 200; ++i)
+    cloud->push_back((*cloud)[i]);  // duplicates
+  cloud->push_back(pcl::PointXYZ(80.f, -30.f, 2.f));  // a far stray
+  std::vector<float> values(cloud->size());
+  for (std::size_t i = 0; i < values.size(); ++i)
+    values[i] = 0.1f * static_cast<float>(std::uniform_int_distribution<int>(0, 20)(rng));
+  values[17] = std::numeric_limits<float>::quiet_NaN();
+  const Eigen::Matrix3Xf points = cloud->getMatrixXfMap(3, 4, 0);
+  pcl::search::KdTree<pcl::PointXYZ> tree(false);
+  tree.setInputCloud(cloud);
+  std::vector<pcl::PointXYZ> queries;
+  for (std::size_t i = 0; i < cloud->size(); i += 13)
+    queries.push_back((*cloud)[i]);
+  queries.emplace_back(-50.f, 40.f, 3.f);
+  queries.emplace_back(5.f, 0.f, 0.f);  // the axis: the tube within the largest radius only
+  std::size_t compared = 0, raised = 0;
+  for (const double radius : {0.3, 1e-4, 200.})
+  {
+    const pcl_decoration::detail::BallMaximum ball(points, values, radius);
+    for (const pcl::PointXYZ& q : queries)
+      for (const float floor : {0.f, 0.75f, 5.f})
+      {
+        pcl::Indices found;
+        std::vector<float> distances;
+        tree.radiusSearch(q, radius, found, distances);
+        float expected = floor;
+        for (const auto k : found)
+          expected = std::max(expected, values[k]);
+        EXPECT_EQ(ball.maximum(q.getVector3fMap(), floor), expected)
+            << "radius " << radius << " floor " << floor << " query " << q;
+        ++compared;
+        raised += expected > floor;
+      }
+  }
+  EXPECT_GT(compared, 2900u);
+  EXPECT_GT(raised, 500u);  // the radii find values above the floors, not only the floors
+  // No points, or no radius: the floor.
+  const pcl_decoration::detail::BallMaximum empty(Eigen::Matrix3Xf(3, 0), {}, 1.);
+  EXPECT_EQ(empty.maximum(Eigen::Vector3f::Zero(), 0.25f), 0.25f);
+  const pcl_decoration::detail::BallMaximum no_radius(points, values, 0.);
+  EXPECT_EQ(no_radius.maximum(points.col(0), 0.25f), 0.25f);
+}
 
 TEST(TemplateSegmentation, StandardFormGraphHasFootAndTopLobes)
 {

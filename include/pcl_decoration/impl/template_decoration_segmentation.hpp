@@ -1,14 +1,15 @@
 #pragma once
 
 #include <pcl_decoration/template_decoration_segmentation.h>
+#include <pcl_decoration/impl/ball_maximum.h>
 #include <pcl_decoration/impl/rectangular_surface_classification.hpp>
 
 #include <pcl/console/print.h>
-#include <pcl/search/kdtree.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 
 namespace pcl_decoration
 {
@@ -167,7 +168,8 @@ TemplateDecorationSegmentation<PointT>::applyPeakRule(std::vector<unsigned char>
   measure(*rings_, ring_regions_, 0);
   measure(*strips_, strip_regions_, 1);
 
-  // The finite marked points, and a search tree per direction over the points it holds.
+  // The finite marked points, and per direction the largest peak within the peak radius of a
+  // point (over the points the direction holds).
   pcl::Indices marked, held_by[2];
   for (std::size_t i = 0; i < n; ++i)
   {
@@ -181,11 +183,18 @@ TemplateDecorationSegmentation<PointT>::applyPeakRule(std::vector<unsigned char>
   }
   if (marked.empty())
     return;
-  using Tree = pcl::search::KdTree<PointT>;
-  const std::shared_ptr<Tree> trees[2] = {std::make_shared<Tree>(false), std::make_shared<Tree>(false)};
+  std::unique_ptr<detail::BallMaximum> around[2];
   for (int group = 0; group < 2; ++group)
-    if (!held_by[group].empty())
-      trees[group]->setInputCloud(input_, pcl::IndicesConstPtr(new pcl::Indices(held_by[group])));
+  {
+    Eigen::Matrix3Xf points(3, static_cast<Eigen::Index>(held_by[group].size()));
+    std::vector<float> values(held_by[group].size());
+    for (std::size_t j = 0; j < held_by[group].size(); ++j)
+    {
+      points.col(static_cast<Eigen::Index>(j)) = (*input_)[held_by[group][j]].getVector3fMap();
+      values[j] = peaks[group][held_by[group][j]];
+    }
+    around[group] = std::make_unique<detail::BallMaximum>(points, values, scale_.peak_radius);
+  }
   std::vector<unsigned char> keep(marked.size(), 1);
   const auto count = static_cast<std::ptrdiff_t>(marked.size());
 #pragma omp parallel for schedule(dynamic, 256)
@@ -195,16 +204,10 @@ TemplateDecorationSegmentation<PointT>::applyPeakRule(std::vector<unsigned char>
     float peak = std::max(peaks[0][index], peaks[1][index]);
     const int held = directions[index];
     const int other = held == 1 ? 1 : 0;
-    if (held != 3 && !held_by[other].empty())
-    {
-      // Held by one direction only: the other direction's regions nearby may cross the blob
-      // through its crest, where this profile only cut its flank.
-      pcl::Indices neighbours;
-      std::vector<float> distances;
-      trees[other]->radiusSearch((*input_)[index], scale_.peak_radius, neighbours, distances);
-      for (const auto k : neighbours)
-        peak = std::max(peak, peaks[other][k]);
-    }
+    // Held by one direction only: the other direction's regions nearby may cross the blob
+    // through its crest, where this profile only cut its flank.
+    if (held != 3)
+      peak = around[other]->maximum((*input_)[index].getVector3fMap(), peak);
     local_peaks_[index] = peak;
     keep[m] = point_heights_[index] >= parameters_.peak_fraction * peak ? 1 : 0;
   }
