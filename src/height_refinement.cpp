@@ -232,6 +232,20 @@ struct CandidateBlock
     if (count < static_cast<std::size_t> (k))
       return std::numeric_limits<float>::infinity ();
     distance = (x - px).square () + (y - py).square () + (z - pz).square ();
+    // The selection below costs per candidate kept, a count far less: where the bound keeps more
+    // than twice k, a bound shrunk in proportion (the candidates lie on a surface: their number
+    // within a squared distance grows about linearly in it) replaces it if it still keeps k.
+    if (std::isfinite (bound))
+    {
+      const auto within = [&] (float t) { return static_cast<std::size_t> ((distance <= t).count ()); };
+      const std::size_t loose = within (bound);
+      if (loose > 2 * static_cast<std::size_t> (k))
+      {
+        const float tight = bound * (1.5f * static_cast<float> (k) / static_cast<float> (loose));
+        if (within (tight) >= static_cast<std::size_t> (k))
+          bound = tight;
+      }
+    }
     std::size_t kept = 0;
     for (std::size_t m = 0; m < count; ++m)  // branch-free: whether a candidate is within is unpredictable
     {
