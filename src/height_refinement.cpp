@@ -641,11 +641,13 @@ refineByHeight (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, c
   // smoothed height, peak_radius long and a sixth of it wide (narrow: an ornament varies the peak
   // around the limb); a disc where there is no gradient.
   // Points above the fraction of their blob's maximum need no local peak.
-  // Cells a third of the strip long (larger where that would make more than about 4 per point:
-  // a tiny given radius; the strips find the same members in any cells).
+  // Cells half the strip wide (larger where that would make more than about 4 per point: a tiny
+  // given radius; the strips find the same members in any cells, only the cost changes). Cells a
+  // third of the strip long made a strip scan ten members for each it kept (1000 a point at 1M):
+  // these scan fewer (smaller ones cost more cell visits than they save).
   const double s_min = chart.row (0).minCoeff (), s_length = chart.row (0).maxCoeff () - s_min;
   const double most_cells = std::max (4. * static_cast<double> (n), 65536.);
-  double cell = peak_radius / 3.;
+  double cell = peak_radius / 12.;
   while ((s_length / cell + 1.) * (2. * M_PI * radius / cell + 1.) > most_cells)
     cell *= 2.;
   const int around = std::max (1, static_cast<int> (std::lround (2. * M_PI * radius / cell)));
