@@ -127,7 +127,7 @@ flaggedOnPlainTube(std::uint32_t seed, SegmentationMethod method)
 }
 }  // namespace
 
-// --- The standard form and Eq. 2 -------------------------------------------------------------
+// --- The local-peak rule's ball maximum against a kd-tree radius search ----------------------
 
 TEST(PeakRule, BallMaximumIsTheLargestValueARadiusSearchFinds)
 {
@@ -187,6 +187,8 @@ TEST(PeakRule, BallMaximumIsTheLargestValueARadiusSearchFinds)
   const pcl_decoration::detail::BallMaximum no_radius(points, values, 0.);
   EXPECT_EQ(no_radius.maximum(points.col(0), 0.25f), 0.25f);
 }
+
+// --- The standard form and Eq. 2 -------------------------------------------------------------
 
 TEST(TemplateSegmentation, StandardFormGraphHasFootAndTopLobes)
 {
