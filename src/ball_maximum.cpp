@@ -1,9 +1,9 @@
 #include <pcl_decoration/impl/ball_maximum.h>
+#include <pcl_decoration/impl/cell_sort.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <numeric>
 
 namespace pcl_decoration
 {
@@ -32,20 +32,11 @@ BallMaximum::BallMaximum (const Eigen::Matrix3Xf& points, const std::vector<floa
   reach_ = static_cast<long> (std::ceil (radius / side_ * (1. + 1e-9)));
   // Counting sort by cell, then each cell by decreasing value (NaN values last: never a maximum).
   std::vector<long> cell (static_cast<std::size_t> (n));
-  start_.assign (static_cast<std::size_t> (dims_[0] * dims_[1] * dims_[2]) + 1, 0);
   for (Eigen::Index i = 0; i < n; ++i)
-  {
     cell[i] = (cellCoordinate (points (0, i), 0) * dims_[1] + cellCoordinate (points (1, i), 1)) * dims_[2] +
               cellCoordinate (points (2, i), 2);
-    ++start_[static_cast<std::size_t> (cell[i]) + 1];
-  }
-  std::partial_sum (start_.begin (), start_.end (), start_.begin ());
-  std::vector<Eigen::Index> order (static_cast<std::size_t> (n));
-  {
-    std::vector<std::size_t> next (start_.begin (), start_.end () - 1);
-    for (Eigen::Index i = 0; i < n; ++i)
-      order[next[static_cast<std::size_t> (cell[i])]++] = i;
-  }
+  std::vector<Eigen::Index> order;
+  start_ = sortByCell (cell, static_cast<std::size_t> (dims_[0] * dims_[1] * dims_[2]), order);
   const auto larger = [&] (Eigen::Index a, Eigen::Index b) {
     const float va = std::isnan (values[a]) ? -std::numeric_limits<float>::infinity () : values[a];
     const float vb = std::isnan (values[b]) ? -std::numeric_limits<float>::infinity () : values[b];

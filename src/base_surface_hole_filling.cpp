@@ -1,4 +1,5 @@
 #include <pcl_decoration/impl/base_surface_hole_filling.hpp>
+#include <pcl_decoration/impl/cell_sort.h>
 #include <pcl_decoration/impl/unit_hash.h>
 
 #include <pcl/point_types.h>
@@ -8,7 +9,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <numeric>
 
 namespace pcl_decoration
 {
@@ -81,16 +81,13 @@ median (std::vector<double>& values)
 /** \brief Sorts \a points by fine cell (stably; \a cell_of: each one's cell) and returns where each
  *  cell's run starts: the members of cell c are points[start[c] .. start[c + 1]). */
 std::vector<std::size_t>
-sortByCell (std::vector<Eigen::Vector2d>& points, const std::vector<long>& cell_of, long cell_count)
+sortPointsByCell (std::vector<Eigen::Vector2d>& points, const std::vector<long>& cell_of, long cell_count)
 {
-  std::vector<std::size_t> start (static_cast<std::size_t> (cell_count) + 1, 0);
-  for (const long c : cell_of)
-    ++start[c + 1];
-  std::partial_sum (start.begin (), start.end (), start.begin ());
+  std::vector<std::size_t> order;
+  std::vector<std::size_t> start = detail::sortByCell (cell_of, static_cast<std::size_t> (cell_count), order);
   std::vector<Eigen::Vector2d> sorted (points.size ());
-  std::vector<std::size_t> next (start.begin (), start.end () - 1);
-  for (std::size_t k = 0; k < cell_of.size (); ++k)
-    sorted[next[cell_of[k]]++] = points[k];
+  for (std::size_t m = 0; m < order.size (); ++m)
+    sorted[m] = points[order[m]];
   points = std::move (sorted);
   return start;
 }
@@ -661,7 +658,7 @@ fillChartHoles (const BSplineSurface& surface, const Eigen::Matrix2Xd& chart, co
     else
       ++removed_count[grid.coarse (i, j)];
   }
-  filler.bg_start = sortByCell (filler.bg, bg_cell, grid.rows * grid.cols);
+  filler.bg_start = sortPointsByCell (filler.bg, bg_cell, grid.rows * grid.cols);
   // Density, holes; then the density again without the holes' area, and the holes at it.
   filler.measureDensity (bg_count, removed_count);
   filler.markHoles ();

@@ -1,4 +1,5 @@
 #include <pcl_decoration/impl/bspline_surface_fitting.hpp>
+#include <pcl_decoration/impl/cell_sort.h>
 #include <pcl_decoration/impl/huge_page_allocator.h>
 
 #include <pcl/point_types.h>
@@ -6,7 +7,6 @@
 #include <Eigen/SparseCholesky>
 
 #include <algorithm>
-#include <numeric>
 #include <cmath>
 #include <sstream>
 
@@ -124,14 +124,8 @@ public:
   void
   addAll (const Eigen::VectorXd& w)
   {
-    std::vector<std::size_t> start (gram_.size () + 1, 0);
-    for (const int c : cell_)
-      ++start[static_cast<std::size_t> (c) + 1];
-    std::partial_sum (start.begin (), start.end (), start.begin ());
-    detail::HugePageVector<int> by_cell (cell_.size ());
-    std::vector<std::size_t> fill (start.begin (), start.end () - 1);
-    for (std::size_t k = 0; k < cell_.size (); ++k)
-      by_cell[fill[static_cast<std::size_t> (cell_[k])]++] = static_cast<int> (k);
+    detail::HugePageVector<int> by_cell;
+    const std::vector<std::size_t> start = detail::sortByCell (cell_, gram_.size (), by_cell);
 #pragma omp parallel for schedule(dynamic, 16)
     for (std::ptrdiff_t c = 0; c < static_cast<std::ptrdiff_t> (gram_.size ()); ++c)
       for (std::size_t m = start[c]; m < start[c + 1]; ++m)

@@ -1,4 +1,5 @@
 #include <pcl_decoration/impl/height_refinement.hpp>
+#include <pcl_decoration/impl/cell_sort.h>
 #include <pcl_decoration/impl/union_find.h>
 
 #include <pcl/point_types.h>
@@ -100,19 +101,11 @@ struct ChartGrid
     inner = chord_clearance * side;  // around: a chord is at most 2 % shorter than its arc here
     cell = inner / clearance;
     cells_s = static_cast<long> (length / cell) + 1;
-    // Counting sort of the points by cell.
-    start.assign (static_cast<std::size_t> (cells_s * cells_theta) + 1, 0);
     detail::HugePageVector<long> point_cell (static_cast<std::size_t> (n));
 #pragma omp parallel for schedule(static)
     for (Eigen::Index i = 0; i < n; ++i)
       point_cell[i] = cellOf (chart.col (i));
-    for (Eigen::Index i = 0; i < n; ++i)
-      ++start[point_cell[i] + 1];
-    std::partial_sum (start.begin (), start.end (), start.begin ());
-    order.resize (static_cast<std::size_t> (n));
-    std::vector<std::size_t> fill (start.begin (), start.end () - 1);
-    for (Eigen::Index i = 0; i < n; ++i)
-      order[fill[point_cell[i]]++] = static_cast<int> (i);
+    start = detail::sortByCell (point_cell, static_cast<std::size_t> (cells_s * cells_theta), order);
     x.resize (static_cast<std::size_t> (n));
     y.resize (static_cast<std::size_t> (n));
     z.resize (static_cast<std::size_t> (n));
@@ -706,15 +699,13 @@ refineByHeight (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, c
       }
       blob_max[blob[i]] = std::max (blob_max[blob[i]], smoothed[i]);
     }
-  std::vector<std::size_t> member_start (static_cast<std::size_t> (cells_s * around) + 1, 0);
+  std::vector<std::size_t> member_start;
   {
-    for (const long c : member_cell)
-      ++member_start[static_cast<std::size_t> (c) + 1];
-    std::partial_sum (member_start.begin (), member_start.end (), member_start.begin ());
+    std::vector<std::size_t> order;
+    member_start = detail::sortByCell (member_cell, static_cast<std::size_t> (cells_s * around), order);
     std::vector<Member> by_cell (members.size ());
-    std::vector<std::size_t> next (member_start.begin (), member_start.end () - 1);
-    for (std::size_t m = 0; m < members.size (); ++m)
-      by_cell[next[static_cast<std::size_t> (member_cell[m])]++] = members[m];
+    for (std::size_t m = 0; m < order.size (); ++m)
+      by_cell[m] = members[order[m]];
     members = std::move (by_cell);
   }
   const int reach = static_cast<int> (std::ceil (peak_radius / std::min (cell, cell_theta * radius)));

@@ -1,9 +1,9 @@
 #include <pcl_decoration/impl/nearest_distinct_distance.h>
+#include <pcl_decoration/impl/cell_sort.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <numeric>
 
 namespace pcl_decoration
 {
@@ -35,19 +35,11 @@ nearestDistinctSqrDistances (const Eigen::Matrix3Xf& points, const std::vector<E
   const auto cellIndex = [&] (long x, long y, long z) { return (x * dims[1] + y) * dims[2] + z; };
   // Counting sort of the points by cell.
   const long cells = dims[0] * dims[1] * dims[2];
-  std::vector<Eigen::Index> start (static_cast<std::size_t> (cells) + 1, 0), order (static_cast<std::size_t> (n));
   std::vector<long> cell (static_cast<std::size_t> (n));
   for (Eigen::Index i = 0; i < n; ++i)
-  {
     cell[i] = cellIndex (cellOf (i, 0), cellOf (i, 1), cellOf (i, 2));
-    ++start[cell[i] + 1];
-  }
-  std::partial_sum (start.begin (), start.end (), start.begin ());
-  {
-    std::vector<Eigen::Index> next (start.begin (), start.end () - 1);
-    for (Eigen::Index i = 0; i < n; ++i)
-      order[next[cell[i]]++] = i;
-  }
+  std::vector<Eigen::Index> order;
+  const std::vector<std::size_t> start = sortByCell (cell, static_cast<std::size_t> (cells), order);
   const long widest = std::max ({dims[0], dims[1], dims[2]});
 #pragma omp parallel for schedule(dynamic, 16)
   for (std::ptrdiff_t k = 0; k < static_cast<std::ptrdiff_t> (queries.size ()); ++k)
@@ -61,7 +53,7 @@ nearestDistinctSqrDistances (const Eigen::Matrix3Xf& points, const std::vector<E
     {
       const auto visit = [&] (long x, long y, long z) {
         const long c = cellIndex (x, y, z);
-        for (Eigen::Index m = start[c]; m < start[c + 1]; ++m)
+        for (std::size_t m = start[c]; m < start[c + 1]; ++m)
         {
           const Eigen::Index i = order[m];
           const float dx = qx - points (0, i), dy = qy - points (1, i), dz = qz - points (2, i);
