@@ -14,7 +14,7 @@ BallMaximum::BallMaximum (const Eigen::Matrix3Xf& points, const std::vector<floa
   const Eigen::Index n = points.cols ();
   limit_ = static_cast<float> (radius * radius);
   top_ = -std::numeric_limits<float>::infinity ();
-  if (n == 0 || static_cast<std::size_t> (n) != values.size () || !(radius > 0.))
+  if (n == 0 || static_cast<std::size_t> (n) != values.size () || !(radius > 0.) || !std::isfinite (radius))
   {
     start_.assign (2, 0);  // one empty cell
     return;
@@ -37,11 +37,11 @@ BallMaximum::BallMaximum (const Eigen::Matrix3Xf& points, const std::vector<floa
               cellCoordinate (points (2, i), 2);
   std::vector<Eigen::Index> order;
   start_ = sortByCell (cell, static_cast<std::size_t> (dims_[0] * dims_[1] * dims_[2]), order);
-  const auto larger = [&] (Eigen::Index a, Eigen::Index b) {
-    const float va = std::isnan (values[a]) ? -std::numeric_limits<float>::infinity () : values[a];
-    const float vb = std::isnan (values[b]) ? -std::numeric_limits<float>::infinity () : values[b];
-    return va > vb || (va == vb && a < b);
-  };
+  std::vector<float> rank (values);
+  for (float& v : rank)
+    if (std::isnan (v))
+      v = -std::numeric_limits<float>::infinity ();
+  const auto larger = [&] (Eigen::Index a, Eigen::Index b) { return rank[a] > rank[b] || (rank[a] == rank[b] && a < b); };
   for (std::size_t c = 0; c + 1 < start_.size (); ++c)
     std::sort (order.begin () + static_cast<std::ptrdiff_t> (start_[c]), order.begin () + static_cast<std::ptrdiff_t> (start_[c + 1]), larger);
   points_.resize (3, n);

@@ -23,7 +23,9 @@ namespace detail
 class BallMaximum
 {
 public:
-  /** \brief \a values[j] belongs to column j of \a points (all finite); \a radius > 0. */
+  /** \brief \a values[j] belongs to column j of \a points (all finite). A radius that is not
+   *  positive and finite (or values that do not match the points) hold no point: every query
+   *  then returns its floor. */
   BallMaximum (const Eigen::Matrix3Xf& points, const std::vector<float>& values, double radius);
 
   /** \brief The largest of \a floor and the values of the points within the radius of \a query
