@@ -26,6 +26,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <random>
 
@@ -181,11 +182,14 @@ TEST(PeakRule, BallMaximumIsTheLargestValueARadiusSearchFinds)
   }
   EXPECT_GT(compared, 2900u);
   EXPECT_GT(raised, 500u);  // the radii find values above the floors, not only the floors
-  // No points, or no radius: the floor.
+  // No points, or no radius (zero, infinite, NaN): the floor.
   const pcl_decoration::detail::BallMaximum empty(Eigen::Matrix3Xf(3, 0), {}, 1.);
   EXPECT_EQ(empty.maximum(Eigen::Vector3f::Zero(), 0.25f), 0.25f);
-  const pcl_decoration::detail::BallMaximum no_radius(points, values, 0.);
-  EXPECT_EQ(no_radius.maximum(points.col(0), 0.25f), 0.25f);
+  for (const double radius : {0., std::numeric_limits<double>::infinity(), std::numeric_limits<double>::quiet_NaN()})
+  {
+    const pcl_decoration::detail::BallMaximum no_radius(points, values, radius);
+    EXPECT_EQ(no_radius.maximum(points.col(0), 0.25f), 0.25f) << radius;
+  }
 }
 
 // --- The standard form and Eq. 2 -------------------------------------------------------------
