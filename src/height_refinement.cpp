@@ -518,11 +518,40 @@ chartClearance (const BSplineSurface& surface, double max_radius)
   return std::isfinite (clearance) ? std::clamp (clearance, 0.25, 1.) : 0.25;
 }
 
+std::vector<int>
+chartCellOrder (const Eigen::Matrix2Xd& chart, double min_base_radius, double points_per_cell)
+{
+  const Eigen::Index n = chart.cols ();
+  std::vector<int> order (static_cast<std::size_t> (n));
+  std::iota (order.begin (), order.end (), 0);
+  const double circumference = 2. * M_PI * min_base_radius;
+  if (n == 0 || !chart.allFinite () || !std::isfinite (circumference) || !(circumference > 0.))
+    return order;
+  const double s_min = chart.row (0).minCoeff (), length = chart.row (0).maxCoeff () - s_min;
+  if (!std::isfinite (length))
+    return order;
+  const auto cellsAt = [&] (double side) { return (length / side + 1.) * (circumference / side + 1.); };
+  double side = std::sqrt (std::max (length, 1e-12) * circumference * points_per_cell / static_cast<double> (n));
+  if (!(side > 0.) || !std::isfinite (side))
+    side = 1.;
+  while (!(cellsAt (side) <= static_cast<double> (n) + points_per_cell))  // a huge or degenerate chart
+    side *= 2.;
+  const long cells_s = static_cast<long> (length / side) + 1;
+  const long cells_theta = std::max (1L, static_cast<long> (circumference / side));
+  std::vector<long> cell (static_cast<std::size_t> (n));
+  for (Eigen::Index i = 0; i < n; ++i)
+    cell[i] = std::clamp (static_cast<long> ((chart (0, i) - s_min) / side), 0L, cells_s - 1) * cells_theta +
+              std::clamp (static_cast<long> (chart (1, i) / (2. * M_PI) * static_cast<double> (cells_theta)), 0L,
+                          cells_theta - 1);
+  detail::sortByCell (cell, static_cast<std::size_t> (cells_s * cells_theta), order);
+  return order;
+}
+
 int
 refineByHeight (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, const Eigen::VectorXd& heights,
-                double min_base_radius, double clearance, const std::vector<char>& seeds, double radius, double sigma,
-                const HeightRefinementParameters& parameters, std::vector<std::uint32_t>& labels,
-                std::vector<float>& smoothed, std::vector<char>& strays, std::string& error)
+                double min_base_radius, double clearance, const std::vector<char>& seeds, const std::vector<int>& arrival,
+                double radius, double sigma, const HeightRefinementParameters& parameters,
+                std::vector<std::uint32_t>& labels, std::vector<float>& smoothed, std::vector<char>& strays, std::string& error)
 {
   error = invalidParameter (parameters);
   const int ks = parameters.smoothing_neighbours, kl = parameters.label_neighbours;
@@ -536,6 +565,8 @@ refineByHeight (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, c
     error = "invalid neighbour counts (smoothing >= 2, label >= 1)";
   if (error.empty () && n <= static_cast<std::size_t> (k))
     error = "too few finite points: " + std::to_string (n);
+  if (error.empty () && arrival.size () != n)
+    error = "the arrival order has " + std::to_string (arrival.size ()) + " entries for " + std::to_string (n) + " points";
   if (error.empty () && !(radius > 0. && min_base_radius > 0. && clearance > 0. && clearance <= 1.))
     error = "the base surface has no positive radius";
   if (!error.empty ())
@@ -676,7 +707,7 @@ refineByHeight (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, c
   const std::uint64_t stride = blob_points > 0 ? std::max<std::uint64_t> (1, static_cast<std::uint64_t> (
                                                           strip_area / (point_area / blob_points) / peak_members))
                                                : 1;
-  // Members by cell, in index order within a cell, each with its chart position, smoothed height
+  // Members by cell, in column order within a cell, each with its chart position, smoothed height
   // and blob (a strip reads the cells it crosses in order and keeps its own blob's).
   struct Member
   {
@@ -692,7 +723,7 @@ refineByHeight (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, c
     if (blob[i] >= 0 && accepted[blob[i]])
     {
       point_index[i] = {static_cast<long> ((chart (0, i) - s_min) / cell), static_cast<long> (chart (1, i) / cell_theta)};
-      if ((static_cast<std::uint64_t> (i) * 0x9E3779B97F4A7C15ull >> 32) % stride == 0)
+      if ((static_cast<std::uint64_t> (arrival[i]) * 0x9E3779B97F4A7C15ull >> 32) % stride == 0)
       {
         members.push_back ({chart (0, i), chart (1, i), smoothed[i], blob[i]});
         member_cell.push_back (cellIndex (point_index[i].first, point_index[i].second));

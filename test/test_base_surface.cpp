@@ -15,6 +15,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
+#include <random>
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -509,6 +511,65 @@ TEST (HeightRefinement, SurfaceNeighboursAreTheExactNearest)
   }
   EXPECT_EQ (wrong_distance, 0u);
   EXPECT_EQ (wrong_neighbour, 0u);
+}
+
+TEST (HeightRefinement, ChartCellOrderIsASpatialPermutation)
+{
+  // 20000 points shuffled over a chart 10 long around a tube of radius 1, the second half a copy
+  // of the first: the order must list every column once, walk the chart in small steps, and keep
+  // the column order between coinciding points (a stable sort).
+  const Eigen::Index half = 10000, n = 2 * half;
+  std::mt19937 random (5);
+  std::uniform_real_distribution<double> along (0., 10.), around (0., 2. * M_PI);
+  Eigen::Matrix2Xd chart (2, n);
+  for (Eigen::Index c = 0; c < half; ++c)
+    chart.col (c) << along (random), around (random);
+  chart.rightCols (half) = chart.leftCols (half);
+  const auto step = [&] (Eigen::Index a, Eigen::Index b) {
+    const double dt = std::abs (chart (1, a) - chart (1, b));
+    return std::hypot (chart (0, a) - chart (0, b), std::min (dt, 2. * M_PI - dt));
+  };
+  const std::vector<int> order = pcl_decoration::detail::chartCellOrder (chart, 1., 16.);
+  ASSERT_EQ (order.size (), static_cast<std::size_t> (n));
+  std::vector<int> sorted (order), identity (order.size ());
+  std::sort (sorted.begin (), sorted.end ());
+  std::iota (identity.begin (), identity.end (), 0);
+  EXPECT_EQ (sorted, identity);
+  std::vector<int> place (order.size ());
+  for (std::size_t f = 0; f < order.size (); ++f)
+    place[static_cast<std::size_t> (order[f])] = static_cast<int> (f);
+  double walked = 0., shuffled = 0.;
+  for (Eigen::Index f = 1; f < n; ++f)
+  {
+    walked += step (order[f - 1], order[f]);
+    shuffled += step (f - 1, f);
+  }
+  // Cells of 16 points are 0.22 wide here; random steps average about 3.5.
+  const double side = std::sqrt (10. * 2. * M_PI * 16. / static_cast<double> (n));
+  EXPECT_LT (walked / static_cast<double> (n - 1), 1.5 * side);
+  EXPECT_GT (shuffled / static_cast<double> (n - 1), 10. * side);
+  for (Eigen::Index c = 0; c < half; ++c)
+    ASSERT_LT (place[c], place[c + half]) << c;
+
+  // Degenerate charts: the identity where the radius, a coordinate or the extent is not finite, a
+  // permutation (and no huge grid) on a huge extent or a single spot.
+  Eigen::Matrix2Xd odd = chart.leftCols (100);
+  const std::vector<int> first (identity.begin (), identity.begin () + 100);
+  EXPECT_EQ (pcl_decoration::detail::chartCellOrder (odd, 0., 16.), first);
+  EXPECT_EQ (pcl_decoration::detail::chartCellOrder (odd, std::numeric_limits<double>::infinity (), 16.), first);
+  odd (0, 7) = std::numeric_limits<double>::quiet_NaN ();
+  EXPECT_EQ (pcl_decoration::detail::chartCellOrder (odd, 1., 16.), first);
+  odd (0, 7) = 1e308;
+  odd (0, 8) = -1e308;  // the extent overflows to infinity
+  std::vector<int> huge = pcl_decoration::detail::chartCellOrder (odd, 1e300, 16.);
+  std::sort (huge.begin (), huge.end ());
+  EXPECT_EQ (huge, first);
+  odd (0, 8) = 0.;
+  huge = pcl_decoration::detail::chartCellOrder (odd, 1e300, 16.);
+  std::sort (huge.begin (), huge.end ());
+  EXPECT_EQ (huge, first);
+  odd.colwise () = Eigen::Vector2d (3., 1.);
+  EXPECT_EQ (pcl_decoration::detail::chartCellOrder (odd, 1., 16.), first);
 }
 
 TEST (HeightRefinement, DeterministicAnyThreadCount)

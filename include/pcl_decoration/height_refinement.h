@@ -56,15 +56,24 @@ surfaceNeighbours (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart
 double
 chartClearance (const BSplineSurface& surface, double max_radius);
 
+/** \brief The columns of \a chart (s, theta) in a spatial order: by chart cells of about
+ *  \a points_per_cell points each (square in arc length at \a min_base_radius, at most about one
+ *  a column), cells by s and then theta, columns in their order within a cell. Returns the column
+ *  placed at each position: the identity where the extent or the radius is not finite. */
+std::vector<int>
+chartCellOrder (const Eigen::Matrix2Xd& chart, double min_base_radius, double points_per_cell);
+
 /** \brief The non-template core of HeightRefinement, on n finite points: their positions and
  *  chart coordinates (s, theta) (columns), their heights above the base, the smallest base radius
- *  (for the chart grid) and the seed flags. Fills per point the labels (0/1), smoothed heights and
- *  stray flags; returns the number of accepted blobs, or -1 with \a error set on failure. */
+ *  (for the chart grid), the seed flags and each point's place in the caller's order (\a arrival,
+ *  a permutation of [0, n): the strips' sample of members hashes it, so that the result does not
+ *  depend on the order of the columns beyond ties). Fills per point the labels (0/1), smoothed
+ *  heights and stray flags; returns the number of accepted blobs, or -1 with \a error set on failure. */
 int
 refineByHeight (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, const Eigen::VectorXd& heights,
-                double min_base_radius, double clearance, const std::vector<char>& seeds, double radius, double sigma,
-                const HeightRefinementParameters& parameters, std::vector<std::uint32_t>& labels,
-                std::vector<float>& smoothed, std::vector<char>& strays, std::string& error);
+                double min_base_radius, double clearance, const std::vector<char>& seeds, const std::vector<int>& arrival,
+                double radius, double sigma, const HeightRefinementParameters& parameters,
+                std::vector<std::uint32_t>& labels, std::vector<float>& smoothed, std::vector<char>& strays, std::string& error);
 }  // namespace detail
 
 /** \brief Labels decoration points by their height above a robust base surface of the limb

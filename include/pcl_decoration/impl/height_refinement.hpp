@@ -88,21 +88,36 @@ HeightRefinement<PointT>::segment (pcl::Indices& decoration)
       max_radius = std::max (max_radius, located[e] (2));
     }
   const std::size_t n = entry.size ();
-  Eigen::Matrix3Xf points (3, static_cast<Eigen::Index> (n));
   Eigen::Matrix2Xd chart (2, static_cast<Eigen::Index> (n));
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t pf = 0; pf < static_cast<std::ptrdiff_t> (n); ++pf)
+    chart.col (pf) = located[entry[static_cast<std::size_t> (pf)]].template head<2> ();
+  // The entries in a spatial order, so that the neighbour search, the smoothing and the strips read
+  // neighbours near in memory (the indices' order need not be spatial); arrival keeps each one's
+  // place in the indices' order, for what must not depend on the order.
+  const std::vector<int> arrival = detail::chartCellOrder (chart, min_base_radius, 16.);
+  chart = chart (Eigen::all, arrival).eval ();
+  {
+    std::vector<std::size_t> placed (n);
+    for (std::size_t f = 0; f < n; ++f)
+      placed[f] = entry[static_cast<std::size_t> (arrival[f])];
+    entry.swap (placed);
+  }
+  Eigen::Matrix3Xf points (3, static_cast<Eigen::Index> (n));
   Eigen::VectorXd heights (static_cast<Eigen::Index> (n));
-  std::vector<int> position (input_->size (), -1);
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t pf = 0; pf < static_cast<std::ptrdiff_t> (n); ++pf)
   {
     const auto f = static_cast<std::size_t> (pf);
-    const Eigen::Index col = static_cast<Eigen::Index> (f);
-    points.col (col) = (*input_)[(*indices_)[entry[f]]].getVector3fMap ();
-    chart.col (col) = located[entry[f]].head<2> ();
-    heights (col) = located[entry[f]] (2) - located[entry[f]] (3);
+    points.col (pf) = (*input_)[(*indices_)[entry[f]]].getVector3fMap ();
+    heights (pf) = located[entry[f]] (2) - located[entry[f]] (3);
   }
-  for (std::size_t f = 0; f < n; ++f)  // serial: repeated indices keep their last entry
-    position[(*indices_)[entry[f]]] = static_cast<int> (f);
+  // Serial: repeated indices keep their last entry in the indices' order.
+  std::vector<int> position (input_->size (), -1), place (n);
+  for (std::size_t f = 0; f < n; ++f)
+    place[static_cast<std::size_t> (arrival[f])] = static_cast<int> (f);
+  for (const int f : place)
+    position[(*indices_)[entry[static_cast<std::size_t> (f)]]] = f;
   std::vector<char> seeds (n, 0);
   if (seeds_)
     for (const auto index : *seeds_)
@@ -114,7 +129,7 @@ HeightRefinement<PointT>::segment (pcl::Indices& decoration)
   std::vector<char> strays;
   std::string error;
   blobs_ = detail::refineByHeight (points, chart, heights, min_base_radius,
-                                   detail::chartClearance (*surface_, max_radius), seeds, surface_->getRadius (),
+                                   detail::chartClearance (*surface_, max_radius), seeds, arrival, surface_->getRadius (),
                                    surface_->getNoiseLevel (), parameters_, labels, smoothed, strays, error);
   if (blobs_ < 0)
   {
