@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <numeric>
 #include <random>
 
 #ifdef _OPENMP
@@ -228,6 +229,38 @@ TEST(PointSpacing, NearestDistinctDistancesOnTheGridAreTheBruteForceOnes)
   const Eigen::Matrix3Xf same = Eigen::Matrix3Xf::Ones(3, 50);
   for (const float d : pcl_decoration::detail::nearestDistinctSqrDistances(same, {0, 10, 49}))
     EXPECT_EQ(d, -1.f);
+}
+
+TEST(PointSpacing, TheSameWhateverTheOrderOfThePoints)
+{
+  // A jittered square grid of spacing 0.1 (40000 points): h near 0.1, and exactly the same for the
+  // indices in another order, for a shuffled copy of the cloud, and from its own few points.
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<float> jitter(-0.005f, 0.005f);
+  const Cloud::Ptr cloud(new Cloud);
+  for (int a = 0; a < 200; ++a)
+    for (int b = 0; b < 200; ++b)
+      cloud->push_back(pcl::PointXYZ(0.1f * a + jitter(rng), 0.1f * b + jitter(rng), jitter(rng)));
+  pcl::Indices indices(cloud->size());
+  std::iota(indices.begin(), indices.end(), 0);
+  const double h = pcl_decoration::estimatePointSpacing<pcl::PointXYZ>(cloud, indices);
+  EXPECT_GT(h, 0.085);
+  EXPECT_LT(h, 0.1);
+  std::shuffle(indices.begin(), indices.end(), rng);
+  EXPECT_EQ(pcl_decoration::estimatePointSpacing<pcl::PointXYZ>(cloud, indices), h);
+  const Cloud::Ptr shuffled(new Cloud);
+  for (const auto i : indices)
+    shuffled->push_back((*cloud)[i]);
+  std::iota(indices.begin(), indices.end(), 0);
+  EXPECT_EQ(pcl_decoration::estimatePointSpacing<pcl::PointXYZ>(shuffled, indices), h);
+  // Three points: all of them queries for a sample of three, the median of 0.5, 0.5 and 1; some
+  // query (every point, if the hash keeps none) for a sample of one.
+  const Cloud::Ptr three(new Cloud);
+  for (const float x : {0.f, 0.5f, 1.5f})
+    three->push_back(pcl::PointXYZ(x, 0.f, 0.f));
+  EXPECT_FLOAT_EQ(pcl_decoration::estimatePointSpacing<pcl::PointXYZ>(three, {0, 1, 2}, 3), 0.5);
+  const double one = pcl_decoration::estimatePointSpacing<pcl::PointXYZ>(three, {0, 1, 2}, 1);
+  EXPECT_TRUE(one == 0.5 || one == 1.) << one;
 }
 
 TEST(RectangularSurface, AnalyticCoordinatesOnAStraightCylinder)

@@ -60,8 +60,9 @@ bool makeRectangularSurfaceProfiles(const pcl::PointCloud<RectangularSurfacePoin
                                     int sector_count, RectangularSurfaceProfiles& profiles);
 
 /** \brief Median nearest-neighbour distance h of the finite points among \a indices of \a cloud,
- *  over an evenly spread, deterministic subset of at most \a sample_count query points (the
- *  neighbours come from all of them, found exactly on a grid). The nearest neighbour is the
+ *  over a deterministic subset of about \a sample_count query points chosen by a hash of their
+ *  positions, so the same whatever the order of the indices or of the cloud (the neighbours come
+ *  from all of them, found exactly on a grid). The nearest neighbour is the
  *  nearest point at a positive distance (exact duplicates are skipped). Returns 0 when fewer than
  *  two distinct finite points exist. */
 template <typename PointT>

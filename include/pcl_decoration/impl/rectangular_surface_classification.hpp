@@ -2,6 +2,7 @@
 
 #include <pcl_decoration/rectangular_surface_classification.h>
 #include <pcl_decoration/impl/nearest_distinct_distance.h>
+#include <pcl_decoration/impl/unit_hash.h>
 
 #include <pcl/common/point_tests.h>
 #include <pcl/console/print.h>
@@ -10,6 +11,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 
 namespace pcl_decoration
@@ -32,10 +35,24 @@ estimatePointSpacing(const typename pcl::PointCloud<PointT>::ConstPtr& cloud, co
   Eigen::Matrix3Xf points(3, static_cast<Eigen::Index>(finite.size()));
   for (Eigen::Index c = 0; c < points.cols(); ++c)
     points.col(c) = (*cloud)[finite[c]].getVector3fMap();
-  const std::size_t step = (finite.size() + sample_count - 1) / sample_count;
+  // Each point is a query with probability sample_count / n, by a hash of its coordinates' bits:
+  // the same queries for the same points in any order (every point when the hash keeps none).
+  const double share = static_cast<double>(sample_count) / static_cast<double>(finite.size());
   std::vector<Eigen::Index> queries;
-  for (std::size_t k = 0; k < finite.size(); k += step)
-    queries.push_back(static_cast<Eigen::Index>(k));
+  for (Eigen::Index c = 0; c < points.cols(); ++c)
+  {
+    std::uint32_t bits[3];
+    for (int a = 0; a < 3; ++a)
+    {
+      const float x = points(a, c) == 0.f ? 0.f : points(a, c);  // -0 and +0 alike
+      std::memcpy(&bits[a], &x, sizeof(float));
+    }
+    if (detail::unitHash(std::uint64_t(bits[0]) << 32 | bits[1], bits[2]) < share)
+      queries.push_back(c);
+  }
+  if (queries.empty())
+    for (Eigen::Index c = 0; c < points.cols(); ++c)
+      queries.push_back(c);
   // The nearest *distinct* point: exact duplicates (a point saved twice, overlapping scan passes)
   // are at distance 0 and would make h 0.
   std::vector<float> nearest;
