@@ -12,7 +12,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <limits>
 
 namespace pcl_decoration
@@ -40,16 +39,8 @@ estimatePointSpacing(const typename pcl::PointCloud<PointT>::ConstPtr& cloud, co
   const double share = static_cast<double>(sample_count) / static_cast<double>(finite.size());
   std::vector<Eigen::Index> queries;
   for (Eigen::Index c = 0; c < points.cols(); ++c)
-  {
-    std::uint32_t bits[3];
-    for (int a = 0; a < 3; ++a)
-    {
-      const float x = points(a, c) == 0.f ? 0.f : points(a, c);  // -0 and +0 alike
-      std::memcpy(&bits[a], &x, sizeof(float));
-    }
-    if (detail::unitHash(std::uint64_t(bits[0]) << 32 | bits[1], bits[2]) < share)
+    if (detail::coordinateHash(points(0, c), points(1, c), points(2, c)) < share)
       queries.push_back(c);
-  }
   if (queries.empty())
     for (Eigen::Index c = 0; c < points.cols(); ++c)
       queries.push_back(c);

@@ -6,6 +6,7 @@
  */
 
 #include <cstdint>
+#include <cstring>
 
 namespace pcl_decoration
 {
@@ -23,6 +24,17 @@ unitHash (std::uint64_t a, std::uint64_t b, std::uint64_t salt = 0)
   x *= 0x94D049BB133111EBull;
   x ^= x >> 31;
   return static_cast<double> (x >> 11) * (1. / 9007199254740992.);
+}
+
+/** \brief Uniform in [0, 1) from the bits of a point's coordinates (-0 and +0 alike): the same for
+ *  the same point whatever its place in a cloud, for samples that do not depend on the order. */
+inline double
+coordinateHash (float x, float y, float z, std::uint64_t salt = 0)
+{
+  std::uint32_t bits[3];
+  const float coordinates[3] = {x == 0.f ? 0.f : x, y == 0.f ? 0.f : y, z == 0.f ? 0.f : z};
+  std::memcpy (bits, coordinates, sizeof (bits));
+  return unitHash (std::uint64_t (bits[0]) << 32 | bits[1], bits[2], salt);
 }
 }  // namespace detail
 }  // namespace pcl_decoration
