@@ -74,6 +74,7 @@ printUsage (const char* program, const pcl_decoration::BSplineSurfaceParameters&
       << "  --peak-percentile Q    (default " << h.peak_percentile << ")\n"
       << "  --peak-fraction F      decoration above F times the local peak (default " << h.peak_fraction << ")\n"
       << "  --stray-factor F       strays: neighbour distance above F times the median (default " << h.stray_factor << ")\n"
+      << "  --height-weight W      weight of the height in the neighbour search (default 0: min(1, a / (2 sigma)))\n"
       << "  --mesh-samples N       points sampled on a mesh input (default 100000)\n"
       << "  --help                 this text\n";
 }
@@ -128,6 +129,7 @@ main (int argc, char** argv)
         {"--peak-percentile", real (h.peak_percentile)},
         {"--peak-fraction", real (h.peak_fraction)},
         {"--stray-factor", real (h.stray_factor)},
+        {"--height-weight", real (h.height_weight)},
         {"--mesh-samples",
          [&] (const std::string& o, const std::string& v) {
            const int n = integer (o, v);

@@ -185,6 +185,8 @@ printHelp(const char* program)
       << "  --peak-percentile P     percentile that is a peak (default " << r.peak_percentile << ")\n"
       << "  --peak-fraction F       decoration above F of the local peak (default " << r.peak_fraction << ")\n"
       << "  --stray-factor F        strays: k_l-th neighbour beyond F x median (default " << r.stray_factor << ")\n"
+      << "  --height-weight W       weight of the height in the neighbour search, in [0, 1] (default 0:\n"
+      << "                          min(1, a / (2 sigma)), a the point spacing; 1: the 3D nearest)\n"
       << "  --refined-modification  run the SOR passes of §3.4 after the refinement too (default off:\n"
       << "                          measured, they cost accuracy there)\n"
       << "  --help                  this text\n";
@@ -312,7 +314,8 @@ parseOptions(int argc, char** argv, bool& help)
         {"--peak-radius", length(r.peak_radius)},
         {"--peak-percentile", length(r.peak_percentile)},
         {"--peak-fraction", length(r.peak_fraction)},
-        {"--stray-factor", length(r.stray_factor)}};
+        {"--stray-factor", length(r.stray_factor)},
+        {"--height-weight", length(r.height_weight)}};
   std::vector<std::string> positional;
   help = tools::walkOptions(argc, argv, table, positional);
   if (help)

@@ -370,6 +370,8 @@ invalidParameter (const HeightRefinementParameters& p)
     return bad ("peak fraction", p.peak_fraction, "in (0, 1)");
   if (!(p.stray_factor > 1.))
     return bad ("stray factor", p.stray_factor, "> 1");
+  if (!(p.height_weight >= 0. && p.height_weight <= 1.))
+    return bad ("height weight", p.height_weight, "in [0, 1]");
   return std::string ();
 }
 /** \brief The k nearest of sorted point \a q in cell \a c (its keys sorted in the block returned in \a used,
@@ -547,9 +549,42 @@ chartCellOrder (const Eigen::Matrix2Xd& chart, double min_base_radius, double po
   return order;
 }
 
+double
+defaultHeightWeight (const Eigen::Matrix2Xd& chart, double radius, double sigma)
+{
+  if (chart.cols () == 0 || !(sigma > 0.) || !std::isfinite (sigma))
+    return 1.;
+  const double area = (chart.row (0).maxCoeff () - chart.row (0).minCoeff ()) * 2. * M_PI * radius;
+  const double spacing = std::sqrt (area / static_cast<double> (chart.cols ()));
+  const double weight = spacing / (2. * sigma);
+  return weight < 1. ? weight : 1.;  // NaN (a non-finite extent or radius): 1, the 3D nearest
+}
+
+Eigen::Matrix3Xf
+loweredPositions (const BSplineSurface& surface, const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart,
+                  const Eigen::VectorXd& heights, double weight)
+{
+  Eigen::Matrix3Xf lowered (3, points.cols ());
+#pragma omp parallel for schedule(static)
+  for (Eigen::Index i = 0; i < points.cols (); ++i)
+  {
+    Eigen::Matrix3d frame;
+    const Eigen::Vector3d p = points.col (i).cast<double> ();
+    const Eigen::Vector3d q = p - surface.centre (chart (0, i), frame);
+    const Eigen::Vector3d radial = q - q.dot (frame.col (0)) * frame.col (0);
+    const double r = radial.norm ();
+    if (r > 0.)
+      lowered.col (i) = (p + (weight - 1.) * heights (i) / r * radial).cast<float> ();
+    else
+      lowered.col (i) = points.col (i);
+  }
+  return lowered;
+}
+
 int
-refineByHeight (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, const Eigen::VectorXd& heights,
-                double min_base_radius, double clearance, const std::vector<char>& seeds, const std::vector<int>& arrival,
+refineByHeight (const Eigen::Matrix3Xf& points, const Eigen::Matrix3Xf& search, const Eigen::Matrix2Xd& chart,
+                const Eigen::VectorXd& heights, double min_base_radius, double clearance, const std::vector<char>& seeds,
+                const std::vector<int>& arrival,
                 double radius, double sigma, const HeightRefinementParameters& parameters,
                 std::vector<std::uint32_t>& labels, std::vector<float>& smoothed, std::vector<char>& strays, std::string& error)
 {
@@ -565,6 +600,8 @@ refineByHeight (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, c
     error = "invalid neighbour counts (smoothing >= 2, label >= 1)";
   if (error.empty () && n <= static_cast<std::size_t> (k))
     error = "too few finite points: " + std::to_string (n);
+  if (error.empty () && (static_cast<std::size_t> (points.cols ()) != n || search.cols () != points.cols ()))
+    error = "the positions do not match the heights";
   if (error.empty () && arrival.size () != n)
     error = "the arrival order has " + std::to_string (arrival.size ()) + " entries for " + std::to_string (n) + " points";
   if (error.empty () && !(radius > 0. && min_base_radius > 0. && clearance > 0. && clearance <= 1.))
@@ -572,19 +609,20 @@ refineByHeight (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, c
   if (!error.empty ())
     return -1;
   NeighbourTable neighbours;
-  surfaceNeighbours (points, chart, min_base_radius, clearance, k, neighbours);
+  surfaceNeighbours (search, chart, min_base_radius, clearance, k, neighbours);
   labels.assign (n, 0);
   smoothed.assign (n, 0.f);
   strays.assign (n, 0);
-  // Squared distances to the kl-th other neighbour (strays) and to the (ks - 1)-th (the area a
-  // point stands for): the two the refinement needs of the n x k (half the memory to fill).
+  // Squared distances to the kl-th other neighbour (strays: in 3D) and to the (ks - 1)-th (the area
+  // a point stands for: where the search sees it): the two the refinement needs of the n x k (half
+  // the memory to fill).
   std::vector<float> far (n), spread (n);
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t pi = 0; pi < static_cast<std::ptrdiff_t> (n); ++pi)
   {
     const auto i = static_cast<std::size_t> (pi);
     far[i] = sqrDistance (points, i, neighbours[i * k + kl]);
-    spread[i] = sqrDistance (points, i, neighbours[i * k + ks - 1]);
+    spread[i] = sqrDistance (search, i, neighbours[i * k + ks - 1]);
   }
 
   // Strays: the kl-th other neighbour far beyond the median.

@@ -52,7 +52,7 @@ struct LimbRun
   pcl::Indices inliers;
   pcl::Indices decoration;
   pcl::Indices strays;
-  std::vector<float> heights;
+  std::vector<float> heights, smoothed;
   std::vector<std::uint32_t> labels;
   pcl_decoration::SegmentationScore score;
 
@@ -89,7 +89,7 @@ generate (const SyntheticLimbParameters& parameters, bool true_axis = false)
 
 void
 segment (LimbRun& run, const pcl::IndicesConstPtr& mask = nullptr, const pcl::IndicesConstPtr& seeds = nullptr,
-         bool reuse_coordinates = true)
+         bool reuse_coordinates = true, const pcl_decoration::HeightRefinementParameters& parameters = {})
 {
   BSplineSurfaceFitting<pcl::PointXYZL> fitting;
   fitting.setInputCloud (run.cloud);
@@ -104,8 +104,10 @@ segment (LimbRun& run, const pcl::IndicesConstPtr& mask = nullptr, const pcl::In
   if (reuse_coordinates)
     refinement.setCoordinates (run.coordinates);
   refinement.setSeeds (seeds);
+  refinement.setParameters (parameters);
   refinement.segment (run.decoration);
   run.heights = refinement.getHeights ();
+  run.smoothed = refinement.getSmoothedHeights ();
   run.labels = refinement.getLabels ();
   run.strays = refinement.getStrays ();
   std::vector<std::uint32_t> truth (run.cloud->size ());
@@ -437,6 +439,112 @@ TEST (HeightRefinement, StraysAreNeverDecoration)
   EXPECT_GT (static_cast<double> (recognised) / static_cast<double> (far), 0.9);
   EXPECT_LT (static_cast<double> (labelled) / static_cast<double> (strays), 0.1);
   EXPECT_LE (run.score.ER, run.floor () + 0.03);
+}
+
+/* A dense scan, whose noise is several times its point spacing (sigma about 4.5 spacings, as the
+ * arm at 10M points): the neighbours searched with the heights scaled down (the default height weight)
+ * average the noise away and find the band; the 3D nearest (weight 1) are the points at the same
+ * noisy height, whose means keep most of the noise, and noise blobs grow over the background. */
+TEST (HeightRefinement, DenseNoisyScanSmoothsTheNoiseAway)
+{
+  SyntheticLimbParameters p = SyntheticLimbParameters::preset ("plain");
+  p.length = 3.;
+  p.radius_profile = {1.};
+  p.bend = 0.;
+  p.point_count = 400000;  // spacing about 0.0045 R
+  p.noise = 0.02;
+  pcl_decoration::BandDecoration band;
+  band.position = 0.5;
+  band.width = 0.4;
+  band.height = 0.15;
+  band.bevel = 0.05;
+  p.bands = {band};
+  p.seed = 61;
+  LimbRun run = generate (p, true);
+  const double sigma = p.noise * run.radius ();
+  // Robust spread (1.4826 MAD) of the smoothed heights of the background, in sigma.
+  const auto backgroundSpread = [&] (const LimbRun& r) {
+    std::vector<double> values;
+    for (std::size_t i = 0; i < r.cloud->size (); ++i)
+      if ((*r.cloud)[i].label == 0 && std::isfinite (r.smoothed[i]))
+        values.push_back (r.smoothed[i]);
+    const double centre = median (values);
+    for (double& v : values)
+      v = std::abs (v - centre);
+    return 1.4826 * median (values) / sigma;
+  };
+  segment (run);
+  const double floor = run.floor ();
+  const double spread = backgroundSpread (run);
+  const pcl_decoration::SegmentationScore lowered = run.score;
+#ifdef _OPENMP
+  // The lowered search gives the same labels on one thread.
+  const std::vector<std::uint32_t> labels = run.labels;
+  const int threads = omp_get_max_threads ();
+  omp_set_num_threads (1);
+  segment (run);
+  omp_set_num_threads (threads);
+  EXPECT_EQ (run.labels, labels);
+#endif
+  // Means of 24 independent heights spread 1 / sqrt (24) = 0.20 sigma (measured 0.26; 3D nearest 0.76).
+  EXPECT_LT (spread, 0.35);
+  EXPECT_LE (lowered.ER, floor + 0.03) << "floor " << floor;
+  pcl_decoration::HeightRefinementParameters nearest_3d;
+  nearest_3d.height_weight = 1.;
+  segment (run, nullptr, nullptr, true, nearest_3d);
+  EXPECT_GT (backgroundSpread (run), 0.5);
+  // Measured: ER 0.072 lowered, 0.53 with the 3D nearest (floor 0.063).
+  EXPECT_GT (run.score.ER, lowered.ER + 0.05) << "3D nearest " << run.score.ER << ", lowered " << lowered.ER;
+}
+
+/* The positions the neighbour search sees keep each point's chart position and scale its height
+ * by the weight (checked against the surface's own projection); the default weight follows the
+ * spacing over the noise, and is 1 without noise. */
+TEST (HeightRefinement, LoweredPositionsScaleTheHeightsOnly)
+{
+  SyntheticLimbParameters p = SyntheticLimbParameters::preset ("arm");
+  p.point_count = 5000;
+  LimbRun run = generate (p, true);
+  segment (run);
+  std::vector<int> kept;
+  for (std::size_t i = 0; i < run.coordinates.size (); ++i)
+    if (run.coordinates[i].allFinite ())
+      kept.push_back (static_cast<int> (i));
+  const auto n = static_cast<Eigen::Index> (kept.size ());
+  ASSERT_GT (n, 4000);
+  Eigen::Matrix3Xf points (3, n);
+  Eigen::Matrix2Xd chart (2, n);
+  Eigen::VectorXd heights (n);
+  for (Eigen::Index c = 0; c < n; ++c)
+  {
+    const Eigen::Vector3d coordinates = run.coordinates[kept[c]].cast<double> ();
+    points.col (c) = (*run.cloud)[kept[c]].getVector3fMap ();
+    chart.col (c) = coordinates.head<2> ();
+    heights (c) = coordinates (2) - run.base->radius (coordinates (0), coordinates (1));
+  }
+  const double weight = 0.3, r = run.radius ();
+  const Eigen::Matrix3Xf lowered = pcl_decoration::detail::loweredPositions (*run.base, points, chart, heights, weight);
+  ASSERT_EQ (lowered.cols (), n);
+  double worst_s = 0., worst_theta = 0., worst_height = 0.;
+  for (Eigen::Index c = 0; c < n; ++c)
+  {
+    const Eigen::Vector3d q = run.base->project (lowered.col (c).cast<double> ());
+    worst_s = std::max (worst_s, std::abs (q (0) - chart (0, c)) / r);
+    worst_theta = std::max (worst_theta, std::abs (std::remainder (q (1) - chart (1, c), 2. * M_PI)));
+    worst_height = std::max (worst_height, std::abs (q (2) - run.base->radius (q (0), q (1)) - weight * heights (c)) / r);
+  }
+  EXPECT_LT (worst_s, 1e-4);
+  EXPECT_LT (worst_theta, 1e-4);
+  EXPECT_LT (worst_height, 1e-4);
+
+  // The default: the spacing over the chart's area against twice the noise.
+  const double length = chart.row (0).maxCoeff () - chart.row (0).minCoeff ();
+  const double spacing = std::sqrt (length * 2. * M_PI * r / static_cast<double> (n));
+  EXPECT_NEAR (pcl_decoration::detail::defaultHeightWeight (chart, r, 4. * spacing), 0.125, 1e-9);
+  EXPECT_EQ (pcl_decoration::detail::defaultHeightWeight (chart, r, 0.1 * spacing), 1.);
+  EXPECT_EQ (pcl_decoration::detail::defaultHeightWeight (chart, r, 0.), 1.);
+  EXPECT_EQ (pcl_decoration::detail::defaultHeightWeight (chart, r, std::numeric_limits<double>::quiet_NaN ()), 1.);
+  EXPECT_EQ (pcl_decoration::detail::defaultHeightWeight (Eigen::Matrix2Xd (2, 0), r, 0.01), 1.);
 }
 
 /* The chart-grid neighbour search is exact: the same k nearest (3D distance) as a brute-force scan,

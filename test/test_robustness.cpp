@@ -767,7 +767,8 @@ TEST(RobustnessParameters, BSplineSurfaceFittingAndHeightRefinement)
       {"peak_radius", &HeightRefinementParameters::peak_radius},
       {"peak_percentile", &HeightRefinementParameters::peak_percentile},
       {"peak_fraction", &HeightRefinementParameters::peak_fraction},
-      {"stray_factor", &HeightRefinementParameters::stray_factor}};
+      {"stray_factor", &HeightRefinementParameters::stray_factor},
+      {"height_weight", &HeightRefinementParameters::height_weight}};
   for (const auto& [name, member] : height_reals)
     tryValues<double>(name, kBadReals, std::function<std::string(double)>([&, m = member](double v) {
                         HeightRefinementParameters p;

@@ -33,6 +33,10 @@ struct HeightRefinementParameters
   double peak_percentile = 0.95; ///< percentile of the smoothed heights that is a (local) peak
   double peak_fraction = 0.5;    ///< a point is decoration above this fraction of its local peak
   double stray_factor = 4.;      ///< strays: k_l-th neighbour farther than this times the median
+  /** \brief Weight of the height in the neighbour search, in [0, 1]: each point is looked up at its
+   *  foot on the base raised by this fraction of its height (1: at the point, the 3D nearest).
+   *  0: min(1, a / (2 sigma)), a the mean spacing of the points on the base (detail::defaultHeightWeight). */
+  double height_weight = 0.;
 };
 
 namespace detail
@@ -59,19 +63,40 @@ chartClearance (const BSplineSurface& surface, double max_radius);
 /** \brief The columns of \a chart (s, theta) in a spatial order: by chart cells of about
  *  \a points_per_cell points each (square in arc length at \a min_base_radius, at most about one
  *  a column), cells by s and then theta, columns in their order within a cell. Returns the column
- *  placed at each position: the identity where the extent or the radius is not finite. */
+ *  placed at each position: the identity where a coordinate, the extent or the radius is not finite,
+ *  or the radius is not positive. */
 std::vector<int>
 chartCellOrder (const Eigen::Matrix2Xd& chart, double min_base_radius, double points_per_cell);
 
-/** \brief The non-template core of HeightRefinement, on n finite points: their positions and
- *  chart coordinates (s, theta) (columns), their heights above the base, the smallest base radius
- *  (for the chart grid), the seed flags and each point's place in the caller's order (\a arrival,
- *  a permutation of [0, n): the strips' sample of members hashes it, so that the result does not
- *  depend on the order of the columns beyond ties). Fills per point the labels (0/1), smoothed
- *  heights and stray flags; returns the number of accepted blobs, or -1 with \a error set on failure. */
+/** \brief The default height weight of the neighbour search (HeightRefinementParameters::
+ *  height_weight): min(1, a / (2 \a sigma)), a the mean spacing of the chart's points over its area
+ *  (the s extent times 2 pi \a radius); 1 where sigma is 0 or not finite. Where the noise exceeds
+ *  the spacing (a dense scan), a point's 3D nearest neighbours are those at its own noisy height:
+ *  their mean smooths nothing away (at 10M points of the arm the 24-point means of the background
+ *  spread 0.87 sigma, against 0.2 sigma for independent neighbours) and noise blobs grow. */
+double
+defaultHeightWeight (const Eigen::Matrix2Xd& chart, double radius, double sigma);
+
+/** \brief The positions the neighbour search sees: each of \a points (columns, chart coordinates
+ *  and heights alike) moved along its radial direction from the axis of \a surface by
+ *  (weight - 1) times its height, i.e. to its foot on the base raised by \a weight of its height. */
+Eigen::Matrix3Xf
+loweredPositions (const BSplineSurface& surface, const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart,
+                  const Eigen::VectorXd& heights, double weight);
+
+/** \brief The non-template core of HeightRefinement, on n finite points: their positions, the
+ *  positions their neighbours are searched at (\a search: loweredPositions, or \a points where the
+ *  height weight is 1; the point areas are measured there, the stray test and the label's plane
+ *  fit on \a points), chart coordinates (s, theta) (columns), their heights above the base, the
+ *  smallest base radius (for the chart grid), the seed flags and each point's place in the caller's
+ *  order (\a arrival, a permutation of [0, n): the strips' sample of members hashes it, so that the
+ *  result does not depend on the order of the columns beyond ties). Fills per point the labels
+ *  (0/1), smoothed heights and stray flags; returns the number of accepted blobs, or -1 with
+ *  \a error set on failure. */
 int
-refineByHeight (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, const Eigen::VectorXd& heights,
-                double min_base_radius, double clearance, const std::vector<char>& seeds, const std::vector<int>& arrival,
+refineByHeight (const Eigen::Matrix3Xf& points, const Eigen::Matrix3Xf& search, const Eigen::Matrix2Xd& chart,
+                const Eigen::VectorXd& heights, double min_base_radius, double clearance, const std::vector<char>& seeds,
+                const std::vector<int>& arrival,
                 double radius, double sigma, const HeightRefinementParameters& parameters,
                 std::vector<std::uint32_t>& labels, std::vector<float>& smoothed, std::vector<char>& strays, std::string& error);
 }  // namespace detail
@@ -103,7 +128,11 @@ refineByHeight (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, c
  * Blobs the template method missed are found as well: seeds are optional. Neighbours are the
  * nearest in 3D among the points of the surrounding cells of a grid on the chart (s, theta): exact
  * k-nearest neighbours for a tube (a chart distance never exceeds the 3D one there), deterministic,
- * and several times faster than a kd-tree.
+ * and several times faster than a kd-tree. On a dense scan, where the noise exceeds the point
+ * spacing, they are searched with the heights scaled down (height_weight, default
+ * min(1, a / (2 sigma)), a the spacing): the 3D nearest of a noisy point would be the points at its
+ * own noisy height, whose mean smooths nothing away (measured on the arm at 10M points: ER 0.297 in
+ * 2058 parts with the 3D nearest, 0.071 in 11 with weight 0.11; at 90k points the weight is 1).
  *
  * Output per entry k (input point (*indices_)[k], as in pcl::Feature): label 0/1 (the parts come
  * from clustering later), the height above the base and its smoothed value (NaN for non-finite
@@ -171,6 +200,10 @@ public:
   /** \brief Stray factor on the median k_l-th neighbour distance (default 4). */
   void setStrayFactor (double factor) { parameters_.stray_factor = factor; }
   double getStrayFactor () const { return parameters_.stray_factor; }
+  /** \brief Weight of the height in the neighbour search, in [0, 1] (default 0: min(1, a / (2 sigma)),
+   *  see HeightRefinementParameters::height_weight). */
+  void setHeightWeight (double weight) { parameters_.height_weight = weight; }
+  double getHeightWeight () const { return parameters_.height_weight; }
 
   /** \brief Label the points; \a decoration gets the input indices labelled 1, ascending. On bad
    *  input (no cloud, no surface, too few points, a nonsensical parameter) PCL_ERROR and empty results. */

@@ -124,11 +124,18 @@ HeightRefinement<PointT>::segment (pcl::Indices& decoration)
       if (index >= 0 && static_cast<std::size_t> (index) < input_->size () && position[index] >= 0)
         seeds[position[index]] = 1;
 
+  // Where the noise exceeds the spacing, the neighbours are searched with the heights scaled down.
+  const double weight = parameters_.height_weight > 0. ? parameters_.height_weight
+                                                       : detail::defaultHeightWeight (chart, surface_->getRadius (),
+                                                                                      surface_->getNoiseLevel ());
+  const Eigen::Matrix3Xf lowered = weight < 1. ? detail::loweredPositions (*surface_, points, chart, heights, weight)
+                                               : Eigen::Matrix3Xf ();
+
   std::vector<std::uint32_t> labels;
   std::vector<float> smoothed;
   std::vector<char> strays;
   std::string error;
-  blobs_ = detail::refineByHeight (points, chart, heights, min_base_radius,
+  blobs_ = detail::refineByHeight (points, weight < 1. ? lowered : points, chart, heights, min_base_radius,
                                    detail::chartClearance (*surface_, max_radius), seeds, arrival, surface_->getRadius (),
                                    surface_->getNoiseLevel (), parameters_, labels, smoothed, strays, error);
   if (blobs_ < 0)
