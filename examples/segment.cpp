@@ -138,6 +138,8 @@ printHelp(const char* program)
       << "  --sectors M             radial lines m (default 0: strips about 4 h wide)\n"
       << "  --spacing H             median point spacing h (default 0: estimated)\n"
       << "  --graph-radius R        neighbour radius of the graph (default 0: 12 h)\n"
+      << "  --template-sample N     refined: the template stages see at most N points, a uniform\n"
+      << "                          sample (default " << d.template_sample << "; 0: all)\n"
       << "Template segmentation (TemplateDecorationSegmentation):\n"
       << "  --threshold T           smallest similarity mu_k of a start/end (default " << t.threshold << ")\n"
       << "  --rule R                foot-top | literal (default foot-top: a concave foot next to a\n"
@@ -264,6 +266,7 @@ parseOptions(int argc, char** argv, bool& help)
         {"--sectors", [&](const std::string& arg, const std::string& v) { p.sector_count = parseCount(arg, v, 0); }},
         {"--spacing", [&](const std::string& arg, const std::string& v) { p.point_spacing = parseNonNegative(arg, v); }},
         {"--graph-radius", [&](const std::string& arg, const std::string& v) { p.graph_radius = parseNonNegative(arg, v); }},
+        {"--template-sample", [&](const std::string& arg, const std::string& v) { p.template_sample = static_cast<std::size_t>(parseCount(arg, v, 0)); }},
         {"--threshold", [&](const std::string& arg, const std::string& v) { t.threshold = parseNumber(arg, v); }},
         {"--rule",
          [&](const std::string& arg, const std::string& v) {

@@ -833,6 +833,13 @@ TEST(RobustnessParameters, Pipeline)
                          p.*m = v;
                        });
                      }));
+  // A template sample of a few points (or none left: more than the cloud) is no error of the input.
+  for (const std::size_t sample : {std::size_t(1), std::size_t(2), std::size_t(10), std::size_t(100),
+                                   std::numeric_limits<std::size_t>::max()})
+  {
+    const std::string message = run([&](DecorationSegmentationParameters& p) { p.template_sample = sample; });
+    EXPECT_TRUE(message.empty() || isOneLine(message)) << "template_sample " << sample << ": " << message;
+  }
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -257,13 +257,15 @@ tryOptionValues(const std::string& tool, const std::vector<std::string>& names)
 TEST(RobustnessTools, SegmentOptionValues)
 {
   tryOptionValues("segment",
-                  {"--sectors", "--spacing", "--graph-radius", "--threshold", "--level", "--level-sigmas", "--min-level",
+                  {"--sectors", "--spacing", "--graph-radius", "--template-sample", "--threshold", "--level", "--level-sigmas",
+                   "--min-level",
                    "--min-step", "--ramp-half-width", "--window-half-width", "--step-height", "--half-samples",
                    "--edge-width", "--max-region-length", "--sor-k", "--sor-stddev", "--cluster-tolerance",
                    "--min-cluster-size", "--part-height-fraction", "--knot-spacing", "--angular-knots",
                    "--smoothness", "--upper-cut", "--lower-cut", "--max-rounds", "--smoothing-neighbours",
                    "--label-neighbours", "--blob-threshold", "--min-blob-area", "--min-peak", "--peak-radius",
-                   "--peak-percentile", "--peak-fraction", "--stray-factor", "--mesh-points", "--method", "--rule"});
+                   "--peak-percentile", "--peak-fraction", "--stray-factor", "--height-weight", "--mesh-points", "--method",
+                   "--rule"});
 }
 
 TEST(RobustnessTools, SegmentAxisOptionValues)
@@ -291,7 +293,8 @@ TEST(RobustnessTools, ProfilesBaseSurfaceAndSweepOptionValues)
   tryOptionValues("base_surface",
                   {"--knot-spacing", "--angular-knots", "--smoothness", "--upper-cut", "--lower-cut", "--max-rounds",
                    "--smoothing-k", "--label-k", "--blob-threshold", "--min-blob-area", "--min-peak",
-                   "--peak-radius", "--peak-percentile", "--peak-fraction", "--stray-factor", "--mesh-samples"});
+                   "--peak-radius", "--peak-percentile", "--peak-fraction", "--stray-factor", "--height-weight",
+                   "--mesh-samples"});
   tryOptionValues("threshold_sweep", {"--from", "--to", "--step", "--rule"});
 }
 

@@ -847,3 +847,48 @@ TEST(PipelineRefined, VariationsNotTunedOn)
     flagged += part.indices.size();
   EXPECT_LE(flagged, 0.001 * limb.cloud->size());
 }
+
+/* A dense cloud's template stages see a sample (template_sample): their detections lie among the
+ * sample's points only (a third of the cloud here), the refinement still labels the whole
+ * decoration near the floor, the result does not depend on the order of the points, and the
+ * template method (which labels by its detections) ignores the sample. */
+TEST(PipelineRefined, TemplateSampleSeedsTheWholeCloud)
+{
+  const Limb limb(preset("arm", 47));
+  const double floor = limb.limb.labellingFloor(limb.labelled);
+  const auto run = [&](const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud, SegmentationMethod method,
+                       std::size_t sample, pcl::Indices* template_decoration = nullptr) {
+    DecorationSegmentationPipeline<pcl::PointXYZ> pipeline;
+    pipeline.setInputCloud(cloud);
+    DecorationSegmentationParameters p;
+    p.method = method;
+    p.template_sample = sample;
+    pipeline.setParameters(p);
+    std::vector<pcl::PointIndices> parts;
+    pipeline.segment(parts);
+    EXPECT_TRUE(pipeline.getErrorMessage().empty()) << pipeline.getErrorMessage();
+    if (template_decoration)
+      *template_decoration = pipeline.getTemplateDecoration();
+    return partLabels(parts, cloud->size());
+  };
+  const std::size_t third = limb.cloud->size() / 3;
+  pcl::Indices all_detections, sample_detections;
+  run(limb.cloud, SegmentationMethod::Refined, 0, &all_detections);
+  const auto labels = run(limb.cloud, SegmentationMethod::Refined, third, &sample_detections);
+  ASSERT_GT(sample_detections.size(), 100u);
+  EXPECT_LT(sample_detections.size(), 0.5 * all_detections.size());
+  const auto score = evaluateLabels(limb.truth, labels);
+  EXPECT_LE(score.ER, floor + 0.03) << "floor " << floor;
+
+  // The same labels for the cloud reversed (the sample follows the points, not their places).
+  pcl::PointCloud<pcl::PointXYZ>::Ptr reversed(new pcl::PointCloud<pcl::PointXYZ>(*limb.cloud));
+  std::reverse(reversed->begin(), reversed->end());
+  auto reversed_labels = run(reversed, SegmentationMethod::Refined, third);
+  std::reverse(reversed_labels.begin(), reversed_labels.end());
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < labels.size(); ++i)
+    differ += (labels[i] != 0) != (reversed_labels[i] != 0);
+  EXPECT_LE(differ, labels.size() / 10000) << "labels that follow the order";
+
+  EXPECT_EQ(run(limb.cloud, SegmentationMethod::Template, third), run(limb.cloud, SegmentationMethod::Template, 0));
+}

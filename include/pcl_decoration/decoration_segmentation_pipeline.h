@@ -40,7 +40,15 @@ struct DecorationSegmentationParameters
   SegmentationMethod method = SegmentationMethod::Refined;
   MedialAxisParameters axis;                 ///< MedialAxisEstimation (when no axis is given)
   int sector_count = 0;                      ///< RectangularSurfaceClassification m; 0: strips ~4 h wide
-  double point_spacing = 0.;                 ///< h; 0: estimated
+  double point_spacing = 0.;                 ///< h of the cloud; 0: estimated (a template sample estimates its own)
+  /** \brief Refined only: the template stages (classification, graphs, template segmentation) see
+   *  at most this many points, a spatially uniform sample (by a hash of the coordinates: the same
+   *  for any order); their detections then seed the refinement and mask the base fit. 0: all.
+   *  Measured on the arm: at 1M points the template stages find the decoration (noise about one
+   *  point spacing), at 10M their profiles are noise (sigma 4.4 spacings, no detection) and they
+   *  took 25 of 69 s; on a sample they find it again (levels 0.38 / 0.65 rad at 3M, 0.60 / 0.89
+   *  with all points) in a fraction of the time. */
+  std::size_t template_sample = 1500000;
   double graph_radius = 0.;                  ///< DifferentiationGraphFeature radius; 0: 12 h (measured: 8 h misses thin bands)
   TemplateSegmentationParameters segmentation;///< TemplateDecorationSegmentation
   bool modification = true;                  ///< the SOR modification of §3.4
@@ -102,8 +110,11 @@ partLabels(const std::vector<pcl::PointIndices>& parts, std::size_t point_count)
  *  its height above that surface (half of the blob's local peak). Its decoration then goes straight
  *  to the clustering (finite indices only): the SOR passes of §3.4 are off after
  *  the refinement by default (refined_modification, measured) and part_height_fraction is not
- *  applied (the refinement's own half-peak rule replaces it). SegmentationMethod::Template is the
- *  paper's method as before.
+ *  applied (the refinement's own half-peak rule replaces it). On a cloud of more than
+ *  template_sample points (default 1.5M) the Refined method runs stages 2-4 on a spatially uniform
+ *  sample: their detections only seed the refinement and mask the base fit, and on a dense scan
+ *  the profiles of all points are noise. SegmentationMethod::Template is the paper's method as
+ *  before, on every point.
  *
  *  Every stage's parameters are in DecorationSegmentationParameters; the stage objects are
  *  inspectable after segment() (candidates, graphs, axis). Bad input (no or empty cloud, no usable
@@ -171,7 +182,8 @@ public:
   /** \brief Results of the last segment(). */
   const AxisCloud& getAxis() const { return axis_; }
   const TemplateDecorationSegmentation<PointT>& getTemplateSegmentation() const { return segmentation_; }
-  /** \brief Decoration found by the template method, before the modification (ascending). */
+  /** \brief Decoration found by the template method, before the modification (ascending; among
+   *  the template sample's points where the cloud exceeds template_sample, Refined). */
   const pcl::Indices& getTemplateDecoration() const { return template_decoration_; }
   /** \brief Decoration labelled by the height refinement (Refined; ascending; empty otherwise). */
   const pcl::Indices& getRefinedDecoration() const { return refined_decoration_; }
@@ -179,7 +191,7 @@ public:
   BSplineSurface::ConstPtr getBaseSurface() const { return base_; }
   /** \brief Decoration after the modification, before clustering (ascending). */
   const pcl::Indices& getModifiedDecoration() const { return modified_decoration_; }
-  /** \brief Median point spacing h used. */
+  /** \brief Median point spacing h of the cloud (the clustering's unit). */
   double getPointSpacing() const { return spacing_; }
   const DecorationSegmentationTimings& getTimings() const { return timings_; }
   /** \brief One line naming the problem of the last failed segment() (empty after success). */
@@ -194,6 +206,9 @@ protected:
   using pcl::PCLBase<PointT>::deinitCompute;
 
 private:
+  /** \brief The template stages' share of \a finite: each point with probability template_sample / n,
+   *  by a hash of its coordinates (in \a finite's order). */
+  pcl::IndicesPtr templateSample(const pcl::Indices& finite) const;
   /** \brief The modification of §3.4 on \a decoration (both SOR passes), into modified_decoration_. */
   void modify(const pcl::Indices& finite, const pcl::Indices& decoration);
   /** \brief The base surface and the height refinement seeded by the template decoration, into

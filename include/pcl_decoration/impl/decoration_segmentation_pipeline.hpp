@@ -4,6 +4,7 @@
 #include <pcl_decoration/differentiation_graph_feature.h>
 #include <pcl_decoration/rectangular_surface_classification.h>
 #include <pcl_decoration/impl/euclidean_clusters.h>
+#include <pcl_decoration/impl/unit_hash.h>
 #include <pcl_decoration/impl/template_decoration_segmentation.hpp>
 
 #include <pcl/common/io.h>
@@ -25,6 +26,22 @@ DecorationSegmentationPipeline<PointT>::fail(const std::string& message)
   error_ = message;
   PCL_ERROR("[pcl_decoration::%s::segment] %s\n", getClassName().c_str(), message.c_str());
   return false;
+}
+
+template <typename PointT>
+pcl::IndicesPtr
+DecorationSegmentationPipeline<PointT>::templateSample(const pcl::Indices& finite) const
+{
+  const double share = static_cast<double>(parameters_.template_sample) / static_cast<double>(finite.size());
+  const pcl::IndicesPtr sample(new pcl::Indices);
+  sample->reserve(parameters_.template_sample + parameters_.template_sample / 8);
+  for (const auto index : finite)
+  {
+    const PointT& point = (*input_)[index];
+    if (detail::coordinateHash(point.x, point.y, point.z, 1) < share)
+      sample->push_back(index);
+  }
+  return sample;
 }
 
 template <typename PointT>
@@ -90,36 +107,41 @@ DecorationSegmentationPipeline<PointT>::segment(std::vector<pcl::PointIndices>& 
   }
   timings_.axis = watch.getTimeSeconds();
 
-  // 2. Rings, strips and their expanded profiles.
+  // 2. Rings, strips and their expanded profiles (Refined, of a dense cloud: of a sample).
   watch.reset();
+  const bool sampled = p.method == SegmentationMethod::Refined && p.template_sample > 0 &&
+                       finite.size() > p.template_sample;
+  const pcl::IndicesPtr template_indices = sampled ? templateSample(finite) : finite_ptr;
   RectangularSurfaceClassification<PointT> rsc;
   rsc.setInputCloud(input_);
-  rsc.setIndices(finite_ptr);
+  rsc.setIndices(template_indices);
   rsc.setAxis(typename AxisCloud::ConstPtr(new AxisCloud(axis_)));
   rsc.setSectorCount(p.sector_count);
-  rsc.setPointSpacing(p.point_spacing);
+  rsc.setPointSpacing(sampled ? 0. : p.point_spacing);
   const pcl::PointCloud<RectangularSurfacePoint>::Ptr surface(new pcl::PointCloud<RectangularSurfacePoint>);
   rsc.compute(*surface);
-  if (surface->size() != finite.size() || !rsc.getProfiles())
+  if (surface->size() != template_indices->size() || !rsc.getProfiles())
   {
     fail("The points cannot be classified around the axis.");
     deinitCompute();
     return;
   }
-  spacing_ = rsc.getProfiles()->point_spacing;
+  const double template_spacing = rsc.getProfiles()->point_spacing;
+  spacing_ = !sampled ? template_spacing
+                      : p.point_spacing > 0. ? p.point_spacing : estimatePointSpacing<PointT>(input_, finite);
   timings_.classification = watch.getTimeSeconds();
 
   // 3. The signed differentiation graphs.
   watch.reset();
   DifferentiationGraphFeature<PointT, TangentVariation> dg;
   dg.setInputCloud(input_);
-  dg.setIndices(finite_ptr);
+  dg.setIndices(template_indices);
   dg.setProfiles(rsc.getProfiles());
-  dg.setRadiusSearch(p.graph_radius > 0. ? p.graph_radius : 12. * spacing_);
+  dg.setRadiusSearch(p.graph_radius > 0. ? p.graph_radius : 12. * template_spacing);
   dg.setSignedAngle(true);
   pcl::PointCloud<TangentVariation> alpha;
   dg.compute(alpha);
-  if (alpha.size() != finite.size())
+  if (alpha.size() != template_indices->size())
   {
     fail("The differentiation graphs cannot be computed.");
     deinitCompute();
@@ -130,9 +152,9 @@ DecorationSegmentationPipeline<PointT>::segment(std::vector<pcl::PointIndices>& 
   // 4. The template segmentation (paper §3.3).
   watch.reset();
   segmentation_.setInputCloud(input_);
-  segmentation_.setIndices(finite_ptr);
+  segmentation_.setIndices(template_indices);
   segmentation_.setParameters(p.segmentation);
-  segmentation_.setDifferentiationGraphs(dg.getRingGraphs(), dg.getStripGraphs(), dg.getUsedRadius(), spacing_);
+  segmentation_.setDifferentiationGraphs(dg.getRingGraphs(), dg.getStripGraphs(), dg.getUsedRadius(), template_spacing);
   segmentation_.setNegative(false);
   segmentation_.filter(template_decoration_);
   if (!segmentation_.getErrorMessage().empty())
@@ -145,7 +167,8 @@ DecorationSegmentationPipeline<PointT>::segment(std::vector<pcl::PointIndices>& 
   timings_.segmentation = watch.getTimeSeconds();
 
   // 5. Refined: the base surface and the height refinement (timed inside).
-  if (p.method == SegmentationMethod::Refined && !refine(finite_ptr, surface))
+  // (A sample's classification does not cover every point: the base fit then projects them itself.)
+  if (p.method == SegmentationMethod::Refined && !refine(finite_ptr, sampled ? nullptr : surface))
   {
     deinitCompute();
     return;
