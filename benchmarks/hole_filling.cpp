@@ -10,9 +10,10 @@
  *   pcl_decoration_bench_hole_filling [--repeat N]
  */
 
+#include "part_solids.h"
+
 #include <pcl_decoration/base_surface_hole_filling.h>
 #include <pcl_decoration/decoration_segmentation_pipeline.h>
-#include <pcl_decoration/decoration_solid.h>
 #include <pcl_decoration/synthetic_limb.h>
 
 #include <pcl/common/io.h>
@@ -95,19 +96,7 @@ main (int argc, char** argv)
     pcl::PointCloud<pcl::PointNormal> generated;
     const auto fill = timed (repeat, [&] { filling.fill (generated); });
 
-    const auto solids = timed (repeat, [&] {
-      for (const auto& part : parts)
-      {
-        pcl_decoration::DecorationSolid<pcl::PointXYZ> solid;
-        solid.setInputCloud (cloud);
-        solid.setIndices (pcl::IndicesPtr (new pcl::Indices (part.indices)));
-        solid.setSurroundingIndices (background);
-        solid.setBaseSurface (pipeline.getBaseSurface ());
-        pcl::PointCloud<pcl::PointNormal> points;
-        pcl::PolygonMesh mesh;
-        solid.compute (points, mesh);
-      }
-    });
+    const auto solids = timed (repeat, [&] { bench::buildPartSolids (cloud, parts, background, pipeline.getBaseSurface ()); });
     std::printf ("%-14s %7zu %10zu %9zu %10.3f %9.3f %6zu %10.3f %9.3f\n", name.c_str (), cloud->size (),
                  background->size (), generated.size (), fill.first, fill.second, parts.size (), solids.first,
                  solids.second);

@@ -3,7 +3,8 @@
  * \brief pcl_decoration_bench_pipeline: time and peak memory of the whole default pipeline
  *        (DecorationSegmentationPipeline, SegmentationMethod::Refined: axis, profiles, graphs,
  *        template segmentation, base surface, height refinement, SOR, clustering), then the hole
- *        filling of the removed decoration (BaseSurfaceHoleFilling), on generator
+ *        filling of the removed decoration (BaseSurfaceHoleFilling) and the closed solid of every
+ *        part (DecorationSolid: its points and watertight mesh), on generator
  *        clouds ("arm" preset) of 90k, 1M and 10M points, per stage, median of repeated runs;
  *        and, in the same run, pcl::DifferenceOfNormalsEstimation (+ Euclidean clusters) and
  *        pcl::RegionGrowing on the 90k cloud as the reference, with our total as a ratio to each.
@@ -19,6 +20,7 @@
  */
 
 #include "pcl_reference.h"
+#include "part_solids.h"
 
 #include <pcl_decoration/base_surface_hole_filling.h>
 #include <pcl_decoration/decoration_segmentation_pipeline.h>
@@ -42,9 +44,11 @@
 
 namespace
 {
-/** \brief The stages in the order printed; "total" is the sum of the pipeline's total and the filling. */
+/** \brief The stages in the order printed; "total" is the sum of the pipeline's total, the filling
+ *  and the solids. */
 const std::vector<std::string> stage_names = {"axis",       "classification", "graph",    "template", "base_surface",
-                                              "refinement", "sor",            "clusters", "filling",  "total"};
+                                              "refinement", "sor",            "clusters", "filling",  "solids",
+                                              "total"};
 
 double
 median (std::vector<double> values)
@@ -123,9 +127,19 @@ child (std::size_t points, int repeat)
       std::fprintf (stderr, "hole filling failed: %s\n", filling.getErrorMessage ().c_str ());
       return 1;
     }
+    // The closed solid of every part (its points with normals and its watertight mesh).
+    watch.reset ();
+    const std::string solid_error = bench::buildPartSolids (cloud, parts, background, pipeline.getBaseSurface ());
+    const double solid_seconds = watch.getTimeSeconds ();
+    if (!solid_error.empty ())
+    {
+      std::fprintf (stderr, "solid failed: %s\n", solid_error.c_str ());
+      return 1;
+    }
     const auto& t = pipeline.getTimings ();
-    const double values[] = {t.axis,       t.classification, t.graph,      t.segmentation, t.base_surface,
-                             t.refinement, t.modification,   t.clustering, fill_seconds,   t.total + fill_seconds};
+    const double values[] = {t.axis,         t.classification, t.graph,      t.segmentation,
+                             t.base_surface, t.refinement,     t.modification, t.clustering,
+                             fill_seconds,   solid_seconds,    t.total + fill_seconds + solid_seconds};
     for (std::size_t s = 0; s < stage_names.size (); ++s)
       runs[stage_names[s]].push_back (values[s]);
   }
