@@ -17,6 +17,17 @@ namespace
 constexpr int kAngularBins = 16;
 constexpr int kMinSlabPoints = 100;  ///< the fewest points a given slab thickness holds on average
 
+/** \brief ceil (\a extent / \a step) within [\a fewest, \a most] and below INT_MAX: a radius far
+ *  below the extent (a cloud almost on a line, found by the fuzzer) would otherwise ask for more
+ *  slabs than an int counts; more than a slab or so per point says nothing more. */
+int
+stepCount (float extent, float step, int fewest, Eigen::Index most)
+{
+  const double count = std::ceil (extent / step);  // in float, as the counts always were
+  const Eigen::Index highest = std::clamp<Eigen::Index> (most, fewest, std::numeric_limits<int>::max () - 1);
+  return static_cast<int> (std::clamp (count, static_cast<double> (fewest), static_cast<double> (highest)));
+}
+
 /** \brief The median of \a values (reorders a copy). */
 float
 median (std::vector<float> values)
@@ -323,10 +334,11 @@ CrossSectionCentring::centre (std::vector<MedialBranch>& branches, bool refine)
     }
   }
   const float radius = radius_;
-  // A given slab is at least as thick as holds kMinSlabPoints points on average: a thinner one (a
-  // unit slip, say) would only cost a slab and a circle fit per few points, and memory per slab.
+  // A slab is at least as thick as holds kMinSlabPoints points on average: a thinner one (a unit
+  // slip in a given thickness, say, or the default's 0.5 R of a cloud almost on a line) would only
+  // cost a slab, an axis station and a circle fit per few points, and memory per slab.
   const float thinnest = total_length * static_cast<float> (kMinSlabPoints) / static_cast<float> (std::max<Eigen::Index> (n, 1));
-  const float thickness = slab_thickness_ > 0.f ? std::max (slab_thickness_, thinnest) : 0.5f * radius;
+  const float thickness = std::max (slab_thickness_ > 0.f ? slab_thickness_ : 0.5f * radius, thinnest);
   const float bandwidth = smoothing_bandwidth_ > 0.f ? smoothing_bandwidth_ : radius;
   const float fork_margin = fork_margin_ > 0.f ? fork_margin_ : 2.f * radius;
   const AxisProjection projection = projectOnAxis (p, branches, thickness);
@@ -356,7 +368,7 @@ CrossSectionCentring::centre (std::vector<MedialBranch>& branches, bool refine)
       s_hi = length;
     if (!(s_hi - s_lo > thickness))
       continue;
-    const int slabs = std::max (1, static_cast<int> (std::ceil ((s_hi - s_lo) / thickness)));
+    const int slabs = stepCount (s_hi - s_lo, thickness, 1, n);
     const float slab = (s_hi - s_lo) / static_cast<float> (slabs);
     const Buckets in_slab (n, slabs, [&] (Eigen::Index i) {
       if (projection.branch[i] != branch_index || !(projection.s[i] >= s_lo && projection.s[i] <= s_hi) ||
@@ -414,7 +426,7 @@ CrossSectionCentring::centre (std::vector<MedialBranch>& branches, bool refine)
         (Eigen::Map<const Eigen::ArrayXf> (slab_count.data (), valid) / median_count).min (1.f).matrix ();
 
     // The new polyline, every thickness / 4 of the old arc length.
-    const int steps = std::max (2, static_cast<int> (std::ceil ((s_hi - s_lo) / (0.25f * thickness))));
+    const int steps = stepCount (s_hi - s_lo, 0.25f * thickness, 2, 4 * n);
     Eigen::VectorXf s_new (steps + 1);
     for (int k = 0; k <= steps; ++k)
       s_new (k) = s_lo + (s_hi - s_lo) * static_cast<float> (k) / static_cast<float> (steps);
@@ -483,6 +495,7 @@ CrossSectionCentring::centre (std::vector<MedialBranch>& branches, bool refine)
     result.push_back (std::move (moved));
   }
   ++pass_count_;
+  valid_fraction_ = static_cast<float> (slab_valid) / static_cast<float> (std::max (1, slab_total));
   if (result.empty ())
   {
     PCL_ERROR ("[pcl_decoration::CrossSectionCentring::compute] No tube-like cross-section found.\n");
@@ -506,7 +519,6 @@ CrossSectionCentring::centre (std::vector<MedialBranch>& branches, bool refine)
     result[b].start_at_fork = result[b].start_at_fork && start_meets;
     result[b].end_at_fork = result[b].end_at_fork && end_meets;
   }
-  valid_fraction_ = static_cast<float> (slab_valid) / static_cast<float> (std::max (1, slab_total));
   branches = std::move (result);
   return true;
 }

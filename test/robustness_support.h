@@ -231,6 +231,17 @@ awkwardClouds()
     c->height = 80;
     c->is_dense = false;
   }
+  {
+    // The overflow the fuzzer found: a line with a hair of thickness, its radius 1e-12 of its
+    // length, asked the axis' centring for 1e13 slabs (more than an int counts). Its own seed: the
+    // clouds above keep theirs.
+    std::mt19937 hair_rng(10);
+    Cloud::Ptr c(new Cloud);
+    for (int k = 0; k < 3000; ++k)
+      c->push_back(pcl::PointXYZ(float(10. * unit(hair_rng)), float(1e-12 * unit(hair_rng)),
+                                 float(1e-12 * unit(hair_rng))));
+    add("hair_thin_line", c);
+  }
   return cases;
 }
 

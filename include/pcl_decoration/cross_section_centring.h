@@ -59,8 +59,8 @@ public:
   void setPasses (int passes) { passes_ = passes; }
   int getPasses () const { return passes_; }
 
-  /** \brief Slab thickness along the axis (default 0: 0.5 R, R the median radius of the slabs). A
-   *  given thickness is raised to what holds 100 points per slab on average (axis length * 100 / N). */
+  /** \brief Slab thickness along the axis (default 0: 0.5 R, R the median radius of the slabs). The
+   *  thickness is raised to what holds 100 points per slab on average (axis length * 100 / N). */
   void setSlabThickness (float thickness) { slab_thickness_ = thickness; }
   float getSlabThickness () const { return slab_thickness_; }
 
