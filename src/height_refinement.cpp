@@ -777,7 +777,15 @@ refineByHeight (const Eigen::Matrix3Xf& points, const Eigen::Matrix3Xf& search, 
       by_cell[m] = members[order[m]];
     members = std::move (by_cell);
   }
-  const int reach = static_cast<int> (std::ceil (peak_radius / std::min (cell, cell_theta * radius)));
+  // Cell offsets within the grid's own bounds (a row outside the chart holds nothing, a cyclic row
+  // has `around` columns): a radius far below the peak radius would overflow an int.
+  const auto rowOffset = [&] (double offset) {
+    return static_cast<int> (std::clamp (offset, -static_cast<double> (cells_s), static_cast<double> (cells_s)));
+  };
+  const auto columnOffset = [&] (double offset) {
+    return static_cast<int> (std::clamp (offset, -static_cast<double> (around + 1), static_cast<double> (around + 1)));
+  };
+  const double reach = std::ceil (peak_radius / std::min (cell, cell_theta * radius));
   const double half_width = peak_radius / 12.;
 #pragma omp parallel
   {
@@ -813,15 +821,16 @@ refineByHeight (const Eigen::Matrix3Xf& points, const Eigen::Matrix3Xf& search, 
       if (strip)
         up.normalize ();
       // Cells of the strip's bounding box (of the disc without a gradient).
-      int ds_lo = -reach, ds_hi = reach, dt_lo = -reach, dt_hi = reach;
+      int ds_lo = rowOffset (-reach), ds_hi = rowOffset (reach), dt_lo = columnOffset (-reach),
+          dt_hi = columnOffset (reach);
       if (strip)
       {
         const Eigen::Vector2d tip = peak_radius * up, back = -half_width * up;
         const double margin = half_width;
-        ds_lo = static_cast<int> (std::floor ((std::min (tip (0), back (0)) - margin) / cell)) - 1;
-        ds_hi = static_cast<int> (std::ceil ((std::max (tip (0), back (0)) + margin) / cell)) + 1;
-        dt_lo = static_cast<int> (std::floor ((std::min (tip (1), back (1)) - margin) / (cell_theta * radius))) - 1;
-        dt_hi = static_cast<int> (std::ceil ((std::max (tip (1), back (1)) + margin) / (cell_theta * radius))) + 1;
+        ds_lo = rowOffset (std::floor ((std::min (tip (0), back (0)) - margin) / cell) - 1.);
+        ds_hi = rowOffset (std::ceil ((std::max (tip (0), back (0)) + margin) / cell) + 1.);
+        dt_lo = columnOffset (std::floor ((std::min (tip (1), back (1)) - margin) / (cell_theta * radius)) - 1.);
+        dt_hi = columnOffset (std::ceil ((std::max (tip (1), back (1)) + margin) / (cell_theta * radius)) + 1.);
       }
       const bool every_column = dt_hi - dt_lo + 1 > around;
       if (every_column)  // a thin limb: every column once
