@@ -253,6 +253,37 @@ invalidParameter (const BSplineSurfaceParameters& p)
     return bad ("max rounds", p.max_rounds, ">= 1");
   return std::string ();
 }
+/** \brief The span along the axis the base surface covers: the points' s from the lowest to the
+ *  highest, less a tail of at most 1 % of the points beyond a gap wider than \a gap (strays past
+ *  the limb's ends: one 1.8e5 radii off a 1000-point limb, found by the fuzzer, asked for 62k knot
+ *  intervals and a minute of sparse factorisation). */
+std::pair<double, double>
+axialSpan (const std::vector<double>& s, double gap)
+{
+  const auto [lowest, highest] = std::minmax_element (s.begin (), s.end ());
+  double lo = *lowest, hi = *highest;
+  const std::size_t tail = s.size () / 100;
+  if (tail == 0)
+    return {lo, hi};
+  const double lo_edge = valueOfRank (s, tail), hi_edge = valueOfRank (s, s.size () - 1 - tail);
+  std::vector<double> below, above;
+  for (const double v : s)
+  {
+    if (v <= lo_edge)
+      below.push_back (v);
+    if (v >= hi_edge)
+      above.push_back (v);
+  }
+  std::sort (below.begin (), below.end ());
+  std::sort (above.begin (), above.end ());
+  for (std::size_t i = 0; i + 1 < below.size (); ++i)
+    if (below[i + 1] - below[i] > gap)
+      lo = below[i + 1];
+  for (std::size_t i = above.size () - 1; i > 0; --i)
+    if (above[i] - above[i - 1] > gap)
+      hi = above[i - 1];
+  return {lo, hi};
+}
 }  // namespace
 
 namespace detail
@@ -267,27 +298,33 @@ fitBaseSurface (const Eigen::Matrix3Xd& coordinates, const std::vector<char>& ex
   if (!error.empty ())
     return false;
   const Eigen::Index n = coordinates.cols ();
-  weights.resize (n);
-  for (Eigen::Index k = 0; k < n; ++k)
-    weights (k) = excluded[static_cast<std::size_t> (k)] ? 0. : 1.;
   const int angular = parameters.angular_knots;
-  if (weights.sum () < 4. * 16. * angular)
+  const auto usable = std::count (excluded.begin (), excluded.end (), char (0));
+  if (static_cast<double> (usable) < 4. * 16. * angular)
   {
-    error = "too few usable points for the base surface: " + std::to_string (static_cast<long> (weights.sum ()));
+    error = "too few usable points for the base surface: " + std::to_string (usable);
     return false;
   }
-  std::vector<double> r;
-  r.reserve (static_cast<std::size_t> (n));
-  for (Eigen::Index k = 0; k < n; ++k)
-    r.push_back (coordinates (2, k));
+  std::vector<double> r (static_cast<std::size_t> (n)), s (static_cast<std::size_t> (n));
+  Eigen::Map<Eigen::RowVectorXd> (r.data (), n) = coordinates.row (2);
+  Eigen::Map<Eigen::RowVectorXd> (s.data (), n) = coordinates.row (0);
   const double radius = valueOfRank (r, r.size () / 2);  // the median (n > 0 here)
   if (!(radius > 0.))
   {
     error = "the points lie on the axis (median radius 0)";
     return false;
   }
-  const double s_min = coordinates.row (0).minCoeff (), s_max = coordinates.row (0).maxCoeff ();
   const double spacing = parameters.knot_spacing > 0. ? parameters.knot_spacing : 0.75 * radius;
+  const auto [s_min, s_max] = axialSpan (s, spacing);
+  // Points past the span (strays) are not fitted; their heights are taken at its ends.
+  std::vector<char> left_out (excluded);
+  weights.resize (n);
+  for (Eigen::Index k = 0; k < n; ++k)
+  {
+    const std::size_t i = static_cast<std::size_t> (k);
+    left_out[i] = left_out[i] || s[i] < s_min || s[i] > s_max;
+    weights (k) = left_out[i] ? 0. : 1.;
+  }
   const double intervals = std::ceil ((s_max - s_min) / spacing);
   if (!(intervals < 1e5))
   {
@@ -317,7 +354,7 @@ fitBaseSurface (const Eigen::Matrix3Xd& coordinates, const std::vector<char>& ex
     std::size_t changed = 0;
     for (Eigen::Index k = 0; k < n; ++k)
     {
-      next (k) = !excluded[static_cast<std::size_t> (k)] && heights (k) <= parameters.upper_cut * sigma &&
+      next (k) = !left_out[static_cast<std::size_t> (k)] && heights (k) <= parameters.upper_cut * sigma &&
                          heights (k) >= -parameters.lower_cut * sigma
                      ? 1.
                      : 0.;

@@ -216,6 +216,53 @@ TEST (BSplineSurface, DecorationMaskIsHonoured)
   EXPECT_LT (run.baseError (), 0.005);
 }
 
+// Found by the fuzzer: one stray 1.8e5 radii past a 1000-point limb's end spread the knot grid over
+// it (62k intervals, a minute of sparse factorisation). A tail of at most 1 % of the points past a
+// gap wider than the knot spacing is not fitted: the grid spans the limb, the base is the base
+// without the strays, and the strays still get a height. The height refinement, whose chart grew
+// as long as the farthest stray (30 times slower), keeps them at the ends of its chart.
+TEST (BSplineSurface, StraysPastTheEndsAreNotFitted)
+{
+  LimbRun clean = generate (SyntheticLimbParameters::preset ("arm"), true);
+  segment (clean);
+  LimbRun run = generate (SyntheticLimbParameters::preset ("arm"), true);
+  const AxisCloud& axis = *run.axis;
+  const float r = static_cast<float> (run.radius ());
+  const Eigen::Vector3f start = axis.front ().getVector3fMap (), end = axis.back ().getVector3fMap ();
+  const Eigen::Vector3f forward = (end - axis[axis.size () - 2].getVector3fMap ()).normalized ();
+  const Eigen::Vector3f backward = (start - axis[1].getVector3fMap ()).normalized ();
+  const Eigen::Vector3f side = Eigen::Map<const Eigen::Vector3f> (axis.back ().normal);
+  const std::size_t first_stray = run.cloud->size ();
+  for (const Eigen::Vector3f& p : {Eigen::Vector3f (end + 10.f * r * forward + r * side),
+                                   Eigen::Vector3f (end + 1e3f * r * forward + r * side),
+                                   Eigen::Vector3f (end + 1.8e5f * r * forward + r * side),
+                                   Eigen::Vector3f (start + 1e4f * r * backward + r * side)})
+  {
+    pcl::PointXYZL stray;
+    stray.getVector3fMap () = p;
+    stray.label = 0;
+    run.cloud->push_back (stray);
+  }
+  segment (run);
+  ASSERT_FALSE (run.base->empty ());
+  EXPECT_EQ (run.base->getIntervalsS (), clean.base->getIntervalsS ());
+  EXPECT_NEAR (run.base->getMinS (), clean.base->getMinS (), 1e-6 * r);
+  EXPECT_NEAR (run.base->getMaxS (), clean.base->getMaxS (), 1e-6 * r);
+  ASSERT_EQ (run.base->getCoefficients ().size (), clean.base->getCoefficients ().size ());
+  EXPECT_LT ((run.base->getCoefficients () - clean.base->getCoefficients ()).cwiseAbs ().maxCoeff (), 1e-3 * r);
+  EXPECT_LT (run.baseError (), 0.005);
+  for (const auto index : run.inliers)
+    ASSERT_LT (static_cast<std::size_t> (index), first_stray) << "a stray was fitted";
+  ASSERT_EQ (run.heights.size (), run.cloud->size ());
+  for (std::size_t i = first_stray; i < run.cloud->size (); ++i)
+  {
+    EXPECT_TRUE (std::isfinite (run.heights[i])) << "stray " << i - first_stray;
+    EXPECT_EQ (run.labels[i], 0u) << "stray " << i - first_stray;
+  }
+  // The refinement's chart keeps them at the ends: the same labels for the limb's own points.
+  EXPECT_EQ (std::vector<std::uint32_t> (run.labels.begin (), run.labels.begin () + first_stray), clean.labels);
+}
+
 TEST (BSplineSurface, EvaluationIsConsistent)
 {
   LimbRun run = generate (SyntheticLimbParameters::preset ("elliptic"), true);

@@ -34,7 +34,8 @@ namespace detail
 {
 /** \brief The non-template core of BSplineSurfaceFitting: the trimmed, reweighted fit of the
  *  surface's spline to the coordinates (s, theta, r) (columns; all finite), points with
- *  \a excluded set never used. Sets the grid, coefficients, radius and noise level of \a surface,
+ *  \a excluded set never used, nor a tail of at most 1 % of the points past a gap along s wider
+ *  than the knot spacing (strays beyond the limb's ends: the grid spans the rest). Sets the grid, coefficients, radius and noise level of \a surface,
  *  the height r - rho of every point, its final weight (1 kept, 0 trimmed or excluded) and the
  *  number of rounds run. Returns false with \a error set (one line) on failure. */
 bool

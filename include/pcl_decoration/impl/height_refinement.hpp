@@ -88,10 +88,19 @@ HeightRefinement<PointT>::segment (pcl::Indices& decoration)
       max_radius = std::max (max_radius, located[e] (2));
     }
   const std::size_t n = entry.size ();
+  // Strays past the base surface's ends (its fit leaves a far tail out) sit in the chart at most
+  // two knot intervals beyond them: a chart as long as its farthest stray made every cell as large
+  // (four strays up to 1.8e5 R off made the 90k arm's refinement 30 times slower). Chart distances
+  // only shrink, so the neighbour search stays exact; the heights keep the true coordinates.
+  const double knot = (surface_->getMaxS () - surface_->getMinS ()) / surface_->getIntervalsS ();
+  const double chart_lo = surface_->getMinS () - 2. * knot, chart_hi = surface_->getMaxS () + 2. * knot;
   Eigen::Matrix2Xd chart (2, static_cast<Eigen::Index> (n));
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t pf = 0; pf < static_cast<std::ptrdiff_t> (n); ++pf)
-    chart.col (pf) = located[entry[static_cast<std::size_t> (pf)]].template head<2> ();
+  {
+    const Eigen::Vector4d& c = located[entry[static_cast<std::size_t> (pf)]];
+    chart.col (pf) << std::clamp (c (0), chart_lo, chart_hi), c (1);
+  }
   // The entries in a spatial order, so that the neighbour search, the smoothing and the strips read
   // neighbours near in memory (the indices' order need not be spatial); arrival keeps each one's
   // place in the indices' order, for what must not depend on the order.
