@@ -61,7 +61,7 @@ printUsage (const char* program, const pcl_decoration::MedialAxisParameters& d)
       << "  --tolerance T          a stage ends when no sample moves T h0 (default " << d.convergence_tolerance << ")\n"
       << "  --twig-length L        skeleton twigs pruned at forks (default 0: 2 R)\n"
       << "  --passes N             centring passes (default " << d.centring_passes << ")\n"
-      << "  --slab T               slab thickness (default 0: 0.5 R; at least axis length * 100 / N)\n"
+      << "  --slab T               slab thickness (default 0: 0.5 R, a short limb's length / 8; at least length * 100 / N)\n"
       << "  --bandwidth B          smoothing of the centres along the axis (default 0: R)\n"
       << "  --end-percentile P     projection percentile the free ends reach (default " << d.end_percentile << ")\n"
       << "  --trim T               circle-fit trimming, robust sigmas (default " << d.trim_threshold << ")\n"
@@ -243,6 +243,7 @@ main (int argc, char** argv)
                mae.getBranches ().size ());
   std::printf ("skeleton: %zu working points, %zu samples, %d stages, %d iterations, %.3f s%s; centring: %d passes, %.3f s; total %.3f s\n",
                s.working_points, s.samples, s.stages, s.iterations, s.skeleton_seconds,
-               s.pca_fallback ? " (failed: PCA start)" : "", s.centring_passes, s.centring_seconds, s.total_seconds);
+               s.short_limb ? " (short limb: no skeleton, the normals' axis)" : s.pca_fallback ? " (failed: PCA start)" : "",
+               s.centring_passes, s.centring_seconds, s.total_seconds);
   return 0;
 }

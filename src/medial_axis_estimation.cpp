@@ -2,6 +2,8 @@
 #include <pcl_decoration/l1_medial_skeleton.h>
 #include <pcl_decoration/medial_axis_estimation.h>
 
+#include <pcl/search/kdtree.h>
+
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
@@ -16,6 +18,10 @@ namespace pcl_decoration
 namespace
 {
 using Clock = std::chrono::steady_clock;
+/** A cloud that is not elongated is a short tube when its normals' smallest second moment is below
+ *  this fraction of the middle one (measured on 1-2.5 R tubes: 0.01-0.03 plain; 0.17-0.30 with a
+ *  band 0.15 R high, whose edges' walls face along the axis, 0.56 at 1 R; a sphere, a cube: about 1). */
+constexpr double kShortTubeNormalRatio = 0.4;
 
 double
 secondsSince (Clock::time_point start)
@@ -118,6 +124,43 @@ voxelEvenedCopy (const pcl::PointCloud<pcl::PointXYZ>& cloud, int target)
     evened->push_back (pcl::PointXYZ (sum.x (), sum.y (), sum.z ()));
   }
   return evened;
+}
+
+/** \brief The axis direction of a tube from its surface normals, which all lie across its axis: the
+ *  eigenvector of the smallest eigenvalue of the normals' second moment (the normals are those of
+ *  the plane fitted to each point's kTubeNormalNeighbours nearest, on the voxel-evened copy).
+ *  \a ratio is that eigenvalue over the middle one: near 0 for a tube of any length, near 1 for a
+ *  sphere, a cube or a blob, whose normals point every way. */
+Eigen::Vector3f
+tubeDirection (const pcl::PointCloud<pcl::PointXYZ>::Ptr& evened, double& ratio)
+{
+  constexpr int kTubeNormalNeighbours = 16;
+  ratio = 1.;
+  if (evened->size () <= static_cast<std::size_t> (kTubeNormalNeighbours))
+    return Eigen::Vector3f::UnitX ();
+  pcl::search::KdTree<pcl::PointXYZ> tree;
+  tree.setInputCloud (evened);
+  const Eigen::Matrix3Xf q = evened->getMatrixXfMap (3, 4, 0);
+  Eigen::Matrix3d moment = Eigen::Matrix3d::Zero ();
+  pcl::Indices nearest;
+  std::vector<float> distances;
+  for (std::size_t i = 0; i < evened->size (); ++i)
+  {
+    tree.nearestKSearch (static_cast<pcl::index_t> (i), kTubeNormalNeighbours, nearest, distances);
+    Eigen::Matrix3Xd local (3, static_cast<Eigen::Index> (nearest.size ()));
+    for (std::size_t k = 0; k < nearest.size (); ++k)
+      local.col (static_cast<Eigen::Index> (k)) = q.col (nearest[k]).cast<double> ();
+    local.colwise () -= local.rowwise ().mean ();
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> plane (local * local.transpose ());
+    const Eigen::Vector3d normal = plane.eigenvectors ().col (0);
+    if (normal.allFinite ())
+      moment += normal * normal.transpose ();
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig (moment);
+  const Eigen::Vector3d mu = eig.eigenvalues ();  // ascending
+  if (mu (1) > 0.)
+    ratio = mu (0) / mu (1);
+  return eig.eigenvectors ().col (0).cast<float> ();
 }
 
 /** \brief The principal axis of the cloud as one branch, between the projection's percentiles. */
@@ -274,13 +317,25 @@ estimateMedialAxis (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const
     error = "the cloud is planar: no tube around an axis";
     return false;
   }
-  if (lambda (2) < parameters.min_elongation * lambda (1))
-  {
-    error = describe ("the cloud is not elongated (a sphere or blob has no limb axis): eigenvalue ratio ",
-                      lambda (2) / lambda (1));
-    return false;
-  }
+  // A limb up to about 3 radii long is not elongated (an open tube of length L and radius R:
+  // eigenvalues L^2 / 12 and R^2 / 2; 3 R measured 1.3), but its normals still say where its axis runs.
+  const bool elongated = lambda (2) >= parameters.min_elongation * lambda (1);
   Eigen::Vector3f direction = eig.eigenvectors ().col (2).cast<float> ();
+  pcl::PointCloud<pcl::PointXYZ>::Ptr evened;
+  if (!elongated)
+  {
+    evened = voxelEvenedCopy (*cloud, parameters.working_point_count);
+    double ratio;
+    direction = tubeDirection (evened, ratio);
+    if (!(ratio < kShortTubeNormalRatio))
+    {
+      error = describe ("the cloud is neither elongated nor a short tube (a sphere or blob has no limb axis): "
+                        "eigenvalue ratio ", lambda (2) / lambda (1)) + describe (", normals' ratio ", ratio);
+      return false;
+    }
+    statistics.short_limb = true;
+    statistics.working_points = evened->size ();
+  }
   Eigen::Index largest;
   direction.cwiseAbs ().maxCoeff (&largest);
   if (direction (largest) < 0.f)
@@ -288,9 +343,9 @@ estimateMedialAxis (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const
 
   // The skeleton, or the principal axis.
   std::vector<MedialBranch> axis;
-  if (parameters.method != MedialAxisMethod::PcaCentred)
+  if (parameters.method != MedialAxisMethod::PcaCentred && elongated)
   {
-    const pcl::PointCloud<pcl::PointXYZ>::Ptr evened = voxelEvenedCopy (*cloud, parameters.working_point_count);
+    evened = voxelEvenedCopy (*cloud, parameters.working_point_count);
     statistics.working_points = evened->size ();
     L1MedialSkeleton skeleton;
     skeleton.setInputCloud (evened);
@@ -332,7 +387,10 @@ estimateMedialAxis (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const
   CrossSectionCentring centring;
   centring.setInputCloud (cloud);
   centring.setPasses (parameters.method == MedialAxisMethod::L1Skeleton ? 0 : parameters.centring_passes);
-  centring.setSlabThickness (parameters.slab_thickness);
+  // A short limb's default slabs are an eighth of it (0.5 R would leave too few fitted slabs
+  // between its free ends).
+  centring.setSlabThickness (parameters.slab_thickness > 0.f || !statistics.short_limb ? parameters.slab_thickness
+                                                                                     : axis.front ().length () / 8.f);
   centring.setSmoothingBandwidth (parameters.smoothing_bandwidth);
   centring.setEndPercentile (parameters.end_percentile);
   centring.setTrimThreshold (parameters.trim_threshold);
@@ -357,16 +415,20 @@ estimateMedialAxis (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const
       longest = axis[b].length ();
       principal = static_cast<int> (b);
     }
-  if (!(longest >= 2.f * radius))
+  // An elongated cloud's axis spans 2 radii at least; a short tube's (its normals vouch for it) one.
+  const float shortest = statistics.short_limb ? 1.f : 2.f;
+  if (!(longest >= shortest * radius))
   {
-    error = describe ("the axis is shorter than 2 radii: length / radius ", longest / radius);
+    error = describe (statistics.short_limb ? "the axis is shorter than 1 radius: length / radius "
+                                            : "the axis is shorter than 2 radii: length / radius ",
+                      longest / radius);
     principal = -1;
     return false;
   }
   // Orient every branch along the cloud's principal direction, then sample it.
-  // A given step of at least 1e-5 of the longest branch (at most 10^5 samples): a tiny step would
-  // ask for more samples than memory holds.
-  const float step = parameters.step > 0.f ? std::max (parameters.step, 1e-5f * longest) : 0.1f * radius;
+  // A step of at least 1e-5 of the longest branch (at most 10^5 samples): a tiny given step, or the
+  // default's 0.1 R of a cloud almost on a line, would ask for more samples than memory holds.
+  const float step = std::max (parameters.step > 0.f ? parameters.step : 0.1f * radius, 1e-5f * longest);
   for (MedialBranch& branch : axis)
   {
     if ((branch.points.back () - branch.points.front ()).dot (direction) < 0.f)

@@ -222,6 +222,46 @@ TEST (MedialAxis, PcaStartOnBentLimb)
   EXPECT_LE (f.max_turn_degrees, 20.);
 }
 
+// A limb 1.5-3 R long is not elongated (an open tube's eigenvalues L^2 / 12 and R^2 / 2): the
+// axis runs along the direction all its normals lie across, centred in slabs an eighth of its length.
+TEST (MedialAxis, ShortLimbAxisFromTheNormals)
+{
+  std::uint32_t seed = 41;
+  for (const double length : {1.5, 2., 3.})
+    for (const bool band : {false, true})
+    {
+      pcl_decoration::SyntheticLimbParameters parameters = hardConditions ("plain", "cm", seed++);
+      parameters.length = length;
+      parameters.bend = 0.;
+      parameters.stray_fraction = 0.;
+      if (band)
+      {
+        pcl_decoration::BandDecoration ring;
+        ring.width = 0.4;
+        ring.height = 0.15;
+        ring.bevel = 0.05;
+        parameters.bands = {ring};
+      }
+      const std::string name = "length " + std::to_string (length).substr (0, 3) + (band ? " R, a band" : " R");
+      const Limb limb = makeLimb (parameters);
+      MedialAxisEstimation<pcl::PointXYZL> mae;
+      const AxisFigures f = measure (runAxis (limb.cloud, MedialAxisMethod::Centred, &mae), limb.truth, limb.radius,
+                                     limb.mean_radius);
+      printFigures (name, f);
+      ASSERT_TRUE (mae.getErrorMessage ().empty ()) << name << ": " << mae.getErrorMessage ();
+      EXPECT_TRUE (mae.getStatistics ().short_limb) << name;
+      EXPECT_LE (f.mean, 0.04) << name;
+      EXPECT_LE (f.max, 0.15) << name;
+      EXPECT_GE (f.coverage, 0.9) << name;
+      // The band's 0.15 R over 40 % of the length lifts the measured radius (plain: 0.004-0.006).
+      EXPECT_LE (f.radius_error, band ? 0.06 : 0.02) << name;
+    }
+  // An elongated limb takes the skeleton's way.
+  MedialAxisEstimation<pcl::PointXYZL> mae;
+  runAxis (makeLimb (hardConditions ("arm", "cm", 47)).cloud, MedialAxisMethod::Centred, &mae);
+  EXPECT_FALSE (mae.getStatistics ().short_limb);
+}
+
 // Samples are equally spaced (the step), arc lengths add up, frames are orthonormal and B = N x T.
 TEST (MedialAxis, SamplesAndFrames)
 {
@@ -421,6 +461,14 @@ TEST (MedialAxis, BadInput)
     sphere->push_back (pcl::PointXYZ (p.x (), p.y (), p.z ()));
   }
   expectFailure (sphere, "sphere");
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cube (new pcl::PointCloud<pcl::PointXYZ>);  // its normals point 3 ways
+  for (int i = 0; i < 20000; ++i)
+  {
+    Eigen::Vector3f p (unit (rng), unit (rng), unit (rng));
+    p (i % 3) = i % 2 ? 1.f : -1.f;
+    cube->push_back (pcl::PointXYZ (3.f * p.x (), 3.f * p.y (), 3.f * p.z ()));
+  }
+  expectFailure (cube, "cube");
   pcl::PointCloud<pcl::PointXYZ>::Ptr same (new pcl::PointCloud<pcl::PointXYZ>);
   for (int i = 0; i < 100; ++i)
     same->push_back (pcl::PointXYZ (1.f, 2.f, 3.f));

@@ -807,6 +807,32 @@ TEST(PipelineRefined, DecoratedPresetsWithinTheLabellingFloor)
   }
 }
 
+// A fragment 1.5-3 R long with a band (too short to be elongated: its axis comes from its normals)
+// is segmented as well as a whole limb; before, it was refused (measured ER within 0.003 of the
+// floor).
+TEST(PipelineRefined, ShortLimbsWithinTheLabellingFloor)
+{
+  std::uint32_t seed = 51;
+  for (const double length : {1.5, 2., 3.})
+  {
+    SyntheticLimbParameters p = preset("plain", seed++);
+    p.length = length;
+    p.bend = 0.;
+    BandDecoration band;
+    band.width = 0.4;
+    band.height = 0.15;
+    band.bevel = 0.05;
+    p.bands = {band};
+    const Limb limb(p);
+    std::vector<pcl::PointIndices> parts;
+    const auto score = segmentLimb(limb, parts, SegmentationMethod::Refined);
+    const double floor = limb.limb.labellingFloor(limb.labelled);
+    std::printf("  length %.1f R: ER %.4f, floor %.4f, %zu parts\n", length, score.ER, floor, parts.size());
+    EXPECT_LE(score.ER, floor + 0.03) << "length " << length << " R, floor " << floor;
+    EXPECT_EQ(partsFound(limb, parts), 1u) << "length " << length << " R";
+  }
+}
+
 TEST(PipelineRefined, PlainTubeAlmostNeverFlagged)
 {
   for (const std::uint32_t seed : {44u, 45u})

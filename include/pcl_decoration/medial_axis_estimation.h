@@ -27,15 +27,15 @@ enum class MedialAxisMethod
 /** \brief All parameters of MedialAxisEstimation. Zero lengths mean: derive from the cloud.
  *  compute () refuses (an error, an empty axis) a NaN, an infinite or negative length and a count
  *  out of its range: frame_neighbours 1..1000, working_point_count 100..1e7, sample_count 10..1e5,
- *  max_stages and max_iterations 1..1000, centring_passes 0..100. A given step below 1e-5 of the
- *  axis' length is widened to that. */
+ *  max_stages and max_iterations 1..1000, centring_passes 0..100. A step (given or 0.1 R) below
+ *  1e-5 of the axis' length is widened to that. */
 struct MedialAxisParameters
 {
   MedialAxisMethod method = MedialAxisMethod::Centred;
   float step = 0.f;                 ///< arc length between axis samples; 0: 0.1 R
   int frame_neighbours = 5;         ///< K, normals averaged for N_i
   int working_point_count = 6000;   ///< size of the voxel-evened copy the skeleton works on
-  float min_elongation = 1.5f;      ///< smallest ratio of the cloud's two largest PCA eigenvalues
+  float min_elongation = 1.5f;      ///< smallest ratio of the cloud's two largest PCA eigenvalues (below: a short limb)
   // L1-medial skeleton (L1MedialSkeleton).
   int sample_count = 400;
   float repulsion = 0.35f;
@@ -70,6 +70,7 @@ struct MedialAxisStatistics
   double centring_seconds = 0.;    ///< centring, extension and radii
   double total_seconds = 0.;
   bool pca_fallback = false;       ///< the skeleton failed and centring started from PCA
+  bool short_limb = false;         ///< not elongated: centring started from the line along the normals' null direction
   float radius = 0.f;              ///< median local radius R
   float valid_slab_fraction = 0.f; ///< tube-like cross-sections in the last centring pass
 };
@@ -97,12 +98,17 @@ estimateMedialAxis (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const
  * alone shrinks by 1.5-2 R at the ends and tilts there), extending free ends to the cloud's 99th
  * percentile along the axis. Where the skeleton finds no branch, centring starts from the cloud's
  * principal axis. MedialAxisMethod::L1Skeleton gives the paper's pure L1 axis (only extended to the
- * ends), MedialAxisMethod::PcaCentred the centring from the principal axis alone.
+ * ends), MedialAxisMethod::PcaCentred the centring from the principal axis alone. A limb too short
+ * to be elongated (below min_elongation: an open tube up to about 3 R long) is no skeleton's work:
+ * when the normals of the evened copy all lie across one direction (their smallest second moment
+ * below 0.4 of the middle one; a sphere, a cube or a blob: about 1), centring starts from the line
+ * through the centroid along it, in slabs an eighth of its length, and an axis of 1 R is
+ * enough (MedialAxisStatistics::short_limb; 2 R for an elongated cloud).
  *
  * compute () returns the principal branch (the longest); getBranches () returns every branch.
  * Every length defaults from the cloud (its radius R, bounding box), so the same defaults work in
  * metres, centimetres and millimetres. Non-finite points are skipped. Bad input (fewer than 10
- * finite points, a plane, a blob or sphere with no elongation, no tube-like cross-sections) gives
+ * finite points, a plane, a blob or sphere, neither elongated nor a tube, no tube-like cross-sections) gives
  * PCL_ERROR and an empty axis; getErrorMessage () names the problem.
  *
  * \code
@@ -184,7 +190,8 @@ public:
   /** \brief Centring passes (default 4; ignored by MedialAxisMethod::L1Skeleton). */
   void setCentringPasses (int passes) { parameters_.centring_passes = passes; }
   int getCentringPasses () const { return parameters_.centring_passes; }
-  /** \brief Centring slab thickness (default 0: 0.5 R; a given one at least axis length * 100 / N). */
+  /** \brief Centring slab thickness (default 0: 0.5 R, on a short limb an eighth of its length;
+   *  either at least axis length * 100 / N). */
   void setSlabThickness (float thickness) { parameters_.slab_thickness = thickness; }
   float getSlabThickness () const { return parameters_.slab_thickness; }
   /** \brief Centring smoothing bandwidth (default 0: R). */
