@@ -335,7 +335,11 @@ fitBaseSurface (const Eigen::Matrix3Xd& coordinates, const std::vector<char>& ex
   surface.setRadius (radius);
 
   // Trimmed reweighting (SPEC §6): refit, re-estimate sigma, re-trim, until the kept set is stable
-  // (at most 0.05 % of the points change).
+  // (at most 0.05 % of the points change). The upper cut opens over the first half of the rounds
+  // (0.5, 1, ... 2.5 sigma by default): the first fit takes every point, and where decoration
+  // covers a third of the surface (a short fragment) it rides up so far, and sigma with it, that
+  // the full cut at once kept the decoration and the fit stayed there.
+  const int opening = std::max (1, parameters.max_rounds / 2);
   CellNormalEquations equations (surface, coordinates);
   equations.addAll (weights);
   Eigen::VectorXd coefficients, next (n);
@@ -351,10 +355,11 @@ fitBaseSurface (const Eigen::Matrix3Xd& coordinates, const std::vector<char>& ex
     const double sigma = robustSigma (heights, weights, scratch);
     if (rounds == parameters.max_rounds)
       break;
+    const double upper = parameters.upper_cut * std::min (1., static_cast<double> (rounds) / opening);
     std::size_t changed = 0;
     for (Eigen::Index k = 0; k < n; ++k)
     {
-      next (k) = !left_out[static_cast<std::size_t> (k)] && heights (k) <= parameters.upper_cut * sigma &&
+      next (k) = !left_out[static_cast<std::size_t> (k)] && heights (k) <= upper * sigma &&
                          heights (k) >= -parameters.lower_cut * sigma
                      ? 1.
                      : 0.;
@@ -364,7 +369,7 @@ fitBaseSurface (const Eigen::Matrix3Xd& coordinates, const std::vector<char>& ex
         ++changed;
       }
     }
-    if (changed * 2000 <= static_cast<std::size_t> (n))  // stable: at most 0.05 % of the points changed
+    if (rounds >= opening && changed * 2000 <= static_cast<std::size_t> (n))  // stable: at most 0.05 % changed
       break;
     if (next.sum () < 16. * angular)
     {

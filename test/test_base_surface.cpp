@@ -203,6 +203,24 @@ TEST (BSplineSurface, WideBandAroundTheLimbDoesNotPullItUp)
   EXPECT_LT (run.baseError (), 0.005);
 }
 
+// A fragment 2.5 R long a third covered by three bands, fitted without a mask: the first fit takes
+// every point and rides up on the bands. With the full upper cut at once sigma stayed at 2.7 times
+// the noise and the base 0.022 R above the body (median), so nothing was labelled; the cut opening
+// over the first rounds finds the body (measured: sigma 1.10 times the noise, median 0.0030 R).
+TEST (BSplineSurface, FragmentMostlyDecoratedFindsTheBody)
+{
+  SyntheticLimbParameters p = SyntheticLimbParameters::preset ("thin_bands");
+  p.length = 2.5;
+  p.seed = 61;
+  LimbRun run = generate (p, true);
+  segment (run);
+  const double noise = p.noise * run.radius ();
+  EXPECT_LT (run.base->getNoiseLevel (), 1.25 * noise);
+  EXPECT_GT (run.base->getNoiseLevel (), 0.8 * noise);
+  EXPECT_LT (run.baseError (), 0.006);
+  EXPECT_LE (run.score.ER, run.floor () + 0.03) << "floor " << run.floor ();
+}
+
 TEST (BSplineSurface, DecorationMaskIsHonoured)
 {
   LimbRun run = generate (SyntheticLimbParameters::preset ("arm"), true);

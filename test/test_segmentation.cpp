@@ -809,7 +809,7 @@ TEST(PipelineRefined, DecoratedPresetsWithinTheLabellingFloor)
 
 // A fragment 1.5-3 R long with a band (too short to be elongated: its axis comes from its normals)
 // is segmented as well as a whole limb; before, it was refused (measured ER within 0.003 of the
-// floor).
+// floor). So are decorated presets squeezed to 2.5-3 R.
 TEST(PipelineRefined, ShortLimbsWithinTheLabellingFloor)
 {
   std::uint32_t seed = 51;
@@ -830,6 +830,21 @@ TEST(PipelineRefined, ShortLimbsWithinTheLabellingFloor)
     std::printf("  length %.1f R: ER %.4f, floor %.4f, %zu parts\n", length, score.ER, floor, parts.size());
     EXPECT_LE(score.ER, floor + 0.03) << "length " << length << " R, floor " << floor;
     EXPECT_EQ(partsFound(limb, parts), 1u) << "length " << length << " R";
+  }
+  // Presets squeezed so that decoration covers a quarter to a third of the surface: the base fit's
+  // opening cut finds the body under it (before: nothing labelled on thin_bands, ER 0.28 in 11
+  // parts on the arm at 3 R).
+  for (const auto& [name, length] : {std::pair<std::string, double>("thin_bands", 2.5), {"arm", 3.}})
+  {
+    SyntheticLimbParameters p = preset(name, seed++);
+    p.length = length;
+    const Limb limb(p);
+    std::vector<pcl::PointIndices> parts;
+    const auto score = segmentLimb(limb, parts, SegmentationMethod::Refined);
+    const double floor = limb.limb.labellingFloor(limb.labelled);
+    std::printf("  %s at %.1f R: ER %.4f, floor %.4f, %zu parts\n", name.c_str(), length, score.ER, floor, parts.size());
+    EXPECT_LE(score.ER, floor + 0.03) << name << ", floor " << floor;
+    EXPECT_EQ(partsFound(limb, parts), limb.limb.partCount()) << name;
   }
 }
 

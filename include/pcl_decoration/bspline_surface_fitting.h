@@ -25,7 +25,7 @@ struct BSplineSurfaceParameters
   double knot_spacing = 0.;   ///< knot spacing along s; 0: 0.75 R
   int angular_knots = 12;     ///< knot intervals around the limb (periodic)
   double smoothness = 1e-3;   ///< second-difference penalty, relative to the mean diagonal of the normal equations
-  double upper_cut = 2.5;     ///< residuals above +upper_cut sigma get weight 0 (decoration)
+  double upper_cut = 2.5;     ///< residuals above +upper_cut sigma get weight 0 (decoration), reached in max_rounds / 2 rounds
   double lower_cut = 6.;      ///< residuals below -lower_cut sigma get weight 0 (holes' rims, inner strays)
   int max_rounds = 10;        ///< trimmed reweighting rounds at most
 };
@@ -54,8 +54,11 @@ fitBaseSurface (const Eigen::Matrix3Xd& coordinates, const std::vector<char>& ex
  * gives every point's height above the body (HeightRefinement). Robustness (SPEC §6): trimmed
  * reweighting: after each fit, points whose residual r - rho lies above +2.5 sigma (decoration) or
  * below -6 sigma get weight 0, sigma = 1.4826 MAD of the kept residuals, until at most 0.05 % of
- * the points change (or 10 rounds); points of the decoration mask (e.g. the template method's
- * detections) never count. Knots every 0.75 R along s and 12 around; R is the median distance of
+ * the points change (or 10 rounds). The upper cut opens over the first half of the rounds (0.5,
+ * 1, ... 2.5 sigma): the first fit takes every point, and on a fragment a third covered by
+ * decoration it rode up so far, and sigma with it, that the full cut kept the decoration (a 2.5 R
+ * thin_bands fragment: sigma 2.3 times the noise, nothing labelled). Points of the decoration mask
+ * (e.g. the template method's detections) never count. Knots every 0.75 R along s and 12 around; R is the median distance of
  * the points from the axis, so the defaults hold in any unit. A stiff fit could not follow an
  * elliptic section; the small default penalty only bridges the gaps (holes, masked decoration).
  *
@@ -114,7 +117,7 @@ public:
   /** \brief Relative second-difference penalty (default 1e-3). */
   void setSmoothness (double smoothness) { parameters_.smoothness = smoothness; }
   double getSmoothness () const { return parameters_.smoothness; }
-  /** \brief Upper trim, in sigma (default 2.5). */
+  /** \brief Upper trim, in sigma (default 2.5), opened to over the first half of the rounds. */
   void setUpperCut (double cut) { parameters_.upper_cut = cut; }
   double getUpperCut () const { return parameters_.upper_cut; }
   /** \brief Lower trim, in sigma (default 6). */
