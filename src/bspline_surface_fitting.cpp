@@ -253,6 +253,7 @@ invalidParameter (const BSplineSurfaceParameters& p)
     return bad ("max rounds", p.max_rounds, ">= 1");
   return std::string ();
 }
+
 /** \brief The span along the axis the base surface covers: the points' s from the lowest to the
  *  highest, less a tail of at most 1 % of the points beyond a gap wider than \a gap (strays past
  *  the limb's ends: one 1.8e5 radii off a 1000-point limb, found by the fuzzer, asked for 62k knot

@@ -15,7 +15,7 @@ namespace pcl_decoration
 namespace
 {
 constexpr int kAngularBins = 16;
-constexpr int kMinSlabPoints = 100;  ///< the fewest points a given slab thickness holds on average
+constexpr int kMinSlabPoints = 100;  ///< the fewest points a slab holds on average (the thickness is raised to that)
 
 /** \brief ceil (\a extent / \a step) within [\a fewest, \a most] and below INT_MAX: a radius far
  *  below the extent (a cloud almost on a line, found by the fuzzer) would otherwise ask for more
