@@ -57,7 +57,7 @@ fitBaseSurface (const Eigen::Matrix3Xd& coordinates, const std::vector<char>& ex
  * the points change (or 10 rounds). The upper cut opens over the first half of the rounds (0.5,
  * 1, ... 2.5 sigma): the first fit takes every point, and on a fragment a third covered by
  * decoration it rode up so far, and sigma with it, that the full cut kept the decoration (a 2.5 R
- * thin_bands fragment: sigma 2.3 times the noise, nothing labelled). Points of the decoration mask
+ * thin_bands fragment: sigma 2.7 times the noise, nothing labelled). Points of the decoration mask
  * (e.g. the template method's detections) never count. Knots every 0.75 R along s and 12 around; R is the median distance of
  * the points from the axis, so the defaults hold in any unit. A stiff fit could not follow an
  * elliptic section; the small default penalty only bridges the gaps (holes, masked decoration).
@@ -117,7 +117,7 @@ public:
   /** \brief Relative second-difference penalty (default 1e-3). */
   void setSmoothness (double smoothness) { parameters_.smoothness = smoothness; }
   double getSmoothness () const { return parameters_.smoothness; }
-  /** \brief Upper trim, in sigma (default 2.5), opened to over the first half of the rounds. */
+  /** \brief Upper trim, in sigma (default 2.5); it opens to this over the first half of the rounds. */
   void setUpperCut (double cut) { parameters_.upper_cut = cut; }
   double getUpperCut () const { return parameters_.upper_cut; }
   /** \brief Lower trim, in sigma (default 6). */
