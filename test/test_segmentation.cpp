@@ -13,6 +13,7 @@
 #include <pcl_decoration/impl/ball_maximum.h>
 #include <pcl_decoration/impl/euclidean_clusters.h>
 #include <pcl_decoration/io.h>
+#include <pcl_decoration/limb_graft.h>
 #include <pcl_decoration/rectangular_surface_classification.h>
 #include <pcl_decoration/standard_form_template.h>
 #include <pcl_decoration/synthetic_limb.h>
@@ -812,6 +813,35 @@ TEST(PipelineRefined, DecoratedPresetsWithinTheLabellingFloor)
   }
 }
 
+// Parts are pieces: ten beads round the limb, 0.3 R apart (wider than the gap between pieces,
+// piece_gap), make one part, their row; a band 2.5 R from the row stays a part of its own.
+TEST(PipelineRefined, ABeadRowIsOnePiece)
+{
+  SyntheticLimbParameters p = preset("plain", 61);
+  BeadRowDecoration row;
+  row.path = {{0.3, 0.}, {0.3, 2. * M_PI}};
+  row.count = 10;
+  row.bead_radius = 0.18;
+  row.height = 0.13;
+  p.bead_rows = {row};
+  BandDecoration band;
+  band.position = 0.65;
+  band.width = 0.4;
+  band.height = 0.12;
+  band.bevel = 0.05;
+  p.bands = {band};
+  const Limb limb(p);
+  std::uint32_t true_parts = 0;
+  for (const auto t : limb.truth)
+    true_parts = std::max(true_parts, t);
+  ASSERT_EQ(true_parts, 2u);  // the row (one label in the truth) and the band
+  std::vector<pcl::PointIndices> parts;
+  const auto score = segmentLimb(limb, parts, SegmentationMethod::Refined);
+  EXPECT_LE(score.ER, limb.limb.labellingFloor(limb.labelled) + 0.03);
+  EXPECT_EQ(partsFound(limb, parts), true_parts);
+  EXPECT_EQ(parts.size(), 2u);
+}
+
 // A fragment 1.5-3 R long with a band (too short to be elongated: its axis comes from its normals)
 // is segmented as well as a whole limb; before, it was refused (measured ER within 0.003 of the
 // floor). So are decorated presets squeezed to 2.5-3 R.
@@ -987,6 +1017,35 @@ TEST(PipelineRefined, BareRealArmWithItsElbowIsNotDecoration)
   // Facet creases, a muscle, the elbow and two cut ends: at most 1 % flagged (2.3 % without the
   // body filter).
   EXPECT_LE(flaggedShare(arm), 0.01);
+}
+
+// Known decoration grafted on the bare arm (LimbGraft: two bands, a helical cord, a ring of 12
+// beads 0.5 R apart): every true part found, one part per piece within one, and an error that
+// guards what is reached (ER 0.110 against a floor of 0.022; the target floor + 0.05 is not met).
+TEST(PipelineRefined, GraftedRealArmPartsArePieces)
+{
+  pcl::PolygonMesh mesh;
+  std::string error;
+  ASSERT_TRUE(pcl_decoration::loadInputMesh(std::string(PCL_DECORATION_REAL_DATA_DIR) + "/plain/dancinggirl_arm.ply",
+                                            mesh, error))
+      << error;
+  pcl::PointCloud<pcl::PointXYZL> labelled;
+  LimbGraft(mesh, LimbGraftParameters::standard()).generate(labelled);
+  const pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+  pcl::copyPointCloud(labelled, *cloud);
+  std::vector<std::uint32_t> truth;
+  for (const auto& q : labelled)
+    truth.push_back(q.label);
+  DecorationSegmentationPipeline<pcl::PointXYZ> pipeline;
+  pipeline.setInputCloud(cloud);
+  std::vector<pcl::PointIndices> parts;
+  pipeline.segment(parts);
+  ASSERT_EQ(pipeline.getErrorMessage(), "");
+  const auto predicted = partLabels(parts, cloud->size());
+  EXPECT_EQ(foundParts(truth, predicted), 4u);
+  EXPECT_GE(parts.size(), 3u);
+  EXPECT_LE(parts.size(), 5u);
+  EXPECT_LE(evaluateLabels(truth, predicted).ER, 0.13);
 }
 
 TEST(PipelineRefined, BareRealLegWithItsFootRuns)

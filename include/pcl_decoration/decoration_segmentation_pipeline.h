@@ -224,6 +224,10 @@ private:
   /** \brief Merges the \a parts that lie closer than \a gap to each other into one part each (on a
    *  sample of their points about gap / 8 apart, chosen by a hash of the coordinates). */
   void mergePieces(std::vector<pcl::PointIndices>& parts, double gap) const;
+  /** \brief Merges the bead-like \a parts (round, narrower than the limb's \a radius) that stand in
+   *  rows of at least three, each within three of their diameters of the next, into one
+   *  part per row. */
+  void mergeBeadRows(std::vector<pcl::PointIndices>& parts, double radius) const;
   bool fail(const std::string& message);
 
   DecorationSegmentationParameters parameters_;

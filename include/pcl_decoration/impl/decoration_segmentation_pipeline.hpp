@@ -4,8 +4,11 @@
 #include <pcl_decoration/differentiation_graph_feature.h>
 #include <pcl_decoration/rectangular_surface_classification.h>
 #include <pcl_decoration/impl/euclidean_clusters.h>
+#include <pcl_decoration/impl/union_find.h>
 #include <pcl_decoration/impl/unit_hash.h>
 #include <pcl_decoration/impl/template_decoration_segmentation.hpp>
+
+#include <Eigen/Eigenvalues>
 
 #include <pcl/common/io.h>
 #include <pcl/common/time.h>
@@ -20,6 +23,40 @@
 
 namespace pcl_decoration
 {
+namespace detail
+{
+/** \brief Joins the trees of \a a and \a b in the union-find forest \a parent (the smaller root wins). */
+inline void
+unite(std::vector<int>& parent, int a, int b)
+{
+  a = findRoot(parent, a);
+  b = findRoot(parent, b);
+  if (a != b)
+    parent[std::max(a, b)] = std::min(a, b);
+}
+
+/** \brief Replaces \a parts by one part per tree of \a parent (each in the order of its first
+ *  member, the members' indices appended in their order). */
+inline void
+joinParts(std::vector<int>& parent, std::vector<pcl::PointIndices>& parts)
+{
+  std::vector<int> joined(parts.size(), -1);
+  std::vector<pcl::PointIndices> merged;
+  for (std::size_t k = 0; k < parts.size(); ++k)
+  {
+    int& target = joined[findRoot(parent, static_cast<int>(k))];
+    if (target < 0)
+    {
+      target = static_cast<int>(merged.size());
+      merged.emplace_back();
+    }
+    auto& into = merged[target].indices;
+    into.insert(into.end(), parts[k].indices.begin(), parts[k].indices.end());
+  }
+  parts.swap(merged);
+}
+}  // namespace detail
+
 template <typename PointT>
 bool
 DecorationSegmentationPipeline<PointT>::fail(const std::string& message)
@@ -335,6 +372,8 @@ DecorationSegmentationPipeline<PointT>::cluster(std::vector<pcl::PointIndices>& 
     const double gap = parameters_.piece_gap > 0. ? parameters_.piece_gap : 0.25 * radii[radii.size() / 2];
     if (gap > tolerance && parts.size() > 1)
       mergePieces(parts, gap);
+    if (parts.size() >= 3)
+      mergeBeadRows(parts, radii[radii.size() / 2]);
   }
   // Largest first; equal sizes by their smallest index, so the order never depends on the sort.
   for (auto& part : parts)
@@ -372,34 +411,62 @@ DecorationSegmentationPipeline<PointT>::mergePieces(std::vector<pcl::PointIndice
   const std::vector<pcl::PointIndices> pieces =
       detail::euclideanClusters(points, sample, gap, 1, std::numeric_limits<std::size_t>::max());
   // Each part joins the piece of its sampled points (a part with no sampled point stays alone).
-  std::vector<int> piece_of(parts.size(), -1);
-  std::vector<pcl::PointIndices> merged;
+  std::vector<int> parent(parts.size());
+  std::iota(parent.begin(), parent.end(), 0);
   for (const auto& piece : pieces)
-  {
-    int target = -1;
     for (const auto s : piece.indices)
-    {
-      const int k = owner[s];
-      if (piece_of[k] >= 0)
-        continue;
-      if (target < 0)
-      {
-        target = static_cast<int>(merged.size());
-        merged.emplace_back();
-      }
-      piece_of[k] = target;
-    }
-  }
+      detail::unite(parent, owner[piece.indices.front()], owner[s]);
+  detail::joinParts(parent, parts);
+}
+
+template <typename PointT>
+void
+DecorationSegmentationPipeline<PointT>::mergeBeadRows(std::vector<pcl::PointIndices>& parts, double radius) const
+{
+  // A bead: a round part (its two largest spreads within kRound of each other) narrower than the
+  // limb's radius; its diameter 4 sigma (a uniform disc's). Two beads of like size (diameters within
+  // a factor kLike) are neighbours in a row when their centres lie within kSpacing mean diameters:
+  // strung beads touch or stand apart by at most twice their own size, which is wider than the gap
+  // between pieces (piece_gap) when the beads are large.
+  constexpr double kRound = 3., kLike = 2., kSpacing = 3.;
+  constexpr std::size_t kMinRow = 3;
+  std::vector<Eigen::Vector3d> centres(parts.size());
+  std::vector<double> diameters(parts.size(), 0.);
   for (std::size_t k = 0; k < parts.size(); ++k)
   {
-    if (piece_of[k] < 0)
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (const auto i : parts[k].indices)
+      sum += (*input_)[i].getVector3fMap().template cast<double>();
+    centres[k] = sum / static_cast<double>(parts[k].indices.size());
+    Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+    for (const auto i : parts[k].indices)
     {
-      piece_of[k] = static_cast<int>(merged.size());
-      merged.emplace_back();
+      const Eigen::Vector3d d = (*input_)[i].getVector3fMap().template cast<double>() - centres[k];
+      covariance += d * d.transpose();
     }
-    auto& into = merged[piece_of[k]].indices;
-    into.insert(into.end(), parts[k].indices.begin(), parts[k].indices.end());
+    covariance /= static_cast<double>(parts[k].indices.size());
+    const Eigen::Vector3d spread = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(covariance, Eigen::EigenvaluesOnly).eigenvalues();
+    const double diameter = 4. * std::sqrt(std::max(spread(2), 0.));
+    if (spread(2) <= kRound * spread(1) && diameter < radius)
+      diameters[k] = diameter;
   }
-  parts.swap(merged);
+  std::vector<int> parent(parts.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  for (std::size_t a = 0; a < parts.size(); ++a)
+    for (std::size_t b = a + 1; b < parts.size(); ++b)
+    {
+      const double da = diameters[a], db = diameters[b];
+      if (da > 0. && db > 0. && std::max(da, db) <= kLike * std::min(da, db) &&
+          (centres[a] - centres[b]).norm() <= kSpacing * 0.5 * (da + db))
+        detail::unite(parent, static_cast<int>(a), static_cast<int>(b));
+    }
+  // Only rows join: a pair of like blobs side by side stays two parts.
+  std::vector<std::size_t> members(parts.size(), 0);
+  for (std::size_t k = 0; k < parts.size(); ++k)
+    ++members[detail::findRoot(parent, static_cast<int>(k))];
+  for (std::size_t k = 0; k < parts.size(); ++k)
+    if (members[detail::findRoot(parent, static_cast<int>(k))] < kMinRow)
+      parent[k] = static_cast<int>(k);
+  detail::joinParts(parent, parts);
 }
 }  // namespace pcl_decoration
