@@ -7,9 +7,13 @@
  *   pcl_decoration_segment arm.pcd arm_labels.pcd --evaluate --render arm_labels.png
  *
  * INPUT: a .pcd or .ply point cloud (x y z; other fields ignored, except "label" for --evaluate)
- * or a .ply triangle mesh (its surface is sampled first, --mesh-points). OUTPUT: a binary .pcd
- * with x y z label, the same points in the same order as the input (for a mesh: the sampled
- * points), label 0 for background and 1..K for the decoration parts, largest first.
+ * or a .ply triangle mesh (its surface is sampled first, --mesh-points). OUTPUT, in the format its
+ * extension names: .pcd (binary, x y z label), .ply (binary, x y z, a colour per part and the
+ * label as the float property scalar_label, which CloudCompare shows as the scalar field "label"
+ * and open3d.t.io reads), .txt or .xyz (lines "x y z label"); the same points in the same order as
+ * the input (for a mesh: the sampled points), label 0 for background and 1..K for the decoration
+ * parts, largest first. Another extension, or an OUTPUT that is the INPUT file, is refused before
+ * any work; the files are written all or nothing (an earlier file at a path survives a failure).
  *
  * Methods (--method): "refined", the default (SegmentationMethod::Refined: the template method,
  * then a robust B-spline base surface fitted with its detections masked, then the decoration
@@ -96,8 +100,9 @@ printHelp(const char* program)
   std::cout
       << "Usage: " << program << " INPUT OUTPUT [options]\n"
       << "Separate the decoration of a scanned limb from its body (paper §3, docs/design.md §4).\n"
-      << "INPUT: .pcd/.ply point cloud or .ply mesh. OUTPUT: binary .pcd, x y z label, input order;\n"
-      << "label 0 background, 1..K decoration parts, largest first. Lengths 0 = derived from the\n"
+      << "INPUT: .pcd/.ply point cloud or .ply mesh. OUTPUT by its extension: .pcd (x y z label),\n"
+      << ".ply (x y z, colour, scalar_label: CloudCompare, MeshLab, Open3D), .txt/.xyz (x y z label\n"
+      << "lines); input order; label 0 background, 1..K decoration parts, largest first. Lengths 0 = derived from the\n"
       << "cloud (h = median point spacing, R = limb radius), so defaults work in m, cm and mm.\n"
       << "General:\n"
       << "  --method NAME           refined (template, base surface, height refinement; beyond the\n"
@@ -343,6 +348,15 @@ parseOptions(int argc, char** argv, bool& help)
     throw std::invalid_argument("expected INPUT and OUTPUT (see --help)");
   options.in = positional[0];
   options.out = positional[1];
+  tools::requireLabelledFormat("OUTPUT", options.out);
+  tools::requireOtherFile(options.out, options.in);
+  if (!options.filled.empty())
+  {
+    tools::requireLabelledFormat("--filled", options.filled);
+    tools::requireOtherFile(options.filled, options.in);
+    if (options.filled == options.out || tools::sameFile(options.filled, options.out))
+      throw std::invalid_argument("--filled and OUTPUT name the same file '" + options.out + "'");
+  }
   if ((!options.filled.empty () || !options.parts.empty ()) && p.method != pcl_decoration::SegmentationMethod::Refined)
     throw std::invalid_argument ("--filled and --parts need the base surface of --method refined");
   return options;
@@ -414,66 +428,52 @@ partSolids (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const std::ve
   return true;
 }
 
-/** \brief Writes the files (OUTPUT, --filled, --parts); on a failure removes every file it wrote (and
- *  the parts folder when it made it) and names the file in one line on stderr. */
+/** \brief Writes the files (OUTPUT and --filled in the formats their extensions name, --parts),
+ *  all or nothing: on a failure no file is renamed over an earlier one, the parts folder goes when
+ *  it was made here, and the file is named in one line on stderr. */
 bool
 writeOutputs (const Options& options, const pcl::PointCloud<pcl::PointXYZL>& output,
               const pcl::PointCloud<pcl::PointXYZL>& filled, const std::vector<Solid>& solids)
 {
-  std::vector<std::string> written;
+  tools::StagedOutputs out;
+  std::string failed;
   bool made_folder = false;
-  const auto undo = [&] (const std::string& what) {
-    for (const auto& path : written)
-      std::remove (path.c_str ());
+  if (!tools::stageLabelled (out, options.out, output))
+    failed = options.out;
+  else if (!options.filled.empty () && !tools::stageLabelled (out, options.filled, filled))
+    failed = options.filled;
+  else if (!options.parts.empty ())
+  {
     std::error_code ec;
-    if (made_folder)
-      std::filesystem::remove (options.parts, ec);
-    std::cerr << "error: cannot write '" << what << "'\n";
-    return false;
-  };
-  if (!tools::savePCD (options.out, output))
-    return undo (options.out);
-  written.push_back (options.out);
-  if (!options.filled.empty ())
-  {
-    if (!tools::savePCD (options.filled, filled))
-      return undo (options.filled);
-    written.push_back (options.filled);
+    if (!std::filesystem::is_directory (options.parts, ec))
+    {
+      made_folder = std::filesystem::create_directories (options.parts, ec);
+      if (!made_folder)
+        failed = options.parts;
+    }
+    for (std::size_t p = 0; p < solids.size () && failed.empty (); ++p)
+    {
+      char name[32];
+      std::snprintf (name, sizeof (name), "part_%03zu", p + 1);
+      const std::string base = (std::filesystem::path (options.parts) / name).string ();
+      if (!out.stage (base + ".pcd", [&] (const std::string& file) { return tools::writePCD (file, solids[p].points); }))
+        failed = base + ".pcd";
+      else if (!out.stage (base + ".ply", [&] (const std::string& file) {
+                 return pcl::io::savePLYFileBinary (file, solids[p].mesh) == 0;
+               }))
+        failed = base + ".ply";
+    }
   }
-  if (options.parts.empty ())
+  if (failed.empty () && !out.commit ())
+    failed = options.out;
+  if (failed.empty ())
     return true;
+  out.discard ();
   std::error_code ec;
-  if (!std::filesystem::is_directory (options.parts, ec))
-  {
-    made_folder = std::filesystem::create_directories (options.parts, ec);
-    if (!made_folder)
-      return undo (options.parts);
-  }
-  for (std::size_t p = 0; p < solids.size (); ++p)
-  {
-    char name[32];
-    std::snprintf (name, sizeof (name), "part_%03zu", p + 1);
-    const std::string base = (std::filesystem::path (options.parts) / name).string ();
-    if (!tools::savePCD (base + ".pcd", solids[p].points))
-      return undo (base + ".pcd");
-    written.push_back (base + ".pcd");
-    bool ok = false;
-    try
-    {
-      ok = pcl::io::savePLYFileBinary (base + ".ply", solids[p].mesh) == 0;
-    }
-    catch (const std::exception&)
-    {
-      ok = false;
-    }
-    if (!ok)
-    {
-      std::remove ((base + ".ply").c_str ());
-      return undo (base + ".ply");
-    }
-    written.push_back (base + ".ply");
-  }
-  return true;
+  if (made_folder)
+    std::filesystem::remove (options.parts, ec);
+  std::cerr << "error: cannot write '" << failed << "'\n";
+  return false;
 }
 }  // namespace
 

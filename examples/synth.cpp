@@ -15,7 +15,8 @@
  *   1. pick a preset's parameters (SyntheticLimbParameters::preset) and override a few;
  *   2. build the limb (SyntheticLimb; throws std::invalid_argument on nonsense parameters);
  *   3. generate() the labelled cloud, centreline() the true axis with frames and radius;
- *   4. write them as binary PCD (fields x y z label; the axis as AxisPoint).
+ *   4. write them, all or nothing: the cloud in the format its extension names (.pcd, .ply with
+ *      scalar_label, .txt / .xyz; tool_support.h), the axis as an AxisPoint PCD.
  * With --report it also prints the point count per label and the labelling floor: the error
  * ratio of labelling each noisy point with the label of its nearest true-surface point, the
  * best a segmentation can expect on this cloud.
@@ -53,7 +54,7 @@ namespace tools = pcl_decoration_tools;
 void printHelp(const char* program)
 {
   std::cout << "Usage: " << program << " OUT.pcd [options]\n"
-            << "Write a labelled synthetic decorated limb (binary PCD, fields x y z label).\n"
+            << "Write a labelled synthetic decorated limb (x y z label; .pcd, .ply or .txt / .xyz by OUT's extension).\n"
             << "Options:\n"
             << "  --preset NAME     arm | thin_bands | beads | elliptic | plain (default arm)\n"
             << "  --points N        surface points (default: the preset's, 90000)\n"
@@ -69,6 +70,20 @@ void printHelp(const char* program)
             << "  --plain           with --graft: the bare limb, sampled with noise, every label 0\n"
             << "  --list-presets    print the preset names and exit\n"
             << "  --help            this text\n";
+}
+
+/** \brief Writes the labelled cloud (in the format its extension names) and, when \a axis_output is
+ *  given, the axis (PCD), all or nothing; throws std::runtime_error naming the file that failed. */
+void writeCloudAndAxis(const std::string& output, const pcl::PointCloud<pcl::PointXYZL>& cloud,
+                       const std::string& axis_output, const pcl::PointCloud<pcl_decoration::AxisPoint>& axis)
+{
+  tools::StagedOutputs out;
+  if (!tools::stageLabelled(out, output, cloud))
+    throw std::runtime_error("cannot write " + output);
+  if (!axis_output.empty() && !out.stage(axis_output, [&](const std::string& file) { return tools::writePCD(file, axis); }))
+    throw std::runtime_error("cannot write " + axis_output);
+  if (!out.commit())
+    throw std::runtime_error("cannot write " + output);
 }
 
 /** \brief Points per label, the bounding box. */
@@ -117,12 +132,7 @@ int writeGraft(const std::string& output, const std::string& axis_output, const 
     const double floor = graft->labellingFloor(cloud);
     const double floor_seconds = watch.getTimeSeconds();
 
-    if (!tools::savePCD(output, cloud))
-      throw std::runtime_error("cannot write " + output);
-    if (!axis_output.empty() && !tools::savePCD(axis_output, graft->axis())) {
-      tools::removeFile(output);
-      throw std::runtime_error("cannot write " + axis_output);
-    }
+    writeCloudAndAxis(output, cloud, axis_output, graft->axis());
     const Eigen::Vector2d span = graft->decoratedSpan();
     std::cout << "wrote " << cloud.size() << " points (" << graft->partCount() << " decoration parts grafted on "
               << mesh_path << ", mean radius R " << graft->meanRadius() << ", decorated span " << span.x() << " - "
@@ -184,8 +194,7 @@ int main(int argc, char** argv)
     }
     if (output.empty())
       throw std::invalid_argument("no output file given (see --help)");
-    if (!endsWith(output, ".pcd"))
-      throw std::invalid_argument("the output file must end in .pcd: " + output);
+    tools::requireLabelledFormat("the output file", output);
     if (values.count("--graft")) {
       graft_mesh = values["--graft"];
       for (const char* option : {"--preset", "--units"})
@@ -236,13 +245,8 @@ int main(int argc, char** argv)
     pcl::PointCloud<pcl_decoration::AxisPoint> axis;
     limb.centreline(axis);
 
-    // 4. Binary PCD; no partial output on failure.
-    if (!tools::savePCD(output, cloud))
-      throw std::runtime_error("cannot write " + output);
-    if (!axis_output.empty() && !tools::savePCD(axis_output, axis)) {
-      tools::removeFile(output);
-      throw std::runtime_error("cannot write " + axis_output);
-    }
+    // 4. The files, all or nothing.
+    writeCloudAndAxis(output, cloud, axis_output, axis);
     std::cout << "wrote " << cloud.size() << " points (" << limb.partCount() << " decoration parts, preset "
               << preset << ", units " << parameters.units << ") to " << output << " in " << generate_seconds
               << " s\n";

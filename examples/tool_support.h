@@ -2,7 +2,8 @@
  * \file tool_support.h
  * \brief What the example programs (examples/<name>.cpp) share: strict number parsing of option
  *        values, the option-table walks over argv, loading the input with a one-line error, and
- *        saving a PCD without leaving a partial file behind.
+ *        writing the outputs all or nothing (StagedOutputs), a labelled cloud in the format its
+ *        path's extension names (.pcd, .ply, .txt / .xyz).
  *
  * Header-only, for the example programs only (examples/ is not an include directory of the
  * library; include it as "tool_support.h" from a file next to it). Every parse error is a
@@ -35,8 +36,17 @@
 
 #include <pcl/io/pcd_io.h>
 
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <array>
+#include <cctype>
 #include <cmath>
+#include <csignal>
+#include <cstdint>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <functional>
 #include <iostream>
@@ -44,6 +54,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace pcl_decoration_tools
@@ -204,23 +215,239 @@ removeFile (const std::string& path)
     std::remove (path.c_str ());
 }
 
-/** \brief Writes \a cloud as a binary PCD. On failure (PCL throws on an unopenable path, returns
- *  non-zero on a failed write) removes whatever was written and returns false; prints nothing. */
+/** \brief Files written all or nothing: each is written to a temporary file beside its path
+ *  (stage ()), and only when every one was written are they renamed over their paths (commit ()).
+ *  A failure anywhere, or a destruction before commit (), removes the temporary files: an earlier
+ *  file at any of the paths is left as it was and no partial file appears under a path (a process
+ *  killed mid-write leaves at most a hidden ".NAME.XXXXXX" beside it). A path that is a symbolic
+ *  link is written through to the file it names. */
+class StagedOutputs
+{
+public:
+  StagedOutputs () = default;
+  StagedOutputs (const StagedOutputs&) = delete;
+  StagedOutputs& operator= (const StagedOutputs&) = delete;
+  ~StagedOutputs () { discard (); }
+
+  /** \brief Removes the staged temporary files (nothing is renamed). */
+  void
+  discard ()
+  {
+    for (const auto& file : staged_)
+      std::remove (file.second.c_str ());
+    staged_.clear ();
+  }
+
+  /** \brief Writes the file for \a path by \a write (given the temporary path; false or an
+   *  exception is a failure). False when the temporary cannot be made or written. */
+  bool
+  stage (const std::string& path, const std::function<bool (const std::string&)>& write)
+  {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    fs::path target (path);
+    if (fs::is_symlink (target, ec))
+    {
+      target = fs::weakly_canonical (target, ec);
+      if (ec)
+        return false;
+    }
+    if (fs::is_directory (target, ec))
+      return false;
+    const fs::path folder = target.parent_path ().empty () ? fs::path (".") : target.parent_path ();
+    std::string pattern = (folder / ("." + target.filename ().string () + ".XXXXXX")).string ();
+    // A file size limit (ulimit -f) then fails the write instead of killing the process, so the
+    // temporary is removed like after any other failed write.
+    std::signal (SIGXFSZ, SIG_IGN);
+    const int fd = ::mkstemp (pattern.data ());
+    if (fd < 0)
+      return false;
+    ::close (fd);
+    staged_.emplace_back (target.string (), pattern);
+    bool ok = false;
+    try
+    {
+      ok = write (pattern);
+    }
+    catch (const std::exception&)
+    {
+      ok = false;
+    }
+    // mkstemp makes the file private (0600): give it the mode a newly created file would have.
+    const mode_t mask = ::umask (0);
+    ::umask (mask);
+    return ok && ::chmod (pattern.c_str (), 0666 & ~mask) == 0;
+  }
+
+  /** \brief Renames every staged file over its path. False when a rename fails (the files not yet
+   *  renamed are removed; those already renamed stay). */
+  bool
+  commit ()
+  {
+    bool ok = true;
+    for (const auto& file : staged_)
+      if (ok)
+        ok = std::rename (file.second.c_str (), file.first.c_str ()) == 0;
+      else
+        std::remove (file.second.c_str ());
+    if (!ok)
+      for (const auto& file : staged_)
+        std::remove (file.second.c_str ());
+    staged_.clear ();
+    return ok;
+  }
+
+private:
+  std::vector<std::pair<std::string, std::string>> staged_;  ///< (path, temporary)
+};
+
+/** \brief Writes \a cloud as a binary PCD file at \a path (PCL throws on an unopenable path,
+ *  returns non-zero on a failed write: both are false). */
+template <typename PointT>
+bool
+writePCD (const std::string& path, const pcl::PointCloud<PointT>& cloud)
+{
+  return pcl::io::savePCDFileBinary (path, cloud) == 0;
+}
+
+/** \brief Writes \a cloud as a binary PCD at \a path, all or nothing (StagedOutputs); prints
+ *  nothing. */
 template <typename PointT>
 bool
 savePCD (const std::string& path, const pcl::PointCloud<PointT>& cloud)
 {
-  bool ok = false;
-  try
+  StagedOutputs out;
+  return out.stage (path, [&] (const std::string& file) { return writePCD (file, cloud); }) && out.commit ();
+}
+
+/** \brief The formats of a labelled cloud, by the extension of its path (any case). */
+enum class LabelledFormat
+{
+  Pcd,      ///< .pcd: binary PCD, fields x y z label
+  Ply,      ///< .ply: binary PLY, x y z, red green blue (a colour per part), float scalar_label
+  Text,     ///< .txt, .xyz: a header line "# x y z label", then one line per point
+  Unknown
+};
+
+inline LabelledFormat
+labelledFormat (const std::string& path)
+{
+  std::string extension = std::filesystem::path (path).extension ().string ();
+  for (char& c : extension)
+    c = static_cast<char> (std::tolower (static_cast<unsigned char> (c)));
+  if (extension == ".pcd")
+    return LabelledFormat::Pcd;
+  if (extension == ".ply")
+    return LabelledFormat::Ply;
+  if (extension == ".txt" || extension == ".xyz")
+    return LabelledFormat::Text;
+  return LabelledFormat::Unknown;
+}
+
+/** \brief Throws std::invalid_argument naming \a what when \a path has no labelled format's
+ *  extension (checked before any work is done). */
+inline void
+requireLabelledFormat (const std::string& what, const std::string& path)
+{
+  if (labelledFormat (path) == LabelledFormat::Unknown)
+    throw std::invalid_argument (what + " '" + path + "' has an unknown extension: use .pcd, .ply, .txt or .xyz");
+}
+
+/** \brief Whether \a a and \a b are the same existing file (also through links). */
+inline bool
+sameFile (const std::string& a, const std::string& b)
+{
+  std::error_code ec;
+  return std::filesystem::exists (a, ec) && std::filesystem::exists (b, ec) && std::filesystem::equivalent (a, b, ec);
+}
+
+/** \brief Throws std::invalid_argument when \a output names the same file as \a input (also
+ *  through a link): writing it would destroy the input. */
+inline void
+requireOtherFile (const std::string& output, const std::string& input)
+{
+  if (sameFile (output, input))
+    throw std::invalid_argument ("'" + output + "' names the same file as '" + input + "': it would be overwritten");
+}
+
+/** \brief The colour of part \a label in a labelled PLY: grey for the body (0), hues a golden
+ *  angle apart for the parts. */
+inline std::array<std::uint8_t, 3>
+partColour (std::uint32_t label)
+{
+  if (label == 0)
+    return {180, 180, 180};
+  const double hue = std::fmod (static_cast<double> (label - 1) * 0.381966, 1.) * 6.;
+  const double f = hue - std::floor (hue);
+  const std::uint8_t v = 230, p = 40, q = static_cast<std::uint8_t> (230 - 190 * f), u = static_cast<std::uint8_t> (40 + 190 * f);
+  switch (static_cast<int> (hue))
   {
-    ok = pcl::io::savePCDFileBinary (path, cloud) == 0;
+  case 0: return {v, u, p};
+  case 1: return {q, v, p};
+  case 2: return {p, v, u};
+  case 3: return {p, q, v};
+  case 4: return {u, p, v};
+  default: return {v, p, q};
   }
-  catch (const std::exception&)
+}
+
+/** \brief Writes \a cloud at \a path in the labelled format \a format (not Unknown). The PLY
+ *  label is a float property named scalar_label: CloudCompare shows it as the scalar field
+ *  "label", Open3D (open3d.t.io) reads it as "scalar_label"; the colour is for MeshLab. */
+inline bool
+writeLabelled (const std::string& path, const pcl::PointCloud<pcl::PointXYZL>& cloud, LabelledFormat format)
+{
+  if (format == LabelledFormat::Pcd)
+    return writePCD (path, cloud);
+  std::FILE* file = std::fopen (path.c_str (), "wb");
+  if (!file)
+    return false;
+  bool ok = true;
+  if (format == LabelledFormat::Ply)
   {
-    ok = false;
+    ok = std::fprintf (file,
+                       "ply\nformat binary_little_endian 1.0\ncomment pcl_decoration: scalar_label 0 body, k > 0 "
+                       "decoration part k\nelement vertex %zu\nproperty float x\nproperty float y\nproperty float z\n"
+                       "property uchar red\nproperty uchar green\nproperty uchar blue\nproperty float scalar_label\n"
+                       "end_header\n",
+                       cloud.size ()) > 0;
+    std::vector<unsigned char> record (19);
+    for (std::size_t i = 0; ok && i < cloud.size (); ++i)
+    {
+      const auto& q = cloud[i];
+      const float values[3] = {q.x, q.y, q.z};
+      const float label = static_cast<float> (q.label);
+      const auto colour = partColour (q.label);
+      std::memcpy (record.data (), values, 12);  // x86 and ARM Linux: little endian, as the header says
+      std::memcpy (record.data () + 12, colour.data (), 3);
+      std::memcpy (record.data () + 15, &label, 4);
+      ok = std::fwrite (record.data (), 1, record.size (), file) == record.size ();
+    }
   }
-  if (!ok)
-    removeFile (path);
-  return ok;
+  else
+  {
+    ok = std::fputs ("# x y z label\n", file) >= 0;
+    for (std::size_t i = 0; ok && i < cloud.size (); ++i)
+      ok = std::fprintf (file, "%.9g %.9g %.9g %u\n", cloud[i].x, cloud[i].y, cloud[i].z, cloud[i].label) > 0;
+  }
+  ok = std::fflush (file) == 0 && ok;
+  return std::fclose (file) == 0 && ok;
+}
+
+/** \brief Stages \a cloud for \a path in the format its extension names (labelledFormat). */
+inline bool
+stageLabelled (StagedOutputs& out, const std::string& path, const pcl::PointCloud<pcl::PointXYZL>& cloud)
+{
+  const LabelledFormat format = labelledFormat (path);
+  return format != LabelledFormat::Unknown &&
+         out.stage (path, [&] (const std::string& file) { return writeLabelled (file, cloud, format); });
+}
+
+/** \brief Writes \a cloud at \a path in the format its extension names, all or nothing. */
+inline bool
+saveLabelled (const std::string& path, const pcl::PointCloud<pcl::PointXYZL>& cloud)
+{
+  StagedOutputs out;
+  return stageLabelled (out, path, cloud) && out.commit ();
 }
 }  // namespace pcl_decoration_tools

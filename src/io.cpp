@@ -437,7 +437,7 @@ consistentBlob(const pcl::PCLPointCloud2& cloud)
   });
 }
 
-/** \brief x y z (and label when present) of a blob into \a cloud, same points, same order. */
+/** \brief x y z (and the label when present) of a blob into \a cloud, same points, same order. */
 bool
 blobToLabelledCloud(const pcl::PCLPointCloud2& blob, pcl::PointCloud<pcl::PointXYZL>& cloud, bool& has_label,
                     std::string& error)
@@ -445,7 +445,10 @@ blobToLabelledCloud(const pcl::PCLPointCloud2& blob, pcl::PointCloud<pcl::PointX
   const pcl::PCLPointField* x = findField(blob, "x");
   const pcl::PCLPointField* y = findField(blob, "y");
   const pcl::PCLPointField* z = findField(blob, "z");
+  // "label" (PCD, PCL's PLY), else "scalar_label" (the tools' PLY, CloudCompare's scalar field "label").
   const pcl::PCLPointField* label = findField(blob, "label");
+  if (!label)
+    label = findField(blob, "scalar_label");
   if (!x || !y || !z)
   {
     error = "the file has no x, y and z fields";
@@ -651,6 +654,86 @@ readPly(const std::string& path, std::uint64_t file_size, pcl::PolygonMesh& mesh
   return true;
 }
 
+/** \brief A text cloud: one point a line, x y z its first three numbers (separated by spaces, tabs,
+ *  commas or semicolons), further columns ignored but for a label column named in a header. Empty
+ *  lines are skipped, and so are comment lines ('#', "//": CloudCompare's header); a comment line
+ *  before the first point whose words start with x y z names the columns ("# x y z label"), and a
+ *  column named "label" is read as the label. A line whose first three fields are not finite
+ *  numbers is an error naming the line. */
+bool
+readTextCloud(const std::string& path, pcl::PointCloud<pcl::PointXYZL>& cloud, bool& has_label, std::string& error)
+{
+  std::ifstream in(path);
+  std::string line;
+  std::size_t line_number = 0;
+  long label_column = -1;
+  std::vector<double> fields;
+  const auto split = [](const std::string& text) {
+    std::vector<std::string> words;
+    std::string word;
+    for (const char c : text + " ")
+      if (c == ' ' || c == '\t' || c == ',' || c == ';' || c == '\r')
+      {
+        if (!word.empty())
+          words.push_back(word);
+        word.clear();
+      }
+      else
+        word += c;
+    return words;
+  };
+  while (std::getline(in, line))
+  {
+    ++line_number;
+    const std::size_t first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos)
+      continue;
+    if (line[first] == '#' || line.compare(first, 2, "//") == 0)
+    {
+      const std::size_t start = line.find_first_not_of("#/ \t", first);
+      const std::vector<std::string> names = split(start == std::string::npos ? "" : line.substr(start));
+      if (cloud.empty() && names.size() >= 3 && lowerCase(names[0]) == "x" && lowerCase(names[1]) == "y" &&
+          lowerCase(names[2]) == "z")
+        for (std::size_t k = 3; k < names.size(); ++k)
+          if (lowerCase(names[k]) == "label")
+            label_column = static_cast<long>(k);
+      continue;
+    }
+    const std::vector<std::string> words = split(line);
+    fields.clear();
+    for (const std::string& word : words)
+    {
+      char* end = nullptr;
+      const double value = std::strtod(word.c_str(), &end);
+      fields.push_back(end != word.c_str() && *end == '\0' ? value : std::numeric_limits<double>::quiet_NaN());
+    }
+    if (fields.size() < 3 || !std::isfinite(fields[0]) || !std::isfinite(fields[1]) || !std::isfinite(fields[2]))
+    {
+      error = "line " + std::to_string(line_number) + " does not start with three numbers x y z";
+      return false;
+    }
+    pcl::PointXYZL p;
+    p.x = static_cast<float>(fields[0]);
+    p.y = static_cast<float>(fields[1]);
+    p.z = static_cast<float>(fields[2]);
+    const double l = label_column >= 0 && static_cast<std::size_t>(label_column) < fields.size() ? fields[label_column] : 0.;
+    p.label = (std::isfinite(l) && l > 0. && l <= double(std::numeric_limits<std::uint32_t>::max()))
+                  ? static_cast<std::uint32_t>(l)
+                  : 0u;
+    cloud.push_back(p);
+  }
+  if (cloud.empty())
+  {
+    error = "no points";
+    return false;
+  }
+  has_label = label_column >= 0;
+  cloud.width = static_cast<std::uint32_t>(cloud.size());
+  cloud.height = 1;
+  cloud.is_dense = true;
+  return true;
+}
+
 /** \brief loadInputCloud without its guard against exceptions (bad_alloc on absurd sizes). */
 bool
 loadInputCloudUnguarded(const std::string& path, pcl::PointCloud<pcl::PointXYZL>& cloud, InputCloudInfo& info,
@@ -705,7 +788,13 @@ loadInputCloudUnguarded(const std::string& path, pcl::PointCloud<pcl::PointXYZL>
       return fail(error);
     return true;
   }
-  return fail("unknown file type '" + extension + "' (expected .pcd or .ply)");
+  if (extension == ".txt" || extension == ".xyz" || extension == ".asc")
+  {
+    if (!readTextCloud(path, cloud, info.has_label, error))
+      return fail(error);
+    return true;
+  }
+  return fail("unknown file type '" + extension + "' (expected .pcd, .ply, .txt, .xyz or .asc)");
 }
 }  // namespace
 

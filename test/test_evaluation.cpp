@@ -19,6 +19,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -606,6 +607,222 @@ TEST(Io, BadFilesFailCleanly)
 
   // Not a file, not a known type.
   expectLoadFails(folder / "");
-  writeBytes(folder / "cloud.xyz", "1 2 3\n");
-  expectLoadFails(folder / "cloud.xyz");
+  writeBytes(folder / "cloud.las", "1 2 3\n");
+  expectLoadFails(folder / "cloud.las");
+}
+
+// Text clouds as scanners and CloudCompare export them: x y z first, further columns ignored but
+// for a label column a header names; a line that is not a point names its line.
+TEST(Io, TextCloudsReadTheirColumns)
+{
+  const TempFolder folder;
+  pcl::PointCloud<pcl::PointXYZL> cloud;
+  pcl_decoration::InputCloudInfo info;
+  writeBytes(folder / "plain.xyz", "1 2 3\n\n4.5\t5e-1 -6 200 10 10\r\n");
+  ASSERT_TRUE(pcl_decoration::loadInputCloud(folder / "plain.xyz", cloud, info)) << info.error;
+  ASSERT_EQ(cloud.size(), 2u);
+  EXPECT_FALSE(info.has_label);
+  EXPECT_EQ(cloud[1].x, 4.5f);
+  EXPECT_EQ(cloud[1].y, 0.5f);
+  EXPECT_EQ(cloud[1].z, -6.f);
+  EXPECT_EQ(cloud[1].label, 0u);
+
+  writeBytes(folder / "labelled.txt", "# x y z intensity label\n0 0 0 0.7 2\n1 1 1 0.2 0\n");
+  ASSERT_TRUE(pcl_decoration::loadInputCloud(folder / "labelled.txt", cloud, info)) << info.error;
+  EXPECT_TRUE(info.has_label);
+  ASSERT_EQ(cloud.size(), 2u);
+  EXPECT_EQ(cloud[0].label, 2u);
+  EXPECT_EQ(cloud[1].label, 0u);
+
+  writeBytes(folder / "cc.asc", "//X,Y,Z,R,G,B,label\n1,2,3,255,0,0,1\n");
+  ASSERT_TRUE(pcl_decoration::loadInputCloud(folder / "cc.asc", cloud, info)) << info.error;
+  ASSERT_EQ(cloud.size(), 1u);
+  EXPECT_EQ(cloud[0].z, 3.f);
+  EXPECT_EQ(cloud[0].label, 1u);
+
+  writeBytes(folder / "bad.txt", "1 2 3\n4 five 6\n");
+  EXPECT_FALSE(pcl_decoration::loadInputCloud(folder / "bad.txt", cloud, info));
+  EXPECT_NE(info.error.find("line 2"), std::string::npos) << info.error;
+  EXPECT_TRUE(cloud.empty());
+  writeBytes(folder / "short.txt", "1 2\n");
+  EXPECT_FALSE(pcl_decoration::loadInputCloud(folder / "short.txt", cloud, info));
+  writeBytes(folder / "comments.txt", "# nothing but a comment\n\n");
+  EXPECT_FALSE(pcl_decoration::loadInputCloud(folder / "comments.txt", cloud, info));
+  writeBytes(folder / "nan.txt", "nan 0 0\n");
+  EXPECT_FALSE(pcl_decoration::loadInputCloud(folder / "nan.txt", cloud, info));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Tool outputs: the format follows the path, the input is never overwritten, writes are all or
+// nothing, and the viewers of the field see the label.
+
+namespace
+{
+/** \brief Runs pcl_decoration_segment with \a arguments, its output into files of \a folder; the
+ *  exit status. */
+int
+segmentTool(const std::string& arguments, const TempFolder& folder, const std::string& limits = "")
+{
+  return run("bash -c '" + limits + "exec " + toolPath("segment") + " " + arguments + "' >" + (folder / "log.txt") +
+             " 2>" + (folder / "err.txt"));
+}
+
+/** \brief A small labelled arm written by the synth tool into \a folder as arm.pcd. */
+std::string
+smallArmFile(const TempFolder& folder)
+{
+  const std::string path = folder / "arm.pcd";
+  EXPECT_EQ(run(toolPath("synth") + " " + path + " --points 8000 >/dev/null"), 0);
+  return path;
+}
+
+/** \brief The names of the files in \a folder. */
+std::set<std::string>
+filesIn(const TempFolder& folder)
+{
+  std::set<std::string> names;
+  for (const auto& entry : fs::directory_iterator(fs::path(folder / "")))
+    names.insert(entry.path().filename().string());
+  return names;
+}
+
+/** \brief The last column of every point line of a text file (lines not starting with a digit,
+ *  a sign or a dot skipped). */
+std::vector<std::uint32_t>
+lastColumn(const std::string& path)
+{
+  std::vector<std::uint32_t> values;
+  std::ifstream in(path);
+  std::string line;
+  while (std::getline(in, line))
+    if (!line.empty() && (std::isdigit(static_cast<unsigned char>(line[0])) || line[0] == '-' || line[0] == '.'))
+      values.push_back(static_cast<std::uint32_t>(std::lround(std::stod(line.substr(line.find_last_of(' ') + 1)))));
+  return values;
+}
+}  // namespace
+
+TEST(ToolOutput, FormatsFollowTheExtension)
+{
+  const TempFolder folder;
+  const std::string arm = smallArmFile(folder);
+  ASSERT_EQ(segmentTool(arm + " " + (folder / "out.pcd"), folder), 0) << readBytes(folder / "err.txt");
+  pcl::PointCloud<pcl::PointXYZL> reference, other;
+  pcl_decoration::InputCloudInfo info;
+  ASSERT_TRUE(pcl_decoration::loadInputCloud(folder / "out.pcd", reference, info)) << info.error;
+  EXPECT_TRUE(info.has_label);
+  EXPECT_TRUE(std::any_of(reference.begin(), reference.end(), [](const pcl::PointXYZL& q) { return q.label > 0; }));
+  // Every format reads back to the same points (text at 9 digits: a float exactly) and labels.
+  for (const std::string name : {"out.ply", "out.txt", "out.xyz", "OUT.PLY"})
+  {
+    ASSERT_EQ(segmentTool(arm + " " + (folder / name), folder), 0) << name << ": " << readBytes(folder / "err.txt");
+    ASSERT_TRUE(pcl_decoration::loadInputCloud(folder / name, other, info)) << info.error;
+    EXPECT_TRUE(info.has_label) << name;
+    ASSERT_EQ(other.size(), reference.size()) << name;
+    for (std::size_t i = 0; i < other.size(); ++i)
+      ASSERT_TRUE(other[i].x == reference[i].x && other[i].y == reference[i].y && other[i].z == reference[i].z &&
+                  other[i].label == reference[i].label)
+          << name << ", point " << i;
+  }
+  const std::string ply = readBytes(folder / "out.ply");
+  EXPECT_EQ(ply.rfind("ply\nformat binary_little_endian 1.0\n", 0), 0u);
+  EXPECT_NE(ply.find("property uchar red\n"), std::string::npos);
+  EXPECT_NE(ply.find("property float scalar_label\nend_header\n"), std::string::npos);
+  EXPECT_EQ(readBytes(folder / "out.txt").rfind("# x y z label\n", 0), 0u);
+  // Another extension is refused before any work: one line, no file.
+  const auto before = filesIn(folder);
+  EXPECT_EQ(segmentTool(arm + " " + (folder / "out.las"), folder), 2);
+  const std::string message = readBytes(folder / "err.txt");
+  EXPECT_NE(message.find("unknown extension"), std::string::npos) << message;
+  EXPECT_EQ(std::count(message.begin(), message.end(), '\n'), 1) << message;
+  EXPECT_EQ(filesIn(folder), before);
+}
+
+TEST(ToolOutput, TheInputIsNeverOverwritten)
+{
+  const TempFolder folder;
+  const std::string arm = smallArmFile(folder);
+  const std::string bytes = readBytes(arm);
+  fs::create_symlink(arm, folder / "link.pcd");
+  for (const std::string& args : {arm + " " + arm, arm + " " + (folder / "link.pcd"),
+                                  (folder / "link.pcd") + " " + arm,
+                                  arm + " " + (folder / "out.pcd") + " --filled " + (folder / "out.pcd"),
+                                  arm + " " + (folder / "out.pcd") + " --filled " + arm})
+  {
+    EXPECT_EQ(segmentTool(args, folder), 2) << args;
+    const std::string message = readBytes(folder / "err.txt");
+    EXPECT_EQ(std::count(message.begin(), message.end(), '\n'), 1) << message;
+    EXPECT_EQ(readBytes(arm), bytes) << args;
+    EXPECT_FALSE(fs::exists(folder / "out.pcd")) << args;
+  }
+}
+
+// A write that fails (a file size limit; a second output that cannot be written) leaves the file
+// already at the output path as it was, and no other file behind.
+TEST(ToolOutput, AFailedWriteLeavesTheEarlierFile)
+{
+  const TempFolder folder;
+  const std::string arm = smallArmFile(folder);
+  const std::string out = folder / "out.pcd";
+  writeBytes(out, "an earlier result\n");
+  const auto before = filesIn(folder);
+  EXPECT_NE(segmentTool(arm + " " + out, folder, "ulimit -f 16; "), 0);  // 8 KB: the output needs 128 KB
+  EXPECT_EQ(readBytes(out), "an earlier result\n");
+  auto after = filesIn(folder);
+  after.erase("log.txt");
+  after.erase("err.txt");
+  EXPECT_EQ(after, before);
+  const std::string message = readBytes(folder / "err.txt");
+  EXPECT_NE(message.find("cannot write"), std::string::npos) << message;
+
+  EXPECT_NE(segmentTool(arm + " " + out + " --filled " + (folder / "no_such_folder/filled.pcd"), folder), 0);
+  EXPECT_EQ(readBytes(out), "an earlier result\n");
+  after = filesIn(folder);
+  after.erase("log.txt");
+  after.erase("err.txt");
+  EXPECT_EQ(after, before);
+
+  // And when every file can be written, the earlier one is replaced.
+  ASSERT_EQ(segmentTool(arm + " " + out, folder), 0) << readBytes(folder / "err.txt");
+  pcl::PointCloud<pcl::PointXYZL> result;
+  pcl_decoration::InputCloudInfo info;
+  EXPECT_TRUE(pcl_decoration::loadInputCloud(out, result, info)) << info.error;
+}
+
+// CloudCompare (command line, under a display) and Open3D (open3d.t.io) read the labelled PLY and
+// the text file with the label as a field; the test command installs both (Debian's cloudcompare
+// and python3-open3d).
+TEST(ToolOutput, CloudCompareAndOpen3DSeeTheLabel)
+{
+  const TempFolder folder;
+  const std::string arm = smallArmFile(folder);
+  ASSERT_EQ(segmentTool(arm + " " + (folder / "out.ply"), folder), 0) << readBytes(folder / "err.txt");
+  ASSERT_EQ(segmentTool(arm + " " + (folder / "out.txt"), folder), 0) << readBytes(folder / "err.txt");
+  pcl::PointCloud<pcl::PointXYZL> reference;
+  pcl_decoration::InputCloudInfo info;
+  ASSERT_TRUE(pcl_decoration::loadInputCloud(folder / "out.ply", reference, info)) << info.error;
+  std::vector<std::uint32_t> labels;
+  for (const auto& q : reference)
+    labels.push_back(q.label);
+
+  const std::string display = std::getenv("DISPLAY") ? "" : "xvfb-run -a ";
+  for (const std::string name : {"out.ply", "out.txt"})
+  {
+    const std::string exported = folder / (name + ".asc");
+    ASSERT_EQ(run(display + "CloudCompare -SILENT -AUTO_SAVE OFF -O " + (folder / name) +
+                  " -C_EXPORT_FMT ASC -ADD_HEADER -SAVE_CLOUDS FILE " + exported + " >" + (folder / "cc.txt") + " 2>&1"),
+              0)
+        << "CloudCompare (Debian package cloudcompare) failed or is missing: " << readBytes(folder / "cc.txt");
+    const std::string header = readBytes(exported).substr(0, readBytes(exported).find('\n'));
+    EXPECT_EQ(header, name == "out.ply" ? "//X Y Z R G B label" : "//X Y Z Scalar_field") << name;
+    EXPECT_EQ(lastColumn(exported), labels) << name;
+  }
+
+  const std::string script = folder / "read.py", read = folder / "open3d.txt";
+  writeBytes(script, "import sys, open3d\n"
+                     "cloud = open3d.t.io.read_point_cloud(sys.argv[1])\n"
+                     "for value in cloud.point['scalar_label'].numpy().ravel():\n"
+                     "    print('%d' % value)\n");
+  ASSERT_EQ(run("/usr/bin/python3 " + script + " " + (folder / "out.ply") + " >" + read + " 2>" + (folder / "py.txt")), 0)
+      << "Open3D (Debian package python3-open3d) failed or is missing: " << readBytes(folder / "py.txt");
+  EXPECT_EQ(lastColumn(read), labels);
 }

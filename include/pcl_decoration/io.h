@@ -65,12 +65,14 @@ bool sampleMeshSurface(const pcl::PolygonMesh& mesh, std::size_t count, std::uin
 struct InputCloudInfo
 {
   bool from_mesh = false;       ///< a PLY with faces: the cloud is sampled from its surface
-  bool has_label = false;       ///< the file has a "label" field (else every label is 0)
+  bool has_label = false;       ///< the file has a "label" (or PLY "scalar_label") field (else every label is 0)
   std::string error;            ///< one line naming the problem when loading failed
 };
 
 /** \brief Load a .pcd or .ply point cloud (x y z; a "label" field when present goes to
- *  each point's label), or a .ply triangle mesh, whose surface is then sampled to \a mesh_samples points.
+ *  each point's label), a text cloud (.txt, .xyz, .asc: lines "x y z [more columns]", a column
+ *  named "label" in a "# x y z ..." header read as the label), or a .ply triangle mesh, whose
+ *  surface is then sampled to \a mesh_samples points.
  *  Never throws: on a missing, empty, truncated or garbage file, or one with no points, returns
  *  false with info.error set, and leaves \a cloud empty. */
 bool loadInputCloud(const std::string& path, pcl::PointCloud<pcl::PointXYZL>& cloud, InputCloudInfo& info,
