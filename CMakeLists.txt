@@ -23,18 +23,28 @@ find_package(PCL 1.13 REQUIRED COMPONENTS
 find_package(OpenMP)
 
 # ---------------------------------------------------------------------------------------------
-# Core library: every pipeline stage, the synthetic-limb generator and the evaluation.
-# Each template stage has its body in include/pcl_decoration/impl/*.hpp and is instantiated once,
-# for the common point types, in src/<stage>.cpp.
+# Core library: every pipeline stage. Each template stage has its body in
+# include/pcl_decoration/impl/*.hpp and is instantiated once, for the common point types, in
+# src/<stage>.cpp. It links no PCL module that pulls in VTK (pcl_io and pcl_surface do).
+# Data library (pcl_decoration_io): reading clouds and meshes (io.h), the synthetic limbs and the
+# grafts with their ground truth (synthetic_limb.h, limb_graft.h) and scoring (evaluation.h).
+set(PCL_DECORATION_IO_SOURCES
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/io.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/evaluation.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/limb_decoration_shapes.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/limb_graft.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/synthetic_limb.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/synthetic_limb_surface.cpp)
 file(GLOB PCL_DECORATION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+list(REMOVE_ITEM PCL_DECORATION_SOURCES ${PCL_DECORATION_IO_SOURCES})
 add_library(pcl_decoration SHARED ${PCL_DECORATION_SOURCES})
 add_library(pcl_decoration::pcl_decoration ALIAS pcl_decoration)
 target_include_directories(pcl_decoration PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(pcl_decoration PUBLIC
-  pcl_common pcl_io pcl_search pcl_kdtree pcl_octree pcl_filters pcl_features pcl_segmentation
-  pcl_surface pcl_sample_consensus
+  pcl_common pcl_search pcl_kdtree pcl_octree pcl_filters pcl_features pcl_segmentation
+  pcl_sample_consensus
   # Debian's FLANN headers (included by PCL's kd-tree) call LZ4 inline: any program that
   # instantiates a pcl::Feature or a KdTreeFLANN itself needs liblz4 at link time.
   lz4)
@@ -44,6 +54,17 @@ endif()
 target_compile_options(pcl_decoration PRIVATE -Wall -Wextra)
 set_target_properties(pcl_decoration PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0 EXPORT_NAME pcl_decoration)
 
+add_library(pcl_decoration_io SHARED ${PCL_DECORATION_IO_SOURCES})
+add_library(pcl_decoration::pcl_decoration_io ALIAS pcl_decoration_io)
+target_link_libraries(pcl_decoration_io PUBLIC pcl_decoration pcl_io)
+target_compile_options(pcl_decoration_io PRIVATE -Wall -Wextra)
+set_target_properties(pcl_decoration_io PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0 EXPORT_NAME pcl_decoration_io)
+
+# Installed programs and libraries find the libraries beside them (bin/ -> the library folder).
+file(RELATIVE_PATH PCL_DECORATION_BIN_TO_LIB ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR})
+set(CMAKE_INSTALL_RPATH "$ORIGIN/${PCL_DECORATION_BIN_TO_LIB}")
+set_target_properties(pcl_decoration pcl_decoration_io PROPERTIES INSTALL_RPATH "$ORIGIN")
+
 # Pictures (labelled-cloud renders, curve plots): a separate library, so that users of the
 # segmentation do not need VTK's rendering at run time.
 file(GLOB PCL_DECORATION_VIS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/visualization/*.cpp)
@@ -52,7 +73,7 @@ add_library(pcl_decoration::pcl_decoration_visualization ALIAS pcl_decoration_vi
 target_link_libraries(pcl_decoration_visualization PUBLIC pcl_decoration pcl_visualization)
 target_compile_options(pcl_decoration_visualization PRIVATE -Wall -Wextra)
 set_target_properties(pcl_decoration_visualization PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0
-  EXPORT_NAME pcl_decoration_visualization)
+  EXPORT_NAME pcl_decoration_visualization INSTALL_RPATH "$ORIGIN")
 
 # ---------------------------------------------------------------------------------------------
 # Example programs: one per stage, each examples/<name>.cpp becomes pcl_decoration_<name>.
@@ -61,7 +82,8 @@ if(PCL_DECORATION_BUILD_EXAMPLES)
   foreach(example_source ${PCL_DECORATION_EXAMPLES})
     get_filename_component(example_name ${example_source} NAME_WE)
     add_executable(pcl_decoration_${example_name} ${example_source})
-    target_link_libraries(pcl_decoration_${example_name} PRIVATE pcl_decoration pcl_decoration_visualization)
+    target_link_libraries(pcl_decoration_${example_name} PRIVATE pcl_decoration pcl_decoration_io
+      pcl_decoration_visualization)
     install(TARGETS pcl_decoration_${example_name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   endforeach()
 endif()
@@ -81,7 +103,7 @@ endif()
 
 # ---------------------------------------------------------------------------------------------
 # Installation and the exported CMake package: find_package(pcl_decoration) in outside projects.
-install(TARGETS pcl_decoration pcl_decoration_visualization EXPORT pcl_decorationTargets
+install(TARGETS pcl_decoration pcl_decoration_io pcl_decoration_visualization EXPORT pcl_decorationTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -4,7 +4,7 @@ file(GLOB PCL_DECORATION_BENCHMARKS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR
 foreach(bench_source ${PCL_DECORATION_BENCHMARKS})
   get_filename_component(bench_name ${bench_source} NAME_WE)
   add_executable(pcl_decoration_bench_${bench_name} ${bench_source})
-  target_link_libraries(pcl_decoration_bench_${bench_name} PRIVATE pcl_decoration pcl_decoration_visualization)
+  target_link_libraries(pcl_decoration_bench_${bench_name} PRIVATE pcl_decoration pcl_decoration_io pcl_decoration_visualization)
 endforeach()
 
 # The bare real limbs beside the source tree (the shared data); --data overrides the folder.

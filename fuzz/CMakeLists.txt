@@ -26,14 +26,16 @@ endif()
 
 set(PCL_DECORATION_FUZZ_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=undefined
     -fno-omit-frame-pointer)
-target_compile_options(pcl_decoration PRIVATE -fsanitize=fuzzer-no-link ${PCL_DECORATION_FUZZ_SANITIZERS})
-target_link_options(pcl_decoration PUBLIC -fsanitize=address,undefined)
+foreach(library pcl_decoration pcl_decoration_io)
+  target_compile_options(${library} PRIVATE -fsanitize=fuzzer-no-link ${PCL_DECORATION_FUZZ_SANITIZERS})
+  target_link_options(${library} PUBLIC -fsanitize=address,undefined)
+endforeach()
 
 add_executable(segment_fuzzer segment_fuzzer.cpp)
 target_compile_options(segment_fuzzer PRIVATE -fsanitize=fuzzer ${PCL_DECORATION_FUZZ_SANITIZERS})
 target_link_options(segment_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
-target_link_libraries(segment_fuzzer PRIVATE pcl_decoration)
+target_link_libraries(segment_fuzzer PRIVATE pcl_decoration pcl_decoration_io)
 
 add_executable(make_seed_corpus make_seed_corpus.cpp)
 target_compile_options(make_seed_corpus PRIVATE ${PCL_DECORATION_FUZZ_SANITIZERS})
-target_link_libraries(make_seed_corpus PRIVATE pcl_decoration)
+target_link_libraries(make_seed_corpus PRIVATE pcl_decoration pcl_decoration_io)

@@ -21,7 +21,7 @@ function(pcl_decoration_add_test name label)
   string(JOIN ":" arg_ACCURACY ${arg_ACCURACY})
   string(JOIN ":" arg_TOOLS ${arg_TOOLS})
   add_executable(${name} ${arg_SOURCES})
-  target_link_libraries(${name} PRIVATE pcl_decoration pcl_decoration_visualization GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE pcl_decoration pcl_decoration_io pcl_decoration_visualization GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     PCL_DECORATION_BINARY_DIR="${PROJECT_BINARY_DIR}"
     PCL_DECORATION_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

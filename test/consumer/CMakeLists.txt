@@ -4,4 +4,4 @@ project(pcl_decoration_consumer C CXX)  # C too: PCL's VTK probes MPI with a C c
 set(CMAKE_CXX_STANDARD 17)
 find_package(pcl_decoration REQUIRED)
 add_executable(consumer main.cpp)
-target_link_libraries(consumer pcl_decoration::pcl_decoration)
+target_link_libraries(consumer pcl_decoration::pcl_decoration pcl_decoration::pcl_decoration_io)
