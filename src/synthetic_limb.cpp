@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <mutex>
 #include <stdexcept>
 
@@ -53,21 +54,22 @@ double hashUniform(std::uint64_t x)
   x ^= x >> 31;
   return static_cast<double>(x >> 11) * (1.0 / 9007199254740992.0);
 }
-}  // namespace
 
-/** \brief Everything derived from the parameters: the surface, and lazily (thread-safe) the
- *  sampling grid, the analytic areas and the dense sample with its search tree. */
-struct SyntheticLimb::Model
+/** \brief Rejection sampling in (s, theta) of one tube: a cell is drawn with probability
+ *  proportional to its bound on the density, a point uniformly in it, and kept with probability
+ *  density / bound. */
+struct TubeSampler
 {
-  /** \brief Rejection sampling in (s, theta): a cell is drawn with probability proportional to its
-   *  bound on the density, a point uniformly in it, and kept with probability density / bound. */
-  struct Sampler
-  {
-    std::vector<double> cumulative;  ///< running sum of bound * cell area
-    std::vector<double> bound;       ///< per cell
-  };
+  std::vector<double> cumulative;  ///< running sum of bound * cell area
+  std::vector<double> bound;       ///< per cell
+};
 
-  explicit Model(const SyntheticLimbParameters& p) : parameters(p), surface(p)
+/** \brief One tube (the main limb or a branch): its surface, its sampling grid and, lazily
+ *  (thread-safe), the area element on the grid and its samplers. */
+struct LimbTube
+{
+  LimbTube(const SyntheticLimbParameters& p, const detail::LimbPlacement& placement, bool with_holes)
+  : parameters(p), surface(p, placement), holes(with_holes)
   {
     const double cell = std::clamp(surface.smallestFeature(), 0.01, 0.025);
     s_cells = std::max<std::size_t>(8, static_cast<std::size_t>(std::ceil(surface.length() / cell)));
@@ -84,12 +86,13 @@ struct SyntheticLimb::Model
   /** \brief The scan's density factor at (s, theta): one-sided drop, second pass, holes. */
   double scanFactor(double s, double theta) const
   {
-    for (const ScanHole& hole : parameters.holes) {
-      const double a = s - hole.position * surface.length();
-      const double b = detail::wrapAngle(theta - hole.angle) * surface.baseRadius(s, theta);
-      if (a * a + b * b < hole.radius * hole.radius)
-        return 0.;
-    }
+    if (holes)
+      for (const ScanHole& hole : parameters.holes) {
+        const double a = s - hole.position * surface.length();
+        const double b = detail::wrapAngle(theta - hole.angle) * surface.baseRadius(s, theta);
+        if (a * a + b * b < hole.radius * hole.radius)
+          return 0.;
+      }
     return (1. - parameters.density_variation * 0.5 * (1. - std::cos(theta))) * (inOverlap(theta) ? 2. : 1.);
   }
   /** \brief The second pass covers the sector of angular width 2 pi * overlap_fraction centred on theta = pi/2. */
@@ -100,7 +103,7 @@ struct SyntheticLimb::Model
   }
   bool hasScanEffects() const
   {
-    return parameters.density_variation > 0. || parameters.overlap_fraction > 0. || !parameters.holes.empty();
+    return parameters.density_variation > 0. || parameters.overlap_fraction > 0. || (holes && !parameters.holes.empty());
   }
 
   /** \brief Area element at the grid nodes and cell centres. */
@@ -117,10 +120,10 @@ struct SyntheticLimb::Model
       }
   }
 
-  Sampler buildSampler(bool scan) const
+  TubeSampler buildSampler(bool scan) const
   {
     std::call_once(grid_once, [this] { buildGrid(); });
-    Sampler sampler;
+    TubeSampler sampler;
     sampler.bound.resize(s_cells * theta_cells);
     sampler.cumulative.resize(s_cells * theta_cells);
     auto factor = [&](double s, double t) { return scan ? scanFactor(s, t) : 1.; };
@@ -145,7 +148,7 @@ struct SyntheticLimb::Model
     return sampler;
   }
 
-  const Sampler& sampler(bool scan) const
+  const TubeSampler& sampler(bool scan) const
   {
     if (scan && hasScanEffects()) {
       std::call_once(scan_sampler_once, [this] { scan_sampler = buildSampler(true); });
@@ -155,104 +158,250 @@ struct SyntheticLimb::Model
     return pure_sampler;
   }
 
-  /** \brief One (s, theta) drawn with density proportional to area (times the scan factor);
-   *  the surface's value there goes to \a at. */
-  Eigen::Vector2d draw(const Sampler& sampler, bool scan, detail::LimbRandom& random,
-                       detail::LimbSurfaceValue& at) const
+  /** \brief One trial of the rejection sampling: (s, theta) drawn from the bound, and whether it
+   *  is kept (density proportional to area, times the scan factor); the surface's value there
+   *  goes to \a at. */
+  bool trial(const TubeSampler& sampler, bool scan, detail::LimbRandom& random, detail::LimbSurfaceValue& at,
+             Eigen::Vector2d& st) const
   {
     const double total = sampler.cumulative.back();
+    const double u = random.uniform() * total;
+    const std::size_t cell = std::min<std::size_t>(
+        std::upper_bound(sampler.cumulative.begin(), sampler.cumulative.end(), u) - sampler.cumulative.begin(),
+        sampler.cumulative.size() - 1);
+    const std::size_t i = cell / theta_cells, j = cell % theta_cells;
+    st.x() = (i + random.uniform()) * ds;
+    st.y() = (j + random.uniform()) * dtheta;
+    const double density = surface.areaElement(st.x(), st.y(), &at) * (scan ? scanFactor(st.x(), st.y()) : 1.);
+    return random.uniform() * sampler.bound[cell] < density;
+  }
+
+  SyntheticLimbParameters parameters;
+  detail::LimbSurface surface;
+  bool holes;  ///< whether the scan's holes are on this tube (the main limb's chart)
+  std::size_t s_cells, theta_cells;
+  double ds, dtheta;
+
+  mutable std::once_flag grid_once, pure_sampler_once, scan_sampler_once;
+  mutable std::vector<double> node_area, centre_area;
+  mutable TubeSampler pure_sampler, scan_sampler;
+};
+
+/** \brief A point of the union's chart: which tube, and (s, theta) on it. */
+struct TubeFoot
+{
+  std::size_t tube = 0;
+  Eigen::Vector2d st = Eigen::Vector2d::Zero();
+};
+
+/** \brief The tubes of a limb (the main limb, then its branches), built in place. */
+std::vector<std::unique_ptr<LimbTube>> makeTubes(const SyntheticLimbParameters& p)
+{
+  std::vector<std::unique_ptr<LimbTube>> tubes;
+  tubes.push_back(std::make_unique<LimbTube>(p, detail::LimbPlacement(), true));
+  std::uint32_t labels = static_cast<std::uint32_t>(tubes[0]->surface.partCount());
+  for (const BranchParameters& branch : p.branches) {
+    const SyntheticLimbParameters q = detail::branchTubeParameters(p, branch);
+    const detail::LimbSurface unplaced(q);
+    const detail::LimbPlacement placement = detail::branchPlacement(tubes[0]->surface, branch, unplaced, labels);
+    tubes.push_back(std::make_unique<LimbTube>(q, placement, false));
+    labels += static_cast<std::uint32_t>(unplaced.partCount());
+  }
+  return tubes;
+}
+}  // namespace
+
+/** \brief Everything derived from the parameters: the tubes, and lazily (thread-safe) the
+ *  analytic areas and the dense sample of their union with its search tree. */
+struct SyntheticLimb::Model
+{
+  explicit Model(const SyntheticLimbParameters& p) : parameters(p), tubes(makeTubes(p)) {}
+
+  const detail::LimbSurface& surface(std::size_t tube = 0) const { return tubes[tube]->surface; }
+  std::size_t partCount() const
+  {
+    std::size_t count = 0;
+    for (const auto& tube : tubes)
+      count += tube->surface.partCount();
+    return count;
+  }
+
+  /** \brief Whether x (radius units) lies inside a tube other than \a tube. */
+  bool insideOther(std::size_t tube, const Eigen::Vector3d& x, bool decorated = true) const
+  {
+    for (std::size_t k = 0; k < tubes.size(); ++k)
+      if (k != tube && tubes[k]->surface.contains(x, decorated))
+        return true;
+    return false;
+  }
+
+  /** \brief Total bound mass of the tubes' samplers (the union's rejection sampling). */
+  double samplerMass(bool scan) const
+  {
+    double mass = 0.;
+    for (const auto& tube : tubes)
+      mass += tube->sampler(scan).cumulative.back();
+    return mass;
+  }
+
+  /** \brief One point drawn with density proportional to area (times the scan factor) on the
+   *  union of the tubes: a tube by its bound mass, one trial on it, kept unless it lies inside
+   *  another tube. The surface's value there goes to \a at. A single tube draws exactly as the
+   *  unbranched limb always has. */
+  TubeFoot draw(bool scan, detail::LimbRandom& random, detail::LimbSurfaceValue& at) const
+  {
+    TubeFoot foot;
+    if (tubes.size() == 1) {
+      const TubeSampler& sampler = tubes[0]->sampler(scan);
+      while (!tubes[0]->trial(sampler, scan, random, at, foot.st)) {}
+      return foot;
+    }
+    const double mass = samplerMass(scan);
     for (;;) {
-      const double u = random.uniform() * total;
-      const std::size_t cell = std::min<std::size_t>(
-          std::upper_bound(sampler.cumulative.begin(), sampler.cumulative.end(), u) - sampler.cumulative.begin(),
-          sampler.cumulative.size() - 1);
-      const std::size_t i = cell / theta_cells, j = cell % theta_cells;
-      const double s = (i + random.uniform()) * ds;
-      const double theta = (j + random.uniform()) * dtheta;
-      const double density = surface.areaElement(s, theta, &at) * (scan ? scanFactor(s, theta) : 1.);
-      if (random.uniform() * sampler.bound[cell] < density)
-        return Eigen::Vector2d(s, theta);
+      double u = random.uniform() * mass;
+      foot.tube = 0;
+      while (foot.tube + 1 < tubes.size() && u >= tubes[foot.tube]->sampler(scan).cumulative.back())
+        u -= tubes[foot.tube++]->sampler(scan).cumulative.back();
+      const LimbTube& tube = *tubes[foot.tube];
+      if (tube.trial(tube.sampler(scan), scan, random, at, foot.st) &&
+          !insideOther(foot.tube, tube.surface.point(foot.st.x(), foot.st.y(), at)))
+        return foot;
     }
   }
 
-  /** \brief Label areas (index = label) and total, radius units, by jittered 3x3 quadrature per cell. */
+  /** \brief Label areas (index = label) and total, radius units, by jittered 3x3 quadrature per
+   *  cell of every tube, leaving out what lies inside another tube. */
   void integrateAreas() const
   {
-    const std::size_t parts = surface.partCount() + 1;
-    std::vector<double> rows(s_cells * parts, 0.);
-    const int sub = 3;
-#pragma omp parallel for schedule(static)
-    for (long i = 0; i < static_cast<long>(s_cells); ++i)
-      for (std::size_t j = 0; j < theta_cells; ++j)
-        for (int a = 0; a < sub; ++a)
-          for (int b = 0; b < sub; ++b) {
-            const std::uint64_t key = ((static_cast<std::uint64_t>(i) * theta_cells + j) * sub + a) * sub + b;
-            const double s = (i + (a + hashUniform(2 * key)) / sub) * ds;
-            const double t = (j + (b + hashUniform(2 * key + 1)) / sub) * dtheta;
-            detail::LimbSurfaceValue v;
-            const double element = surface.areaElement(s, t, &v);
-            rows[i * parts + v.label] += element;
-          }
+    const std::size_t parts = partCount() + 1;
     label_areas.assign(parts, 0.);
-    for (std::size_t i = 0; i < s_cells; ++i)
-      for (std::size_t k = 0; k < parts; ++k)
-        label_areas[k] += rows[i * parts + k] * ds * dtheta / (sub * sub);
+    for (std::size_t k = 0; k < tubes.size(); ++k) {
+      const LimbTube& tube = *tubes[k];
+      const bool cut = tubes.size() > 1;
+      std::vector<double> rows(tube.s_cells * parts, 0.);
+      const int sub = 3;
+#pragma omp parallel for schedule(static)
+      for (long i = 0; i < static_cast<long>(tube.s_cells); ++i)
+        for (std::size_t j = 0; j < tube.theta_cells; ++j)
+          for (int a = 0; a < sub; ++a)
+            for (int b = 0; b < sub; ++b) {
+              const std::uint64_t key = ((static_cast<std::uint64_t>(i) * tube.theta_cells + j) * sub + a) * sub + b;
+              const double s = (i + (a + hashUniform(2 * key)) / sub) * tube.ds;
+              const double t = (j + (b + hashUniform(2 * key + 1)) / sub) * tube.dtheta;
+              detail::LimbSurfaceValue v;
+              const double element = tube.surface.areaElement(s, t, &v);
+              if (cut && insideOther(k, tube.surface.point(s, t, v)))
+                continue;
+              rows[i * parts + v.label] += element;
+            }
+      for (std::size_t i = 0; i < tube.s_cells; ++i)
+        for (std::size_t l = 0; l < parts; ++l)
+          label_areas[l] += rows[i * parts + l] * tube.ds * tube.dtheta / (sub * sub);
+    }
     total_area = 0.;
     for (double a : label_areas)
       total_area += a;
   }
 
-  /** \brief A dense noiseless area-uniform sample of the surface and its kd-tree. */
+  /** \brief A dense noiseless area-uniform sample of the union and its kd-tree. */
   void buildDenseSample() const
   {
-    const Sampler& pure = sampler(false);
-    const double area = pure.cumulative.back() / kBoundMargin;
+    const double area = samplerMass(false) / kBoundMargin;
     const std::size_t count = static_cast<std::size_t>(
         std::clamp(area / (kDenseSpacing * kDenseSpacing), 20000., 1000000.));
     detail::LimbRandom random(parameters.seed, kDenseStream);
-    dense_parameters.resize(count);
+    dense_feet.resize(count);
     pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
     cloud->resize(count);
     detail::LimbSurfaceValue v;
     for (std::size_t n = 0; n < count; ++n) {
-      const Eigen::Vector2d st = draw(pure, false, random, v);
-      dense_parameters[n] = st;
-      (*cloud)[n].getVector3fMap() = surface.point(st.x(), st.y(), v).cast<float>();
+      const TubeFoot foot = draw(false, random, v);
+      dense_feet[n] = foot;
+      (*cloud)[n].getVector3fMap() = surface(foot.tube).point(foot.st.x(), foot.st.y(), v).cast<float>();
     }
     dense_tree.setInputCloud(cloud);
   }
 
-  /** \brief Foot of p (radius units) on the decorated surface: (s, theta). */
-  Eigen::Vector2d nearestFoot(const Eigen::Vector3d& p) const
+  /** \brief The nearest dense sample to p: its index, or -1. */
+  int nearestDense(const Eigen::Vector3d& p, float& squared_distance) const
   {
-    std::call_once(dense_once, [this] { buildDenseSample(); });
-    // From the cylindrical projection first; then from the nearest dense sample unless the first
-    // foot is already at least as close as that sample (a point of the surface itself).
-    Eigen::Vector2d best = surface.decoratedFoot(p, surface.cylindricalCoordinates(p));
-    const double best_distance = (surface.point(best.x(), best.y(), true) - p).squaredNorm();
     pcl::PointXYZ query;
     query.getVector3fMap() = p.cast<float>();
     pcl::Indices index(1);
     std::vector<float> distance(1);
-    if (dense_tree.nearestKSearch(query, 1, index, distance) == 1 && distance[0] < best_distance) {
-      const Eigen::Vector2d other = surface.decoratedFoot(p, dense_parameters[index[0]]);
-      if ((surface.point(other.x(), other.y(), true) - p).squaredNorm() < best_distance)
+    if (dense_tree.nearestKSearch(query, 1, index, distance) != 1)
+      return -1;
+    squared_distance = distance[0];
+    return index[0];
+  }
+
+  Eigen::Vector3d point(const TubeFoot& foot, bool decorated = true) const
+  {
+    return surface(foot.tube).point(foot.st.x(), foot.st.y(), decorated);
+  }
+
+  /** \brief Foot of p (radius units) on the decorated surface. */
+  TubeFoot nearestFoot(const Eigen::Vector3d& p) const
+  {
+    std::call_once(dense_once, [this] { buildDenseSample(); });
+    if (tubes.size() == 1)
+      return TubeFoot{0, nearestTubeFoot(p)};
+    return nearestUnionFoot(p);
+  }
+
+  /** \brief The foot on a single tube: from the cylindrical projection first; then from the
+   *  nearest dense sample unless the first foot is already at least as close as that sample (a
+   *  point of the surface itself). */
+  Eigen::Vector2d nearestTubeFoot(const Eigen::Vector3d& p) const
+  {
+    const detail::LimbSurface& s = surface();
+    Eigen::Vector2d best = s.decoratedFoot(p, s.cylindricalCoordinates(p));
+    const double best_distance = (s.point(best.x(), best.y(), true) - p).squaredNorm();
+    float distance = 0.f;
+    const int index = nearestDense(p, distance);
+    if (index >= 0 && distance < best_distance) {
+      const Eigen::Vector2d other = s.decoratedFoot(p, dense_feet[index].st);
+      if ((s.point(other.x(), other.y(), true) - p).squaredNorm() < best_distance)
         best = other;
     }
     return best;
   }
 
-  SyntheticLimbParameters parameters;
-  detail::LimbSurface surface;
-  std::size_t s_cells, theta_cells;
-  double ds, dtheta;
+  /** \brief The foot on the union: the nearest of every tube's foot (from its cylindrical
+   *  projection, and on the nearest dense sample's tube from that sample) that is not inside
+   *  another tube; the nearest dense sample itself where none is nearer (in the crotch). */
+  TubeFoot nearestUnionFoot(const Eigen::Vector3d& p) const
+  {
+    TubeFoot best;
+    double best_distance = std::numeric_limits<double>::infinity();
+    const auto consider = [&](std::size_t tube, const Eigen::Vector2d& start) {
+      const TubeFoot foot{tube, surface(tube).decoratedFoot(p, start)};
+      const Eigen::Vector3d x = point(foot);
+      const double d = (x - p).squaredNorm();
+      if (d < best_distance && !insideOther(tube, x)) {
+        best = foot;
+        best_distance = d;
+      }
+    };
+    for (std::size_t k = 0; k < tubes.size(); ++k)
+      consider(k, surface(k).cylindricalCoordinates(p));
+    float distance = 0.f;
+    const int index = nearestDense(p, distance);
+    if (index >= 0 && distance < best_distance) {
+      consider(dense_feet[index].tube, dense_feet[index].st);
+      if (distance < best_distance)
+        best = dense_feet[index];
+    }
+    return best;
+  }
 
-  mutable std::once_flag grid_once, pure_sampler_once, scan_sampler_once, area_once, dense_once;
-  mutable std::vector<double> node_area, centre_area;
-  mutable Sampler pure_sampler, scan_sampler;
+  SyntheticLimbParameters parameters;
+  std::vector<std::unique_ptr<LimbTube>> tubes;
+
+  mutable std::once_flag area_once, dense_once;
   mutable std::vector<double> label_areas;
   mutable double total_area = 0.;
-  mutable std::vector<Eigen::Vector2d> dense_parameters;
+  mutable std::vector<TubeFoot> dense_feet;
   mutable pcl::KdTreeFLANN<pcl::PointXYZ> dense_tree;
 };
 
@@ -265,19 +414,19 @@ double SyntheticLimb::unitScale() const { return parameters_.radius * unitFactor
 
 double SyntheticLimb::centrelineLength() const { return parameters_.length * unitScale(); }
 
-std::size_t SyntheticLimb::partCount() const { return model_->surface.partCount(); }
+std::size_t SyntheticLimb::partCount() const { return model_->partCount(); }
+
+std::size_t SyntheticLimb::branchCount() const { return model_->tubes.size() - 1; }
 
 void SyntheticLimb::generate(pcl::PointCloud<pcl::PointXYZL>& cloud) const
 {
   const Model& m = *model_;
   const SyntheticLimbParameters& p = parameters_;
   const double scale = unitScale();
-  const Model::Sampler& scan = m.sampler(true);
-  const Model::Sampler& pure = m.sampler(false);
   const std::size_t surface_count = p.point_count;
   const std::size_t stray_count = static_cast<std::size_t>(std::llround(p.stray_fraction * p.point_count));
   cloud.clear();
-  if (!(scan.cumulative.back() > 1e-3 * pure.cumulative.back())) {
+  if (!(m.samplerMass(true) > 1e-3 * m.samplerMass(false))) {
     PCL_ERROR("[pcl_decoration::SyntheticLimb::generate] The holes cover the whole surface: no points.\n");
     return;
   }
@@ -295,12 +444,13 @@ void SyntheticLimb::generate(pcl::PointCloud<pcl::PointXYZL>& cloud) const
     const std::size_t end = std::min(surface_count, (b + 1) * kBlockSize);
     for (std::size_t n = b * kBlockSize; n < end; ++n) {
       detail::LimbSurfaceValue v;
-      const Eigen::Vector2d st = m.draw(scan, true, random, v);
-      Eigen::Vector3d x = m.surface.point(st.x(), st.y(), v);
+      const TubeFoot foot = m.draw(true, random, v);
+      const detail::LimbSurface& surface = m.surface(foot.tube);
+      Eigen::Vector3d x = surface.point(foot.st.x(), foot.st.y(), v);
       // In the overlap the density was doubled: half of the points there belong to the second
       // pass, offset along the normal; they keep the label of their surface spot.
-      if (m.inOverlap(st.y()) && random.uniform() < 0.5)
-        x += p.overlap_offset * m.surface.normal(st.x(), st.y());
+      if (m.tubes[foot.tube]->inOverlap(foot.st.y()) && random.uniform() < 0.5)
+        x += p.overlap_offset * surface.normal(foot.st.x(), foot.st.y());
       if (p.noise > 0.)
         x += p.noise * Eigen::Vector3d(random.normal(), random.normal(), random.normal());
       store(n, x, v.label);
@@ -310,9 +460,11 @@ void SyntheticLimb::generate(pcl::PointCloud<pcl::PointXYZL>& cloud) const
   detail::LimbRandom stray_random(p.seed, kStrayStream);
   for (std::size_t n = 0; n < stray_count; ++n) {
     detail::LimbSurfaceValue v;
-    const Eigen::Vector2d st = m.draw(pure, false, stray_random, v);
+    const TubeFoot foot = m.draw(false, stray_random, v);
+    const detail::LimbSurface& surface = m.surface(foot.tube);
     const double off = 0.1 + 0.5 * stray_random.uniform();
-    store(surface_count + n, m.surface.point(st.x(), st.y(), v) + off * m.surface.normal(st.x(), st.y()), 0);
+    store(surface_count + n,
+          surface.point(foot.st.x(), foot.st.y(), v) + off * surface.normal(foot.st.x(), foot.st.y()), 0);
   }
   // Strays mixed in among the surface points (Fisher-Yates, own uniform deviates).
   if (stray_count > 0) {
@@ -327,10 +479,13 @@ void SyntheticLimb::generate(pcl::PointCloud<pcl::PointXYZL>& cloud) const
   cloud.is_dense = true;
 }
 
-void SyntheticLimb::centreline(pcl::PointCloud<AxisPoint>& axis, double step) const
+namespace
 {
-  const double scale = unitScale();
-  const double length = model_->surface.length();
+/** \brief A tube's true centreline sampled every \a step (radius units, <= 0 or not finite: 0.1),
+ *  at most 10^6 + 2 samples, scaled to output units. */
+void tubeCentreline(const detail::LimbSurface& surface, double scale, double step, pcl::PointCloud<AxisPoint>& axis)
+{
+  const double length = surface.length();
   // At most kMaxCentrelineSamples samples: a smaller step is widened (a step of 1e-300 would ask
   // for more samples than memory holds, and overflow the count).
   constexpr double kMaxCentrelineSamples = 1e6;
@@ -341,7 +496,7 @@ void SyntheticLimb::centreline(pcl::PointCloud<AxisPoint>& axis, double step) co
   axis.reserve(count + 1);
   for (std::size_t i = 0; i < count + (add_end ? 1 : 0); ++i) {
     const double s = i < count ? i * h : length;
-    const detail::LimbFrame f = model_->surface.frame(s);
+    const detail::LimbFrame f = surface.frame(s);
     AxisPoint a;
     a.getVector3fMap() = (f.C * scale).cast<float>();
     a.data[3] = 1.f;
@@ -350,32 +505,56 @@ void SyntheticLimb::centreline(pcl::PointCloud<AxisPoint>& axis, double step) co
       a.normal[c] = static_cast<float>(f.N[c]);
       a.binormal[c] = static_cast<float>(f.B[c]);
     }
-    a.radius = static_cast<float>(model_->surface.meanSectionRadius(s) * scale);
+    a.radius = static_cast<float>(surface.meanSectionRadius(s) * scale);
     a.arc_length = static_cast<float>(s * scale);
     axis.push_back(a);
   }
 }
+}  // namespace
 
-Eigen::Vector3d SyntheticLimb::surfacePoint(double s, double theta) const
+void SyntheticLimb::centreline(pcl::PointCloud<AxisPoint>& axis, double step) const
+{
+  tubeCentreline(model_->surface(), unitScale(), step, axis);
+}
+
+void SyntheticLimb::branchCentreline(std::size_t branch, pcl::PointCloud<AxisPoint>& axis, double step) const
+{
+  axis.clear();
+  if (branch >= 1 && branch < model_->tubes.size())
+    tubeCentreline(model_->surface(branch), unitScale(), step, axis);
+}
+
+namespace
+{
+/** \brief The tube of a point query; the main limb's for one that does not exist. */
+std::size_t validTube(std::size_t tube, std::size_t count) { return tube < count ? tube : 0; }
+}  // namespace
+
+Eigen::Vector3d SyntheticLimb::surfacePoint(double s, double theta, std::size_t tube) const
 {
   const double scale = unitScale();
-  return model_->surface.point(s / scale, theta, true) * scale;
+  return model_->surface(validTube(tube, model_->tubes.size())).point(s / scale, theta, true) * scale;
 }
 
-Eigen::Vector3d SyntheticLimb::backgroundPoint(double s, double theta) const
+Eigen::Vector3d SyntheticLimb::backgroundPoint(double s, double theta, std::size_t tube) const
 {
   const double scale = unitScale();
-  return model_->surface.point(s / scale, theta, false) * scale;
+  return model_->surface(validTube(tube, model_->tubes.size())).point(s / scale, theta, false) * scale;
 }
 
-double SyntheticLimb::decorationHeight(double s, double theta) const
+double SyntheticLimb::decorationHeight(double s, double theta, std::size_t tube) const
 {
-  return model_->surface.value(s / unitScale(), theta).height * unitScale();
+  return model_->surface(validTube(tube, model_->tubes.size())).value(s / unitScale(), theta).height * unitScale();
 }
 
-std::uint32_t SyntheticLimb::labelAt(double s, double theta) const
+std::uint32_t SyntheticLimb::labelAt(double s, double theta, std::size_t tube) const
 {
-  return model_->surface.value(s / unitScale(), theta).label;
+  return model_->surface(validTube(tube, model_->tubes.size())).value(s / unitScale(), theta).label;
+}
+
+bool SyntheticLimb::insideOtherTube(const Eigen::Vector3d& p, std::size_t tube, bool decorated) const
+{
+  return model_->insideOther(tube, p / unitScale(), decorated);
 }
 
 SurfaceSample SyntheticLimb::nearestSurfacePoint(const Eigen::Vector3d& p) const
@@ -388,13 +567,14 @@ SurfaceSample SyntheticLimb::nearestSurfacePoint(const Eigen::Vector3d& p) const
   }
   const double scale = unitScale();
   const Eigen::Vector3d q = p / scale;
-  const Eigen::Vector2d st = model_->nearestFoot(q);
-  const Eigen::Vector3d x = model_->surface.point(st.x(), st.y(), true);
+  const TubeFoot foot = model_->nearestFoot(q);
+  const Eigen::Vector3d x = model_->point(foot);
   sample.point = x * scale;
-  sample.s = st.x() * scale;
-  sample.theta = st.y();
-  sample.label = model_->surface.value(st.x(), st.y()).label;
+  sample.s = foot.st.x() * scale;
+  sample.theta = foot.st.y();
+  sample.label = model_->surface(foot.tube).value(foot.st.x(), foot.st.y()).label;
   sample.distance = (x - q).norm() * scale;
+  sample.tube = foot.tube;
   return sample;
 }
 
@@ -404,9 +584,31 @@ double SyntheticLimb::distanceToBackground(const Eigen::Vector3d& p) const
     return std::numeric_limits<double>::quiet_NaN();
   const double scale = unitScale();
   const Eigen::Vector3d q = p / scale;
-  const detail::LimbSurface& surface = model_->surface;
-  const Eigen::Vector2d st = surface.refineFoot(q, surface.cylindricalCoordinates(q), false);
-  return (surface.point(st.x(), st.y(), false) - q).norm() * scale;
+  const Model& m = *model_;
+  if (m.tubes.size() == 1) {
+    const detail::LimbSurface& surface = m.surface();
+    const Eigen::Vector2d st = surface.refineFoot(q, surface.cylindricalCoordinates(q), false);
+    return (surface.point(st.x(), st.y(), false) - q).norm() * scale;
+  }
+  // On a fork: the nearest background foot not inside another background tube; in the crotch,
+  // where every foot is, the nearest dense sample (the crotch carries no decoration).
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < m.tubes.size(); ++k) {
+    const detail::LimbSurface& surface = m.surface(k);
+    const Eigen::Vector2d st = surface.refineFoot(q, surface.cylindricalCoordinates(q), false);
+    const Eigen::Vector3d x = surface.point(st.x(), st.y(), false);
+    if (!m.insideOther(k, x, false))
+      best = std::min(best, (x - q).norm());
+  }
+  std::call_once(m.dense_once, [&m] { m.buildDenseSample(); });
+  float distance = 0.f;
+  const int index = m.nearestDense(q, distance);
+  if (index >= 0) {
+    const TubeFoot& foot = m.dense_feet[index];
+    if (m.surface(foot.tube).value(foot.st.x(), foot.st.y()).height == 0.)
+      best = std::min(best, static_cast<double>(std::sqrt(distance)));
+  }
+  return best * scale;
 }
 
 double SyntheticLimb::labellingFloor(const pcl::PointCloud<pcl::PointXYZL>& cloud) const
@@ -420,8 +622,8 @@ double SyntheticLimb::labellingFloor(const pcl::PointCloud<pcl::PointXYZL>& clou
     const Eigen::Vector3d q = cloud[n].getVector3fMap().cast<double>() / scale;
     if (!q.allFinite())
       continue;
-    const Eigen::Vector2d st = model_->nearestFoot(q);
-    const bool predicted = model_->surface.value(st.x(), st.y()).label != 0;
+    const TubeFoot foot = model_->nearestFoot(q);
+    const bool predicted = model_->surface(foot.tube).value(foot.st.x(), foot.st.y()).label != 0;
     const bool truth = cloud[n].label != 0;
     N += truth ? 1 : 0;
     undetected += (truth && !predicted) ? 1 : 0;
@@ -447,9 +649,60 @@ double SyntheticLimb::totalArea() const
 }
 
 // ---------------------------------------------------------------------------------------------
+namespace
+{
+/** \brief The "fork" preset on the common scan \a p: a Y for the junction's ground truth. An 8 R
+ *  limb, slightly bent, with a branch of radius 0.7 R and 5 R (from the main axis) leaving at
+ *  45 degrees on the outside of the bend, 3.2 R from the start (the junction spans about 3.2 to
+ *  5.2 R along the main axis, the branch's surface emerges 0.7 to 2.1 R from the main axis). A
+ *  band near the main limb's far end, a helical cord round the stem ending 0.4 R below the
+ *  junction; on the branch a bead row 0.7 R beyond the crotch and a band near its end. */
+SyntheticLimbParameters forkPreset(SyntheticLimbParameters p)
+{
+  p.length = 8.;
+  p.radius_profile = {1.05, 1.0, 0.95};
+  p.bend = 0.15;
+  BandDecoration band;
+  band.position = 0.85;
+  band.width = 0.7;
+  band.height = 0.13;
+  band.bevel = 0.12;
+  p.bands.push_back(band);
+  StrandDecoration cord;
+  cord.width = 0.22;
+  cord.height = 0.12;
+  std::vector<Eigen::Vector2d> helix;
+  for (int i = 0; i <= 12; ++i)
+    helix.emplace_back(0.2 + 0.15 * i / 12., 0.5 * kPi + kTwoPi * i / 12.);
+  cord.paths.push_back(helix);
+  p.strands.push_back(cord);
+
+  BranchParameters branch;
+  branch.position = 0.4;
+  branch.angle = 0.25 * kPi;
+  branch.azimuth = kPi;
+  branch.length = 5.;
+  branch.radius_profile = {0.7};
+  BeadRowDecoration beads;
+  beads.path = {{0.56, 0.}, {0.56, kTwoPi}};
+  beads.count = 10;
+  beads.bead_radius = 0.15;
+  beads.height = 0.11;
+  branch.bead_rows.push_back(beads);
+  BandDecoration branch_band;
+  branch_band.position = 0.8;
+  branch_band.width = 0.6;
+  branch_band.height = 0.1;
+  branch_band.bevel = 0.1;
+  branch.bands.push_back(branch_band);
+  p.branches.push_back(branch);
+  return p;
+}
+}  // namespace
+
 std::vector<std::string> SyntheticLimbParameters::presetNames()
 {
-  return {"arm", "thin_bands", "beads", "elliptic", "plain"};
+  return {"arm", "thin_bands", "beads", "elliptic", "plain", "fork"};
 }
 
 SyntheticLimbParameters SyntheticLimbParameters::preset(const std::string& name)
@@ -542,6 +795,8 @@ SyntheticLimbParameters SyntheticLimbParameters::preset(const std::string& name)
     p.radius_profile = {1.05, 1.0, 0.95};
     p.bend = 0.3;
   }
+  else if (name == "fork")
+    p = forkPreset(p);
   else
     throw std::invalid_argument("SyntheticLimbParameters::preset: unknown preset '" + name + "'");
   return p;

@@ -62,7 +62,7 @@ double LimbRandom::normal()
 }
 
 // ---------------------------------------------------------------------------------------------
-LimbSurface::LimbSurface(const SyntheticLimbParameters& p)
+LimbSurface::LimbSurface(const SyntheticLimbParameters& p, const LimbPlacement& placement) : placement_(placement)
 {
   // Upper bounds too: a longer limb, a larger radius or more repeats than these are nonsense that
   // would hang the polyline refinement (length 1e30) or overflow the coordinates.
@@ -201,6 +201,13 @@ LimbFrame LimbSurface::frame(double s) const
     f.N = Eigen::Vector3d(std::cos(a), 0., -std::sin(a));
   }
   f.B = f.N.cross(f.T);
+  if (placement_.placed) {
+    const Eigen::Matrix3d& Q = placement_.rotation;
+    f.C = placement_.origin + Q * f.C;
+    f.T = Q * f.T;
+    f.N = Q * f.N;
+    f.B = Q * f.B;
+  }
   return f;
 }
 
@@ -234,7 +241,7 @@ LimbSurfaceValue LimbSurface::value(double s, double theta) const
   const double base = baseRadius(s, theta);
   const DecorationValue d = decorations_.evaluate(s, theta, base);
   v.height = d.height;
-  v.label = d.label;
+  v.label = d.label == 0 ? 0 : d.label + placement_.label_offset;
   v.rho = base + v.height;
   return v;
 }
@@ -299,17 +306,31 @@ Eigen::Vector3d LimbSurface::normal(double s, double theta) const
   return n.normalized();
 }
 
+double LimbSurface::axialParameter(const Eigen::Vector3d& world) const
+{
+  const Eigen::Vector3d p =
+      placement_.placed ? Eigen::Vector3d(placement_.rotation.transpose() * (world - placement_.origin)) : world;
+  if (std::abs(curvature_) < 1e-12)
+    return p.z();
+  const double sign = curvature_ > 0. ? 1. : -1.;
+  const Eigen::Vector3d w = p - Eigen::Vector3d(1. / curvature_, 0., 0.);
+  return std::atan2(sign * w.z(), -sign * w.x()) / curvature_;
+}
+
+bool LimbSurface::contains(const Eigen::Vector3d& p, bool decorated) const
+{
+  const double s = axialParameter(p);
+  if (!(s > 0. && s < length_))
+    return false;
+  const LimbFrame f = frame(s);
+  const Eigen::Vector3d d = p - f.C;
+  const double theta = std::atan2(d.dot(f.B), d.dot(f.N));
+  return d.norm() < rho(s, theta, decorated);
+}
+
 Eigen::Vector2d LimbSurface::cylindricalCoordinates(const Eigen::Vector3d& p) const
 {
-  double s;
-  if (std::abs(curvature_) < 1e-12)
-    s = p.z();
-  else {
-    const double sign = curvature_ > 0. ? 1. : -1.;
-    const Eigen::Vector3d w = p - Eigen::Vector3d(1. / curvature_, 0., 0.);
-    s = std::atan2(sign * w.z(), -sign * w.x()) / curvature_;
-  }
-  s = std::clamp(s, 0., length_);
+  const double s = std::clamp(axialParameter(p), 0., length_);
   const LimbFrame f = frame(s);
   const Eigen::Vector3d d = p - f.C;
   double theta = std::atan2(d.dot(f.B), d.dot(f.N));
@@ -378,6 +399,59 @@ Eigen::Vector2d LimbSurface::decoratedFoot(const Eigen::Vector3d& p, const Eigen
     d = dy;
   }
   return x;
+}
+
+// ---------------------------------------------------------------------------------------------
+SyntheticLimbParameters branchTubeParameters(const SyntheticLimbParameters& main, const BranchParameters& branch)
+{
+  SyntheticLimbParameters p = main;
+  p.length = branch.length;
+  p.radius_profile = branch.radius_profile;
+  p.bend = 0.;
+  p.ellipse_ratio = 1.;
+  p.bands = branch.bands;
+  p.strands = branch.strands;
+  p.bead_rows = branch.bead_rows;
+  p.holes.clear();
+  p.branches.clear();
+  return p;
+}
+
+LimbPlacement branchPlacement(const LimbSurface& main, const BranchParameters& branch, const LimbSurface& tube,
+                              std::uint32_t label_offset)
+{
+  require(finite(branch.position) && branch.position > 0. && branch.position < 1.,
+          "a branch's position must lie in (0, 1)");
+  require(finite(branch.angle) && branch.angle >= 10. * kPi / 180. && branch.angle <= 0.5 * kPi + 1e-12,
+          "a branch's angle must lie in [10, 90] degrees");
+  require(finite(branch.azimuth), "a branch's azimuth must be finite");
+  const double s0 = branch.position * main.length();
+  const double radius = tube.maxBaseRadius();  // an upper bound of its base radius
+  // Its start, a disc of its radius across the main axis, must lie within the main tube.
+  require(radius < 0.95 * main.minSectionRadius(s0), "a branch must be thinner than the main limb where it leaves it");
+  const double sin_a = std::sin(branch.angle), cos_a = std::cos(branch.angle);
+  // Its end section, tilted by the angle, must lie wholly outside the main tube.
+  require(branch.length * sin_a - radius * cos_a > main.maxRho() + 0.1,
+          "a branch must be long enough to leave the main limb");
+  // Along the main axis the junction spans the branch's section widened by the angle.
+  const double reach = radius / sin_a + 0.5;
+  require(s0 - reach > 0. && s0 + main.maxRho() * cos_a / sin_a + reach < main.length(),
+          "a branch's junction must lie within the main limb's length");
+
+  const LimbFrame f = main.frame(s0);
+  const Eigen::Vector3d out = std::cos(branch.azimuth) * f.N + std::sin(branch.azimuth) * f.B;
+  const Eigen::Vector3d T = cos_a * f.T + sin_a * out;
+  const Eigen::Vector3d N = (f.T - cos_a * T).normalized();  // towards the main tangent: the crotch
+  const Eigen::Vector3d B = N.cross(T);
+  LimbPlacement placement;
+  placement.placed = true;
+  placement.origin = f.C;
+  // The local frame (N, B, T) = (+x, -y, +z) goes to (N, B, T).
+  placement.rotation.col(0) = N;
+  placement.rotation.col(1) = -B;
+  placement.rotation.col(2) = T;
+  placement.label_offset = label_offset;
+  return placement;
 }
 }  // namespace detail
 }  // namespace pcl_decoration

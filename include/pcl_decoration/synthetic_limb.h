@@ -64,6 +64,26 @@ struct ScanHole
   double radius = 0.3;
 };
 
+/** \brief A side branch of the limb (a fork, a Y): a straight tube whose centreline leaves the main
+ *  centreline at \a position and runs for \a length at \a angle to the main tangent there, towards
+ *  the main chart's angle \a azimuth. The surface is the union of the two tubes (docs/design.md §5):
+ *  neither tube has points inside the other, and their crotch is the plain intersection curve.
+ *  The branch has its own chart (s from its start on the main centreline, as a fraction of
+ *  \a length; theta around it, theta = 0 facing the main limb's continuation, i.e. the crotch
+ *  side) and its own decorations in it; their labels continue the main limb's numbering. Lengths
+ *  in R units (the main limb's mean radius). */
+struct BranchParameters
+{
+  double position = 0.5;        ///< where the axes meet, fraction of the main centreline's length
+  double angle = 0.785398163397448; ///< between the branch and the main tangent (radians, 45 degrees; 10-90 degrees)
+  double azimuth = 0.;          ///< direction around the main limb, the main chart's theta (radians)
+  double length = 4.5;          ///< centreline from the main axis to the branch's open end (R units)
+  std::vector<double> radius_profile{0.7}; ///< radius relative to R at even stations, as the main limb's
+  std::vector<BandDecoration> bands;       ///< positions in the branch's chart
+  std::vector<StrandDecoration> strands;
+  std::vector<BeadRowDecoration> bead_rows;
+};
+
 /** \brief Every parameter of a synthetic limb. Lengths are in units of the limb's mean radius R
  *  (so a preset keeps its shape at any size) unless they say otherwise; \a radius gives R in
  *  centimetres and \a units the unit of the output coordinates. */
@@ -80,6 +100,10 @@ struct SyntheticLimbParameters
   std::vector<BandDecoration> bands;
   std::vector<StrandDecoration> strands;
   std::vector<BeadRowDecoration> bead_rows;
+  /** \brief Side branches (forks), labelled after the main limb's decorations, branch by branch.
+   *  Branches must not meet each other. The scan's density drop and second pass act in each
+   *  branch's own chart; holes are on the main limb only. */
+  std::vector<BranchParameters> branches;
 
   // The scan.
   std::size_t point_count = 90000;  ///< points on the surface (strays come on top)
@@ -94,7 +118,9 @@ struct SyntheticLimbParameters
 
   /** \brief Named presets: "arm" (a bent arm with an ornamented bracelet and a branched cord near
    *  the shoulder, like the paper's scan), "thin_bands", "beads", "elliptic" (an elliptic, unevenly
-   *  scanned limb), "plain" (a tube with no decoration). Throws std::invalid_argument otherwise. */
+   *  scanned limb), "plain" (a tube with no decoration), "fork" (a Y: an 8 R limb with a 4.5 R
+   *  branch of radius 0.7 R leaving at 45 degrees, a band on each, a cord and a bead row near the
+   *  junction). Throws std::invalid_argument otherwise. */
   static SyntheticLimbParameters preset(const std::string& name);
   static std::vector<std::string> presetNames();
 };
@@ -107,6 +133,7 @@ struct SurfaceSample
   double theta = 0.;      ///< angle around the centreline, radians
   std::uint32_t label = 0;///< ground-truth label there
   double distance = 0.;   ///< from the query point, output units
+  std::size_t tube = 0;   ///< whose chart (s, theta) is in: 0 the main limb, k branch k
 };
 
 /** \brief Generates a decorated limb (docs/design.md §5) with ground truth: the labelled test data of the
@@ -137,10 +164,19 @@ struct SurfaceSample
  *   points lie overlap_offset out along the normal). Density variation multiplies the density by
  *   1 - density_variation (1 - cos theta) / 2. Holes are discs in the surface chart. Stray points
  *   lie 0.1 to 0.6 R out along the normal of a random surface spot, and are shuffled in.
+ * - Branches (BranchParameters): each is a straight tube of its own (s, theta) chart, placed at its
+ *   fork; the cloud is area-uniform on the union of the tubes (a tube's points inside another
+ *   tube are rejected), labels and half-peak rule per tube. centreline() is the main limb's, whose
+ *   axis continues straight through the junction; branchCentreline() gives a branch's, from its
+ *   start on the main axis (inside the main tube) to its end. The (s, theta) of the point
+ *   queries below are in the chart of tube 0 (the main limb) unless a tube is named.
  * - Deterministic: the same parameters give the same cloud on every platform and thread count
  *   (std::mt19937 with std::seed_seq per block of 4096 points, own uniform/normal deviates; only
  *   libm's log/sin/cos may differ in the last bit between platforms). Coordinates are computed in
  *   radius units and scaled once, so "mm" is exactly 10 x "cm" up to float rounding.
+ * - nearestSurfacePoint on a fork: the nearest foot of every tube that is not inside another
+ *   tube, or, where none is nearer than the nearest dense sample (in the crotch, whose nearest point
+ *   is on the intersection curve), that sample itself (up to about 0.01 R off).
  * - nearestSurfacePoint: damped Gauss-Newton on (s, theta) from the cylindrical projection and,
  *   unless that foot is already nearer, from the nearest point of a dense noiseless sample
  *   (kd-tree, spacing 0.02 R, built on first use); near decorations a ring of probes around the
@@ -184,18 +220,30 @@ public:
    *  the cross-section's polar radius). */
   void centreline(pcl::PointCloud<AxisPoint>& axis, double step = 0.) const;
 
-  /** \brief Point of the true surface (decorations included) at (s, theta), s in output units. */
-  Eigen::Vector3d surfacePoint(double s, double theta) const;
+  /** \brief Number of side branches (tubes 1..branchCount(); tube 0 is the main limb). */
+  std::size_t branchCount() const;
+  /** \brief The true centreline of branch \a branch (1..branchCount()) as centreline() gives the
+   *  main limb's: from its start on the main centreline to its end, arc_length from that start.
+   *  Empty for a branch that does not exist. */
+  void branchCentreline(std::size_t branch, pcl::PointCloud<AxisPoint>& axis, double step = 0.) const;
+
+  /** \brief Point of the true surface (decorations included) at (s, theta) of \a tube's chart, s in
+   *  output units. On a fork the point may lie inside another tube (not on the union). */
+  Eigen::Vector3d surfacePoint(double s, double theta, std::size_t tube = 0) const;
   /** \brief Point of the true background surface (no decoration) at (s, theta). */
-  Eigen::Vector3d backgroundPoint(double s, double theta) const;
+  Eigen::Vector3d backgroundPoint(double s, double theta, std::size_t tube = 0) const;
   /** \brief Height of the decorations above the background at (s, theta), output units. */
-  double decorationHeight(double s, double theta) const;
+  double decorationHeight(double s, double theta, std::size_t tube = 0) const;
   /** \brief Ground-truth label at (s, theta). */
-  std::uint32_t labelAt(double s, double theta) const;
+  std::uint32_t labelAt(double s, double theta, std::size_t tube = 0) const;
+  /** \brief Whether \a p (output units) lies strictly inside a tube other than \a tube (of the
+   *  decorated or the background surface): such points of \a tube are not on the union. */
+  bool insideOtherTube(const Eigen::Vector3d& p, std::size_t tube, bool decorated = true) const;
 
   /** \brief Nearest point of the true noiseless surface (decorations included) to \a p. */
   SurfaceSample nearestSurfacePoint(const Eigen::Vector3d& p) const;
-  /** \brief Distance from \a p to the true background surface (the limb without decorations). */
+  /** \brief Distance from \a p to the true background surface (the limb without decorations; on a
+   *  fork the union of the background tubes). */
   double distanceToBackground(const Eigen::Vector3d& p) const;
 
   /** \brief The labelling floor of a cloud made by generate(): the error ratio (U_N + O_N) / N of

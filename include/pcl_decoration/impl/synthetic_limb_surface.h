@@ -60,6 +60,18 @@ struct LimbSurfaceJet
   Eigen::Vector3d P, Ps, Pt;
 };
 
+/** \brief Where a tube sits: its local frame (a centreline from the origin along +z, N(0) = +x)
+ *  is moved by \a rotation then \a origin, and its labels are offset by \a label_offset. The main
+ *  limb is unplaced (identity, offset 0, computed without the transform); a branch is placed at
+ *  its fork (branchPlacement). */
+struct LimbPlacement
+{
+  bool placed = false;
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  std::uint32_t label_offset = 0;
+};
+
 /** \brief The decorated limb of SyntheticLimbParameters in radius units (R = 1): the tube
  *  P(s, theta) = C(s) + rho(s, theta) (cos theta N(s) + sin theta B(s)), rho = r(s) e(theta) + h,
  *  with r the smoothly interpolated radius profile, e the polar radius of the elliptic section
@@ -68,7 +80,7 @@ class LimbSurface
 {
 public:
   /** \brief Throws std::invalid_argument on nonsensical parameters. */
-  explicit LimbSurface(const SyntheticLimbParameters& parameters);
+  explicit LimbSurface(const SyntheticLimbParameters& parameters, const LimbPlacement& placement = LimbPlacement());
 
   double length() const { return length_; }
   std::size_t partCount() const { return part_count_; }
@@ -76,6 +88,10 @@ public:
   double maxBaseRadius() const { return max_base_radius_; }
   /** \brief Smallest feature (bevel, strand or bead size) the sampling grid must resolve. */
   double smallestFeature() const { return smallest_feature_; }
+  /** \brief Bound of rho: largest base radius plus the highest decoration. */
+  double maxRho() const { return max_rho_; }
+  /** \brief Smallest base radius of the section at s. */
+  double minSectionRadius(double s) const { return profileRadius(s) * semi_minor_; }
 
   LimbFrame frame(double s) const;
   /** \brief r(s): the radius profile. */
@@ -105,6 +121,9 @@ public:
 
   /** \brief (s, theta) of p's projection on the centreline and its angle around it. */
   Eigen::Vector2d cylindricalCoordinates(const Eigen::Vector3d& p) const;
+  /** \brief Whether p lies strictly inside the tube: its cross-section plane cuts the
+   *  centreline within (0, length) and p is nearer the centreline than rho there. */
+  bool contains(const Eigen::Vector3d& p, bool decorated) const;
   /** \brief Damped Gauss-Newton on (s, theta) from \a start towards the foot of p on the
    *  surface; returns the refined (s, theta), theta in [0, 2 pi). */
   Eigen::Vector2d refineFoot(const Eigen::Vector3d& p, const Eigen::Vector2d& start, bool decorated) const;
@@ -115,6 +134,8 @@ public:
 
 private:
   double ellipseRadius(double theta) const;
+  /** \brief Arc length of the cross-section plane through p (not clamped to the limb). */
+  double axialParameter(const Eigen::Vector3d& p) const;
   /** \brief sqrt(a^2 (rho^2 + rho_theta^2) + rho^2 rho_s^2) at the largest rho, a and slopes. */
   double areaBound(double slope_s, double slope_theta) const;
 
@@ -131,7 +152,20 @@ private:
   double smallest_feature_;
   DecorationShapes decorations_;  ///< bands, strands, bead rows (impl/limb_decoration_shapes.h)
   std::size_t part_count_;
+  LimbPlacement placement_;
 };
+
+/** \brief The parameters of \a branch's own tube: the main limb's scan (noise, density drop,
+ *  second pass, seed, units) on a straight, circular tube with the branch's length, radius and
+ *  decorations, no holes and no branches. */
+SyntheticLimbParameters branchTubeParameters(const SyntheticLimbParameters& main, const BranchParameters& branch);
+/** \brief Where \a branch's tube sits on \a main (unplaced): it starts on the main centreline at
+ *  its position, heads at its angle to the main tangent towards its azimuth, and its theta = 0
+ *  faces the main tangent (the crotch). Throws std::invalid_argument naming the problem when the
+ *  branch is nonsense or could not be a clean fork (thicker than the main limb there, not leaving
+ *  it, or its junction running off the main limb's ends). */
+LimbPlacement branchPlacement(const LimbSurface& main, const BranchParameters& branch, const LimbSurface& tube,
+                              std::uint32_t label_offset);
 
 }  // namespace detail
 }  // namespace pcl_decoration
