@@ -8,6 +8,7 @@
 
 #include <pcl_decoration/io.h>
 #include <pcl_decoration/limb_graft.h>
+#include <pcl_decoration/medial_axis_estimation.h>
 #include <pcl_decoration/synthetic_limb.h>
 
 #include "test_support.h"
@@ -257,7 +258,7 @@ TEST(SyntheticLimb, PresetsHaveTheirDecorations)
 {
   const std::vector<std::string> names = SyntheticLimbParameters::presetNames();
   EXPECT_EQ(std::set<std::string>(names.begin(), names.end()),
-            (std::set<std::string>{"arm", "thin_bands", "beads", "elliptic", "plain"}));
+            (std::set<std::string>{"arm", "thin_bands", "beads", "elliptic", "plain", "fork"}));
   EXPECT_THROW(SyntheticLimbParameters::preset("no_such_preset"), std::invalid_argument);
   for (const std::string& name : names) {
     SyntheticLimbParameters p = SyntheticLimbParameters::preset(name);
@@ -300,6 +301,7 @@ TEST(SyntheticLimb, PresetsHaveTheirDecorations)
   EXPECT_GT(elliptic.overlap_fraction, 0.);
   EXPECT_FALSE(elliptic.holes.empty());
   EXPECT_EQ(SyntheticLimb(SyntheticLimbParameters::preset("plain")).partCount(), 0u);
+  EXPECT_EQ(SyntheticLimbParameters::preset("fork").branches.size(), 1u);
 }
 
 TEST(SyntheticLimb, BadParametersThrow)
@@ -834,4 +836,252 @@ TEST(LimbGraft, SynthToolGraftsAndRefusesWhatIsNoLimb)
     EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << arguments << ": " << err;
     EXPECT_FALSE(std::filesystem::exists(bad)) << arguments;
   }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The fork preset: the union of the main tube and a branch tube.
+
+namespace
+{
+/** The fork preset without noise, \a count points. */
+SyntheticLimbParameters noiselessFork(std::size_t count)
+{
+  SyntheticLimbParameters p = SyntheticLimbParameters::preset("fork");
+  p.noise = 0.;
+  p.point_count = count;
+  return p;
+}
+
+/** Area of the part of \a tube's chart box s in [s0, s1] (radius units), all theta, that lies on
+ *  the union (not inside the other tube): midpoint rule on |Ps x Pt| by central differences of the
+ *  public surfacePoint, in radius units. */
+double unionBoxArea(const SyntheticLimb& limb, std::size_t tube, double s0, double s1)
+{
+  const double R = limb.meanRadius();
+  const int ns = static_cast<int>(std::ceil((s1 - s0) / 0.01)), nt = 600;
+  const double ds = (s1 - s0) / ns, dt = 2. * kPi / nt, h = 1e-5;
+  double area = 0.;
+  for (int i = 0; i < ns; ++i)
+    for (int j = 0; j < nt; ++j) {
+      const double s = (s0 + (i + 0.5) * ds) * R, t = (j + 0.5) * dt;
+      const Eigen::Vector3d P = limb.surfacePoint(s, t, tube);
+      if (limb.insideOtherTube(P, tube))
+        continue;
+      const Eigen::Vector3d Ps = (limb.surfacePoint(s + h * R, t, tube) - limb.surfacePoint(s - h * R, t, tube)) / (2. * h * R);
+      const Eigen::Vector3d Pt = (limb.surfacePoint(s, t + h, tube) - limb.surfacePoint(s, t - h, tube)) / (2. * h);
+      area += Ps.cross(Pt).norm() / (R * R) * ds * dt * R;
+    }
+  return area;
+}
+}  // namespace
+
+TEST(SyntheticLimbFork, PresetIsAYWithFourPartsNearAndAwayFromTheJunction)
+{
+  const SyntheticLimbParameters p = SyntheticLimbParameters::preset("fork");
+  ASSERT_EQ(p.branches.size(), 1u);
+  const pcl_decoration::BranchParameters& branch = p.branches[0];
+  EXPECT_NEAR(branch.angle, kPi / 4., 1e-12);
+  EXPECT_NEAR(branch.radius_profile[0], 0.7, 0.05);
+  EXPECT_GE(branch.length, 4.);
+  EXPECT_LE(branch.length, 5.);
+  EXPECT_NEAR(p.length, 8., 0.5);
+  const SyntheticLimb limb(p);
+  EXPECT_EQ(limb.branchCount(), 1u);
+  EXPECT_EQ(limb.partCount(), 4u);
+  // The branch's centreline starts on the main one and leaves it at 45 degrees.
+  pcl::PointCloud<AxisPoint> main_axis, branch_axis;
+  limb.centreline(main_axis);
+  limb.branchCentreline(1, branch_axis);
+  ASSERT_GT(branch_axis.size(), 10u);
+  EXPECT_NEAR(branch_axis.back().arc_length, branch.length * limb.meanRadius(), 1e-4 * limb.meanRadius());
+  const double s0 = branch.position * limb.centrelineLength();
+  const AxisPoint* fork = &main_axis[0];
+  for (const AxisPoint& a : main_axis)
+    if (std::abs(a.arc_length - s0) < std::abs(fork->arc_length - s0))
+      fork = &a;
+  EXPECT_LT((branch_axis[0].getVector3fMap() - fork->getVector3fMap()).norm(), 0.06 * limb.meanRadius());
+  const Eigen::Vector3f T(fork->tangent), Tb(branch_axis[0].tangent);
+  EXPECT_NEAR(std::acos(T.dot(Tb)), kPi / 4., 0.01);
+  EXPECT_NEAR(branch_axis[0].radius, 0.7 * limb.meanRadius(), 1e-4 * limb.meanRadius());
+  EXPECT_TRUE(limb.labelAt(0., 0., 7) == limb.labelAt(0., 0.));  // no tube 7: the main limb's chart
+  pcl::PointCloud<AxisPoint> none;
+  limb.branchCentreline(2, none);
+  EXPECT_TRUE(none.empty());
+}
+
+TEST(SyntheticLimbFork, LabelsFollowTheUnionGeometry)
+{
+  const SyntheticLimb limb(noiselessFork(30000));
+  const double R = limb.meanRadius();
+  pcl::PointCloud<pcl::PointXYZL> cloud;
+  limb.generate(cloud);
+  ASSERT_EQ(cloud.size(), 30000u);
+  std::map<std::uint32_t, std::set<std::size_t>> tubes_of_label;
+  std::size_t bare = 0, bare_off = 0, background = 0, off_surface = 0;
+  for (const auto& q : cloud) {
+    const Eigen::Vector3d x = q.getVector3fMap().cast<double>();
+    const pcl_decoration::SurfaceSample foot = limb.nearestSurfacePoint(x);
+    off_surface += foot.distance > 2e-3 * R;
+    tubes_of_label[q.label].insert(foot.tube);
+    const double height = limb.decorationHeight(foot.s, foot.theta, foot.tube);
+    const double above = limb.distanceToBackground(x);
+    if (q.label != 0) {
+      // Above half its own peak (every part peaks at 0.1 R or more), standing off the union's
+      // background by at most its height.
+      EXPECT_GE(height, 0.049 * R) << q.label;
+      EXPECT_GT(above, 0.02 * R) << q.label;
+      EXPECT_LE(above, height + 2e-3 * R) << q.label;
+    }
+    else {
+      // Bare background lies on the union's background; the rest is a decoration's foot, below
+      // half its peak (0.13 R at most).
+      ++background;
+      EXPECT_LE(height, 0.5 * 0.13 * R + 1e-6 * R);
+      EXPECT_LE(above, 0.5 * 0.13 * R + 2e-3 * R);
+      if (height == 0.) {
+        ++bare;
+        bare_off += above > 1e-4 * R;
+      }
+    }
+  }
+  // Noiseless points lie on the union (up to float rounding).
+  EXPECT_LE(off_surface, cloud.size() / 1000);
+  EXPECT_GT(static_cast<double>(bare), 0.9 * background);
+  EXPECT_LE(bare_off, bare / 1000);
+  // Labels 1-2 on the main limb, 3-4 on the branch, and nothing else.
+  ASSERT_EQ(tubes_of_label.size(), 5u);
+  EXPECT_EQ(tubes_of_label[1], (std::set<std::size_t>{0}));
+  EXPECT_EQ(tubes_of_label[2], (std::set<std::size_t>{0}));
+  EXPECT_EQ(tubes_of_label[3], (std::set<std::size_t>{1}));
+  EXPECT_EQ(tubes_of_label[4], (std::set<std::size_t>{1}));
+  EXPECT_EQ(tubes_of_label[0], (std::set<std::size_t>{0, 1}));
+}
+
+TEST(SyntheticLimbFork, NoPointOfEitherTubeInsideTheOther)
+{
+  const SyntheticLimb limb(noiselessFork(60000));
+  const double R = limb.meanRadius();
+  pcl::PointCloud<pcl::PointXYZL> cloud;
+  limb.generate(cloud);
+  std::size_t inside = 0, branch_points = 0, hidden = 0;
+  for (const auto& q : cloud) {
+    const Eigen::Vector3d x = q.getVector3fMap().cast<double>();
+    const pcl_decoration::SurfaceSample foot = limb.nearestSurfacePoint(x);
+    inside += limb.insideOtherTube(x, foot.tube);
+    branch_points += foot.tube == 1;
+    // The branch's first 0.7 R from the main axis lie wholly inside the main tube.
+    hidden += foot.tube == 1 && foot.s < 0.69 * R;
+  }
+  EXPECT_EQ(inside, 0u);
+  EXPECT_EQ(hidden, 0u);
+  EXPECT_GT(branch_points, cloud.size() / 5);
+  // The analytic areas follow the union too.
+  EXPECT_NEAR(limb.totalArea() / (R * R),
+              unionBoxArea(limb, 0, 0., 8.) + unionBoxArea(limb, 1, 0., 5.), 0.002 * limb.totalArea() / (R * R));
+}
+
+TEST(SyntheticLimbFork, DensityIsUniformOnTheMainLimbTheBranchAndTheCrotch)
+{
+  const SyntheticLimb limb(noiselessFork(150000));
+  const double R = limb.meanRadius();
+  pcl::PointCloud<pcl::PointXYZL> cloud;
+  limb.generate(cloud);
+  // Decoration-free chart boxes (radius units): main limb away from the fork, branch away from
+  // it, and the junction: the main limb around it and the branch up to beyond the crotch.
+  struct Box
+  {
+    std::size_t tube;
+    double s0, s1;
+  };
+  const std::vector<Box> boxes{{0, 0.2, 1.5}, {0, 5.6, 6.3}, {1, 3.1, 3.6}, {0, 3.0, 5.4}, {1, 0., 2.6}};
+  std::vector<std::size_t> counts(boxes.size(), 0);
+  for (const auto& q : cloud) {
+    const pcl_decoration::SurfaceSample foot = limb.nearestSurfacePoint(q.getVector3fMap().cast<double>());
+    for (std::size_t b = 0; b < boxes.size(); ++b)
+      if (foot.tube == boxes[b].tube && foot.s >= boxes[b].s0 * R && foot.s < boxes[b].s1 * R)
+        ++counts[b];
+  }
+  const double mean = cloud.size() / (limb.totalArea() / (R * R));
+  for (std::size_t b = 0; b < boxes.size(); ++b) {
+    const double area = unionBoxArea(limb, boxes[b].tube, boxes[b].s0, boxes[b].s1);
+    ASSERT_GT(area, 2.) << b;
+    EXPECT_NEAR(counts[b] / area / mean, 1., 0.15) << "box " << b << ": " << counts[b] << " points on " << area;
+    std::printf("  fork box %zu (tube %zu, s %.1f-%.1f R): density %.3f of the mean\n", b, boxes[b].tube, boxes[b].s0,
+                boxes[b].s1, counts[b] / area / mean);
+  }
+}
+
+TEST(SyntheticLimbFork, DeterministicForASeed)
+{
+  SyntheticLimbParameters p = noiselessFork(20000);
+  p.noise = 0.01;
+  pcl::PointCloud<pcl::PointXYZL> a, b, c;
+  SyntheticLimb(p).generate(a);
+  SyntheticLimb(p).generate(b);
+  p.seed = 2;
+  SyntheticLimb(p).generate(c);
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_EQ(a.size(), c.size());
+  std::size_t differ = 0, same = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    differ += a[i].getVector3fMap() != b[i].getVector3fMap() || a[i].label != b[i].label;
+    same += a[i].getVector3fMap() == c[i].getVector3fMap();
+  }
+  EXPECT_EQ(differ, 0u);
+  EXPECT_EQ(same, 0u);
+}
+
+TEST(SyntheticLimbFork, LabellingFloorIsSmallAndFinite)
+{
+  const SyntheticLimb limb(SyntheticLimbParameters::preset("fork"));
+  pcl::PointCloud<pcl::PointXYZL> cloud;
+  limb.generate(cloud);
+  const double floor = limb.labellingFloor(cloud);
+  std::printf("  fork labelling floor %.4f\n", floor);
+  EXPECT_TRUE(std::isfinite(floor));
+  EXPECT_GT(floor, 0.005);
+  EXPECT_LT(floor, 0.1);
+  const SyntheticLimb clean(noiselessFork(20000));
+  clean.generate(cloud);
+  EXPECT_EQ(clean.labellingFloor(cloud), 0.);
+}
+
+TEST(SyntheticLimbFork, MedialAxisFindsStemContinuationAndBranch)
+{
+  const SyntheticLimb limb(SyntheticLimbParameters::preset("fork"));
+  pcl::PointCloud<pcl::PointXYZL> labelled;
+  limb.generate(labelled);
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+  pcl::copyPointCloud(labelled, *cloud);
+  pcl_decoration::MedialAxisEstimation<pcl::PointXYZ> mae;
+  mae.setInputCloud(cloud);
+  pcl::PointCloud<AxisPoint> axis;
+  mae.compute(axis);
+  const auto& branches = mae.getBranches();
+  for (const auto& b : branches)
+    std::printf("  fork axis branch: %zu samples, %.2f R, from (%.2f %.2f %.2f) to (%.2f %.2f %.2f) R\n", b.size(),
+                b.empty() ? 0. : b.back().arc_length / limb.meanRadius(), b.front().x / limb.meanRadius(),
+                b.front().y / limb.meanRadius(), b.front().z / limb.meanRadius(), b.back().x / limb.meanRadius(),
+                b.back().y / limb.meanRadius(), b.back().z / limb.meanRadius());
+  EXPECT_EQ(branches.size(), 3u);
+}
+
+TEST(SyntheticLimbFork, BadBranchesThrow)
+{
+  const auto with = [](auto change) {
+    SyntheticLimbParameters p = SyntheticLimbParameters::preset("fork");
+    change(p.branches[0]);
+    return p;
+  };
+  using pcl_decoration::BranchParameters;
+  EXPECT_THROW(SyntheticLimb(with([](BranchParameters& b) { b.angle = 0.05; })), std::invalid_argument);
+  EXPECT_THROW(SyntheticLimb(with([](BranchParameters& b) { b.angle = 2.; })), std::invalid_argument);
+  EXPECT_THROW(SyntheticLimb(with([](BranchParameters& b) { b.radius_profile = {1.0}; })), std::invalid_argument);
+  EXPECT_THROW(SyntheticLimb(with([](BranchParameters& b) { b.length = 1.5; })), std::invalid_argument);
+  EXPECT_THROW(SyntheticLimb(with([](BranchParameters& b) { b.position = 0.05; })), std::invalid_argument);
+  EXPECT_THROW(SyntheticLimb(with([](BranchParameters& b) { b.position = std::nan(""); })), std::invalid_argument);
+  EXPECT_THROW(SyntheticLimb(with([](BranchParameters& b) { b.radius_profile.clear(); })), std::invalid_argument);
+  // 30 and 60 degrees are forks too.
+  EXPECT_NO_THROW(SyntheticLimb(with([](BranchParameters& b) { b.angle = kPi / 6.; b.length = 5.; })));
+  EXPECT_NO_THROW(SyntheticLimb(with([](BranchParameters& b) { b.angle = kPi / 3.; })));
 }
