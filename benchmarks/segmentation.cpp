@@ -22,6 +22,8 @@
  * Targets: refined (issue 6) ER <= floor + 0.03 everywhere, ER <= 0.05 on arm, <= 0.1 % of the
  * points flagged on the plain tube, base surface + refinement <= 0.2 s on 90k points; template
  * (issue 5) ER <= 0.15 on arm, <= 0.35 on the other decorated presets, <= 0.2 % flagged on plain.
+ * The fork preset (a Y, issue 21) is measured but outside the targets: the pipeline follows one
+ * axis, so its row shows how far a forked limb is from being handled.
  */
 
 // PCL's own classes first, before pcl_decoration/point_types.h defines PCL_NO_PRECOMPILE: the
@@ -308,7 +310,10 @@ main(int argc, char** argv)
       return 100. * count / cloud->size();
     };
     const bool preset = c.name.find('/') == std::string::npos;
-    if (plain)
+    const bool targeted = c.name.rfind("fork", 0) != 0;
+    if (!targeted)
+      ;  // measured only
+    else if (plain)
     {
       template_met = template_met && (c.name != "plain" || flagged(template_parts) <= 0.2);
       refined_met = refined_met && flagged(parts) <= 0.1;
