@@ -66,7 +66,7 @@ struct ScanHole
 
 /** \brief A side branch of the limb (a fork, a Y): a straight tube whose centreline leaves the main
  *  centreline at \a position and runs for \a length at \a angle to the main tangent there, towards
- *  the main chart's angle \a azimuth. The surface is the union of the two tubes (docs/design.md §5):
+ *  the main chart's angle \a azimuth. The surface is the union of the two tubes:
  *  neither tube has points inside the other, and their crotch is the plain intersection curve.
  *  The branch has its own chart (s from its start on the main centreline, as a fraction of
  *  \a length; theta around it, theta = 0 facing the main limb's continuation, i.e. the crotch
@@ -77,7 +77,7 @@ struct BranchParameters
   double position = 0.5;        ///< where the axes meet, fraction of the main centreline's length
   double angle = 0.785398163397448; ///< between the branch and the main tangent (radians, 45 degrees; 10-90 degrees)
   double azimuth = 0.;          ///< direction around the main limb, the main chart's theta (radians)
-  double length = 4.5;          ///< centreline from the main axis to the branch's open end (R units)
+  double length = 5.;           ///< centreline from the main axis to the branch's open end (R units)
   std::vector<double> radius_profile{0.7}; ///< radius relative to R at even stations, as the main limb's
   std::vector<BandDecoration> bands;       ///< positions in the branch's chart
   std::vector<StrandDecoration> strands;
@@ -118,7 +118,7 @@ struct SyntheticLimbParameters
 
   /** \brief Named presets: "arm" (a bent arm with an ornamented bracelet and a branched cord near
    *  the shoulder, like the paper's scan), "thin_bands", "beads", "elliptic" (an elliptic, unevenly
-   *  scanned limb), "plain" (a tube with no decoration), "fork" (a Y: an 8 R limb with a 4.5 R
+   *  scanned limb), "plain" (a tube with no decoration), "fork" (a Y: an 8 R limb with a 5 R
    *  branch of radius 0.7 R leaving at 45 degrees, a band on each, a cord and a bead row near the
    *  junction). Throws std::invalid_argument otherwise. */
   static SyntheticLimbParameters preset(const std::string& name);
@@ -228,7 +228,8 @@ public:
   void branchCentreline(std::size_t branch, pcl::PointCloud<AxisPoint>& axis, double step = 0.) const;
 
   /** \brief Point of the true surface (decorations included) at (s, theta) of \a tube's chart, s in
-   *  output units. On a fork the point may lie inside another tube (not on the union). */
+   *  output units (a tube that does not exist: the main limb). On a fork the point may lie inside
+   *  another tube (not on the union). */
   Eigen::Vector3d surfacePoint(double s, double theta, std::size_t tube = 0) const;
   /** \brief Point of the true background surface (no decoration) at (s, theta). */
   Eigen::Vector3d backgroundPoint(double s, double theta, std::size_t tube = 0) const;
