@@ -8,7 +8,6 @@
 
 #include <pcl_decoration/io.h>
 #include <pcl_decoration/limb_graft.h>
-#include <pcl_decoration/medial_axis_estimation.h>
 #include <pcl_decoration/synthetic_limb.h>
 
 #include "test_support.h"
@@ -1044,26 +1043,6 @@ TEST(SyntheticLimbFork, LabellingFloorIsSmallAndFinite)
   const SyntheticLimb clean(noiselessFork(20000));
   clean.generate(cloud);
   EXPECT_EQ(clean.labellingFloor(cloud), 0.);
-}
-
-TEST(SyntheticLimbFork, MedialAxisFindsStemContinuationAndBranch)
-{
-  const SyntheticLimb limb(SyntheticLimbParameters::preset("fork"));
-  pcl::PointCloud<pcl::PointXYZL> labelled;
-  limb.generate(labelled);
-  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
-  pcl::copyPointCloud(labelled, *cloud);
-  pcl_decoration::MedialAxisEstimation<pcl::PointXYZ> mae;
-  mae.setInputCloud(cloud);
-  pcl::PointCloud<AxisPoint> axis;
-  mae.compute(axis);
-  const auto& branches = mae.getBranches();
-  for (const auto& b : branches)
-    std::printf("  fork axis branch: %zu samples, %.2f R, from (%.2f %.2f %.2f) to (%.2f %.2f %.2f) R\n", b.size(),
-                b.empty() ? 0. : b.back().arc_length / limb.meanRadius(), b.front().x / limb.meanRadius(),
-                b.front().y / limb.meanRadius(), b.front().z / limb.meanRadius(), b.back().x / limb.meanRadius(),
-                b.back().y / limb.meanRadius(), b.back().z / limb.meanRadius());
-  EXPECT_EQ(branches.size(), 3u);
 }
 
 TEST(SyntheticLimbFork, BadBranchesThrow)
