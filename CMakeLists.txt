@@ -92,9 +92,18 @@ if(PCL_DECORATION_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/benchm
   add_subdirectory(benchmarks)
 endif()
 
+# API reference from the public headers' comments (docs/Doxyfile.in, Debian's doxygen):
+# `cmake --build build --target doc` writes build/doc/html/; the test Doxygen fails on any warning.
+configure_file(docs/Doxyfile.in ${PROJECT_BINARY_DIR}/Doxyfile @ONLY)
+file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/doc)
+add_custom_target(doc COMMAND doxygen ${PROJECT_BINARY_DIR}/Doxyfile WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+  COMMENT "API reference in ${PROJECT_BINARY_DIR}/doc/html")
+
 if(PCL_DECORATION_BUILD_TESTS)
   enable_testing()
   add_subdirectory(test)
+  add_test(NAME Doxygen COMMAND doxygen ${PROJECT_BINARY_DIR}/Doxyfile WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Doxygen PROPERTIES LABELS "docs" TIMEOUT 300)
 endif()
 
 if(PCL_DECORATION_FUZZ)
