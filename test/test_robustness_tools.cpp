@@ -165,13 +165,30 @@ TEST(RobustnessTools, EveryToolRefusesEveryBadFile)
   if (!toolsBuilt())
     GTEST_SKIP() << "the tools are not built";
   const TempFolder folder;
-  for (const std::string& bad : writeBadFiles(folder))
-    for (const ToolCall& call : callsOn(bad, folder))
+  // Every tool reads its input through loadInputCloud (every bad file against it:
+  // RobustnessFiles.EveryBadFileIsRefusedWithOneLine); here each tool must turn the refusal into
+  // one line and no output. Under the sanitizers each bad file goes to one tool in turn (sweepShare),
+  // every tool still getting several kinds of bad file.
+  const std::vector<std::string> bad_files = writeBadFiles(folder);
+  const std::size_t call_count = callsOn(bad_files.front(), folder).size();
+  std::vector<std::size_t> calls_tried(call_count, 0);
+  std::vector<std::size_t> call_indices(call_count);
+  for (std::size_t c = 0; c < call_count; ++c)
+    call_indices[c] = c;
+  for (std::size_t f = 0; f < bad_files.size(); ++f)
+  {
+    const std::vector<ToolCall> calls = callsOn(bad_files[f], folder);
+    for (const std::size_t c : sweepShare(call_indices, f))
     {
+      const ToolCall& call = calls[c];
+      ++calls_tried[c];
       removeOutputs(call);
       expectCleanFailure(runTool(call.tool, call.arguments, folder), call.outputs,
-                         call.tool + " on " + fs::path(bad).filename().string());
+                         call.tool + " on " + fs::path(bad_files[f]).filename().string());
     }
+  }
+  for (std::size_t c = 0; c < call_count; ++c)
+    EXPECT_GE(calls_tried[c], 3u) << callsOn("in", folder)[c].tool << " " << callsOn("in", folder)[c].arguments;
 }
 
 namespace
@@ -183,16 +200,30 @@ toolsOnAwkwardClouds(const std::vector<std::string>& tools)
   if (!toolsBuilt())
     GTEST_SKIP() << "the tools are not built";
   const TempFolder folder;
+  // Every stage on every awkward cloud is Robustness.EveryStageOnEveryAwkwardCloud, in process;
+  // here the tools must write the cloud's outcome or fail cleanly. Under the sanitizers each cloud
+  // goes to one of the tools' calls in turn (sweepShare): every cloud through a tool, every call on
+  // several clouds, hopeless and limb-like ones among them.
+  std::size_t cloud_index = 0;
+  std::vector<std::size_t> calls_tried;
   for (const AwkwardCloud& c : awkwardClouds())
   {
     if (c.name == "empty")
       continue;  // PCL writes no PCD of an empty cloud; the empty files are in the bad-file test
     const std::string in = folder / (c.name + ".pcd");
     pcl::io::savePCDFileBinary(in, *c.cloud);
+    std::vector<ToolCall> calls;
     for (const ToolCall& call : callsOn(in, folder))
+      if (std::find(tools.begin(), tools.end(), call.tool) != tools.end())
+        calls.push_back(call);  // evaluate, threshold_sweep and render need labels or a display: files are tested above
+    calls_tried.resize(calls.size(), 0);
+    std::vector<std::size_t> call_indices(calls.size());
+    for (std::size_t k = 0; k < calls.size(); ++k)
+      call_indices[k] = k;
+    for (const std::size_t k : sweepShare(call_indices, cloud_index++))
     {
-      if (std::find(tools.begin(), tools.end(), call.tool) == tools.end())
-        continue;  // evaluate, threshold_sweep and render need labels or a display: files are tested above
+      const ToolCall& call = calls[k];
+      ++calls_tried[k];
       removeOutputs(call);
       const std::string what = call.tool + " " + call.arguments;
       const Run run = runTool(call.tool, call.arguments, folder);
@@ -205,6 +236,9 @@ toolsOnAwkwardClouds(const std::vector<std::string>& tools)
         EXPECT_EQ(run.status, 0) << what << ": " << run.stderr_text;
     }
   }
+  ASSERT_FALSE(calls_tried.empty());
+  for (std::size_t k = 0; k < calls_tried.size(); ++k)
+    EXPECT_GE(calls_tried[k], 3u) << "call " << k << " of the tools' calls tried on too few clouds";
 }
 }  // namespace
 
@@ -233,24 +267,29 @@ tryOptionValues(const std::string& tool, const std::vector<std::string>& names)
   const std::string out = folder / (tool == "threshold_sweep" ? "out.csv" : "out.pcd");
   // Under the sanitizers (scripts/sanitize.sh sets PCL_DECORATION_SANITIZED) each accepted value is
   // a whole instrumented run: only 0 (the derived default) and the largest int (the allocation
-  // bounds) there; the values refused while parsing are the Release run's.
-  const bool sanitized = std::getenv("PCL_DECORATION_SANITIZED") != nullptr;
+  // bounds) there, and each option one of the two in turn (sweepShare); the values refused while
+  // parsing are the Release run's.
   const std::vector<std::string> values =
-      sanitized ? std::vector<std::string>{"0", "2147483647"}
-                : std::vector<std::string>{"0", "-1", "nan", "1e300", "2147483647", "x"};
-  for (const std::string& option : names)
+      sanitized() ? std::vector<std::string>{"0", "2147483647"}
+                  : std::vector<std::string>{"0", "-1", "nan", "1e300", "2147483647", "x"};
+  for (std::size_t k = 0; k < names.size(); ++k)
+  {
+    const std::string& option = names[k];
+    // A graph radius, ramp or window of 2^31 units spans every profile whole: each point's graph
+    // then sweeps the whole profile, far too slow for a test (the library refuses a standard form
+    // of more than 1e7 samples: RobustnessParameters.HugeCountsAreRefused).
+    std::vector<std::string> option_values;
     for (const std::string& value : values)
+      if (!(value == "2147483647" && (option == "--graph-radius" || option == "--ramp-half-width" ||
+                                      option == "--window-half-width")))
+        option_values.push_back(value);
+    for (const std::string& value : sweepShare(option_values, k))
     {
-      // A graph radius, ramp or window of 2^31 units spans every profile whole: each point's graph
-      // then sweeps the whole profile, far too slow for a test (the library refuses a standard form
-      // of more than 1e7 samples: RobustnessParameters.HugeCountsAreRefused).
-      if (value == "2147483647" && (option == "--graph-radius" || option == "--ramp-half-width" ||
-                                    option == "--window-half-width"))
-        continue;
       fs::remove(out);
       const std::string arguments = quote(in) + " " + quote(out) + " " + option + " " + quote(value);
       expectCleanOutcome(runTool(tool, arguments, folder), {out}, tool + " " + option + " '" + value + "'");
     }
+  }
 }
 }  // namespace
 
@@ -337,16 +376,21 @@ TEST(RobustnessTools, UnwritableOutputsLeaveNothingBehind)
     GTEST_SKIP() << "the tools are not built";
   const TempFolder folder;
   const std::string in = folder / "arm.pcd";
-  pcl::io::savePCDFileBinary(in, smallArm(6000));
+  pcl::io::savePCDFileBinary(in, smallArm(3000));
   const std::string nowhere = folder / "no_such_folder/out.pcd", nowhere_csv = folder / "no_such_folder/out.csv";
   fs::create_directories(folder / "a_folder.pcd");
-  for (const std::string& out : {nowhere, folder / "a_folder.pcd"})
-  {
-    for (const std::string tool : {"segment", "medial_axis", "profiles", "base_surface", "segmentation_pipeline_pcl"})
-      expectCleanFailure(runTool(tool, quote(in) + " " + quote(out), folder), {nowhere}, tool + " -> " + out);
-    expectCleanFailure(runTool("synth", quote(out) + " --points 2000", folder), {nowhere}, "synth -> " + out);
-    EXPECT_TRUE(fs::is_directory(folder / "a_folder.pcd"));
-  }
+  // Each tool to a folder that does not exist and to a path that is a folder; under the sanitizers
+  // (each a whole instrumented run) each tool to one of the two in turn (sweepShare).
+  const std::vector<std::string> tools{"segment",      "medial_axis", "profiles", "base_surface",
+                                       "segmentation_pipeline_pcl", "synth"};
+  for (std::size_t t = 0; t < tools.size(); ++t)
+    for (const std::string& out : sweepShare(std::vector<std::string>{nowhere, folder / "a_folder.pcd"}, t))
+    {
+      const std::string arguments =
+          tools[t] == "synth" ? quote(out) + " --points 2000" : quote(in) + " " + quote(out);
+      expectCleanFailure(runTool(tools[t], arguments, folder), {nowhere}, tools[t] + " -> " + out);
+      EXPECT_TRUE(fs::is_directory(folder / "a_folder.pcd"));
+    }
   expectCleanFailure(runTool("threshold_sweep", quote(in) + " " + quote(nowhere_csv), folder), {nowhere_csv},
                      "threshold_sweep -> nowhere");
   // A second output that cannot be written takes the first one with it.

@@ -99,4 +99,23 @@ sweepCases(std::vector<T> cases, std::size_t keep = 1)
     cases.erase(cases.begin() + static_cast<std::ptrdiff_t>(keep), cases.end());
   return cases;
 }
+
+/** The cases that item \a item of a sweep over many items (the options of a tool, the bad files,
+ *  the awkward clouds, the parameters of a stage) tries: all of \a cases in the Release run; under
+ *  the sanitizers \a keep of them, taken in turn (item k the ones from position k * keep on,
+ *  wrapping round), so that every case is still tried by some item once there are enough items,
+ *  and every item still tries some. There each tried case is a whole instrumented run (often a
+ *  program started under ASan, loading PCL and VTK) through the code the other items' cases
+ *  already take; the Release run tries every item with every case. */
+template <typename T>
+std::vector<T>
+sweepShare(const std::vector<T>& cases, std::size_t item, std::size_t keep = 1)
+{
+  if (!sanitized() || cases.size() <= keep)
+    return cases;
+  std::vector<T> share;
+  for (std::size_t k = 0; k < keep; ++k)
+    share.push_back(cases[(item * keep + k) % cases.size()]);
+  return share;
+}
 }  // namespace pcl_decoration_test
