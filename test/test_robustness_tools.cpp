@@ -262,13 +262,14 @@ tryOptionValues(const std::string& tool, const std::vector<std::string>& names)
   if (!toolsBuilt())
     GTEST_SKIP() << "the tools are not built";
   const TempFolder folder;
-  const std::string in = folder / "arm.pcd";
-  pcl::io::savePCDFileBinary(in, smallArm(3000));
-  const std::string out = folder / (tool == "threshold_sweep" ? "out.csv" : "out.pcd");
   // Under the sanitizers (scripts/sanitize.sh sets PCL_DECORATION_SANITIZED) each accepted value is
   // a whole instrumented run: only 0 (the derived default) and the largest int (the allocation
   // bounds) there, and each option one of the two in turn (sweepShare); the values refused while
-  // parsing are the Release run's.
+  // parsing are the Release run's. The arm there is half as big: 1500 points still take every
+  // stage of every tool (an axis, profiles, a base surface, parts), at two thirds of the time.
+  const std::string in = folder / "arm.pcd";
+  pcl::io::savePCDFileBinary(in, smallArm(sanitized() ? 1500 : 3000));
+  const std::string out = folder / (tool == "threshold_sweep" ? "out.csv" : "out.pcd");
   const std::vector<std::string> values =
       sanitized() ? std::vector<std::string>{"0", "2147483647"}
                   : std::vector<std::string>{"0", "-1", "nan", "1e300", "2147483647", "x"};
