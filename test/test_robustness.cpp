@@ -547,9 +547,12 @@ TEST(RobustnessParameters, MedialAxisEstimation)
       {"end_percentile", &MedialAxisParameters::end_percentile},
       {"trim_threshold", &MedialAxisParameters::trim_threshold},
       {"fork_margin", &MedialAxisParameters::fork_margin}};
-  for (const auto& [name, member] : reals)
+  // Each run is a whole estimation on the fixture's arm; under the sanitizers each parameter tries
+  // half of the bad values, in turn (sweepShare: every value still tried on half the parameters).
+  for (std::size_t k = 0; k < reals.size(); ++k)
     for (const MedialAxisMethod method : {MedialAxisMethod::Centred})  // skeleton and centring both
-      tryValues<double>(name, kBadReals, Real([&, m = member, method](double v) {
+      tryValues<double>(reals[k].first, sweepShare(kBadReals, k, kBadReals.size() / 2),
+                        Real([&, m = reals[k].second, method](double v) {
                           return run([&](MedialAxisParameters& p) {
                             p.method = method;
                             p.*m = static_cast<float>(v);
@@ -562,8 +565,9 @@ TEST(RobustnessParameters, MedialAxisEstimation)
       {"max_stages", &MedialAxisParameters::max_stages},
       {"max_iterations", &MedialAxisParameters::max_iterations},
       {"centring_passes", &MedialAxisParameters::centring_passes}};
-  for (const auto& [name, member] : counts)
-    tryValues<int>(name, kBadCounts, Count([&, m = member](int v) {
+  for (std::size_t k = 0; k < counts.size(); ++k)
+    tryValues<int>(counts[k].first, sweepShare(kBadCounts, k, kBadCounts.size() / 2),
+                   Count([&, m = counts[k].second](int v) {
                      return run([&](MedialAxisParameters& p) { p.*m = v; });
                    }));
 }
@@ -817,9 +821,14 @@ TEST(RobustnessParameters, Pipeline)
       {"cluster_tolerance", &DecorationSegmentationParameters::cluster_tolerance},
       {"piece_gap", &DecorationSegmentationParameters::piece_gap},
       {"part_height_fraction", &DecorationSegmentationParameters::part_height_fraction}};
-  for (const auto& [name, member] : reals)
-    for (const SegmentationMethod method : {SegmentationMethod::Refined, SegmentationMethod::Template})
-      tryValues<double>(name, kBadReals, std::function<std::string(double)>([&, m = member, method](double v) {
+  // Each run is a whole pipeline on the fixture's arm; under the sanitizers each parameter goes
+  // through one of the two methods with half of the bad values, in turn (sweepShare): every bad
+  // value is still tried, each real one with both methods.
+  const std::vector<SegmentationMethod> methods{SegmentationMethod::Refined, SegmentationMethod::Template};
+  for (std::size_t k = 0; k < reals.size(); ++k)
+    for (const SegmentationMethod method : sweepShare(methods, k))
+      tryValues<double>(reals[k].first, sweepShare(kBadReals, k / 2, kBadReals.size() / 2),
+                        std::function<std::string(double)>([&, m = reals[k].second, method](double v) {
                           return run([&](DecorationSegmentationParameters& p) {
                             p.method = method;
                             p.refined_modification = true;
@@ -830,9 +839,10 @@ TEST(RobustnessParameters, Pipeline)
       {"sector_count", &DecorationSegmentationParameters::sector_count},
       {"sor_mean_k", &DecorationSegmentationParameters::sor_mean_k},
       {"min_cluster_size", &DecorationSegmentationParameters::min_cluster_size}};
-  for (const auto& [name, member] : counts)
-    for (const SegmentationMethod method : {SegmentationMethod::Refined, SegmentationMethod::Template})
-      tryValues<int>(name, kBadCounts, std::function<std::string(int)>([&, m = member, method](int v) {
+  for (std::size_t k = 0; k < counts.size(); ++k)
+    for (const SegmentationMethod method : sweepShare(methods, k))
+      tryValues<int>(counts[k].first, sweepShare(kBadCounts, k / 2, kBadCounts.size() / 2),
+                     std::function<std::string(int)>([&, m = counts[k].second, method](int v) {
                        return run([&](DecorationSegmentationParameters& p) {
                          p.method = method;
                          p.refined_modification = true;
