@@ -309,7 +309,6 @@ TEST(Invariants, EveryStageIsIdenticalAcrossRunsAndThreadCounts)
   const Cloud::Ptr cloud = xyz(smallArm(30000, 10));
   const StageResults first = runStages(cloud);
   EXPECT_FALSE(first.parts_refined.empty());
-  expectSame(first, runStages(cloud), "second run");
 #ifdef _OPENMP
   const int threads = omp_get_max_threads();
   omp_set_num_threads(1);
@@ -319,10 +318,21 @@ TEST(Invariants, EveryStageIsIdenticalAcrossRunsAndThreadCounts)
   omp_set_num_threads(std::max(threads, 4));
   const StageResults many = runStages(cloud);
   omp_set_num_threads(threads);
+  // With one, two or four or more threads by default, the matching run above is a second run of the
+  // same set-up; only another count needs one of its own.
+  if (threads == 1)
+    expectSame(first, one, "second run");
+  else if (threads == 2)
+    expectSame(first, two, "second run");
+  else if (threads >= 4)
+    expectSame(first, many, "second run");
+  else
+    expectSame(first, runStages(cloud), "second run");
   expectSame(first, one, "1 thread");
   expectSame(one, two, "2 threads");
   expectSame(one, many, "4+ threads");
 #else
+  expectSame(first, runStages(cloud), "second run");
   GTEST_SKIP() << "built without OpenMP: one thread only";
 #endif
 }
@@ -359,7 +369,9 @@ TEST(Invariants, RigidMotionAndUniformScaleChangeAtMostHalfAPercent)
       {"scale 0.01 (cm to m), rotation", Affine(Eigen::AngleAxisd(-0.6, axis1)) * Affine(Eigen::Scaling(0.01))},
       {"scale 10 (cm to mm), shift", Affine(Eigen::Translation3d(500., 500., -200.)) * Affine(Eigen::Scaling(10.))},
       {"half turn", Affine(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitY()))}};
-  for (const Motion& m : motions)
+  // Under the sanitizers the first two motions (sweepCases): the others take the same code at the
+  // same size, each a whole instrumented 90k-point run.
+  for (const Motion& m : pcl_decoration_test::sweepCases(motions, 2))
   {
     const std::vector<std::uint32_t> moved = pipelineLabels(transformed(*cloud, m.transform));
     const double changed = changedFraction(reference, moved);
