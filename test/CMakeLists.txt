@@ -7,7 +7,8 @@ set(PCL_DECORATION_REAL_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data/real" CAC
     "Folder of the real scans the tests read (zenobia_right_forearm.ply, ...)")
 
 # PCL headers compile slowly on two cores: keep the test binaries few, one per area.
-#   pcl_decoration_add_test(<binary> <label> SOURCES <files> [ACCURACY <tests>] [TOOLS <tests>])
+#   pcl_decoration_add_test(<binary> <label> SOURCES <files> [ACCURACY <tests>] [TOOLS <tests>]
+#                           [LONG <tests>])
 # (<tests>: gtest filter patterns, Suite.Name or with *).
 # Every test is labelled with its area <label> (ctest -L / -LE); the ones ACCURACY matches also with
 # `accuracy` (sweeps of a stage or the pipeline over many full-size clouds against accuracy bars;
@@ -15,11 +16,14 @@ set(PCL_DECORATION_REAL_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data/real" CAC
 # TOOLS matches with `tools` (they run the built programs). Those two kinds are the long ones: a
 # high COST makes ctest -j start them first on a fresh clone (no CTestCostData.txt yet) instead of
 # leaving one to run alone at the end; the tools first, since their option sweeps
-# (RobustnessTools.*OptionValues, hundreds of tool runs) are the longest of the Release run.
+# (RobustnessTools.*OptionValues, hundreds of tool runs) are the longest of the Release run. LONG
+# marks other tests as long as those (a stage on every awkward cloud, a parameter sweep): they come
+# last in the binary's discovery order, and without a COST would start after everything else.
 function(pcl_decoration_add_test name label)
-  cmake_parse_arguments(arg "" "" "SOURCES;ACCURACY;TOOLS" ${ARGN})
+  cmake_parse_arguments(arg "" "" "SOURCES;ACCURACY;TOOLS;LONG" ${ARGN})
   string(JOIN ":" arg_ACCURACY ${arg_ACCURACY})
   string(JOIN ":" arg_TOOLS ${arg_TOOLS})
+  string(JOIN ":" arg_LONG ${arg_LONG})
   add_executable(${name} ${arg_SOURCES})
   target_link_libraries(${name} PRIVATE pcl_decoration pcl_decoration_visualization GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
@@ -41,6 +45,12 @@ function(pcl_decoration_add_test name label)
                          PROPERTIES TIMEOUT 900 COST 2000)
     string(APPEND labels "if(${name}_tools)\n  set_tests_properties(\${${name}_tools} PROPERTIES LABELS \"${label};tools\")\nendif()\n")
     set(others "${others}:${arg_TOOLS}")
+  endif()
+  if(arg_LONG)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "${arg_LONG}-${others}" TEST_LIST ${name}_long
+                         PROPERTIES TIMEOUT 900 COST 1500)
+    string(APPEND labels "if(${name}_long)\n  set_tests_properties(\${${name}_long} PROPERTIES LABELS \"${label}\")\nendif()\n")
+    set(others "${others}:${arg_LONG}")
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "-${others}" TEST_LIST ${name}_other
                        PROPERTIES TIMEOUT 900)
@@ -72,6 +82,8 @@ pcl_decoration_add_test(test_segmentation segmentation SOURCES test_segmentation
            PipelineRefined.DecoratedPresetsWithinTheLabellingFloor PipelineRefined.PlainTubeAlmostNeverFlagged
            PipelineRefined.VariationsNotTunedOn)
 pcl_decoration_add_test(test_robustness robustness SOURCES test_robustness.cpp test_robustness_tools.cpp test_invariants.cpp
-  TOOLS RobustnessTools.*)
+  TOOLS RobustnessTools.*
+  LONG Robustness.EveryStageOnEveryAwkwardCloud RobustnessParameters.Pipeline RobustnessParameters.MedialAxisEstimation
+       Invariants.EveryStageIsIdenticalAcrossRunsAndThreadCounts Invariants.RigidMotionAndUniformScaleChangeAtMostHalfAPercent)
 pcl_decoration_add_test(test_hole_filling hole_filling SOURCES test_hole_filling.cpp
   TOOLS HoleFilling.ToolWritesFilledAndParts)
