@@ -32,9 +32,12 @@ echo "sanitize: running ctest once under ASan + UBSan"
 # instrumented library (a link against the ASan runtime it does not load), which tests packaging, not memory.
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
 export LSAN_OPTIONS="suppressions=$PWD/scripts/sanitizers/lsan.supp:print_suppressions=0${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
-# Under the sanitizers the tool option sweeps of test_robustness try fewer values, and the accuracy
-# sweeps (ctest label `accuracy`) run their first cases only (test/test_support.h, sweepCases):
-# the other cases go through the same code at the same sizes, each a whole instrumented run.
+# Under the sanitizers the sweeps run fewer cases (test/test_support.h): the accuracy sweeps (ctest
+# label `accuracy`) and the invariants' motions their first cases only (sweepCases); the robustness
+# sweeps over tools, bad files, awkward clouds, options and parameters a share of the cases per
+# item, in turn (sweepShare: every case still tried by some item, every item still trying some).
+# The cases left out take the same code, each a whole instrumented run (for a tool, a sanitized
+# program that loads PCL and VTK first); the Release run has them all.
 export PCL_DECORATION_SANITIZED=1
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
 # The rendering tests run without leak detection: at exit, VTK and OpenGL under Xvfb
