@@ -32,8 +32,13 @@ echo "sanitize: running ctest once under ASan + UBSan"
 # instrumented library (a link against the ASan runtime it does not load), which tests packaging, not memory.
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
 export LSAN_OPTIONS="suppressions=$PWD/scripts/sanitizers/lsan.supp:print_suppressions=0${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
-# Under the sanitizers the sweeps run fewer cases (test/test_support.h): the accuracy sweeps (ctest
-# label `accuracy`) and the invariants' motions their first cases only (sweepCases); the robustness
+# The accuracy tests (ctest label `accuracy`: sweeps of the stages and the pipeline over full-size
+# clouds against accuracy bars, and the real meshes' bars) are left out: they check accuracy, not
+# memory, and the same stages at the same sizes run here in the pipeline's invariant, determinism,
+# robustness and bead-row tests. (Run under the sanitizers by hand, `ctest -L accuracy`, they take
+# their first cases only, sweepCases.)
+# Under the sanitizers the sweeps run fewer cases (test/test_support.h): the invariants' motions
+# their first cases only (sweepCases); the robustness
 # sweeps over tools, bad files, awkward clouds, options and parameters a share of the cases per
 # item, in turn (sweepShare: every case still tried by some item, every item still trying some).
 # The cases left out take the same code, each a whole instrumented run (for a tool, a sanitized
@@ -46,7 +51,7 @@ export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1${UBSAN_OPTIONS:+:$UBSAN
 no_leak_check='^Render\.'
 status=0
 bash scripts/with_display.sh ctest --test-dir "$build_dir" --output-on-failure -j "$jobs" \
-  -E "^InstallConsumer\$|$no_leak_check" --timeout 3000 || status=$?
+  -E "^InstallConsumer\$|$no_leak_check" -LE accuracy --timeout 3000 || status=$?
 ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0" bash scripts/with_display.sh ctest --test-dir "$build_dir" \
   --output-on-failure -j "$jobs" -R "$no_leak_check" --timeout 3000 || status=$?
 echo "sanitize: ctest took $(( $(date +%s) - built )) s (total $(( $(date +%s) - start )) s), exit $status"

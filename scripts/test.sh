@@ -28,7 +28,7 @@ finish_build() {  # waits for the background build at the normal priority; fails
   return $status
 }
 
-bash scripts/setup.sh
+PCL_DECORATION_TESTS=1 bash scripts/setup.sh
 built=$(date +%s)
 build_dir=${BUILD_DIR:-build}
 [ "${SANITIZE:-1}" = 0 ] || start_build sanitize bash scripts/sanitize.sh build

@@ -80,7 +80,8 @@ pcl_decoration_add_test(test_segmentation segmentation SOURCES test_segmentation
   ACCURACY Pipeline.ArmPresetMeetsTarget Pipeline.OtherDecoratedPresetsMeetTarget Pipeline.BeadsPresetMeetsTarget
            Pipeline.PlainTubeIsAlmostNeverFlagged Pipeline.VariationsNotTunedOn
            PipelineRefined.DecoratedPresetsWithinTheLabellingFloor PipelineRefined.PlainTubeAlmostNeverFlagged
-           PipelineRefined.VariationsNotTunedOn)
+           PipelineRefined.VariationsNotTunedOn PipelineRefined.GraftedRealArmPartsArePieces
+           PipelineRefined.BareReal*)
 pcl_decoration_add_test(test_robustness robustness SOURCES test_robustness.cpp test_robustness_tools.cpp test_invariants.cpp
   TOOLS RobustnessTools.*
   LONG Robustness.EveryStageOnEveryAwkwardCloud RobustnessParameters.Pipeline RobustnessParameters.MedialAxisEstimation

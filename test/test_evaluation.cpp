@@ -672,7 +672,7 @@ std::string
 smallArmFile(const TempFolder& folder)
 {
   const std::string path = folder / "arm.pcd";
-  EXPECT_EQ(run(toolPath("synth") + " " + path + " --points 8000 >/dev/null"), 0);
+  EXPECT_EQ(run(toolPath("synth") + " " + path + " --points 3000 >/dev/null"), 0);
   return path;
 }
 
@@ -765,7 +765,7 @@ TEST(ToolOutput, AFailedWriteLeavesTheEarlierFile)
   const std::string out = folder / "out.pcd";
   writeBytes(out, "an earlier result\n");
   const auto before = filesIn(folder);
-  EXPECT_NE(segmentTool(arm + " " + out, folder, "ulimit -f 16; "), 0);  // 8 KB: the output needs 128 KB
+  EXPECT_NE(segmentTool(arm + " " + out, folder, "ulimit -f 16; "), 0);  // 8 KB: the output needs 48 KB
   EXPECT_EQ(readBytes(out), "an earlier result\n");
   auto after = filesIn(folder);
   after.erase("log.txt");
