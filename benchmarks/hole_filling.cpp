@@ -31,75 +31,76 @@ namespace
 using Clock = std::chrono::steady_clock;
 
 double
-median (std::vector<double> values)
+median(std::vector<double> values)
 {
-  std::nth_element (values.begin (), values.begin () + values.size () / 2, values.end ());
-  return values[values.size () / 2];
+  std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
+  return values[values.size() / 2];
 }
 
 /** \brief Median wall-clock and CPU seconds of \a repeat calls of \a run. */
 template <typename Run>
 std::pair<double, double>
-timed (int repeat, const Run& run)
+timed(int repeat, const Run& run)
 {
   std::vector<double> wall, cpu;
   for (int r = 0; r < repeat; ++r)
   {
-    const auto start = Clock::now ();
-    const std::clock_t cpu_start = std::clock ();
-    run ();
-    cpu.push_back (static_cast<double> (std::clock () - cpu_start) / CLOCKS_PER_SEC);
-    wall.push_back (std::chrono::duration<double> (Clock::now () - start).count ());
+    const auto start = Clock::now();
+    const std::clock_t cpu_start = std::clock();
+    run();
+    cpu.push_back(static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC);
+    wall.push_back(std::chrono::duration<double>(Clock::now() - start).count());
   }
-  return {median (wall), median (cpu)};
+  return {median(wall), median(cpu)};
 }
 }  // namespace
 
 int
-main (int argc, char** argv)
+main(int argc, char** argv)
 {
   int repeat = 7;
   for (int i = 1; i < argc; ++i)
-    if (std::string (argv[i]) == "--repeat" && i + 1 < argc)
-      repeat = std::max (1, std::atoi (argv[++i]));
-  std::printf ("BaseSurfaceHoleFilling and DecorationSolid, default parameters, after the default pipeline; "
-               "median of %d runs\n",
-               repeat);
-  std::printf ("%-14s %7s %10s %9s %10s %9s %6s %10s %9s\n", "case", "points", "background", "generated", "fill [s]",
-               "cpu [s]", "parts", "solids [s]", "cpu [s]");
+    if (std::string(argv[i]) == "--repeat" && i + 1 < argc)
+      repeat = std::max(1, std::atoi(argv[++i]));
+  std::printf("BaseSurfaceHoleFilling and DecorationSolid, default parameters, after the default pipeline; "
+              "median of %d runs\n",
+              repeat);
+  std::printf("%-14s %7s %10s %9s %10s %9s %6s %10s %9s\n", "case", "points", "background", "generated", "fill [s]",
+              "cpu [s]", "parts", "solids [s]", "cpu [s]");
   for (const std::string name : {"arm", "elliptic", "thin_bands", "beads"})
   {
-    const pcl_decoration::SyntheticLimb limb (pcl_decoration::SyntheticLimbParameters::preset (name));
+    const pcl_decoration::SyntheticLimb limb(pcl_decoration::SyntheticLimbParameters::preset(name));
     pcl::PointCloud<pcl::PointXYZL> labelled;
-    limb.generate (labelled);
-    pcl::PointCloud<pcl::PointXYZ>::Ptr cloud (new pcl::PointCloud<pcl::PointXYZ>);
-    pcl::copyPointCloud (labelled, *cloud);
+    limb.generate(labelled);
+    pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+    pcl::copyPointCloud(labelled, *cloud);
     pcl_decoration::DecorationSegmentationPipeline<pcl::PointXYZ> pipeline;
-    pipeline.setInputCloud (cloud);
+    pipeline.setInputCloud(cloud);
     std::vector<pcl::PointIndices> parts;
-    pipeline.segment (parts);
-    if (!pipeline.getBaseSurface ())
+    pipeline.segment(parts);
+    if (!pipeline.getBaseSurface())
     {
-      std::printf ("%-14s pipeline failed: %s\n", name.c_str (), pipeline.getErrorMessage ().c_str ());
+      std::printf("%-14s pipeline failed: %s\n", name.c_str(), pipeline.getErrorMessage().c_str());
       continue;
     }
-    const std::vector<std::uint32_t> labels = pcl_decoration::partLabels (parts, cloud->size ());
-    pcl::IndicesPtr background (new pcl::Indices);
-    for (std::size_t k = 0; k < labels.size (); ++k)
+    const std::vector<std::uint32_t> labels = pcl_decoration::partLabels(parts, cloud->size());
+    pcl::IndicesPtr background(new pcl::Indices);
+    for (std::size_t k = 0; k < labels.size(); ++k)
       if (labels[k] == 0)
-        background->push_back (static_cast<pcl::index_t> (k));
+        background->push_back(static_cast<pcl::index_t>(k));
 
     pcl_decoration::BaseSurfaceHoleFilling<pcl::PointXYZ> filling;
-    filling.setInputCloud (cloud);
-    filling.setIndices (background);
-    filling.setBaseSurface (pipeline.getBaseSurface ());
+    filling.setInputCloud(cloud);
+    filling.setIndices(background);
+    filling.setBaseSurface(pipeline.getBaseSurface());
     pcl::PointCloud<pcl::PointNormal> generated;
-    const auto fill = timed (repeat, [&] { filling.fill (generated); });
+    const auto fill = timed(repeat, [&] { filling.fill(generated); });
 
-    const auto solids = timed (repeat, [&] { bench::buildPartSolids (cloud, parts, background, pipeline.getBaseSurface ()); });
-    std::printf ("%-14s %7zu %10zu %9zu %10.3f %9.3f %6zu %10.3f %9.3f\n", name.c_str (), cloud->size (),
-                 background->size (), generated.size (), fill.first, fill.second, parts.size (), solids.first,
-                 solids.second);
+    const auto solids =
+        timed(repeat, [&] { bench::buildPartSolids(cloud, parts, background, pipeline.getBaseSurface()); });
+    std::printf("%-14s %7zu %10zu %9zu %10.3f %9.3f %6zu %10.3f %9.3f\n", name.c_str(), cloud->size(),
+                background->size(), generated.size(), fill.first, fill.second, parts.size(), solids.first,
+                solids.second);
   }
   return 0;
 }

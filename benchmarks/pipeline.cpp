@@ -46,188 +46,198 @@ namespace
 {
 /** \brief The stages in the order printed; "total" is the sum of the pipeline's total, the filling
  *  and the solids. */
-const std::vector<std::string> stage_names = {"axis",       "classification", "graph",    "template", "base_surface",
-                                              "refinement", "sor",            "clusters", "filling",  "solids",
-                                              "total"};
+const std::vector<std::string> stage_names = {"axis",         "classification", "graph", "template",
+                                              "base_surface", "refinement",     "sor",   "clusters",
+                                              "filling",      "solids",         "total"};
 
 double
-median (std::vector<double> values)
+median(std::vector<double> values)
 {
-  if (values.empty ())
+  if (values.empty())
     return 0.;
-  std::nth_element (values.begin (), values.begin () + values.size () / 2, values.end ());
-  return values[values.size () / 2];
+  std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
+  return values[values.size() / 2];
 }
 
 /** \brief Peak resident memory of this process so far, in MB (VmHWM). */
 double
-peakMemoryMB ()
+peakMemoryMB()
 {
-  std::ifstream status ("/proc/self/status");
+  std::ifstream status("/proc/self/status");
   std::string line;
-  while (std::getline (status, line))
-    if (line.rfind ("VmHWM:", 0) == 0)
-      return std::atof (line.c_str () + 6) / 1024.;
+  while (std::getline(status, line))
+    if (line.rfind("VmHWM:", 0) == 0)
+      return std::atof(line.c_str() + 6) / 1024.;
   return 0.;
 }
 
 pcl::PointCloud<pcl::PointXYZL>::Ptr
-generate (std::size_t points, double& seconds)
+generate(std::size_t points, double& seconds)
 {
-  pcl_decoration::SyntheticLimbParameters parameters = pcl_decoration::SyntheticLimbParameters::preset ("arm");
+  pcl_decoration::SyntheticLimbParameters parameters = pcl_decoration::SyntheticLimbParameters::preset("arm");
   parameters.point_count = points;
   parameters.seed = 7;
   pcl::StopWatch watch;
-  pcl::PointCloud<pcl::PointXYZL>::Ptr cloud (new pcl::PointCloud<pcl::PointXYZL>);
-  pcl_decoration::SyntheticLimb (parameters).generate (*cloud);
-  seconds = watch.getTimeSeconds ();
+  pcl::PointCloud<pcl::PointXYZL>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZL>);
+  pcl_decoration::SyntheticLimb(parameters).generate(*cloud);
+  seconds = watch.getTimeSeconds();
   return cloud;
 }
 
 /** \brief One size: \a repeat runs of the pipeline; prints "key value" lines for the parent. */
 int
-child (std::size_t points, int repeat)
+child(std::size_t points, int repeat)
 {
   double generation = 0.;
-  auto labelled = generate (points, generation);
-  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud (new pcl::PointCloud<pcl::PointXYZ>);
-  pcl::copyPointCloud (*labelled, *cloud);
-  std::vector<std::uint32_t> truth (labelled->size ());
-  for (std::size_t i = 0; i < truth.size (); ++i)
+  auto labelled = generate(points, generation);
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+  pcl::copyPointCloud(*labelled, *cloud);
+  std::vector<std::uint32_t> truth(labelled->size());
+  for (std::size_t i = 0; i < truth.size(); ++i)
     truth[i] = (*labelled)[i].label != 0;
-  labelled.reset ();
+  labelled.reset();
   std::map<std::string, std::vector<double>> runs;
   std::vector<pcl::PointIndices> parts;
   for (int r = 0; r < repeat; ++r)
   {
     pcl_decoration::DecorationSegmentationPipeline<pcl::PointXYZ> pipeline;
-    pipeline.setInputCloud (cloud);
-    pipeline.segment (parts);
-    if (!pipeline.getErrorMessage ().empty ())
+    pipeline.setInputCloud(cloud);
+    pipeline.segment(parts);
+    if (!pipeline.getErrorMessage().empty())
     {
-      std::fprintf (stderr, "pipeline failed: %s\n", pipeline.getErrorMessage ().c_str ());
+      std::fprintf(stderr, "pipeline failed: %s\n", pipeline.getErrorMessage().c_str());
       return 1;
     }
     // The completed background: generated points where the parts were removed.
     pcl::StopWatch watch;
-    const auto labels = pcl_decoration::partLabels (parts, cloud->size ());
-    pcl::IndicesPtr background (new pcl::Indices);
-    for (std::size_t i = 0; i < labels.size (); ++i)
+    const auto labels = pcl_decoration::partLabels(parts, cloud->size());
+    pcl::IndicesPtr background(new pcl::Indices);
+    for (std::size_t i = 0; i < labels.size(); ++i)
       if (labels[i] == 0)
-        background->push_back (static_cast<pcl::index_t> (i));
+        background->push_back(static_cast<pcl::index_t>(i));
     pcl_decoration::BaseSurfaceHoleFilling<pcl::PointXYZ> filling;
-    filling.setInputCloud (cloud);
-    filling.setIndices (background);
-    filling.setBaseSurface (pipeline.getBaseSurface ());
+    filling.setInputCloud(cloud);
+    filling.setIndices(background);
+    filling.setBaseSurface(pipeline.getBaseSurface());
     pcl::PointCloud<pcl::PointNormal> generated;
-    filling.fill (generated);
-    const double fill_seconds = watch.getTimeSeconds ();
-    if (!filling.getErrorMessage ().empty ())
+    filling.fill(generated);
+    const double fill_seconds = watch.getTimeSeconds();
+    if (!filling.getErrorMessage().empty())
     {
-      std::fprintf (stderr, "hole filling failed: %s\n", filling.getErrorMessage ().c_str ());
+      std::fprintf(stderr, "hole filling failed: %s\n", filling.getErrorMessage().c_str());
       return 1;
     }
     // The closed solid of every part (its points with normals and its watertight mesh).
-    watch.reset ();
-    const std::string solid_error = bench::buildPartSolids (cloud, parts, background, pipeline.getBaseSurface ());
-    const double solid_seconds = watch.getTimeSeconds ();
-    if (!solid_error.empty ())
+    watch.reset();
+    const std::string solid_error = bench::buildPartSolids(cloud, parts, background, pipeline.getBaseSurface());
+    const double solid_seconds = watch.getTimeSeconds();
+    if (!solid_error.empty())
     {
-      std::fprintf (stderr, "solid failed: %s\n", solid_error.c_str ());
+      std::fprintf(stderr, "solid failed: %s\n", solid_error.c_str());
       return 1;
     }
-    const auto& t = pipeline.getTimings ();
-    const double values[] = {t.axis,         t.classification, t.graph,      t.segmentation,
-                             t.base_surface, t.refinement,     t.modification, t.clustering,
-                             fill_seconds,   solid_seconds,    t.total + fill_seconds + solid_seconds};
-    for (std::size_t s = 0; s < stage_names.size (); ++s)
-      runs[stage_names[s]].push_back (values[s]);
+    const auto& t = pipeline.getTimings();
+    const double values[] = {t.axis,
+                             t.classification,
+                             t.graph,
+                             t.segmentation,
+                             t.base_surface,
+                             t.refinement,
+                             t.modification,
+                             t.clustering,
+                             fill_seconds,
+                             solid_seconds,
+                             t.total + fill_seconds + solid_seconds};
+    for (std::size_t s = 0; s < stage_names.size(); ++s)
+      runs[stage_names[s]].push_back(values[s]);
   }
-  const auto score = pcl_decoration::evaluateLabels (truth, pcl_decoration::partLabels (parts, cloud->size ()));
-  std::printf ("points %zu\nrepeat %d\ngeneration %.4f\n", cloud->size (), repeat, generation);
+  const auto score = pcl_decoration::evaluateLabels(truth, pcl_decoration::partLabels(parts, cloud->size()));
+  std::printf("points %zu\nrepeat %d\ngeneration %.4f\n", cloud->size(), repeat, generation);
   for (const auto& name : stage_names)
-    std::printf ("%s %.4f\n", name.c_str (), median (runs[name]));
-  std::printf ("er %.4f\nparts %zu\npeak_mb %.0f\n", score.ER, parts.size (), peakMemoryMB ());
+    std::printf("%s %.4f\n", name.c_str(), median(runs[name]));
+  std::printf("er %.4f\nparts %zu\npeak_mb %.0f\n", score.ER, parts.size(), peakMemoryMB());
   return 0;
 }
 
 /** \brief Runs one size in a child process and reads its "key value" lines. */
 std::map<std::string, double>
-runChild (const char* self, std::size_t points, int repeat)
+runChild(const char* self, std::size_t points, int repeat)
 {
   std::map<std::string, double> values;
-  const std::string command = std::string ("'") + self + "' --child " + std::to_string (points) + " " +
-                              std::to_string (repeat);
-  FILE* pipe = popen (command.c_str (), "r");
+  const std::string command =
+      std::string("'") + self + "' --child " + std::to_string(points) + " " + std::to_string(repeat);
+  FILE* pipe = popen(command.c_str(), "r");
   if (!pipe)
     return values;
   char key[64];
   double value;
-  while (std::fscanf (pipe, "%63s %lf", key, &value) == 2)
+  while (std::fscanf(pipe, "%63s %lf", key, &value) == 2)
     values[key] = value;
-  if (pclose (pipe) != 0)
-    values.clear ();
+  if (pclose(pipe) != 0)
+    values.clear();
   return values;
 }
 
 /** \brief Median seconds of \a repeat runs of \a job. */
 template <typename Job>
 double
-timed (int repeat, Job job)
+timed(int repeat, Job job)
 {
   std::vector<double> seconds;
   for (int r = 0; r < repeat; ++r)
   {
     pcl::StopWatch watch;
-    job ();
-    seconds.push_back (watch.getTimeSeconds ());
+    job();
+    seconds.push_back(watch.getTimeSeconds());
   }
-  return median (seconds);
+  return median(seconds);
 }
 
 /** \brief The reference methods on the same 90k cloud: median seconds of DoN (normals at two
  *  scales, DoN, threshold, Euclidean clusters) and of RegionGrowing (normals, regions), at the
  *  parameters that scored best in pcl_decoration_bench_segmentation. */
 std::pair<double, double>
-referenceSeconds (std::size_t points, int repeat)
+referenceSeconds(std::size_t points, int repeat)
 {
   double generation = 0.;
-  const auto labelled = generate (points, generation);
-  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud (new pcl::PointCloud<pcl::PointXYZ>);
-  pcl::copyPointCloud (*labelled, *cloud);
+  const auto labelled = generate(points, generation);
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+  pcl::copyPointCloud(*labelled, *cloud);
   pcl_decoration::DecorationSegmentationPipeline<pcl::PointXYZ> pipeline;  // for h and R only
-  pipeline.setInputCloud (cloud);
+  pipeline.setInputCloud(cloud);
   std::vector<pcl::PointIndices> parts;
-  pipeline.segment (parts);
-  const double h = pipeline.getPointSpacing ();
-  const double R = pipeline.getBaseSurface () ? pipeline.getBaseSurface ()->getRadius () : 10. * h;
-  const double don = timed (repeat, [&] {
-    const auto tree = pcl_reference::kdTree (cloud);
-    const auto small = pcl_reference::normalsAt<pcl::PointNormal> (cloud, tree, 3. * h);
-    const auto large = pcl_reference::normalsAt<pcl::PointNormal> (cloud, tree, 0.3 * R);
-    pcl_reference::euclideanClusters (cloud, pcl_reference::differenceOfNormalsAbove (cloud, small, large, 0.1), 3. * h, 20);
+  pipeline.segment(parts);
+  const double h = pipeline.getPointSpacing();
+  const double R = pipeline.getBaseSurface() ? pipeline.getBaseSurface()->getRadius() : 10. * h;
+  const double don = timed(repeat, [&] {
+    const auto tree = pcl_reference::kdTree(cloud);
+    const auto small = pcl_reference::normalsAt<pcl::PointNormal>(cloud, tree, 3. * h);
+    const auto large = pcl_reference::normalsAt<pcl::PointNormal>(cloud, tree, 0.3 * R);
+    pcl_reference::euclideanClusters(cloud, pcl_reference::differenceOfNormalsAbove(cloud, small, large, 0.1), 3. * h,
+                                     20);
   });
-  const double region_growing = timed (repeat, [&] {
-    const auto tree = pcl_reference::kdTree (cloud);
-    pcl_reference::regionGrowingLabels (cloud, tree, pcl_reference::normalsAt<pcl::Normal> (cloud, tree, 4. * h), 10., 0.05);
+  const double region_growing = timed(repeat, [&] {
+    const auto tree = pcl_reference::kdTree(cloud);
+    pcl_reference::regionGrowingLabels(cloud, tree, pcl_reference::normalsAt<pcl::Normal>(cloud, tree, 4. * h), 10.,
+                                       0.05);
   });
   return {don, region_growing};
 }
 
 std::vector<std::size_t>
-parseSizes (const std::string& text)
+parseSizes(const std::string& text)
 {
   std::vector<std::size_t> sizes;
-  std::stringstream stream (text);
+  std::stringstream stream(text);
   std::string item;
-  while (std::getline (stream, item, ','))
-    sizes.push_back (static_cast<std::size_t> (std::stod (item)));
+  while (std::getline(stream, item, ','))
+    sizes.push_back(static_cast<std::size_t>(std::stod(item)));
   return sizes;
 }
 }  // namespace
 
 int
-main (int argc, char** argv)
+main(int argc, char** argv)
 {
   std::vector<std::size_t> sizes = {90000, 1000000, 10000000};
   int repeat = 0;
@@ -236,66 +246,66 @@ main (int argc, char** argv)
   {
     const std::string arg = argv[a];
     if (arg == "--child" && a + 2 < argc)
-      return child (static_cast<std::size_t> (std::stod (argv[a + 1])), std::max (1, std::atoi (argv[a + 2])));
+      return child(static_cast<std::size_t>(std::stod(argv[a + 1])), std::max(1, std::atoi(argv[a + 2])));
     if (arg == "--sizes" && a + 1 < argc)
-      sizes = parseSizes (argv[++a]);
+      sizes = parseSizes(argv[++a]);
     else if (arg == "--repeat" && a + 1 < argc)
-      repeat = std::max (1, std::atoi (argv[++a]));
+      repeat = std::max(1, std::atoi(argv[++a]));
     else if (arg == "--no-reference")
       reference = false;
     else
     {
-      std::fprintf (stderr, "usage: %s [--sizes N,N,...] [--repeat R] [--no-reference]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--sizes N,N,...] [--repeat R] [--no-reference]\n", argv[0]);
       return 2;
     }
   }
 #ifdef _OPENMP
-  const int threads = omp_get_max_threads ();
+  const int threads = omp_get_max_threads();
 #else
   const int threads = 1;
 #endif
-  std::printf ("DecorationSegmentationPipeline (default: refined), arm preset, %d threads; seconds, median of the runs\n",
-               threads);
-  std::printf ("%9s %3s %6s", "points", "runs", "gen");
+  std::printf(
+      "DecorationSegmentationPipeline (default: refined), arm preset, %d threads; seconds, median of the runs\n",
+      threads);
+  std::printf("%9s %3s %6s", "points", "runs", "gen");
   for (const auto& name : stage_names)
-    std::printf (" %8.8s", name.c_str ());
-  std::printf (" %8s %6s %5s\n", "peak MB", "ER", "parts");
+    std::printf(" %8.8s", name.c_str());
+  std::printf(" %8s %6s %5s\n", "peak MB", "ER", "parts");
   std::map<std::size_t, double> totals;
   bool met = true;
   for (const std::size_t n : sizes)
   {
     const int runs = repeat > 0 ? repeat : (n <= 1000000 ? 5 : 1);
-    const auto v = runChild (argv[0], n, runs);
-    if (v.empty ())
+    const auto v = runChild(argv[0], n, runs);
+    if (v.empty())
     {
-      std::printf ("%9zu  failed\n", n);
+      std::printf("%9zu  failed\n", n);
       met = false;
       continue;
     }
-    std::printf ("%9.0f %3.0f %6.2f", v.at ("points"), v.at ("repeat"), v.at ("generation"));
+    std::printf("%9.0f %3.0f %6.2f", v.at("points"), v.at("repeat"), v.at("generation"));
     for (const auto& name : stage_names)
-      std::printf (" %8.3f", v.at (name));
-    std::printf (" %8.0f %6.3f %5.0f\n", v.at ("peak_mb"), v.at ("er"), v.at ("parts"));
-    std::fflush (stdout);
-    totals[n] = v.at ("total");
+      std::printf(" %8.3f", v.at(name));
+    std::printf(" %8.0f %6.3f %5.0f\n", v.at("peak_mb"), v.at("er"), v.at("parts"));
+    std::fflush(stdout);
+    totals[n] = v.at("total");
     const double limit = n <= 90000 ? 0.5 : n <= 1000000 ? 5. : 60.;
-    met = met && v.at ("total") <= limit && (n < 10000000 || v.at ("peak_mb") <= 6144.);
+    met = met && v.at("total") <= limit && (n < 10000000 || v.at("peak_mb") <= 6144.);
   }
-  if (totals.count (90000) && totals.count (1000000))
+  if (totals.count(90000) && totals.count(1000000))
   {
     const double ratio = totals[1000000] / totals[90000];
-    std::printf ("1M / 90k time ratio: %.1f (n log n predicts %.1f; target <= 13)\n", ratio,
-                 1e6 * std::log (1e6) / (9e4 * std::log (9e4)));
+    std::printf("1M / 90k time ratio: %.1f (n log n predicts %.1f; target <= 13)\n", ratio,
+                1e6 * std::log(1e6) / (9e4 * std::log(9e4)));
     met = met && ratio <= 13.;
   }
-  if (reference && totals.count (90000))
+  if (reference && totals.count(90000))
   {
-    const auto [don, region_growing] = referenceSeconds (90000, 3);
-    std::printf ("reference on the 90k cloud: pcl DoN + clusters %.3f s (ours / DoN %.2f), pcl RegionGrowing %.3f s "
-                 "(ours / RegionGrowing %.2f)\n",
-                 don, totals[90000] / don, region_growing, totals[90000] / region_growing);
+    const auto [don, region_growing] = referenceSeconds(90000, 3);
+    std::printf("reference on the 90k cloud: pcl DoN + clusters %.3f s (ours / DoN %.2f), pcl RegionGrowing %.3f s "
+                "(ours / RegionGrowing %.2f)\n",
+                don, totals[90000] / don, region_growing, totals[90000] / region_growing);
   }
-  std::printf ("targets: 90k <= 0.5 s, 1M <= 5 s, 10M <= 60 s within 6 GB, 1M/90k <= 13: %s\n",
-               met ? "met" : "NOT met");
+  std::printf("targets: 90k <= 0.5 s, 1M <= 5 s, 10M <= 60 s within 6 GB, 1M/90k <= 13: %s\n", met ? "met" : "NOT met");
   return 0;
 }

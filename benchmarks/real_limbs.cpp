@@ -135,7 +135,8 @@ benchMesh(const std::filesystem::path& path, std::size_t points, std::uint32_t s
     for (std::size_t i = 0; i < cloud->size(); ++i)
       truth[i] = (*cloud)[i].label;
     const pcl_decoration::SegmentationScore score = pcl_decoration::evaluateLabels(truth, run.labels);
-    const double flagged = 100. * static_cast<double>(score.O_N + score.N - score.U_N) / static_cast<double>(cloud->size());
+    const double flagged =
+        100. * static_cast<double>(score.O_N + score.N - score.U_N) / static_cast<double>(cloud->size());
     if (!grafted)
     {
       std::printf("%-22s %-6s %8zu %8.2f %7s %7s %8s %5s %6zu %6s %7.2f\n", name.c_str(), kind, cloud->size(), flagged,

@@ -39,7 +39,6 @@
 
 #include <boost/iterator/counting_iterator.hpp>
 
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -76,15 +75,24 @@ cases(std::uint32_t seed, bool quick)
     list.push_back({preset + "/" + what, p});
   };
   variation("arm", "mm", [](SyntheticLimbParameters& p) { p.units = "mm"; });
-  variation("arm", "m_r2cm", [](SyntheticLimbParameters& p) { p.units = "m"; p.radius = 2.; });
+  variation("arm", "m_r2cm", [](SyntheticLimbParameters& p) {
+    p.units = "m";
+    p.radius = 2.;
+  });
   variation("arm", "bend1.0", [](SyntheticLimbParameters& p) { p.bend = 1.0; });
   variation("arm", "noise0.5%", [](SyntheticLimbParameters& p) { p.noise = 0.005; });
   variation("arm", "noise2%", [](SyntheticLimbParameters& p) { p.noise = 0.02; });
   variation("arm", "60k", [](SyntheticLimbParameters& p) { p.point_count = 60000; });
-  variation("thin_bands", "mm_r6cm", [](SyntheticLimbParameters& p) { p.units = "mm"; p.radius = 6.; });
+  variation("thin_bands", "mm_r6cm", [](SyntheticLimbParameters& p) {
+    p.units = "mm";
+    p.radius = 6.;
+  });
   variation("beads", "bend0.8", [](SyntheticLimbParameters& p) { p.bend = 0.8; });
   variation("elliptic", "noise1.5%", [](SyntheticLimbParameters& p) { p.noise = 0.015; });
-  variation("plain", "m_bend1.0", [](SyntheticLimbParameters& p) { p.units = "m"; p.bend = 1.0; });
+  variation("plain", "m_bend1.0", [](SyntheticLimbParameters& p) {
+    p.units = "m";
+    p.bend = 1.0;
+  });
   variation("plain", "noise2%", [](SyntheticLimbParameters& p) { p.noise = 0.02; });
   variation("beads", "ellipse0.8", [](SyntheticLimbParameters& p) { p.ellipse_ratio = 0.8; });
   variation("elliptic", "45k", [](SyntheticLimbParameters& p) { p.point_count = 45000; });
@@ -92,7 +100,10 @@ cases(std::uint32_t seed, bool quick)
     p.overlap_fraction = 0.3;
     p.density_variation = 0.5;
   });
-  variation("thin_bands", "m_r2", [](SyntheticLimbParameters& p) { p.units = "m"; p.radius = 2.; });
+  variation("thin_bands", "m_r2", [](SyntheticLimbParameters& p) {
+    p.units = "m";
+    p.radius = 2.;
+  });
   variation("plain", "ellipse0.8_strays", [](SyntheticLimbParameters& p) {
     p.ellipse_ratio = 0.8;
     p.stray_fraction = 0.002;
@@ -112,8 +123,8 @@ groundTruth(const pcl::PointCloud<pcl::PointXYZL>& cloud)
 /** \brief Best ER of the DoN baseline over a small grid: DoN magnitude between normals at a small
  *  and a large scale above a threshold, then Euclidean clusters. */
 pcl_decoration::SegmentationScore
-donBaseline(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const std::vector<std::uint32_t>& truth,
-            double h, double R, std::string& best)
+donBaseline(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const std::vector<std::uint32_t>& truth, double h,
+            double R, std::string& best)
 {
   const auto tree = pcl_reference::kdTree(cloud);
   pcl_decoration::SegmentationScore best_score;
@@ -154,8 +165,8 @@ regionGrowingBaseline(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, con
   for (const double angle : {5., 10., 20., 30.})
     for (const double curvature : {0.05, 0.2})
     {
-      const auto score =
-          pcl_decoration::evaluateLabels(truth, pcl_reference::regionGrowingLabels(cloud, tree, normals, angle, curvature));
+      const auto score = pcl_decoration::evaluateLabels(
+          truth, pcl_reference::regionGrowingLabels(cloud, tree, normals, angle, curvature));
       if (score.U_N + score.O_N < best_score.U_N + best_score.O_N)
       {
         best_score = score;
@@ -274,9 +285,9 @@ main(int argc, char** argv)
     }
     if (cluster_h > 0.)  // an explicit clustering distance of cluster_h point spacings (the default is 3)
       case_parameters.cluster_tolerance =
-          cluster_h * pcl_decoration::estimatePointSpacing<pcl::PointXYZ>(
-                          cloud, pcl::Indices(boost::counting_iterator<int>(0),
-                                              boost::counting_iterator<int>(int(cloud->size()))));
+          cluster_h *
+          pcl_decoration::estimatePointSpacing<pcl::PointXYZ>(
+              cloud, pcl::Indices(boost::counting_iterator<int>(0), boost::counting_iterator<int>(int(cloud->size()))));
     if (true_axis)
     {
       pcl::PointCloud<pcl_decoration::AxisPoint>::Ptr axis(new pcl::PointCloud<pcl_decoration::AxisPoint>);
@@ -353,20 +364,22 @@ main(int argc, char** argv)
       rg_text = describe(rg, rg_best);
     }
     if (plain)
-      std::printf("%-26s %7zu %6s | %12.3f%% %5zu | %12.3f%% %5zu | %4zu | %7.3f%% %7.3f%% | %6.2f %6.2f | %-26s | %-26s\n",
-                  c.name.c_str(), cloud->size(), "-", flagged(parts), parts.size(), flagged(template_parts),
-                  template_parts.size(), limb.partCount(), flagged(sor_parts),
-                  100. * height_score.O_N / cloud->size(), t.total, template_timings.total, don_text.c_str(),
-                  rg_text.c_str());
+      std::printf(
+          "%-26s %7zu %6s | %12.3f%% %5zu | %12.3f%% %5zu | %4zu | %7.3f%% %7.3f%% | %6.2f %6.2f | %-26s | %-26s\n",
+          c.name.c_str(), cloud->size(), "-", flagged(parts), parts.size(), flagged(template_parts),
+          template_parts.size(), limb.partCount(), flagged(sor_parts), 100. * height_score.O_N / cloud->size(), t.total,
+          template_timings.total, don_text.c_str(), rg_text.c_str());
     else
-      std::printf("%-26s %7zu %6.3f | %6.3f %6.3f %5zu | %6.3f %6.3f %5zu | %4zu | %8.3f %8.3f | %6.2f %6.2f | %-26s | %-26s\n",
-                  c.name.c_str(), cloud->size(), floor, score.ER, score.IoU, parts.size(), template_score.ER,
-                  template_score.IoU, template_parts.size(), limb.partCount(), sor_score.ER, height_score.ER, t.total,
-                  template_timings.total, don_text.c_str(), rg_text.c_str());
-    std::printf("    refined U_N/N %.3f O_N/N %.3f | stages: axis %.3f, classification %.3f, graph %.3f, template %.3f, "
-                "base surface %.3f, refinement %.3f, SOR %.3f, clusters %.3f s\n",
-                score.undetected_ratio, score.overdetected_ratio, t.axis, t.classification, t.graph, t.segmentation,
-                t.base_surface, t.refinement, t.modification, t.clustering);
+      std::printf(
+          "%-26s %7zu %6.3f | %6.3f %6.3f %5zu | %6.3f %6.3f %5zu | %4zu | %8.3f %8.3f | %6.2f %6.2f | %-26s | %-26s\n",
+          c.name.c_str(), cloud->size(), floor, score.ER, score.IoU, parts.size(), template_score.ER,
+          template_score.IoU, template_parts.size(), limb.partCount(), sor_score.ER, height_score.ER, t.total,
+          template_timings.total, don_text.c_str(), rg_text.c_str());
+    std::printf(
+        "    refined U_N/N %.3f O_N/N %.3f | stages: axis %.3f, classification %.3f, graph %.3f, template %.3f, "
+        "base surface %.3f, refinement %.3f, SOR %.3f, clusters %.3f s\n",
+        score.undetected_ratio, score.overdetected_ratio, t.axis, t.classification, t.graph, t.segmentation,
+        t.base_surface, t.refinement, t.modification, t.clustering);
     if (diagnose)
     {
       const auto& tds = pipeline.getTemplateSegmentation();
@@ -390,23 +403,31 @@ main(int argc, char** argv)
           regions += (group == 0 ? tds.getRingRegions(k) : tds.getStripRegions(k)).size();
         }
         std::sort(magnitudes.begin(), magnitudes.end());
-        const auto q = [&](double f) { return magnitudes.empty() ? 0.f : magnitudes[std::size_t(f * (magnitudes.size() - 1))]; };
-        std::printf("    %s: |alpha| p50 %.3f p90 %.3f p99 %.3f p99.9 %.3f; candidates %zu (starts %zu) accepted %zu regions %zu\n",
-                    group == 0 ? "rings " : "strips", q(0.5), q(0.9), q(0.99), q(0.999), candidates, starts, accepted, regions);
+        const auto q = [&](double f) {
+          return magnitudes.empty() ? 0.f : magnitudes[std::size_t(f * (magnitudes.size() - 1))];
+        };
+        std::printf("    %s: |alpha| p50 %.3f p90 %.3f p99 %.3f p99.9 %.3f; candidates %zu (starts %zu) accepted %zu "
+                    "regions %zu\n",
+                    group == 0 ? "rings " : "strips", q(0.5), q(0.9), q(0.99), q(0.999), candidates, starts, accepted,
+                    regions);
       }
       for (std::size_t j = 0; j < tds.getStripCount() && j < 48; j += 6)
       {
         std::printf("    strip %zu:", j);
         for (const auto& c : tds.getStripCandidates(j))
-          std::printf(" %s%.2f(mu %.2f st %.2f)", c.start ? "S" : "E", c.l / limb.meanRadius(), c.mu, c.step / limb.meanRadius());
+          std::printf(" %s%.2f(mu %.2f st %.2f)", c.start ? "S" : "E", c.l / limb.meanRadius(), c.mu,
+                      c.step / limb.meanRadius());
         std::printf("\n");
       }
       const auto tscore = pcl_decoration::evaluateLabels(truth, [&] {
         std::vector<std::uint32_t> l(cloud->size(), 0);
-        for (auto i : pipeline.getTemplateDecoration()) l[i] = 1;
-        return l; }());
-      std::printf("    template only: ER %.3f U %.3f O %.3f; h %.4g r %.4g levels %.3f %.3f\n", tscore.ER, tscore.undetected_ratio,
-                  tscore.overdetected_ratio, tds.getScale().spacing, tds.getScale().radius, tds.getScale().ring_level, tds.getScale().strip_level);
+        for (auto i : pipeline.getTemplateDecoration())
+          l[i] = 1;
+        return l;
+      }());
+      std::printf("    template only: ER %.3f U %.3f O %.3f; h %.4g r %.4g levels %.3f %.3f\n", tscore.ER,
+                  tscore.undetected_ratio, tscore.overdetected_ratio, tds.getScale().spacing, tds.getScale().radius,
+                  tds.getScale().ring_level, tds.getScale().strip_level);
     }
     std::fflush(stdout);
   }

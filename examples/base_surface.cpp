@@ -44,14 +44,14 @@ namespace
 using Clock = std::chrono::steady_clock;
 
 double
-secondsSince (Clock::time_point start)
+secondsSince(Clock::time_point start)
 {
-  return std::chrono::duration<double> (Clock::now () - start).count ();
+  return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
 void
-printUsage (const char* program, const pcl_decoration::BSplineSurfaceParameters& b,
-            const pcl_decoration::HeightRefinementParameters& h)
+printUsage(const char* program, const pcl_decoration::BSplineSurfaceParameters& b,
+           const pcl_decoration::HeightRefinementParameters& h)
 {
   std::cout
       << "usage: " << program << " IN OUT [options]\n"
@@ -73,7 +73,8 @@ printUsage (const char* program, const pcl_decoration::BSplineSurfaceParameters&
       << "  --peak-radius L        local peak reach (default 0: 0.3 R)\n"
       << "  --peak-percentile Q    (default " << h.peak_percentile << ")\n"
       << "  --peak-fraction F      decoration above F times the local peak (default " << h.peak_fraction << ")\n"
-      << "  --stray-factor F       strays: neighbour distance above F times the median (default " << h.stray_factor << ")\n"
+      << "  --stray-factor F       strays: neighbour distance above F times the median (default " << h.stray_factor
+      << ")\n"
       << "  --height-weight W      weight of the height in the neighbour search (default 0: min(1, a / (2 sigma)))\n"
       << "  --max-rim-rise L       longest rim rise of a decoration part (default 0: 0.45 R)\n"
       << "  --min-rim-slope S      flattest rim of a low part (default " << h.min_rim_slope << ")\n"
@@ -88,17 +89,17 @@ namespace tools = pcl_decoration_tools;
 
 /** \brief A whole number of any sign (the classes check the range). */
 int
-integer (const std::string& option, const std::string& value)
+integer(const std::string& option, const std::string& value)
 {
-  const double x = tools::parseNumber (option, value);
-  if (x != std::floor (x) || std::abs (x) > 2147483647.)
-    throw std::invalid_argument (option + " needs a whole number, not '" + value + "'");
-  return static_cast<int> (x);
+  const double x = tools::parseNumber(option, value);
+  if (x != std::floor(x) || std::abs(x) > 2147483647.)
+    throw std::invalid_argument(option + " needs a whole number, not '" + value + "'");
+  return static_cast<int>(x);
 }
 }  // namespace
 
 int
-main (int argc, char** argv)
+main(int argc, char** argv)
 {
   pcl_decoration::BSplineSurfaceParameters base_parameters;
   pcl_decoration::HeightRefinementParameters height_parameters;
@@ -109,154 +110,154 @@ main (int argc, char** argv)
     std::vector<std::string> positional;
     auto& b = base_parameters;
     auto& h = height_parameters;
-    using Value = std::function<void (const std::string&, const std::string&)>;
-    const auto real = [] (double& target) -> Value {
-      return [&target] (const std::string& o, const std::string& v) { target = tools::parseNumber (o, v); };
+    using Value = std::function<void(const std::string&, const std::string&)>;
+    const auto real = [](double& target) -> Value {
+      return [&target](const std::string& o, const std::string& v) { target = tools::parseNumber(o, v); };
     };
-    const auto whole = [] (int& target) -> Value {
-      return [&target] (const std::string& o, const std::string& v) { target = integer (o, v); };
+    const auto whole = [](int& target) -> Value {
+      return [&target](const std::string& o, const std::string& v) { target = integer(o, v); };
     };
     tools::OptionTable table;
     table.values = {
-        {"--base", [&] (const std::string&, const std::string& v) { base_out = v; }},
-        {"--knot-spacing", real (b.knot_spacing)},
-        {"--angular-knots", whole (b.angular_knots)},
-        {"--smoothness", real (b.smoothness)},
-        {"--upper-cut", real (b.upper_cut)},
-        {"--lower-cut", real (b.lower_cut)},
-        {"--max-rounds", whole (b.max_rounds)},
-        {"--smoothing-k", whole (h.smoothing_neighbours)},
-        {"--label-k", whole (h.label_neighbours)},
-        {"--blob-threshold", real (h.blob_threshold)},
-        {"--min-blob-area", real (h.min_blob_area)},
-        {"--min-peak", real (h.min_peak)},
-        {"--peak-radius", real (h.peak_radius)},
-        {"--peak-percentile", real (h.peak_percentile)},
-        {"--peak-fraction", real (h.peak_fraction)},
-        {"--stray-factor", real (h.stray_factor)},
-        {"--height-weight", real (h.height_weight)},
-        {"--max-rim-rise", real (h.max_rim_rise)},
-        {"--min-rim-slope", real (h.min_rim_slope)},
-        {"--proud-height", real (h.proud_height)},
-        {"--max-part-height", real (h.max_part_height)},
-        {"--end-zone", real (h.end_zone)},
+        {"--base", [&](const std::string&, const std::string& v) { base_out = v; }},
+        {"--knot-spacing", real(b.knot_spacing)},
+        {"--angular-knots", whole(b.angular_knots)},
+        {"--smoothness", real(b.smoothness)},
+        {"--upper-cut", real(b.upper_cut)},
+        {"--lower-cut", real(b.lower_cut)},
+        {"--max-rounds", whole(b.max_rounds)},
+        {"--smoothing-k", whole(h.smoothing_neighbours)},
+        {"--label-k", whole(h.label_neighbours)},
+        {"--blob-threshold", real(h.blob_threshold)},
+        {"--min-blob-area", real(h.min_blob_area)},
+        {"--min-peak", real(h.min_peak)},
+        {"--peak-radius", real(h.peak_radius)},
+        {"--peak-percentile", real(h.peak_percentile)},
+        {"--peak-fraction", real(h.peak_fraction)},
+        {"--stray-factor", real(h.stray_factor)},
+        {"--height-weight", real(h.height_weight)},
+        {"--max-rim-rise", real(h.max_rim_rise)},
+        {"--min-rim-slope", real(h.min_rim_slope)},
+        {"--proud-height", real(h.proud_height)},
+        {"--max-part-height", real(h.max_part_height)},
+        {"--end-zone", real(h.end_zone)},
         {"--mesh-samples",
-         [&] (const std::string& o, const std::string& v) {
-           const int n = integer (o, v);
+         [&](const std::string& o, const std::string& v) {
+           const int n = integer(o, v);
            if (n < 10)
-             throw std::invalid_argument ("--mesh-samples must be at least 10");
-           mesh_samples = static_cast<std::size_t> (n);
+             throw std::invalid_argument("--mesh-samples must be at least 10");
+           mesh_samples = static_cast<std::size_t>(n);
          }},
     };
-    if (tools::walkOptions (argc, argv, table, positional, tools::OptionStyle::DoubleDash))
+    if (tools::walkOptions(argc, argv, table, positional, tools::OptionStyle::DoubleDash))
     {
-      printUsage (argv[0], base_parameters, height_parameters);
+      printUsage(argv[0], base_parameters, height_parameters);
       return 0;
     }
-    if (positional.size () != 2)
-      throw std::invalid_argument ("expected IN and OUT (see --help)");
+    if (positional.size() != 2)
+      throw std::invalid_argument("expected IN and OUT (see --help)");
     in = positional[0];
     out = positional[1];
   }
   catch (const std::exception& e)
   {
-    std::cerr << "error: " << e.what () << "\n";
+    std::cerr << "error: " << e.what() << "\n";
     return 2;
   }
 
   // 1. The input: a point cloud, or a mesh sampled to one.
-  pcl::PointCloud<pcl::PointXYZL>::Ptr labelled (new pcl::PointCloud<pcl::PointXYZL>);
+  pcl::PointCloud<pcl::PointXYZL>::Ptr labelled(new pcl::PointCloud<pcl::PointXYZL>);
   pcl_decoration::InputCloudInfo info;
-  if (!tools::loadInput (in, *labelled, info, "error: ", mesh_samples))
+  if (!tools::loadInput(in, *labelled, info, "error: ", mesh_samples))
     return 1;
-  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud (new pcl::PointCloud<pcl::PointXYZ>);
-  pcl::copyPointCloud (*labelled, *cloud);
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+  pcl::copyPointCloud(*labelled, *cloud);
   // The classes report failures with PCL_ERROR; the tool prints its own single line.
-  pcl::console::setVerbosityLevel (pcl::console::L_ALWAYS);
+  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
 
   // 2. The axis: ordered samples with frames (T, N, B) and the radius.
-  Clock::time_point start = Clock::now ();
+  Clock::time_point start = Clock::now();
   pcl_decoration::MedialAxisEstimation<pcl::PointXYZ> mae;
-  mae.setInputCloud (cloud);
-  pcl::PointCloud<pcl_decoration::AxisPoint>::Ptr axis (new pcl::PointCloud<pcl_decoration::AxisPoint>);
-  mae.compute (*axis);
-  if (axis->empty ())
+  mae.setInputCloud(cloud);
+  pcl::PointCloud<pcl_decoration::AxisPoint>::Ptr axis(new pcl::PointCloud<pcl_decoration::AxisPoint>);
+  mae.compute(*axis);
+  if (axis->empty())
   {
-    std::cerr << "error: no medial axis in '" << in << "': " << mae.getErrorMessage () << "\n";
+    std::cerr << "error: no medial axis in '" << in << "': " << mae.getErrorMessage() << "\n";
     return 1;
   }
-  const double axis_seconds = secondsSince (start);
+  const double axis_seconds = secondsSince(start);
 
   // 3. The base surface: radius over (s, theta), robust to the decoration.
-  start = Clock::now ();
+  start = Clock::now();
   pcl_decoration::BSplineSurfaceFitting<pcl::PointXYZ> fitting;
-  fitting.setInputCloud (cloud);
-  fitting.setAxis (axis);
-  fitting.setParameters (base_parameters);
-  auto base = std::make_shared<pcl_decoration::BSplineSurface> ();
-  fitting.compute (*base);
-  if (base->empty ())
+  fitting.setInputCloud(cloud);
+  fitting.setAxis(axis);
+  fitting.setParameters(base_parameters);
+  auto base = std::make_shared<pcl_decoration::BSplineSurface>();
+  fitting.compute(*base);
+  if (base->empty())
   {
-    std::cerr << "error: no base surface for '" << in << "': " << fitting.getErrorMessage () << "\n";
+    std::cerr << "error: no base surface for '" << in << "': " << fitting.getErrorMessage() << "\n";
     return 1;
   }
-  const double fit_seconds = secondsSince (start);
+  const double fit_seconds = secondsSince(start);
 
   // 4. Heights above the base, blobs, labels.
-  start = Clock::now ();
+  start = Clock::now();
   pcl_decoration::HeightRefinement<pcl::PointXYZ> refinement;
-  refinement.setInputCloud (cloud);
-  refinement.setBaseSurface (base);
-  refinement.setCoordinates (fitting.getCoordinates ());  // spares projecting the points again
-  refinement.setParameters (height_parameters);
+  refinement.setInputCloud(cloud);
+  refinement.setBaseSurface(base);
+  refinement.setCoordinates(fitting.getCoordinates());  // spares projecting the points again
+  refinement.setParameters(height_parameters);
   pcl::Indices decoration;
-  refinement.segment (decoration);
-  if (refinement.getLabels ().size () != cloud->size ())
+  refinement.segment(decoration);
+  if (refinement.getLabels().size() != cloud->size())
   {
-    std::cerr << "error: no height labels for '" << in << "': " << refinement.getErrorMessage () << "\n";
+    std::cerr << "error: no height labels for '" << in << "': " << refinement.getErrorMessage() << "\n";
     return 1;
   }
-  const double refine_seconds = secondsSince (start);
+  const double refine_seconds = secondsSince(start);
 
   // 5. The outputs: every input point with its label, and optionally the base surface.
   pcl::PointCloud<pcl::PointXYZL> result;
-  pcl::copyPointCloud (*cloud, result);
-  for (std::size_t i = 0; i < result.size (); ++i)
-    result[i].label = refinement.getLabels ()[i];
-  if (!tools::savePCD (out, result))
+  pcl::copyPointCloud(*cloud, result);
+  for (std::size_t i = 0; i < result.size(); ++i)
+    result[i].label = refinement.getLabels()[i];
+  if (!tools::savePCD(out, result))
   {
     std::cerr << "error: cannot write '" << out << "'\n";
     return 1;
   }
-  if (!base_out.empty ())
+  if (!base_out.empty())
   {
     pcl::PointCloud<pcl::PointXYZ> surface;
-    for (const Eigen::Vector3f& c : fitting.getCoordinates ())
-      if (c.allFinite ())
+    for (const Eigen::Vector3f& c : fitting.getCoordinates())
+      if (c.allFinite())
       {
-        const Eigen::Vector3f p = base->point (c (0), c (1)).cast<float> ();
-        surface.push_back (pcl::PointXYZ (p.x (), p.y (), p.z ()));
+        const Eigen::Vector3f p = base->point(c(0), c(1)).cast<float>();
+        surface.push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
       }
-    if (!tools::savePCD (base_out, surface))
+    if (!tools::savePCD(base_out, surface))
     {
       std::cerr << "error: cannot write '" << base_out << "'\n";
-      tools::removeFile (out);
+      tools::removeFile(out);
       return 1;
     }
   }
-  std::printf ("%s: %zu points, radius %.4g, noise %.3g (%.2f %% of R), %d fit rounds, %d blobs, %zu decoration "
-               "points (%.1f %%)\n",
-               in.c_str (), cloud->size (), base->getRadius (), base->getNoiseLevel (),
-               100. * base->getNoiseLevel () / base->getRadius (), fitting.getRoundCount (), refinement.getBlobCount (),
-               decoration.size (), 100. * static_cast<double> (decoration.size ()) / static_cast<double> (cloud->size ()));
-  std::printf ("time: axis %.3f s, base surface %.3f s, heights and labels %.3f s\n", axis_seconds, fit_seconds,
-               refine_seconds);
+  std::printf("%s: %zu points, radius %.4g, noise %.3g (%.2f %% of R), %d fit rounds, %d blobs, %zu decoration "
+              "points (%.1f %%)\n",
+              in.c_str(), cloud->size(), base->getRadius(), base->getNoiseLevel(),
+              100. * base->getNoiseLevel() / base->getRadius(), fitting.getRoundCount(), refinement.getBlobCount(),
+              decoration.size(), 100. * static_cast<double>(decoration.size()) / static_cast<double>(cloud->size()));
+  std::printf("time: axis %.3f s, base surface %.3f s, heights and labels %.3f s\n", axis_seconds, fit_seconds,
+              refine_seconds);
   if (info.has_label)
   {
-    std::vector<std::uint32_t> truth (labelled->size ());
-    for (std::size_t i = 0; i < truth.size (); ++i)
+    std::vector<std::uint32_t> truth(labelled->size());
+    for (std::size_t i = 0; i < truth.size(); ++i)
       truth[i] = (*labelled)[i].label != 0;
-    std::cout << pcl_decoration::evaluateLabels (truth, refinement.getLabels ()).toJson () << "\n";
+    std::cout << pcl_decoration::evaluateLabels(truth, refinement.getLabels()).toJson() << "\n";
   }
   return 0;
 }

@@ -62,7 +62,7 @@ struct Options
 };
 
 void
-printUsage (const char* program)
+printUsage(const char* program)
 {
   std::cout << "usage: " << program << " IN FILLED [options]\n"
             << "  IN     .pcd or .ply point cloud, or .ply triangle mesh (surface sampled)\n"
@@ -78,209 +78,207 @@ printUsage (const char* program)
 /** \brief A shaded picture of \a mesh, seen obliquely (45 degrees between its two smallest principal
  *  axes), offscreen with PCL's visualizer (needs an X display). */
 bool
-renderMesh (const pcl::PolygonMesh& mesh, const std::string& png_path)
+renderMesh(const pcl::PolygonMesh& mesh, const std::string& png_path)
 {
   pcl::PointCloud<pcl::PointXYZ> vertices;
-  pcl::fromPCLPointCloud2 (mesh.cloud, vertices);
-  if (vertices.empty () || !std::getenv ("DISPLAY"))
+  pcl::fromPCLPointCloud2(mesh.cloud, vertices);
+  if (vertices.empty() || !std::getenv("DISPLAY"))
     return false;
   Eigen::Vector4f centroid;
   Eigen::Matrix3f covariance;
-  pcl::computeMeanAndCovarianceMatrix (vertices, covariance, centroid);
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f> eigen (covariance);
-  const Eigen::Vector3f small = eigen.eigenvectors ().col (0), mid = eigen.eigenvectors ().col (1);
-  const Eigen::Vector3f c = centroid.head<3> (), view = (small + mid).normalized ();
-  const float extent = 4.f * std::sqrt (eigen.eigenvalues ().maxCoeff ());
-  const Eigen::Vector3f eye = c + 2.f * extent * view, up = (small - mid).normalized ();
-  pcl::visualization::PCLVisualizer viewer ("solid", false);
-  viewer.getRenderWindow ()->SetOffScreenRendering (1);
-  viewer.setBackgroundColor (1., 1., 1.);
-  viewer.addPolygonMesh (mesh, "solid");
-  viewer.setPointCloudRenderingProperties (pcl::visualization::PCL_VISUALIZER_COLOR, 0.85, 0.62, 0.2, "solid");
-  viewer.setCameraPosition (eye.x (), eye.y (), eye.z (), c.x (), c.y (), c.z (), up.x (), up.y (), up.z ());
-  vtkRenderWindow* window = viewer.getRenderWindow ();
-  window->SetSize (1200, 900);
-  window->Render ();
+  pcl::computeMeanAndCovarianceMatrix(vertices, covariance, centroid);
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f> eigen(covariance);
+  const Eigen::Vector3f small = eigen.eigenvectors().col(0), mid = eigen.eigenvectors().col(1);
+  const Eigen::Vector3f c = centroid.head<3>(), view = (small + mid).normalized();
+  const float extent = 4.f * std::sqrt(eigen.eigenvalues().maxCoeff());
+  const Eigen::Vector3f eye = c + 2.f * extent * view, up = (small - mid).normalized();
+  pcl::visualization::PCLVisualizer viewer("solid", false);
+  viewer.getRenderWindow()->SetOffScreenRendering(1);
+  viewer.setBackgroundColor(1., 1., 1.);
+  viewer.addPolygonMesh(mesh, "solid");
+  viewer.setPointCloudRenderingProperties(pcl::visualization::PCL_VISUALIZER_COLOR, 0.85, 0.62, 0.2, "solid");
+  viewer.setCameraPosition(eye.x(), eye.y(), eye.z(), c.x(), c.y(), c.z(), up.x(), up.y(), up.z());
+  vtkRenderWindow* window = viewer.getRenderWindow();
+  window->SetSize(1200, 900);
+  window->Render();
   vtkNew<vtkWindowToImageFilter> grab;
-  grab->SetInput (window);
-  grab->ReadFrontBufferOff ();
-  grab->Update ();
+  grab->SetInput(window);
+  grab->ReadFrontBufferOff();
+  grab->Update();
   vtkNew<vtkPNGWriter> writer;
-  writer->SetFileName (png_path.c_str ());
-  writer->SetInputConnection (grab->GetOutputPort ());
-  writer->Write ();
-  return std::ifstream (png_path).good ();
+  writer->SetFileName(png_path.c_str());
+  writer->SetInputConnection(grab->GetOutputPort());
+  writer->Write();
+  return std::ifstream(png_path).good();
 }
 
 bool
-savePLY (const std::string& path, const pcl::PolygonMesh& mesh)
+savePLY(const std::string& path, const pcl::PolygonMesh& mesh)
 {
   bool ok = false;
   try
   {
-    ok = pcl::io::savePLYFileBinary (path, mesh) == 0;
+    ok = pcl::io::savePLYFileBinary(path, mesh) == 0;
   }
   catch (const std::exception&)
   {
     ok = false;
   }
   if (!ok)
-    std::remove (path.c_str ());
+    std::remove(path.c_str());
   return ok;
 }
 }  // namespace
 
 int
-main (int argc, char** argv)
+main(int argc, char** argv)
 {
   Options options;
   try
   {
     tools::OptionTable table;
-    table.values = {{"--parts", [&] (const std::string&, const std::string& v) { options.parts = v; }},
-                    {"--render", [&] (const std::string&, const std::string& v) { options.render = v; }},
-                    {"--solid-render", [&] (const std::string&, const std::string& v) { options.solid_render = v; }},
-                    {"--mesh-render", [&] (const std::string&, const std::string& v) { options.mesh_render = v; }}};
+    table.values = {{"--parts", [&](const std::string&, const std::string& v) { options.parts = v; }},
+                    {"--render", [&](const std::string&, const std::string& v) { options.render = v; }},
+                    {"--solid-render", [&](const std::string&, const std::string& v) { options.solid_render = v; }},
+                    {"--mesh-render", [&](const std::string&, const std::string& v) { options.mesh_render = v; }}};
     std::vector<std::string> positional;
-    if (tools::walkOptions (argc, argv, table, positional))
+    if (tools::walkOptions(argc, argv, table, positional))
     {
-      printUsage (argv[0]);
+      printUsage(argv[0]);
       return 0;
     }
-    if (positional.size () != 2)
-      throw std::invalid_argument ("expected IN and FILLED (see --help)");
+    if (positional.size() != 2)
+      throw std::invalid_argument("expected IN and FILLED (see --help)");
     options.in = positional[0];
     options.filled = positional[1];
   }
   catch (const std::invalid_argument& e)
   {
-    std::cerr << "error: " << e.what () << "\n";
+    std::cerr << "error: " << e.what() << "\n";
     return 2;
   }
-  pcl::console::setVerbosityLevel (pcl::console::L_ALWAYS);
+  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
 
   // 1. The scan, segmented: parts and the base surface.
   pcl::PointCloud<pcl::PointXYZL> input;
   pcl_decoration::InputCloudInfo info;
-  if (!tools::loadInput (options.in, input, info, "error: "))
+  if (!tools::loadInput(options.in, input, info, "error: "))
     return 1;
-  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud (new pcl::PointCloud<pcl::PointXYZ>);
-  pcl::copyPointCloud (input, *cloud);
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+  pcl::copyPointCloud(input, *cloud);
   pcl_decoration::DecorationSegmentationPipeline<pcl::PointXYZ> pipeline;
-  pipeline.setInputCloud (cloud);
+  pipeline.setInputCloud(cloud);
   std::vector<pcl::PointIndices> parts;
-  pipeline.segment (parts);
-  if (!pipeline.getErrorMessage ().empty ())
+  pipeline.segment(parts);
+  if (!pipeline.getErrorMessage().empty())
   {
-    std::cerr << "error: " << pipeline.getErrorMessage () << "\n";
+    std::cerr << "error: " << pipeline.getErrorMessage() << "\n";
     return 1;
   }
-  const std::vector<std::uint32_t> labels = pcl_decoration::partLabels (parts, cloud->size ());
-  pcl::IndicesPtr background (new pcl::Indices);
-  for (std::size_t k = 0; k < labels.size (); ++k)
+  const std::vector<std::uint32_t> labels = pcl_decoration::partLabels(parts, cloud->size());
+  pcl::IndicesPtr background(new pcl::Indices);
+  for (std::size_t k = 0; k < labels.size(); ++k)
     if (labels[k] == 0)
-      background->push_back (static_cast<pcl::index_t> (k));
+      background->push_back(static_cast<pcl::index_t>(k));
 
   // 2. Hole filling on the base surface, at the background's density.
   pcl::StopWatch watch;
   pcl_decoration::BaseSurfaceHoleFilling<pcl::PointXYZ> filling;
-  filling.setInputCloud (cloud);
-  filling.setIndices (background);
-  filling.setBaseSurface (pipeline.getBaseSurface ());
+  filling.setInputCloud(cloud);
+  filling.setIndices(background);
+  filling.setBaseSurface(pipeline.getBaseSurface());
   pcl::PointCloud<pcl::PointNormal> generated;
-  filling.fill (generated);
-  if (!filling.getErrorMessage ().empty ())
+  filling.fill(generated);
+  if (!filling.getErrorMessage().empty())
   {
-    std::cerr << "error: " << filling.getErrorMessage () << "\n";
+    std::cerr << "error: " << filling.getErrorMessage() << "\n";
     return 1;
   }
-  const double fill_time = watch.getTimeSeconds ();
-  const pcl::PointCloud<pcl::PointXYZL> filled = pcl_decoration::completedBackground (*cloud, *background, generated);
-  std::printf ("%zu points, %zu parts; background %zu points, %zu generated (mean spacing %.4g) in %.3f s\n",
-               cloud->size (), parts.size (), background->size (), generated.size (), filling.getMeanSpacing (),
-               fill_time);
+  const double fill_time = watch.getTimeSeconds();
+  const pcl::PointCloud<pcl::PointXYZL> filled = pcl_decoration::completedBackground(*cloud, *background, generated);
+  std::printf("%zu points, %zu parts; background %zu points, %zu generated (mean spacing %.4g) in %.3f s\n",
+              cloud->size(), parts.size(), background->size(), generated.size(), filling.getMeanSpacing(), fill_time);
 
   // 3. The solid of each part, checked.
-  std::vector<pcl::PointCloud<pcl::PointNormal>> solid_points (parts.size ());
-  std::vector<pcl::PolygonMesh> meshes (parts.size ());
+  std::vector<pcl::PointCloud<pcl::PointNormal>> solid_points(parts.size());
+  std::vector<pcl::PolygonMesh> meshes(parts.size());
   pcl::PointCloud<pcl::PointXYZL> solid_picture;
-  for (std::size_t p = 0; p < parts.size (); ++p)
+  for (std::size_t p = 0; p < parts.size(); ++p)
   {
     pcl_decoration::DecorationSolid<pcl::PointXYZ> solid;
-    solid.setInputCloud (cloud);
-    solid.setIndices (pcl::IndicesPtr (new pcl::Indices (parts[p].indices)));
-    solid.setSurroundingIndices (background);
-    solid.setBaseSurface (pipeline.getBaseSurface ());
-    solid.compute (solid_points[p], meshes[p]);
-    if (!solid.getErrorMessage ().empty ())
+    solid.setInputCloud(cloud);
+    solid.setIndices(pcl::IndicesPtr(new pcl::Indices(parts[p].indices)));
+    solid.setSurroundingIndices(background);
+    solid.setBaseSurface(pipeline.getBaseSurface());
+    solid.compute(solid_points[p], meshes[p]);
+    if (!solid.getErrorMessage().empty())
     {
-      std::cerr << "error: part " << p + 1 << ": " << solid.getErrorMessage () << "\n";
+      std::cerr << "error: part " << p + 1 << ": " << solid.getErrorMessage() << "\n";
       return 1;
     }
-    const auto topology = pcl_decoration::checkClosedSurface (meshes[p]);
-    const auto& s = solid.getInfo ();
-    std::printf ("part %zu: %zu points, footprint %zu cells of %.4g (area %.4g), peak %.4g; mesh: %s; volume %.6g\n",
-                 p + 1, parts[p].indices.size (), s.cells, s.cell_size, s.footprint_area, s.max_height,
-                 topology.summary ().c_str (), pcl_decoration::meshVolume (meshes[p]));
+    const auto topology = pcl_decoration::checkClosedSurface(meshes[p]);
+    const auto& s = solid.getInfo();
+    std::printf("part %zu: %zu points, footprint %zu cells of %.4g (area %.4g), peak %.4g; mesh: %s; volume %.6g\n",
+                p + 1, parts[p].indices.size(), s.cells, s.cell_size, s.footprint_area, s.max_height,
+                topology.summary().c_str(), pcl_decoration::meshVolume(meshes[p]));
     if (p == 0)
-      for (std::size_t k = 0; k < solid_points[p].size (); ++k)
+      for (std::size_t k = 0; k < solid_points[p].size(); ++k)
       {
         pcl::PointXYZL q;
-        q.getVector3fMap () = solid_points[p][k].getVector3fMap ();
+        q.getVector3fMap() = solid_points[p][k].getVector3fMap();
         q.label = k < s.top_points ? 1 : k < s.top_points + s.base_points ? 2 : 3;
-        solid_picture.push_back (q);
+        solid_picture.push_back(q);
       }
   }
 
   // 4. Pictures, then files: a failure leaves nothing behind.
   pcl_decoration::visualization::RenderOptions look;
   look.depth_shading = true;
-  if (!options.render.empty () && !pcl_decoration::visualization::renderLabelledCloud (filled, options.render, look))
+  if (!options.render.empty() && !pcl_decoration::visualization::renderLabelledCloud(filled, options.render, look))
   {
     std::cerr << "error: cannot render '" << options.render << "' (no X display? scripts/with_display.sh)\n";
     return 1;
   }
-  if (!options.solid_render.empty () &&
-      (solid_picture.empty () ||
-       !pcl_decoration::visualization::renderLabelledCloud (solid_picture, options.solid_render, look)))
+  if (!options.solid_render.empty() && (solid_picture.empty() || !pcl_decoration::visualization::renderLabelledCloud(
+                                                                     solid_picture, options.solid_render, look)))
   {
     std::cerr << "error: cannot render '" << options.solid_render << "' (no part, or no X display)\n";
-    std::remove (options.render.c_str ());
+    std::remove(options.render.c_str());
     return 1;
   }
-  if (!options.mesh_render.empty () && (meshes.empty () || !renderMesh (meshes[0], options.mesh_render)))
+  if (!options.mesh_render.empty() && (meshes.empty() || !renderMesh(meshes[0], options.mesh_render)))
   {
     std::cerr << "error: cannot render '" << options.mesh_render << "' (no part, or no X display)\n";
-    std::remove (options.render.c_str ());
-    std::remove (options.solid_render.c_str ());
-    std::remove (options.mesh_render.c_str ());
+    std::remove(options.render.c_str());
+    std::remove(options.solid_render.c_str());
+    std::remove(options.mesh_render.c_str());
     return 1;
   }
   std::vector<std::string> written;
-  const auto undo = [&] (const std::string& what) {
+  const auto undo = [&](const std::string& what) {
     for (const auto& path : written)
-      std::remove (path.c_str ());
+      std::remove(path.c_str());
     std::cerr << "error: cannot write '" << what << "'\n";
     return 1;
   };
-  if (!tools::savePCD (options.filled, filled))
-    return undo (options.filled);
-  written.push_back (options.filled);
-  if (!options.parts.empty ())
+  if (!tools::savePCD(options.filled, filled))
+    return undo(options.filled);
+  written.push_back(options.filled);
+  if (!options.parts.empty())
   {
     std::error_code ec;
-    std::filesystem::create_directories (options.parts, ec);
-    for (std::size_t p = 0; p < parts.size (); ++p)
+    std::filesystem::create_directories(options.parts, ec);
+    for (std::size_t p = 0; p < parts.size(); ++p)
     {
       char name[32];
-      std::snprintf (name, sizeof (name), "part_%03zu", p + 1);
-      const std::string base = (std::filesystem::path (options.parts) / name).string ();
-      if (!tools::savePCD (base + ".pcd", solid_points[p]))
-        return undo (base + ".pcd");
-      written.push_back (base + ".pcd");
-      if (!savePLY (base + ".ply", meshes[p]))
-        return undo (base + ".ply");
-      written.push_back (base + ".ply");
+      std::snprintf(name, sizeof(name), "part_%03zu", p + 1);
+      const std::string base = (std::filesystem::path(options.parts) / name).string();
+      if (!tools::savePCD(base + ".pcd", solid_points[p]))
+        return undo(base + ".pcd");
+      written.push_back(base + ".pcd");
+      if (!savePLY(base + ".ply", meshes[p]))
+        return undo(base + ".ply");
+      written.push_back(base + ".ply");
     }
   }
   return 0;

@@ -36,71 +36,74 @@ namespace
 namespace tools = pcl_decoration_tools;
 
 void
-printUsage (const char* program, const pcl_decoration::MedialAxisParameters& d)
+printUsage(const char* program, const pcl_decoration::MedialAxisParameters& d)
 {
-  std::cout
-      << "usage: " << program << " IN OUT [options]\n"
-      << "  IN   .pcd or .ply point cloud, or .ply triangle mesh (surface sampled)\n"
-      << "  OUT  .pcd of the ordered axis samples (x y z tangent normal binormal radius arc_length)\n"
-      << "options (lengths in the cloud's units; 0 = derived from the cloud):\n"
-      << "  --ply FILE             also write every branch as a polyline PLY\n"
-      << "  --method M             l1 (the paper's L1 skeleton), centred (default: L1 + cross-section\n"
-      << "                         centring), pca (centring from the principal axis)\n"
-      << "  --step S               arc length between samples (default 0: 0.1 R)\n"
-      << "  --frame-neighbours K   normals averaged for N_i (default " << d.frame_neighbours << ")\n"
-      << "  --working-points N     voxel-evened copy for the skeleton (default " << d.working_point_count << ")\n"
-      << "  --min-elongation E     smallest ratio of the two largest PCA eigenvalues (default " << d.min_elongation << ")\n"
-      << "  --samples N            skeleton samples (default " << d.sample_count << ")\n"
-      << "  --mu MU                skeleton repulsion, [0, 0.5) (default " << d.repulsion << ")\n"
-      << "  --h0 H                 skeleton initial neighbourhood (default 0: 2 d_bb / cbrt(|Q|))\n"
-      << "  --growth G             h += G h0 per stage (default " << d.neighbourhood_growth << ")\n"
-      << "  --linearity S          sigma of a sample on a curve (default " << d.linearity << ")\n"
-      << "  --linear-fraction F    fraction of such samples that stops (default " << d.linear_fraction << ")\n"
-      << "  --max-stages N         (default " << d.max_stages << ")\n"
-      << "  --max-iterations N     per stage (default " << d.max_iterations << ")\n"
-      << "  --tolerance T          a stage ends when no sample moves T h0 (default " << d.convergence_tolerance << ")\n"
-      << "  --twig-length L        skeleton twigs pruned at forks (default 0: 2 R)\n"
-      << "  --passes N             centring passes (default " << d.centring_passes << ")\n"
-      << "  --slab T               slab thickness (default 0: 0.5 R, a short limb's length / 8; at least length * 100 / N)\n"
-      << "  --bandwidth B          smoothing of the centres along the axis (default 0: R)\n"
-      << "  --end-percentile P     projection percentile the free ends reach (default " << d.end_percentile << ")\n"
-      << "  --trim T               circle-fit trimming, robust sigmas (default " << d.trim_threshold << ")\n"
-      << "  --no-angular-weighting fit sections without inverse angular density weights\n"
-      << "  --fork-margin L        length next to a fork not refined (default 0: 2 R)\n"
-      << "  --mesh-samples N       points sampled on a mesh IN (default 100000)\n"
-      << "  --seed N               seed of the mesh sampling (default 1)\n"
-      << "  --help\n";
+  std::cout << "usage: " << program << " IN OUT [options]\n"
+            << "  IN   .pcd or .ply point cloud, or .ply triangle mesh (surface sampled)\n"
+            << "  OUT  .pcd of the ordered axis samples (x y z tangent normal binormal radius arc_length)\n"
+            << "options (lengths in the cloud's units; 0 = derived from the cloud):\n"
+            << "  --ply FILE             also write every branch as a polyline PLY\n"
+            << "  --method M             l1 (the paper's L1 skeleton), centred (default: L1 + cross-section\n"
+            << "                         centring), pca (centring from the principal axis)\n"
+            << "  --step S               arc length between samples (default 0: 0.1 R)\n"
+            << "  --frame-neighbours K   normals averaged for N_i (default " << d.frame_neighbours << ")\n"
+            << "  --working-points N     voxel-evened copy for the skeleton (default " << d.working_point_count << ")\n"
+            << "  --min-elongation E     smallest ratio of the two largest PCA eigenvalues (default "
+            << d.min_elongation << ")\n"
+            << "  --samples N            skeleton samples (default " << d.sample_count << ")\n"
+            << "  --mu MU                skeleton repulsion, [0, 0.5) (default " << d.repulsion << ")\n"
+            << "  --h0 H                 skeleton initial neighbourhood (default 0: 2 d_bb / cbrt(|Q|))\n"
+            << "  --growth G             h += G h0 per stage (default " << d.neighbourhood_growth << ")\n"
+            << "  --linearity S          sigma of a sample on a curve (default " << d.linearity << ")\n"
+            << "  --linear-fraction F    fraction of such samples that stops (default " << d.linear_fraction << ")\n"
+            << "  --max-stages N         (default " << d.max_stages << ")\n"
+            << "  --max-iterations N     per stage (default " << d.max_iterations << ")\n"
+            << "  --tolerance T          a stage ends when no sample moves T h0 (default " << d.convergence_tolerance
+            << ")\n"
+            << "  --twig-length L        skeleton twigs pruned at forks (default 0: 2 R)\n"
+            << "  --passes N             centring passes (default " << d.centring_passes << ")\n"
+            << "  --slab T               slab thickness (default 0: 0.5 R, a short limb's length / 8; at least length "
+               "* 100 / N)\n"
+            << "  --bandwidth B          smoothing of the centres along the axis (default 0: R)\n"
+            << "  --end-percentile P     projection percentile the free ends reach (default " << d.end_percentile
+            << ")\n"
+            << "  --trim T               circle-fit trimming, robust sigmas (default " << d.trim_threshold << ")\n"
+            << "  --no-angular-weighting fit sections without inverse angular density weights\n"
+            << "  --fork-margin L        length next to a fork not refined (default 0: 2 R)\n"
+            << "  --mesh-samples N       points sampled on a mesh IN (default 100000)\n"
+            << "  --seed N               seed of the mesh sampling (default 1)\n"
+            << "  --help\n";
 }
 
 /** \brief The whole of \a text as a number, or throw naming the option. */
 double
-number (const std::string& option, const std::string& text)
+number(const std::string& option, const std::string& text)
 {
-  if (const std::optional<double> value = tools::strictNumber (text))
+  if (const std::optional<double> value = tools::strictNumber(text))
     return *value;
-  throw std::invalid_argument ("option " + option + " needs a number, got '" + text + "'");
+  throw std::invalid_argument("option " + option + " needs a number, got '" + text + "'");
 }
 
 int
-integer (const std::string& option, const std::string& text)
+integer(const std::string& option, const std::string& text)
 {
-  if (const std::optional<long long> value = tools::strictWhole (text, -1000000000, 1000000000))
-    return static_cast<int> (*value);
-  number (option, text);  // throws its message when the text is no number at all
-  throw std::invalid_argument ("option " + option + " needs an integer, got '" + text + "'");
+  if (const std::optional<long long> value = tools::strictWhole(text, -1000000000, 1000000000))
+    return static_cast<int>(*value);
+  number(option, text);  // throws its message when the text is no number at all
+  throw std::invalid_argument("option " + option + " needs an integer, got '" + text + "'");
 }
 
 /** \brief Every branch as one polyline PLY: vertices (x y z radius) and the edges between them. */
 bool
-writePolylinePly (const std::string& path, const std::vector<pcl::PointCloud<pcl_decoration::AxisPoint>>& branches)
+writePolylinePly(const std::string& path, const std::vector<pcl::PointCloud<pcl_decoration::AxisPoint>>& branches)
 {
   std::size_t vertices = 0, edges = 0;
   for (const auto& branch : branches)
   {
-    vertices += branch.size ();
-    edges += branch.empty () ? 0 : branch.size () - 1;
+    vertices += branch.size();
+    edges += branch.empty() ? 0 : branch.size() - 1;
   }
-  std::ofstream out (path);
+  std::ofstream out(path);
   out << "ply\nformat ascii 1.0\ncomment pcl_decoration medial axis, one polyline per branch\n"
       << "element vertex " << vertices << "\nproperty float x\nproperty float y\nproperty float z\n"
       << "property float radius\nelement edge " << edges << "\nproperty int vertex1\nproperty int vertex2\n"
@@ -111,17 +114,17 @@ writePolylinePly (const std::string& path, const std::vector<pcl::PointCloud<pcl
   std::size_t first = 0;
   for (const auto& branch : branches)
   {
-    for (std::size_t i = 1; i < branch.size (); ++i)
+    for (std::size_t i = 1; i < branch.size(); ++i)
       out << first + i - 1 << ' ' << first + i << '\n';
-    first += branch.size ();
+    first += branch.size();
   }
-  out.close ();
-  return static_cast<bool> (out);
+  out.close();
+  return static_cast<bool>(out);
 }
 }  // namespace
 
 int
-main (int argc, char** argv)
+main(int argc, char** argv)
 {
   pcl_decoration::MedialAxisParameters parameters;
   std::string in, out, ply;
@@ -130,120 +133,133 @@ main (int argc, char** argv)
   try
   {
     auto& p = parameters;
-    using Handler = std::function<void (const std::string&, const std::string&)>;
-    const auto real = [] (float& field) -> Handler {
-      return [&field] (const std::string& option, const std::string& value) {
-        field = static_cast<float> (number (option, value));
+    using Handler = std::function<void(const std::string&, const std::string&)>;
+    const auto real = [](float& field) -> Handler {
+      return [&field](const std::string& option, const std::string& value) {
+        field = static_cast<float>(number(option, value));
       };
     };
-    const auto whole = [] (int& field) -> Handler {
-      return [&field] (const std::string& option, const std::string& value) { field = integer (option, value); };
+    const auto whole = [](int& field) -> Handler {
+      return [&field](const std::string& option, const std::string& value) { field = integer(option, value); };
     };
-    const tools::OptionTable table{
-        {{"--no-angular-weighting", [&] { p.angular_weighting = false; }}},
-        {{"--ply", [&] (const std::string&, const std::string& value) { ply = value; }},
-         {"--method",
-          [&] (const std::string&, const std::string& value) {
-            if (value == "l1")
-              p.method = pcl_decoration::MedialAxisMethod::L1Skeleton;
-            else if (value == "centred")
-              p.method = pcl_decoration::MedialAxisMethod::Centred;
-            else if (value == "pca")
-              p.method = pcl_decoration::MedialAxisMethod::PcaCentred;
-            else
-              throw std::invalid_argument ("--method must be l1, centred or pca, got '" + value + "'");
-          }},
-         {"--step", real (p.step)},
-         {"--frame-neighbours", whole (p.frame_neighbours)},
-         {"--working-points", whole (p.working_point_count)},
-         {"--min-elongation", real (p.min_elongation)},
-         {"--samples", whole (p.sample_count)},
-         {"--mu", real (p.repulsion)},
-         {"--h0", real (p.initial_neighbourhood)},
-         {"--growth", real (p.neighbourhood_growth)},
-         {"--linearity", real (p.linearity)},
-         {"--linear-fraction", real (p.linear_fraction)},
-         {"--max-stages", whole (p.max_stages)},
-         {"--max-iterations", whole (p.max_iterations)},
-         {"--tolerance", real (p.convergence_tolerance)},
-         {"--twig-length", real (p.twig_length)},
-         {"--passes", whole (p.centring_passes)},
-         {"--slab", real (p.slab_thickness)},
-         {"--bandwidth", real (p.smoothing_bandwidth)},
-         {"--end-percentile", real (p.end_percentile)},
-         {"--trim", real (p.trim_threshold)},
-         {"--fork-margin", real (p.fork_margin)},
-         {"--mesh-samples",
-          [&] (const std::string& option, const std::string& value) {
-            const int n = integer (option, value);
-            if (n < 10)
-              throw std::invalid_argument ("--mesh-samples must be at least 10");
-            mesh_samples = static_cast<std::size_t> (n);
-          }},
-         {"--seed",
-          [&] (const std::string& option, const std::string& value) {
-            seed = static_cast<std::uint32_t> (integer (option, value));
-          }}}};
+    const tools::OptionTable table{{{"--no-angular-weighting", [&] { p.angular_weighting = false; }}},
+                                   {{"--ply", [&](const std::string&, const std::string& value) { ply = value; }},
+                                    {"--method",
+                                     [&](const std::string&, const std::string& value) {
+                                       if (value == "l1")
+                                         p.method = pcl_decoration::MedialAxisMethod::L1Skeleton;
+                                       else if (value == "centred")
+                                         p.method = pcl_decoration::MedialAxisMethod::Centred;
+                                       else if (value == "pca")
+                                         p.method = pcl_decoration::MedialAxisMethod::PcaCentred;
+                                       else
+                                         throw std::invalid_argument("--method must be l1, centred or pca, got '" +
+                                                                     value + "'");
+                                     }},
+                                    {"--step", real(p.step)},
+                                    {"--frame-neighbours", whole(p.frame_neighbours)},
+                                    {"--working-points", whole(p.working_point_count)},
+                                    {"--min-elongation", real(p.min_elongation)},
+                                    {"--samples", whole(p.sample_count)},
+                                    {"--mu", real(p.repulsion)},
+                                    {"--h0", real(p.initial_neighbourhood)},
+                                    {"--growth", real(p.neighbourhood_growth)},
+                                    {"--linearity", real(p.linearity)},
+                                    {"--linear-fraction", real(p.linear_fraction)},
+                                    {"--max-stages", whole(p.max_stages)},
+                                    {"--max-iterations", whole(p.max_iterations)},
+                                    {"--tolerance", real(p.convergence_tolerance)},
+                                    {"--twig-length", real(p.twig_length)},
+                                    {"--passes", whole(p.centring_passes)},
+                                    {"--slab", real(p.slab_thickness)},
+                                    {"--bandwidth", real(p.smoothing_bandwidth)},
+                                    {"--end-percentile", real(p.end_percentile)},
+                                    {"--trim", real(p.trim_threshold)},
+                                    {"--fork-margin", real(p.fork_margin)},
+                                    {"--mesh-samples",
+                                     [&](const std::string& option, const std::string& value) {
+                                       const int n = integer(option, value);
+                                       if (n < 10)
+                                         throw std::invalid_argument("--mesh-samples must be at least 10");
+                                       mesh_samples = static_cast<std::size_t>(n);
+                                     }},
+                                    {"--seed", [&](const std::string& option, const std::string& value) {
+                                       seed = static_cast<std::uint32_t>(integer(option, value));
+                                     }}}};
     std::vector<std::string> positional;
-    if (tools::walkOptions (argc, argv, table, positional, tools::OptionStyle::DoubleDash))
+    if (tools::walkOptions(argc, argv, table, positional, tools::OptionStyle::DoubleDash))
     {
-      printUsage (argv[0], parameters);
+      printUsage(argv[0], parameters);
       return 0;
     }
-    if (positional.size () != 2)
-      throw std::invalid_argument ("expected IN and OUT (see --help)");
+    if (positional.size() != 2)
+      throw std::invalid_argument("expected IN and OUT (see --help)");
     in = positional[0];
     out = positional[1];
   }
   catch (const std::exception& e)
   {
-    std::cerr << "error: " << e.what () << "\n";
+    std::cerr << "error: " << e.what() << "\n";
     return 2;
   }
 
   // 1. The input: a point cloud, or a mesh sampled to one.
-  pcl::PointCloud<pcl::PointXYZL>::Ptr labelled (new pcl::PointCloud<pcl::PointXYZL>);
+  pcl::PointCloud<pcl::PointXYZL>::Ptr labelled(new pcl::PointCloud<pcl::PointXYZL>);
   pcl_decoration::InputCloudInfo info;
-  if (!tools::loadInput (in, *labelled, info, "error: ", mesh_samples, seed))
+  if (!tools::loadInput(in, *labelled, info, "error: ", mesh_samples, seed))
     return 1;
-  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud (new pcl::PointCloud<pcl::PointXYZ>);
-  pcl::copyPointCloud (*labelled, *cloud);
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+  pcl::copyPointCloud(*labelled, *cloud);
 
   // 2. The axis. The class reports failures with PCL_ERROR; the tool prints its own single line.
-  pcl::console::setVerbosityLevel (pcl::console::L_ALWAYS);
+  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
   pcl_decoration::MedialAxisEstimation<pcl::PointXYZ> mae;
-  mae.setInputCloud (cloud);
-  mae.setParameters (parameters);
+  mae.setInputCloud(cloud);
+  mae.setParameters(parameters);
   pcl::PointCloud<pcl_decoration::AxisPoint> axis;
-  mae.compute (axis);
-  if (axis.empty ())
+  mae.compute(axis);
+  if (axis.empty())
   {
-    std::cerr << "error: no medial axis in '" << in << "': " << mae.getErrorMessage () << "\n";
+    std::cerr << "error: no medial axis in '" << in << "': " << mae.getErrorMessage() << "\n";
     return 1;
   }
 
   // 3. The outputs.
-  if (!tools::savePCD (out, axis))
+  if (!tools::savePCD(out, axis))
   {
     std::cerr << "error: cannot write '" << out << "'\n";
     return 1;
   }
-  if (!ply.empty () && !writePolylinePly (ply, mae.getBranches ()))
+  if (!ply.empty() && !writePolylinePly(ply, mae.getBranches()))
   {
     std::cerr << "error: cannot write '" << ply << "'\n";
-    tools::removeFile (out);
-    tools::removeFile (ply);
+    tools::removeFile(out);
+    tools::removeFile(ply);
     return 1;
   }
-  const pcl_decoration::MedialAxisStatistics& s = mae.getStatistics ();
-  std::printf ("%s: %zu points%s -> %zu axis samples, length %.4g, radius %.4g (min %.4g, max %.4g), %zu branch(es)\n",
-               in.c_str (), s.points, info.from_mesh ? " (sampled mesh)" : "", axis.size (), axis.back ().arc_length,
-               s.radius, [&] { float r = axis[0].radius; for (const auto& c : axis) r = std::min (r, c.radius); return r; }(),
-               [&] { float r = 0.f; for (const auto& c : axis) r = std::max (r, c.radius); return r; }(),
-               mae.getBranches ().size ());
-  std::printf ("skeleton: %zu working points, %zu samples, %d stages, %d iterations, %.3f s%s; centring: %d passes, %.3f s; total %.3f s\n",
-               s.working_points, s.samples, s.stages, s.iterations, s.skeleton_seconds,
-               s.short_limb ? " (short limb: no skeleton, the normals' axis)" : s.pca_fallback ? " (failed: PCA start)" : "",
-               s.centring_passes, s.centring_seconds, s.total_seconds);
+  const pcl_decoration::MedialAxisStatistics& s = mae.getStatistics();
+  std::printf(
+      "%s: %zu points%s -> %zu axis samples, length %.4g, radius %.4g (min %.4g, max %.4g), %zu branch(es)\n",
+      in.c_str(), s.points, info.from_mesh ? " (sampled mesh)" : "", axis.size(), axis.back().arc_length, s.radius,
+      [&] {
+        float r = axis[0].radius;
+        for (const auto& c : axis)
+          r = std::min(r, c.radius);
+        return r;
+      }(),
+      [&] {
+        float r = 0.f;
+        for (const auto& c : axis)
+          r = std::max(r, c.radius);
+        return r;
+      }(),
+      mae.getBranches().size());
+  std::printf("skeleton: %zu working points, %zu samples, %d stages, %d iterations, %.3f s%s; centring: %d passes, "
+              "%.3f s; total %.3f s\n",
+              s.working_points, s.samples, s.stages, s.iterations, s.skeleton_seconds,
+              s.short_limb     ? " (short limb: no skeleton, the normals' axis)"
+              : s.pca_fallback ? " (failed: PCA start)"
+                               : "",
+              s.centring_passes, s.centring_seconds, s.total_seconds);
   return 0;
 }

@@ -237,9 +237,9 @@ main(int argc, char** argv)
   {
     const std::string ring_png = options.png + "_ring" + std::to_string(ring) + ".png";
     const std::string strip_png = options.png + "_strip" + std::to_string(options.strip) + ".png";
-    const bool ok = plotGraph(dg.getRingGraph(ring), "u-profile of ring " + std::to_string(ring), ring_png) &&
-                    plotGraph(dg.getStripGraph(options.strip), "v-profile of strip " + std::to_string(options.strip),
-                              strip_png);
+    const bool ok =
+        plotGraph(dg.getRingGraph(ring), "u-profile of ring " + std::to_string(ring), ring_png) &&
+        plotGraph(dg.getStripGraph(options.strip), "v-profile of strip " + std::to_string(options.strip), strip_png);
     if (!ok)
     {
       std::cerr << "error: cannot write the plots " << ring_png << ", " << strip_png << " (X display?)\n";
@@ -273,8 +273,8 @@ main(int argc, char** argv)
   }
 
   std::printf("points %zu (unassigned %zu), axis samples %zu, rings %zu, strips %zu, spacing h %.4g, radius %.4g\n",
-              cloud->size(), rsc.getUnassignedIndices().size(), axis->size(), rsc.getRingCount(),
-              rsc.getStripCount(), rsc.getProfiles()->point_spacing, dg.getUsedRadius());
+              cloud->size(), rsc.getUnassignedIndices().size(), axis->size(), rsc.getRingCount(), rsc.getStripCount(),
+              rsc.getProfiles()->point_spacing, dg.getUsedRadius());
   std::printf("time: axis %.3f s (%s), classification %.3f s, differentiation graph %.3f s\n", axis_seconds,
               options.axis.empty() ? "estimated" : "read", classification_seconds, graph_seconds);
 

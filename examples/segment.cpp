@@ -120,14 +120,17 @@ printHelp(const char* program)
       << "  --axis-method M         centred | l1 | pca (default centred)\n"
       << "  --axis-step S           arc length between axis samples (default 0: 0.1 R)\n"
       << "  --axis-frame-neighbours K   normals averaged for N_i (default " << d.axis.frame_neighbours << ")\n"
-      << "  --axis-working-points N     voxel-evened copy for the skeleton (default " << d.axis.working_point_count << ")\n"
+      << "  --axis-working-points N     voxel-evened copy for the skeleton (default " << d.axis.working_point_count
+      << ")\n"
       << "  --axis-min-elongation E     smallest PCA eigenvalue ratio (default " << d.axis.min_elongation << ")\n"
       << "  --axis-samples N            skeleton samples (default " << d.axis.sample_count << ")\n"
       << "  --axis-repulsion MU         skeleton repulsion (default " << d.axis.repulsion << ")\n"
       << "  --axis-h0 H                 skeleton initial neighbourhood (default 0: 2 d_bb / cbrt|Q|)\n"
-      << "  --axis-growth G             h growth per stage, fraction of h0 (default " << d.axis.neighbourhood_growth << ")\n"
+      << "  --axis-growth G             h growth per stage, fraction of h0 (default " << d.axis.neighbourhood_growth
+      << ")\n"
       << "  --axis-linearity S          skeleton sigma threshold (default " << d.axis.linearity << ")\n"
-      << "  --axis-linear-fraction F    fraction of linear samples that stops it (default " << d.axis.linear_fraction << ")\n"
+      << "  --axis-linear-fraction F    fraction of linear samples that stops it (default " << d.axis.linear_fraction
+      << ")\n"
       << "  --axis-max-stages N         skeleton stages (default " << d.axis.max_stages << ")\n"
       << "  --axis-max-iterations N     skeleton iterations per stage (default " << d.axis.max_iterations << ")\n"
       << "  --axis-twig-length L        twigs pruned at forks (default 0: 2 R)\n"
@@ -218,7 +221,8 @@ parseOptions(int argc, char** argv, bool& help)
   auto& r = p.refinement;
   using Value = std::function<void(const std::string&, const std::string&)>;
   const auto real = [](float& target) -> Value {
-    return [&target](const std::string& o, const std::string& v) { target = static_cast<float>(parseNonNegative(o, v)); };
+    return
+        [&target](const std::string& o, const std::string& v) { target = static_cast<float>(parseNonNegative(o, v)); };
   };
   const auto length = [](double& target) -> Value {
     return [&target](const std::string& o, const std::string& v) { target = parseNonNegative(o, v); };
@@ -227,15 +231,14 @@ parseOptions(int argc, char** argv, bool& help)
     return [&target, min](const std::string& o, const std::string& v) { target = parseCount(o, v, min); };
   };
   tools::OptionTable table;
-  table.switches = {
-        {"--evaluate", [&] { options.evaluate = true; }},
-        {"--extend-to-minimum", [&] { t.extend_to_minimum = true; }},
-        {"--no-rings", [&] { t.use_rings = false; }},
-        {"--no-strips", [&] { t.use_strips = false; }},
-        {"--no-modification", [&] { p.modification = false; }},
-        {"--axis-no-angular-weighting", [&] { p.axis.angular_weighting = false; }},
-        {"--refined-modification", [&] { p.refined_modification = true; }},
-        {"--no-body-filter", [&] { p.refinement.body_filter = false; }}};
+  table.switches = {{"--evaluate", [&] { options.evaluate = true; }},
+                    {"--extend-to-minimum", [&] { t.extend_to_minimum = true; }},
+                    {"--no-rings", [&] { t.use_rings = false; }},
+                    {"--no-strips", [&] { t.use_strips = false; }},
+                    {"--no-modification", [&] { p.modification = false; }},
+                    {"--axis-no-angular-weighting", [&] { p.axis.angular_weighting = false; }},
+                    {"--refined-modification", [&] { p.refined_modification = true; }},
+                    {"--no-body-filter", [&] { p.refinement.body_filter = false; }}};
   table.values = {
         {"--method", [&](const std::string&, const std::string& v) { p.method = parseMethod(v); }},
         {"--render", [&](const std::string&, const std::string& v) { options.render = v; }},
@@ -357,8 +360,8 @@ parseOptions(int argc, char** argv, bool& help)
     if (options.filled == options.out || tools::sameFile(options.filled, options.out))
       throw std::invalid_argument("--filled and OUTPUT name the same file '" + options.out + "'");
   }
-  if ((!options.filled.empty () || !options.parts.empty ()) && p.method != pcl_decoration::SegmentationMethod::Refined)
-    throw std::invalid_argument ("--filled and --parts need the base surface of --method refined");
+  if ((!options.filled.empty() || !options.parts.empty()) && p.method != pcl_decoration::SegmentationMethod::Refined)
+    throw std::invalid_argument("--filled and --parts need the base surface of --method refined");
   return options;
 }
 
@@ -372,58 +375,58 @@ struct Solid
 /** \brief The completed background: background points (label 0), then generated ones (label 1).
  *  False, with a one-line error on stderr, when the filling fails. */
 bool
-fillBackground (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const std::vector<std::uint32_t>& labels,
-                const pcl_decoration::BSplineSurface::ConstPtr& base, pcl::PointCloud<pcl::PointXYZL>& filled)
+fillBackground(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const std::vector<std::uint32_t>& labels,
+               const pcl_decoration::BSplineSurface::ConstPtr& base, pcl::PointCloud<pcl::PointXYZL>& filled)
 {
-  pcl::IndicesPtr background (new pcl::Indices);
-  for (std::size_t k = 0; k < labels.size (); ++k)
+  pcl::IndicesPtr background(new pcl::Indices);
+  for (std::size_t k = 0; k < labels.size(); ++k)
     if (labels[k] == 0)
-      background->push_back (static_cast<pcl::index_t> (k));
+      background->push_back(static_cast<pcl::index_t>(k));
   pcl_decoration::BaseSurfaceHoleFilling<pcl::PointXYZ> filling;
-  filling.setInputCloud (cloud);
-  filling.setIndices (background);
-  filling.setBaseSurface (base);
+  filling.setInputCloud(cloud);
+  filling.setIndices(background);
+  filling.setBaseSurface(base);
   pcl::PointCloud<pcl::PointNormal> generated;
-  filling.fill (generated);
-  if (!filling.getErrorMessage ().empty ())
+  filling.fill(generated);
+  if (!filling.getErrorMessage().empty())
   {
-    std::cerr << "error: hole filling: " << filling.getErrorMessage () << "\n";
+    std::cerr << "error: hole filling: " << filling.getErrorMessage() << "\n";
     return false;
   }
-  filled = pcl_decoration::completedBackground (*cloud, *background, generated);
-  std::printf ("filled: %zu background points, %zu generated on the base surface\n", background->size (),
-               generated.size ());
+  filled = pcl_decoration::completedBackground(*cloud, *background, generated);
+  std::printf("filled: %zu background points, %zu generated on the base surface\n", background->size(),
+              generated.size());
   return true;
 }
 
 /** \brief The solid of every part. False, with a one-line error on stderr, when one fails. */
 bool
-partSolids (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const std::vector<pcl::PointIndices>& parts,
-            const std::vector<std::uint32_t>& labels, const pcl_decoration::BSplineSurface::ConstPtr& base,
-            std::vector<Solid>& solids)
+partSolids(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const std::vector<pcl::PointIndices>& parts,
+           const std::vector<std::uint32_t>& labels, const pcl_decoration::BSplineSurface::ConstPtr& base,
+           std::vector<Solid>& solids)
 {
-  pcl::IndicesPtr background (new pcl::Indices);
-  for (std::size_t k = 0; k < labels.size (); ++k)
+  pcl::IndicesPtr background(new pcl::Indices);
+  for (std::size_t k = 0; k < labels.size(); ++k)
     if (labels[k] == 0)
-      background->push_back (static_cast<pcl::index_t> (k));
-  solids.assign (parts.size (), Solid ());
-  for (std::size_t p = 0; p < parts.size (); ++p)
+      background->push_back(static_cast<pcl::index_t>(k));
+  solids.assign(parts.size(), Solid());
+  for (std::size_t p = 0; p < parts.size(); ++p)
   {
     pcl_decoration::DecorationSolid<pcl::PointXYZ> solid;
-    solid.setInputCloud (cloud);
-    solid.setIndices (pcl::IndicesPtr (new pcl::Indices (parts[p].indices)));
-    solid.setSurroundingIndices (background);
-    solid.setBaseSurface (base);
-    solid.compute (solids[p].points, solids[p].mesh);
-    if (!solid.getErrorMessage ().empty ())
+    solid.setInputCloud(cloud);
+    solid.setIndices(pcl::IndicesPtr(new pcl::Indices(parts[p].indices)));
+    solid.setSurroundingIndices(background);
+    solid.setBaseSurface(base);
+    solid.compute(solids[p].points, solids[p].mesh);
+    if (!solid.getErrorMessage().empty())
     {
-      std::cerr << "error: solid of part " << p + 1 << ": " << solid.getErrorMessage () << "\n";
+      std::cerr << "error: solid of part " << p + 1 << ": " << solid.getErrorMessage() << "\n";
       return false;
     }
-    const pcl_decoration::MeshTopology topology = pcl_decoration::checkClosedSurface (solids[p].mesh);
-    std::printf ("part %zu: %zu points; solid %zu points, %zu triangles, %s, volume %.6g\n", p + 1,
-                 parts[p].indices.size (), solids[p].points.size (), solids[p].mesh.polygons.size (),
-                 topology.closed () ? "closed" : "NOT closed", pcl_decoration::meshVolume (solids[p].mesh));
+    const pcl_decoration::MeshTopology topology = pcl_decoration::checkClosedSurface(solids[p].mesh);
+    std::printf("part %zu: %zu points; solid %zu points, %zu triangles, %s, volume %.6g\n", p + 1,
+                parts[p].indices.size(), solids[p].points.size(), solids[p].mesh.polygons.size(),
+                topology.closed() ? "closed" : "NOT closed", pcl_decoration::meshVolume(solids[p].mesh));
   }
   return true;
 }
@@ -432,46 +435,46 @@ partSolids (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const std::ve
  *  all or nothing: on a failure no file is renamed over an earlier one, the parts folder goes when
  *  it was made here, and the file is named in one line on stderr. */
 bool
-writeOutputs (const Options& options, const pcl::PointCloud<pcl::PointXYZL>& output,
-              const pcl::PointCloud<pcl::PointXYZL>& filled, const std::vector<Solid>& solids)
+writeOutputs(const Options& options, const pcl::PointCloud<pcl::PointXYZL>& output,
+             const pcl::PointCloud<pcl::PointXYZL>& filled, const std::vector<Solid>& solids)
 {
   tools::StagedOutputs out;
   std::string failed;
   bool made_folder = false;
-  if (!tools::stageLabelled (out, options.out, output))
+  if (!tools::stageLabelled(out, options.out, output))
     failed = options.out;
-  else if (!options.filled.empty () && !tools::stageLabelled (out, options.filled, filled))
+  else if (!options.filled.empty() && !tools::stageLabelled(out, options.filled, filled))
     failed = options.filled;
-  else if (!options.parts.empty ())
+  else if (!options.parts.empty())
   {
     std::error_code ec;
-    if (!std::filesystem::is_directory (options.parts, ec))
+    if (!std::filesystem::is_directory(options.parts, ec))
     {
-      made_folder = std::filesystem::create_directories (options.parts, ec);
+      made_folder = std::filesystem::create_directories(options.parts, ec);
       if (!made_folder)
         failed = options.parts;
     }
-    for (std::size_t p = 0; p < solids.size () && failed.empty (); ++p)
+    for (std::size_t p = 0; p < solids.size() && failed.empty(); ++p)
     {
       char name[32];
-      std::snprintf (name, sizeof (name), "part_%03zu", p + 1);
-      const std::string base = (std::filesystem::path (options.parts) / name).string ();
-      if (!out.stage (base + ".pcd", [&] (const std::string& file) { return tools::writePCD (file, solids[p].points); }))
+      std::snprintf(name, sizeof(name), "part_%03zu", p + 1);
+      const std::string base = (std::filesystem::path(options.parts) / name).string();
+      if (!out.stage(base + ".pcd", [&](const std::string& file) { return tools::writePCD(file, solids[p].points); }))
         failed = base + ".pcd";
-      else if (!out.stage (base + ".ply", [&] (const std::string& file) {
-                 return pcl::io::savePLYFileBinary (file, solids[p].mesh) == 0;
+      else if (!out.stage(base + ".ply", [&](const std::string& file) {
+                 return pcl::io::savePLYFileBinary(file, solids[p].mesh) == 0;
                }))
         failed = base + ".ply";
     }
   }
-  if (failed.empty () && !out.commit ())
+  if (failed.empty() && !out.commit())
     failed = options.out;
-  if (failed.empty ())
+  if (failed.empty())
     return true;
-  out.discard ();
+  out.discard();
   std::error_code ec;
   if (made_folder)
-    std::filesystem::remove (options.parts, ec);
+    std::filesystem::remove(options.parts, ec);
   std::cerr << "error: cannot write '" << failed << "'\n";
   return false;
 }

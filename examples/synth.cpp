@@ -51,49 +51,55 @@ namespace
 {
 namespace tools = pcl_decoration_tools;
 
-void printHelp(const char* program)
+void
+printHelp(const char* program)
 {
-  std::cout << "Usage: " << program << " OUT.pcd [options]\n"
-            << "Write a labelled synthetic decorated limb (x y z label; .pcd, .ply or .txt / .xyz by OUT's extension).\n"
-            << "Options:\n"
-            << "  --preset NAME     arm | thin_bands | beads | elliptic | plain | fork (default arm)\n"
-            << "                    fork: a Y (8 R limb, 5 R branch of radius 0.7 R at 45 degrees, a band on each,\n"
-            << "                    a cord and a bead row near the junction); --axis writes the main limb's axis\n"
-            << "  --points N        surface points (default: the preset's, 90000)\n"
-            << "  --seed S          random seed, unsigned 32-bit (default 1)\n"
-            << "  --units U         m | cm | mm (default cm; the limb's radius is 4 cm)\n"
-            << "  --noise X         Gaussian noise in limb-radius units (default: the preset's, 0.01)\n"
-            << "  --axis AXIS.pcd   also write the true centreline (AxisPoint: x y z, frames, radius)\n"
-            << "  --report          print points per label, the bounding box and the labelling floor\n"
-            << "  --graft MESH      decorate a bare real limb (a .ply triangle mesh) instead of a tube: two bands\n"
-            << "                    (one plain, one open and ornamented), a helical cord and a ring of beads around\n"
-            << "                    its own medial axis, at least 1 R from its ends; coordinates in the mesh's units;\n"
-            << "                    prints the labelling floor (default 100000 points, noise 0.005 R)\n"
-            << "  --plain           with --graft: the bare limb, sampled with noise, every label 0\n"
-            << "  --list-presets    print the preset names and exit\n"
-            << "  --help            this text\n";
+  std::cout
+      << "Usage: " << program << " OUT.pcd [options]\n"
+      << "Write a labelled synthetic decorated limb (x y z label; .pcd, .ply or .txt / .xyz by OUT's extension).\n"
+      << "Options:\n"
+      << "  --preset NAME     arm | thin_bands | beads | elliptic | plain | fork (default arm)\n"
+      << "                    fork: a Y (8 R limb, 5 R branch of radius 0.7 R at 45 degrees, a band on each,\n"
+      << "                    a cord and a bead row near the junction); --axis writes the main limb's axis\n"
+      << "  --points N        surface points (default: the preset's, 90000)\n"
+      << "  --seed S          random seed, unsigned 32-bit (default 1)\n"
+      << "  --units U         m | cm | mm (default cm; the limb's radius is 4 cm)\n"
+      << "  --noise X         Gaussian noise in limb-radius units (default: the preset's, 0.01)\n"
+      << "  --axis AXIS.pcd   also write the true centreline (AxisPoint: x y z, frames, radius)\n"
+      << "  --report          print points per label, the bounding box and the labelling floor\n"
+      << "  --graft MESH      decorate a bare real limb (a .ply triangle mesh) instead of a tube: two bands\n"
+      << "                    (one plain, one open and ornamented), a helical cord and a ring of beads around\n"
+      << "                    its own medial axis, at least 1 R from its ends; coordinates in the mesh's units;\n"
+      << "                    prints the labelling floor (default 100000 points, noise 0.005 R)\n"
+      << "  --plain           with --graft: the bare limb, sampled with noise, every label 0\n"
+      << "  --list-presets    print the preset names and exit\n"
+      << "  --help            this text\n";
 }
 
 /** \brief Writes the labelled cloud (in the format its extension names) and, when \a axis_output is
  *  given, the axis (PCD), all or nothing; throws std::runtime_error naming the file that failed. */
-void writeCloudAndAxis(const std::string& output, const pcl::PointCloud<pcl::PointXYZL>& cloud,
-                       const std::string& axis_output, const pcl::PointCloud<pcl_decoration::AxisPoint>& axis)
+void
+writeCloudAndAxis(const std::string& output, const pcl::PointCloud<pcl::PointXYZL>& cloud,
+                  const std::string& axis_output, const pcl::PointCloud<pcl_decoration::AxisPoint>& axis)
 {
   tools::StagedOutputs out;
   if (!tools::stageLabelled(out, output, cloud))
     throw std::runtime_error("cannot write " + output);
-  if (!axis_output.empty() && !out.stage(axis_output, [&](const std::string& file) { return tools::writePCD(file, axis); }))
+  if (!axis_output.empty() &&
+      !out.stage(axis_output, [&](const std::string& file) { return tools::writePCD(file, axis); }))
     throw std::runtime_error("cannot write " + axis_output);
   if (!out.commit())
     throw std::runtime_error("cannot write " + output);
 }
 
 /** \brief Points per label, the bounding box. */
-void printLabelCounts(const pcl::PointCloud<pcl::PointXYZL>& cloud, const pcl_decoration::SyntheticLimb* limb)
+void
+printLabelCounts(const pcl::PointCloud<pcl::PointXYZL>& cloud, const pcl_decoration::SyntheticLimb* limb)
 {
   std::map<std::uint32_t, std::size_t> counts;
   Eigen::Vector3f lo = Eigen::Vector3f::Constant(std::numeric_limits<float>::max()), hi = -lo;
-  for (const pcl::PointXYZL& p : cloud) {
+  for (const pcl::PointXYZL& p : cloud)
+  {
     ++counts[p.label];
     lo = lo.cwiseMin(p.getVector3fMap());
     hi = hi.cwiseMax(p.getVector3fMap());
@@ -106,10 +112,12 @@ void printLabelCounts(const pcl::PointCloud<pcl::PointXYZL>& cloud, const pcl_de
 }
 
 /** \brief --graft: the bare mesh, decorated (or --plain), sampled, written; the floor printed. */
-int writeGraft(const std::string& output, const std::string& axis_output, const std::string& mesh_path,
-               const pcl_decoration::LimbGraftParameters& parameters, bool report)
+int
+writeGraft(const std::string& output, const std::string& axis_output, const std::string& mesh_path,
+           const pcl_decoration::LimbGraftParameters& parameters, bool report)
 {
-  try {
+  try
+  {
     pcl::PolygonMesh mesh;
     std::string error;
     if (!pcl_decoration::loadInputMesh(mesh_path, mesh, error))
@@ -119,10 +127,12 @@ int writeGraft(const std::string& output, const std::string& axis_output, const 
     pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
     pcl::StopWatch watch;
     std::unique_ptr<pcl_decoration::LimbGraft> graft;
-    try {
+    try
+    {
       graft = std::make_unique<pcl_decoration::LimbGraft>(mesh, parameters);
     }
-    catch (const std::exception& e) {
+    catch (const std::exception& e)
+    {
       pcl::console::setVerbosityLevel(verbosity);
       throw std::runtime_error(mesh_path + ": " + e.what());
     }
@@ -143,36 +153,43 @@ int writeGraft(const std::string& output, const std::string& axis_output, const 
       printLabelCounts(cloud, nullptr);
     std::cout << "labelling floor (U_N + O_N) / N = " << floor << " (" << floor_seconds << " s)\n";
   }
-  catch (const std::exception& e) {
+  catch (const std::exception& e)
+  {
     std::cerr << "pcl_decoration_synth: " << e.what() << std::endl;
     return 1;
   }
   return 0;
 }
 
-bool endsWith(const std::string& s, const std::string& tail)
+bool
+endsWith(const std::string& s, const std::string& tail)
 {
   return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
 }
 }  // namespace
 
-int main(int argc, char** argv)
+int
+main(int argc, char** argv)
 {
   std::string output, axis_output, preset = "arm", units;
   bool report = false, plain = false;
   pcl_decoration::SyntheticLimbParameters parameters;
   pcl_decoration::LimbGraftParameters graft;
   std::string graft_mesh;
-  try {
+  try
+  {
     // 1. Parameters: a preset, then the command line's overrides.
     std::map<std::string, std::string> values;
-    for (int i = 1; i < argc; ++i) {
+    for (int i = 1; i < argc; ++i)
+    {
       const std::string arg = argv[i];
-      if (arg == "--help" || arg == "-h") {
+      if (arg == "--help" || arg == "-h")
+      {
         printHelp(argv[0]);
         return 0;
       }
-      if (arg == "--list-presets") {
+      if (arg == "--list-presets")
+      {
         for (const std::string& name : pcl_decoration::SyntheticLimbParameters::presetNames())
           std::cout << name << "\n";
         return 0;
@@ -182,7 +199,8 @@ int main(int argc, char** argv)
       else if (arg == "--plain")
         plain = true;
       else if (arg == "--preset" || arg == "--points" || arg == "--seed" || arg == "--units" || arg == "--noise" ||
-               arg == "--axis" || arg == "--graft") {
+               arg == "--axis" || arg == "--graft")
+      {
         if (i + 1 >= argc)
           throw std::invalid_argument(arg + " needs a value");
         values[arg] = argv[++i];
@@ -197,11 +215,13 @@ int main(int argc, char** argv)
     if (output.empty())
       throw std::invalid_argument("no output file given (see --help)");
     tools::requireLabelledFormat("the output file", output);
-    if (values.count("--graft")) {
+    if (values.count("--graft"))
+    {
       graft_mesh = values["--graft"];
       for (const char* option : {"--preset", "--units"})
         if (values.count(option))
-          throw std::invalid_argument(std::string(option) + " does not go with --graft (the mesh is the limb, in its own units)");
+          throw std::invalid_argument(std::string(option) +
+                                      " does not go with --graft (the mesh is the limb, in its own units)");
       graft = plain ? pcl_decoration::LimbGraftParameters::plain() : pcl_decoration::LimbGraftParameters::standard();
     }
     else if (plain)
@@ -216,18 +236,21 @@ int main(int argc, char** argv)
           static_cast<std::uint32_t>(tools::parseWhole("--seed", values["--seed"], 0, 4294967295ull));
     if (values.count("--units"))
       parameters.units = values["--units"];
-    if (values.count("--noise")) {
+    if (values.count("--noise"))
+    {
       parameters.noise = graft.noise = tools::parseNumber("--noise", values["--noise"]);
       if (parameters.noise < 0.)
         throw std::invalid_argument("--noise must not be negative");
     }
-    if (values.count("--axis")) {
+    if (values.count("--axis"))
+    {
       axis_output = values["--axis"];
       if (!endsWith(axis_output, ".pcd"))
         throw std::invalid_argument("the axis file must end in .pcd: " + axis_output);
     }
   }
-  catch (const std::exception& e) {
+  catch (const std::exception& e)
+  {
     std::cerr << "pcl_decoration_synth: " << e.what() << std::endl;
     return 1;
   }
@@ -235,7 +258,8 @@ int main(int argc, char** argv)
   if (!graft_mesh.empty())
     return writeGraft(output, axis_output, graft_mesh, graft, report);
 
-  try {
+  try
+  {
     // 2. The limb (validates the parameters).
     const pcl_decoration::SyntheticLimb limb(parameters);
 
@@ -249,18 +273,19 @@ int main(int argc, char** argv)
 
     // 4. The files, all or nothing.
     writeCloudAndAxis(output, cloud, axis_output, axis);
-    std::cout << "wrote " << cloud.size() << " points (" << limb.partCount() << " decoration parts, preset "
-              << preset << ", units " << parameters.units << ") to " << output << " in " << generate_seconds
-              << " s\n";
+    std::cout << "wrote " << cloud.size() << " points (" << limb.partCount() << " decoration parts, preset " << preset
+              << ", units " << parameters.units << ") to " << output << " in " << generate_seconds << " s\n";
 
-    if (report) {
+    if (report)
+    {
       printLabelCounts(cloud, &limb);
       watch.reset();
       const double floor = limb.labellingFloor(cloud);
       std::cout << "labelling floor (U_N + O_N) / N = " << floor << " (" << watch.getTimeSeconds() << " s)\n";
     }
   }
-  catch (const std::exception& e) {
+  catch (const std::exception& e)
+  {
     std::cerr << "pcl_decoration_synth: " << e.what() << std::endl;
     return 1;
   }

@@ -65,64 +65,63 @@ namespace pcl_decoration_tools
 /** \brief The whole of \a text as a finite number (std::stod syntax), or nothing ("", "1x", "nan",
  *  "inf" and out-of-range text are nothing). */
 inline std::optional<double>
-strictNumber (const std::string& text)
+strictNumber(const std::string& text)
 {
   std::size_t used = 0;
   double value = 0.;
   try
   {
-    value = std::stod (text, &used);
+    value = std::stod(text, &used);
   }
   catch (const std::exception&)
   {
     return std::nullopt;
   }
-  if (text.empty () || used != text.size () || !std::isfinite (value))
+  if (text.empty() || used != text.size() || !std::isfinite(value))
     return std::nullopt;
   return value;
 }
 
 /** \brief The whole of \a text as a whole number in [\a min, \a max] ("1e3" is 1000), or nothing. */
 inline std::optional<long long>
-strictWhole (const std::string& text, long long min, long long max)
+strictWhole(const std::string& text, long long min, long long max)
 {
-  const std::optional<double> value = strictNumber (text);
-  if (!value || *value != std::floor (*value) || *value < static_cast<double> (min) ||
-      *value > static_cast<double> (max))
+  const std::optional<double> value = strictNumber(text);
+  if (!value || *value != std::floor(*value) || *value < static_cast<double>(min) || *value > static_cast<double>(max))
     return std::nullopt;
-  return static_cast<long long> (*value);
+  return static_cast<long long>(*value);
 }
 
 /** \brief strictNumber, or throw std::invalid_argument "<option> needs a number, not '<text>'". */
 inline double
-parseNumber (const std::string& option, const std::string& text)
+parseNumber(const std::string& option, const std::string& text)
 {
-  if (const std::optional<double> value = strictNumber (text))
+  if (const std::optional<double> value = strictNumber(text))
     return *value;
-  throw std::invalid_argument (option + " needs a number, not '" + text + "'");
+  throw std::invalid_argument(option + " needs a number, not '" + text + "'");
 }
 
 /** \brief A whole number in [\a min, \a max], or throw std::invalid_argument: parseNumber's message
  *  for a non-number, else "<option> needs a whole number in [<min>, <max>], not '<text>'". */
 inline long long
-parseWhole (const std::string& option, const std::string& text, long long min, long long max)
+parseWhole(const std::string& option, const std::string& text, long long min, long long max)
 {
-  if (const std::optional<long long> value = strictWhole (text, min, max))
+  if (const std::optional<long long> value = strictWhole(text, min, max))
     return *value;
-  parseNumber (option, text);  // throws its message when the text is no number at all
-  throw std::invalid_argument (option + " needs a whole number in [" + std::to_string (min) + ", " +
-                               std::to_string (max) + "], not '" + text + "'");
+  parseNumber(option, text);  // throws its message when the text is no number at all
+  throw std::invalid_argument(option + " needs a whole number in [" + std::to_string(min) + ", " + std::to_string(max) +
+                              "], not '" + text + "'");
 }
 
 /** \brief A count: a whole number in [\a min, 2^31 - 1], or throw std::invalid_argument: parseNumber's
  *  message for a non-number, else "<option> needs a whole number >= <min>, not '<text>'". */
 inline int
-parseCount (const std::string& option, const std::string& text, int min)
+parseCount(const std::string& option, const std::string& text, int min)
 {
-  if (const std::optional<long long> value = strictWhole (text, min, 2147483647))
-    return static_cast<int> (*value);
-  parseNumber (option, text);  // throws its message when the text is no number at all
-  throw std::invalid_argument (option + " needs a whole number >= " + std::to_string (min) + ", not '" + text + "'");
+  if (const std::optional<long long> value = strictWhole(text, min, 2147483647))
+    return static_cast<int>(*value);
+  parseNumber(option, text);  // throws its message when the text is no number at all
+  throw std::invalid_argument(option + " needs a whole number >= " + std::to_string(min) + ", not '" + text + "'");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -133,8 +132,8 @@ parseCount (const std::string& option, const std::string& text, int min)
  *  std::invalid_argument on a bad value. \a unknown_hint ends the message for an unknown option. */
 struct OptionTable
 {
-  std::map<std::string, std::function<void ()>> switches;
-  std::map<std::string, std::function<void (const std::string& option, const std::string& value)>> values;
+  std::map<std::string, std::function<void()>> switches;
+  std::map<std::string, std::function<void(const std::string& option, const std::string& value)>> values;
   std::string unknown_hint = " (see --help)";
 };
 
@@ -157,8 +156,8 @@ enum class OptionStyle
  *  <X>) when there is no next argument; a handler's exception passes through.
  *  \return whether help was asked for. */
 inline bool
-walkOptions (int argc, char** argv, const OptionTable& table, std::vector<std::string>& positional,
-             OptionStyle style = OptionStyle::Dash)
+walkOptions(int argc, char** argv, const OptionTable& table, std::vector<std::string>& positional,
+            OptionStyle style = OptionStyle::Dash)
 {
   const bool double_dash = style == OptionStyle::DoubleDash;
   for (int i = 1; i < argc; ++i)
@@ -166,26 +165,26 @@ walkOptions (int argc, char** argv, const OptionTable& table, std::vector<std::s
     const std::string arg = argv[i];
     if (arg == "--help" || arg == "-h")
       return true;
-    if (const auto flag = table.switches.find (arg); flag != table.switches.end ())
+    if (const auto flag = table.switches.find(arg); flag != table.switches.end())
     {
-      flag->second ();
+      flag->second();
       continue;
     }
-    if (double_dash ? arg.rfind ("--", 0) != 0 : arg.empty () || arg[0] != '-')
+    if (double_dash ? arg.rfind("--", 0) != 0 : arg.empty() || arg[0] != '-')
     {
-      positional.push_back (arg);
+      positional.push_back(arg);
       continue;
     }
-    const auto option = table.values.find (arg);
-    const bool known = option != table.values.end ();
+    const auto option = table.values.find(arg);
+    const bool known = option != table.values.end();
     if (!known && !double_dash)
-      throw std::invalid_argument ("unknown option " + arg + table.unknown_hint);
+      throw std::invalid_argument("unknown option " + arg + table.unknown_hint);
     if (i + 1 >= argc)
-      throw std::invalid_argument ((double_dash ? "option " : "") + arg + " needs a value");
+      throw std::invalid_argument((double_dash ? "option " : "") + arg + " needs a value");
     const std::string value = argv[++i];
     if (!known)
-      throw std::invalid_argument ("unknown option " + arg + table.unknown_hint);
-    option->second (arg, value);
+      throw std::invalid_argument("unknown option " + arg + table.unknown_hint);
+    option->second(arg, value);
   }
   return false;
 }
@@ -196,10 +195,10 @@ walkOptions (int argc, char** argv, const OptionTable& table, std::vector<std::s
 /** \brief pcl_decoration::loadInputCloud; on failure prints "<error_prefix><why>" as one line on
  *  stderr and returns false. \a mesh_samples and \a seed: the points sampled from a mesh input. */
 inline bool
-loadInput (const std::string& path, pcl::PointCloud<pcl::PointXYZL>& cloud, pcl_decoration::InputCloudInfo& info,
-           const std::string& error_prefix, std::size_t mesh_samples = 100000, std::uint32_t seed = 1)
+loadInput(const std::string& path, pcl::PointCloud<pcl::PointXYZL>& cloud, pcl_decoration::InputCloudInfo& info,
+          const std::string& error_prefix, std::size_t mesh_samples = 100000, std::uint32_t seed = 1)
 {
-  if (pcl_decoration::loadInputCloud (path, cloud, info, mesh_samples, seed))
+  if (pcl_decoration::loadInputCloud(path, cloud, info, mesh_samples, seed))
     return true;
   std::cerr << error_prefix << info.error << "\n";
   return false;
@@ -208,11 +207,11 @@ loadInput (const std::string& path, pcl::PointCloud<pcl::PointXYZL>& cloud, pcl_
 /** \brief Removes the (partial) output file \a path, never a directory (std::remove would take an
  *  empty one: an output path that names a folder must leave the folder alone). */
 inline void
-removeFile (const std::string& path)
+removeFile(const std::string& path)
 {
   std::error_code ec;
-  if (!std::filesystem::is_directory (path, ec))
-    std::remove (path.c_str ());
+  if (!std::filesystem::is_directory(path, ec))
+    std::remove(path.c_str());
 }
 
 /** \brief Files written all or nothing: each is written to a temporary file beside its path
@@ -224,76 +223,76 @@ removeFile (const std::string& path)
 class StagedOutputs
 {
 public:
-  StagedOutputs () = default;
-  StagedOutputs (const StagedOutputs&) = delete;
-  StagedOutputs& operator= (const StagedOutputs&) = delete;
-  ~StagedOutputs () { discard (); }
+  StagedOutputs() = default;
+  StagedOutputs(const StagedOutputs&) = delete;
+  StagedOutputs& operator=(const StagedOutputs&) = delete;
+  ~StagedOutputs() { discard(); }
 
   /** \brief Removes the staged temporary files (nothing is renamed). */
   void
-  discard ()
+  discard()
   {
     for (const auto& file : staged_)
-      std::remove (file.second.c_str ());
-    staged_.clear ();
+      std::remove(file.second.c_str());
+    staged_.clear();
   }
 
   /** \brief Writes the file for \a path by \a write (given the temporary path; false or an
    *  exception is a failure). False when the temporary cannot be made or written. */
   bool
-  stage (const std::string& path, const std::function<bool (const std::string&)>& write)
+  stage(const std::string& path, const std::function<bool(const std::string&)>& write)
   {
     namespace fs = std::filesystem;
     std::error_code ec;
-    fs::path target (path);
-    if (fs::is_symlink (target, ec))
+    fs::path target(path);
+    if (fs::is_symlink(target, ec))
     {
-      target = fs::weakly_canonical (target, ec);
+      target = fs::weakly_canonical(target, ec);
       if (ec)
         return false;
     }
-    if (fs::is_directory (target, ec))
+    if (fs::is_directory(target, ec))
       return false;
-    const fs::path folder = target.parent_path ().empty () ? fs::path (".") : target.parent_path ();
-    std::string pattern = (folder / ("." + target.filename ().string () + ".XXXXXX")).string ();
+    const fs::path folder = target.parent_path().empty() ? fs::path(".") : target.parent_path();
+    std::string pattern = (folder / ("." + target.filename().string() + ".XXXXXX")).string();
     // A file size limit (ulimit -f) then fails the write instead of killing the process, so the
     // temporary is removed like after any other failed write.
-    std::signal (SIGXFSZ, SIG_IGN);
-    const int fd = ::mkstemp (pattern.data ());
+    std::signal(SIGXFSZ, SIG_IGN);
+    const int fd = ::mkstemp(pattern.data());
     if (fd < 0)
       return false;
-    ::close (fd);
-    staged_.emplace_back (target.string (), pattern);
+    ::close(fd);
+    staged_.emplace_back(target.string(), pattern);
     bool ok = false;
     try
     {
-      ok = write (pattern);
+      ok = write(pattern);
     }
     catch (const std::exception&)
     {
       ok = false;
     }
     // mkstemp makes the file private (0600): give it the mode a newly created file would have.
-    const mode_t mask = ::umask (0);
-    ::umask (mask);
-    return ok && ::chmod (pattern.c_str (), 0666 & ~mask) == 0;
+    const mode_t mask = ::umask(0);
+    ::umask(mask);
+    return ok && ::chmod(pattern.c_str(), 0666 & ~mask) == 0;
   }
 
   /** \brief Renames every staged file over its path. False when a rename fails (the files not yet
    *  renamed are removed; those already renamed stay). */
   bool
-  commit ()
+  commit()
   {
     bool ok = true;
     for (const auto& file : staged_)
       if (ok)
-        ok = std::rename (file.second.c_str (), file.first.c_str ()) == 0;
+        ok = std::rename(file.second.c_str(), file.first.c_str()) == 0;
       else
-        std::remove (file.second.c_str ());
+        std::remove(file.second.c_str());
     if (!ok)
       for (const auto& file : staged_)
-        std::remove (file.second.c_str ());
-    staged_.clear ();
+        std::remove(file.second.c_str());
+    staged_.clear();
     return ok;
   }
 
@@ -305,36 +304,36 @@ private:
  *  returns non-zero on a failed write: both are false). */
 template <typename PointT>
 bool
-writePCD (const std::string& path, const pcl::PointCloud<PointT>& cloud)
+writePCD(const std::string& path, const pcl::PointCloud<PointT>& cloud)
 {
-  return pcl::io::savePCDFileBinary (path, cloud) == 0;
+  return pcl::io::savePCDFileBinary(path, cloud) == 0;
 }
 
 /** \brief Writes \a cloud as a binary PCD at \a path, all or nothing (StagedOutputs); prints
  *  nothing. */
 template <typename PointT>
 bool
-savePCD (const std::string& path, const pcl::PointCloud<PointT>& cloud)
+savePCD(const std::string& path, const pcl::PointCloud<PointT>& cloud)
 {
   StagedOutputs out;
-  return out.stage (path, [&] (const std::string& file) { return writePCD (file, cloud); }) && out.commit ();
+  return out.stage(path, [&](const std::string& file) { return writePCD(file, cloud); }) && out.commit();
 }
 
 /** \brief The formats of a labelled cloud, by the extension of its path (any case). */
 enum class LabelledFormat
 {
-  Pcd,      ///< .pcd: binary PCD, fields x y z label
-  Ply,      ///< .ply: binary PLY, x y z, red green blue (a colour per part), float scalar_label
-  Text,     ///< .txt, .xyz: a header line "# x y z label", then one line per point
+  Pcd,   ///< .pcd: binary PCD, fields x y z label
+  Ply,   ///< .ply: binary PLY, x y z, red green blue (a colour per part), float scalar_label
+  Text,  ///< .txt, .xyz: a header line "# x y z label", then one line per point
   Unknown
 };
 
 inline LabelledFormat
-labelledFormat (const std::string& path)
+labelledFormat(const std::string& path)
 {
-  std::string extension = std::filesystem::path (path).extension ().string ();
+  std::string extension = std::filesystem::path(path).extension().string();
   for (char& c : extension)
-    c = static_cast<char> (std::tolower (static_cast<unsigned char> (c)));
+    c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   if (extension == ".pcd")
     return LabelledFormat::Pcd;
   if (extension == ".ply")
@@ -347,40 +346,41 @@ labelledFormat (const std::string& path)
 /** \brief Throws std::invalid_argument naming \a what when \a path has no labelled format's
  *  extension (checked before any work is done). */
 inline void
-requireLabelledFormat (const std::string& what, const std::string& path)
+requireLabelledFormat(const std::string& what, const std::string& path)
 {
-  if (labelledFormat (path) == LabelledFormat::Unknown)
-    throw std::invalid_argument (what + " '" + path + "' has an unknown extension: use .pcd, .ply, .txt or .xyz");
+  if (labelledFormat(path) == LabelledFormat::Unknown)
+    throw std::invalid_argument(what + " '" + path + "' has an unknown extension: use .pcd, .ply, .txt or .xyz");
 }
 
 /** \brief Whether \a a and \a b are the same existing file (also through links). */
 inline bool
-sameFile (const std::string& a, const std::string& b)
+sameFile(const std::string& a, const std::string& b)
 {
   std::error_code ec;
-  return std::filesystem::exists (a, ec) && std::filesystem::exists (b, ec) && std::filesystem::equivalent (a, b, ec);
+  return std::filesystem::exists(a, ec) && std::filesystem::exists(b, ec) && std::filesystem::equivalent(a, b, ec);
 }
 
 /** \brief Throws std::invalid_argument when \a output names the same file as \a input (also
  *  through a link): writing it would destroy the input. */
 inline void
-requireOtherFile (const std::string& output, const std::string& input)
+requireOtherFile(const std::string& output, const std::string& input)
 {
-  if (sameFile (output, input))
-    throw std::invalid_argument ("'" + output + "' names the same file as '" + input + "': it would be overwritten");
+  if (sameFile(output, input))
+    throw std::invalid_argument("'" + output + "' names the same file as '" + input + "': it would be overwritten");
 }
 
 /** \brief The colour of part \a label in a labelled PLY: grey for the body (0), hues a golden
  *  angle apart for the parts. */
 inline std::array<std::uint8_t, 3>
-partColour (std::uint32_t label)
+partColour(std::uint32_t label)
 {
   if (label == 0)
     return {180, 180, 180};
-  const double hue = std::fmod (static_cast<double> (label - 1) * 0.381966, 1.) * 6.;
-  const double f = hue - std::floor (hue);
-  const std::uint8_t v = 230, p = 40, q = static_cast<std::uint8_t> (230 - 190 * f), u = static_cast<std::uint8_t> (40 + 190 * f);
-  switch (static_cast<int> (hue))
+  const double hue = std::fmod(static_cast<double>(label - 1) * 0.381966, 1.) * 6.;
+  const double f = hue - std::floor(hue);
+  const std::uint8_t v = 230, p = 40, q = static_cast<std::uint8_t>(230 - 190 * f),
+                     u = static_cast<std::uint8_t>(40 + 190 * f);
+  switch (static_cast<int>(hue))
   {
   case 0: return {v, u, p};
   case 1: return {q, v, p};
@@ -395,59 +395,59 @@ partColour (std::uint32_t label)
  *  label is a float property named scalar_label: CloudCompare shows it as the scalar field
  *  "label", Open3D (open3d.t.io) reads it as "scalar_label"; the colour is for MeshLab. */
 inline bool
-writeLabelled (const std::string& path, const pcl::PointCloud<pcl::PointXYZL>& cloud, LabelledFormat format)
+writeLabelled(const std::string& path, const pcl::PointCloud<pcl::PointXYZL>& cloud, LabelledFormat format)
 {
   if (format == LabelledFormat::Pcd)
-    return writePCD (path, cloud);
-  std::FILE* file = std::fopen (path.c_str (), "wb");
+    return writePCD(path, cloud);
+  std::FILE* file = std::fopen(path.c_str(), "wb");
   if (!file)
     return false;
   bool ok = true;
   if (format == LabelledFormat::Ply)
   {
-    ok = std::fprintf (file,
-                       "ply\nformat binary_little_endian 1.0\ncomment pcl_decoration: scalar_label 0 body, k > 0 "
-                       "decoration part k\nelement vertex %zu\nproperty float x\nproperty float y\nproperty float z\n"
-                       "property uchar red\nproperty uchar green\nproperty uchar blue\nproperty float scalar_label\n"
-                       "end_header\n",
-                       cloud.size ()) > 0;
-    std::vector<unsigned char> record (19);
-    for (std::size_t i = 0; ok && i < cloud.size (); ++i)
+    ok = std::fprintf(file,
+                      "ply\nformat binary_little_endian 1.0\ncomment pcl_decoration: scalar_label 0 body, k > 0 "
+                      "decoration part k\nelement vertex %zu\nproperty float x\nproperty float y\nproperty float z\n"
+                      "property uchar red\nproperty uchar green\nproperty uchar blue\nproperty float scalar_label\n"
+                      "end_header\n",
+                      cloud.size()) > 0;
+    std::vector<unsigned char> record(19);
+    for (std::size_t i = 0; ok && i < cloud.size(); ++i)
     {
       const auto& q = cloud[i];
       const float values[3] = {q.x, q.y, q.z};
-      const float label = static_cast<float> (q.label);
-      const auto colour = partColour (q.label);
-      std::memcpy (record.data (), values, 12);  // x86 and ARM Linux: little endian, as the header says
-      std::memcpy (record.data () + 12, colour.data (), 3);
-      std::memcpy (record.data () + 15, &label, 4);
-      ok = std::fwrite (record.data (), 1, record.size (), file) == record.size ();
+      const float label = static_cast<float>(q.label);
+      const auto colour = partColour(q.label);
+      std::memcpy(record.data(), values, 12);  // x86 and ARM Linux: little endian, as the header says
+      std::memcpy(record.data() + 12, colour.data(), 3);
+      std::memcpy(record.data() + 15, &label, 4);
+      ok = std::fwrite(record.data(), 1, record.size(), file) == record.size();
     }
   }
   else
   {
-    ok = std::fputs ("# x y z label\n", file) >= 0;
-    for (std::size_t i = 0; ok && i < cloud.size (); ++i)
-      ok = std::fprintf (file, "%.9g %.9g %.9g %u\n", cloud[i].x, cloud[i].y, cloud[i].z, cloud[i].label) > 0;
+    ok = std::fputs("# x y z label\n", file) >= 0;
+    for (std::size_t i = 0; ok && i < cloud.size(); ++i)
+      ok = std::fprintf(file, "%.9g %.9g %.9g %u\n", cloud[i].x, cloud[i].y, cloud[i].z, cloud[i].label) > 0;
   }
-  ok = std::fflush (file) == 0 && ok;
-  return std::fclose (file) == 0 && ok;
+  ok = std::fflush(file) == 0 && ok;
+  return std::fclose(file) == 0 && ok;
 }
 
 /** \brief Stages \a cloud for \a path in the format its extension names (labelledFormat). */
 inline bool
-stageLabelled (StagedOutputs& out, const std::string& path, const pcl::PointCloud<pcl::PointXYZL>& cloud)
+stageLabelled(StagedOutputs& out, const std::string& path, const pcl::PointCloud<pcl::PointXYZL>& cloud)
 {
-  const LabelledFormat format = labelledFormat (path);
+  const LabelledFormat format = labelledFormat(path);
   return format != LabelledFormat::Unknown &&
-         out.stage (path, [&] (const std::string& file) { return writeLabelled (file, cloud, format); });
+         out.stage(path, [&](const std::string& file) { return writeLabelled(file, cloud, format); });
 }
 
 /** \brief Writes \a cloud at \a path in the format its extension names, all or nothing. */
 inline bool
-saveLabelled (const std::string& path, const pcl::PointCloud<pcl::PointXYZL>& cloud)
+saveLabelled(const std::string& path, const pcl::PointCloud<pcl::PointXYZL>& cloud)
 {
   StagedOutputs out;
-  return stageLabelled (out, path, cloud) && out.commit ();
+  return stageLabelled(out, path, cloud) && out.commit();
 }
 }  // namespace pcl_decoration_tools

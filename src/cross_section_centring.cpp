@@ -21,51 +21,51 @@ constexpr int kMinSlabPoints = 100;  ///< the fewest points a slab holds on aver
  *  below the extent (a cloud almost on a line, found by the fuzzer) would otherwise ask for more
  *  slabs than an int counts; more than a slab or so per point says nothing more. */
 int
-stepCount (float extent, float step, int fewest, Eigen::Index most)
+stepCount(float extent, float step, int fewest, Eigen::Index most)
 {
-  const double count = std::ceil (extent / step);  // in float, as the counts always were
-  const Eigen::Index highest = std::clamp<Eigen::Index> (most, fewest, std::numeric_limits<int>::max () - 1);
-  return static_cast<int> (std::clamp (count, static_cast<double> (fewest), static_cast<double> (highest)));
+  const double count = std::ceil(extent / step);  // in float, as the counts always were
+  const Eigen::Index highest = std::clamp<Eigen::Index>(most, fewest, std::numeric_limits<int>::max() - 1);
+  return static_cast<int>(std::clamp(count, static_cast<double>(fewest), static_cast<double>(highest)));
 }
 
 /** \brief The median of \a values (reorders a copy). */
 float
-median (std::vector<float> values)
+median(std::vector<float> values)
 {
-  if (values.empty ())
+  if (values.empty())
     return 0.f;
-  const auto middle = values.begin () + values.size () / 2;
-  std::nth_element (values.begin (), middle, values.end ());
+  const auto middle = values.begin() + values.size() / 2;
+  std::nth_element(values.begin(), middle, values.end());
   return *middle;
 }
 
 /** \brief The median of \a values (where \a mask, when given, is set), estimated from an even
  *  stride of at most 2047 of them: cheap on the large sections of dense clouds, deterministic. */
 float
-stridedMedian (const Eigen::ArrayXf& values, const Eigen::Array<bool, Eigen::Dynamic, 1>* mask = nullptr)
+stridedMedian(const Eigen::ArrayXf& values, const Eigen::Array<bool, Eigen::Dynamic, 1>* mask = nullptr)
 {
-  const Eigen::Index n = values.size ();
-  const Eigen::Index kept = mask ? mask->count () : n;
-  const Eigen::Index stride = std::max<Eigen::Index> (1, (kept + 2046) / 2047);
+  const Eigen::Index n = values.size();
+  const Eigen::Index kept = mask ? mask->count() : n;
+  const Eigen::Index stride = std::max<Eigen::Index>(1, (kept + 2046) / 2047);
   std::vector<float> sample;
-  sample.reserve (static_cast<std::size_t> (kept / stride + 1));
+  sample.reserve(static_cast<std::size_t>(kept / stride + 1));
   for (Eigen::Index i = 0, k = 0; i < n; ++i)
-    if (!mask || (*mask) (i))
+    if (!mask || (*mask)(i))
     {
       if (k % stride == 0)
-        sample.push_back (values (i));
+        sample.push_back(values(i));
       ++k;
     }
-  return median (std::move (sample));
+  return median(std::move(sample));
 }
 
 /** \brief Index of the 16 equal angular sectors (22.5 degrees, counter-clockwise from +x) that
  *  holds the direction (x, y), without trigonometry. */
 int
-angularBin (float x, float y)
+angularBin(float x, float y)
 {
   constexpr float tan_22_5 = 0.41421356f, tan_67_5 = 2.41421356f;
-  const float ax = std::abs (x), ay = std::abs (y);
+  const float ax = std::abs(x), ay = std::abs(y);
   const int sub = ay < tan_22_5 * ax ? 0 : ay < ax ? 1 : ay < tan_67_5 * ax ? 2 : 3;  // within the quadrant
   if (x >= 0.f)
     return y >= 0.f ? sub : 15 - sub;
@@ -74,10 +74,10 @@ angularBin (float x, float y)
 
 /** \brief The \a q quantile of \a values (reorders them). */
 float
-quantile (std::vector<float>& values, float q)
+quantile(std::vector<float>& values, float q)
 {
-  const std::size_t k = std::min (values.size () - 1, static_cast<std::size_t> (q * static_cast<float> (values.size ())));
-  std::nth_element (values.begin (), values.begin () + k, values.end ());
+  const std::size_t k = std::min(values.size() - 1, static_cast<std::size_t>(q * static_cast<float>(values.size())));
+  std::nth_element(values.begin(), values.begin() + k, values.end());
   return values[k];
 }
 
@@ -94,51 +94,51 @@ struct AxisProjection
  *  (beyond the ends too). */
 template <typename Points>
 AxisProjection
-projectOnAxis (const Points& p, const std::vector<MedialBranch>& branches, float spacing)
+projectOnAxis(const Points& p, const std::vector<MedialBranch>& branches, float spacing)
 {
   std::vector<Eigen::Vector3f> c, t;
   std::vector<float> s;
   std::vector<int> owner;
-  for (std::size_t b = 0; b < branches.size (); ++b)
+  for (std::size_t b = 0; b < branches.size(); ++b)
   {
     MedialBranch dense;
     dense.points = branches[b].points;
-    dense = resampleBranch (dense, spacing);
-    const Eigen::VectorXf arc = arcLengths (dense.points);
-    const std::vector<Eigen::Vector3f> tangents = polylineTangents (dense.points);
-    for (std::size_t k = 0; k < dense.points.size (); ++k)
+    dense = resampleBranch(dense, spacing);
+    const Eigen::VectorXf arc = arcLengths(dense.points);
+    const std::vector<Eigen::Vector3f> tangents = polylineTangents(dense.points);
+    for (std::size_t k = 0; k < dense.points.size(); ++k)
     {
-      c.push_back (dense.points[k]);
-      t.push_back (tangents[k]);
-      s.push_back (arc (k));
-      owner.push_back (static_cast<int> (b));
+      c.push_back(dense.points[k]);
+      t.push_back(tangents[k]);
+      s.push_back(arc(k));
+      owner.push_back(static_cast<int>(b));
     }
   }
-  const Eigen::Index m = static_cast<Eigen::Index> (c.size ()), n = p.cols ();
-  Eigen::Matrix3Xf stations (3, m);
+  const Eigen::Index m = static_cast<Eigen::Index>(c.size()), n = p.cols();
+  Eigen::Matrix3Xf stations(3, m);
   for (Eigen::Index k = 0; k < m; ++k)
-    stations.col (k) = c[k];
-  const Eigen::RowVectorXf station_norms = stations.colwise ().squaredNorm ();
+    stations.col(k) = c[k];
+  const Eigen::RowVectorXf station_norms = stations.colwise().squaredNorm();
   AxisProjection projection;
-  projection.branch.resize (n);
-  projection.s.resize (n);
-  projection.distance.resize (n);
+  projection.branch.resize(n);
+  projection.s.resize(n);
+  projection.distance.resize(n);
   constexpr Eigen::Index block = 1024;
 #pragma omp parallel for schedule(static)
   for (Eigen::Index start = 0; start < n; start += block)
   {
-    const Eigen::Index size = std::min (block, n - start);
+    const Eigen::Index size = std::min(block, n - start);
     // |p - c|^2 - |p|^2 = |c|^2 - 2 p.c: the row minimum is the nearest station.
-    const Eigen::MatrixXf d = (-2.f * p.middleCols (start, size).transpose () * stations).rowwise () + station_norms;
+    const Eigen::MatrixXf d = (-2.f * p.middleCols(start, size).transpose() * stations).rowwise() + station_norms;
     for (Eigen::Index i = 0; i < size; ++i)
     {
       Eigen::Index k;
-      d.row (i).minCoeff (&k);
-      const Eigen::Vector3f offset = p.col (start + i) - c[k];
-      const float along = offset.dot (t[k]);
+      d.row(i).minCoeff(&k);
+      const Eigen::Vector3f offset = p.col(start + i) - c[k];
+      const float along = offset.dot(t[k]);
       projection.branch[start + i] = owner[k];
       projection.s[start + i] = s[k] + along;
-      projection.distance[start + i] = (offset - along * t[k]).norm ();
+      projection.distance[start + i] = (offset - along * t[k]).norm();
     }
   }
   return projection;
@@ -153,50 +153,51 @@ struct Buckets
   std::vector<int> member;
 
   template <typename Bucket>
-  Buckets (Eigen::Index n, int buckets, const Bucket& bucket)
+  Buckets(Eigen::Index n, int buckets, const Bucket& bucket)
   {
     constexpr int shares = 8;
-    const auto first = [n] (int k) { return n * k / shares; };
+    const auto first = [n](int k) { return n * k / shares; };
     // count(b, k): the members of bucket b in share k, then where share k's part of bucket b starts.
-    Eigen::Matrix<std::size_t, Eigen::Dynamic, shares> count = Eigen::Matrix<std::size_t, Eigen::Dynamic, shares>::Zero (buckets, shares);
+    Eigen::Matrix<std::size_t, Eigen::Dynamic, shares> count =
+        Eigen::Matrix<std::size_t, Eigen::Dynamic, shares>::Zero(buckets, shares);
 #pragma omp parallel for schedule(static)
     for (int k = 0; k < shares; ++k)
-      for (Eigen::Index i = first (k); i < first (k + 1); ++i)
+      for (Eigen::Index i = first(k); i < first(k + 1); ++i)
       {
-        const int b = bucket (i);
+        const int b = bucket(i);
         if (b >= 0 && b < buckets)
-          ++count (b, k);
+          ++count(b, k);
       }
-    start.assign (static_cast<std::size_t> (buckets) + 1, 0);
+    start.assign(static_cast<std::size_t>(buckets) + 1, 0);
     std::size_t total = 0;
     for (int b = 0; b < buckets; ++b)
     {
       start[b] = total;
       for (int k = 0; k < shares; ++k)
-        total += std::exchange (count (b, k), total);
+        total += std::exchange(count(b, k), total);
     }
     start[buckets] = total;
-    member.resize (total);
+    member.resize(total);
 #pragma omp parallel for schedule(static)
     for (int k = 0; k < shares; ++k)
-      for (Eigen::Index i = first (k); i < first (k + 1); ++i)
+      for (Eigen::Index i = first(k); i < first(k + 1); ++i)
       {
-        const int b = bucket (i);
+        const int b = bucket(i);
         if (b >= 0 && b < buckets)
-          member[count (b, k)++] = static_cast<int> (i);
+          member[count(b, k)++] = static_cast<int>(i);
       }
   }
 
   std::size_t
-  size (int b) const
+  size(int b) const
   {
     return start[b + 1] - start[b];
   }
 
   const int*
-  begin (int b) const
+  begin(int b) const
   {
-    return member.data () + start[b];
+    return member.data() + start[b];
   }
 };
 
@@ -204,7 +205,7 @@ struct Buckets
 struct SectionFit
 {
   bool valid = false;
-  Eigen::Vector2f centre = Eigen::Vector2f::Zero ();
+  Eigen::Vector2f centre = Eigen::Vector2f::Zero();
   float radius = 0.f;
   int inliers = 0;
 };
@@ -213,123 +214,124 @@ struct SectionFit
  *  cross-section plane; (0, 0) is the current axis. Valid when at least 12 inliers cover 3/4 of the
  *  angular bins around the centre. */
 SectionFit
-fitCrossSection (const Eigen::ArrayXf& u, const Eigen::ArrayXf& v, float trim, bool angular_weighting)
+fitCrossSection(const Eigen::ArrayXf& u, const Eigen::ArrayXf& v, float trim, bool angular_weighting)
 {
   SectionFit fit;
-  const Eigen::Index n = u.size ();
+  const Eigen::Index n = u.size();
   if (n < 12)
     return fit;
-  Eigen::ArrayXf dist = (u.square () + v.square ()).sqrt ();
+  Eigen::ArrayXf dist = (u.square() + v.square()).sqrt();
   float a = 0.f, b = 0.f;
-  float r = stridedMedian (dist);
+  float r = stridedMedian(dist);
   const float median_distance = r;
   Eigen::Array<bool, Eigen::Dynamic, 1> inlier = dist < 3.f * r;  // far strays out of the first fit
-  Eigen::ArrayXf weight (n);
-  std::vector<int> bin (n);
+  Eigen::ArrayXf weight(n);
+  std::vector<int> bin(n);
   int coverage = 0;
   for (int iteration = 0; iteration < 4; ++iteration)
   {
     std::array<int, kAngularBins> counts{};
     for (Eigen::Index i = 0; i < n; ++i)
     {
-      bin[i] = angularBin (u (i) - a, v (i) - b);
-      if (inlier (i))
+      bin[i] = angularBin(u(i) - a, v(i) - b);
+      if (inlier(i))
         ++counts[bin[i]];
     }
-    coverage = static_cast<int> (std::count_if (counts.begin (), counts.end (), [] (int c) { return c > 0; }));
+    coverage = static_cast<int>(std::count_if(counts.begin(), counts.end(), [](int c) { return c > 0; }));
     for (Eigen::Index i = 0; i < n; ++i)
-      weight (i) = inlier (i) ? (angular_weighting ? 1.f / static_cast<float> (counts[bin[i]]) : 1.f) : 0.f;
+      weight(i) = inlier(i) ? (angular_weighting ? 1.f / static_cast<float>(counts[bin[i]]) : 1.f) : 0.f;
     // Kasa: u^2 + v^2 = 2 a u + 2 b v + c, weighted least squares.
-    Eigen::Matrix<float, Eigen::Dynamic, 3> design (n, 3);
-    design << u, v, Eigen::ArrayXf::Ones (n);
-    const Eigen::Matrix<float, Eigen::Dynamic, 3> weighted = design.array ().colwise () * weight;
-    const Eigen::Matrix3f normal = weighted.transpose () * design;
-    const Eigen::Vector3f rhs = weighted.transpose () * (u.square () + v.square ()).matrix ();
-    const Eigen::Vector3f solution = normal.ldlt ().solve (rhs);
-    a = 0.5f * solution (0);
-    b = 0.5f * solution (1);
-    const float r2 = solution (2) + a * a + b * b;
-    if (!std::isfinite (r2) || !(r2 > 0.f))
+    Eigen::Matrix<float, Eigen::Dynamic, 3> design(n, 3);
+    design << u, v, Eigen::ArrayXf::Ones(n);
+    const Eigen::Matrix<float, Eigen::Dynamic, 3> weighted = design.array().colwise() * weight;
+    const Eigen::Matrix3f normal = weighted.transpose() * design;
+    const Eigen::Vector3f rhs = weighted.transpose() * (u.square() + v.square()).matrix();
+    const Eigen::Vector3f solution = normal.ldlt().solve(rhs);
+    a = 0.5f * solution(0);
+    b = 0.5f * solution(1);
+    const float r2 = solution(2) + a * a + b * b;
+    if (!std::isfinite(r2) || !(r2 > 0.f))
       return fit;
-    r = std::sqrt (r2);
-    dist = ((u - a).square () + (v - b).square ()).sqrt ();
-    const float sigma = std::max (1.4826f * stridedMedian ((dist - r).abs (), &inlier), 1e-3f * r);
-    inlier = (dist - r).abs () <= trim * sigma;
+    r = std::sqrt(r2);
+    dist = ((u - a).square() + (v - b).square()).sqrt();
+    const float sigma = std::max(1.4826f * stridedMedian((dist - r).abs(), &inlier), 1e-3f * r);
+    inlier = (dist - r).abs() <= trim * sigma;
   }
-  fit.inliers = static_cast<int> (inlier.count ());
-  fit.centre = Eigen::Vector2f (a, b);
-  const float weight_sum = (inlier.select (weight, 0.f)).sum ();
-  fit.radius = weight_sum > 0.f ? (inlier.select (weight * dist, 0.f)).sum () / weight_sum : r;
+  fit.inliers = static_cast<int>(inlier.count());
+  fit.centre = Eigen::Vector2f(a, b);
+  const float weight_sum = (inlier.select(weight, 0.f)).sum();
+  fit.radius = weight_sum > 0.f ? (inlier.select(weight * dist, 0.f)).sum() / weight_sum : r;
   fit.valid = fit.inliers >= 12 && coverage >= (3 * kAngularBins) / 4 && fit.radius < 10.f * median_distance;
   return fit;
 }
 
 /** \brief Unit tangent of a polyline at arc length s (a chord of width 2 eps, extended beyond the ends). */
 Eigen::Vector3f
-tangentAt (const std::vector<Eigen::Vector3f>& polyline, const Eigen::VectorXf& arc, float s, float eps)
+tangentAt(const std::vector<Eigen::Vector3f>& polyline, const Eigen::VectorXf& arc, float s, float eps)
 {
-  const Eigen::Vector3f d = pointAtArcLength (polyline, arc, s + eps) - pointAtArcLength (polyline, arc, s - eps);
-  return d.norm () > 0.f ? d.normalized () : Eigen::Vector3f::UnitX ();
+  const Eigen::Vector3f d = pointAtArcLength(polyline, arc, s + eps) - pointAtArcLength(polyline, arc, s - eps);
+  return d.norm() > 0.f ? d.normalized() : Eigen::Vector3f::UnitX();
 }
 }  // namespace
 
 bool
-CrossSectionCentring::compute (std::vector<MedialBranch>& branches)
+CrossSectionCentring::compute(std::vector<MedialBranch>& branches)
 {
   radius_ = valid_fraction_ = 0.f;
   pass_count_ = 0;
-  if (!input_ || input_->size () < 10)
+  if (!input_ || input_->size() < 10)
   {
-    PCL_ERROR ("[pcl_decoration::CrossSectionCentring::compute] Fewer than 10 input points.\n");
+    PCL_ERROR("[pcl_decoration::CrossSectionCentring::compute] Fewer than 10 input points.\n");
     return false;
   }
   if (passes_ < 0 || slab_thickness_ < 0.f || smoothing_bandwidth_ < 0.f || fork_margin_ < 0.f ||
       !(end_percentile_ > 0.5f && end_percentile_ <= 1.f) || !(trim_threshold_ > 0.f))
   {
-    PCL_ERROR ("[pcl_decoration::CrossSectionCentring::compute] Invalid parameter (passes %d, slab %g, "
-               "bandwidth %g, percentile %g, trim %g).\n", passes_, slab_thickness_, smoothing_bandwidth_,
-               end_percentile_, trim_threshold_);
+    PCL_ERROR("[pcl_decoration::CrossSectionCentring::compute] Invalid parameter (passes %d, slab %g, "
+              "bandwidth %g, percentile %g, trim %g).\n",
+              passes_, slab_thickness_, smoothing_bandwidth_, end_percentile_, trim_threshold_);
     return false;
   }
   std::vector<MedialBranch> work;
   for (const MedialBranch& branch : branches)
-    if (branch.points.size () >= 2 && branch.length () > 0.f)
-      work.push_back (branch);
-  if (work.empty ())
+    if (branch.points.size() >= 2 && branch.length() > 0.f)
+      work.push_back(branch);
+  if (work.empty())
   {
-    PCL_ERROR ("[pcl_decoration::CrossSectionCentring::compute] No branch to centre.\n");
+    PCL_ERROR("[pcl_decoration::CrossSectionCentring::compute] No branch to centre.\n");
     return false;
   }
   for (int pass = 0; pass <= passes_; ++pass)
   {
-    if (!centre (work, pass < passes_))
+    if (!centre(work, pass < passes_))
       return false;
     if (valid_fraction_ < 0.5f)
     {
-      PCL_ERROR ("[pcl_decoration::CrossSectionCentring::compute] Only %.1f %% of the cross-sections are "
-                 "tube-like.\n", 100.f * valid_fraction_);
+      PCL_ERROR("[pcl_decoration::CrossSectionCentring::compute] Only %.1f %% of the cross-sections are "
+                "tube-like.\n",
+                100.f * valid_fraction_);
       return false;
     }
   }
-  branches = std::move (work);
+  branches = std::move(work);
   return true;
 }
 
 bool
-CrossSectionCentring::centre (std::vector<MedialBranch>& branches, bool refine)
+CrossSectionCentring::centre(std::vector<MedialBranch>& branches, bool refine)
 {
-  const Eigen::Index n = static_cast<Eigen::Index> (input_->size ());
-  const auto p = input_->getMatrixXfMap (3, 4, 0);
+  const Eigen::Index n = static_cast<Eigen::Index>(input_->size());
+  const auto p = input_->getMatrixXfMap(3, 4, 0);
   float total_length = 0.f;
   for (const MedialBranch& branch : branches)
-    total_length += branch.length ();
+    total_length += branch.length();
   if (radius_ <= 0.f)  // first pass: the median distance from the initial axis
   {
-    const AxisProjection first = projectOnAxis (p, branches, total_length / 64.f);
-    radius_ = median (first.distance);
+    const AxisProjection first = projectOnAxis(p, branches, total_length / 64.f);
+    radius_ = median(first.distance);
     if (!(radius_ > 0.f))
     {
-      PCL_ERROR ("[pcl_decoration::CrossSectionCentring::compute] The cloud has no extent around the axis.\n");
+      PCL_ERROR("[pcl_decoration::CrossSectionCentring::compute] The cloud has no extent around the axis.\n");
       return false;
     }
   }
@@ -337,66 +339,67 @@ CrossSectionCentring::centre (std::vector<MedialBranch>& branches, bool refine)
   // A slab is at least as thick as holds kMinSlabPoints points on average: a thinner one (a unit
   // slip in a given thickness, say, or the default's 0.5 R of a cloud almost on a line) would only
   // cost a slab, an axis station and a circle fit per few points, and memory per slab.
-  const float thinnest = total_length * static_cast<float> (kMinSlabPoints) / static_cast<float> (std::max<Eigen::Index> (n, 1));
-  const float thickness = std::max (slab_thickness_ > 0.f ? slab_thickness_ : 0.5f * radius, thinnest);
+  const float thinnest =
+      total_length * static_cast<float>(kMinSlabPoints) / static_cast<float>(std::max<Eigen::Index>(n, 1));
+  const float thickness = std::max(slab_thickness_ > 0.f ? slab_thickness_ : 0.5f * radius, thinnest);
   const float bandwidth = smoothing_bandwidth_ > 0.f ? smoothing_bandwidth_ : radius;
   const float fork_margin = fork_margin_ > 0.f ? fork_margin_ : 2.f * radius;
-  const AxisProjection projection = projectOnAxis (p, branches, thickness);
+  const AxisProjection projection = projectOnAxis(p, branches, thickness);
 
   std::vector<float> all_radii;
   int slab_total = 0, slab_valid = 0;
   std::vector<MedialBranch> result;
-  for (std::size_t b = 0; b < branches.size (); ++b)
+  for (std::size_t b = 0; b < branches.size(); ++b)
   {
     const MedialBranch& branch = branches[b];
-    const Eigen::VectorXf arc = arcLengths (branch.points);
-    const float length = arc.tail<1> ()(0);
+    const Eigen::VectorXf arc = arcLengths(branch.points);
+    const float length = arc.tail<1>()(0);
     // Extent along the branch: the percentiles of the projection at free ends, the fork at forks.
-    const int branch_index = static_cast<int> (b);
-    const Buckets near_points (n, 1, [&] (Eigen::Index i) {
+    const int branch_index = static_cast<int>(b);
+    const Buckets near_points(n, 1, [&](Eigen::Index i) {
       return projection.branch[i] == branch_index && projection.distance[i] < 2.f * radius ? 0 : -1;
     });
-    std::vector<float> near (near_points.size (0));
-    for (std::size_t k = 0; k < near.size (); ++k)
-      near[k] = projection.s[near_points.begin (0)[k]];
-    if (near.size () < 12)
+    std::vector<float> near(near_points.size(0));
+    for (std::size_t k = 0; k < near.size(); ++k)
+      near[k] = projection.s[near_points.begin(0)[k]];
+    if (near.size() < 12)
       continue;
-    float s_lo = quantile (near, 1.f - end_percentile_), s_hi = quantile (near, end_percentile_);
+    float s_lo = quantile(near, 1.f - end_percentile_), s_hi = quantile(near, end_percentile_);
     if (branch.start_at_fork)
       s_lo = 0.f;
     if (branch.end_at_fork)
       s_hi = length;
     if (!(s_hi - s_lo > thickness))
       continue;
-    const int slabs = stepCount (s_hi - s_lo, thickness, 1, n);
-    const float slab = (s_hi - s_lo) / static_cast<float> (slabs);
-    const Buckets in_slab (n, slabs, [&] (Eigen::Index i) {
+    const int slabs = stepCount(s_hi - s_lo, thickness, 1, n);
+    const float slab = (s_hi - s_lo) / static_cast<float>(slabs);
+    const Buckets in_slab(n, slabs, [&](Eigen::Index i) {
       if (projection.branch[i] != branch_index || !(projection.s[i] >= s_lo && projection.s[i] <= s_hi) ||
           !(projection.distance[i] < 3.f * radius))
         return -1;
-      return std::min (slabs - 1, static_cast<int> ((projection.s[i] - s_lo) / slab));
+      return std::min(slabs - 1, static_cast<int>((projection.s[i] - s_lo) / slab));
     });
 
     // A circle per slab, in the plane through the axis point at the slab's middle.
-    std::vector<SectionFit> fits (slabs);
-    std::vector<Eigen::Vector3f> plane_centre (slabs), plane_u (slabs), plane_v (slabs);
+    std::vector<SectionFit> fits(slabs);
+    std::vector<Eigen::Vector3f> plane_centre(slabs), plane_u(slabs), plane_v(slabs);
 #pragma omp parallel for schedule(dynamic, 1)
     for (int k = 0; k < slabs; ++k)
     {
-      const float s_k = s_lo + (static_cast<float> (k) + 0.5f) * slab;
-      plane_centre[k] = pointAtArcLength (branch.points, arc, s_k);
-      const Eigen::Vector3f t = tangentAt (branch.points, arc, s_k, 0.5f * thickness);
-      plane_u[k] = t.unitOrthogonal ();
-      plane_v[k] = t.cross (plane_u[k]);
-      const Eigen::Index count = static_cast<Eigen::Index> (in_slab.size (k));
-      Eigen::ArrayXf u (count), v (count);
+      const float s_k = s_lo + (static_cast<float>(k) + 0.5f) * slab;
+      plane_centre[k] = pointAtArcLength(branch.points, arc, s_k);
+      const Eigen::Vector3f t = tangentAt(branch.points, arc, s_k, 0.5f * thickness);
+      plane_u[k] = t.unitOrthogonal();
+      plane_v[k] = t.cross(plane_u[k]);
+      const Eigen::Index count = static_cast<Eigen::Index>(in_slab.size(k));
+      Eigen::ArrayXf u(count), v(count);
       for (Eigen::Index j = 0; j < count; ++j)
       {
-        const Eigen::Vector3f offset = p.col (in_slab.begin (k)[j]) - plane_centre[k];
-        u (j) = offset.dot (plane_u[k]);
-        v (j) = offset.dot (plane_v[k]);
+        const Eigen::Vector3f offset = p.col(in_slab.begin(k)[j]) - plane_centre[k];
+        u(j) = offset.dot(plane_u[k]);
+        v(j) = offset.dot(plane_v[k]);
       }
-      fits[k] = fitCrossSection (u, v, trim_threshold_, angular_weighting_);
+      fits[k] = fitCrossSection(u, v, trim_threshold_, angular_weighting_);
     }
     std::vector<float> slab_s, slab_radius, slab_count;
     std::vector<Eigen::Vector3f> slab_centre;
@@ -404,32 +407,32 @@ CrossSectionCentring::centre (std::vector<MedialBranch>& branches, bool refine)
     {
       // Within a slab of a free end the cut of the tube is oblique to a tilted axis, so the
       // section is partial and pulls the fit sideways: leave it to the end extension.
-      const float s_k = s_lo + (static_cast<float> (k) + 0.5f) * slab;
+      const float s_k = s_lo + (static_cast<float>(k) + 0.5f) * slab;
       if ((!branch.start_at_fork && s_k < s_lo + thickness) || (!branch.end_at_fork && s_k > s_hi - thickness))
         continue;
       ++slab_total;
       if (!fits[k].valid)
         continue;
       ++slab_valid;
-      slab_s.push_back (s_k);
-      slab_centre.push_back (plane_centre[k] + fits[k].centre.x () * plane_u[k] + fits[k].centre.y () * plane_v[k]);
-      slab_radius.push_back (fits[k].radius);
-      slab_count.push_back (static_cast<float> (fits[k].inliers));
-      all_radii.push_back (fits[k].radius);
+      slab_s.push_back(s_k);
+      slab_centre.push_back(plane_centre[k] + fits[k].centre.x() * plane_u[k] + fits[k].centre.y() * plane_v[k]);
+      slab_radius.push_back(fits[k].radius);
+      slab_count.push_back(static_cast<float>(fits[k].inliers));
+      all_radii.push_back(fits[k].radius);
     }
-    const Eigen::Index valid = static_cast<Eigen::Index> (slab_s.size ());
+    const Eigen::Index valid = static_cast<Eigen::Index>(slab_s.size());
     if (valid < 3)
       continue;
-    const Eigen::VectorXf s_fit = Eigen::Map<const Eigen::VectorXf> (slab_s.data (), valid);
-    const float median_count = median (slab_count);
+    const Eigen::VectorXf s_fit = Eigen::Map<const Eigen::VectorXf>(slab_s.data(), valid);
+    const float median_count = median(slab_count);
     const Eigen::VectorXf weight =
-        (Eigen::Map<const Eigen::ArrayXf> (slab_count.data (), valid) / median_count).min (1.f).matrix ();
+        (Eigen::Map<const Eigen::ArrayXf>(slab_count.data(), valid) / median_count).min(1.f).matrix();
 
     // The new polyline, every thickness / 4 of the old arc length.
-    const int steps = stepCount (s_hi - s_lo, 0.25f * thickness, 2, 4 * n);
-    Eigen::VectorXf s_new (steps + 1);
+    const int steps = stepCount(s_hi - s_lo, 0.25f * thickness, 2, 4 * n);
+    Eigen::VectorXf s_new(steps + 1);
     for (int k = 0; k <= steps; ++k)
-      s_new (k) = s_lo + (s_hi - s_lo) * static_cast<float> (k) / static_cast<float> (steps);
+      s_new(k) = s_lo + (s_hi - s_lo) * static_cast<float>(k) / static_cast<float>(steps);
     MedialBranch moved;
     bool kept_vertices = false;  // the branch's own vertices were kept (not the s_new grid)
     moved.start_at_fork = branch.start_at_fork;
@@ -437,89 +440,90 @@ CrossSectionCentring::centre (std::vector<MedialBranch>& branches, bool refine)
     if (refine)
     {
       // Smoothed centres between the first and the last fitted slab, outside the fork margins...
-      const float keep_lo = branch.start_at_fork ? fork_margin : -std::numeric_limits<float>::max ();
-      const float keep_hi = branch.end_at_fork ? length - fork_margin : std::numeric_limits<float>::max ();
+      const float keep_lo = branch.start_at_fork ? fork_margin : -std::numeric_limits<float>::max();
+      const float keep_hi = branch.end_at_fork ? length - fork_margin : std::numeric_limits<float>::max();
       std::vector<Eigen::Index> used;
       for (Eigen::Index k = 0; k < valid; ++k)
-        if (s_fit (k) >= keep_lo && s_fit (k) <= keep_hi)
-          used.push_back (k);
-      if (used.size () < 3)
+        if (s_fit(k) >= keep_lo && s_fit(k) <= keep_hi)
+          used.push_back(k);
+      if (used.size() < 3)
       {
         moved.points = branch.points;  // too short to refine away from its forks
         kept_vertices = true;
       }
       else
       {
-        const Eigen::Index u = static_cast<Eigen::Index> (used.size ());
-        Eigen::VectorXf s_used (u), w_used (u);
-        Eigen::MatrixXf centres (u, 3);
+        const Eigen::Index u = static_cast<Eigen::Index>(used.size());
+        Eigen::VectorXf s_used(u), w_used(u);
+        Eigen::MatrixXf centres(u, 3);
         for (Eigen::Index k = 0; k < u; ++k)
         {
-          s_used (k) = s_fit (used[k]);
-          w_used (k) = weight (used[k]);
-          centres.row (k) = slab_centre[used[k]].transpose ();
+          s_used(k) = s_fit(used[k]);
+          w_used(k) = weight(used[k]);
+          centres.row(k) = slab_centre[used[k]].transpose();
         }
         // ...continued beyond the first and last fitted slab by the same local quadratic (the end
         // tangent and curvature) at free ends, and straight along the tangent of the refined part
         // within the fork margins (each branch then reaches the fork along its own centreline).
-        const float first = s_used (0), last = s_used (u - 1);
-        Eigen::VectorXf s_eval (steps + 5);
+        const float first = s_used(0), last = s_used(u - 1);
+        Eigen::VectorXf s_eval(steps + 5);
         s_eval << s_new, first, first + 0.5f * thickness, last - 0.5f * thickness, last;
-        const Eigen::MatrixXf smooth = localQuadraticRegression (s_used, centres, w_used, bandwidth, s_eval);
-        const Eigen::Vector3f start_point = smooth.row (steps + 1).transpose (), end_point = smooth.row (steps + 4).transpose ();
-        const Eigen::Vector3f start_tangent = (smooth.row (steps + 2) - smooth.row (steps + 1)).transpose ().normalized ();
-        const Eigen::Vector3f end_tangent = (smooth.row (steps + 4) - smooth.row (steps + 3)).transpose ().normalized ();
+        const Eigen::MatrixXf smooth = localQuadraticRegression(s_used, centres, w_used, bandwidth, s_eval);
+        const Eigen::Vector3f start_point = smooth.row(steps + 1).transpose(),
+                              end_point = smooth.row(steps + 4).transpose();
+        const Eigen::Vector3f start_tangent = (smooth.row(steps + 2) - smooth.row(steps + 1)).transpose().normalized();
+        const Eigen::Vector3f end_tangent = (smooth.row(steps + 4) - smooth.row(steps + 3)).transpose().normalized();
         for (int k = 0; k <= steps; ++k)
         {
-          const float s = s_new (k);
+          const float s = s_new(k);
           if (branch.start_at_fork && s < first)
-            moved.points.push_back (start_point + (s - first) * start_tangent);
+            moved.points.push_back(start_point + (s - first) * start_tangent);
           else if (branch.end_at_fork && s > last)
-            moved.points.push_back (end_point + (s - last) * end_tangent);
+            moved.points.push_back(end_point + (s - last) * end_tangent);
           else
-            moved.points.push_back (smooth.row (k).transpose ());
+            moved.points.push_back(smooth.row(k).transpose());
         }
       }
     }
     else
     {
       for (int k = 0; k <= steps; ++k)
-        moved.points.push_back (pointAtArcLength (branch.points, arc, s_new (k)));
+        moved.points.push_back(pointAtArcLength(branch.points, arc, s_new(k)));
     }
     // Radii at the new vertices, by their arc length along the old axis.
-    const Eigen::VectorXf s_radius = kept_vertices ? Eigen::VectorXf (arc) : s_new;
-    const Eigen::MatrixXf radii = localQuadraticRegression (
-        s_fit, Eigen::Map<const Eigen::VectorXf> (slab_radius.data (), valid), weight, bandwidth,
-        s_radius.cwiseMax (s_fit (0)).cwiseMin (s_fit (valid - 1)));
-    moved.radii.assign (radii.data (), radii.data () + radii.size ());
-    result.push_back (std::move (moved));
+    const Eigen::VectorXf s_radius = kept_vertices ? Eigen::VectorXf(arc) : s_new;
+    const Eigen::MatrixXf radii =
+        localQuadraticRegression(s_fit, Eigen::Map<const Eigen::VectorXf>(slab_radius.data(), valid), weight, bandwidth,
+                                 s_radius.cwiseMax(s_fit(0)).cwiseMin(s_fit(valid - 1)));
+    moved.radii.assign(radii.data(), radii.data() + radii.size());
+    result.push_back(std::move(moved));
   }
   ++pass_count_;
-  valid_fraction_ = static_cast<float> (slab_valid) / static_cast<float> (std::max (1, slab_total));
-  if (result.empty ())
+  valid_fraction_ = static_cast<float>(slab_valid) / static_cast<float>(std::max(1, slab_total));
+  if (result.empty())
   {
-    PCL_ERROR ("[pcl_decoration::CrossSectionCentring::compute] No tube-like cross-section found.\n");
+    PCL_ERROR("[pcl_decoration::CrossSectionCentring::compute] No tube-like cross-section found.\n");
     return false;
   }
-  radius_ = median (all_radii);
+  radius_ = median(all_radii);
   // A fork whose other branches were dropped (too few points or sections) is a free end now:
   // the next pass extends it to the cloud's end.
   const float meeting = 2.f * radius_;
-  const auto meetsAnother = [&result, meeting] (std::size_t self, const Eigen::Vector3f& end) {
-    for (std::size_t other = 0; other < result.size (); ++other)
-      if (other != self && ((result[other].points.front () - end).norm () < meeting ||
-                            (result[other].points.back () - end).norm () < meeting))
+  const auto meetsAnother = [&result, meeting](std::size_t self, const Eigen::Vector3f& end) {
+    for (std::size_t other = 0; other < result.size(); ++other)
+      if (other != self && ((result[other].points.front() - end).norm() < meeting ||
+                            (result[other].points.back() - end).norm() < meeting))
         return true;
     return false;
   };
-  for (std::size_t b = 0; b < result.size (); ++b)
+  for (std::size_t b = 0; b < result.size(); ++b)
   {
-    const bool start_meets = meetsAnother (b, result[b].points.front ());
-    const bool end_meets = meetsAnother (b, result[b].points.back ());
+    const bool start_meets = meetsAnother(b, result[b].points.front());
+    const bool end_meets = meetsAnother(b, result[b].points.back());
     result[b].start_at_fork = result[b].start_at_fork && start_meets;
     result[b].end_at_fork = result[b].end_at_fork && end_meets;
   }
-  branches = std::move (result);
+  branches = std::move(result);
   return true;
 }
 }  // namespace pcl_decoration

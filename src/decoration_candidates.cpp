@@ -68,8 +68,7 @@ concaveAreas(const DifferentiationGraph& graph, double level)
   for (const ConcaveArea& run : runs)
     if (std::abs(run.alpha) >= level)
       areas.push_back(run);
-  std::sort(areas.begin(), areas.end(),
-            [](const ConcaveArea& x, const ConcaveArea& y) { return x.e_min < y.e_min; });
+  std::sort(areas.begin(), areas.end(), [](const ConcaveArea& x, const ConcaveArea& y) { return x.e_min < y.e_min; });
   return areas;
 }
 
@@ -128,7 +127,9 @@ levelDifference(const DifferentiationGraph& graph, std::size_t foot, std::size_t
   if (graph.periodic())
     top_x -= std::round(top_x / graph.period) * graph.period;
   std::vector<float> heights;
-  const auto height = [&](double x, double d) { heights.push_back(static_cast<float>(d - line[0] - line[1] * (top_x + x))); };
+  const auto height = [&](double x, double d) {
+    heights.push_back(static_cast<float>(d - line[0] - line[1] * (top_x + x)));
+  };
   height(0., graph.d[top]);
   walk(top, -away, 0.5 * width, height);
   if (heights.size() < 3)

@@ -20,7 +20,8 @@ struct SideSums
   double count = 0., sx = 0., sy = 0., sxx = 0., sxy = 0., syy = 0.;
 
   /** \brief Take out the sums \a part of some of the points. */
-  void remove(const SideSums& part)
+  void
+  remove(const SideSums& part)
   {
     count -= part.count;
     sx -= part.sx;
@@ -30,7 +31,8 @@ struct SideSums
     syy -= part.syy;
   }
 
-  void remove(double x, double y)
+  void
+  remove(double x, double y)
   {
     count -= 1.;
     sx -= x;
@@ -43,7 +45,8 @@ struct SideSums
   /** \brief Unit direction of the total-least-squares line (the principal eigenvector of the
    *  scatter matrix), oriented so that its dot product with \a towards_sign * mean is positive;
    *  NaN when fewer than two points or no spread. */
-  Eigen::Vector2d tangent(double towards_sign) const
+  Eigen::Vector2d
+  tangent(double towards_sign) const
   {
     const double nan = std::numeric_limits<double>::quiet_NaN();
     if (count < 2.)
@@ -94,7 +97,8 @@ public:
     const Eigen::Index size = l.size();
     prefix_.setZero(5, size + 1);
     for (Eigen::Index v = 0; v < size; ++v)
-      prefix_.col(v + 1) = prefix_.col(v) + Eigen::Array<double, 5, 1>(u(v), w(v), u(v) * u(v), u(v) * w(v), w(v) * w(v));
+      prefix_.col(v + 1) =
+          prefix_.col(v) + Eigen::Array<double, 5, 1>(u(v), w(v), u(v) * u(v), u(v) * w(v), w(v) * w(v));
     const Eigen::Index blocks = (size + block_size - 1) / block_size;
     block_low.resize(blocks);
     block_high.resize(blocks);
@@ -164,7 +168,7 @@ public:
   }
 
 private:
-  Eigen::Index next_ = 0;               ///< the first sample not yet queued
+  Eigen::Index next_ = 0;                ///< the first sample not yet queued
   std::deque<Eigen::Index> high_, low_;  ///< decreasing / increasing d, ascending index
 };
 
@@ -193,7 +197,7 @@ discSums(const UnrolledProfile& profile, Eigen::Index first, Eigen::Index last, 
   };
   const double window_extent = window.extent(d, i);
   const double sure = inner > window_extent * window_extent ? std::sqrt(inner - window_extent * window_extent)
-                                                             : -std::numeric_limits<double>::infinity();
+                                                            : -std::numeric_limits<double>::infinity();
   const auto test = [&](Eigen::Index v) {
     const double x = l(v) - l(i), y = d(v) - d(i);
     if (!(x * x + y * y <= r2))
@@ -292,8 +296,8 @@ computeDifferentiationGraph(const Profile& profile, double radius, bool signed_a
 }
 }  // namespace pcl_decoration
 
-#define PCL_DECORATION_DIFFERENTIATION_GRAPH_INSTANTIATE(T)                                                        \
-  template class pcl::Feature<T, pcl_decoration::TangentVariation>;                                                \
+#define PCL_DECORATION_DIFFERENTIATION_GRAPH_INSTANTIATE(T)                                                            \
+  template class pcl::Feature<T, pcl_decoration::TangentVariation>;                                                    \
   template class pcl_decoration::DifferentiationGraphFeature<T, pcl_decoration::TangentVariation>;
 PCL_DECORATION_DIFFERENTIATION_GRAPH_INSTANTIATE(pcl::PointXYZ)
 PCL_DECORATION_DIFFERENTIATION_GRAPH_INSTANTIATE(pcl::PointXYZI)

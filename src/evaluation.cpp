@@ -112,8 +112,7 @@ evaluateLabels(const std::vector<std::uint32_t>& ground_truth, const std::vector
   const std::size_t union_size = true_positives + score.U_N + score.O_N;
   score.IoU = union_size == 0 ? 1. : static_cast<double>(true_positives) / static_cast<double>(union_size);
   const std::size_t f1_denominator = 2 * true_positives + score.U_N + score.O_N;
-  score.F1 = f1_denominator == 0 ? 1.
-                                 : 2. * static_cast<double>(true_positives) / static_cast<double>(f1_denominator);
+  score.F1 = f1_denominator == 0 ? 1. : 2. * static_cast<double>(true_positives) / static_cast<double>(f1_denominator);
   score.gt_parts = countParts(ground_truth);
   score.predicted_parts = countParts(predicted);
   return score;
@@ -144,8 +143,8 @@ foundParts(const std::vector<std::uint32_t>& ground_truth, const std::vector<std
 }
 
 SegmentationScore
-evaluateClouds(const pcl::PointCloud<pcl::PointXYZL>& ground_truth,
-               const pcl::PointCloud<pcl::PointXYZL>& predicted, double tolerance)
+evaluateClouds(const pcl::PointCloud<pcl::PointXYZL>& ground_truth, const pcl::PointCloud<pcl::PointXYZL>& predicted,
+               double tolerance)
 {
   if (!(tolerance >= 0.))  // NaN would let every point match
     throw std::invalid_argument("evaluateClouds: the tolerance must be a number >= 0");
@@ -165,8 +164,8 @@ evaluateClouds(const pcl::PointCloud<pcl::PointXYZL>& ground_truth,
         !sameCoordinate(a.z, b.z, tolerance))
     {
       std::ostringstream message;
-      message << std::setprecision(9) << "evaluateClouds: point " << i << " differs: (" << a.x << ", " << a.y
-              << ", " << a.z << ") in the ground truth, (" << b.x << ", " << b.y << ", " << b.z
+      message << std::setprecision(9) << "evaluateClouds: point " << i << " differs: (" << a.x << ", " << a.y << ", "
+              << a.z << ") in the ground truth, (" << b.x << ", " << b.y << ", " << b.z
               << ") in the prediction: not the same points in the same order";
       throw std::invalid_argument(message.str());
     }

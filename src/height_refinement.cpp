@@ -22,30 +22,31 @@ namespace
 {
 /** \brief The q-quantile of \a values (reordered), 0 when empty. */
 float
-percentile (std::vector<float>& values, double q)
+percentile(std::vector<float>& values, double q)
 {
-  if (values.empty ())
+  if (values.empty())
     return 0.f;
-  const std::size_t k = std::min (values.size () - 1, static_cast<std::size_t> (q * static_cast<double> (values.size () - 1) + 0.5));
-  std::nth_element (values.begin (), values.begin () + k, values.end ());
+  const std::size_t k =
+      std::min(values.size() - 1, static_cast<std::size_t>(q * static_cast<double>(values.size() - 1) + 0.5));
+  std::nth_element(values.begin(), values.begin() + k, values.end());
   return values[k];
 }
 
 /** \brief Squared distance between points \a i and \a j, computed as the neighbour search does
  *  (the same float operations in the same order: the same bits). */
 float
-sqrDistance (const Eigen::Matrix3Xf& points, std::size_t i, int j)
+sqrDistance(const Eigen::Matrix3Xf& points, std::size_t i, int j)
 {
-  const auto a = static_cast<Eigen::Index> (i), b = static_cast<Eigen::Index> (j);
-  const float dx = points (0, b) - points (0, a), dy = points (1, b) - points (1, a), dz = points (2, b) - points (2, a);
+  const auto a = static_cast<Eigen::Index>(i), b = static_cast<Eigen::Index>(j);
+  const float dx = points(0, b) - points(0, a), dy = points(1, b) - points(1, a), dz = points(2, b) - points(2, a);
   return dx * dx + dy * dy + dz * dz;
 }
 
 /** \brief Mean height over the first \a count neighbours of point \a i that are not strays (the
  *  point's own height if all are). */
 float
-neighbourhoodHeight (const Eigen::VectorXd& heights, const detail::NeighbourTable& neighbours, const std::vector<char>& strays,
-                     std::size_t i, int k, int count)
+neighbourhoodHeight(const Eigen::VectorXd& heights, const detail::NeighbourTable& neighbours,
+                    const std::vector<char>& strays, std::size_t i, int k, int count)
 {
   double sum = 0.;
   int used = 0;
@@ -54,11 +55,11 @@ neighbourhoodHeight (const Eigen::VectorXd& heights, const detail::NeighbourTabl
     const int g = neighbours[i * k + j];
     if (!strays[g])
     {
-      sum += heights (g);
+      sum += heights(g);
       ++used;
     }
   }
-  return static_cast<float> (used > 0 ? sum / used : heights (static_cast<Eigen::Index> (i)));
+  return static_cast<float>(used > 0 ? sum / used : heights(static_cast<Eigen::Index>(i)));
 }
 
 /** \brief Points sorted into a grid of cells over the chart (s, theta): cell (i_s, i_theta) holds
@@ -75,69 +76,69 @@ struct ChartGrid
   std::vector<std::size_t> start;
   // Per-point tables in huge pages: fresh memory filled once (a 4 KB page fault per 1000 points
   // cost more than the sort itself).
-  detail::HugePageVector<int> order;  ///< point index of each sorted slot
+  detail::HugePageVector<int> order;      ///< point index of each sorted slot
   detail::HugePageVector<float> x, y, z;  ///< coordinates of the sorted points
 
   /** \brief Cells about 0.75 times the k-th neighbour distance on a surface of the mean density:
    *  the first block, two cells around, then clears 1.5 times that distance with fewer candidates
    *  than one ring of larger cells. */
   static double
-  nominalSide (const Eigen::Matrix2Xd& chart, double min_base_radius, int k)
+  nominalSide(const Eigen::Matrix2Xd& chart, double min_base_radius, int k)
   {
-    const double length = std::max (chart.row (0).maxCoeff () - chart.row (0).minCoeff (), 1e-12);
-    const double mean_area = length * 2. * M_PI * min_base_radius / static_cast<double> (chart.cols ());
-    return std::max (0.75 * std::sqrt (k * mean_area / M_PI), 1e-12 * length);
+    const double length = std::max(chart.row(0).maxCoeff() - chart.row(0).minCoeff(), 1e-12);
+    const double mean_area = length * 2. * M_PI * min_base_radius / static_cast<double>(chart.cols());
+    return std::max(0.75 * std::sqrt(k * mean_area / M_PI), 1e-12 * length);
   }
 
   /** \brief The grid of cells \a side long around (at the smallest radius), longer along s by 1 / clearance. */
-  ChartGrid (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, double min_base_radius, double clearance,
-             double side)
+  ChartGrid(const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, double min_base_radius, double clearance,
+            double side)
   {
-    const Eigen::Index n = points.cols ();
-    s_min = chart.row (0).minCoeff ();
-    const double length = std::max (chart.row (0).maxCoeff () - s_min, 1e-12);
-    cells_theta = std::max (1L, static_cast<long> (2. * M_PI * min_base_radius / side));
-    cell_arc = 2. * M_PI * min_base_radius / static_cast<double> (cells_theta);
+    const Eigen::Index n = points.cols();
+    s_min = chart.row(0).minCoeff();
+    const double length = std::max(chart.row(0).maxCoeff() - s_min, 1e-12);
+    cells_theta = std::max(1L, static_cast<long>(2. * M_PI * min_base_radius / side));
+    cell_arc = 2. * M_PI * min_base_radius / static_cast<double>(cells_theta);
     inner = chord_clearance * side;  // around: a chord is at most 2 % shorter than its arc here
     cell = inner / clearance;
-    cells_s = static_cast<long> (length / cell) + 1;
-    detail::HugePageVector<long> point_cell (static_cast<std::size_t> (n));
+    cells_s = static_cast<long>(length / cell) + 1;
+    detail::HugePageVector<long> point_cell(static_cast<std::size_t>(n));
 #pragma omp parallel for schedule(static)
     for (Eigen::Index i = 0; i < n; ++i)
-      point_cell[i] = cellOf (chart.col (i));
-    start = detail::sortByCell (point_cell, static_cast<std::size_t> (cells_s * cells_theta), order);
-    x.resize (static_cast<std::size_t> (n));
-    y.resize (static_cast<std::size_t> (n));
-    z.resize (static_cast<std::size_t> (n));
+      point_cell[i] = cellOf(chart.col(i));
+    start = detail::sortByCell(point_cell, static_cast<std::size_t>(cells_s * cells_theta), order);
+    x.resize(static_cast<std::size_t>(n));
+    y.resize(static_cast<std::size_t>(n));
+    z.resize(static_cast<std::size_t>(n));
 #pragma omp parallel for schedule(static)
     for (Eigen::Index m = 0; m < n; ++m)
     {
-      x[m] = points (0, order[m]);
-      y[m] = points (1, order[m]);
-      z[m] = points (2, order[m]);
+      x[m] = points(0, order[m]);
+      y[m] = points(1, order[m]);
+      z[m] = points(2, order[m]);
     }
   }
 
   /** \brief The run [first, first + length) of a coordinate table. */
   static Eigen::Map<const Eigen::ArrayXf>
-  run (const detail::HugePageVector<float>& table, std::size_t first, Eigen::Index length)
+  run(const detail::HugePageVector<float>& table, std::size_t first, Eigen::Index length)
   {
-    return Eigen::Map<const Eigen::ArrayXf> (table.data () + first, length);
+    return Eigen::Map<const Eigen::ArrayXf>(table.data() + first, length);
   }
 
   /** \brief Fractional cell coordinates of a chart position. */
   Eigen::Vector2d
-  cellPosition (const Eigen::Vector2d& c) const
+  cellPosition(const Eigen::Vector2d& c) const
   {
-    return {(c (0) - s_min) / cell, c (1) / (2. * M_PI) * static_cast<double> (cells_theta)};
+    return {(c(0) - s_min) / cell, c(1) / (2. * M_PI) * static_cast<double>(cells_theta)};
   }
 
   long
-  cellOf (const Eigen::Vector2d& c) const
+  cellOf(const Eigen::Vector2d& c) const
   {
-    const Eigen::Vector2d f = cellPosition (c);
-    const long is = std::clamp (static_cast<long> (f (0)), 0L, cells_s - 1);
-    const long it = std::clamp (static_cast<long> (f (1)), 0L, cells_theta - 1);
+    const Eigen::Vector2d f = cellPosition(c);
+    const long is = std::clamp(static_cast<long>(f(0)), 0L, cells_s - 1);
+    const long it = std::clamp(static_cast<long>(f(1)), 0L, cells_theta - 1);
     return is * cells_theta + it;
   }
 };
@@ -145,19 +146,19 @@ struct ChartGrid
 /** \brief A candidate neighbour as one sortable key: the bits of its (non-negative) squared
  *  distance, which order like the distances, above its index, so ties go to the smaller index. */
 std::uint64_t
-neighbourKey (float sqr_distance, int index)
+neighbourKey(float sqr_distance, int index)
 {
   std::uint32_t bits;
-  std::memcpy (&bits, &sqr_distance, sizeof bits);
-  return (static_cast<std::uint64_t> (bits) << 32) | static_cast<std::uint32_t> (index);
+  std::memcpy(&bits, &sqr_distance, sizeof bits);
+  return (static_cast<std::uint64_t>(bits) << 32) | static_cast<std::uint32_t>(index);
 }
 
 float
-keyDistance (std::uint64_t key)
+keyDistance(std::uint64_t key)
 {
-  const auto bits = static_cast<std::uint32_t> (key >> 32);
+  const auto bits = static_cast<std::uint32_t>(key >> 32);
   float value;
-  std::memcpy (&value, &bits, sizeof value);
+  std::memcpy(&value, &bits, sizeof value);
   return value;
 }
 
@@ -170,7 +171,7 @@ struct CandidateBlock
 
   /** \brief Gather the cells within Chebyshev distance \a reach of cell (is, it), cyclic around theta. */
   void
-  gather (const ChartGrid& grid, long is, long it, long reach)
+  gather(const ChartGrid& grid, long is, long it, long reach)
   {
     const long ct = grid.cells_theta;
     const bool wraps = 2 * reach + 1 >= ct;
@@ -187,29 +188,29 @@ struct CandidateBlock
         ranges[0] = {lo, hi};
     }
     std::size_t count = 0;
-    const long a0 = std::max (0L, is - reach), a1 = std::min (grid.cells_s - 1, is + reach);
+    const long a0 = std::max(0L, is - reach), a1 = std::min(grid.cells_s - 1, is + reach);
     for (long a = a0; a <= a1; ++a)
       for (const auto& [lo, hi] : ranges)
         if (lo <= hi)
           count += grid.start[a * ct + hi + 1] - grid.start[a * ct + lo];
-    const Eigen::Index size = static_cast<Eigen::Index> (count);
-    x.resize (size);
-    y.resize (size);
-    z.resize (size);
-    distance.resize (size);
-    index.resize (count);
-    keys.resize (count);
+    const Eigen::Index size = static_cast<Eigen::Index>(count);
+    x.resize(size);
+    y.resize(size);
+    z.resize(size);
+    distance.resize(size);
+    index.resize(count);
+    keys.resize(count);
     Eigen::Index at = 0;
     for (long a = a0; a <= a1; ++a)
       for (const auto& [lo, hi] : ranges)
         if (lo <= hi)
         {
-          const auto first = static_cast<Eigen::Index> (grid.start[a * ct + lo]);
-          const auto length = static_cast<Eigen::Index> (grid.start[a * ct + hi + 1]) - first;
-          x.segment (at, length) = ChartGrid::run (grid.x, first, length);
-          y.segment (at, length) = ChartGrid::run (grid.y, first, length);
-          z.segment (at, length) = ChartGrid::run (grid.z, first, length);
-          std::copy_n (grid.order.begin () + first, length, index.begin () + at);
+          const auto first = static_cast<Eigen::Index>(grid.start[a * ct + lo]);
+          const auto length = static_cast<Eigen::Index>(grid.start[a * ct + hi + 1]) - first;
+          x.segment(at, length) = ChartGrid::run(grid.x, first, length);
+          y.segment(at, length) = ChartGrid::run(grid.y, first, length);
+          z.segment(at, length) = ChartGrid::run(grid.z, first, length);
+          std::copy_n(grid.order.begin() + first, length, index.begin() + at);
           at += length;
         }
   }
@@ -219,42 +220,42 @@ struct CandidateBlock
    *  upper bound of the k-th distance, e.g. from the k nearest of a nearby point) are
    *  passed over; all are taken when fewer than k lie within it. */
   float
-  nearest (float px, float py, float pz, int k, float bound = std::numeric_limits<float>::infinity ())
+  nearest(float px, float py, float pz, int k, float bound = std::numeric_limits<float>::infinity())
   {
-    const std::size_t count = index.size ();
-    if (count < static_cast<std::size_t> (k))
-      return std::numeric_limits<float>::infinity ();
-    distance = (x - px).square () + (y - py).square () + (z - pz).square ();
+    const std::size_t count = index.size();
+    if (count < static_cast<std::size_t>(k))
+      return std::numeric_limits<float>::infinity();
+    distance = (x - px).square() + (y - py).square() + (z - pz).square();
     // The selection below costs per candidate kept, a count far less: where the bound keeps more
     // than twice k, a bound shrunk in proportion (the candidates lie on a surface: their number
     // within a squared distance grows about linearly in it) replaces it if it still keeps k.
-    if (std::isfinite (bound))
+    if (std::isfinite(bound))
     {
-      const auto within = [&] (float t) { return static_cast<std::size_t> ((distance <= t).count ()); };
-      const std::size_t loose = within (bound);
-      if (loose > 2 * static_cast<std::size_t> (k))
+      const auto within = [&](float t) { return static_cast<std::size_t>((distance <= t).count()); };
+      const std::size_t loose = within(bound);
+      if (loose > 2 * static_cast<std::size_t>(k))
       {
-        const float tight = bound * (1.5f * static_cast<float> (k) / static_cast<float> (loose));
-        if (within (tight) >= static_cast<std::size_t> (k))
+        const float tight = bound * (1.5f * static_cast<float>(k) / static_cast<float>(loose));
+        if (within(tight) >= static_cast<std::size_t>(k))
           bound = tight;
       }
     }
     std::size_t kept = 0;
     for (std::size_t m = 0; m < count; ++m)  // branch-free: whether a candidate is within is unpredictable
     {
-      const float d = distance (static_cast<Eigen::Index> (m));
-      keys[kept] = neighbourKey (d, index[m]);
+      const float d = distance(static_cast<Eigen::Index>(m));
+      keys[kept] = neighbourKey(d, index[m]);
       kept += d <= bound;
     }
-    if (kept < static_cast<std::size_t> (k))
+    if (kept < static_cast<std::size_t>(k))
     {
       kept = count;
       for (std::size_t m = 0; m < count; ++m)
-        keys[m] = neighbourKey (distance (static_cast<Eigen::Index> (m)), index[m]);
+        keys[m] = neighbourKey(distance(static_cast<Eigen::Index>(m)), index[m]);
     }
-    std::nth_element (keys.begin (), keys.begin () + (k - 1), keys.begin () + static_cast<std::ptrdiff_t> (kept));
-    std::sort (keys.begin (), keys.begin () + (k - 1));
-    return keyDistance (keys[k - 1]);
+    std::nth_element(keys.begin(), keys.begin() + (k - 1), keys.begin() + static_cast<std::ptrdiff_t>(kept));
+    std::sort(keys.begin(), keys.begin() + (k - 1));
+    return keyDistance(keys[k - 1]);
   }
 };
 
@@ -263,28 +264,28 @@ struct CandidateBlock
  *  in \a t_lo, \a t_hi; false when they do not meet. The extremes of a convex polygon cut by a band
  *  lie at its corners inside the band or where its edges cross the band's sides. */
 bool
-rectangleSpanInBand (const Eigen::Vector2d& u, double a0, double a1, double h, double s0, double s1, double& t_lo,
-                     double& t_hi)
+rectangleSpanInBand(const Eigen::Vector2d& u, double a0, double a1, double h, double s0, double s1, double& t_lo,
+                    double& t_hi)
 {
-  const Eigen::Vector2d w (-u (1), u (0));
+  const Eigen::Vector2d w(-u(1), u(0));
   const Eigen::Vector2d corner[4] = {a0 * u - h * w, a1 * u - h * w, a1 * u + h * w, a0 * u + h * w};
-  t_lo = std::numeric_limits<double>::infinity ();
+  t_lo = std::numeric_limits<double>::infinity();
   t_hi = -t_lo;
   for (int e = 0; e < 4; ++e)
   {
     const Eigen::Vector2d& p = corner[e];
     const Eigen::Vector2d& q = corner[(e + 1) % 4];
-    if (p (0) >= s0 && p (0) <= s1)
+    if (p(0) >= s0 && p(0) <= s1)
     {
-      t_lo = std::min (t_lo, p (1));
-      t_hi = std::max (t_hi, p (1));
+      t_lo = std::min(t_lo, p(1));
+      t_hi = std::max(t_hi, p(1));
     }
     for (const double side : {s0, s1})
-      if ((p (0) - side) * (q (0) - side) < 0.)
+      if ((p(0) - side) * (q(0) - side) < 0.)
       {
-        const double t = p (1) + (q (1) - p (1)) * (side - p (0)) / (q (0) - p (0));
-        t_lo = std::min (t_lo, t);
-        t_hi = std::max (t_hi, t);
+        const double t = p(1) + (q(1) - p(1)) * (side - p(0)) / (q(0) - p(0));
+        t_lo = std::min(t_lo, t);
+        t_hi = std::max(t_hi, t);
       }
   }
   return t_lo <= t_hi;
@@ -296,92 +297,92 @@ rectangleSpanInBand (const Eigen::Vector2d& u, double a0, double a1, double h, d
  *  of the neighbours' heights over that plane, evaluated at the foot, gives its height. Falls back
  *  to the mean on a degenerate neighbourhood. */
 float
-footHeight (const Eigen::Matrix3Xf& points, const Eigen::VectorXd& heights, const detail::NeighbourTable& neighbours,
-            const std::vector<char>& strays, std::size_t i, int k, int count)
+footHeight(const Eigen::Matrix3Xf& points, const Eigen::VectorXd& heights, const detail::NeighbourTable& neighbours,
+           const std::vector<char>& strays, std::size_t i, int k, int count)
 {
-  Eigen::Vector3f mean = Eigen::Vector3f::Zero ();
+  Eigen::Vector3f mean = Eigen::Vector3f::Zero();
   int used = 0;
   for (int j = 0; j < count; ++j)
   {
     const int g = neighbours[i * k + j];
     if (!strays[g])
     {
-      mean += points.col (g);
+      mean += points.col(g);
       ++used;
     }
   }
-  const float fallback = neighbourhoodHeight (heights, neighbours, strays, i, k, count);
+  const float fallback = neighbourhoodHeight(heights, neighbours, strays, i, k, count);
   if (used < 4)
     return fallback;
-  mean /= static_cast<float> (used);
-  Eigen::Matrix3f covariance = Eigen::Matrix3f::Zero ();
+  mean /= static_cast<float>(used);
+  Eigen::Matrix3f covariance = Eigen::Matrix3f::Zero();
   for (int j = 0; j < count; ++j)
   {
     const int g = neighbours[i * k + j];
     if (!strays[g])
     {
-      const Eigen::Vector3f d = points.col (g) - mean;
-      covariance += d * d.transpose ();
+      const Eigen::Vector3f d = points.col(g) - mean;
+      covariance += d * d.transpose();
     }
   }
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f> eigen;
-  eigen.computeDirect (covariance);
-  const Eigen::Vector3f t1 = eigen.eigenvectors ().col (2), t2 = eigen.eigenvectors ().col (1);
-  Eigen::Matrix3d normal = Eigen::Matrix3d::Zero ();
-  Eigen::Vector3d rhs = Eigen::Vector3d::Zero ();
+  eigen.computeDirect(covariance);
+  const Eigen::Vector3f t1 = eigen.eigenvectors().col(2), t2 = eigen.eigenvectors().col(1);
+  Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
   for (int j = 0; j < count; ++j)
   {
     const int g = neighbours[i * k + j];
     if (strays[g])
       continue;
-    const Eigen::Vector3f d = points.col (g) - mean;
-    const Eigen::Vector3d x (1., d.dot (t1), d.dot (t2));
-    normal += x * x.transpose ();
-    rhs += heights (g) * x;
+    const Eigen::Vector3f d = points.col(g) - mean;
+    const Eigen::Vector3d x(1., d.dot(t1), d.dot(t2));
+    normal += x * x.transpose();
+    rhs += heights(g) * x;
   }
-  Eigen::LDLT<Eigen::Matrix3d> solver (normal);
-  if (solver.info () != Eigen::Success || !(solver.vectorD ().minCoeff () > 1e-12 * normal.trace ()))
+  Eigen::LDLT<Eigen::Matrix3d> solver(normal);
+  if (solver.info() != Eigen::Success || !(solver.vectorD().minCoeff() > 1e-12 * normal.trace()))
     return fallback;
-  const Eigen::Vector3d c = solver.solve (rhs);
-  const Eigen::Vector3f d = points.col (static_cast<Eigen::Index> (i)) - mean;
-  const float value = static_cast<float> (c (0) + c (1) * d.dot (t1) + c (2) * d.dot (t2));
-  return std::isfinite (value) ? value : fallback;
+  const Eigen::Vector3d c = solver.solve(rhs);
+  const Eigen::Vector3f d = points.col(static_cast<Eigen::Index>(i)) - mean;
+  const float value = static_cast<float>(c(0) + c(1) * d.dot(t1) + c(2) * d.dot(t2));
+  return std::isfinite(value) ? value : fallback;
 }
 
 /** \brief The chart offset (along s, around at \a radius) from chart position \a from to \a to. */
 Eigen::Vector2d
-chartOffset (const Eigen::Matrix2Xd& chart, std::size_t from, double s, double theta, double radius)
+chartOffset(const Eigen::Matrix2Xd& chart, std::size_t from, double s, double theta, double radius)
 {
-  double dt = theta - chart (1, static_cast<Eigen::Index> (from));
+  double dt = theta - chart(1, static_cast<Eigen::Index>(from));
   if (dt >= M_PI)  // both angles in [0, 2 pi): one turn at most
     dt -= 2. * M_PI;
   else if (dt <= -M_PI)
     dt += 2. * M_PI;
-  return Eigen::Vector2d (s - chart (0, static_cast<Eigen::Index> (from)), dt * radius);
+  return Eigen::Vector2d(s - chart(0, static_cast<Eigen::Index>(from)), dt * radius);
 }
 
 /** \brief Gradient of the smoothed height at point \a i in the chart (per unit length along s and
  *  around at \a radius): least squares over its first \a count neighbours that are not strays;
  *  zero on a degenerate neighbourhood. */
 Eigen::Vector2d
-smoothedGradient (const Eigen::Matrix2Xd& chart, const std::vector<float>& smoothed,
-                  const detail::NeighbourTable& neighbours, const std::vector<char>& strays, std::size_t i, int k,
-                  int count, double radius)
+smoothedGradient(const Eigen::Matrix2Xd& chart, const std::vector<float>& smoothed,
+                 const detail::NeighbourTable& neighbours, const std::vector<char>& strays, std::size_t i, int k,
+                 int count, double radius)
 {
-  Eigen::Matrix2d a = Eigen::Matrix2d::Zero ();
-  Eigen::Vector2d b = Eigen::Vector2d::Zero ();
+  Eigen::Matrix2d a = Eigen::Matrix2d::Zero();
+  Eigen::Vector2d b = Eigen::Vector2d::Zero();
   for (int j = 1; j < count; ++j)
   {
-    const std::size_t g = static_cast<std::size_t> (neighbours[i * k + j]);
+    const std::size_t g = static_cast<std::size_t>(neighbours[i * k + j]);
     if (strays[g])
       continue;
-    const Eigen::Vector2d d = chartOffset (chart, i, chart (0, g), chart (1, g), radius);
-    a += d * d.transpose ();
+    const Eigen::Vector2d d = chartOffset(chart, i, chart(0, g), chart(1, g), radius);
+    a += d * d.transpose();
     b += (smoothed[g] - smoothed[i]) * d;
   }
-  if (a.determinant () > 1e-9 * a.trace () * a.trace ())
-    return a.ldlt ().solve (b);
-  return Eigen::Vector2d::Zero ();
+  if (a.determinant() > 1e-9 * a.trace() * a.trace())
+    return a.ldlt().solve(b);
+  return Eigen::Vector2d::Zero();
 }
 
 /** \brief What tells a labelled part of the body (an elbow, a hand, a foot, a muscle, a scan's
@@ -389,10 +390,10 @@ smoothedGradient (const Eigen::Matrix2Xd& chart, const std::vector<float>& smoot
  *  HeightRefinementParameters::body_filter). */
 struct PartShape
 {
-  float peak = 0.f;        ///< 95th percentile of the part's smoothed heights
-  float rim_slope = 0.f;   ///< median slope of the smoothed height at the rim points
-  float rim_rise = 0.f;    ///< median over the rim points of twice the smoothed height over the slope
-  float reach = 0.f;       ///< median distance of the rim points' k_s-th neighbour: the smoothing's radius
+  float peak = 0.f;       ///< 95th percentile of the part's smoothed heights
+  float rim_slope = 0.f;  ///< median slope of the smoothed height at the rim points
+  float rim_rise = 0.f;   ///< median over the rim points of twice the smoothed height over the slope
+  float reach = 0.f;      ///< median distance of the rim points' k_s-th neighbour: the smoothing's radius
   float s_low = 0.f, s_median = 0.f, s_high = 0.f;  ///< 1st, 50th and 99th percentiles of s
   bool has_rim = false;
 };
@@ -401,13 +402,13 @@ struct PartShape
  *  left out): the part of each point (-1 unlabelled) and each point's rim flag (labelled, with an
  *  unlabelled neighbour that is not a stray). Returns the number of parts. */
 int
-labelledParts (const std::vector<std::uint32_t>& labels, const detail::NeighbourTable& neighbours,
-               const std::vector<char>& strays, int k, int ks, std::vector<int>& part, std::vector<char>& rim)
+labelledParts(const std::vector<std::uint32_t>& labels, const detail::NeighbourTable& neighbours,
+              const std::vector<char>& strays, int k, int ks, std::vector<int>& part, std::vector<char>& rim)
 {
-  const std::size_t n = labels.size ();
-  std::vector<int> parent (n);
-  std::iota (parent.begin (), parent.end (), 0);
-  rim.assign (n, 0);
+  const std::size_t n = labels.size();
+  std::vector<int> parent(n);
+  std::iota(parent.begin(), parent.end(), 0);
+  rim.assign(n, 0);
   for (std::size_t i = 0; i < n; ++i)
     if (labels[i] && !strays[i])
       for (int j = 1; j < ks; ++j)
@@ -420,17 +421,17 @@ labelledParts (const std::vector<std::uint32_t>& labels, const detail::Neighbour
           rim[i] = 1;
           continue;
         }
-        const int a = detail::findRoot (parent, static_cast<int> (i)), b = detail::findRoot (parent, g);
+        const int a = detail::findRoot(parent, static_cast<int>(i)), b = detail::findRoot(parent, g);
         if (a != b)
-          parent[std::max (a, b)] = std::min (a, b);
+          parent[std::max(a, b)] = std::min(a, b);
       }
-  part.assign (n, -1);
-  std::vector<int> root_part (n, -1);
+  part.assign(n, -1);
+  std::vector<int> root_part(n, -1);
   int count = 0;
   for (std::size_t i = 0; i < n; ++i)
     if (labels[i] && !strays[i])
     {
-      const int root = detail::findRoot (parent, static_cast<int> (i));
+      const int root = detail::findRoot(parent, static_cast<int>(i));
       if (root_part[root] < 0)
         root_part[root] = count++;
       part[i] = root_part[root];
@@ -441,38 +442,37 @@ labelledParts (const std::vector<std::uint32_t>& labels, const detail::Neighbour
 /** \brief The shape of each of \a count parts (labelledParts) from the smoothed heights and their
  *  gradient at the rim points. */
 std::vector<PartShape>
-partShapes (const Eigen::Matrix2Xd& chart, const std::vector<float>& smoothed, const std::vector<float>& spread,
-            const detail::NeighbourTable& neighbours, const std::vector<char>& strays, int k, int ks, double radius,
-            const std::vector<int>& part,
-            const std::vector<char>& rim, int count)
+partShapes(const Eigen::Matrix2Xd& chart, const std::vector<float>& smoothed, const std::vector<float>& spread,
+           const detail::NeighbourTable& neighbours, const std::vector<char>& strays, int k, int ks, double radius,
+           const std::vector<int>& part, const std::vector<char>& rim, int count)
 {
-  std::vector<std::vector<float>> heights (count), slopes (count), rises (count), along (count), reaches (count);
-  for (std::size_t i = 0; i < part.size (); ++i)
+  std::vector<std::vector<float>> heights(count), slopes(count), rises(count), along(count), reaches(count);
+  for (std::size_t i = 0; i < part.size(); ++i)
   {
     const int c = part[i];
     if (c < 0)
       continue;
-    heights[c].push_back (smoothed[i]);
-    along[c].push_back (static_cast<float> (chart (0, static_cast<Eigen::Index> (i))));
+    heights[c].push_back(smoothed[i]);
+    along[c].push_back(static_cast<float>(chart(0, static_cast<Eigen::Index>(i))));
     if (!rim[i])
       continue;
-    const double slope = smoothedGradient (chart, smoothed, neighbours, strays, i, k, ks, radius).norm ();
-    slopes[c].push_back (static_cast<float> (slope));
-    reaches[c].push_back (std::sqrt (spread[i]));
-    rises[c].push_back (slope > 0. ? static_cast<float> (2. * smoothed[i] / slope) : std::numeric_limits<float>::max ());
+    const double slope = smoothedGradient(chart, smoothed, neighbours, strays, i, k, ks, radius).norm();
+    slopes[c].push_back(static_cast<float>(slope));
+    reaches[c].push_back(std::sqrt(spread[i]));
+    rises[c].push_back(slope > 0. ? static_cast<float>(2. * smoothed[i] / slope) : std::numeric_limits<float>::max());
   }
-  std::vector<PartShape> shapes (count);
+  std::vector<PartShape> shapes(count);
   for (int c = 0; c < count; ++c)
   {
     PartShape& shape = shapes[c];
-    shape.peak = percentile (heights[c], 0.95);
-    shape.has_rim = !slopes[c].empty ();
-    shape.rim_slope = percentile (slopes[c], 0.5);
-    shape.rim_rise = percentile (rises[c], 0.5);
-    shape.reach = percentile (reaches[c], 0.5);
-    shape.s_low = percentile (along[c], 0.01);
-    shape.s_median = percentile (along[c], 0.5);
-    shape.s_high = percentile (along[c], 0.99);
+    shape.peak = percentile(heights[c], 0.95);
+    shape.has_rim = !slopes[c].empty();
+    shape.rim_slope = percentile(slopes[c], 0.5);
+    shape.rim_rise = percentile(rises[c], 0.5);
+    shape.reach = percentile(reaches[c], 0.5);
+    shape.s_low = percentile(along[c], 0.01);
+    shape.s_median = percentile(along[c], 0.5);
+    shape.s_high = percentile(along[c], 0.99);
   }
   return shapes;
 }
@@ -480,7 +480,7 @@ partShapes (const Eigen::Matrix2Xd& chart, const std::vector<float>& smoothed, c
 /** \brief Whether a part of shape \a shape is body rather than decoration (the rules of
  *  HeightRefinementParameters::body_filter), on a limb spanning [\a limb_low, \a limb_high] along s. */
 bool
-isBody (const PartShape& shape, const HeightRefinementParameters& p, double radius, double limb_low, double limb_high)
+isBody(const PartShape& shape, const HeightRefinementParameters& p, double radius, double limb_low, double limb_high)
 {
   const double max_rise = p.max_rim_rise > 0. ? p.max_rim_rise : 0.45 * radius;
   const double proud = p.proud_height > 0. ? p.proud_height : 0.07 * radius;
@@ -491,105 +491,106 @@ isBody (const PartShape& shape, const HeightRefinementParameters& p, double radi
   // 0.065 R, 0.6-0.7 R at 0.2 R) and a rim slope of about H / (2 reach): the rise limit never falls
   // below one and a half times the former, and a low part's slope is asked for at most three
   // quarters of the latter (a sparse cloud blurs every step).
-  const double rise_limit = std::max (max_rise, 4.5 * shape.reach);
+  const double rise_limit = std::max(max_rise, 4.5 * shape.reach);
   const double step_slope = shape.reach > 0.f ? 0.375 * shape.peak / shape.reach : p.min_rim_slope;
-  const double min_slope = shape.peak >= proud ? p.min_rim_slope / 3. : std::min (p.min_rim_slope, step_slope);
+  const double min_slope = shape.peak >= proud ? p.min_rim_slope / 3. : std::min(p.min_rim_slope, step_slope);
   const bool at_low_end = shape.s_low < limb_low + zone && shape.s_median < limb_low + 5. * zone;
   const bool at_high_end = shape.s_high > limb_high - zone && shape.s_median > limb_high - 5. * zone;
-  return !shape.has_rim || shape.rim_rise > rise_limit || shape.rim_slope < min_slope || shape.peak > tallest || at_low_end ||
-         at_high_end;
+  return !shape.has_rim || shape.rim_rise > rise_limit || shape.rim_slope < min_slope || shape.peak > tallest ||
+         at_low_end || at_high_end;
 }
 
 /** \brief Clears the labels of the parts that are body (isBody). */
 void
-dropBodyParts (const Eigen::Matrix2Xd& chart, const std::vector<float>& smoothed, const std::vector<float>& spread,
-               const detail::NeighbourTable& neighbours,
-               const std::vector<char>& strays, int k, int ks, double radius,
-               const HeightRefinementParameters& parameters, std::vector<std::uint32_t>& labels)
+dropBodyParts(const Eigen::Matrix2Xd& chart, const std::vector<float>& smoothed, const std::vector<float>& spread,
+              const detail::NeighbourTable& neighbours, const std::vector<char>& strays, int k, int ks, double radius,
+              const HeightRefinementParameters& parameters, std::vector<std::uint32_t>& labels)
 {
   std::vector<int> part;
   std::vector<char> rim;
-  const int count = labelledParts (labels, neighbours, strays, k, ks, part, rim);
+  const int count = labelledParts(labels, neighbours, strays, k, ks, part, rim);
   if (count == 0)
     return;
-  const std::vector<PartShape> shapes = partShapes (chart, smoothed, spread, neighbours, strays, k, ks, radius, part, rim, count);
+  const std::vector<PartShape> shapes =
+      partShapes(chart, smoothed, spread, neighbours, strays, k, ks, radius, part, rim, count);
   // The limb's extent along s: its points' 0.2 and 99.8 percentiles (strays past the ends left out).
-  std::vector<float> along (labels.size ());
-  for (std::size_t i = 0; i < along.size (); ++i)
-    along[i] = static_cast<float> (chart (0, static_cast<Eigen::Index> (i)));
-  const double limb_low = percentile (along, 0.002), limb_high = percentile (along, 0.998);
-  std::vector<char> body (count);
+  std::vector<float> along(labels.size());
+  for (std::size_t i = 0; i < along.size(); ++i)
+    along[i] = static_cast<float>(chart(0, static_cast<Eigen::Index>(i)));
+  const double limb_low = percentile(along, 0.002), limb_high = percentile(along, 0.998);
+  std::vector<char> body(count);
   for (int c = 0; c < count; ++c)
-    body[c] = isBody (shapes[c], parameters, radius, limb_low, limb_high);
-  for (std::size_t i = 0; i < labels.size (); ++i)
+    body[c] = isBody(shapes[c], parameters, radius, limb_low, limb_high);
+  for (std::size_t i = 0; i < labels.size(); ++i)
     if (part[i] >= 0 && body[part[i]])
       labels[i] = 0;
 }
 
 std::string
-invalidParameter (const HeightRefinementParameters& p)
+invalidParameter(const HeightRefinementParameters& p)
 {
-  const auto bad = [] (const char* name, double value, const char* range) {
+  const auto bad = [](const char* name, double value, const char* range) {
     std::ostringstream line;
     line << "invalid parameter " << name << " = " << value << " (must be " << range << ")";
-    return line.str ();
+    return line.str();
   };
   if (!(p.blob_threshold >= 0.))
-    return bad ("blob threshold", p.blob_threshold, ">= 0");
+    return bad("blob threshold", p.blob_threshold, ">= 0");
   if (!(p.min_blob_area >= 0.))
-    return bad ("minimum blob area", p.min_blob_area, ">= 0");
+    return bad("minimum blob area", p.min_blob_area, ">= 0");
   if (!(p.min_peak >= 0.))
-    return bad ("minimum peak", p.min_peak, ">= 0");
-  if (!(p.peak_radius >= 0.) || !std::isfinite (p.peak_radius))
-    return bad ("peak radius", p.peak_radius, ">= 0 and finite");
+    return bad("minimum peak", p.min_peak, ">= 0");
+  if (!(p.peak_radius >= 0.) || !std::isfinite(p.peak_radius))
+    return bad("peak radius", p.peak_radius, ">= 0 and finite");
   if (!(p.peak_percentile >= 0. && p.peak_percentile <= 1.))
-    return bad ("peak percentile", p.peak_percentile, "in [0, 1]");
+    return bad("peak percentile", p.peak_percentile, "in [0, 1]");
   if (!(p.peak_fraction > 0. && p.peak_fraction < 1.))
-    return bad ("peak fraction", p.peak_fraction, "in (0, 1)");
+    return bad("peak fraction", p.peak_fraction, "in (0, 1)");
   if (!(p.stray_factor > 1.))
-    return bad ("stray factor", p.stray_factor, "> 1");
+    return bad("stray factor", p.stray_factor, "> 1");
   if (!(p.height_weight >= 0. && p.height_weight <= 1.))
-    return bad ("height weight", p.height_weight, "in [0, 1]");
-  if (!(p.max_rim_rise >= 0.) || !std::isfinite (p.max_rim_rise))
-    return bad ("maximum rim rise", p.max_rim_rise, ">= 0 and finite");
-  if (!(p.min_rim_slope >= 0.) || !std::isfinite (p.min_rim_slope))
-    return bad ("minimum rim slope", p.min_rim_slope, ">= 0 and finite");
-  if (!(p.proud_height >= 0.) || !std::isfinite (p.proud_height))
-    return bad ("proud height", p.proud_height, ">= 0 and finite");
-  if (!(p.max_part_height >= 0.) || !std::isfinite (p.max_part_height))
-    return bad ("maximum part height", p.max_part_height, ">= 0 and finite");
-  if (!(p.end_zone >= 0.) || !std::isfinite (p.end_zone))
-    return bad ("end zone", p.end_zone, ">= 0 and finite");
-  return std::string ();
+    return bad("height weight", p.height_weight, "in [0, 1]");
+  if (!(p.max_rim_rise >= 0.) || !std::isfinite(p.max_rim_rise))
+    return bad("maximum rim rise", p.max_rim_rise, ">= 0 and finite");
+  if (!(p.min_rim_slope >= 0.) || !std::isfinite(p.min_rim_slope))
+    return bad("minimum rim slope", p.min_rim_slope, ">= 0 and finite");
+  if (!(p.proud_height >= 0.) || !std::isfinite(p.proud_height))
+    return bad("proud height", p.proud_height, ">= 0 and finite");
+  if (!(p.max_part_height >= 0.) || !std::isfinite(p.max_part_height))
+    return bad("maximum part height", p.max_part_height, ">= 0 and finite");
+  if (!(p.end_zone >= 0.) || !std::isfinite(p.end_zone))
+    return bad("end zone", p.end_zone, ">= 0 and finite");
+  return std::string();
 }
 /** \brief The k nearest of sorted point \a q in cell \a c (its keys sorted in the block returned in \a used,
  *  if given) and its k-th squared distance: from \a block, its cell's candidates within
  *  first_reach, widened ring by ring (into \a wider) until the k-th distance lies within the
  *  block's clearance. \a bound: an upper bound of the k-th squared distance, or infinity. */
 float
-kNearest (const ChartGrid& grid, Eigen::Index q, long c, int k, long first_reach, CandidateBlock& block,
-          CandidateBlock& wider, float bound, const CandidateBlock** used)
+kNearest(const ChartGrid& grid, Eigen::Index q, long c, int k, long first_reach, CandidateBlock& block,
+         CandidateBlock& wider, float bound, const CandidateBlock** used)
 {
-  const long widest = std::max (grid.cells_s, grid.cells_theta);
+  const long widest = std::max(grid.cells_s, grid.cells_theta);
   const float x = grid.x[q], y = grid.y[q], z = grid.z[q];
-  float kth = block.nearest (x, y, z, k, bound);
+  float kth = block.nearest(x, y, z, k, bound);
   const CandidateBlock* held = &block;
-  const auto clears = [&] (long reach) { return kth <= static_cast<float> (reach * grid.inner * reach * grid.inner); };
-  for (long reach = first_reach; !clears (reach) && reach < widest;)
+  const auto clears = [&](long reach) { return kth <= static_cast<float>(reach * grid.inner * reach * grid.inner); };
+  for (long reach = first_reach; !clears(reach) && reach < widest;)
   {
     // The k-th distance found bounds the true one: the block that clears it holds the k nearest
     // (one ring more while fewer than k were found). A stray point far off the surface gets its
     // block at once, not ring by ring.
     long next = reach + 1;
-    if (std::isfinite (kth))
+    if (std::isfinite(kth))
     {
-      next = std::max (next, static_cast<long> (std::min (std::ceil (std::sqrt (kth) / grid.inner), static_cast<double> (widest))));
-      while (next < widest && !clears (next))
+      next = std::max(next,
+                      static_cast<long>(std::min(std::ceil(std::sqrt(kth) / grid.inner), static_cast<double>(widest))));
+      while (next < widest && !clears(next))
         ++next;
     }
-    reach = std::min (next, widest);
-    wider.gather (grid, c / grid.cells_theta, c % grid.cells_theta, reach);
-    kth = wider.nearest (x, y, z, k, 1.001f * kth);  // the block's k-th bounds the wider one's
+    reach = std::min(next, widest);
+    wider.gather(grid, c / grid.cells_theta, c % grid.cells_theta, reach);
+    kth = wider.nearest(x, y, z, k, 1.001f * kth);  // the block's k-th bounds the wider one's
     held = &wider;
   }
   if (used)
@@ -606,37 +607,38 @@ namespace detail
  * clearance: a chart distance (arc length at the smallest base radius) exceeds the 3D distance by
  * at most 1 / clearance, so the result is the exact k nearest. */
 void
-surfaceNeighbours (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, double min_base_radius,
-                   double clearance, int k, NeighbourTable& neighbours, std::vector<float>* sqr_distances)
+surfaceNeighbours(const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, double min_base_radius,
+                  double clearance, int k, NeighbourTable& neighbours, std::vector<float>* sqr_distances)
 {
-  const Eigen::Index n = points.cols ();
+  const Eigen::Index n = points.cols();
   const long first_reach = 2;
   // The k-th distance exceeds the surface estimate where the noise thickens the shell (a dense scan
   // of a noisy surface): the cells are sized so that 90 % of a sample of points need no wider block.
   // The result is exact whatever the cells; only the cost depends on them.
-  double side = ChartGrid::nominalSide (chart, min_base_radius, k);
-  auto grid_ptr = std::make_unique<ChartGrid> (points, chart, min_base_radius, clearance, side);
+  double side = ChartGrid::nominalSide(chart, min_base_radius, k);
+  auto grid_ptr = std::make_unique<ChartGrid>(points, chart, min_base_radius, clearance, side);
   {
     std::vector<float> sample;
     CandidateBlock block, wider;
-    const Eigen::Index step = std::max<Eigen::Index> (1, n / 256);
+    const Eigen::Index step = std::max<Eigen::Index>(1, n / 256);
     for (Eigen::Index q = 0; q < n; q += step)
     {
-      const long c = grid_ptr->cellOf (chart.col (grid_ptr->order[q]));
-      block.gather (*grid_ptr, c / grid_ptr->cells_theta, c % grid_ptr->cells_theta, first_reach);
-      sample.push_back (std::sqrt (kNearest (*grid_ptr, q, c, k, first_reach, block, wider, std::numeric_limits<float>::infinity (), nullptr)));
+      const long c = grid_ptr->cellOf(chart.col(grid_ptr->order[q]));
+      block.gather(*grid_ptr, c / grid_ptr->cells_theta, c % grid_ptr->cells_theta, first_reach);
+      sample.push_back(std::sqrt(
+          kNearest(*grid_ptr, q, c, k, first_reach, block, wider, std::numeric_limits<float>::infinity(), nullptr)));
     }
-    const double needed = static_cast<double> (percentile (sample, 0.9)) / (first_reach * ChartGrid::chord_clearance);
-    if (std::isfinite (needed) && needed > 1.05 * side)
+    const double needed = static_cast<double>(percentile(sample, 0.9)) / (first_reach * ChartGrid::chord_clearance);
+    if (std::isfinite(needed) && needed > 1.05 * side)
     {
       side = needed;
-      grid_ptr = std::make_unique<ChartGrid> (points, chart, min_base_radius, clearance, side);
+      grid_ptr = std::make_unique<ChartGrid>(points, chart, min_base_radius, clearance, side);
     }
   }
   const ChartGrid& grid = *grid_ptr;
-  neighbours.assign (static_cast<std::size_t> (n) * k, 0);
+  neighbours.assign(static_cast<std::size_t>(n) * k, 0);
   if (sqr_distances)
-    sqr_distances->assign (static_cast<std::size_t> (n) * k, 0.f);
+    sqr_distances->assign(static_cast<std::size_t>(n) * k, 0.f);
   const long cell_count = grid.cells_s * grid.cells_theta;
 #pragma omp parallel
   {
@@ -647,203 +649,203 @@ surfaceNeighbours (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart
     {
       if (grid.start[c] == grid.start[c + 1])
         continue;
-      block.gather (grid, c / grid.cells_theta, c % grid.cells_theta, first_reach);
+      block.gather(grid, c / grid.cells_theta, c % grid.cells_theta, first_reach);
       // The k nearest of a nearby point q already done are k points within |p - q| + (q's k-th
       // distance) of this one p: that bounds p's k-th distance (a bound too loose only costs time,
       // never a miss). q: the nearest of the points done so far in this cell and the last of the
       // thread's previous one.
-      if (!done.empty ())
-        done.erase (done.begin (), done.end () - 1);
+      if (!done.empty())
+        done.erase(done.begin(), done.end() - 1);
       for (std::size_t q = grid.start[c]; q < grid.start[c + 1]; ++q)
       {
-        const auto m = static_cast<Eigen::Index> (q);
-        const auto sqrTo = [&] (float px, float py, float pz) {
+        const auto m = static_cast<Eigen::Index>(q);
+        const auto sqrTo = [&](float px, float py, float pz) {
           return (grid.x[m] - px) * (grid.x[m] - px) + (grid.y[m] - py) * (grid.y[m] - py) +
                  (grid.z[m] - pz) * (grid.z[m] - pz);
         };
-        float bound = std::numeric_limits<float>::infinity ();
-        if (!done.empty ())
+        float bound = std::numeric_limits<float>::infinity();
+        if (!done.empty())
         {
-          float closest_distance = std::numeric_limits<float>::infinity (), closest_kth = 0.f;
+          float closest_distance = std::numeric_limits<float>::infinity(), closest_kth = 0.f;
           for (const auto& [p, kth] : done)
           {
-            const float distance = sqrTo (grid.x[p], grid.y[p], grid.z[p]);
+            const float distance = sqrTo(grid.x[p], grid.y[p], grid.z[p]);
             if (distance < closest_distance)
               closest_distance = distance, closest_kth = kth;
           }
-          const float reach = std::sqrt (closest_distance) + std::sqrt (closest_kth);
+          const float reach = std::sqrt(closest_distance) + std::sqrt(closest_kth);
           bound = 1.001f * reach * reach;
         }
         const CandidateBlock* used = nullptr;
-        const float kth = kNearest (grid, m, c, k, first_reach, block, wider, bound, &used);
-        if (std::isfinite (kth))
-          done.emplace_back (m, kth);
-        const std::size_t row = static_cast<std::size_t> (grid.order[q]) * k;
+        const float kth = kNearest(grid, m, c, k, first_reach, block, wider, bound, &used);
+        if (std::isfinite(kth))
+          done.emplace_back(m, kth);
+        const std::size_t row = static_cast<std::size_t>(grid.order[q]) * k;
         for (int j = 0; j < k; ++j)
-          neighbours[row + j] = static_cast<int> (used->keys[j] & 0xffffffffu);
+          neighbours[row + j] = static_cast<int>(used->keys[j] & 0xffffffffu);
         if (sqr_distances)
           for (int j = 0; j < k; ++j)
-            (*sqr_distances)[row + j] = keyDistance (used->keys[j]);
+            (*sqr_distances)[row + j] = keyDistance(used->keys[j]);
       }
     }
   }
 }
 
 double
-chartClearance (const BSplineSurface& surface, double max_radius)
+chartClearance(const BSplineSurface& surface, double max_radius)
 {
   // Curvature of the axis: turn of the tangent over a step of about a tenth of the radius.
-  const double s0 = surface.getMinS (), s1 = surface.getMaxS ();
-  const double step = std::max ((s1 - s0) / 1000., 0.1 * surface.getRadius ());
+  const double s0 = surface.getMinS(), s1 = surface.getMaxS();
+  const double step = std::max((s1 - s0) / 1000., 0.1 * surface.getRadius());
   double kappa = 0.;
   Eigen::Matrix3d a, b;
-  surface.centre (s0, a);
+  surface.centre(s0, a);
   for (double s = s0 + step; s <= s1 + 0.5 * step; s += step)
   {
-    surface.centre (s, b);
-    kappa = std::max (kappa, (b.col (0) - a.col (0)).norm () / step);
+    surface.centre(s, b);
+    kappa = std::max(kappa, (b.col(0) - a.col(0)).norm() / step);
     a = b;
   }
-  const double clearance = 1. - kappa * std::max (max_radius, 0.);
-  return std::isfinite (clearance) ? std::clamp (clearance, 0.25, 1.) : 0.25;
+  const double clearance = 1. - kappa * std::max(max_radius, 0.);
+  return std::isfinite(clearance) ? std::clamp(clearance, 0.25, 1.) : 0.25;
 }
 
 std::vector<int>
-chartCellOrder (const Eigen::Matrix2Xd& chart, double min_base_radius, double points_per_cell)
+chartCellOrder(const Eigen::Matrix2Xd& chart, double min_base_radius, double points_per_cell)
 {
-  const Eigen::Index n = chart.cols ();
-  std::vector<int> order (static_cast<std::size_t> (n));
-  std::iota (order.begin (), order.end (), 0);
+  const Eigen::Index n = chart.cols();
+  std::vector<int> order(static_cast<std::size_t>(n));
+  std::iota(order.begin(), order.end(), 0);
   const double circumference = 2. * M_PI * min_base_radius;
-  if (n == 0 || !chart.allFinite () || !std::isfinite (circumference) || !(circumference > 0.))
+  if (n == 0 || !chart.allFinite() || !std::isfinite(circumference) || !(circumference > 0.))
     return order;
-  const double s_min = chart.row (0).minCoeff (), length = chart.row (0).maxCoeff () - s_min;
-  if (!std::isfinite (length))
+  const double s_min = chart.row(0).minCoeff(), length = chart.row(0).maxCoeff() - s_min;
+  if (!std::isfinite(length))
     return order;
-  const auto cellsAt = [&] (double side) { return (length / side + 1.) * (circumference / side + 1.); };
-  double side = std::sqrt (std::max (length, 1e-12) * circumference * points_per_cell / static_cast<double> (n));
-  if (!(side > 0.) || !std::isfinite (side))
+  const auto cellsAt = [&](double side) { return (length / side + 1.) * (circumference / side + 1.); };
+  double side = std::sqrt(std::max(length, 1e-12) * circumference * points_per_cell / static_cast<double>(n));
+  if (!(side > 0.) || !std::isfinite(side))
     side = 1.;
-  while (!(cellsAt (side) <= static_cast<double> (n) + points_per_cell))  // a huge or degenerate chart
+  while (!(cellsAt(side) <= static_cast<double>(n) + points_per_cell))  // a huge or degenerate chart
     side *= 2.;
-  const long cells_s = static_cast<long> (length / side) + 1;
-  const long cells_theta = std::max (1L, static_cast<long> (circumference / side));
-  std::vector<long> cell (static_cast<std::size_t> (n));
+  const long cells_s = static_cast<long>(length / side) + 1;
+  const long cells_theta = std::max(1L, static_cast<long>(circumference / side));
+  std::vector<long> cell(static_cast<std::size_t>(n));
   for (Eigen::Index i = 0; i < n; ++i)
-    cell[i] = std::clamp (static_cast<long> ((chart (0, i) - s_min) / side), 0L, cells_s - 1) * cells_theta +
-              std::clamp (static_cast<long> (chart (1, i) / (2. * M_PI) * static_cast<double> (cells_theta)), 0L,
-                          cells_theta - 1);
-  detail::sortByCell (cell, static_cast<std::size_t> (cells_s * cells_theta), order);
+    cell[i] = std::clamp(static_cast<long>((chart(0, i) - s_min) / side), 0L, cells_s - 1) * cells_theta +
+              std::clamp(static_cast<long>(chart(1, i) / (2. * M_PI) * static_cast<double>(cells_theta)), 0L,
+                         cells_theta - 1);
+  detail::sortByCell(cell, static_cast<std::size_t>(cells_s * cells_theta), order);
   return order;
 }
 
 double
-defaultHeightWeight (const Eigen::Matrix2Xd& chart, double radius, double sigma)
+defaultHeightWeight(const Eigen::Matrix2Xd& chart, double radius, double sigma)
 {
-  if (chart.cols () == 0 || !(sigma > 0.) || !std::isfinite (sigma))
+  if (chart.cols() == 0 || !(sigma > 0.) || !std::isfinite(sigma))
     return 1.;
-  const double area = (chart.row (0).maxCoeff () - chart.row (0).minCoeff ()) * 2. * M_PI * radius;
-  const double spacing = std::sqrt (area / static_cast<double> (chart.cols ()));
+  const double area = (chart.row(0).maxCoeff() - chart.row(0).minCoeff()) * 2. * M_PI * radius;
+  const double spacing = std::sqrt(area / static_cast<double>(chart.cols()));
   const double weight = spacing / (2. * sigma);
   return weight < 1. ? weight : 1.;  // NaN (a non-finite extent or radius): 1, the 3D nearest
 }
 
 Eigen::Matrix3Xf
-loweredPositions (const BSplineSurface& surface, const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart,
-                  const Eigen::VectorXd& heights, double weight)
+loweredPositions(const BSplineSurface& surface, const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart,
+                 const Eigen::VectorXd& heights, double weight)
 {
-  Eigen::Matrix3Xf lowered (3, points.cols ());
+  Eigen::Matrix3Xf lowered(3, points.cols());
 #pragma omp parallel for schedule(static)
-  for (Eigen::Index i = 0; i < points.cols (); ++i)
+  for (Eigen::Index i = 0; i < points.cols(); ++i)
   {
     Eigen::Matrix3d frame;
-    const Eigen::Vector3d p = points.col (i).cast<double> ();
-    const Eigen::Vector3d q = p - surface.centre (chart (0, i), frame);
-    const Eigen::Vector3d radial = q - q.dot (frame.col (0)) * frame.col (0);
-    const double r = radial.norm ();
+    const Eigen::Vector3d p = points.col(i).cast<double>();
+    const Eigen::Vector3d q = p - surface.centre(chart(0, i), frame);
+    const Eigen::Vector3d radial = q - q.dot(frame.col(0)) * frame.col(0);
+    const double r = radial.norm();
     if (r > 0.)
-      lowered.col (i) = (p + (weight - 1.) * heights (i) / r * radial).cast<float> ();
+      lowered.col(i) = (p + (weight - 1.) * heights(i) / r * radial).cast<float>();
     else
-      lowered.col (i) = points.col (i);
+      lowered.col(i) = points.col(i);
   }
   return lowered;
 }
 
 int
-refineByHeight (const Eigen::Matrix3Xf& points, const Eigen::Matrix3Xf& search, const Eigen::Matrix2Xd& chart,
-                const Eigen::VectorXd& heights, double min_base_radius, double clearance, const std::vector<char>& seeds,
-                const std::vector<int>& arrival,
-                double radius, double sigma, const HeightRefinementParameters& parameters,
-                std::vector<std::uint32_t>& labels, std::vector<float>& smoothed, std::vector<char>& strays, std::string& error)
+refineByHeight(const Eigen::Matrix3Xf& points, const Eigen::Matrix3Xf& search, const Eigen::Matrix2Xd& chart,
+               const Eigen::VectorXd& heights, double min_base_radius, double clearance, const std::vector<char>& seeds,
+               const std::vector<int>& arrival, double radius, double sigma,
+               const HeightRefinementParameters& parameters, std::vector<std::uint32_t>& labels,
+               std::vector<float>& smoothed, std::vector<char>& strays, std::string& error)
 {
-  error = invalidParameter (parameters);
+  error = invalidParameter(parameters);
   const int ks = parameters.smoothing_neighbours, kl = parameters.label_neighbours;
-  if (error.empty () && (ks > 1000 || kl > 1000))
+  if (error.empty() && (ks > 1000 || kl > 1000))
     error = "invalid neighbour counts (at most 1000)";
-  if (!error.empty ())
+  if (!error.empty())
     return -1;
-  const int k = std::max (ks, kl + 1);
-  const std::size_t n = static_cast<std::size_t> (heights.size ());
-  if (error.empty () && (ks < 2 || kl < 1))
+  const int k = std::max(ks, kl + 1);
+  const std::size_t n = static_cast<std::size_t>(heights.size());
+  if (error.empty() && (ks < 2 || kl < 1))
     error = "invalid neighbour counts (smoothing >= 2, label >= 1)";
-  if (error.empty () && n <= static_cast<std::size_t> (k))
-    error = "too few finite points: " + std::to_string (n);
-  if (error.empty () && (static_cast<std::size_t> (points.cols ()) != n || search.cols () != points.cols ()))
+  if (error.empty() && n <= static_cast<std::size_t>(k))
+    error = "too few finite points: " + std::to_string(n);
+  if (error.empty() && (static_cast<std::size_t>(points.cols()) != n || search.cols() != points.cols()))
     error = "the positions do not match the heights";
-  if (error.empty () && arrival.size () != n)
-    error = "the arrival order has " + std::to_string (arrival.size ()) + " entries for " + std::to_string (n) + " points";
-  if (error.empty () && !(radius > 0. && min_base_radius > 0. && clearance > 0. && clearance <= 1.))
+  if (error.empty() && arrival.size() != n)
+    error = "the arrival order has " + std::to_string(arrival.size()) + " entries for " + std::to_string(n) + " points";
+  if (error.empty() && !(radius > 0. && min_base_radius > 0. && clearance > 0. && clearance <= 1.))
     error = "the base surface has no positive radius";
-  if (!error.empty ())
+  if (!error.empty())
     return -1;
   NeighbourTable neighbours;
-  surfaceNeighbours (search, chart, min_base_radius, clearance, k, neighbours);
-  labels.assign (n, 0);
-  smoothed.assign (n, 0.f);
-  strays.assign (n, 0);
+  surfaceNeighbours(search, chart, min_base_radius, clearance, k, neighbours);
+  labels.assign(n, 0);
+  smoothed.assign(n, 0.f);
+  strays.assign(n, 0);
   // Squared distances to the kl-th other neighbour (strays: in 3D) and to the (ks - 1)-th (the area
   // a point stands for: where the search sees it): the two the refinement needs of the n x k (half
   // the memory to fill).
-  std::vector<float> far (n), spread (n);
+  std::vector<float> far(n), spread(n);
 #pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t pi = 0; pi < static_cast<std::ptrdiff_t> (n); ++pi)
+  for (std::ptrdiff_t pi = 0; pi < static_cast<std::ptrdiff_t>(n); ++pi)
   {
-    const auto i = static_cast<std::size_t> (pi);
-    far[i] = sqrDistance (points, i, neighbours[i * k + kl]);
-    spread[i] = sqrDistance (search, i, neighbours[i * k + ks - 1]);
+    const auto i = static_cast<std::size_t>(pi);
+    far[i] = sqrDistance(points, i, neighbours[i * k + kl]);
+    spread[i] = sqrDistance(search, i, neighbours[i * k + ks - 1]);
   }
 
   // Strays: the kl-th other neighbour far beyond the median.
   std::vector<float> sorted = far;
-  const float median = percentile (sorted, 0.5);
-  const float limit = static_cast<float> (parameters.stray_factor * parameters.stray_factor) * median;
+  const float median = percentile(sorted, 0.5);
+  const float limit = static_cast<float>(parameters.stray_factor * parameters.stray_factor) * median;
   for (std::size_t i = 0; i < n; ++i)
     strays[i] = far[i] > limit;
 
   // Smoothed heights and blob points.
   const double blob_threshold =
-      parameters.blob_threshold > 0. ? parameters.blob_threshold : std::max (4. * sigma / std::sqrt (ks), 0.012 * radius);
+      parameters.blob_threshold > 0. ? parameters.blob_threshold : std::max(4. * sigma / std::sqrt(ks), 0.012 * radius);
   const double min_area = parameters.min_blob_area > 0. ? parameters.min_blob_area : 0.01 * radius * radius;
-  const double min_peak = parameters.min_peak > 0. ? parameters.min_peak : std::max (3. * sigma, 0.02 * radius);
+  const double min_peak = parameters.min_peak > 0. ? parameters.min_peak : std::max(3. * sigma, 0.02 * radius);
   // A strip longer than the limb's length plus its girth sees nothing more, and one below a
   // thousandth of the radius holds no neighbour: the bounds keep the cell counts finite (a huge or
   // tiny given radius would overflow them).
-  const double chart_reach = chart.row (0).maxCoeff () - chart.row (0).minCoeff () + 2. * M_PI * radius;
-  const double peak_radius = std::clamp (parameters.peak_radius > 0. ? parameters.peak_radius : 0.3 * radius,
-                                         1e-3 * radius, chart_reach);
+  const double chart_reach = chart.row(0).maxCoeff() - chart.row(0).minCoeff() + 2. * M_PI * radius;
+  const double peak_radius =
+      std::clamp(parameters.peak_radius > 0. ? parameters.peak_radius : 0.3 * radius, 1e-3 * radius, chart_reach);
   const double peak_members = 50.;  // heights per strip for its percentile (the 90k presets: 20-40)
-  std::vector<char> raised (n, 0);
+  std::vector<char> raised(n, 0);
 #pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t pi = 0; pi < static_cast<std::ptrdiff_t> (n); ++pi)
+  for (std::ptrdiff_t pi = 0; pi < static_cast<std::ptrdiff_t>(n); ++pi)
   {
-    const auto i = static_cast<std::size_t> (pi);
-    smoothed[i] = neighbourhoodHeight (heights, neighbours, strays, i, k, ks);
+    const auto i = static_cast<std::size_t>(pi);
+    smoothed[i] = neighbourhoodHeight(heights, neighbours, strays, i, k, ks);
     raised[i] = !strays[i] && smoothed[i] > blob_threshold;
   }
 
   // Blobs: connected raised points (through their ks neighbourhoods).
-  std::vector<int> parent (n);
-  std::iota (parent.begin (), parent.end (), 0);
+  std::vector<int> parent(n);
+  std::iota(parent.begin(), parent.end(), 0);
   for (std::size_t i = 0; i < n; ++i)
     if (raised[i])
       for (int j = 1; j < ks; ++j)
@@ -851,40 +853,40 @@ refineByHeight (const Eigen::Matrix3Xf& points, const Eigen::Matrix3Xf& search, 
         const int g = neighbours[i * k + j];
         if (!raised[g])
           continue;
-        const int a = findRoot (parent, static_cast<int> (i)), b = findRoot (parent, g);
+        const int a = findRoot(parent, static_cast<int>(i)), b = findRoot(parent, g);
         if (a != b)
-          parent[std::max (a, b)] = std::min (a, b);
+          parent[std::max(a, b)] = std::min(a, b);
       }
-  std::vector<int> blob (n, -1);
-  std::vector<int> root_blob (n, -1);
+  std::vector<int> blob(n, -1);
+  std::vector<int> root_blob(n, -1);
   int blob_count = 0;
   for (std::size_t i = 0; i < n; ++i)
     if (raised[i])
     {
-      const int root = findRoot (parent, static_cast<int> (i));
+      const int root = findRoot(parent, static_cast<int>(i));
       if (root_blob[root] < 0)
         root_blob[root] = blob_count++;
       blob[i] = root_blob[root];
     }
-  std::vector<double> area (blob_count, 0.);
-  std::vector<char> seeded (blob_count, 0);
-  std::vector<std::vector<float>> blob_heights (blob_count);
+  std::vector<double> area(blob_count, 0.);
+  std::vector<char> seeded(blob_count, 0);
+  std::vector<std::vector<float>> blob_heights(blob_count);
   for (std::size_t i = 0; i < n; ++i)
     if (blob[i] >= 0)
     {
       // Area per point from the density of its neighbourhood: (ks - 1) others within d.
       area[blob[i]] += M_PI * spread[i] / (ks - 1);
       seeded[blob[i]] = seeded[blob[i]] || seeds[i];
-      blob_heights[blob[i]].push_back (smoothed[i]);
+      blob_heights[blob[i]].push_back(smoothed[i]);
     }
-  std::vector<char> accepted (blob_count, 0);
+  std::vector<char> accepted(blob_count, 0);
   int accepted_count = 0;
   for (int b = 0; b < blob_count; ++b)
   {
-    accepted[b] = (area[b] >= min_area || seeded[b]) && percentile (blob_heights[b], parameters.peak_percentile) > min_peak;
+    accepted[b] =
+        (area[b] >= min_area || seeded[b]) && percentile(blob_heights[b], parameters.peak_percentile) > min_peak;
     accepted_count += accepted[b];
   }
-
 
   // Local peaks. The ground truth's peak is that of the decoration's own profile through the point
   // (a bevel's top at the same angle of an ornamented band, a bead's own apex): the percentile of
@@ -896,22 +898,22 @@ refineByHeight (const Eigen::Matrix3Xf& points, const Eigen::Matrix3Xf& search, 
   // given radius; the strips find the same members in any cells, only the cost changes). Cells a
   // third of the strip long made a strip scan ten members for each it kept (1000 a point at 1M):
   // these scan fewer (smaller ones cost more cell visits than they save).
-  const double s_min = chart.row (0).minCoeff (), s_length = chart.row (0).maxCoeff () - s_min;
-  const double most_cells = std::max (4. * static_cast<double> (n), 65536.);
+  const double s_min = chart.row(0).minCoeff(), s_length = chart.row(0).maxCoeff() - s_min;
+  const double most_cells = std::max(4. * static_cast<double>(n), 65536.);
   double cell = peak_radius / 12.;
   while ((s_length / cell + 1.) * (2. * M_PI * radius / cell + 1.) > most_cells)
     cell *= 2.;
-  const int around = std::max (1, static_cast<int> (std::lround (2. * M_PI * radius / cell)));
+  const int around = std::max(1, static_cast<int>(std::lround(2. * M_PI * radius / cell)));
   const double cell_theta = 2. * M_PI / around;
-  const long cells_s = static_cast<long> (s_length / cell) + 1;
+  const long cells_s = static_cast<long>(s_length / cell) + 1;
   // The cell (is, it), cyclic around; -1 for a row outside the chart (which holds no members).
-  const auto cellIndex = [&] (long is, long it) -> long {
+  const auto cellIndex = [&](long is, long it) -> long {
     if (is < 0 || is >= cells_s)
       return -1;
     return is * around + ((it % around) + around) % around;
   };
   // The chart offset from point i to a chart position (s, theta), around at the radius.
-  const auto offset = [&] (std::size_t i, double s, double theta) { return chartOffset (chart, i, s, theta, radius); };
+  const auto offset = [&](std::size_t i, double s, double theta) { return chartOffset(chart, i, s, theta, radius); };
   // A strip's percentile needs a few hundred heights, not all: on a denser scan only every
   // stride-th blob point (by a hash of its index: spatially random, deterministic) is a member, so
   // that a strip holds about peak_members of them whatever the density (the cost stays linear).
@@ -924,9 +926,10 @@ refineByHeight (const Eigen::Matrix3Xf& points, const Eigen::Matrix3Xf& search, 
       point_area += M_PI * spread[i] / (ks - 1);
       ++blob_points;
     }
-  const std::uint64_t stride = blob_points > 0 ? std::max<std::uint64_t> (1, static_cast<std::uint64_t> (
-                                                          strip_area / (point_area / blob_points) / peak_members))
-                                               : 1;
+  const std::uint64_t stride =
+      blob_points > 0 ? std::max<std::uint64_t>(
+                            1, static_cast<std::uint64_t>(strip_area / (point_area / blob_points) / peak_members))
+                      : 1;
   // Members by cell, in column order within a cell, each with its chart position, smoothed height
   // and blob (a strip reads the cells it crosses in order and keeps its own blob's).
   struct Member
@@ -937,68 +940,68 @@ refineByHeight (const Eigen::Matrix3Xf& points, const Eigen::Matrix3Xf& search, 
   };
   std::vector<Member> members;
   std::vector<long> member_cell;
-  std::vector<std::pair<long, long>> point_index (n);
-  std::vector<float> blob_max (blob_count, 0.f);
+  std::vector<std::pair<long, long>> point_index(n);
+  std::vector<float> blob_max(blob_count, 0.f);
   for (std::size_t i = 0; i < n; ++i)
     if (blob[i] >= 0 && accepted[blob[i]])
     {
-      point_index[i] = {static_cast<long> ((chart (0, i) - s_min) / cell), static_cast<long> (chart (1, i) / cell_theta)};
-      if ((static_cast<std::uint64_t> (arrival[i]) * 0x9E3779B97F4A7C15ull >> 32) % stride == 0)
+      point_index[i] = {static_cast<long>((chart(0, i) - s_min) / cell), static_cast<long>(chart(1, i) / cell_theta)};
+      if ((static_cast<std::uint64_t>(arrival[i]) * 0x9E3779B97F4A7C15ull >> 32) % stride == 0)
       {
-        members.push_back ({chart (0, i), chart (1, i), smoothed[i], blob[i]});
-        member_cell.push_back (cellIndex (point_index[i].first, point_index[i].second));
+        members.push_back({chart(0, i), chart(1, i), smoothed[i], blob[i]});
+        member_cell.push_back(cellIndex(point_index[i].first, point_index[i].second));
       }
-      blob_max[blob[i]] = std::max (blob_max[blob[i]], smoothed[i]);
+      blob_max[blob[i]] = std::max(blob_max[blob[i]], smoothed[i]);
     }
   std::vector<std::size_t> member_start;
   {
     std::vector<std::size_t> order;
-    member_start = detail::sortByCell (member_cell, static_cast<std::size_t> (cells_s * around), order);
-    std::vector<Member> by_cell (members.size ());
-    for (std::size_t m = 0; m < order.size (); ++m)
+    member_start = detail::sortByCell(member_cell, static_cast<std::size_t>(cells_s * around), order);
+    std::vector<Member> by_cell(members.size());
+    for (std::size_t m = 0; m < order.size(); ++m)
       by_cell[m] = members[order[m]];
-    members = std::move (by_cell);
+    members = std::move(by_cell);
   }
   // Cell offsets within the grid's own bounds (a row outside the chart holds nothing, a cyclic row
   // has `around` columns): a radius far below the peak radius would overflow an int.
-  const auto rowOffset = [&] (double offset) {
-    return static_cast<int> (std::clamp (offset, -static_cast<double> (cells_s), static_cast<double> (cells_s)));
+  const auto rowOffset = [&](double offset) {
+    return static_cast<int>(std::clamp(offset, -static_cast<double>(cells_s), static_cast<double>(cells_s)));
   };
-  const auto columnOffset = [&] (double offset) {
-    return static_cast<int> (std::clamp (offset, -static_cast<double> (around + 1), static_cast<double> (around + 1)));
+  const auto columnOffset = [&](double offset) {
+    return static_cast<int>(std::clamp(offset, -static_cast<double>(around + 1), static_cast<double>(around + 1)));
   };
-  const double reach = std::ceil (peak_radius / std::min (cell, cell_theta * radius));
+  const double reach = std::ceil(peak_radius / std::min(cell, cell_theta * radius));
   const double half_width = peak_radius / 12.;
 #pragma omp parallel
   {
     std::vector<float> gathered;
 #pragma omp for schedule(dynamic, 64)
-    for (std::ptrdiff_t pi = 0; pi < static_cast<std::ptrdiff_t> (n); ++pi)
+    for (std::ptrdiff_t pi = 0; pi < static_cast<std::ptrdiff_t>(n); ++pi)
     {
-      const std::size_t i = static_cast<std::size_t> (pi);
+      const std::size_t i = static_cast<std::size_t>(pi);
       if (blob[i] < 0 || !accepted[blob[i]] || strays[i])
         continue;
-      const float label_height = neighbourhoodHeight (heights, neighbours, strays, i, k, kl);
+      const float label_height = neighbourhoodHeight(heights, neighbours, strays, i, k, kl);
       if (label_height > parameters.peak_fraction * blob_max[blob[i]])
       {
         labels[i] = 1;
         continue;
       }
-      Eigen::Vector2d up = smoothedGradient (chart, smoothed, neighbours, strays, i, k, ks, radius);
-      const bool strip = up.norm () > 0.;
+      Eigen::Vector2d up = smoothedGradient(chart, smoothed, neighbours, strays, i, k, ks, radius);
+      const bool strip = up.norm() > 0.;
       if (strip)
-        up.normalize ();
+        up.normalize();
       // Cells of the strip's bounding box (of the disc without a gradient).
-      int ds_lo = rowOffset (-reach), ds_hi = rowOffset (reach), dt_lo = columnOffset (-reach),
-          dt_hi = columnOffset (reach);
+      int ds_lo = rowOffset(-reach), ds_hi = rowOffset(reach), dt_lo = columnOffset(-reach),
+          dt_hi = columnOffset(reach);
       if (strip)
       {
         const Eigen::Vector2d tip = peak_radius * up, back = -half_width * up;
         const double margin = half_width;
-        ds_lo = rowOffset (std::floor ((std::min (tip (0), back (0)) - margin) / cell) - 1.);
-        ds_hi = rowOffset (std::ceil ((std::max (tip (0), back (0)) + margin) / cell) + 1.);
-        dt_lo = columnOffset (std::floor ((std::min (tip (1), back (1)) - margin) / (cell_theta * radius)) - 1.);
-        dt_hi = columnOffset (std::ceil ((std::max (tip (1), back (1)) + margin) / (cell_theta * radius)) + 1.);
+        ds_lo = rowOffset(std::floor((std::min(tip(0), back(0)) - margin) / cell) - 1.);
+        ds_hi = rowOffset(std::ceil((std::max(tip(0), back(0)) + margin) / cell) + 1.);
+        dt_lo = columnOffset(std::floor((std::min(tip(1), back(1)) - margin) / (cell_theta * radius)) - 1.);
+        dt_hi = columnOffset(std::ceil((std::max(tip(1), back(1)) + margin) / (cell_theta * radius)) + 1.);
       }
       const bool every_column = dt_hi - dt_lo + 1 > around;
       if (every_column)  // a thin limb: every column once
@@ -1006,7 +1009,7 @@ refineByHeight (const Eigen::Matrix3Xf& points, const Eigen::Matrix3Xf& search, 
         dt_lo = 0;
         dt_hi = around - 1;
       }
-      gathered.clear ();
+      gathered.clear();
       for (int ds = ds_lo; ds <= ds_hi; ++ds)
       {
         // A strip crosses only some of the box's cells of a row: those of its extent around within
@@ -1015,17 +1018,17 @@ refineByHeight (const Eigen::Matrix3Xf& points, const Eigen::Matrix3Xf& search, 
         if (strip && !every_column)
         {
           const double pad = 1e-6 * peak_radius;
-          const double band = s_min + static_cast<double> (point_index[i].first + ds) * cell - chart (0, i);
+          const double band = s_min + static_cast<double>(point_index[i].first + ds) * cell - chart(0, i);
           double t_lo, t_hi;
-          if (!rectangleSpanInBand (up, -half_width - pad, peak_radius + pad, half_width + pad, band - pad,
-                                    band + cell + pad, t_lo, t_hi))
+          if (!rectangleSpanInBand(up, -half_width - pad, peak_radius + pad, half_width + pad, band - pad,
+                                   band + cell + pad, t_lo, t_hi))
             continue;
-          row_lo = std::max (dt_lo, static_cast<int> (std::floor (t_lo / (cell_theta * radius))) - 1);
-          row_hi = std::min (dt_hi, static_cast<int> (std::ceil (t_hi / (cell_theta * radius))) + 1);
+          row_lo = std::max(dt_lo, static_cast<int>(std::floor(t_lo / (cell_theta * radius))) - 1);
+          row_hi = std::min(dt_hi, static_cast<int>(std::ceil(t_hi / (cell_theta * radius))) + 1);
         }
         for (int dt = row_lo; dt <= row_hi; ++dt)
         {
-          const long c = cellIndex (point_index[i].first + ds, point_index[i].second + dt);
+          const long c = cellIndex(point_index[i].first + ds, point_index[i].second + dt);
           if (c < 0)
             continue;
           for (std::size_t q = member_start[c]; q < member_start[c + 1]; ++q)
@@ -1033,20 +1036,20 @@ refineByHeight (const Eigen::Matrix3Xf& points, const Eigen::Matrix3Xf& search, 
             const Member& m = members[q];
             if (m.blob != blob[i])
               continue;
-            const Eigen::Vector2d d = offset (i, m.s, m.theta);
-            const double along = d.dot (up), across = std::abs (d (0) * up (1) - d (1) * up (0));
+            const Eigen::Vector2d d = offset(i, m.s, m.theta);
+            const double along = d.dot(up), across = std::abs(d(0) * up(1) - d(1) * up(0));
             if (strip ? (along >= -half_width && along <= peak_radius && across <= half_width)
-                      : d.squaredNorm () <= peak_radius * peak_radius)
-              gathered.push_back (m.height);
+                      : d.squaredNorm() <= peak_radius * peak_radius)
+              gathered.push_back(m.height);
           }
         }
       }
-      labels[i] = footHeight (points, heights, neighbours, strays, i, k, ks) >
-                  parameters.peak_fraction * percentile (gathered, parameters.peak_percentile);
+      labels[i] = footHeight(points, heights, neighbours, strays, i, k, ks) >
+                  parameters.peak_fraction * percentile(gathered, parameters.peak_percentile);
     }
   }
   if (parameters.body_filter)
-    dropBodyParts (chart, smoothed, spread, neighbours, strays, k, ks, radius, parameters, labels);
+    dropBodyParts(chart, smoothed, spread, neighbours, strays, k, ks, radius, parameters, labels);
   return accepted_count;
 }
 }  // namespace detail

@@ -272,10 +272,10 @@ checkPcdHeader(const std::string& path, std::uint64_t file_size, std::uint64_t& 
 std::uint64_t
 plyTypeSize(const std::string& type)
 {
-  static const std::map<std::string, std::uint64_t> sizes{
-      {"char", 1},  {"uchar", 1},  {"int8", 1},   {"uint8", 1},   {"short", 2},  {"ushort", 2},
-      {"int16", 2}, {"uint16", 2}, {"int", 4},    {"uint", 4},    {"int32", 4},  {"uint32", 4},
-      {"float", 4}, {"float32", 4}, {"double", 8}, {"float64", 8}};
+  static const std::map<std::string, std::uint64_t> sizes{{"char", 1},  {"uchar", 1},   {"int8", 1},   {"uint8", 1},
+                                                          {"short", 2}, {"ushort", 2},  {"int16", 2},  {"uint16", 2},
+                                                          {"int", 4},   {"uint", 4},    {"int32", 4},  {"uint32", 4},
+                                                          {"float", 4}, {"float32", 4}, {"double", 8}, {"float64", 8}};
   const auto it = sizes.find(type);
   return it == sizes.end() ? 0 : it->second;
 }
@@ -351,8 +351,8 @@ checkPlyHeader(const std::string& path, std::uint64_t file_size, std::uint64_t& 
       return false;
     }
   }
-  const auto vertex = std::find_if(elements.begin(), elements.end(),
-                                   [](const Element& e) { return e.name == "vertex"; });
+  const auto vertex =
+      std::find_if(elements.begin(), elements.end(), [](const Element& e) { return e.name == "vertex"; });
   if (format.empty() || vertex == elements.end())
   {
     error = "malformed PLY header (no format or no vertex element)";
@@ -385,8 +385,8 @@ checkPlyHeader(const std::string& path, std::uint64_t file_size, std::uint64_t& 
     return false;
   }
   vertices = vertex->count;
-  has_faces = std::any_of(elements.begin(), elements.end(),
-                          [](const Element& e) { return e.name == "face" && e.count > 0; });
+  has_faces =
+      std::any_of(elements.begin(), elements.end(), [](const Element& e) { return e.name == "face" && e.count > 0; });
   return true;
 }
 
@@ -402,17 +402,17 @@ fieldValue(const pcl::PCLPointCloud2& cloud, const pcl::PCLPointField& field, st
   };
   switch (field.datatype)
   {
-    case pcl::PCLPointField::INT8: return read(std::int8_t());
-    case pcl::PCLPointField::UINT8: return read(std::uint8_t());
-    case pcl::PCLPointField::INT16: return read(std::int16_t());
-    case pcl::PCLPointField::UINT16: return read(std::uint16_t());
-    case pcl::PCLPointField::INT32: return read(std::int32_t());
-    case pcl::PCLPointField::UINT32: return read(std::uint32_t());
-    case pcl::PCLPointField::INT64: return read(std::int64_t());
-    case pcl::PCLPointField::UINT64: return read(std::uint64_t());
-    case pcl::PCLPointField::FLOAT32: return read(float());
-    case pcl::PCLPointField::FLOAT64: return read(double());
-    default: return std::numeric_limits<double>::quiet_NaN();
+  case pcl::PCLPointField::INT8: return read(std::int8_t());
+  case pcl::PCLPointField::UINT8: return read(std::uint8_t());
+  case pcl::PCLPointField::INT16: return read(std::int16_t());
+  case pcl::PCLPointField::UINT16: return read(std::uint16_t());
+  case pcl::PCLPointField::INT32: return read(std::int32_t());
+  case pcl::PCLPointField::UINT32: return read(std::uint32_t());
+  case pcl::PCLPointField::INT64: return read(std::int64_t());
+  case pcl::PCLPointField::UINT64: return read(std::uint64_t());
+  case pcl::PCLPointField::FLOAT32: return read(float());
+  case pcl::PCLPointField::FLOAT64: return read(double());
+  default: return std::numeric_limits<double>::quiet_NaN();
   }
 }
 
@@ -429,7 +429,8 @@ bool
 consistentBlob(const pcl::PCLPointCloud2& cloud)
 {
   const std::uint64_t points = std::uint64_t(cloud.width) * cloud.height;
-  if (points == 0 || cloud.point_step == 0 || std::uint64_t(cloud.row_step) < std::uint64_t(cloud.width) * cloud.point_step ||
+  if (points == 0 || cloud.point_step == 0 ||
+      std::uint64_t(cloud.row_step) < std::uint64_t(cloud.width) * cloud.point_step ||
       cloud.data.size() < std::uint64_t(cloud.row_step) * cloud.height)
     return false;
   return std::all_of(cloud.fields.begin(), cloud.fields.end(), [&cloud](const pcl::PCLPointField& f) {
@@ -530,8 +531,8 @@ extractMeshTriangles(const pcl::PolygonMesh& mesh, MeshTriangles& out)
   const std::size_t vertex_count = std::size_t(mesh.cloud.width) * mesh.cloud.height;
   out.vertices.resize(vertex_count);
   for (std::size_t i = 0; i < vertex_count; ++i)
-    out.vertices[i] = Eigen::Vector3d(fieldValue(mesh.cloud, *fx, i), fieldValue(mesh.cloud, *fy, i),
-                                      fieldValue(mesh.cloud, *fz, i));
+    out.vertices[i] =
+        Eigen::Vector3d(fieldValue(mesh.cloud, *fx, i), fieldValue(mesh.cloud, *fy, i), fieldValue(mesh.cloud, *fz, i));
 
   // Triangles (polygons as fans) with their areas; degenerate or invalid ones are left out.
   double total_area = 0.;
@@ -587,8 +588,9 @@ sampleMeshSurface(const pcl::PolygonMesh& mesh, std::size_t count, std::uint32_t
     return false;
   if (triangles.triangles.empty() || count == 0 || count > std::numeric_limits<std::uint32_t>::max())
   {
-    PCL_ERROR("[pcl_decoration::sampleMeshSurface] %s.\n",
-              triangles.triangles.empty() ? "the mesh has no usable triangle" : "the number of points must be in 1..2^32-1");
+    PCL_ERROR("[pcl_decoration::sampleMeshSurface] %s.\n", triangles.triangles.empty()
+                                                               ? "the mesh has no usable triangle"
+                                                               : "the number of points must be in 1..2^32-1");
     return false;
   }
 
@@ -716,7 +718,8 @@ readTextCloud(const std::string& path, pcl::PointCloud<pcl::PointXYZL>& cloud, b
     p.x = static_cast<float>(fields[0]);
     p.y = static_cast<float>(fields[1]);
     p.z = static_cast<float>(fields[2]);
-    const double l = label_column >= 0 && static_cast<std::size_t>(label_column) < fields.size() ? fields[label_column] : 0.;
+    const double l =
+        label_column >= 0 && static_cast<std::size_t>(label_column) < fields.size() ? fields[label_column] : 0.;
     p.label = (std::isfinite(l) && l > 0. && l <= double(std::numeric_limits<std::uint32_t>::max()))
                   ? static_cast<std::uint32_t>(l)
                   : 0u;

@@ -17,118 +17,119 @@ namespace
 {
 /** \brief Farthest-point sampling of \a count columns of \a q, starting from column 0. */
 Eigen::Matrix3Xf
-farthestPointSamples (const Eigen::Matrix3Xf& q, int count)
+farthestPointSamples(const Eigen::Matrix3Xf& q, int count)
 {
-  const Eigen::Index n = q.cols ();
-  count = static_cast<int> (std::min<Eigen::Index> (count, n));
-  Eigen::Matrix3Xf x (3, count);
-  Eigen::VectorXf nearest = Eigen::VectorXf::Constant (n, std::numeric_limits<float>::max ());
+  const Eigen::Index n = q.cols();
+  count = static_cast<int>(std::min<Eigen::Index>(count, n));
+  Eigen::Matrix3Xf x(3, count);
+  Eigen::VectorXf nearest = Eigen::VectorXf::Constant(n, std::numeric_limits<float>::max());
   Eigen::Index next = 0;
   for (int k = 0; k < count; ++k)
   {
-    x.col (k) = q.col (next);
+    x.col(k) = q.col(next);
     // Through a map (never resized: GCC 12 otherwise sees a use after free in Eigen's resize path).
-    Eigen::Map<Eigen::VectorXf> (nearest.data (), n) =
-        nearest.cwiseMin ((q.colwise () - q.col (next)).colwise ().squaredNorm ().transpose ());
-    nearest.maxCoeff (&next);
+    Eigen::Map<Eigen::VectorXf>(nearest.data(), n) =
+        nearest.cwiseMin((q.colwise() - q.col(next)).colwise().squaredNorm().transpose());
+    nearest.maxCoeff(&next);
   }
   return x;
 }
 
 /** \brief sigma = largest eigenvalue / eigenvalue sum of a covariance (0 when degenerate). */
 float
-linearityOf (const Eigen::Matrix3f& covariance)
+linearityOf(const Eigen::Matrix3f& covariance)
 {
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f> eig;
-  eig.computeDirect (covariance, Eigen::EigenvaluesOnly);
-  const float sum = eig.eigenvalues ().sum ();
-  return sum > 0.f ? eig.eigenvalues ()(2) / sum : 0.f;
+  eig.computeDirect(covariance, Eigen::EigenvaluesOnly);
+  const float sum = eig.eigenvalues().sum();
+  return sum > 0.f ? eig.eigenvalues()(2) / sum : 0.f;
 }
 
 /** \brief Trim the hook a skeleton branch often ends in (the samples of a flat limb's end spread
  *  along the section's major axis): from a free end inwards, in steps of r / 4 up to 2 r, while the
  *  first r / 2 of the branch turns by more than 15 degrees against the 2 r that follow. */
 void
-trimEndHooks (MedialBranch& branch, float r)
+trimEndHooks(MedialBranch& branch, float r)
 {
-  const float length = branch.length ();
+  const float length = branch.length();
   if (!(r > 0.f) || length < 8.f * r)
     return;
-  const float cos_limit = std::cos (15.f * static_cast<float> (M_PI) / 180.f);
-  const auto hookLength = [&] (const std::vector<Eigen::Vector3f>& points) {
-    const Eigen::VectorXf arc = arcLengths (points);
+  const float cos_limit = std::cos(15.f * static_cast<float>(M_PI) / 180.f);
+  const auto hookLength = [&](const std::vector<Eigen::Vector3f>& points) {
+    const Eigen::VectorXf arc = arcLengths(points);
     float trim = 0.f;
     for (; trim < 2.f * r; trim += 0.25f * r)
     {
-      const Eigen::Vector3f a = pointAtArcLength (points, arc, trim), b = pointAtArcLength (points, arc, trim + 0.5f * r),
-                            c = pointAtArcLength (points, arc, trim + 2.5f * r);
-      if ((b - a).normalized ().dot ((c - b).normalized ()) >= cos_limit)
+      const Eigen::Vector3f a = pointAtArcLength(points, arc, trim), b = pointAtArcLength(points, arc, trim + 0.5f * r),
+                            c = pointAtArcLength(points, arc, trim + 2.5f * r);
+      if ((b - a).normalized().dot((c - b).normalized()) >= cos_limit)
         break;
     }
     return trim;
   };
-  const auto cutStart = [] (std::vector<Eigen::Vector3f>& points, float trim) {
+  const auto cutStart = [](std::vector<Eigen::Vector3f>& points, float trim) {
     if (trim <= 0.f)
       return;
-    const Eigen::VectorXf arc = arcLengths (points);
-    std::vector<Eigen::Vector3f> kept{pointAtArcLength (points, arc, trim)};
-    for (Eigen::Index k = 0; k < arc.size (); ++k)
-      if (arc (k) > trim)
-        kept.push_back (points[k]);
+    const Eigen::VectorXf arc = arcLengths(points);
+    std::vector<Eigen::Vector3f> kept{pointAtArcLength(points, arc, trim)};
+    for (Eigen::Index k = 0; k < arc.size(); ++k)
+      if (arc(k) > trim)
+        kept.push_back(points[k]);
     points = kept;
   };
   if (!branch.start_at_fork)
-    cutStart (branch.points, hookLength (branch.points));
+    cutStart(branch.points, hookLength(branch.points));
   if (!branch.end_at_fork)
   {
-    std::reverse (branch.points.begin (), branch.points.end ());
-    cutStart (branch.points, hookLength (branch.points));
-    std::reverse (branch.points.begin (), branch.points.end ());
+    std::reverse(branch.points.begin(), branch.points.end());
+    cutStart(branch.points, hookLength(branch.points));
+    std::reverse(branch.points.begin(), branch.points.end());
   }
 }
 }  // namespace
 
 bool
-L1MedialSkeleton::compute (std::vector<MedialBranch>& branches)
+L1MedialSkeleton::compute(std::vector<MedialBranch>& branches)
 {
-  branches.clear ();
-  samples_.clear ();
-  sigma_.clear ();
+  branches.clear();
+  samples_.clear();
+  sigma_.clear();
   stages_ = iterations_ = 0;
   h_ = skeleton_radius_ = 0.f;
-  if (!input_ || input_->size () < 10)
+  if (!input_ || input_->size() < 10)
   {
-    PCL_ERROR ("[pcl_decoration::L1MedialSkeleton::compute] Fewer than 10 input points.\n");
+    PCL_ERROR("[pcl_decoration::L1MedialSkeleton::compute] Fewer than 10 input points.\n");
     return false;
   }
-  if (sample_count_ < 2 || !(mu_ >= 0.f && mu_ < 0.5f) || !(growth_ > 0.f) || !(linearity_ > 0.f) ||
-      max_stages_ < 1 || max_iterations_ < 1 || !(tolerance_ > 0.f) || h0_ < 0.f || twig_length_ < 0.f)
+  if (sample_count_ < 2 || !(mu_ >= 0.f && mu_ < 0.5f) || !(growth_ > 0.f) || !(linearity_ > 0.f) || max_stages_ < 1 ||
+      max_iterations_ < 1 || !(tolerance_ > 0.f) || h0_ < 0.f || twig_length_ < 0.f)
   {
-    PCL_ERROR ("[pcl_decoration::L1MedialSkeleton::compute] Invalid parameter (sample count %d, mu %g, "
-               "growth %g, h0 %g).\n", sample_count_, mu_, growth_, h0_);
+    PCL_ERROR("[pcl_decoration::L1MedialSkeleton::compute] Invalid parameter (sample count %d, mu %g, "
+              "growth %g, h0 %g).\n",
+              sample_count_, mu_, growth_, h0_);
     return false;
   }
-  const Eigen::Index n = static_cast<Eigen::Index> (input_->size ());
-  Eigen::Matrix3Xf q (3, n);
+  const Eigen::Index n = static_cast<Eigen::Index>(input_->size());
+  Eigen::Matrix3Xf q(3, n);
   for (Eigen::Index j = 0; j < n; ++j)
-    q.col (j) = (*input_)[j].getVector3fMap ();
-  if (!q.allFinite ())
+    q.col(j) = (*input_)[j].getVector3fMap();
+  if (!q.allFinite())
   {
-    PCL_ERROR ("[pcl_decoration::L1MedialSkeleton::compute] Non-finite input points.\n");
+    PCL_ERROR("[pcl_decoration::L1MedialSkeleton::compute] Non-finite input points.\n");
     return false;
   }
-  const float d_bb = (q.rowwise ().maxCoeff () - q.rowwise ().minCoeff ()).norm ();
+  const float d_bb = (q.rowwise().maxCoeff() - q.rowwise().minCoeff()).norm();
   if (!(d_bb > 0.f))
   {
-    PCL_ERROR ("[pcl_decoration::L1MedialSkeleton::compute] All input points coincide.\n");
+    PCL_ERROR("[pcl_decoration::L1MedialSkeleton::compute] All input points coincide.\n");
     return false;
   }
-  const float h0 = h0_ > 0.f ? h0_ : 2.f * d_bb / std::cbrt (static_cast<float> (n));
-  SearchPtr search = search_ ? search_ : SearchPtr (new pcl::search::KdTree<pcl::PointXYZ> (false));
-  search->setInputCloud (input_);
+  const float h0 = h0_ > 0.f ? h0_ : 2.f * d_bb / std::cbrt(static_cast<float>(n));
+  SearchPtr search = search_ ? search_ : SearchPtr(new pcl::search::KdTree<pcl::PointXYZ>(false));
+  search->setInputCloud(input_);
 
   // Density weights 1 / d_j, d_j = 1 + sum_j' theta (|q_j - q_j'|) at h0.
-  Eigen::VectorXf inv_density (n);
+  Eigen::VectorXf inv_density(n);
   {
     const float inv_quarter_h2 = 4.f / (h0 * h0);
 #pragma omp parallel for schedule(dynamic, 64)
@@ -136,86 +137,87 @@ L1MedialSkeleton::compute (std::vector<MedialBranch>& branches)
     {
       pcl::Indices indices;
       std::vector<float> sqr_distances;
-      search->radiusSearch ((*input_)[j], h0, indices, sqr_distances);
+      search->radiusSearch((*input_)[j], h0, indices, sqr_distances);
       float d = 1.f;
       for (float d2 : sqr_distances)
-        d += std::exp (-d2 * inv_quarter_h2);
-      inv_density (j) = 1.f / d;
+        d += std::exp(-d2 * inv_quarter_h2);
+      inv_density(j) = 1.f / d;
     }
   }
 
   // Q sorted along its principal direction: the neighbours of a sample within h lie in one
   // contiguous run of it (a sweep), scanned with vectorised distances. This beats a tree search
   // at the large h the contraction needs (several limb radii, thousands of neighbours).
-  const Eigen::Vector3f centroid = q.rowwise ().mean ();
-  const Eigen::Matrix3Xf centred_q = q.colwise () - centroid;
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f> principal (centred_q * centred_q.transpose ());
-  const Eigen::Vector3f sweep = principal.eigenvectors ().col (2);
-  std::vector<Eigen::Index> order (n);
+  const Eigen::Vector3f centroid = q.rowwise().mean();
+  const Eigen::Matrix3Xf centred_q = q.colwise() - centroid;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f> principal(centred_q * centred_q.transpose());
+  const Eigen::Vector3f sweep = principal.eigenvectors().col(2);
+  std::vector<Eigen::Index> order(n);
   for (Eigen::Index j = 0; j < n; ++j)
     order[j] = j;
-  const Eigen::VectorXf along = q.transpose () * sweep;
-  std::stable_sort (order.begin (), order.end (), [&along] (Eigen::Index a, Eigen::Index b) { return along (a) < along (b); });
-  Eigen::Matrix3Xf sorted_q (3, n);
-  Eigen::ArrayXf sorted_along (n), sorted_inv_density (n);
+  const Eigen::VectorXf along = q.transpose() * sweep;
+  std::stable_sort(order.begin(), order.end(),
+                   [&along](Eigen::Index a, Eigen::Index b) { return along(a) < along(b); });
+  Eigen::Matrix3Xf sorted_q(3, n);
+  Eigen::ArrayXf sorted_along(n), sorted_inv_density(n);
   for (Eigen::Index j = 0; j < n; ++j)
   {
-    sorted_q.col (j) = q.col (order[j]);
-    sorted_along (j) = along (order[j]);
-    sorted_inv_density (j) = inv_density (order[j]);
+    sorted_q.col(j) = q.col(order[j]);
+    sorted_along(j) = along(order[j]);
+    sorted_inv_density(j) = inv_density(order[j]);
   }
 
-  Eigen::Matrix3Xf x = farthestPointSamples (q, sample_count_);
-  const Eigen::Index m = x.cols ();
-  Eigen::VectorXf sigma = Eigen::VectorXf::Zero (m);
+  Eigen::Matrix3Xf x = farthestPointSamples(q, sample_count_);
+  const Eigen::Index m = x.cols();
+  Eigen::VectorXf sigma = Eigen::VectorXf::Zero(m);
   float h = h0;
   for (int stage = 0; stage < max_stages_; ++stage)
   {
     const float h2 = h * h, inv_quarter_h2 = 4.f / h2, tiny2 = 1e-8f * h2;
     for (int iteration = 0; iteration < max_iterations_; ++iteration)
     {
-      Eigen::Matrix3Xf moved (3, m);
+      Eigen::Matrix3Xf moved(3, m);
       float max_move = 0.f;
 #pragma omp parallel for schedule(dynamic, 8) reduction(max : max_move)
       for (Eigen::Index i = 0; i < m; ++i)
       {
-        const Eigen::Vector3f xi = x.col (i);
+        const Eigen::Vector3f xi = x.col(i);
         // Neighbouring samples: sigma_i (theta-weighted PCA) and the repulsion.
-        const Eigen::ArrayXf d2 = (x.colwise () - xi).colwise ().squaredNorm ().transpose ();
+        const Eigen::ArrayXf d2 = (x.colwise() - xi).colwise().squaredNorm().transpose();
         // exp first, then the cut: inside a select () Eigen evaluates coefficient by coefficient
         // (scalar expf); alone it is vectorised.
-        Eigen::ArrayXf w = (-d2 * inv_quarter_h2).exp ();
-        w = (d2 < h2).select (w, 0.f);
-        const Eigen::Vector3f mean = (x * w.matrix ()) / w.sum ();
-        const Eigen::Matrix3Xf centred = x.colwise () - mean;
-        const Eigen::Matrix3f covariance = centred * w.matrix ().asDiagonal () * centred.transpose ();
-        const float sigma_i = linearityOf (covariance);
-        const Eigen::ArrayXf beta = (d2 > tiny2).select (w / d2.max (tiny2), 0.f);
+        Eigen::ArrayXf w = (-d2 * inv_quarter_h2).exp();
+        w = (d2 < h2).select(w, 0.f);
+        const Eigen::Vector3f mean = (x * w.matrix()) / w.sum();
+        const Eigen::Matrix3Xf centred = x.colwise() - mean;
+        const Eigen::Matrix3f covariance = centred * w.matrix().asDiagonal() * centred.transpose();
+        const float sigma_i = linearityOf(covariance);
+        const Eigen::ArrayXf beta = (d2 > tiny2).select(w / d2.max(tiny2), 0.f);
         // Attraction: Weiszfeld step towards the density-weighted L1 median of the neighbourhood in Q.
-        const float xi_along = xi.dot (sweep);
-        const float* data = sorted_along.data ();
-        const float* first = std::lower_bound (data, data + n, xi_along - h);
-        const float* last = std::upper_bound (first, data + n, xi_along + h);
+        const float xi_along = xi.dot(sweep);
+        const float* data = sorted_along.data();
+        const float* first = std::lower_bound(data, data + n, xi_along - h);
+        const float* last = std::upper_bound(first, data + n, xi_along + h);
         const Eigen::Index begin = first - data, count = last - first;
-        Eigen::Vector3f numerator = Eigen::Vector3f::Zero ();
+        Eigen::Vector3f numerator = Eigen::Vector3f::Zero();
         float denominator = 0.f;
         if (count > 0)
         {
-          const auto block = sorted_q.middleCols (begin, count);
-          const Eigen::ArrayXf q2 = (block.colwise () - xi).colwise ().squaredNorm ().transpose ();
+          const auto block = sorted_q.middleCols(begin, count);
+          const Eigen::ArrayXf q2 = (block.colwise() - xi).colwise().squaredNorm().transpose();
           Eigen::ArrayXf alpha =
-              (-q2 * inv_quarter_h2).exp () * q2.max (tiny2).rsqrt () * sorted_inv_density.segment (begin, count);
-          alpha = (q2 < h2 && q2 > tiny2).select (alpha, 0.f);
-          numerator = block * alpha.matrix ();
-          denominator = alpha.sum ();
+              (-q2 * inv_quarter_h2).exp() * q2.max(tiny2).rsqrt() * sorted_inv_density.segment(begin, count);
+          alpha = (q2 < h2 && q2 > tiny2).select(alpha, 0.f);
+          numerator = block * alpha.matrix();
+          denominator = alpha.sum();
         }
-        Eigen::Vector3f next = denominator > 0.f ? Eigen::Vector3f (numerator / denominator) : xi;
-        const float beta_sum = beta.sum ();
+        Eigen::Vector3f next = denominator > 0.f ? Eigen::Vector3f(numerator / denominator) : xi;
+        const float beta_sum = beta.sum();
         if (denominator > 0.f && beta_sum > 0.f)
-          next += mu_ * sigma_i * ((xi * beta_sum - x * beta.matrix ()) / beta_sum);
-        moved.col (i) = next;
-        sigma (i) = sigma_i;
-        max_move = std::max (max_move, (next - xi).norm ());
+          next += mu_ * sigma_i * ((xi * beta_sum - x * beta.matrix()) / beta_sum);
+        moved.col(i) = next;
+        sigma(i) = sigma_i;
+        max_move = std::max(max_move, (next - xi).norm());
       }
       x = moved;
       ++iterations_;
@@ -224,7 +226,7 @@ L1MedialSkeleton::compute (std::vector<MedialBranch>& branches)
     }
     ++stages_;
     h_ = h;
-    const float linear = static_cast<float> ((sigma.array () > linearity_).count ()) / static_cast<float> (m);
+    const float linear = static_cast<float>((sigma.array() > linearity_).count()) / static_cast<float>(m);
     if (linear >= linear_fraction_)
       break;
     h += growth_ * h0;
@@ -232,63 +234,63 @@ L1MedialSkeleton::compute (std::vector<MedialBranch>& branches)
       break;
   }
 
-  samples_.resize (m);
-  sigma_.resize (m);
+  samples_.resize(m);
+  sigma_.resize(m);
   for (Eigen::Index i = 0; i < m; ++i)
   {
-    samples_[i].getVector3fMap () = x.col (i);
-    sigma_[i] = sigma (i);
+    samples_[i].getVector3fMap() = x.col(i);
+    sigma_[i] = sigma(i);
   }
 
   // Distance from the contracted samples to Q: about the limb radius.
-  std::vector<float> to_surface (m);
+  std::vector<float> to_surface(m);
   for (Eigen::Index i = 0; i < m; ++i)
   {
     pcl::Indices index;
     std::vector<float> sqr_distance;
-    search->nearestKSearch (samples_[i], 1, index, sqr_distance);
-    to_surface[i] = sqr_distance.empty () ? 0.f : std::sqrt (sqr_distance[0]);
+    search->nearestKSearch(samples_[i], 1, index, sqr_distance);
+    to_surface[i] = sqr_distance.empty() ? 0.f : std::sqrt(sqr_distance[0]);
   }
-  std::nth_element (to_surface.begin (), to_surface.begin () + m / 2, to_surface.end ());
+  std::nth_element(to_surface.begin(), to_surface.begin() + m / 2, to_surface.end());
   skeleton_radius_ = to_surface[m / 2];
 
-  joinBranches (x, h0, branches);
-  return !branches.empty ();
+  joinBranches(x, h0, branches);
+  return !branches.empty();
 }
 
 void
-L1MedialSkeleton::joinBranches (const Eigen::Matrix3Xf& x, float h0, std::vector<MedialBranch>& branches)
+L1MedialSkeleton::joinBranches(const Eigen::Matrix3Xf& x, float h0, std::vector<MedialBranch>& branches)
 {
   // Merge samples closer than h0 / 4 into nodes (in sample order: deterministic).
   const float merge = 0.25f * h0;
-  const Eigen::Index m = x.cols ();
-  std::vector<int> node_of (m, -1);
+  const Eigen::Index m = x.cols();
+  std::vector<int> node_of(m, -1);
   std::vector<Eigen::Vector3f> nodes;
   for (Eigen::Index i = 0; i < m; ++i)
   {
     if (node_of[i] >= 0)
       continue;
-    Eigen::Vector3f sum = Eigen::Vector3f::Zero ();
+    Eigen::Vector3f sum = Eigen::Vector3f::Zero();
     int count = 0;
     for (Eigen::Index k = i; k < m; ++k)
-      if (node_of[k] < 0 && (x.col (k) - x.col (i)).norm () < merge)
+      if (node_of[k] < 0 && (x.col(k) - x.col(i)).norm() < merge)
       {
-        node_of[k] = static_cast<int> (nodes.size ());
-        sum += x.col (k);
+        node_of[k] = static_cast<int>(nodes.size());
+        sum += x.col(k);
         ++count;
       }
-    nodes.push_back (sum / static_cast<float> (count));
+    nodes.push_back(sum / static_cast<float>(count));
   }
-  const int k_nodes = static_cast<int> (nodes.size ());
+  const int k_nodes = static_cast<int>(nodes.size());
   if (k_nodes < 2)
     return;
 
   // Minimum spanning tree (Prim, dense), edges longer than the final h cut.
-  std::vector<std::vector<int>> adjacent (k_nodes);
+  std::vector<std::vector<int>> adjacent(k_nodes);
   {
-    std::vector<float> best (k_nodes, std::numeric_limits<float>::max ());
-    std::vector<int> parent (k_nodes, -1);
-    std::vector<char> in_tree (k_nodes, 0);
+    std::vector<float> best(k_nodes, std::numeric_limits<float>::max());
+    std::vector<int> parent(k_nodes, -1);
+    std::vector<char> in_tree(k_nodes, 0);
     best[0] = 0.f;
     for (int step = 0; step < k_nodes; ++step)
     {
@@ -299,12 +301,12 @@ L1MedialSkeleton::joinBranches (const Eigen::Matrix3Xf& x, float h0, std::vector
       in_tree[u] = 1;
       if (parent[u] >= 0 && best[u] <= h_)
       {
-        adjacent[u].push_back (parent[u]);
-        adjacent[parent[u]].push_back (u);
+        adjacent[u].push_back(parent[u]);
+        adjacent[parent[u]].push_back(u);
       }
       for (int v = 0; v < k_nodes; ++v)
       {
-        const float d = (nodes[u] - nodes[v]).norm ();
+        const float d = (nodes[u] - nodes[v]).norm();
         if (!in_tree[v] && d < best[v])
         {
           best[v] = d;
@@ -314,24 +316,24 @@ L1MedialSkeleton::joinBranches (const Eigen::Matrix3Xf& x, float h0, std::vector
     }
   }
 
-  const auto degree = [&adjacent] (int v) { return static_cast<int> (adjacent[v].size ()); };
+  const auto degree = [&adjacent](int v) { return static_cast<int>(adjacent[v].size()); };
   // Walk from node `from` through `next` along degree-2 nodes to the next leaf or fork.
-  const auto walk = [&] (int from, int next) {
+  const auto walk = [&](int from, int next) {
     std::vector<int> path{from, next};
-    while (degree (path.back ()) == 2)
+    while (degree(path.back()) == 2)
     {
-      const int here = path.back (), before = path[path.size () - 2];
+      const int here = path.back(), before = path[path.size() - 2];
       const int after = adjacent[here][0] == before ? adjacent[here][1] : adjacent[here][0];
       if (after == from)
         break;  // a cycle cannot occur in a tree; guard anyway
-      path.push_back (after);
+      path.push_back(after);
     }
     return path;
   };
-  const auto pathLength = [&nodes] (const std::vector<int>& path) {
+  const auto pathLength = [&nodes](const std::vector<int>& path) {
     float length = 0.f;
-    for (std::size_t k = 1; k < path.size (); ++k)
-      length += (nodes[path[k]] - nodes[path[k - 1]]).norm ();
+    for (std::size_t k = 1; k < path.size(); ++k)
+      length += (nodes[path[k]] - nodes[path[k - 1]]).norm();
     return length;
   };
 
@@ -344,37 +346,37 @@ L1MedialSkeleton::joinBranches (const Eigen::Matrix3Xf& x, float h0, std::vector
     std::vector<std::vector<int>> twigs;
     for (int v = 0; v < k_nodes; ++v)
     {
-      if (degree (v) != 1)
+      if (degree(v) != 1)
         continue;
-      const std::vector<int> path = walk (v, adjacent[v][0]);
-      if (degree (path.back ()) >= 3 && pathLength (path) < twig)
-        twigs.push_back (path);
+      const std::vector<int> path = walk(v, adjacent[v][0]);
+      if (degree(path.back()) >= 3 && pathLength(path) < twig)
+        twigs.push_back(path);
     }
-    if (twigs.empty ())
+    if (twigs.empty())
       break;
     std::vector<std::vector<int>> removed;
-    for (std::size_t a = 0; a < twigs.size (); ++a)
+    for (std::size_t a = 0; a < twigs.size(); ++a)
     {
-      const int fork = twigs[a].back ();
+      const int fork = twigs[a].back();
       int at_fork = 0, longest = -1;
-      for (std::size_t b = 0; b < twigs.size (); ++b)
-        if (twigs[b].back () == fork)
+      for (std::size_t b = 0; b < twigs.size(); ++b)
+        if (twigs[b].back() == fork)
         {
           ++at_fork;
-          if (longest < 0 || pathLength (twigs[b]) > pathLength (twigs[longest]))
-            longest = static_cast<int> (b);
+          if (longest < 0 || pathLength(twigs[b]) > pathLength(twigs[longest]))
+            longest = static_cast<int>(b);
         }
-      if (at_fork < degree (fork) || static_cast<int> (a) != longest)
-        removed.push_back (twigs[a]);
+      if (at_fork < degree(fork) || static_cast<int>(a) != longest)
+        removed.push_back(twigs[a]);
     }
-    if (removed.empty ())
+    if (removed.empty())
       break;
     for (const std::vector<int>& path : removed)
-      for (std::size_t k = 0; k + 1 < path.size (); ++k)
+      for (std::size_t k = 0; k + 1 < path.size(); ++k)
       {
         const int a = path[k], b = path[k + 1];
-        adjacent[a].erase (std::find (adjacent[a].begin (), adjacent[a].end (), b));
-        adjacent[b].erase (std::find (adjacent[b].begin (), adjacent[b].end (), a));
+        adjacent[a].erase(std::find(adjacent[a].begin(), adjacent[a].end(), b));
+        adjacent[b].erase(std::find(adjacent[b].begin(), adjacent[b].end(), a));
       }
   }
 
@@ -382,37 +384,36 @@ L1MedialSkeleton::joinBranches (const Eigen::Matrix3Xf& x, float h0, std::vector
   std::set<std::pair<int, int>> used;
   for (int u = 0; u < k_nodes; ++u)
   {
-    if (degree (u) == 0 || degree (u) == 2)
+    if (degree(u) == 0 || degree(u) == 2)
       continue;
     for (int v : adjacent[u])
     {
-      if (used.count ({u, v}))
+      if (used.count({u, v}))
         continue;
-      const std::vector<int> path = walk (u, v);
-      for (std::size_t k = 0; k + 1 < path.size (); ++k)
+      const std::vector<int> path = walk(u, v);
+      for (std::size_t k = 0; k + 1 < path.size(); ++k)
       {
-        used.insert ({path[k], path[k + 1]});
-        used.insert ({path[k + 1], path[k]});
+        used.insert({path[k], path[k + 1]});
+        used.insert({path[k + 1], path[k]});
       }
       MedialBranch branch;
       for (int p : path)
-        branch.points.push_back (nodes[p]);
-      branch.start_at_fork = degree (path.front ()) >= 3;
-      branch.end_at_fork = degree (path.back ()) >= 3;
+        branch.points.push_back(nodes[p]);
+      branch.start_at_fork = degree(path.front()) >= 3;
+      branch.end_at_fork = degree(path.back()) >= 3;
       // Light smoothing along the arc (bandwidth h0) removes the zigzag between merged nodes.
-      if (branch.points.size () > 3)
+      if (branch.points.size() > 3)
       {
-        const Eigen::VectorXf s = arcLengths (branch.points);
-        Eigen::MatrixXf values (s.size (), 3);
-        for (Eigen::Index k = 0; k < s.size (); ++k)
-          values.row (k) = branch.points[k].transpose ();
-        const Eigen::MatrixXf smooth =
-            localQuadraticRegression (s, values, Eigen::VectorXf::Ones (s.size ()), h0, s);
-        for (Eigen::Index k = 0; k < s.size (); ++k)
-          branch.points[k] = smooth.row (k).transpose ();
+        const Eigen::VectorXf s = arcLengths(branch.points);
+        Eigen::MatrixXf values(s.size(), 3);
+        for (Eigen::Index k = 0; k < s.size(); ++k)
+          values.row(k) = branch.points[k].transpose();
+        const Eigen::MatrixXf smooth = localQuadraticRegression(s, values, Eigen::VectorXf::Ones(s.size()), h0, s);
+        for (Eigen::Index k = 0; k < s.size(); ++k)
+          branch.points[k] = smooth.row(k).transpose();
       }
-      trimEndHooks (branch, skeleton_radius_);
-      branches.push_back (std::move (branch));
+      trimEndHooks(branch, skeleton_radius_);
+      branches.push_back(std::move(branch));
     }
   }
 }

@@ -42,21 +42,22 @@ constexpr std::size_t kProbeSamples = 200000;
  *  candidate above the bound would be kept with probability 1, below its share. */
 constexpr double kStretchMargin = 1.1;
 /** Seed streams: pools of the output, pools of the floor's dense sample, the noise, the probe. */
-constexpr std::uint32_t kOutputStreams = 1, kDenseStreams = 1000000, kNoiseStream = 2000000,
-                        kProbeStream = 3000000;
+constexpr std::uint32_t kOutputStreams = 1, kDenseStreams = 1000000, kNoiseStream = 2000000, kProbeStream = 3000000;
 /** Candidates per pool at most (about 70 MB with their mesh samples). */
 constexpr std::size_t kMaximumPool = std::size_t(1) << 20;
 /** Step of the central differences of the height, in units of R (and radians). */
 constexpr double kDifferenceStep = 1e-5;
 
-void require(bool condition, const std::string& message)
+void
+require(bool condition, const std::string& message)
 {
   if (!condition)
     throw std::invalid_argument(std::string(kWho) + ": " + message);
 }
 
 /** A seed for stream \a stream of \a seed (std::seed_seq's mixing is fixed by the standard). */
-std::uint32_t streamSeed(std::uint32_t seed, std::uint32_t stream)
+std::uint32_t
+streamSeed(std::uint32_t seed, std::uint32_t stream)
 {
   std::seed_seq sequence{seed, stream, 0x67a4u};
   std::uint32_t out = 0;
@@ -72,7 +73,8 @@ struct GraftPoint
   double stretch = 1.;
 };
 
-void checkParameters(const LimbGraftParameters& p)
+void
+checkParameters(const LimbGraftParameters& p)
 {
   require(p.point_count >= 1 && p.point_count <= 100000000u, "point_count must lie in [1, 1e8]");
   require(std::isfinite(p.noise) && p.noise >= 0. && p.noise <= 1., "noise must lie in [0, 1] radii");
@@ -83,7 +85,8 @@ void checkParameters(const LimbGraftParameters& p)
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
-LimbGraftParameters LimbGraftParameters::standard()
+LimbGraftParameters
+LimbGraftParameters::standard()
 {
   LimbGraftParameters p;
   BandDecoration plain_band;
@@ -115,7 +118,11 @@ LimbGraftParameters LimbGraftParameters::standard()
   return p;
 }
 
-LimbGraftParameters LimbGraftParameters::plain() { return LimbGraftParameters(); }
+LimbGraftParameters
+LimbGraftParameters::plain()
+{
+  return LimbGraftParameters();
+}
 
 // ---------------------------------------------------------------------------------------------
 struct LimbGraft::Model
@@ -123,14 +130,15 @@ struct LimbGraft::Model
   MeshTriangles mesh;
   std::vector<Eigen::Vector3d> vertex_normals;  ///< area-weighted sums of the normals of the faces at each position
   pcl::PointCloud<AxisPoint> axis;
-  BSplineSurface chart;                         ///< the axis alone: its projection gives (s, theta, r)
+  BSplineSurface chart;  ///< the axis alone: its projection gives (s, theta, r)
   std::vector<double> axis_s, axis_radius;
   double mean_radius = 0., span_start = 0., span_end = 0.;
   detail::DecorationShapes decorations;
   double max_stretch = 1.;
 
   /** \brief R(s): the axis' radius, linearly interpolated by arc length, constant beyond the ends. */
-  double localRadius(double s) const
+  double
+  localRadius(double s) const
   {
     const auto upper = std::upper_bound(axis_s.begin(), axis_s.end(), s);
     if (upper == axis_s.begin())
@@ -143,7 +151,8 @@ struct LimbGraft::Model
   }
 
   /** \brief The decorations at axis arc length s (output units) and angle theta: height in output units. */
-  detail::DecorationValue value(double s, double theta) const
+  detail::DecorationValue
+  value(double s, double theta) const
   {
     const double local = localRadius(s);
     detail::DecorationValue v = decorations.evaluate((s - span_start) / mean_radius, theta, local / mean_radius);
@@ -152,7 +161,8 @@ struct LimbGraft::Model
   }
 
   /** \brief Unit normal at a surface point, turned away from the axis (\a radial). */
-  Eigen::Vector3d normal(const MeshSurfacePoint& sample, const Eigen::Vector3d& radial) const
+  Eigen::Vector3d
+  normal(const MeshSurfacePoint& sample, const Eigen::Vector3d& radial) const
   {
     const Eigen::Vector3i& t = mesh.triangles[sample.triangle];
     Eigen::Vector3d n = sample.weights[0] * vertex_normals[t[0]].normalized() +
@@ -164,7 +174,8 @@ struct LimbGraft::Model
     return n.dot(radial) < 0. ? -n : n;
   }
 
-  GraftPoint displace(const MeshSurfacePoint& sample) const
+  GraftPoint
+  displace(const MeshSurfacePoint& sample) const
   {
     GraftPoint g;
     const Eigen::Vector3d p = meshSurfacePosition(mesh, sample);
@@ -190,7 +201,8 @@ struct LimbGraft::Model
   }
 
   /** \brief The points of \a count candidates drawn by area with \a seed (not accepted yet). */
-  void candidates(std::size_t count, std::uint32_t seed, std::vector<GraftPoint>& out) const
+  void
+  candidates(std::size_t count, std::uint32_t seed, std::vector<GraftPoint>& out) const
   {
     std::vector<MeshSurfacePoint> samples;
     sampleMeshTriangles(mesh, count, seed, samples);
@@ -203,12 +215,14 @@ struct LimbGraft::Model
 
   /** \brief \a count points uniform on the displaced surface: pools of candidates (pool k from
    *  stream first_stream + k), each kept with probability stretch / max_stretch. */
-  void sample(std::size_t count, std::uint32_t seed, std::uint32_t first_stream, std::vector<GraftPoint>& out) const
+  void
+  sample(std::size_t count, std::uint32_t seed, std::uint32_t first_stream, std::vector<GraftPoint>& out) const
   {
     out.clear();
     out.reserve(count);
     std::vector<GraftPoint> pool;
-    for (std::uint32_t k = 0; out.size() < count; ++k) {
+    for (std::uint32_t k = 0; out.size() < count; ++k)
+    {
       const std::size_t remaining = count - out.size();
       const std::size_t size = std::min<std::size_t>(
           static_cast<std::size_t>(static_cast<double>(remaining) * max_stretch * 1.1) + 1024, kMaximumPool);
@@ -226,8 +240,7 @@ LimbGraft::LimbGraft(const pcl::PolygonMesh& mesh, const LimbGraftParameters& pa
 {
   checkParameters(parameters_);
   auto model = std::make_shared<Model>();
-  require(extractMeshTriangles(mesh, model->mesh) && !model->mesh.triangles.empty(),
-          "the mesh has no usable triangle");
+  require(extractMeshTriangles(mesh, model->mesh) && !model->mesh.triangles.empty(), "the mesh has no usable triangle");
   // Vertex normals: the faces' cross products (twice their area times their normal) summed over
   // every face at the vertex's position. Vertices at the same position count as one: exports
   // that give each face its own corners (STL, many FBX and PLY files) would otherwise get face
@@ -238,7 +251,8 @@ LimbGraft::LimbGraft(const pcl::PolygonMesh& mesh, const LimbGraftParameters& pa
   for (std::size_t i = 0; i < v.size(); ++i)
     same[i] = first.emplace(std::array<double, 3>{v[i].x(), v[i].y(), v[i].z()}, i).first->second;
   std::vector<Eigen::Vector3d> sums(v.size(), Eigen::Vector3d::Zero());
-  for (const Eigen::Vector3i& t : model->mesh.triangles) {
+  for (const Eigen::Vector3i& t : model->mesh.triangles)
+  {
     const Eigen::Vector3d n = (v[t[1]] - v[t[0]]).cross(v[t[2]] - v[t[0]]);
     for (int k = 0; k < 3; ++k)
       sums[same[t[k]]] += n;
@@ -261,7 +275,8 @@ LimbGraft::LimbGraft(const pcl::PolygonMesh& mesh, const LimbGraftParameters& pa
   require(model->chart.setAxis(model->axis), "the mesh is not a limb (its medial axis is degenerate)");
 
   double s = 0., radius_sum = 0.;
-  for (std::size_t i = 0; i < model->axis.size(); ++i) {
+  for (std::size_t i = 0; i < model->axis.size(); ++i)
+  {
     if (i > 0)
       s += (model->axis[i].getVector3fMap().cast<double>() - model->axis[i - 1].getVector3fMap().cast<double>()).norm();
     const double r = model->axis[i].radius;
@@ -276,7 +291,8 @@ LimbGraft::LimbGraft(const pcl::PolygonMesh& mesh, const LimbGraftParameters& pa
   model->mean_radius = R;
   model->span_start = parameters_.end_margin * R;
   model->span_end = s - parameters_.end_margin * R;
-  if (!(model->span_end - model->span_start >= R)) {
+  if (!(model->span_end - model->span_start >= R))
+  {
     std::ostringstream message;
     message << std::setprecision(3) << "the mesh is not a limb long enough for the grafts: its axis is " << s / R
             << " radii long, and the decorations need 1 radius between the end margins of " << parameters_.end_margin;
@@ -287,7 +303,9 @@ LimbGraft::LimbGraft(const pcl::PolygonMesh& mesh, const LimbGraftParameters& pa
   const double length = (model->span_end - model->span_start) / R;
   const double min_metric = *std::min_element(model->axis_radius.begin(), model->axis_radius.end()) / R;
   const Model& m = *model;
-  const auto metric = [&m](double chart_s) { return m.localRadius(m.span_start + chart_s * m.mean_radius) / m.mean_radius; };
+  const auto metric = [&m](double chart_s) {
+    return m.localRadius(m.span_start + chart_s * m.mean_radius) / m.mean_radius;
+  };
   for (const BandDecoration& band : parameters_.bands)
     model->decorations.bands.push_back(detail::makeBandShape(band, length, kWho));
   for (const StrandDecoration& strand : parameters_.strands)
@@ -295,7 +313,8 @@ LimbGraft::LimbGraft(const pcl::PolygonMesh& mesh, const LimbGraftParameters& pa
   for (const BeadRowDecoration& row : parameters_.bead_rows)
     model->decorations.bead_rows.push_back(detail::makeBeadRowShape(row, length, metric, kWho));
 
-  if (model->decorations.size() > 0) {
+  if (model->decorations.size() > 0)
+  {
     std::vector<GraftPoint> probe;
     model->candidates(kProbeSamples, streamSeed(kChartSeed, kProbeStream), probe);
     double largest = 1.;
@@ -306,17 +325,38 @@ LimbGraft::LimbGraft(const pcl::PolygonMesh& mesh, const LimbGraftParameters& pa
   model_ = std::move(model);
 }
 
-const pcl::PointCloud<AxisPoint>& LimbGraft::axis() const { return model_->axis; }
+const pcl::PointCloud<AxisPoint>&
+LimbGraft::axis() const
+{
+  return model_->axis;
+}
 
-double LimbGraft::meanRadius() const { return model_->mean_radius; }
+double
+LimbGraft::meanRadius() const
+{
+  return model_->mean_radius;
+}
 
-Eigen::Vector2d LimbGraft::decoratedSpan() const { return Eigen::Vector2d(model_->span_start, model_->span_end); }
+Eigen::Vector2d
+LimbGraft::decoratedSpan() const
+{
+  return Eigen::Vector2d(model_->span_start, model_->span_end);
+}
 
-std::size_t LimbGraft::partCount() const { return model_->decorations.size(); }
+std::size_t
+LimbGraft::partCount() const
+{
+  return model_->decorations.size();
+}
 
-double LimbGraft::maximumStretch() const { return model_->max_stretch; }
+double
+LimbGraft::maximumStretch() const
+{
+  return model_->max_stretch;
+}
 
-void LimbGraft::generate(pcl::PointCloud<pcl::PointXYZL>& cloud) const
+void
+LimbGraft::generate(pcl::PointCloud<pcl::PointXYZL>& cloud) const
 {
   std::vector<GraftPoint> points;
   model_->sample(parameters_.point_count, parameters_.seed, kOutputStreams, points);
@@ -324,7 +364,8 @@ void LimbGraft::generate(pcl::PointCloud<pcl::PointXYZL>& cloud) const
   const double sigma = parameters_.noise * model_->mean_radius;
   cloud.clear();
   cloud.resize(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i) {
+  for (std::size_t i = 0; i < points.size(); ++i)
+  {
     const double x = noise.normal(), y = noise.normal(), z = noise.normal();
     cloud[i].getVector3fMap() = (points[i].position + sigma * Eigen::Vector3d(x, y, z)).cast<float>();
     cloud[i].label = points[i].label;
@@ -334,7 +375,8 @@ void LimbGraft::generate(pcl::PointCloud<pcl::PointXYZL>& cloud) const
   cloud.is_dense = true;
 }
 
-double LimbGraft::labellingFloor(const pcl::PointCloud<pcl::PointXYZL>& cloud) const
+double
+LimbGraft::labellingFloor(const pcl::PointCloud<pcl::PointXYZL>& cloud) const
 {
   if (cloud.empty())
     return 0.;
@@ -351,7 +393,8 @@ double LimbGraft::labellingFloor(const pcl::PointCloud<pcl::PointXYZL>& cloud) c
   std::vector<std::uint32_t> truth(cloud.size()), nearest(cloud.size(), 0);
   const long size = static_cast<long>(cloud.size());
 #pragma omp parallel for schedule(static)
-  for (long i = 0; i < size; ++i) {
+  for (long i = 0; i < size; ++i)
+  {
     truth[i] = cloud[i].label;
     pcl::PointXYZ q;
     q.getVector3fMap() = cloud[i].getVector3fMap();

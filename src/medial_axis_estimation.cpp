@@ -24,52 +24,52 @@ using Clock = std::chrono::steady_clock;
 constexpr double kShortTubeNormalRatio = 0.4;
 
 double
-secondsSince (Clock::time_point start)
+secondsSince(Clock::time_point start)
 {
-  return std::chrono::duration<double> (Clock::now () - start).count ();
+  return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
 /** \brief Stable LSD radix sort of \a items by their keys (all at most \a max_key), 11 bits a pass. */
 void
-radixSortByKey (std::vector<std::pair<std::uint64_t, std::uint32_t>>& items, std::uint64_t max_key)
+radixSortByKey(std::vector<std::pair<std::uint64_t, std::uint32_t>>& items, std::uint64_t max_key)
 {
   constexpr int bits = 11;
-  constexpr std::size_t digits = std::size_t (1) << bits;
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> sorted (items.size ());
+  constexpr std::size_t digits = std::size_t(1) << bits;
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> sorted(items.size());
   for (int shift = 0; shift < 64 && (max_key >> shift) > 0; shift += bits)
   {
-    std::vector<std::size_t> start (digits + 1, 0);
+    std::vector<std::size_t> start(digits + 1, 0);
     for (const auto& item : items)
       ++start[((item.first >> shift) & (digits - 1)) + 1];
-    std::partial_sum (start.begin (), start.end (), start.begin ());
+    std::partial_sum(start.begin(), start.end(), start.begin());
     for (const auto& item : items)
       sorted[start[(item.first >> shift) & (digits - 1)]++] = item;
-    items.swap (sorted);
+    items.swap(sorted);
   }
 }
 
 /** \brief Voxel keys of the points for a voxel size, sorted by (key, index): the key orders the voxels
  *  by their cell coordinates (x, y, z) lexicographically, at most 2^21 cells per axis. */
 std::vector<std::pair<std::uint64_t, std::uint32_t>>
-voxelKeys (const Eigen::Matrix3Xf& p, const Eigen::Vector3f& origin, float voxel)
+voxelKeys(const Eigen::Matrix3Xf& p, const Eigen::Vector3f& origin, float voxel)
 {
-  const Eigen::Array3Xf cells = ((p.colwise () - origin) / voxel).array ().floor ().min (2097151.f);
-  const Eigen::Array3f extent = cells.rowwise ().maxCoeff () + 1.f;
-  const auto across = static_cast<std::uint64_t> (extent (1)), deep = static_cast<std::uint64_t> (extent (2));
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> keys (p.cols ());
-  for (Eigen::Index i = 0; i < p.cols (); ++i)
-    keys[i] = {(static_cast<std::uint64_t> (cells (0, i)) * across + static_cast<std::uint64_t> (cells (1, i))) * deep +
-                   static_cast<std::uint64_t> (cells (2, i)),
-               static_cast<std::uint32_t> (i)};
-  radixSortByKey (keys, static_cast<std::uint64_t> (extent (0)) * across * deep - 1);  // built in index order: stable
+  const Eigen::Array3Xf cells = ((p.colwise() - origin) / voxel).array().floor().min(2097151.f);
+  const Eigen::Array3f extent = cells.rowwise().maxCoeff() + 1.f;
+  const auto across = static_cast<std::uint64_t>(extent(1)), deep = static_cast<std::uint64_t>(extent(2));
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> keys(p.cols());
+  for (Eigen::Index i = 0; i < p.cols(); ++i)
+    keys[i] = {(static_cast<std::uint64_t>(cells(0, i)) * across + static_cast<std::uint64_t>(cells(1, i))) * deep +
+                   static_cast<std::uint64_t>(cells(2, i)),
+               static_cast<std::uint32_t>(i)};
+  radixSortByKey(keys, static_cast<std::uint64_t>(extent(0)) * across * deep - 1);  // built in index order: stable
   return keys;
 }
 
 std::size_t
-occupiedVoxels (const std::vector<std::pair<std::uint64_t, std::uint32_t>>& keys)
+occupiedVoxels(const std::vector<std::pair<std::uint64_t, std::uint32_t>>& keys)
 {
-  std::size_t count = keys.empty () ? 0 : 1;
-  for (std::size_t i = 1; i < keys.size (); ++i)
+  std::size_t count = keys.empty() ? 0 : 1;
+  for (std::size_t i = 1; i < keys.size(); ++i)
     count += keys[i].first != keys[i - 1].first;
   return count;
 }
@@ -78,50 +78,50 @@ occupiedVoxels (const std::vector<std::pair<std::uint64_t, std::uint32_t>>& keys
  *  that about \a target voxels are occupied (of an evenly strided subset of at most 20 x target
  *  points); voxels with fewer than a fifth of the median occupancy (isolated strays) are dropped. */
 pcl::PointCloud<pcl::PointXYZ>::Ptr
-voxelEvenedCopy (const pcl::PointCloud<pcl::PointXYZ>& cloud, int target)
+voxelEvenedCopy(const pcl::PointCloud<pcl::PointXYZ>& cloud, int target)
 {
-  const std::size_t stride = std::max<std::size_t> (1, cloud.size () / (20 * static_cast<std::size_t> (target)));
-  const Eigen::Index n = static_cast<Eigen::Index> ((cloud.size () + stride - 1) / stride);
-  Eigen::Matrix3Xf p (3, n);
+  const std::size_t stride = std::max<std::size_t>(1, cloud.size() / (20 * static_cast<std::size_t>(target)));
+  const Eigen::Index n = static_cast<Eigen::Index>((cloud.size() + stride - 1) / stride);
+  Eigen::Matrix3Xf p(3, n);
   for (Eigen::Index i = 0; i < n; ++i)
-    p.col (i) = cloud[i * stride].getVector3fMap ();
-  const Eigen::Vector3f origin = p.rowwise ().minCoeff ();
-  const float diagonal = (p.rowwise ().maxCoeff () - origin).norm ();
+    p.col(i) = cloud[i * stride].getVector3fMap();
+  const Eigen::Vector3f origin = p.rowwise().minCoeff();
+  const float diagonal = (p.rowwise().maxCoeff() - origin).norm();
   // On a surface the occupied voxel count goes as 1 / voxel^2.
-  float voxel = std::max (diagonal / std::sqrt (static_cast<float> (target)), diagonal / 2e6f);
+  float voxel = std::max(diagonal / std::sqrt(static_cast<float>(target)), diagonal / 2e6f);
   std::vector<std::pair<std::uint64_t, std::uint32_t>> keys;
   for (int round = 0; round < 3; ++round)
   {
-    keys = voxelKeys (p, origin, voxel);
-    const float ratio = static_cast<float> (occupiedVoxels (keys)) / static_cast<float> (target);
-    if (round == 2 || std::abs (ratio - 1.f) < 0.15f)
+    keys = voxelKeys(p, origin, voxel);
+    const float ratio = static_cast<float>(occupiedVoxels(keys)) / static_cast<float>(target);
+    if (round == 2 || std::abs(ratio - 1.f) < 0.15f)
       break;
-    voxel = std::max (voxel * std::sqrt (ratio), diagonal / 2e6f);
+    voxel = std::max(voxel * std::sqrt(ratio), diagonal / 2e6f);
   }
   std::vector<std::pair<std::size_t, std::size_t>> runs;  // [begin, end) of each voxel in keys
-  for (std::size_t i = 0; i < keys.size ();)
+  for (std::size_t i = 0; i < keys.size();)
   {
     std::size_t j = i;
-    while (j < keys.size () && keys[j].first == keys[i].first)
+    while (j < keys.size() && keys[j].first == keys[i].first)
       ++j;
-    runs.emplace_back (i, j);
+    runs.emplace_back(i, j);
     i = j;
   }
   std::vector<std::size_t> occupancy;
   for (const auto& run : runs)
-    occupancy.push_back (run.second - run.first);
-  std::nth_element (occupancy.begin (), occupancy.begin () + occupancy.size () / 2, occupancy.end ());
-  const std::size_t minimum = std::max<std::size_t> (1, occupancy[occupancy.size () / 2] / 5);
-  pcl::PointCloud<pcl::PointXYZ>::Ptr evened (new pcl::PointCloud<pcl::PointXYZ>);
+    occupancy.push_back(run.second - run.first);
+  std::nth_element(occupancy.begin(), occupancy.begin() + occupancy.size() / 2, occupancy.end());
+  const std::size_t minimum = std::max<std::size_t>(1, occupancy[occupancy.size() / 2] / 5);
+  pcl::PointCloud<pcl::PointXYZ>::Ptr evened(new pcl::PointCloud<pcl::PointXYZ>);
   for (const auto& run : runs)
   {
     if (run.second - run.first < minimum)
       continue;
-    Eigen::Vector3f sum = Eigen::Vector3f::Zero ();
+    Eigen::Vector3f sum = Eigen::Vector3f::Zero();
     for (std::size_t k = run.first; k < run.second; ++k)
-      sum += p.col (keys[k].second);
-    sum /= static_cast<float> (run.second - run.first);
-    evened->push_back (pcl::PointXYZ (sum.x (), sum.y (), sum.z ()));
+      sum += p.col(keys[k].second);
+    sum /= static_cast<float>(run.second - run.first);
+    evened->push_back(pcl::PointXYZ(sum.x(), sum.y(), sum.z()));
   }
   return evened;
 }
@@ -132,244 +132,246 @@ voxelEvenedCopy (const pcl::PointCloud<pcl::PointXYZ>& cloud, int target)
  *  \a ratio is that eigenvalue over the middle one: near 0 for a tube of any length, near 1 for a
  *  sphere, a cube or a blob, whose normals point every way. */
 Eigen::Vector3f
-tubeDirection (const pcl::PointCloud<pcl::PointXYZ>::Ptr& evened, double& ratio)
+tubeDirection(const pcl::PointCloud<pcl::PointXYZ>::Ptr& evened, double& ratio)
 {
   constexpr int kTubeNormalNeighbours = 16;
   ratio = 1.;
-  if (evened->size () <= static_cast<std::size_t> (kTubeNormalNeighbours))
-    return Eigen::Vector3f::UnitX ();
+  if (evened->size() <= static_cast<std::size_t>(kTubeNormalNeighbours))
+    return Eigen::Vector3f::UnitX();
   pcl::search::KdTree<pcl::PointXYZ> tree;
-  tree.setInputCloud (evened);
-  const Eigen::Matrix3Xf q = evened->getMatrixXfMap (3, 4, 0);
-  Eigen::Matrix3d moment = Eigen::Matrix3d::Zero ();
+  tree.setInputCloud(evened);
+  const Eigen::Matrix3Xf q = evened->getMatrixXfMap(3, 4, 0);
+  Eigen::Matrix3d moment = Eigen::Matrix3d::Zero();
   pcl::Indices nearest;
   std::vector<float> distances;
-  for (std::size_t i = 0; i < evened->size (); ++i)
+  for (std::size_t i = 0; i < evened->size(); ++i)
   {
-    tree.nearestKSearch (static_cast<pcl::index_t> (i), kTubeNormalNeighbours, nearest, distances);
-    Eigen::Matrix3Xd local (3, static_cast<Eigen::Index> (nearest.size ()));
-    for (std::size_t k = 0; k < nearest.size (); ++k)
-      local.col (static_cast<Eigen::Index> (k)) = q.col (nearest[k]).cast<double> ();
-    local.colwise () -= local.rowwise ().mean ();
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> plane (local * local.transpose ());
-    const Eigen::Vector3d normal = plane.eigenvectors ().col (0);
-    if (normal.allFinite ())
-      moment += normal * normal.transpose ();
+    tree.nearestKSearch(static_cast<pcl::index_t>(i), kTubeNormalNeighbours, nearest, distances);
+    Eigen::Matrix3Xd local(3, static_cast<Eigen::Index>(nearest.size()));
+    for (std::size_t k = 0; k < nearest.size(); ++k)
+      local.col(static_cast<Eigen::Index>(k)) = q.col(nearest[k]).cast<double>();
+    local.colwise() -= local.rowwise().mean();
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> plane(local * local.transpose());
+    const Eigen::Vector3d normal = plane.eigenvectors().col(0);
+    if (normal.allFinite())
+      moment += normal * normal.transpose();
   }
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig (moment);
-  const Eigen::Vector3d mu = eig.eigenvalues ();  // ascending
-  if (mu (1) > 0.)
-    ratio = mu (0) / mu (1);
-  return eig.eigenvectors ().col (0).cast<float> ();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(moment);
+  const Eigen::Vector3d mu = eig.eigenvalues();  // ascending
+  if (mu(1) > 0.)
+    ratio = mu(0) / mu(1);
+  return eig.eigenvectors().col(0).cast<float>();
 }
 
 /** \brief The principal axis of the cloud as one branch, between the projection's percentiles. */
 MedialBranch
-principalAxisBranch (const Eigen::Matrix3Xf& p, const Eigen::Vector3f& direction, float percentile)
+principalAxisBranch(const Eigen::Matrix3Xf& p, const Eigen::Vector3f& direction, float percentile)
 {
-  std::vector<float> s (p.cols ());
-  Eigen::Map<Eigen::VectorXf> (s.data (), p.cols ()) = p.transpose () * direction;
-  const std::size_t k_lo = static_cast<std::size_t> ((1.f - percentile) * static_cast<float> (s.size () - 1));
-  const std::size_t k_hi = static_cast<std::size_t> (percentile * static_cast<float> (s.size () - 1));
-  std::nth_element (s.begin (), s.begin () + k_lo, s.end ());
+  std::vector<float> s(p.cols());
+  Eigen::Map<Eigen::VectorXf>(s.data(), p.cols()) = p.transpose() * direction;
+  const std::size_t k_lo = static_cast<std::size_t>((1.f - percentile) * static_cast<float>(s.size() - 1));
+  const std::size_t k_hi = static_cast<std::size_t>(percentile * static_cast<float>(s.size() - 1));
+  std::nth_element(s.begin(), s.begin() + k_lo, s.end());
   const float lo = s[k_lo];
-  std::nth_element (s.begin (), s.begin () + k_hi, s.end ());
+  std::nth_element(s.begin(), s.begin() + k_hi, s.end());
   const float hi = s[k_hi];
   MedialBranch branch;
   for (int k = 0; k <= 16; ++k)
-    branch.points.push_back ((lo + (hi - lo) * static_cast<float> (k) / 16.f) * direction);
+    branch.points.push_back((lo + (hi - lo) * static_cast<float>(k) / 16.f) * direction);
   return branch;
 }
 
 /** \brief An axis branch as AxisPoints: resampled every \a step, with frames, radius and arc length. */
 pcl::PointCloud<AxisPoint>
-toAxisCloud (const MedialBranch& branch, float step, int frame_neighbours)
+toAxisCloud(const MedialBranch& branch, float step, int frame_neighbours)
 {
-  const MedialBranch resampled = resampleBranch (branch, step);
+  const MedialBranch resampled = resampleBranch(branch, step);
   std::vector<Eigen::Vector3f> tangents, normals, binormals;
-  computeAxisFrames (resampled.points, frame_neighbours, tangents, normals, binormals);
-  const Eigen::VectorXf arc = arcLengths (resampled.points);
+  computeAxisFrames(resampled.points, frame_neighbours, tangents, normals, binormals);
+  const Eigen::VectorXf arc = arcLengths(resampled.points);
   pcl::PointCloud<AxisPoint> cloud;
-  cloud.resize (resampled.points.size ());
-  for (std::size_t i = 0; i < resampled.points.size (); ++i)
+  cloud.resize(resampled.points.size());
+  for (std::size_t i = 0; i < resampled.points.size(); ++i)
   {
     AxisPoint& sample = cloud[i];
-    sample.getVector3fMap () = resampled.points[i];
-    Eigen::Map<Eigen::Vector3f> (sample.tangent) = tangents[i];
-    Eigen::Map<Eigen::Vector3f> (sample.normal) = normals[i];
-    Eigen::Map<Eigen::Vector3f> (sample.binormal) = binormals[i];
-    sample.radius = resampled.radii.empty () ? 0.f : resampled.radii[i];
-    sample.arc_length = arc (i);
+    sample.getVector3fMap() = resampled.points[i];
+    Eigen::Map<Eigen::Vector3f>(sample.tangent) = tangents[i];
+    Eigen::Map<Eigen::Vector3f>(sample.normal) = normals[i];
+    Eigen::Map<Eigen::Vector3f>(sample.binormal) = binormals[i];
+    sample.radius = resampled.radii.empty() ? 0.f : resampled.radii[i];
+    sample.arc_length = arc(i);
   }
   return cloud;
 }
 
 /** \brief The first nonsensical parameter, named, or an empty string. */
 std::string
-invalidParameter (const MedialAxisParameters& p)
+invalidParameter(const MedialAxisParameters& p)
 {
-  const auto bad = [] (const char* name, double value, const char* range) {
+  const auto bad = [](const char* name, double value, const char* range) {
     std::ostringstream line;
     line << "invalid parameter " << name << " = " << value << " (must be " << range << ")";
-    return line.str ();
+    return line.str();
   };
   // Upper bounds too: a huge count would allocate or loop without end (2^31 centring passes), an
   // infinite length has no meaning.
-  if (!(p.step >= 0.f) || !std::isfinite (p.step))
-    return bad ("step", p.step, ">= 0 and finite");
+  if (!(p.step >= 0.f) || !std::isfinite(p.step))
+    return bad("step", p.step, ">= 0 and finite");
   if (p.frame_neighbours < 1 || p.frame_neighbours > 1000)
-    return bad ("frame neighbours", p.frame_neighbours, "in [1, 1000]");
+    return bad("frame neighbours", p.frame_neighbours, "in [1, 1000]");
   if (p.working_point_count < 100 || p.working_point_count > 10000000)
-    return bad ("working point count", p.working_point_count, "in [100, 1e7]");
+    return bad("working point count", p.working_point_count, "in [100, 1e7]");
   if (!(p.min_elongation >= 1.f))
-    return bad ("minimum elongation", p.min_elongation, ">= 1");
+    return bad("minimum elongation", p.min_elongation, ">= 1");
   if (p.sample_count < 10 || p.sample_count > 100000)
-    return bad ("sample count", p.sample_count, "in [10, 1e5]");
+    return bad("sample count", p.sample_count, "in [10, 1e5]");
   if (!(p.repulsion >= 0.f && p.repulsion < 0.5f))
-    return bad ("repulsion mu", p.repulsion, "in [0, 0.5)");
-  if (!(p.initial_neighbourhood >= 0.f) || !std::isfinite (p.initial_neighbourhood))
-    return bad ("initial neighbourhood h0", p.initial_neighbourhood, ">= 0 and finite");
-  if (!(p.neighbourhood_growth > 0.f) || !std::isfinite (p.neighbourhood_growth))
-    return bad ("neighbourhood growth", p.neighbourhood_growth, "> 0 and finite");
+    return bad("repulsion mu", p.repulsion, "in [0, 0.5)");
+  if (!(p.initial_neighbourhood >= 0.f) || !std::isfinite(p.initial_neighbourhood))
+    return bad("initial neighbourhood h0", p.initial_neighbourhood, ">= 0 and finite");
+  if (!(p.neighbourhood_growth > 0.f) || !std::isfinite(p.neighbourhood_growth))
+    return bad("neighbourhood growth", p.neighbourhood_growth, "> 0 and finite");
   if (!(p.linearity > 0.f && p.linearity <= 1.f))
-    return bad ("linearity", p.linearity, "in (0, 1]");
+    return bad("linearity", p.linearity, "in (0, 1]");
   if (!(p.linear_fraction > 0.f && p.linear_fraction <= 1.f))
-    return bad ("linear fraction", p.linear_fraction, "in (0, 1]");
+    return bad("linear fraction", p.linear_fraction, "in (0, 1]");
   if (p.max_stages < 1 || p.max_stages > 1000)
-    return bad ("max stages", p.max_stages, "in [1, 1000]");
+    return bad("max stages", p.max_stages, "in [1, 1000]");
   if (p.max_iterations < 1 || p.max_iterations > 1000)
-    return bad ("max iterations", p.max_iterations, "in [1, 1000]");
+    return bad("max iterations", p.max_iterations, "in [1, 1000]");
   if (!(p.convergence_tolerance > 0.f))
-    return bad ("convergence tolerance", p.convergence_tolerance, "> 0");
-  if (!(p.twig_length >= 0.f) || !std::isfinite (p.twig_length))
-    return bad ("twig length", p.twig_length, ">= 0 and finite");
+    return bad("convergence tolerance", p.convergence_tolerance, "> 0");
+  if (!(p.twig_length >= 0.f) || !std::isfinite(p.twig_length))
+    return bad("twig length", p.twig_length, ">= 0 and finite");
   if (p.centring_passes < 0 || p.centring_passes > 100)
-    return bad ("centring passes", p.centring_passes, "in [0, 100]");
-  if (!(p.slab_thickness >= 0.f) || !std::isfinite (p.slab_thickness))
-    return bad ("slab thickness", p.slab_thickness, ">= 0 and finite");
-  if (!(p.smoothing_bandwidth >= 0.f) || !std::isfinite (p.smoothing_bandwidth))
-    return bad ("smoothing bandwidth", p.smoothing_bandwidth, ">= 0 and finite");
+    return bad("centring passes", p.centring_passes, "in [0, 100]");
+  if (!(p.slab_thickness >= 0.f) || !std::isfinite(p.slab_thickness))
+    return bad("slab thickness", p.slab_thickness, ">= 0 and finite");
+  if (!(p.smoothing_bandwidth >= 0.f) || !std::isfinite(p.smoothing_bandwidth))
+    return bad("smoothing bandwidth", p.smoothing_bandwidth, ">= 0 and finite");
   if (!(p.end_percentile > 0.5f && p.end_percentile <= 1.f))
-    return bad ("end percentile", p.end_percentile, "in (0.5, 1]");
+    return bad("end percentile", p.end_percentile, "in (0.5, 1]");
   if (!(p.trim_threshold > 0.f))
-    return bad ("trim threshold", p.trim_threshold, "> 0");
-  if (!(p.fork_margin >= 0.f) || !std::isfinite (p.fork_margin))
-    return bad ("fork margin", p.fork_margin, ">= 0 and finite");
-  return std::string ();
+    return bad("trim threshold", p.trim_threshold, "> 0");
+  if (!(p.fork_margin >= 0.f) || !std::isfinite(p.fork_margin))
+    return bad("fork margin", p.fork_margin, ">= 0 and finite");
+  return std::string();
 }
 
 std::string
-describe (const char* what, double value)
+describe(const char* what, double value)
 {
   std::ostringstream line;
   line << what << value;
-  return line.str ();
+  return line.str();
 }
 }  // namespace
 
 namespace detail
 {
 bool
-estimateMedialAxis (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const MedialAxisParameters& parameters,
-                    const pcl::search::Search<pcl::PointXYZ>::Ptr& search,
-                    std::vector<pcl::PointCloud<AxisPoint>>& branches, int& principal,
-                    MedialAxisStatistics& statistics, std::string& error)
+estimateMedialAxis(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const MedialAxisParameters& parameters,
+                   const pcl::search::Search<pcl::PointXYZ>::Ptr& search,
+                   std::vector<pcl::PointCloud<AxisPoint>>& branches, int& principal, MedialAxisStatistics& statistics,
+                   std::string& error)
 {
-  const Clock::time_point start = Clock::now ();
-  branches.clear ();
+  const Clock::time_point start = Clock::now();
+  branches.clear();
   principal = -1;
-  statistics = MedialAxisStatistics ();
-  statistics.points = cloud->size ();
-  error = invalidParameter (parameters);
-  if (!error.empty ())
+  statistics = MedialAxisStatistics();
+  statistics.points = cloud->size();
+  error = invalidParameter(parameters);
+  if (!error.empty())
     return false;
-  if (cloud->size () < 10)
+  if (cloud->size() < 10)
   {
-    error = describe ("fewer than 10 finite points: ", static_cast<double> (cloud->size ()));
+    error = describe("fewer than 10 finite points: ", static_cast<double>(cloud->size()));
     return false;
   }
-  const Eigen::Matrix3Xf p = cloud->getMatrixXfMap (3, 4, 0);
+  const Eigen::Matrix3Xf p = cloud->getMatrixXfMap(3, 4, 0);
   // Squared distances must fit a float (3.4e38): far beyond any scan in any unit.
-  const float extent = (p.rowwise ().maxCoeff () - p.rowwise ().minCoeff ()).maxCoeff ();
+  const float extent = (p.rowwise().maxCoeff() - p.rowwise().minCoeff()).maxCoeff();
   if (!(extent <= 1e15f))
   {
-    error = describe ("the cloud's extent is too large for single-precision distances: ", extent);
+    error = describe("the cloud's extent is too large for single-precision distances: ", extent);
     return false;
   }
   // Second moments in double, a block of columns at a time (a whole double copy of a large cloud
   // would cost more in fresh pages than the sums themselves).
-  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero ();
-  for (Eigen::Index first = 0; first < p.cols (); first += 4096)
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  for (Eigen::Index first = 0; first < p.cols(); first += 4096)
   {
-    const Eigen::Matrix3Xd block = p.middleCols (first, std::min<Eigen::Index> (4096, p.cols () - first)).cast<double> ();
-    covariance.noalias () += block * block.transpose ();
+    const Eigen::Matrix3Xd block = p.middleCols(first, std::min<Eigen::Index>(4096, p.cols() - first)).cast<double>();
+    covariance.noalias() += block * block.transpose();
   }
-  covariance /= static_cast<double> (p.cols ());
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig (covariance);
-  const Eigen::Vector3d lambda = eig.eigenvalues ();  // ascending
-  if (!(lambda (2) > 0.))
+  covariance /= static_cast<double>(p.cols());
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(covariance);
+  const Eigen::Vector3d lambda = eig.eigenvalues();  // ascending
+  if (!(lambda(2) > 0.))
   {
     error = "all points coincide";
     return false;
   }
-  if (lambda (0) < 1e-4 * lambda (1))
+  if (lambda(0) < 1e-4 * lambda(1))
   {
     error = "the cloud is planar: no tube around an axis";
     return false;
   }
   // A limb up to about 3 radii long is not elongated (an open tube of length L and radius R:
   // eigenvalues L^2 / 12 and R^2 / 2; 3 R measured 1.3), but its normals still say where its axis runs.
-  const bool elongated = lambda (2) >= parameters.min_elongation * lambda (1);
-  Eigen::Vector3f direction = eig.eigenvectors ().col (2).cast<float> ();
+  const bool elongated = lambda(2) >= parameters.min_elongation * lambda(1);
+  Eigen::Vector3f direction = eig.eigenvectors().col(2).cast<float>();
   pcl::PointCloud<pcl::PointXYZ>::Ptr evened;
   if (!elongated)
   {
-    evened = voxelEvenedCopy (*cloud, parameters.working_point_count);
+    evened = voxelEvenedCopy(*cloud, parameters.working_point_count);
     double ratio;
-    direction = tubeDirection (evened, ratio);
+    direction = tubeDirection(evened, ratio);
     if (!(ratio < kShortTubeNormalRatio))
     {
-      error = describe ("the cloud is neither elongated nor a short tube (a sphere or blob has no limb axis): "
-                        "eigenvalue ratio ", lambda (2) / lambda (1)) + describe (", normals' ratio ", ratio);
+      error = describe("the cloud is neither elongated nor a short tube (a sphere or blob has no limb axis): "
+                       "eigenvalue ratio ",
+                       lambda(2) / lambda(1)) +
+              describe(", normals' ratio ", ratio);
       return false;
     }
     statistics.short_limb = true;
-    statistics.working_points = evened->size ();
+    statistics.working_points = evened->size();
   }
   Eigen::Index largest;
-  direction.cwiseAbs ().maxCoeff (&largest);
-  if (direction (largest) < 0.f)
+  direction.cwiseAbs().maxCoeff(&largest);
+  if (direction(largest) < 0.f)
     direction = -direction;
 
   // The skeleton, or the principal axis.
   std::vector<MedialBranch> axis;
   if (parameters.method != MedialAxisMethod::PcaCentred && elongated)
   {
-    evened = voxelEvenedCopy (*cloud, parameters.working_point_count);
-    statistics.working_points = evened->size ();
+    evened = voxelEvenedCopy(*cloud, parameters.working_point_count);
+    statistics.working_points = evened->size();
     L1MedialSkeleton skeleton;
-    skeleton.setInputCloud (evened);
-    skeleton.setSearchMethod (search);
-    skeleton.setSampleCount (parameters.sample_count);
-    skeleton.setRepulsion (parameters.repulsion);
-    skeleton.setInitialNeighbourhood (parameters.initial_neighbourhood);
-    skeleton.setNeighbourhoodGrowth (parameters.neighbourhood_growth);
-    skeleton.setLinearity (parameters.linearity);
-    skeleton.setLinearFraction (parameters.linear_fraction);
-    skeleton.setMaxStages (parameters.max_stages);
-    skeleton.setMaxIterations (parameters.max_iterations);
-    skeleton.setConvergenceTolerance (parameters.convergence_tolerance);
-    skeleton.setTwigLength (parameters.twig_length);
-    const bool found = skeleton.compute (axis);
-    statistics.samples = skeleton.getSamples ().size ();
-    statistics.stages = skeleton.getStageCount ();
-    statistics.iterations = skeleton.getIterationCount ();
+    skeleton.setInputCloud(evened);
+    skeleton.setSearchMethod(search);
+    skeleton.setSampleCount(parameters.sample_count);
+    skeleton.setRepulsion(parameters.repulsion);
+    skeleton.setInitialNeighbourhood(parameters.initial_neighbourhood);
+    skeleton.setNeighbourhoodGrowth(parameters.neighbourhood_growth);
+    skeleton.setLinearity(parameters.linearity);
+    skeleton.setLinearFraction(parameters.linear_fraction);
+    skeleton.setMaxStages(parameters.max_stages);
+    skeleton.setMaxIterations(parameters.max_iterations);
+    skeleton.setConvergenceTolerance(parameters.convergence_tolerance);
+    skeleton.setTwigLength(parameters.twig_length);
+    const bool found = skeleton.compute(axis);
+    statistics.samples = skeleton.getSamples().size();
+    statistics.stages = skeleton.getStageCount();
+    statistics.iterations = skeleton.getIterationCount();
     float longest = 0.f;
     for (const MedialBranch& branch : axis)
-      longest = std::max (longest, branch.length ());
-    if (!found || !(longest > skeleton.getSkeletonRadius ()))
+      longest = std::max(longest, branch.length());
+    if (!found || !(longest > skeleton.getSkeletonRadius()))
     {
-      axis.clear ();
+      axis.clear();
       if (parameters.method == MedialAxisMethod::L1Skeleton)
       {
         error = "the L1-medial skeleton found no branch";
@@ -377,69 +379,69 @@ estimateMedialAxis (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const
       }
       statistics.pca_fallback = true;
     }
-    statistics.skeleton_seconds = secondsSince (start);
+    statistics.skeleton_seconds = secondsSince(start);
   }
-  if (axis.empty ())
-    axis.push_back (principalAxisBranch (p, direction, parameters.end_percentile));
+  if (axis.empty())
+    axis.push_back(principalAxisBranch(p, direction, parameters.end_percentile));
 
   // Centring (or, for the pure L1 axis, only the radii and the extension to the ends).
-  const Clock::time_point centring_start = Clock::now ();
+  const Clock::time_point centring_start = Clock::now();
   CrossSectionCentring centring;
-  centring.setInputCloud (cloud);
-  centring.setPasses (parameters.method == MedialAxisMethod::L1Skeleton ? 0 : parameters.centring_passes);
+  centring.setInputCloud(cloud);
+  centring.setPasses(parameters.method == MedialAxisMethod::L1Skeleton ? 0 : parameters.centring_passes);
   // A short limb's default slabs are an eighth of it (0.5 R would leave too few fitted slabs
   // between its free ends).
-  centring.setSlabThickness (parameters.slab_thickness > 0.f || !statistics.short_limb ? parameters.slab_thickness
-                                                                                     : axis.front ().length () / 8.f);
-  centring.setSmoothingBandwidth (parameters.smoothing_bandwidth);
-  centring.setEndPercentile (parameters.end_percentile);
-  centring.setTrimThreshold (parameters.trim_threshold);
-  centring.setAngularWeighting (parameters.angular_weighting);
-  centring.setForkMargin (parameters.fork_margin);
-  const bool centred = centring.compute (axis);
-  statistics.centring_passes = centring.getPassCount ();
-  statistics.centring_seconds = secondsSince (centring_start);
-  statistics.radius = centring.getMeanRadius ();
-  statistics.valid_slab_fraction = centring.getValidSlabFraction ();
+  centring.setSlabThickness(parameters.slab_thickness > 0.f || !statistics.short_limb ? parameters.slab_thickness
+                                                                                      : axis.front().length() / 8.f);
+  centring.setSmoothingBandwidth(parameters.smoothing_bandwidth);
+  centring.setEndPercentile(parameters.end_percentile);
+  centring.setTrimThreshold(parameters.trim_threshold);
+  centring.setAngularWeighting(parameters.angular_weighting);
+  centring.setForkMargin(parameters.fork_margin);
+  const bool centred = centring.compute(axis);
+  statistics.centring_passes = centring.getPassCount();
+  statistics.centring_seconds = secondsSince(centring_start);
+  statistics.radius = centring.getMeanRadius();
+  statistics.valid_slab_fraction = centring.getValidSlabFraction();
   if (!centred)
   {
-    error = describe ("no tube-like cross-sections around the axis: fraction of valid slabs ",
-                      centring.getValidSlabFraction ());
+    error = describe("no tube-like cross-sections around the axis: fraction of valid slabs ",
+                     centring.getValidSlabFraction());
     return false;
   }
-  const float radius = centring.getMeanRadius ();
+  const float radius = centring.getMeanRadius();
   float longest = 0.f;
-  for (std::size_t b = 0; b < axis.size (); ++b)
-    if (axis[b].length () > longest)
+  for (std::size_t b = 0; b < axis.size(); ++b)
+    if (axis[b].length() > longest)
     {
-      longest = axis[b].length ();
-      principal = static_cast<int> (b);
+      longest = axis[b].length();
+      principal = static_cast<int>(b);
     }
   // An elongated cloud's axis spans 2 radii at least; a short tube's (its normals vouch for it) one.
   const float shortest = statistics.short_limb ? 1.f : 2.f;
   if (!(longest >= shortest * radius))
   {
-    error = describe (statistics.short_limb ? "the axis is shorter than 1 radius: length / radius "
-                                            : "the axis is shorter than 2 radii: length / radius ",
-                      longest / radius);
+    error = describe(statistics.short_limb ? "the axis is shorter than 1 radius: length / radius "
+                                           : "the axis is shorter than 2 radii: length / radius ",
+                     longest / radius);
     principal = -1;
     return false;
   }
   // Orient every branch along the cloud's principal direction, then sample it.
   // A step of at least 1e-5 of the longest branch (at most 10^5 samples): a tiny given step, or the
   // default's 0.1 R of a cloud almost on a line, would ask for more samples than memory holds.
-  const float step = std::max (parameters.step > 0.f ? parameters.step : 0.1f * radius, 1e-5f * longest);
+  const float step = std::max(parameters.step > 0.f ? parameters.step : 0.1f * radius, 1e-5f * longest);
   for (MedialBranch& branch : axis)
   {
-    if ((branch.points.back () - branch.points.front ()).dot (direction) < 0.f)
+    if ((branch.points.back() - branch.points.front()).dot(direction) < 0.f)
     {
-      std::reverse (branch.points.begin (), branch.points.end ());
-      std::reverse (branch.radii.begin (), branch.radii.end ());
-      std::swap (branch.start_at_fork, branch.end_at_fork);
+      std::reverse(branch.points.begin(), branch.points.end());
+      std::reverse(branch.radii.begin(), branch.radii.end());
+      std::swap(branch.start_at_fork, branch.end_at_fork);
     }
-    branches.push_back (toAxisCloud (branch, step, parameters.frame_neighbours));
+    branches.push_back(toAxisCloud(branch, step, parameters.frame_neighbours));
   }
-  statistics.total_seconds = secondsSince (start);
+  statistics.total_seconds = secondsSince(start);
   return true;
 }
 }  // namespace detail

@@ -37,14 +37,14 @@ fillProfile(std::vector<ProfileSample>& samples, double period, Profile& profile
 }  // namespace
 
 bool
-makeRectangularSurfaceProfiles(const pcl::PointCloud<RectangularSurfacePoint>& surface,
-                               const pcl::Indices& indices, const std::vector<double>& ring_periods,
-                               int sector_count, RectangularSurfaceProfiles& profiles)
+makeRectangularSurfaceProfiles(const pcl::PointCloud<RectangularSurfacePoint>& surface, const pcl::Indices& indices,
+                               const std::vector<double>& ring_periods, int sector_count,
+                               RectangularSurfaceProfiles& profiles)
 {
   if (!indices.empty() && indices.size() != surface.size())
   {
-    PCL_ERROR("[pcl_decoration::makeRectangularSurfaceProfiles] %zu surface entries for %zu indices.\n",
-              surface.size(), indices.size());
+    PCL_ERROR("[pcl_decoration::makeRectangularSurfaceProfiles] %zu surface entries for %zu indices.\n", surface.size(),
+              indices.size());
     return false;
   }
   int max_sector = -1;
@@ -105,8 +105,8 @@ template class pcl_decoration::RectangularSurfaceClassification<pcl::PointXYZRGB
 template class pcl_decoration::RectangularSurfaceClassification<pcl::PointNormal>;
 template class pcl_decoration::RectangularSurfaceClassification<pcl::PointXYZL>;
 
-#define PCL_DECORATION_INSTANTIATE_SPACING(T)                                                                      \
-  template double pcl_decoration::estimatePointSpacing<T>(const pcl::PointCloud<T>::ConstPtr&, const pcl::Indices&, \
+#define PCL_DECORATION_INSTANTIATE_SPACING(T)                                                                          \
+  template double pcl_decoration::estimatePointSpacing<T>(const pcl::PointCloud<T>::ConstPtr&, const pcl::Indices&,    \
                                                           std::size_t);
 PCL_DECORATION_INSTANTIATE_SPACING(pcl::PointXYZ)
 PCL_DECORATION_INSTANTIATE_SPACING(pcl::PointXYZI)

@@ -58,8 +58,8 @@ graphValueAt(const DifferentiationGraph& graph, double l, bool use_magnitude)
   else if (x < graph.l.front() || x > graph.l.back())
     return nan;
   // The samples around x: right = first sample beyond x (wrapping round a ring).
-  const std::size_t right = static_cast<std::size_t>(std::upper_bound(graph.l.begin(), graph.l.end(), x) -
-                                                     graph.l.begin());
+  const std::size_t right =
+      static_cast<std::size_t>(std::upper_bound(graph.l.begin(), graph.l.end(), x) - graph.l.begin());
   std::size_t lo = right == 0 ? (graph.periodic() ? n - 1 : 0) : right - 1;
   std::size_t hi = right == n ? (graph.periodic() ? 0 : n - 1) : right;
   double l_lo = graph.l[lo], l_hi = graph.l[hi];
@@ -80,8 +80,7 @@ graphValueAt(const DifferentiationGraph& graph, double l, bool use_magnitude)
 }
 
 std::vector<float>
-resampleGraph(const DifferentiationGraph& graph, double centre, double half_width, int half_samples,
-              bool use_magnitude)
+resampleGraph(const DifferentiationGraph& graph, double centre, double half_width, int half_samples, bool use_magnitude)
 {
   if (half_samples < 1 || !(half_width > 0.))
     return {};

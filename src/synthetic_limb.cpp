@@ -36,7 +36,8 @@ constexpr std::uint32_t kStrayStream = 0xffffffffu;
 constexpr std::uint32_t kShuffleStream = 0xfffffffeu;
 constexpr std::uint32_t kDenseStream = 0xfffffffdu;
 
-double unitFactor(const std::string& units)
+double
+unitFactor(const std::string& units)
 {
   if (units == "m")
     return 0.01;
@@ -46,7 +47,8 @@ double unitFactor(const std::string& units)
 }
 
 /** A deterministic uniform in [0, 1) from an integer (splitmix64), for jittered quadrature. */
-double hashUniform(std::uint64_t x)
+double
+hashUniform(std::uint64_t x)
 {
   x += 0x9e3779b97f4a7c15ull;
   x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
@@ -69,13 +71,15 @@ struct TubeSampler
 struct LimbTube
 {
   LimbTube(const SyntheticLimbParameters& p, const detail::LimbPlacement& placement, bool with_holes)
-  : parameters(p), surface(p, placement), holes(with_holes)
+    : parameters(p), surface(p, placement), holes(with_holes)
   {
     const double cell = std::clamp(surface.smallestFeature(), 0.01, 0.025);
     s_cells = std::max<std::size_t>(8, static_cast<std::size_t>(std::ceil(surface.length() / cell)));
-    theta_cells = std::max<std::size_t>(16, static_cast<std::size_t>(std::ceil(kTwoPi * surface.maxBaseRadius() / cell)));
+    theta_cells =
+        std::max<std::size_t>(16, static_cast<std::size_t>(std::ceil(kTwoPi * surface.maxBaseRadius() / cell)));
     // Keep the grid below ~2M cells on very long limbs or very fine features.
-    while (s_cells * theta_cells > 2000000u) {
+    while (s_cells * theta_cells > 2000000u)
+    {
       s_cells = (s_cells * 3) / 4;
       theta_cells = (theta_cells * 3) / 4;
     }
@@ -84,10 +88,12 @@ struct LimbTube
   }
 
   /** \brief The scan's density factor at (s, theta): one-sided drop, second pass, holes. */
-  double scanFactor(double s, double theta) const
+  double
+  scanFactor(double s, double theta) const
   {
     if (holes)
-      for (const ScanHole& hole : parameters.holes) {
+      for (const ScanHole& hole : parameters.holes)
+      {
         const double a = s - hole.position * surface.length();
         const double b = detail::wrapAngle(theta - hole.angle) * surface.baseRadius(s, theta);
         if (a * a + b * b < hole.radius * hole.radius)
@@ -96,31 +102,37 @@ struct LimbTube
     return (1. - parameters.density_variation * 0.5 * (1. - std::cos(theta))) * (inOverlap(theta) ? 2. : 1.);
   }
   /** \brief The second pass covers the sector of angular width 2 pi * overlap_fraction centred on theta = pi/2. */
-  bool inOverlap(double theta) const
+  bool
+  inOverlap(double theta) const
   {
     return parameters.overlap_fraction > 0. &&
            std::abs(detail::wrapAngle(theta - 0.5 * kPi)) < kPi * parameters.overlap_fraction;
   }
-  bool hasScanEffects() const
+  bool
+  hasScanEffects() const
   {
-    return parameters.density_variation > 0. || parameters.overlap_fraction > 0. || (holes && !parameters.holes.empty());
+    return parameters.density_variation > 0. || parameters.overlap_fraction > 0. ||
+           (holes && !parameters.holes.empty());
   }
 
   /** \brief Area element at the grid nodes and cell centres. */
-  void buildGrid() const
+  void
+  buildGrid() const
   {
     node_area.assign((s_cells + 1) * theta_cells, 0.);
     centre_area.assign(s_cells * theta_cells, 0.);
 #pragma omp parallel for schedule(static)
     for (long i = 0; i <= static_cast<long>(s_cells); ++i)
-      for (std::size_t j = 0; j < theta_cells; ++j) {
+      for (std::size_t j = 0; j < theta_cells; ++j)
+      {
         node_area[i * theta_cells + j] = surface.areaElement(i * ds, j * dtheta);
         if (i < static_cast<long>(s_cells))
           centre_area[i * theta_cells + j] = surface.areaElement((i + 0.5) * ds, (j + 0.5) * dtheta);
       }
   }
 
-  TubeSampler buildSampler(bool scan) const
+  TubeSampler
+  buildSampler(bool scan) const
   {
     std::call_once(grid_once, [this] { buildGrid(); });
     TubeSampler sampler;
@@ -131,12 +143,14 @@ struct LimbTube
     const double margin = 0.5 * std::hypot(ds, dtheta * surface.maxBaseRadius());
     double sum = 0.;
     for (std::size_t i = 0; i < s_cells; ++i)
-      for (std::size_t j = 0; j < theta_cells; ++j) {
+      for (std::size_t j = 0; j < theta_cells; ++j)
+      {
         const std::size_t j1 = (j + 1) % theta_cells;
         const double sc = (i + 0.5) * ds, tc = (j + 0.5) * dtheta;
         double area = centre_area[i * theta_cells + j], f = factor(sc, tc);
         for (std::size_t a = 0; a < 2; ++a)
-          for (std::size_t c = 0; c < 2; ++c) {
+          for (std::size_t c = 0; c < 2; ++c)
+          {
             area = std::max(area, node_area[(i + a) * theta_cells + (c ? j1 : j)]);
             f = std::max(f, factor((i + a) * ds, (j + c) * dtheta));
           }
@@ -148,9 +162,11 @@ struct LimbTube
     return sampler;
   }
 
-  const TubeSampler& sampler(bool scan) const
+  const TubeSampler&
+  sampler(bool scan) const
   {
-    if (scan && hasScanEffects()) {
+    if (scan && hasScanEffects())
+    {
       std::call_once(scan_sampler_once, [this] { scan_sampler = buildSampler(true); });
       return scan_sampler;
     }
@@ -161,8 +177,9 @@ struct LimbTube
   /** \brief One trial of the rejection sampling: (s, theta) drawn from the bound, and whether it
    *  is kept (density proportional to area, times the scan factor); the surface's value there
    *  goes to \a at. */
-  bool trial(const TubeSampler& sampler, bool scan, detail::LimbRandom& random, detail::LimbSurfaceValue& at,
-             Eigen::Vector2d& st) const
+  bool
+  trial(const TubeSampler& sampler, bool scan, detail::LimbRandom& random, detail::LimbSurfaceValue& at,
+        Eigen::Vector2d& st) const
   {
     const double total = sampler.cumulative.back();
     const double u = random.uniform() * total;
@@ -195,12 +212,14 @@ struct TubeFoot
 };
 
 /** \brief The tubes of a limb (the main limb, then its branches), built in place. */
-std::vector<std::unique_ptr<LimbTube>> makeTubes(const SyntheticLimbParameters& p)
+std::vector<std::unique_ptr<LimbTube>>
+makeTubes(const SyntheticLimbParameters& p)
 {
   std::vector<std::unique_ptr<LimbTube>> tubes;
   tubes.push_back(std::make_unique<LimbTube>(p, detail::LimbPlacement(), true));
   std::uint32_t labels = static_cast<std::uint32_t>(tubes[0]->surface.partCount());
-  for (const BranchParameters& branch : p.branches) {
+  for (const BranchParameters& branch : p.branches)
+  {
     const SyntheticLimbParameters q = detail::branchTubeParameters(p, branch);
     const detail::LimbSurface unplaced(q);
     const detail::LimbPlacement placement = detail::branchPlacement(tubes[0]->surface, branch, unplaced, labels);
@@ -217,8 +236,13 @@ struct SyntheticLimb::Model
 {
   explicit Model(const SyntheticLimbParameters& p) : parameters(p), tubes(makeTubes(p)) {}
 
-  const detail::LimbSurface& surface(std::size_t tube = 0) const { return tubes[tube]->surface; }
-  std::size_t partCount() const
+  const detail::LimbSurface&
+  surface(std::size_t tube = 0) const
+  {
+    return tubes[tube]->surface;
+  }
+  std::size_t
+  partCount() const
   {
     std::size_t count = 0;
     for (const auto& tube : tubes)
@@ -227,7 +251,8 @@ struct SyntheticLimb::Model
   }
 
   /** \brief Whether x (radius units) lies inside a tube other than \a tube. */
-  bool insideOther(std::size_t tube, const Eigen::Vector3d& x, bool decorated = true) const
+  bool
+  insideOther(std::size_t tube, const Eigen::Vector3d& x, bool decorated = true) const
   {
     for (std::size_t k = 0; k < tubes.size(); ++k)
       if (k != tube && tubes[k]->surface.contains(x, decorated))
@@ -236,7 +261,8 @@ struct SyntheticLimb::Model
   }
 
   /** \brief Total bound mass of the tubes' samplers (the union's rejection sampling). */
-  double samplerMass(bool scan) const
+  double
+  samplerMass(bool scan) const
   {
     double mass = 0.;
     for (const auto& tube : tubes)
@@ -248,16 +274,20 @@ struct SyntheticLimb::Model
    *  union of the tubes: a tube by its bound mass, one trial on it, kept unless it lies inside
    *  another tube. The surface's value there goes to \a at. A single tube draws exactly as the
    *  unbranched limb always has. */
-  TubeFoot draw(bool scan, detail::LimbRandom& random, detail::LimbSurfaceValue& at) const
+  TubeFoot
+  draw(bool scan, detail::LimbRandom& random, detail::LimbSurfaceValue& at) const
   {
     TubeFoot foot;
-    if (tubes.size() == 1) {
+    if (tubes.size() == 1)
+    {
       const TubeSampler& sampler = tubes[0]->sampler(scan);
-      while (!tubes[0]->trial(sampler, scan, random, at, foot.st)) {}
+      while (!tubes[0]->trial(sampler, scan, random, at, foot.st))
+      {}
       return foot;
     }
     const double mass = samplerMass(scan);
-    for (;;) {
+    for (;;)
+    {
       double u = random.uniform() * mass;
       foot.tube = 0;
       while (foot.tube + 1 < tubes.size() && u >= tubes[foot.tube]->sampler(scan).cumulative.back())
@@ -271,11 +301,13 @@ struct SyntheticLimb::Model
 
   /** \brief Label areas (index = label) and total, radius units, by jittered 3x3 quadrature per
    *  cell of every tube, leaving out what lies inside another tube. */
-  void integrateAreas() const
+  void
+  integrateAreas() const
   {
     const std::size_t parts = partCount() + 1;
     label_areas.assign(parts, 0.);
-    for (std::size_t k = 0; k < tubes.size(); ++k) {
+    for (std::size_t k = 0; k < tubes.size(); ++k)
+    {
       const LimbTube& tube = *tubes[k];
       const bool cut = tubes.size() > 1;
       std::vector<double> rows(tube.s_cells * parts, 0.);
@@ -284,7 +316,8 @@ struct SyntheticLimb::Model
       for (long i = 0; i < static_cast<long>(tube.s_cells); ++i)
         for (std::size_t j = 0; j < tube.theta_cells; ++j)
           for (int a = 0; a < sub; ++a)
-            for (int b = 0; b < sub; ++b) {
+            for (int b = 0; b < sub; ++b)
+            {
               const std::uint64_t key = ((static_cast<std::uint64_t>(i) * tube.theta_cells + j) * sub + a) * sub + b;
               const double s = (i + (a + hashUniform(2 * key)) / sub) * tube.ds;
               const double t = (j + (b + hashUniform(2 * key + 1)) / sub) * tube.dtheta;
@@ -304,17 +337,19 @@ struct SyntheticLimb::Model
   }
 
   /** \brief A dense noiseless area-uniform sample of the union and its kd-tree. */
-  void buildDenseSample() const
+  void
+  buildDenseSample() const
   {
     const double area = samplerMass(false) / kBoundMargin;
-    const std::size_t count = static_cast<std::size_t>(
-        std::clamp(area / (kDenseSpacing * kDenseSpacing), 20000., 1000000.));
+    const std::size_t count =
+        static_cast<std::size_t>(std::clamp(area / (kDenseSpacing * kDenseSpacing), 20000., 1000000.));
     detail::LimbRandom random(parameters.seed, kDenseStream);
     dense_feet.resize(count);
     pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
     cloud->resize(count);
     detail::LimbSurfaceValue v;
-    for (std::size_t n = 0; n < count; ++n) {
+    for (std::size_t n = 0; n < count; ++n)
+    {
       const TubeFoot foot = draw(false, random, v);
       dense_feet[n] = foot;
       (*cloud)[n].getVector3fMap() = surface(foot.tube).point(foot.st.x(), foot.st.y(), v).cast<float>();
@@ -323,7 +358,8 @@ struct SyntheticLimb::Model
   }
 
   /** \brief The nearest dense sample to p: its index, or -1. */
-  int nearestDense(const Eigen::Vector3d& p, float& squared_distance) const
+  int
+  nearestDense(const Eigen::Vector3d& p, float& squared_distance) const
   {
     pcl::PointXYZ query;
     query.getVector3fMap() = p.cast<float>();
@@ -335,13 +371,15 @@ struct SyntheticLimb::Model
     return index[0];
   }
 
-  Eigen::Vector3d point(const TubeFoot& foot, bool decorated = true) const
+  Eigen::Vector3d
+  point(const TubeFoot& foot, bool decorated = true) const
   {
     return surface(foot.tube).point(foot.st.x(), foot.st.y(), decorated);
   }
 
   /** \brief Foot of p (radius units) on the decorated surface. */
-  TubeFoot nearestFoot(const Eigen::Vector3d& p) const
+  TubeFoot
+  nearestFoot(const Eigen::Vector3d& p) const
   {
     std::call_once(dense_once, [this] { buildDenseSample(); });
     if (tubes.size() == 1)
@@ -352,14 +390,16 @@ struct SyntheticLimb::Model
   /** \brief The foot on a single tube: from the cylindrical projection first; then from the
    *  nearest dense sample unless the first foot is already at least as close as that sample (a
    *  point of the surface itself). */
-  Eigen::Vector2d nearestTubeFoot(const Eigen::Vector3d& p) const
+  Eigen::Vector2d
+  nearestTubeFoot(const Eigen::Vector3d& p) const
   {
     const detail::LimbSurface& s = surface();
     Eigen::Vector2d best = s.decoratedFoot(p, s.cylindricalCoordinates(p));
     const double best_distance = (s.point(best.x(), best.y(), true) - p).squaredNorm();
     float distance = 0.f;
     const int index = nearestDense(p, distance);
-    if (index >= 0 && distance < best_distance) {
+    if (index >= 0 && distance < best_distance)
+    {
       const Eigen::Vector2d other = s.decoratedFoot(p, dense_feet[index].st);
       if ((s.point(other.x(), other.y(), true) - p).squaredNorm() < best_distance)
         best = other;
@@ -370,7 +410,8 @@ struct SyntheticLimb::Model
   /** \brief The foot on the union: the nearest of every tube's foot (from its cylindrical
    *  projection, and on the nearest dense sample's tube from that sample) that is not inside
    *  another tube; the nearest dense sample itself where none is nearer (in the crotch). */
-  TubeFoot nearestUnionFoot(const Eigen::Vector3d& p) const
+  TubeFoot
+  nearestUnionFoot(const Eigen::Vector3d& p) const
   {
     TubeFoot best;
     double best_distance = std::numeric_limits<double>::infinity();
@@ -378,7 +419,8 @@ struct SyntheticLimb::Model
       const TubeFoot foot{tube, surface(tube).decoratedFoot(p, start)};
       const Eigen::Vector3d x = point(foot);
       const double d = (x - p).squaredNorm();
-      if (d < best_distance && !insideOther(tube, x)) {
+      if (d < best_distance && !insideOther(tube, x))
+      {
         best = foot;
         best_distance = d;
       }
@@ -387,7 +429,8 @@ struct SyntheticLimb::Model
       consider(k, surface(k).cylindricalCoordinates(p));
     float distance = 0.f;
     const int index = nearestDense(p, distance);
-    if (index >= 0 && distance < best_distance) {
+    if (index >= 0 && distance < best_distance)
+    {
       consider(dense_feet[index].tube, dense_feet[index].st);
       if (distance < best_distance)
         best = dense_feet[index];
@@ -407,18 +450,35 @@ struct SyntheticLimb::Model
 
 // ---------------------------------------------------------------------------------------------
 SyntheticLimb::SyntheticLimb(const SyntheticLimbParameters& parameters)
-: parameters_(parameters), model_(std::make_shared<const Model>(parameters))
+  : parameters_(parameters), model_(std::make_shared<const Model>(parameters))
 {}
 
-double SyntheticLimb::unitScale() const { return parameters_.radius * unitFactor(parameters_.units); }
+double
+SyntheticLimb::unitScale() const
+{
+  return parameters_.radius * unitFactor(parameters_.units);
+}
 
-double SyntheticLimb::centrelineLength() const { return parameters_.length * unitScale(); }
+double
+SyntheticLimb::centrelineLength() const
+{
+  return parameters_.length * unitScale();
+}
 
-std::size_t SyntheticLimb::partCount() const { return model_->partCount(); }
+std::size_t
+SyntheticLimb::partCount() const
+{
+  return model_->partCount();
+}
 
-std::size_t SyntheticLimb::branchCount() const { return model_->tubes.size() - 1; }
+std::size_t
+SyntheticLimb::branchCount() const
+{
+  return model_->tubes.size() - 1;
+}
 
-void SyntheticLimb::generate(pcl::PointCloud<pcl::PointXYZL>& cloud) const
+void
+SyntheticLimb::generate(pcl::PointCloud<pcl::PointXYZL>& cloud) const
 {
   const Model& m = *model_;
   const SyntheticLimbParameters& p = parameters_;
@@ -426,7 +486,8 @@ void SyntheticLimb::generate(pcl::PointCloud<pcl::PointXYZL>& cloud) const
   const std::size_t surface_count = p.point_count;
   const std::size_t stray_count = static_cast<std::size_t>(std::llround(p.stray_fraction * p.point_count));
   cloud.clear();
-  if (!(m.samplerMass(true) > 1e-3 * m.samplerMass(false))) {
+  if (!(m.samplerMass(true) > 1e-3 * m.samplerMass(false)))
+  {
     PCL_ERROR("[pcl_decoration::SyntheticLimb::generate] The holes cover the whole surface: no points.\n");
     return;
   }
@@ -439,10 +500,12 @@ void SyntheticLimb::generate(pcl::PointCloud<pcl::PointXYZL>& cloud) const
   };
   const long blocks = static_cast<long>((surface_count + kBlockSize - 1) / kBlockSize);
 #pragma omp parallel for schedule(dynamic)
-  for (long b = 0; b < blocks; ++b) {
+  for (long b = 0; b < blocks; ++b)
+  {
     detail::LimbRandom random(p.seed, static_cast<std::uint32_t>(b + 1));
     const std::size_t end = std::min(surface_count, (b + 1) * kBlockSize);
-    for (std::size_t n = b * kBlockSize; n < end; ++n) {
+    for (std::size_t n = b * kBlockSize; n < end; ++n)
+    {
       detail::LimbSurfaceValue v;
       const TubeFoot foot = m.draw(true, random, v);
       const detail::LimbSurface& surface = m.surface(foot.tube);
@@ -458,7 +521,8 @@ void SyntheticLimb::generate(pcl::PointCloud<pcl::PointXYZL>& cloud) const
   }
   // Stray points: off the surface along its normal by 0.1 to 0.6 R, label 0.
   detail::LimbRandom stray_random(p.seed, kStrayStream);
-  for (std::size_t n = 0; n < stray_count; ++n) {
+  for (std::size_t n = 0; n < stray_count; ++n)
+  {
     detail::LimbSurfaceValue v;
     const TubeFoot foot = m.draw(false, stray_random, v);
     const detail::LimbSurface& surface = m.surface(foot.tube);
@@ -467,9 +531,11 @@ void SyntheticLimb::generate(pcl::PointCloud<pcl::PointXYZL>& cloud) const
           surface.point(foot.st.x(), foot.st.y(), v) + off * surface.normal(foot.st.x(), foot.st.y()), 0);
   }
   // Strays mixed in among the surface points (Fisher-Yates, own uniform deviates).
-  if (stray_count > 0) {
+  if (stray_count > 0)
+  {
     detail::LimbRandom shuffle(p.seed, kShuffleStream);
-    for (std::size_t i = cloud.size() - 1; i > 0; --i) {
+    for (std::size_t i = cloud.size() - 1; i > 0; --i)
+    {
       const std::size_t j = std::min(i, static_cast<std::size_t>(shuffle.uniform() * (i + 1)));
       std::swap(cloud[i], cloud[j]);
     }
@@ -483,7 +549,8 @@ namespace
 {
 /** \brief A tube's true centreline sampled every \a step (radius units, <= 0 or not finite: 0.1),
  *  at most 10^6 + 2 samples, scaled to output units. */
-void tubeCentreline(const detail::LimbSurface& surface, double scale, double step, pcl::PointCloud<AxisPoint>& axis)
+void
+tubeCentreline(const detail::LimbSurface& surface, double scale, double step, pcl::PointCloud<AxisPoint>& axis)
 {
   const double length = surface.length();
   // At most kMaxCentrelineSamples samples: a smaller step is widened (a step of 1e-300 would ask
@@ -494,13 +561,15 @@ void tubeCentreline(const detail::LimbSurface& surface, double scale, double ste
   const bool add_end = (count - 1) * h < length - 1e-9 * length;
   axis.clear();
   axis.reserve(count + 1);
-  for (std::size_t i = 0; i < count + (add_end ? 1 : 0); ++i) {
+  for (std::size_t i = 0; i < count + (add_end ? 1 : 0); ++i)
+  {
     const double s = i < count ? i * h : length;
     const detail::LimbFrame f = surface.frame(s);
     AxisPoint a;
     a.getVector3fMap() = (f.C * scale).cast<float>();
     a.data[3] = 1.f;
-    for (int c = 0; c < 3; ++c) {
+    for (int c = 0; c < 3; ++c)
+    {
       a.tangent[c] = static_cast<float>(f.T[c]);
       a.normal[c] = static_cast<float>(f.N[c]);
       a.binormal[c] = static_cast<float>(f.B[c]);
@@ -512,12 +581,14 @@ void tubeCentreline(const detail::LimbSurface& surface, double scale, double ste
 }
 }  // namespace
 
-void SyntheticLimb::centreline(pcl::PointCloud<AxisPoint>& axis, double step) const
+void
+SyntheticLimb::centreline(pcl::PointCloud<AxisPoint>& axis, double step) const
 {
   tubeCentreline(model_->surface(), unitScale(), step, axis);
 }
 
-void SyntheticLimb::branchCentreline(std::size_t branch, pcl::PointCloud<AxisPoint>& axis, double step) const
+void
+SyntheticLimb::branchCentreline(std::size_t branch, pcl::PointCloud<AxisPoint>& axis, double step) const
 {
   axis.clear();
   if (branch >= 1 && branch < model_->tubes.size())
@@ -527,40 +598,51 @@ void SyntheticLimb::branchCentreline(std::size_t branch, pcl::PointCloud<AxisPoi
 namespace
 {
 /** \brief The tube of a point query; the main limb's for one that does not exist. */
-std::size_t validTube(std::size_t tube, std::size_t count) { return tube < count ? tube : 0; }
+std::size_t
+validTube(std::size_t tube, std::size_t count)
+{
+  return tube < count ? tube : 0;
+}
 }  // namespace
 
-Eigen::Vector3d SyntheticLimb::surfacePoint(double s, double theta, std::size_t tube) const
+Eigen::Vector3d
+SyntheticLimb::surfacePoint(double s, double theta, std::size_t tube) const
 {
   const double scale = unitScale();
   return model_->surface(validTube(tube, model_->tubes.size())).point(s / scale, theta, true) * scale;
 }
 
-Eigen::Vector3d SyntheticLimb::backgroundPoint(double s, double theta, std::size_t tube) const
+Eigen::Vector3d
+SyntheticLimb::backgroundPoint(double s, double theta, std::size_t tube) const
 {
   const double scale = unitScale();
   return model_->surface(validTube(tube, model_->tubes.size())).point(s / scale, theta, false) * scale;
 }
 
-double SyntheticLimb::decorationHeight(double s, double theta, std::size_t tube) const
+double
+SyntheticLimb::decorationHeight(double s, double theta, std::size_t tube) const
 {
   return model_->surface(validTube(tube, model_->tubes.size())).value(s / unitScale(), theta).height * unitScale();
 }
 
-std::uint32_t SyntheticLimb::labelAt(double s, double theta, std::size_t tube) const
+std::uint32_t
+SyntheticLimb::labelAt(double s, double theta, std::size_t tube) const
 {
   return model_->surface(validTube(tube, model_->tubes.size())).value(s / unitScale(), theta).label;
 }
 
-bool SyntheticLimb::insideOtherTube(const Eigen::Vector3d& p, std::size_t tube, bool decorated) const
+bool
+SyntheticLimb::insideOtherTube(const Eigen::Vector3d& p, std::size_t tube, bool decorated) const
 {
   return model_->insideOther(tube, p / unitScale(), decorated);
 }
 
-SurfaceSample SyntheticLimb::nearestSurfacePoint(const Eigen::Vector3d& p) const
+SurfaceSample
+SyntheticLimb::nearestSurfacePoint(const Eigen::Vector3d& p) const
 {
   SurfaceSample sample;
-  if (!p.allFinite()) {
+  if (!p.allFinite())
+  {
     sample.point.setConstant(std::numeric_limits<double>::quiet_NaN());
     sample.distance = std::numeric_limits<double>::quiet_NaN();
     return sample;
@@ -578,14 +660,16 @@ SurfaceSample SyntheticLimb::nearestSurfacePoint(const Eigen::Vector3d& p) const
   return sample;
 }
 
-double SyntheticLimb::distanceToBackground(const Eigen::Vector3d& p) const
+double
+SyntheticLimb::distanceToBackground(const Eigen::Vector3d& p) const
 {
   if (!p.allFinite())
     return std::numeric_limits<double>::quiet_NaN();
   const double scale = unitScale();
   const Eigen::Vector3d q = p / scale;
   const Model& m = *model_;
-  if (m.tubes.size() == 1) {
+  if (m.tubes.size() == 1)
+  {
     const detail::LimbSurface& surface = m.surface();
     const Eigen::Vector2d st = surface.refineFoot(q, surface.cylindricalCoordinates(q), false);
     return (surface.point(st.x(), st.y(), false) - q).norm() * scale;
@@ -593,7 +677,8 @@ double SyntheticLimb::distanceToBackground(const Eigen::Vector3d& p) const
   // On a fork: the nearest background foot not inside another background tube; in the crotch,
   // where every foot is, the nearest dense sample (the crotch carries no decoration).
   double best = std::numeric_limits<double>::infinity();
-  for (std::size_t k = 0; k < m.tubes.size(); ++k) {
+  for (std::size_t k = 0; k < m.tubes.size(); ++k)
+  {
     const detail::LimbSurface& surface = m.surface(k);
     const Eigen::Vector2d st = surface.refineFoot(q, surface.cylindricalCoordinates(q), false);
     const Eigen::Vector3d x = surface.point(st.x(), st.y(), false);
@@ -603,7 +688,8 @@ double SyntheticLimb::distanceToBackground(const Eigen::Vector3d& p) const
   std::call_once(m.dense_once, [&m] { m.buildDenseSample(); });
   float distance = 0.f;
   const int index = m.nearestDense(q, distance);
-  if (index >= 0) {
+  if (index >= 0)
+  {
     const TubeFoot& foot = m.dense_feet[index];
     if (m.surface(foot.tube).value(foot.st.x(), foot.st.y()).height == 0.)
       best = std::min(best, static_cast<double>(std::sqrt(distance)));
@@ -611,14 +697,16 @@ double SyntheticLimb::distanceToBackground(const Eigen::Vector3d& p) const
   return best * scale;
 }
 
-double SyntheticLimb::labellingFloor(const pcl::PointCloud<pcl::PointXYZL>& cloud) const
+double
+SyntheticLimb::labellingFloor(const pcl::PointCloud<pcl::PointXYZL>& cloud) const
 {
   long long N = 0, undetected = 0, overdetected = 0;
   const double scale = unitScale();
   const long size = static_cast<long>(cloud.size());
   std::call_once(model_->dense_once, [this] { model_->buildDenseSample(); });
 #pragma omp parallel for schedule(dynamic, 256) reduction(+ : N, undetected, overdetected)
-  for (long n = 0; n < size; ++n) {
+  for (long n = 0; n < size; ++n)
+  {
     const Eigen::Vector3d q = cloud[n].getVector3fMap().cast<double>() / scale;
     if (!q.allFinite())
       continue;
@@ -634,7 +722,8 @@ double SyntheticLimb::labellingFloor(const pcl::PointCloud<pcl::PointXYZL>& clou
   return static_cast<double>(undetected + overdetected) / static_cast<double>(N);
 }
 
-double SyntheticLimb::labelArea(std::uint32_t k) const
+double
+SyntheticLimb::labelArea(std::uint32_t k) const
 {
   std::call_once(model_->area_once, [this] { model_->integrateAreas(); });
   if (k >= model_->label_areas.size())
@@ -642,7 +731,8 @@ double SyntheticLimb::labelArea(std::uint32_t k) const
   return model_->label_areas[k] * unitScale() * unitScale();
 }
 
-double SyntheticLimb::totalArea() const
+double
+SyntheticLimb::totalArea() const
 {
   std::call_once(model_->area_once, [this] { model_->integrateAreas(); });
   return model_->total_area * unitScale() * unitScale();
@@ -657,7 +747,8 @@ namespace
  *  5.2 R along the main axis, the branch's surface emerges 0.7 to 2.1 R from the main axis). A
  *  band near the main limb's far end, a helical cord round the stem ending 0.4 R below the
  *  junction; on the branch a bead row 0.7 R beyond the crotch and a band near its end. */
-SyntheticLimbParameters forkPreset(SyntheticLimbParameters p)
+SyntheticLimbParameters
+forkPreset(SyntheticLimbParameters p)
 {
   p.length = 8.;
   p.radius_profile = {1.05, 1.0, 0.95};
@@ -700,17 +791,20 @@ SyntheticLimbParameters forkPreset(SyntheticLimbParameters p)
 }
 }  // namespace
 
-std::vector<std::string> SyntheticLimbParameters::presetNames()
+std::vector<std::string>
+SyntheticLimbParameters::presetNames()
 {
   return {"arm", "thin_bands", "beads", "elliptic", "plain", "fork"};
 }
 
-SyntheticLimbParameters SyntheticLimbParameters::preset(const std::string& name)
+SyntheticLimbParameters
+SyntheticLimbParameters::preset(const std::string& name)
 {
   SyntheticLimbParameters p;
   p.point_count = 90000;
   p.noise = 0.01;
-  if (name == "arm") {
+  if (name == "arm")
+  {
     // A bent upper arm tapering from the shoulder (s = 0) to the elbow, with an ornamented
     // bracelet in the middle and a cord around the shoulder end with two hanging branches.
     p.length = 8.;
@@ -729,7 +823,8 @@ SyntheticLimbParameters SyntheticLimbParameters::preset(const std::string& name)
     cord.width = 0.22;
     cord.height = 0.12;
     std::vector<Eigen::Vector2d> loop;
-    for (int i = 0; i <= 16; ++i) {
+    for (int i = 0; i <= 16; ++i)
+    {
       const double t = kTwoPi * i / 16.;
       loop.emplace_back(0.17 + 0.025 * std::sin(t), t);
     }
@@ -740,11 +835,13 @@ SyntheticLimbParameters SyntheticLimbParameters::preset(const std::string& name)
     p.strands.push_back(cord);
     p.stray_fraction = 0.002;
   }
-  else if (name == "thin_bands") {
+  else if (name == "thin_bands")
+  {
     p.length = 8.;
     p.radius_profile = {1.05, 1.0, 0.94};
     p.bend = 0.2;
-    for (double position : {0.3, 0.5, 0.7}) {
+    for (double position : {0.3, 0.5, 0.7})
+    {
       BandDecoration band;
       band.position = position;
       band.width = position == 0.5 ? 0.22 : 0.3;
@@ -753,7 +850,8 @@ SyntheticLimbParameters SyntheticLimbParameters::preset(const std::string& name)
       p.bands.push_back(band);
     }
   }
-  else if (name == "beads") {
+  else if (name == "beads")
+  {
     p.length = 7.;
     p.radius_profile = {1.05, 1.0, 0.95};
     p.bend = 0.25;
@@ -764,7 +862,8 @@ SyntheticLimbParameters SyntheticLimbParameters::preset(const std::string& name)
     row.height = 0.13;
     p.bead_rows.push_back(row);
   }
-  else if (name == "elliptic") {
+  else if (name == "elliptic")
+  {
     // An elliptic forearm scanned unevenly: fewer points on the side theta = pi, a second pass
     // over a quarter of the surface, two holes, a band with an opening and a diagonal cord.
     p.length = 8.;
@@ -790,7 +889,8 @@ SyntheticLimbParameters SyntheticLimbParameters::preset(const std::string& name)
     p.holes = {{0.72, 4.0, 0.3}, {0.18, 2.6, 0.25}};
     p.stray_fraction = 0.001;
   }
-  else if (name == "plain") {
+  else if (name == "plain")
+  {
     p.length = 8.;
     p.radius_profile = {1.05, 1.0, 0.95};
     p.bend = 0.3;

@@ -24,13 +24,18 @@ constexpr double kTwoPi = 2. * kPi;
 /** Step of the central differences of rho (radius units and radians). */
 constexpr double kDifferenceStep = 1e-6;
 
-void require(bool condition, const std::string& message)
+void
+require(bool condition, const std::string& message)
 {
   if (!condition)
     throw std::invalid_argument("SyntheticLimb: " + message);
 }
 
-bool finite(double x) { return std::isfinite(x); }
+bool
+finite(double x)
+{
+  return std::isfinite(x);
+}
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
@@ -40,16 +45,19 @@ LimbRandom::LimbRandom(std::uint32_t seed, std::uint32_t stream)
   engine_.seed(sequence);
 }
 
-double LimbRandom::uniform()
+double
+LimbRandom::uniform()
 {
   const std::uint64_t a = engine_() >> 5;  // 27 bits
   const std::uint64_t b = engine_() >> 6;  // 26 bits
   return static_cast<double>((a << 26) | b) * (1.0 / 9007199254740992.0);
 }
 
-double LimbRandom::normal()
+double
+LimbRandom::normal()
 {
-  if (has_spare_) {
+  if (has_spare_)
+  {
     has_spare_ = false;
     return spare_;
   }
@@ -104,7 +112,8 @@ LimbSurface::LimbSurface(const SyntheticLimbParameters& p, const LimbPlacement& 
   smallest_feature_ = 0.1;
   // Slope bounds of the base surface, sampled finely, with a margin.
   double profile_slope = 0., ellipse_slope = 0.;
-  for (int i = 0; i < n; ++i) {
+  for (int i = 0; i < n; ++i)
+  {
     const double s = length_ * (i + 0.5) / n, theta = kTwoPi * (i + 0.5) / n, h = 1e-4;
     profile_slope = std::max(profile_slope, std::abs(profileRadius(s + h) - profileRadius(s - h)) / (2. * h));
     ellipse_slope = std::max(ellipse_slope, std::abs(ellipseRadius(theta + h) - ellipseRadius(theta - h)) / (2. * h));
@@ -118,17 +127,20 @@ LimbSurface::LimbSurface(const SyntheticLimbParameters& p, const LimbPlacement& 
   // Bounds of |d h / ds| and |d h / d theta| of each decoration, for the sampling bounds.
   std::vector<Eigen::Vector2d> band_slopes, strand_slopes, bead_slopes;
   const std::string who = "SyntheticLimb";
-  for (const BandDecoration& b : p.bands) {
+  for (const BandDecoration& b : p.bands)
+  {
     const BandShape band = makeBandShape(b, length_, who);
     const double top = b.height * (1. + b.ornament_amplitude);
     decorations_.bands.push_back(band);
-    band_slopes.emplace_back(top / band.bevel,
-                             b.height * b.ornament_amplitude * b.ornament_count +
-                                 (b.gap > 0. ? top / band.bevel * (max_base_radius_ + band.bevel / min_base_radius_ * m_slope) : 0.));
+    band_slopes.emplace_back(
+        top / band.bevel,
+        b.height * b.ornament_amplitude * b.ornament_count +
+            (b.gap > 0. ? top / band.bevel * (max_base_radius_ + band.bevel / min_base_radius_ * m_slope) : 0.));
     max_height = std::max(max_height, b.height * (1. + b.ornament_amplitude));
     smallest_feature_ = std::min(smallest_feature_, band.bevel);
   }
-  for (const StrandDecoration& st : p.strands) {
+  for (const StrandDecoration& st : p.strands)
+  {
     const StrandShape strand = makeStrandShape(st, length_, min_base_radius_, who);
     decorations_.strands.push_back(strand);
     {
@@ -139,9 +151,10 @@ LimbSurface::LimbSurface(const SyntheticLimbParameters& p, const LimbPlacement& 
     max_height = std::max(max_height, st.height);
     smallest_feature_ = std::min(smallest_feature_, 0.25 * strand.half_width);
   }
-  for (const BeadRowDecoration& br : p.bead_rows) {
-    const BeadRowShape row =
-        makeBeadRowShape(br, length_, [this](double s) { return meanSectionRadius(s); }, who);
+  for (const BeadRowDecoration& br : p.bead_rows)
+  {
+    const BeadRowShape row = makeBeadRowShape(
+        br, length_, [this](double s) { return meanSectionRadius(s); }, who);
     decorations_.bead_rows.push_back(row);
     {
       const double g = row.bead_radius / (row.sphere_radius - row.height);
@@ -162,14 +175,16 @@ LimbSurface::LimbSurface(const SyntheticLimbParameters& p, const LimbPlacement& 
     decorations_.bead_rows[k].area_bound = areaBound(bead_slopes[k].x(), bead_slopes[k].y());
 }
 
-double LimbSurface::ellipseRadius(double theta) const
+double
+LimbSurface::ellipseRadius(double theta) const
 {
   const double c = semi_minor_ * std::cos(theta);
   const double s = semi_major_ * std::sin(theta);
   return semi_major_ * semi_minor_ / std::sqrt(c * c + s * s);
 }
 
-double LimbSurface::profileRadius(double s) const
+double
+LimbSurface::profileRadius(double s) const
 {
   const int n = static_cast<int>(profile_.size());
   if (n == 1)
@@ -186,22 +201,26 @@ double LimbSurface::profileRadius(double s) const
                 (-p0 + 3. * p1 - 3. * p2 + p3) * t * t * t);
 }
 
-LimbFrame LimbSurface::frame(double s) const
+LimbFrame
+LimbSurface::frame(double s) const
 {
   LimbFrame f;
-  if (std::abs(curvature_) < 1e-12) {
+  if (std::abs(curvature_) < 1e-12)
+  {
     f.C = Eigen::Vector3d(0., 0., s);
     f.T = Eigen::Vector3d::UnitZ();
     f.N = Eigen::Vector3d::UnitX();
   }
-  else {
+  else
+  {
     const double a = curvature_ * s;
     f.C = Eigen::Vector3d((1. - std::cos(a)) / curvature_, 0., std::sin(a) / curvature_);
     f.T = Eigen::Vector3d(std::sin(a), 0., std::cos(a));
     f.N = Eigen::Vector3d(std::cos(a), 0., -std::sin(a));
   }
   f.B = f.N.cross(f.T);
-  if (placement_.placed) {
+  if (placement_.placed)
+  {
     const Eigen::Matrix3d& Q = placement_.rotation;
     f.C = placement_.origin + Q * f.C;
     f.T = Q * f.T;
@@ -211,14 +230,16 @@ LimbFrame LimbSurface::frame(double s) const
   return f;
 }
 
-double LimbSurface::areaBound(double slope_s, double slope_theta) const
+double
+LimbSurface::areaBound(double slope_s, double slope_theta) const
 {
   const double a = 1. + std::abs(curvature_) * max_rho_;
   const double rs = base_slope_s_ + slope_s, rt = base_slope_theta_ + slope_theta;
   return std::sqrt(a * a * (max_rho_ * max_rho_ + rt * rt) + max_rho_ * max_rho_ * rs * rs);
 }
 
-double LimbSurface::areaElementBound(double s, double theta, double margin) const
+double
+LimbSurface::areaElementBound(double s, double theta, double margin) const
 {
   double bound = 0.;
   const double m = baseRadius(s, theta);
@@ -230,12 +251,14 @@ double LimbSurface::areaElementBound(double s, double theta, double margin) cons
         strandDistance(strand, s, theta, m, margin) < strand.reach + margin)
       bound = std::max(bound, strand.area_bound);
   for (const BeadRowShape& row : decorations_.bead_rows)
-    if (s > row.s_min - margin && s < row.s_max + margin && beadDistance(row, s, theta, m, margin) < row.bead_radius + margin)
+    if (s > row.s_min - margin && s < row.s_max + margin &&
+        beadDistance(row, s, theta, m, margin) < row.bead_radius + margin)
       bound = std::max(bound, row.area_bound);
   return bound;
 }
 
-LimbSurfaceValue LimbSurface::value(double s, double theta) const
+LimbSurfaceValue
+LimbSurface::value(double s, double theta) const
 {
   LimbSurfaceValue v;
   const double base = baseRadius(s, theta);
@@ -246,24 +269,28 @@ LimbSurfaceValue LimbSurface::value(double s, double theta) const
   return v;
 }
 
-double LimbSurface::rho(double s, double theta, bool decorated) const
+double
+LimbSurface::rho(double s, double theta, bool decorated) const
 {
   return decorated ? value(s, theta).rho : baseRadius(s, theta);
 }
 
-Eigen::Vector3d LimbSurface::point(double s, double theta, bool decorated) const
+Eigen::Vector3d
+LimbSurface::point(double s, double theta, bool decorated) const
 {
   const LimbFrame f = frame(s);
   return f.C + rho(s, theta, decorated) * (std::cos(theta) * f.N + std::sin(theta) * f.B);
 }
 
-Eigen::Vector3d LimbSurface::point(double s, double theta, const LimbSurfaceValue& v) const
+Eigen::Vector3d
+LimbSurface::point(double s, double theta, const LimbSurfaceValue& v) const
 {
   const LimbFrame f = frame(s);
   return f.C + v.rho * (std::cos(theta) * f.N + std::sin(theta) * f.B);
 }
 
-LimbSurfaceJet LimbSurface::jet(double s, double theta, bool decorated) const
+LimbSurfaceJet
+LimbSurface::jet(double s, double theta, bool decorated) const
 {
   const LimbFrame f = frame(s);
   const double h = kDifferenceStep;
@@ -280,7 +307,8 @@ LimbSurfaceJet LimbSurface::jet(double s, double theta, bool decorated) const
   return j;
 }
 
-double LimbSurface::areaElement(double s, double theta, LimbSurfaceValue* at) const
+double
+LimbSurface::areaElement(double s, double theta, LimbSurfaceValue* at) const
 {
   // Forward differences: three evaluations instead of five (the sampling and the quadrature use
   // this same function, so they agree exactly; its O(1e-6) error is immaterial for an area).
@@ -296,7 +324,8 @@ double LimbSurface::areaElement(double s, double theta, LimbSurfaceValue* at) co
   return std::sqrt(a * a * (v.rho * v.rho + rt * rt) + v.rho * v.rho * rs * rs);
 }
 
-Eigen::Vector3d LimbSurface::normal(double s, double theta) const
+Eigen::Vector3d
+LimbSurface::normal(double s, double theta) const
 {
   const LimbSurfaceJet j = jet(s, theta, true);
   Eigen::Vector3d n = j.Ps.cross(j.Pt);
@@ -306,7 +335,8 @@ Eigen::Vector3d LimbSurface::normal(double s, double theta) const
   return n.normalized();
 }
 
-double LimbSurface::axialParameter(const Eigen::Vector3d& world) const
+double
+LimbSurface::axialParameter(const Eigen::Vector3d& world) const
 {
   const Eigen::Vector3d p =
       placement_.placed ? Eigen::Vector3d(placement_.rotation.transpose() * (world - placement_.origin)) : world;
@@ -317,7 +347,8 @@ double LimbSurface::axialParameter(const Eigen::Vector3d& world) const
   return std::atan2(sign * w.z(), -sign * w.x()) / curvature_;
 }
 
-bool LimbSurface::contains(const Eigen::Vector3d& p, bool decorated) const
+bool
+LimbSurface::contains(const Eigen::Vector3d& p, bool decorated) const
 {
   const double s = axialParameter(p);
   if (!(s > 0. && s < length_))
@@ -328,7 +359,8 @@ bool LimbSurface::contains(const Eigen::Vector3d& p, bool decorated) const
   return d.norm() < rho(s, theta, decorated);
 }
 
-Eigen::Vector2d LimbSurface::cylindricalCoordinates(const Eigen::Vector3d& p) const
+Eigen::Vector2d
+LimbSurface::cylindricalCoordinates(const Eigen::Vector3d& p) const
 {
   const double s = std::clamp(axialParameter(p), 0., length_);
   const LimbFrame f = frame(s);
@@ -339,11 +371,13 @@ Eigen::Vector2d LimbSurface::cylindricalCoordinates(const Eigen::Vector3d& p) co
   return Eigen::Vector2d(s, theta);
 }
 
-Eigen::Vector2d LimbSurface::refineFoot(const Eigen::Vector3d& p, const Eigen::Vector2d& start, bool decorated) const
+Eigen::Vector2d
+LimbSurface::refineFoot(const Eigen::Vector3d& p, const Eigen::Vector2d& start, bool decorated) const
 {
   Eigen::Vector2d x(std::clamp(start.x(), 0., length_), start.y());
   double f = (point(x.x(), x.y(), decorated) - p).squaredNorm();
-  for (int iteration = 0; iteration < 40; ++iteration) {
+  for (int iteration = 0; iteration < 40; ++iteration)
+  {
     const LimbSurfaceJet j = jet(x.x(), x.y(), decorated);
     const Eigen::Vector3d r = j.P - p;
     Eigen::Matrix2d A;
@@ -353,11 +387,13 @@ Eigen::Vector2d LimbSurface::refineFoot(const Eigen::Vector3d& p, const Eigen::V
       break;
     const Eigen::Vector2d delta = -A.ldlt().solve(g);
     double step = 0.;  // length of the accepted step, 0 = none
-    for (double t = 1.; t > 1. / 512. && step == 0.; t *= 0.5) {
+    for (double t = 1.; t > 1. / 512. && step == 0.; t *= 0.5)
+    {
       Eigen::Vector2d y = x + t * delta;
       y.x() = std::clamp(y.x(), 0., length_);
       const double fy = (point(y.x(), y.y(), decorated) - p).squaredNorm();
-      if (fy < f) {
+      if (fy < f)
+      {
         step = (y - x).norm();
         f = fy;
         x = y;
@@ -369,22 +405,27 @@ Eigen::Vector2d LimbSurface::refineFoot(const Eigen::Vector3d& p, const Eigen::V
   x.y() = wrapAngle(x.y() - kPi) + kPi;
   return x;
 }
-Eigen::Vector2d LimbSurface::decoratedFoot(const Eigen::Vector3d& p, const Eigen::Vector2d& start) const
+Eigen::Vector2d
+LimbSurface::decoratedFoot(const Eigen::Vector3d& p, const Eigen::Vector2d& start) const
 {
   Eigen::Vector2d x = refineFoot(p, start, true);
   double d = (point(x.x(), x.y(), true) - p).norm();
-  for (int round = 0; round < 3; ++round) {
+  for (int round = 0; round < 3; ++round)
+  {
     if (areaElementBound(x.x(), x.y(), 2. * d + 1e-3) == 0.)
       break;  // no decoration near: the foot on the smooth base is the only minimum
     const double m = baseRadius(x.x(), x.y());
     Eigen::Vector2d probe = x;
     double probe_distance = d;
     for (double radius : {0.5 * d, d, 1.5 * d})
-      for (int k = 0; k < 8; ++k) {
+      for (int k = 0; k < 8; ++k)
+      {
         const double a = kTwoPi * k / 8.;
-        const Eigen::Vector2d y(std::clamp(x.x() + radius * std::cos(a), 0., length_), x.y() + radius * std::sin(a) / m);
+        const Eigen::Vector2d y(std::clamp(x.x() + radius * std::cos(a), 0., length_),
+                                x.y() + radius * std::sin(a) / m);
         const double dy = (point(y.x(), y.y(), true) - p).norm();
-        if (dy < probe_distance) {
+        if (dy < probe_distance)
+        {
           probe_distance = dy;
           probe = y;
         }
@@ -402,7 +443,8 @@ Eigen::Vector2d LimbSurface::decoratedFoot(const Eigen::Vector3d& p, const Eigen
 }
 
 // ---------------------------------------------------------------------------------------------
-SyntheticLimbParameters branchTubeParameters(const SyntheticLimbParameters& main, const BranchParameters& branch)
+SyntheticLimbParameters
+branchTubeParameters(const SyntheticLimbParameters& main, const BranchParameters& branch)
 {
   SyntheticLimbParameters p = main;
   p.length = branch.length;
@@ -417,8 +459,9 @@ SyntheticLimbParameters branchTubeParameters(const SyntheticLimbParameters& main
   return p;
 }
 
-LimbPlacement branchPlacement(const LimbSurface& main, const BranchParameters& branch, const LimbSurface& tube,
-                              std::uint32_t label_offset)
+LimbPlacement
+branchPlacement(const LimbSurface& main, const BranchParameters& branch, const LimbSurface& tube,
+                std::uint32_t label_offset)
 {
   require(finite(branch.position) && branch.position > 0. && branch.position < 1.,
           "a branch's position must lie in (0, 1)");

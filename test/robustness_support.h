@@ -92,8 +92,8 @@ transformed(const Cloud& cloud, const Eigen::Affine3d& motion)
 
 /** Points on the cylinder of radius \a r around the segment from \a a to \a b (noise \a noise). */
 inline void
-addTube(Cloud& cloud, const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r, std::size_t n,
-        std::mt19937& rng, double noise = 0.)
+addTube(Cloud& cloud, const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r, std::size_t n, std::mt19937& rng,
+        double noise = 0.)
 {
   std::uniform_real_distribution<double> unit(0., 1.);
   std::normal_distribution<double> gauss(0., 1.);
@@ -238,8 +238,8 @@ awkwardClouds()
     std::mt19937 hair_rng(10);
     Cloud::Ptr c(new Cloud);
     for (int k = 0; k < 3000; ++k)
-      c->push_back(pcl::PointXYZ(float(10. * unit(hair_rng)), float(1e-12 * unit(hair_rng)),
-                                 float(1e-12 * unit(hair_rng))));
+      c->push_back(
+          pcl::PointXYZ(float(10. * unit(hair_rng)), float(1e-12 * unit(hair_rng)), float(1e-12 * unit(hair_rng))));
     add("hair_thin_line", c);
   }
   return cases;
@@ -352,7 +352,8 @@ expectValidParts(const std::vector<pcl::PointIndices>& parts, const Cloud& cloud
       EXPECT_TRUE(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) << what << ": part point " << i;
     }
   }
-  EXPECT_EQ(std::count_if(seen.begin(), seen.end(), [](int s) { return s > 1; }), 0) << what << ": a point in two parts";
+  EXPECT_EQ(std::count_if(seen.begin(), seen.end(), [](int s) { return s > 1; }), 0)
+      << what << ": a point in two parts";
 }
 inline void
 writeText(const std::string& path, const std::string& text)
@@ -391,7 +392,10 @@ writeBadFiles(const TempFolder& folder)
   add("empty.pcd", "");
   add("empty.ply", "");
   add("blank.pcd", "\n\n  \n");
-  add("garbage.pcd", std::string("\x7f" "ELF\x02\x01\x01\0\0\0garbage\xff\xfe", 20) + std::string(4000, '\xaa'));
+  add("garbage.pcd", std::string("\x7f"
+                                 "ELF\x02\x01\x01\0\0\0garbage\xff\xfe",
+                                 20) +
+                         std::string(4000, '\xaa'));
   add("garbage.ply", "ply\nthis is not a header\n");
   add("text.pcd", "hello world\n1 2 3\n");
   add("header_only.pcd", ascii.substr(0, ascii.find("DATA ascii\n") + 11));
@@ -416,11 +420,13 @@ writeBadFiles(const TempFolder& folder)
   add("huge_header.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1000000000\n"
                          "HEIGHT 1000000000\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1000000000000000000\nDATA binary\n");
   add("overflow_header.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 4294967296\n"
-                             "HEIGHT 4294967296\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 0\nDATA binary\n" + std::string(64, '\0'));
+                             "HEIGHT 4294967296\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 0\nDATA binary\n" +
+                                 std::string(64, '\0'));
   add("bad_size.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 3 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 1\n"
                       "POINTS 2\nDATA ascii\n1 2 3\n4 5 6\n");
   add("huge_count.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 4000000000\nWIDTH 1\n"
-                        "HEIGHT 1\nPOINTS 1\nDATA binary\n" + std::string(64, '\0'));
+                        "HEIGHT 1\nPOINTS 1\nDATA binary\n" +
+                            std::string(64, '\0'));
   add("no_xyz.pcd", "VERSION 0.7\nFIELDS a b c\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 1\n"
                     "POINTS 2\nDATA ascii\n1 2 3\n4 5 6\n");
   add("zero_points.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 0\nHEIGHT 1\n"
@@ -433,17 +439,20 @@ writeBadFiles(const TempFolder& folder)
                          "property float z\nend_header\n");
   add("no_vertex_element.ply", "ply\nformat ascii 1.0\nelement face 1\nproperty list uchar int vertex_indices\n"
                                "end_header\n3 0 1 2\n");
-  add("no_format.ply", "ply\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n1 2 3\n");
+  add("no_format.ply",
+      "ply\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n1 2 3\n");
   add("no_end_header.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
                            "property float z\n1 2 3\n");
   add("truncated_ascii.ply", ply_ascii.substr(0, ply_ascii.size() / 2));
   add("truncated_binary.ply", ply_binary.substr(0, ply_binary.size() - 50));
   add("huge_vertex_count.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 99999999999\nproperty float x\n"
-                               "property float y\nproperty float z\nend_header\n" + std::string(120, '\0'));
+                               "property float y\nproperty float z\nend_header\n" +
+                                   std::string(120, '\0'));
   add("words_for_numbers.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
                                "property float z\nend_header\na b c\nd e f\ng h i\n");
-  const std::string mesh_header = "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
-                                  "property float z\nelement face 3\nproperty list uchar int vertex_indices\nend_header\n";
+  const std::string mesh_header =
+      "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 3\nproperty list uchar int vertex_indices\nend_header\n";
   add("degenerate_faces.ply", mesh_header + "0 0 0\n1 1 1\n2 2 2\n0 0 0\n3 0 1 2\n3 0 0 3\n3 1 1 1\n");
   add("out_of_range_faces.ply", mesh_header + "0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 7\n3 -1 2 3\n3 0 1 99999\n");
   add("nan_vertices_mesh.ply", mesh_header + "nan nan nan\n1 0 0\n0 1 0\ninf 0 1\n3 0 1 2\n3 1 2 3\n3 0 2 3\n");

@@ -239,9 +239,18 @@ TEST(Evaluation, JsonLineCarriesEveryFigure)
   ASSERT_EQ(json.front(), '{');
   ASSERT_EQ(json.back(), '}');
   // docs/design.md §4 order first, then the extras.
-  const std::vector<std::string> keys{"N",        "U_N",    "O_N",   "ER",   "accuracy", "IoU",
-                                      "F1",       "undetected_ratio", "overdetected_ratio", "points",
-                                      "gt_parts", "predicted_parts"};
+  const std::vector<std::string> keys{"N",
+                                      "U_N",
+                                      "O_N",
+                                      "ER",
+                                      "accuracy",
+                                      "IoU",
+                                      "F1",
+                                      "undetected_ratio",
+                                      "overdetected_ratio",
+                                      "points",
+                                      "gt_parts",
+                                      "predicted_parts"};
   std::size_t previous = 0;
   std::map<std::string, double> values;
   for (const std::string& key : keys)
@@ -520,7 +529,8 @@ TEST(Io, RealMeshLoadsAndSamples)
 {
   // The scan sits beside the source tree (PCL_DECORATION_REAL_DATA_DIR, from CMake): missing data fails.
   const std::string path = std::string(PCL_DECORATION_REAL_DATA_DIR) + "/zenobia_right_forearm.ply";
-  ASSERT_TRUE(fs::exists(path)) << path << " is absent: the real scans belong in ../shared/data/real beside the "
+  ASSERT_TRUE(fs::exists(path)) << path
+                                << " is absent: the real scans belong in ../shared/data/real beside the "
                                    "source tree (or configure with -DPCL_DECORATION_REAL_DATA_DIR=<folder>)";
   pcl::PointCloud<pcl::PointXYZL> cloud;
   pcl_decoration::InputCloudInfo info;
@@ -584,7 +594,7 @@ TEST(Io, BadFilesFailCleanly)
     const std::size_t keyword = std::min(whole.find("\nDATA "), whole.find("\nend_header"));
     ASSERT_NE(keyword, std::string::npos) << name;
     const std::size_t body = whole.find('\n', keyword + 1) + 1;
-    writeBytes(folder / ("header_" + name), whole.substr(0, body));          // no body at all
+    writeBytes(folder / ("header_" + name), whole.substr(0, body));  // no body at all
     writeBytes(folder / ("half_" + name), whole.substr(0, (body + whole.size()) / 2));
     writeBytes(folder / ("short_" + name), whole.substr(0, whole.size() - 5));  // the last point cut
     for (const std::string prefix : {"header_", "half_", "short_"})
@@ -743,8 +753,7 @@ TEST(ToolOutput, TheInputIsNeverOverwritten)
   const std::string arm = smallArmFile(folder);
   const std::string bytes = readBytes(arm);
   fs::create_symlink(arm, folder / "link.pcd");
-  for (const std::string& args : {arm + " " + arm, arm + " " + (folder / "link.pcd"),
-                                  (folder / "link.pcd") + " " + arm,
+  for (const std::string& args : {arm + " " + arm, arm + " " + (folder / "link.pcd"), (folder / "link.pcd") + " " + arm,
                                   arm + " " + (folder / "out.pcd") + " --filled " + (folder / "out.pcd"),
                                   arm + " " + (folder / "out.pcd") + " --filled " + arm})
   {
@@ -809,7 +818,8 @@ TEST(ToolOutput, CloudCompareAndOpen3DSeeTheLabel)
   {
     const std::string exported = folder / (name + ".asc");
     ASSERT_EQ(run(display + "CloudCompare -SILENT -AUTO_SAVE OFF -O " + (folder / name) +
-                  " -C_EXPORT_FMT ASC -ADD_HEADER -SAVE_CLOUDS FILE " + exported + " >" + (folder / "cc.txt") + " 2>&1"),
+                  " -C_EXPORT_FMT ASC -ADD_HEADER -SAVE_CLOUDS FILE " + exported + " >" + (folder / "cc.txt") +
+                  " 2>&1"),
               0)
         << "CloudCompare (Debian package cloudcompare) failed or is missing: " << readBytes(folder / "cc.txt");
     const std::string header = readBytes(exported).substr(0, readBytes(exported).find('\n'));
@@ -822,7 +832,8 @@ TEST(ToolOutput, CloudCompareAndOpen3DSeeTheLabel)
                      "cloud = open3d.t.io.read_point_cloud(sys.argv[1])\n"
                      "for value in cloud.point['scalar_label'].numpy().ravel():\n"
                      "    print('%d' % value)\n");
-  ASSERT_EQ(run("/usr/bin/python3 " + script + " " + (folder / "out.ply") + " >" + read + " 2>" + (folder / "py.txt")), 0)
+  ASSERT_EQ(run("/usr/bin/python3 " + script + " " + (folder / "out.ply") + " >" + read + " 2>" + (folder / "py.txt")),
+            0)
       << "Open3D (Debian package python3-open3d) failed or is missing: " << readBytes(folder / "py.txt");
   EXPECT_EQ(lastColumn(read), labels);
 }

@@ -37,11 +37,11 @@ using namespace pcl_decoration_test;
 /** Everything every stage computes on one cloud, for comparing runs bit for bit. */
 struct StageResults
 {
-  std::vector<float> axis;                 ///< every float of every axis sample
-  std::vector<float> surface;              ///< ring, sector and coordinates of every point
+  std::vector<float> axis;     ///< every float of every axis sample
+  std::vector<float> surface;  ///< ring, sector and coordinates of every point
   std::vector<float> alpha;
   pcl::Indices template_decoration, template_background;
-  std::vector<float> heights;              ///< base-surface heights
+  std::vector<float> heights;  ///< base-surface heights
   pcl::Indices refined;
   std::vector<std::vector<pcl::index_t>> parts_refined, parts_template;
 };
@@ -360,12 +360,13 @@ TEST(Invariants, RigidMotionAndUniformScaleChangeAtMostHalfAPercent)
     std::string name;
     Eigen::Affine3d transform;
   };
-  const Eigen::Vector3d axis1 = Eigen::Vector3d(1., 2., 3.).normalized(), axis2 = Eigen::Vector3d(-2., 0.5, 1.).normalized();
+  const Eigen::Vector3d axis1 = Eigen::Vector3d(1., 2., 3.).normalized(),
+                        axis2 = Eigen::Vector3d(-2., 0.5, 1.).normalized();
   using Affine = Eigen::Affine3d;
   const std::vector<Motion> motions{
       {"rotation 1.1 rad, shift", Affine(Eigen::Translation3d(12., -7., 30.)) * Affine(Eigen::AngleAxisd(1.1, axis1))},
-      {"rotation 2.7 rad, scale 2.5", Affine(Eigen::Translation3d(-3., 4., 0.5)) * Affine(Eigen::AngleAxisd(2.7, axis2)) *
-                                          Affine(Eigen::Scaling(2.5))},
+      {"rotation 2.7 rad, scale 2.5", Affine(Eigen::Translation3d(-3., 4., 0.5)) *
+                                          Affine(Eigen::AngleAxisd(2.7, axis2)) * Affine(Eigen::Scaling(2.5))},
       {"scale 0.01 (cm to m), rotation", Affine(Eigen::AngleAxisd(-0.6, axis1)) * Affine(Eigen::Scaling(0.01))},
       {"scale 10 (cm to mm), shift", Affine(Eigen::Translation3d(500., 500., -200.)) * Affine(Eigen::Scaling(10.))},
       {"half turn", Affine(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitY()))}};

@@ -48,27 +48,39 @@ struct Tube
   double kappa = 0.;
   double roll = 0.;
 
-  Eigen::Vector3d centre(double s) const
+  Eigen::Vector3d
+  centre(double s) const
   {
     if (kappa == 0.)
       return {0., 0., s};
     return {(1. - std::cos(kappa * s)) / kappa, 0., std::sin(kappa * s) / kappa};
   }
-  Eigen::Vector3d tangent(double s) const { return {std::sin(kappa * s), 0., std::cos(kappa * s)}; }
-  Eigen::Vector3d normal(double s) const
+  Eigen::Vector3d
+  tangent(double s) const
+  {
+    return {std::sin(kappa * s), 0., std::cos(kappa * s)};
+  }
+  Eigen::Vector3d
+  normal(double s) const
   {
     const Eigen::Vector3d n0(std::cos(kappa * s), 0., -std::sin(kappa * s));
     const Eigen::Vector3d b0 = n0.cross(tangent(s));
     return std::cos(roll) * n0 + std::sin(roll) * b0;
   }
-  Eigen::Vector3d binormal(double s) const { return normal(s).cross(tangent(s)); }
+  Eigen::Vector3d
+  binormal(double s) const
+  {
+    return normal(s).cross(tangent(s));
+  }
   /** The point at arc length s, angle theta (in the (N, B) frame), distance rho from the axis. */
-  Eigen::Vector3d point(double s, double theta, double rho) const
+  Eigen::Vector3d
+  point(double s, double theta, double rho) const
   {
     return centre(s) + rho * (std::cos(theta) * normal(s) + std::sin(theta) * binormal(s));
   }
 
-  AxisCloud::Ptr axis(double step) const
+  AxisCloud::Ptr
+  axis(double step) const
   {
     AxisCloud::Ptr axis(new AxisCloud);
     const int samples = static_cast<int>(std::lround(length / step)) + 1;
@@ -134,8 +146,7 @@ sampleTube(const Tube& tube, std::size_t count, double noise, std::uint32_t seed
       s = pick < base_area + top_area + wall_area ? band_start : band_end;
       rho = std::sqrt(R * R + unit(rng) * ((R + H) * (R + H) - R * R));
     }
-    const Eigen::Vector3d p =
-        tube.point(s, theta, rho) + noise * Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng));
+    const Eigen::Vector3d p = tube.point(s, theta, rho) + noise * Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng));
     cloud->push_back(pcl::PointXYZ(float(p.x()), float(p.y()), float(p.z())));
     if (truth)
       truth->push_back({s, theta, rho});
@@ -200,7 +211,8 @@ TEST(PointSpacing, NearestDistinctDistancesOnTheGridAreTheBruteForceOnes)
       const Eigen::Index q = queries[k];
       for (Eigen::Index i = 0; i < points.cols(); ++i)
       {
-        const float dx = points(0, q) - points(0, i), dy = points(1, q) - points(1, i), dz = points(2, q) - points(2, i);
+        const float dx = points(0, q) - points(0, i), dy = points(1, q) - points(1, i),
+                    dz = points(2, q) - points(2, i);
         const float d = dx * dx + dy * dy + dz * dz;
         if (d > 0.f && (best < 0.f || d < best))
           best = d;
@@ -217,7 +229,7 @@ TEST(PointSpacing, NearestDistinctDistancesOnTheGridAreTheBruteForceOnes)
     tube.col(i) << s, r * std::cos(t), r * std::sin(t);
   }
   for (Eigen::Index i = 0; i < 300; ++i)
-    tube.col(i + 300) = tube.col(i);  // duplicates
+    tube.col(i + 300) = tube.col(i);    // duplicates
   tube.col(5999) << 500.f, -40.f, 3.f;  // a far stray
   check(tube, compared);
   Eigen::Matrix3Xf sheet(3, 2000);
@@ -756,8 +768,7 @@ TEST(DifferentiationGraph, BandEdgesAreFeaturesOfTheStripGraphs)
   tube.radius = 40.;
   tube.length = 8. * tube.radius;
   const double start = 3. * tube.radius, end = 4.5 * tube.radius;
-  const Cloud::Ptr cloud =
-      sampleTube(tube, 90000, 0.001 * tube.radius, 29, nullptr, start, end, 0.1 * tube.radius);
+  const Cloud::Ptr cloud = sampleTube(tube, 90000, 0.001 * tube.radius, 29, nullptr, start, end, 0.1 * tube.radius);
   Pipeline run(cloud, tube.axis(tube.radius / 10.));
   ASSERT_EQ(run.alpha.size(), cloud->size());
   const double h = run.rsc.getProfiles()->point_spacing;
@@ -786,8 +797,7 @@ TEST(DifferentiationGraph, BandEdgesAreFeaturesOfTheStripGraphs)
       peaks.push_back(peak);
     }
     for (std::size_t k = 0; k < graph.size(); ++k)
-      if (std::isfinite(graph.alpha[k]) && std::abs(graph.l[k] - start) > 2. * r &&
-          std::abs(graph.l[k] - end) > 2. * r)
+      if (std::isfinite(graph.alpha[k]) && std::abs(graph.l[k] - start) > 2. * r && std::abs(graph.l[k] - end) > 2. * r)
         flat.push_back(graph.alpha[k]);
   }
   for (auto& o : offsets)
@@ -795,8 +805,8 @@ TEST(DifferentiationGraph, BandEdgesAreFeaturesOfTheStripGraphs)
     std::sort(o.begin(), o.end());
     RecordProperty(&o == &offsets[0] ? "start_offset_median_p90_over_h" : "end_offset_median_p90_over_h",
                    std::to_string(o[o.size() / 2] / h) + " " + std::to_string(o[o.size() * 9 / 10] / h));
-    EXPECT_LT(o[o.size() / 2], 0.5 * h);       // median strip
-    EXPECT_LT(o[o.size() * 9 / 10], h);        // 90 % of the strips within one point spacing
+    EXPECT_LT(o[o.size() / 2], 0.5 * h);  // median strip
+    EXPECT_LT(o[o.size() * 9 / 10], h);   // 90 % of the strips within one point spacing
   }
   // The features stand well above the flat parts of the graphs.
   std::sort(peaks.begin(), peaks.end());
@@ -822,10 +832,8 @@ TEST(DifferentiationGraph, IndicesSelectOutputAndResultDoesNotDependOnThem)
   for (std::size_t k = 0; k < subset->size(); ++k)
   {
     const auto& expected = full.alpha[(*subset)[k]];
-    EXPECT_TRUE(alpha[k].alpha_u == expected.alpha_u ||
-                (std::isnan(alpha[k].alpha_u) && std::isnan(expected.alpha_u)));
-    EXPECT_TRUE(alpha[k].alpha_v == expected.alpha_v ||
-                (std::isnan(alpha[k].alpha_v) && std::isnan(expected.alpha_v)));
+    EXPECT_TRUE(alpha[k].alpha_u == expected.alpha_u || (std::isnan(alpha[k].alpha_u) && std::isnan(expected.alpha_u)));
+    EXPECT_TRUE(alpha[k].alpha_v == expected.alpha_v || (std::isnan(alpha[k].alpha_v) && std::isnan(expected.alpha_v)));
   }
   // The classification on a subset: entry k for point subset[k], same values as on the full cloud
   // (the spacing is given, so that the sector count is the same).
@@ -878,7 +886,7 @@ TEST(RectangularSurface, ProfilesRebuiltFromTheSurfaceCloudMatch)
     periods.push_back(rsc.getRingPeriod(i));
   pcl_decoration::RectangularSurfaceProfiles rebuilt;
   ASSERT_TRUE(pcl_decoration::makeRectangularSurfaceProfiles(surface, {}, periods,
-                                                              static_cast<int>(rsc.getStripCount()), rebuilt));
+                                                             static_cast<int>(rsc.getStripCount()), rebuilt));
   const auto& original = *rsc.getProfiles();
   ASSERT_EQ(rebuilt.rings.size(), original.rings.size());
   ASSERT_EQ(rebuilt.strips.size(), original.strips.size());

@@ -14,7 +14,6 @@
 #include <vtkNew.h>
 #include <vtkPNGReader.h>
 
-
 #include <array>
 #include <cmath>
 #include <cstdlib>
@@ -40,8 +39,8 @@ haveDisplay()
   return display && *display;
 }
 
-#define REQUIRE_DISPLAY()                                                                                    \
-  if (!haveDisplay())                                                                                        \
+#define REQUIRE_DISPLAY()                                                                                              \
+  if (!haveDisplay())                                                                                                  \
   GTEST_SKIP() << "no X display: run under scripts/with_display.sh"
 
 /** An RGB image read back from a PNG. */
@@ -51,7 +50,11 @@ struct Image
   int height = 0;
   std::vector<Colour> pixels;  // row by row, bottom row first (VTK's order)
 
-  const Colour& at(int x, int y) const { return pixels[static_cast<std::size_t>(y) * width + x]; }
+  const Colour&
+  at(int x, int y) const
+  {
+    return pixels[static_cast<std::size_t>(y) * width + x];
+  }
 };
 
 Image
@@ -254,8 +257,8 @@ TEST(Render, NothingToDrawWritesNoFile)
   EXPECT_FALSE(pcl_decoration::visualization::renderLabelledCloud(invalid, folder / "nan.png"));
   EXPECT_FALSE(fs::exists(folder / "nan.png"));
 
-  EXPECT_FALSE(pcl_decoration::visualization::renderLabelledCloud(tubeWithTwoPatches(),
-                                                                  folder / "no_such_folder/out.png"));
+  EXPECT_FALSE(
+      pcl_decoration::visualization::renderLabelledCloud(tubeWithTwoPatches(), folder / "no_such_folder/out.png"));
 }
 
 TEST(Render, ToolRendersUnlabelledCloudAndRefusesMissingInput)
@@ -338,8 +341,8 @@ TEST(Plot, TwoSeriesInStackedPanels)
       (y >= image.height / 2 ? red_top : red_bottom) += red;
       (y >= image.height / 2 ? blue_top : blue_bottom) += blue;
     }
-  EXPECT_GT(red_top, 200u);   // a 2-pixel line across most of the width
-  EXPECT_GT(blue_bottom, 21u * 4u);  // 21 markers of several pixels each
+  EXPECT_GT(red_top, 200u);                  // a 2-pixel line across most of the width
+  EXPECT_GT(blue_bottom, 21u * 4u);          // 21 markers of several pixels each
   EXPECT_LT(red_bottom, red_top / 10 + 30);  // (a legend swatch at most)
   EXPECT_LT(blue_top, blue_bottom / 10 + 30);
   EXPECT_GT(countNear(image, {{255, 255, 255}}, 0), image.pixels.size() / 3);  // white background

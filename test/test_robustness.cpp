@@ -51,7 +51,11 @@ const double kInf = std::numeric_limits<double>::infinity();
 class Quiet : public ::testing::Environment
 {
 public:
-  void SetUp() override { pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS); }
+  void
+  SetUp() override
+  {
+    pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+  }
 };
 const auto* const quiet_environment = ::testing::AddGlobalTestEnvironment(new Quiet);
 
@@ -567,9 +571,7 @@ TEST(RobustnessParameters, MedialAxisEstimation)
       {"centring_passes", &MedialAxisParameters::centring_passes}};
   for (std::size_t k = 0; k < counts.size(); ++k)
     tryValues<int>(counts[k].first, sweepShare(kBadCounts, k, kBadCounts.size() / 2),
-                   Count([&, m = counts[k].second](int v) {
-                     return run([&](MedialAxisParameters& p) { p.*m = v; });
-                   }));
+                   Count([&, m = counts[k].second](int v) { return run([&](MedialAxisParameters& p) { p.*m = v; }); }));
 }
 
 TEST(RobustnessParameters, TinySlabThicknessIsRaisedToHoldPoints)
@@ -621,9 +623,8 @@ TEST(RobustnessParameters, RectangularSurfaceClassificationAndGraph)
       EXPECT_GE(rsc.getStripCount(), 1u);
     return std::string();  // no message API: an empty output is the error
   };
-  tryValues<int>("sectors", {-1, -2147483647 - 1, 2147483647, 1, 2, 100000}, std::function<std::string(int)>([&](int m) {
-                   return classify(m, 0.);
-                 }));
+  tryValues<int>("sectors", {-1, -2147483647 - 1, 2147483647, 1, 2, 100000},
+                 std::function<std::string(int)>([&](int m) { return classify(m, 0.); }));
   tryValues<double>("spacing", kBadReals, std::function<std::string(double)>([&](double h) { return classify(0, h); }));
 
   tryValues<double>("graph radius", kBadReals, std::function<std::string(double)>([&f](double r) {
@@ -850,8 +851,8 @@ TEST(RobustnessParameters, Pipeline)
                        });
                      }));
   // A template sample of a few points (or none left: more than the cloud) is no error of the input.
-  for (const std::size_t sample : {std::size_t(1), std::size_t(2), std::size_t(10), std::size_t(100),
-                                   std::numeric_limits<std::size_t>::max()})
+  for (const std::size_t sample :
+       {std::size_t(1), std::size_t(2), std::size_t(10), std::size_t(100), std::numeric_limits<std::size_t>::max()})
   {
     const std::string message = run([&](DecorationSegmentationParameters& p) { p.template_sample = sample; });
     EXPECT_TRUE(message.empty() || isOneLine(message)) << "template_sample " << sample << ": " << message;
@@ -860,7 +861,6 @@ TEST(RobustnessParameters, Pipeline)
 
 // ---------------------------------------------------------------------------------------------
 // Files
-
 
 TEST(RobustnessFiles, EveryBadFileIsRefusedWithOneLine)
 {
@@ -884,8 +884,8 @@ TEST(RobustnessFiles, GoodFilesOfEveryEncodingLoadTheSamePoints)
   const TempFolder folder;
   writeBadFiles(folder);
   const pcl::PointCloud<pcl::PointXYZL> arm = smallArm(3000);
-  for (const std::string name : {"good_ascii.pcd", "good_binary.pcd", "good_compressed.pcd", "good_ascii.ply",
-                                 "good_binary.ply"})
+  for (const std::string name :
+       {"good_ascii.pcd", "good_binary.pcd", "good_compressed.pcd", "good_ascii.ply", "good_binary.ply"})
   {
     pcl::PointCloud<pcl::PointXYZL> cloud;
     InputCloudInfo info;
@@ -1002,8 +1002,14 @@ TEST(RobustnessGenerator, NonsensicalParametersThrowInvalidArgument)
       {"length nan", [](P& p) { p.length = kNaN; }},
       {"length 1e30", [](P& p) { p.length = 1e30; }},
       {"profile empty", [](P& p) { p.radius_profile.clear(); }},
-      {"profile 0", [](P& p) { p.radius_profile = {1., 0., 1.}; }},
-      {"profile nan", [](P& p) { p.radius_profile = {1., kNaN}; }},
+      {"profile 0",
+       [](P& p) {
+         p.radius_profile = {1., 0., 1.};
+       }},
+      {"profile nan",
+       [](P& p) {
+         p.radius_profile = {1., kNaN};
+       }},
       {"bend nan", [](P& p) { p.bend = kNaN; }},
       {"bend 1e9", [](P& p) { p.bend = 1e9; }},
       {"ellipse 0", [](P& p) { p.ellipse_ratio = 0.; }},
@@ -1021,27 +1027,57 @@ TEST(RobustnessGenerator, NonsensicalParametersThrowInvalidArgument)
       {"strays nan", [](P& p) { p.stray_fraction = kNaN; }},
       {"strays 1e30", [](P& p) { p.stray_fraction = 1e30; }},
       {"units", [](P& p) { p.units = "furlong"; }},
-      {"band width nan", [](P& p) { p.bands.push_back(BandDecoration()); p.bands.back().width = kNaN; }},
-      {"band width -1", [](P& p) { p.bands.push_back(BandDecoration()); p.bands.back().width = -1.; }},
-      {"band height nan", [](P& p) { p.bands.push_back(BandDecoration()); p.bands.back().height = kNaN; }},
-      {"band ornament -5", [](P& p) { p.bands.push_back(BandDecoration()); p.bands.back().ornament_count = -5; }},
-      {"strand empty path", [](P& p) { p.strands.push_back(StrandDecoration()); p.strands.back().paths = {{}}; }},
-      {"strand nan", [](P& p) {
+      {"band width nan",
+       [](P& p) {
+         p.bands.push_back(BandDecoration());
+         p.bands.back().width = kNaN;
+       }},
+      {"band width -1",
+       [](P& p) {
+         p.bands.push_back(BandDecoration());
+         p.bands.back().width = -1.;
+       }},
+      {"band height nan",
+       [](P& p) {
+         p.bands.push_back(BandDecoration());
+         p.bands.back().height = kNaN;
+       }},
+      {"band ornament -5",
+       [](P& p) {
+         p.bands.push_back(BandDecoration());
+         p.bands.back().ornament_count = -5;
+       }},
+      {"strand empty path",
+       [](P& p) {
+         p.strands.push_back(StrandDecoration());
+         p.strands.back().paths = {{}};
+       }},
+      {"strand nan",
+       [](P& p) {
          p.strands.push_back(StrandDecoration());
          p.strands.back().paths = {{Eigen::Vector2d(0.2, 0.), Eigen::Vector2d(kNaN, 1.)}};
        }},
-      {"beads -1", [](P& p) {
+      {"beads -1",
+       [](P& p) {
          p.bead_rows.push_back(BeadRowDecoration());
          p.bead_rows.back().path = {Eigen::Vector2d(0.2, 0.), Eigen::Vector2d(0.4, 1.)};
          p.bead_rows.back().count = -1;
        }},
-      {"beads huge", [](P& p) {
+      {"beads huge",
+       [](P& p) {
          p.bead_rows.push_back(BeadRowDecoration());
          p.bead_rows.back().path = {Eigen::Vector2d(0.2, 0.), Eigen::Vector2d(0.4, 1.)};
          p.bead_rows.back().count = 2147483647;
        }},
-      {"hole nan", [](P& p) { p.holes.push_back(ScanHole()); p.holes.back().radius = kNaN; }},
-      {"hole -1", [](P& p) { p.holes.push_back(ScanHole()); p.holes.back().radius = -1.; }}};
+      {"hole nan",
+       [](P& p) {
+         p.holes.push_back(ScanHole());
+         p.holes.back().radius = kNaN;
+       }},
+      {"hole -1", [](P& p) {
+         p.holes.push_back(ScanHole());
+         p.holes.back().radius = -1.;
+       }}};
   for (const auto& [name, set] : cases)
   {
     P p = P::preset("arm");

@@ -33,7 +33,7 @@ constexpr int kToolTimeout = 120;
 
 struct Run
 {
-  int status = -1;     ///< exit code; 128 + n for signal n; 124 for a timeout
+  int status = -1;  ///< exit code; 128 + n for signal n; 124 for a timeout
   std::string stderr_text;
 };
 
@@ -270,9 +270,9 @@ tryOptionValues(const std::string& tool, const std::vector<std::string>& names)
   const std::string in = folder / "arm.pcd";
   pcl::io::savePCDFileBinary(in, smallArm(sanitized() ? 1500 : 3000));
   const std::string out = folder / (tool == "threshold_sweep" ? "out.csv" : "out.pcd");
-  const std::vector<std::string> values =
-      sanitized() ? std::vector<std::string>{"0", "2147483647"}
-                  : std::vector<std::string>{"0", "-1", "nan", "1e300", "2147483647", "x"};
+  const std::vector<std::string> values = sanitized()
+                                              ? std::vector<std::string>{"0", "2147483647"}
+                                              : std::vector<std::string>{"0", "-1", "nan", "1e300", "2147483647", "x"};
   for (std::size_t k = 0; k < names.size(); ++k)
   {
     const std::string& option = names[k];
@@ -281,8 +281,8 @@ tryOptionValues(const std::string& tool, const std::vector<std::string>& names)
     // of more than 1e7 samples: RobustnessParameters.HugeCountsAreRefused).
     std::vector<std::string> option_values;
     for (const std::string& value : values)
-      if (!(value == "2147483647" && (option == "--graph-radius" || option == "--ramp-half-width" ||
-                                      option == "--window-half-width")))
+      if (!(value == "2147483647" &&
+            (option == "--graph-radius" || option == "--ramp-half-width" || option == "--window-half-width")))
         option_values.push_back(value);
     for (const std::string& value : sweepShare(option_values, k))
     {
@@ -296,47 +296,113 @@ tryOptionValues(const std::string& tool, const std::vector<std::string>& names)
 
 TEST(RobustnessTools, SegmentOptionValues)
 {
-  tryOptionValues("segment",
-                  {"--sectors", "--spacing", "--graph-radius", "--template-sample", "--threshold", "--level", "--level-sigmas",
-                   "--min-level",
-                   "--min-step", "--ramp-half-width", "--window-half-width", "--step-height", "--half-samples",
-                   "--edge-width", "--max-region-length", "--sor-k", "--sor-stddev", "--cluster-tolerance",
-                   "--piece-gap", "--min-cluster-size", "--part-height-fraction", "--knot-spacing", "--angular-knots",
-                   "--smoothness", "--upper-cut", "--lower-cut", "--max-rounds", "--smoothing-neighbours",
-                   "--label-neighbours", "--blob-threshold", "--min-blob-area", "--min-peak", "--peak-radius",
-                   "--peak-percentile", "--peak-fraction", "--stray-factor", "--height-weight", "--max-rim-rise",
-                   "--min-rim-slope", "--proud-height", "--max-part-height", "--end-zone", "--mesh-points", "--method",
-                   "--rule"});
+  tryOptionValues("segment", {"--sectors",
+                              "--spacing",
+                              "--graph-radius",
+                              "--template-sample",
+                              "--threshold",
+                              "--level",
+                              "--level-sigmas",
+                              "--min-level",
+                              "--min-step",
+                              "--ramp-half-width",
+                              "--window-half-width",
+                              "--step-height",
+                              "--half-samples",
+                              "--edge-width",
+                              "--max-region-length",
+                              "--sor-k",
+                              "--sor-stddev",
+                              "--cluster-tolerance",
+                              "--piece-gap",
+                              "--min-cluster-size",
+                              "--part-height-fraction",
+                              "--knot-spacing",
+                              "--angular-knots",
+                              "--smoothness",
+                              "--upper-cut",
+                              "--lower-cut",
+                              "--max-rounds",
+                              "--smoothing-neighbours",
+                              "--label-neighbours",
+                              "--blob-threshold",
+                              "--min-blob-area",
+                              "--min-peak",
+                              "--peak-radius",
+                              "--peak-percentile",
+                              "--peak-fraction",
+                              "--stray-factor",
+                              "--height-weight",
+                              "--max-rim-rise",
+                              "--min-rim-slope",
+                              "--proud-height",
+                              "--max-part-height",
+                              "--end-zone",
+                              "--mesh-points",
+                              "--method",
+                              "--rule"});
 }
 
 TEST(RobustnessTools, SegmentAxisOptionValues)
 {
-  tryOptionValues("segment",
-                  {"--axis-step", "--axis-frame-neighbours", "--axis-working-points", "--axis-min-elongation",
-                   "--axis-samples", "--axis-repulsion", "--axis-h0", "--axis-growth", "--axis-linearity",
-                   "--axis-linear-fraction", "--axis-max-stages", "--axis-max-iterations", "--axis-twig-length",
-                   "--axis-centring-passes", "--axis-slab", "--axis-bandwidth", "--axis-end-percentile",
-                   "--axis-trim", "--axis-fork-margin", "--axis-method"});
+  tryOptionValues("segment", {"--axis-step",
+                              "--axis-frame-neighbours",
+                              "--axis-working-points",
+                              "--axis-min-elongation",
+                              "--axis-samples",
+                              "--axis-repulsion",
+                              "--axis-h0",
+                              "--axis-growth",
+                              "--axis-linearity",
+                              "--axis-linear-fraction",
+                              "--axis-max-stages",
+                              "--axis-max-iterations",
+                              "--axis-twig-length",
+                              "--axis-centring-passes",
+                              "--axis-slab",
+                              "--axis-bandwidth",
+                              "--axis-end-percentile",
+                              "--axis-trim",
+                              "--axis-fork-margin",
+                              "--axis-method"});
 }
 
 TEST(RobustnessTools, MedialAxisOptionValues)
 {
-  tryOptionValues("medial_axis",
-                  {"--step", "--frame-neighbours", "--working-points", "--min-elongation", "--samples", "--mu", "--h0",
-                   "--growth", "--linearity", "--linear-fraction", "--max-stages", "--max-iterations", "--tolerance",
-                   "--twig-length", "--passes", "--slab", "--bandwidth", "--end-percentile", "--trim",
-                   "--fork-margin", "--mesh-samples", "--seed", "--method"});
+  tryOptionValues("medial_axis", {"--step",
+                                  "--frame-neighbours",
+                                  "--working-points",
+                                  "--min-elongation",
+                                  "--samples",
+                                  "--mu",
+                                  "--h0",
+                                  "--growth",
+                                  "--linearity",
+                                  "--linear-fraction",
+                                  "--max-stages",
+                                  "--max-iterations",
+                                  "--tolerance",
+                                  "--twig-length",
+                                  "--passes",
+                                  "--slab",
+                                  "--bandwidth",
+                                  "--end-percentile",
+                                  "--trim",
+                                  "--fork-margin",
+                                  "--mesh-samples",
+                                  "--seed",
+                                  "--method"});
 }
 
 TEST(RobustnessTools, ProfilesBaseSurfaceAndSweepOptionValues)
 {
   tryOptionValues("profiles", {"--sectors", "--spacing", "--radius", "--ring", "--strip", "--mesh-points"});
   tryOptionValues("base_surface",
-                  {"--knot-spacing", "--angular-knots", "--smoothness", "--upper-cut", "--lower-cut", "--max-rounds",
-                   "--smoothing-k", "--label-k", "--blob-threshold", "--min-blob-area", "--min-peak",
-                   "--peak-radius", "--peak-percentile", "--peak-fraction", "--stray-factor", "--height-weight",
-                   "--max-rim-rise", "--min-rim-slope", "--proud-height", "--max-part-height", "--end-zone",
-                   "--mesh-samples"});
+                  {"--knot-spacing",  "--angular-knots", "--smoothness",      "--upper-cut",      "--lower-cut",
+                   "--max-rounds",    "--smoothing-k",   "--label-k",         "--blob-threshold", "--min-blob-area",
+                   "--min-peak",      "--peak-radius",   "--peak-percentile", "--peak-fraction",  "--stray-factor",
+                   "--height-weight", "--max-rim-rise",  "--min-rim-slope",   "--proud-height",   "--max-part-height",
+                   "--end-zone",      "--mesh-samples"});
   tryOptionValues("threshold_sweep", {"--from", "--to", "--step", "--rule"});
 }
 
@@ -366,8 +432,7 @@ TEST(RobustnessTools, CommandLineMistakesAndGeneratorOptions)
         "--noise 1e300", "--seed -1", "--seed 1e20", "--units furlong", "--preset nope", "--points"})
   {
     fs::remove(synth_out);
-    expectCleanFailure(runTool("synth", quote(synth_out) + " " + arguments, folder), {synth_out},
-                       "synth " + arguments);
+    expectCleanFailure(runTool("synth", quote(synth_out) + " " + arguments, folder), {synth_out}, "synth " + arguments);
   }
 }
 
@@ -382,13 +447,12 @@ TEST(RobustnessTools, UnwritableOutputsLeaveNothingBehind)
   fs::create_directories(folder / "a_folder.pcd");
   // Each tool to a folder that does not exist and to a path that is a folder; under the sanitizers
   // (each a whole instrumented run) each tool to one of the two in turn (sweepShare).
-  const std::vector<std::string> tools{"segment",      "medial_axis", "profiles", "base_surface",
-                                       "segmentation_pipeline_pcl", "synth"};
+  const std::vector<std::string> tools{
+      "segment", "medial_axis", "profiles", "base_surface", "segmentation_pipeline_pcl", "synth"};
   for (std::size_t t = 0; t < tools.size(); ++t)
     for (const std::string& out : sweepShare(std::vector<std::string>{nowhere, folder / "a_folder.pcd"}, t))
     {
-      const std::string arguments =
-          tools[t] == "synth" ? quote(out) + " --points 2000" : quote(in) + " " + quote(out);
+      const std::string arguments = tools[t] == "synth" ? quote(out) + " --points 2000" : quote(in) + " " + quote(out);
       expectCleanFailure(runTool(tools[t], arguments, folder), {nowhere}, tools[t] + " -> " + out);
       EXPECT_TRUE(fs::is_directory(folder / "a_folder.pcd"));
     }
@@ -400,8 +464,8 @@ TEST(RobustnessTools, UnwritableOutputsLeaveNothingBehind)
   expectCleanFailure(runTool("medial_axis", quote(in) + " " + quote(pcd) + " --ply " + quote(nowhere), folder), {pcd},
                      "medial_axis --ply nowhere");
   fs::remove(pcd);
-  expectCleanFailure(runTool("base_surface", quote(in) + " " + quote(pcd) + " --base " + quote(nowhere), folder),
-                     {pcd}, "base_surface --base nowhere");
+  expectCleanFailure(runTool("base_surface", quote(in) + " " + quote(pcd) + " --base " + quote(nowhere), folder), {pcd},
+                     "base_surface --base nowhere");
   fs::remove(pcd);
   expectCleanFailure(runTool("synth", quote(pcd) + " --points 2000 --axis " + quote(nowhere), folder), {pcd},
                      "synth --axis nowhere");

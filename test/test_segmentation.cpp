@@ -152,7 +152,7 @@ TEST(PeakRule, BallMaximumIsTheLargestValueARadiusSearchFinds)
     cloud->push_back(pcl::PointXYZ(s, r * std::cos(t), r * std::sin(t)));
   }
   for (int i = 0; i < 200; ++i)
-    cloud->push_back((*cloud)[i]);  // duplicates
+    cloud->push_back((*cloud)[i]);                    // duplicates
   cloud->push_back(pcl::PointXYZ(80.f, -30.f, 2.f));  // a far stray
   std::vector<float> values(cloud->size());
   for (std::size_t i = 0; i < values.size(); ++i)
@@ -556,7 +556,8 @@ TEST(EuclideanClusters, SameSetsAsPclsEuclideanClusterExtraction)
     const Eigen::Vector3f centre(20.f * unit(rng), 20.f * unit(rng), 0.f);
     const int size = 1 + static_cast<int>(200.f * unit(rng) * unit(rng));
     for (int k = 0; k < size; ++k)
-      cloud->push_back(pcl::PointXYZ(centre.x() + 0.6f * noise(rng), centre.y() + 0.6f * noise(rng), 0.05f * noise(rng)));
+      cloud->push_back(
+          pcl::PointXYZ(centre.x() + 0.6f * noise(rng), centre.y() + 0.6f * noise(rng), 0.05f * noise(rng)));
   }
   pcl::Indices ids;
   for (int i = 0; i < static_cast<int>(cloud->size()); ++i)
@@ -570,8 +571,8 @@ TEST(EuclideanClusters, SameSetsAsPclsEuclideanClusterExtraction)
     for (const auto& [lo, hi] : {std::pair<int, int>{1, 1 << 30}, {5, 120}})
     {
       const auto expected = pclClusters(cloud, ids, tolerance, lo, hi);
-      const auto found = detail::euclideanClusters(points, ids, tolerance, static_cast<std::size_t>(lo),
-                                                   static_cast<std::size_t>(hi));
+      const auto found =
+          detail::euclideanClusters(points, ids, tolerance, static_cast<std::size_t>(lo), static_cast<std::size_t>(hi));
       ASSERT_EQ(found.size(), expected.size()) << "tolerance " << tolerance << ", sizes " << lo << "-" << hi;
       for (std::size_t k = 0; k < found.size(); ++k)
         EXPECT_EQ(found[k].indices, expected[k].indices);
@@ -696,14 +697,29 @@ TEST(Pipeline, VariationsNotTunedOn)
     std::function<void(SyntheticLimbParameters&)> change;
     double max_er;
   };
-  const std::vector<Variation> variations{
-      {"arm", [](SyntheticLimbParameters& p) { p.units = "mm"; }, 0.2},
-      {"arm", [](SyntheticLimbParameters& p) { p.units = "m"; p.radius = 2.5; }, 0.2},
-      {"arm", [](SyntheticLimbParameters& p) { p.bend = 0.9; }, 0.2},
-      {"arm", [](SyntheticLimbParameters& p) { p.noise = 0.015; }, 0.25},
-      {"thin_bands", [](SyntheticLimbParameters& p) { p.units = "mm"; p.radius = 6.; }, 0.35},
-      {"elliptic", [](SyntheticLimbParameters& p) { p.noise = 0.005; }, 0.35},
-      {"beads", [](SyntheticLimbParameters& p) { p.units = "mm"; p.radius = 2.; p.bend = 0.6; }, 0.35}};
+  const std::vector<Variation> variations{{"arm", [](SyntheticLimbParameters& p) { p.units = "mm"; }, 0.2},
+                                          {"arm",
+                                           [](SyntheticLimbParameters& p) {
+                                             p.units = "m";
+                                             p.radius = 2.5;
+                                           },
+                                           0.2},
+                                          {"arm", [](SyntheticLimbParameters& p) { p.bend = 0.9; }, 0.2},
+                                          {"arm", [](SyntheticLimbParameters& p) { p.noise = 0.015; }, 0.25},
+                                          {"thin_bands",
+                                           [](SyntheticLimbParameters& p) {
+                                             p.units = "mm";
+                                             p.radius = 6.;
+                                           },
+                                           0.35},
+                                          {"elliptic", [](SyntheticLimbParameters& p) { p.noise = 0.005; }, 0.35},
+                                          {"beads",
+                                           [](SyntheticLimbParameters& p) {
+                                             p.units = "mm";
+                                             p.radius = 2.;
+                                             p.bend = 0.6;
+                                           },
+                                           0.35}};
   const std::size_t cases = sweepCases(variations, 2).size();  // the first two under the sanitizers
   for (std::size_t k = 0; k < cases; ++k)
   {
@@ -877,7 +893,8 @@ TEST(PipelineRefined, ShortLimbsWithinTheLabellingFloor)
     std::vector<pcl::PointIndices> parts;
     const auto score = segmentLimb(limb, parts, SegmentationMethod::Refined);
     const double floor = limb.limb.labellingFloor(limb.labelled);
-    std::printf("  %s at %.1f R: ER %.4f, floor %.4f, %zu parts\n", name.c_str(), length, score.ER, floor, parts.size());
+    std::printf("  %s at %.1f R: ER %.4f, floor %.4f, %zu parts\n", name.c_str(), length, score.ER, floor,
+                parts.size());
     EXPECT_LE(score.ER, floor + 0.03) << name << ", floor " << floor;
     EXPECT_EQ(partsFound(limb, parts), limb.limb.partCount()) << name;
   }
@@ -895,11 +912,28 @@ TEST(PipelineRefined, VariationsNotTunedOn)
 {
   const std::vector<std::pair<std::string, std::function<void(SyntheticLimbParameters&)>>> variations{
       {"arm", [](SyntheticLimbParameters& p) { p.units = "mm"; }},
-      {"arm", [](SyntheticLimbParameters& p) { p.units = "m"; p.radius = 2.5; p.bend = 0.9; }},
-      {"arm", [](SyntheticLimbParameters& p) { p.overlap_fraction = 0.3; p.density_variation = 0.5; }},
-      {"thin_bands", [](SyntheticLimbParameters& p) { p.units = "mm"; p.radius = 6.; p.point_count = 45000; }},
+      {"arm",
+       [](SyntheticLimbParameters& p) {
+         p.units = "m";
+         p.radius = 2.5;
+         p.bend = 0.9;
+       }},
+      {"arm",
+       [](SyntheticLimbParameters& p) {
+         p.overlap_fraction = 0.3;
+         p.density_variation = 0.5;
+       }},
+      {"thin_bands",
+       [](SyntheticLimbParameters& p) {
+         p.units = "mm";
+         p.radius = 6.;
+         p.point_count = 45000;
+       }},
       {"beads", [](SyntheticLimbParameters& p) { p.ellipse_ratio = 0.8; }},
-      {"elliptic", [](SyntheticLimbParameters& p) { p.noise = 0.005; p.point_count = 45000; }}};
+      {"elliptic", [](SyntheticLimbParameters& p) {
+         p.noise = 0.005;
+         p.point_count = 45000;
+       }}};
   const std::size_t cases = sweepCases(variations, 2).size();  // the first two under the sanitizers
   for (std::size_t k = 0; k < cases; ++k)
   {
@@ -933,8 +967,8 @@ TEST(PipelineRefined, TemplateSampleSeedsTheWholeCloud)
 {
   const Limb limb(preset("arm", 47));
   const double floor = limb.limb.labellingFloor(limb.labelled);
-  const auto run = [&](const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud, SegmentationMethod method,
-                       std::size_t sample, pcl::Indices* template_decoration = nullptr) {
+  const auto run = [&](const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud, SegmentationMethod method, std::size_t sample,
+                       pcl::Indices* template_decoration = nullptr) {
     DecorationSegmentationPipeline<pcl::PointXYZ> pipeline;
     pipeline.setInputCloud(cloud);
     DecorationSegmentationParameters p;

@@ -40,9 +40,8 @@ public:
   TempFolder()
   {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = std::filesystem::temp_directory_path() /
-            ("pcl_decoration_" + std::string(info->test_suite_name()) + "_" + info->name() + "_" +
-             std::to_string(::getpid()));
+    path_ = std::filesystem::temp_directory_path() / ("pcl_decoration_" + std::string(info->test_suite_name()) + "_" +
+                                                      info->name() + "_" + std::to_string(::getpid()));
     std::filesystem::create_directories(path_);
   }
   ~TempFolder()
@@ -54,7 +53,11 @@ public:
   TempFolder& operator=(const TempFolder&) = delete;
 
   /** The path of \a name inside the folder. */
-  std::string operator/(const std::string& name) const { return (path_ / name).string(); }
+  std::string
+  operator/(const std::string& name) const
+  {
+    return (path_ / name).string();
+  }
 
 private:
   std::filesystem::path path_;

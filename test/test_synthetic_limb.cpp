@@ -46,7 +46,8 @@ namespace
 constexpr double kPi = 3.14159265358979323846;
 
 /** A limb with one of each decoration, each covering several per cent of the surface. */
-SyntheticLimbParameters mixedLimb()
+SyntheticLimbParameters
+mixedLimb()
 {
   SyntheticLimbParameters p;
   p.length = 5.;
@@ -80,7 +81,8 @@ SyntheticLimbParameters mixedLimb()
   return p;
 }
 
-std::map<std::uint32_t, std::size_t> labelCounts(const pcl::PointCloud<pcl::PointXYZL>& cloud)
+std::map<std::uint32_t, std::size_t>
+labelCounts(const pcl::PointCloud<pcl::PointXYZL>& cloud)
 {
   std::map<std::uint32_t, std::size_t> counts;
   for (const auto& p : cloud)
@@ -90,8 +92,8 @@ std::map<std::uint32_t, std::size_t> labelCounts(const pcl::PointCloud<pcl::Poin
 
 /** Outward unit normal by central differences of the public surfacePoint (independent of the
  *  generator's own derivatives), oriented away from the nearest true-axis sample. */
-Eigen::Vector3d finiteDifferenceNormal(const SyntheticLimb& limb, double s, double theta,
-                                       const pcl::PointCloud<AxisPoint>& axis)
+Eigen::Vector3d
+finiteDifferenceNormal(const SyntheticLimb& limb, double s, double theta, const pcl::PointCloud<AxisPoint>& axis)
 {
   const double h = 1e-5 * limb.meanRadius();
   const Eigen::Vector3d Ps = limb.surfacePoint(s + h, theta) - limb.surfacePoint(s - h, theta);
@@ -100,9 +102,11 @@ Eigen::Vector3d finiteDifferenceNormal(const SyntheticLimb& limb, double s, doub
   const Eigen::Vector3d P = limb.surfacePoint(s, theta);
   double best = 1e300;
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-  for (const AxisPoint& a : axis) {
+  for (const AxisPoint& a : axis)
+  {
     const double d = (a.getVector3fMap().cast<double>() - P).squaredNorm();
-    if (d < best) {
+    if (d < best)
+    {
       best = d;
       centre = a.getVector3fMap().cast<double>();
     }
@@ -120,7 +124,8 @@ TEST(SyntheticLimb, LabelFractionsMatchAnalyticAreas)
   ASSERT_EQ(cloud.size(), 400000u);
   const auto counts = labelCounts(cloud);
   double area_sum = 0.;
-  for (std::uint32_t k = 0; k <= 3; ++k) {
+  for (std::uint32_t k = 0; k <= 3; ++k)
+  {
     const double expected = limb.labelArea(k) / limb.totalArea();
     const double measured = static_cast<double>(counts.count(k) ? counts.at(k) : 0) / cloud.size();
     // Every part covers > 4 % of the surface: > 16000 points, a binomial spread below 0.8 %.
@@ -161,7 +166,8 @@ TEST(SyntheticLimb, SteepFlanksAreSampledByArea)
     const double ds = (s1 - s0) / ns, dt = (t1 - t0) / nt;
     window_plain += (s1 - s0) * (t1 - t0) * R;
     for (int i = 0; i < ns; ++i)
-      for (int j = 0; j < nt; ++j) {
+      for (int j = 0; j < nt; ++j)
+      {
         const double s = s0 + (i + 0.5) * ds, t = t0 + (j + 0.5) * dt;
         const Eigen::Vector3d Ps = limb.surfacePoint(s + 0.5 * ds, t) - limb.surfacePoint(s - 0.5 * ds, t);
         const Eigen::Vector3d Pt = limb.surfacePoint(s, t + 0.5 * dt) - limb.surfacePoint(s, t - 0.5 * dt);
@@ -172,8 +178,8 @@ TEST(SyntheticLimb, SteepFlanksAreSampledByArea)
         high_area += h >= half ? area : 0.;
       }
   };
-  integrate(0.15 * L, 0.85 * L, 1. - 0.25, 1. + 0.25, 280, 1000);   // the strand (uniform along s)
-  integrate(0.05 * L, 0.95 * L, 4. - 0.25, 4. + 0.25, 1800, 500);   // the beads
+  integrate(0.15 * L, 0.85 * L, 1. - 0.25, 1. + 0.25, 280, 1000);  // the strand (uniform along s)
+  integrate(0.05 * L, 0.95 * L, 4. - 0.25, 4. + 0.25, 1800, 500);  // the beads
   const double total = 2. * kPi * R * L - window_plain + window_area;
 
   pcl::PointCloud<pcl::PointXYZL> cloud;
@@ -183,7 +189,8 @@ TEST(SyntheticLimb, SteepFlanksAreSampledByArea)
   const Eigen::Vector3d a = axis.front().getVector3fMap().cast<double>();
   const Eigen::Vector3d u = (axis.back().getVector3fMap().cast<double>() - a).normalized();
   std::size_t low = 0, high = 0;
-  for (const auto& q : cloud) {
+  for (const auto& q : cloud)
+  {
     const Eigen::Vector3d d = q.getVector3fMap().cast<double>() - a;
     const double h = (d - d.dot(u) * u).norm() - R;  // height above the cylinder
     low += (h > floor_height && h < half) ? 1 : 0;
@@ -221,7 +228,8 @@ TEST(SyntheticLimb, SameSeedSameCloudOtherSeedOtherCloud)
   ASSERT_EQ(a.size(), b.size());
   ASSERT_EQ(a.size(), c.size());
   std::size_t same_as_other_seed = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
+  for (std::size_t i = 0; i < a.size(); ++i)
+  {
     EXPECT_EQ(a[i].getVector3fMap(), b[i].getVector3fMap()) << i;
     EXPECT_EQ(a[i].label, b[i].label) << i;
     same_as_other_seed += (a[i].getVector3fMap() == c[i].getVector3fMap()) ? 1 : 0;
@@ -243,7 +251,8 @@ TEST(SyntheticLimb, UnitsScaleExactly)
   EXPECT_DOUBLE_EQ(limb_mm.meanRadius(), 10. * p.radius);
   ASSERT_EQ(cm.size(), mm.size());
   ASSERT_EQ(cm.size(), m.size());
-  for (std::size_t i = 0; i < cm.size(); ++i) {
+  for (std::size_t i = 0; i < cm.size(); ++i)
+  {
     const Eigen::Vector3f x = cm[i].getVector3fMap();
     const float tolerance = 1e-6f * (1.f + x.norm());
     EXPECT_LT((mm[i].getVector3fMap() / 10.f - x).norm(), tolerance) << i;
@@ -259,7 +268,8 @@ TEST(SyntheticLimb, PresetsHaveTheirDecorations)
   EXPECT_EQ(std::set<std::string>(names.begin(), names.end()),
             (std::set<std::string>{"arm", "thin_bands", "beads", "elliptic", "plain", "fork"}));
   EXPECT_THROW(SyntheticLimbParameters::preset("no_such_preset"), std::invalid_argument);
-  for (const std::string& name : names) {
+  for (const std::string& name : names)
+  {
     SyntheticLimbParameters p = SyntheticLimbParameters::preset(name);
     EXPECT_EQ(p.point_count, 90000u) << name;
     p.point_count = 20000;
@@ -271,11 +281,13 @@ TEST(SyntheticLimb, PresetsHaveTheirDecorations)
     EXPECT_EQ(counts.size(), limb.partCount() + 1) << name;
     for (std::uint32_t k = 1; k <= limb.partCount(); ++k)
       EXPECT_GT(counts.count(k) ? counts.at(k) : 0, 100u) << name << " label " << k;
-    for (const BandDecoration& band : p.bands) {
+    for (const BandDecoration& band : p.bands)
+    {
       EXPECT_GE(band.height, 0.05) << name;
       EXPECT_LE(band.height, 0.2) << name;
     }
-    for (const StrandDecoration& strand : p.strands) {
+    for (const StrandDecoration& strand : p.strands)
+    {
       EXPECT_GE(strand.width, 0.15) << name;
       EXPECT_LE(strand.width, 0.3) << name;
     }
@@ -340,12 +352,14 @@ TEST(SyntheticLimb, CentrelineIsAtTheLocalRadius)
   limb.centreline(axis, 0.02 * limb.meanRadius());
   ASSERT_GT(axis.size(), 200u);
   EXPECT_NEAR(axis.back().arc_length, limb.centrelineLength(), 1e-4 * limb.centrelineLength());
-  for (std::size_t i = 0; i < axis.size(); ++i) {
+  for (std::size_t i = 0; i < axis.size(); ++i)
+  {
     const Eigen::Vector3f T(axis[i].tangent), N(axis[i].normal), B(axis[i].binormal);
     EXPECT_NEAR(T.norm(), 1.f, 1e-5f);
     EXPECT_NEAR(N.dot(T), 0.f, 1e-5f);
     EXPECT_LT((B - N.cross(T)).norm(), 1e-5f);
-    if (i + 1 < axis.size()) {  // the tangent is the direction of travel
+    if (i + 1 < axis.size())
+    {  // the tangent is the direction of travel
       const Eigen::Vector3f d = axis[i + 1].getVector3fMap() - axis[i].getVector3fMap();
       EXPECT_GT(d.normalized().dot(T), 0.9999f);
       EXPECT_NEAR(d.norm(), axis[i + 1].arc_length - axis[i].arc_length, 1e-4f * limb.meanRadius());
@@ -354,7 +368,8 @@ TEST(SyntheticLimb, CentrelineIsAtTheLocalRadius)
   pcl::PointCloud<pcl::PointXYZL> cloud;
   limb.generate(cloud);
   const double R = limb.meanRadius();
-  for (const auto& q : cloud) {
+  for (const auto& q : cloud)
+  {
     const Eigen::Vector3f x = q.getVector3fMap();
     std::size_t best = 0;
     for (std::size_t i = 1; i < axis.size(); ++i)
@@ -374,7 +389,8 @@ TEST(SyntheticLimb, NearestSurfacePointFindsTheFoot)
   pcl::PointCloud<AxisPoint> axis;
   limb.centreline(axis, 0.02 * R);
   // Points on the surface (background, bracelet, cord, anywhere): their own foot.
-  for (int i = 0; i < 200; ++i) {
+  for (int i = 0; i < 200; ++i)
+  {
     const double s = L * (i + 0.5) / 200., theta = 2. * kPi * std::fmod(i * 0.618034, 1.);
     const Eigen::Vector3d P = limb.surfacePoint(s, theta);
     const pcl_decoration::SurfaceSample foot = limb.nearestSurfacePoint(P);
@@ -386,13 +402,15 @@ TEST(SyntheticLimb, NearestSurfacePointFindsTheFoot)
   // decoration, and the bracelet's top.
   const double band_s = p.bands[0].position * L;
   std::vector<Eigen::Vector2d> spots;
-  for (int i = 0; i < 40; ++i) {
+  for (int i = 0; i < 40; ++i)
+  {
     const double theta = 2. * kPi * i / 40.;
     spots.emplace_back(band_s, theta);
     spots.emplace_back(0.9 * L, theta);
     spots.emplace_back(0.42 * L, theta);
   }
-  for (const Eigen::Vector2d& st : spots) {
+  for (const Eigen::Vector2d& st : spots)
+  {
     const Eigen::Vector3d P = limb.surfacePoint(st.x(), st.y());
     const Eigen::Vector3d n = finiteDifferenceNormal(limb, st.x(), st.y(), axis);
     const pcl_decoration::SurfaceSample foot = limb.nearestSurfacePoint(P + 0.03 * R * n);
@@ -408,7 +426,8 @@ TEST(SyntheticLimb, DistanceToBackground)
   const SyntheticLimb limb(p);
   const double R = limb.meanRadius(), L = limb.centrelineLength();
   const BandDecoration& band = p.bands[0];
-  for (int i = 0; i < 60; ++i) {
+  for (int i = 0; i < 60; ++i)
+  {
     const double theta = 2. * kPi * i / 60.;
     // The background under the bracelet, and points of the background away from decorations.
     EXPECT_LT(limb.distanceToBackground(limb.backgroundPoint(band.position * L, theta)), 1e-6 * R);
@@ -450,11 +469,13 @@ using pcl_decoration::LimbGraftParameters;
 
 /** An open cylinder of radius 1 along z over [0, 8] (both ends cut), \a around x \a along quads
  *  split into triangles: its facets lie within 1 - cos(pi / around) (7.5e-5) of the true cylinder. */
-pcl::PolygonMesh meshedCylinder(int around = 256, int along = 160)
+pcl::PolygonMesh
+meshedCylinder(int around = 256, int along = 160)
 {
   pcl::PointCloud<pcl::PointXYZ> vertices;
   for (int i = 0; i <= along; ++i)
-    for (int j = 0; j < around; ++j) {
+    for (int j = 0; j < around; ++j)
+    {
       const double a = 2. * kPi * j / around;
       vertices.push_back(pcl::PointXYZ(static_cast<float>(std::cos(a)), static_cast<float>(std::sin(a)),
                                        static_cast<float>(8. * i / along)));
@@ -462,7 +483,8 @@ pcl::PolygonMesh meshedCylinder(int around = 256, int along = 160)
   pcl::PolygonMesh mesh;
   pcl::toPCLPointCloud2(vertices, mesh.cloud);
   for (int i = 0; i < along; ++i)
-    for (int j = 0; j < around; ++j) {
+    for (int j = 0; j < around; ++j)
+    {
       const auto v = [around](int row, int column) {
         return static_cast<pcl::index_t>(row * around + (column % around));
       };
@@ -476,7 +498,8 @@ pcl::PolygonMesh meshedCylinder(int around = 256, int along = 160)
 }
 
 /** A unit sphere of 40 x 40 quads (no limb: no medial axis). */
-pcl::PolygonMesh meshedSphere()
+pcl::PolygonMesh
+meshedSphere()
 {
   pcl::PointCloud<pcl::PointXYZ> vertices;
   const int n = 40;
@@ -488,7 +511,8 @@ pcl::PolygonMesh meshedSphere()
   pcl::PolygonMesh sphere;
   pcl::toPCLPointCloud2(vertices, sphere.cloud);
   for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) {
+    for (int j = 0; j < n; ++j)
+    {
       pcl::Vertices a, b;
       a.vertices = {i * n + j, (i + 1) * n + j, i * n + (j + 1) % n};
       b.vertices = {i * n + (j + 1) % n, (i + 1) * n + j, (i + 1) * n + (j + 1) % n};
@@ -499,14 +523,16 @@ pcl::PolygonMesh meshedSphere()
 }
 
 /** The shared Dancing Girl arm (docs/design.md §5 data), beside the source tree. */
-std::string realBareArm()
+std::string
+realBareArm()
 {
   return std::string(PCL_DECORATION_SOURCE_DIR) + "/../shared/data/real/plain/dancinggirl_arm.ply";
 }
 
 /** Exit status of pcl_decoration_synth with \a arguments; its stdout and stderr. */
-int runSynth(const std::string& arguments, const pcl_decoration_test::TempFolder& folder, std::string& out,
-             std::string& err)
+int
+runSynth(const std::string& arguments, const pcl_decoration_test::TempFolder& folder, std::string& out,
+         std::string& err)
 {
   const std::string command = "'" + pcl_decoration_test::toolPath("synth") + "' " + arguments + " >'" +
                               (folder / "stdout.txt") + "' 2>'" + (folder / "stderr.txt") + "'";
@@ -522,7 +548,8 @@ int runSynth(const std::string& arguments, const pcl_decoration_test::TempFolder
 
 /** A steep band (bevel slope 2: an area stretch of about 2.6 on its flanks), a cord and a ring of
  *  beads, no ornament, so each part's peak is its height; no noise. */
-LimbGraftParameters cylinderGraft()
+LimbGraftParameters
+cylinderGraft()
 {
   LimbGraftParameters p;
   BandDecoration band;
@@ -548,9 +575,14 @@ LimbGraftParameters cylinderGraft()
 }
 
 /** Height of a point above the bare cylinder of radius 1 around the z axis. */
-double cylinderHeight(const pcl::PointXYZL& p) { return std::hypot(p.x, p.y) - 1.; }
+double
+cylinderHeight(const pcl::PointXYZL& p)
+{
+  return std::hypot(p.x, p.y) - 1.;
+}
 
-bool sameClouds(const pcl::PointCloud<pcl::PointXYZL>& a, const pcl::PointCloud<pcl::PointXYZL>& b)
+bool
+sameClouds(const pcl::PointCloud<pcl::PointXYZL>& a, const pcl::PointCloud<pcl::PointXYZL>& b)
 {
   if (a.size() != b.size())
     return false;
@@ -561,8 +593,9 @@ bool sameClouds(const pcl::PointCloud<pcl::PointXYZL>& a, const pcl::PointCloud<
 }
 
 /** The mean number of other points within \a radius of the points of \a group. */
-double meanBallCount(const pcl::KdTreeFLANN<pcl::PointXYZL>& tree, const pcl::PointCloud<pcl::PointXYZL>& cloud,
-                     const std::vector<int>& group, double radius)
+double
+meanBallCount(const pcl::KdTreeFLANN<pcl::PointXYZL>& tree, const pcl::PointCloud<pcl::PointXYZL>& cloud,
+              const std::vector<int>& group, double radius)
 {
   pcl::Indices found;
   std::vector<float> distances;
@@ -587,20 +620,24 @@ TEST(LimbGraft, CylinderLabelsFollowTheDisplacement)
   const double peak[4] = {0., 0.3, 0.12, 0.15};
   double highest[4] = {0., 0., 0., 0.};
   std::size_t count[4] = {0, 0, 0, 0}, bare = 0, low = 0;
-  for (const pcl::PointXYZL& p : cloud) {
+  for (const pcl::PointXYZL& p : cloud)
+  {
     ASSERT_LE(p.label, 3u);
     const double h = cylinderHeight(p);
     ++count[p.label];
     highest[p.label] = std::max(highest[p.label], h);
-    if (p.label > 0) {
+    if (p.label > 0)
+    {
       EXPECT_GT(h, 0.45 * peak[p.label]) << "label " << p.label << " at z " << p.z;
     }
-    else {
+    else
+    {
       EXPECT_LT(h, 0.55 * peak[1]) << "background at z " << p.z;
       bare += h < 1e-3 ? 1 : 0;
     }
     // Nothing is displaced within about 1 R of the cylinder's cut ends.
-    if (h > 1e-3) {
+    if (h > 1e-3)
+    {
       EXPECT_GT(p.z, 0.9);
       EXPECT_LT(p.z, 7.1);
     }
@@ -608,7 +645,8 @@ TEST(LimbGraft, CylinderLabelsFollowTheDisplacement)
   }
   EXPECT_EQ(low, 0u) << "points inside the bare surface";
   EXPECT_GT(static_cast<double>(bare), 0.9 * static_cast<double>(count[0])) << "background off the bare surface";
-  for (int k = 1; k <= 3; ++k) {
+  for (int k = 1; k <= 3; ++k)
+  {
     EXPECT_GT(count[k], 1000u) << "part " << k;
     EXPECT_NEAR(highest[k], peak[k], 0.03 * peak[k]) << "part " << k;
   }
@@ -634,15 +672,18 @@ TEST(LimbGraft, CylinderDensityIsUniformOnTheDisplacedSurface)
   std::vector<int> background, top, flank;
   pcl::Indices found;
   std::vector<float> distances;
-  for (int i = 0; i < static_cast<int>(cloud.size()); ++i) {
+  for (int i = 0; i < static_cast<int>(cloud.size()); ++i)
+  {
     const double h = cylinderHeight(cloud[i]);
     const bool inside = cloud[i].z > 1.5 && cloud[i].z < 6.5;
-    if (h < 1e-4 && inside && i % 4 == 0) {
+    if (h < 1e-4 && inside && i % 4 == 0)
+    {
       tree.radiusSearch(cloud[i], 2. * r, found, distances);
       if (std::all_of(found.begin(), found.end(), [&](int j) { return cylinderHeight(cloud[j]) < 1e-4; }))
         background.push_back(i);
     }
-    else if (cloud[i].label == 1 && h > 0.999 * band_top) {
+    else if (cloud[i].label == 1 && h > 0.999 * band_top)
+    {
       tree.radiusSearch(cloud[i], r, found, distances);
       if (std::all_of(found.begin(), found.end(), [&](int j) { return cylinderHeight(cloud[j]) > 0.999 * band_top; }))
         top.push_back(i);
@@ -692,9 +733,11 @@ TEST(LimbGraft, FacesWithTheirOwnCornersGraftAsAWeldedMesh)
   pcl::PointCloud<pcl::PointXYZ> vertices, corners;
   pcl::fromPCLPointCloud2(welded.cloud, vertices);
   pcl::PolygonMesh split;
-  for (const pcl::Vertices& face : welded.polygons) {
+  for (const pcl::Vertices& face : welded.polygons)
+  {
     pcl::Vertices own;
-    for (const pcl::index_t i : face.vertices) {
+    for (const pcl::index_t i : face.vertices)
+    {
       own.vertices.push_back(static_cast<pcl::index_t>(corners.size()));
       corners.push_back(vertices[i]);
     }
@@ -719,7 +762,8 @@ TEST(LimbGraft, PlainIsTheBareSurfaceAllBackground)
   pcl::PointCloud<pcl::PointXYZL> cloud;
   graft.generate(cloud);
   ASSERT_EQ(cloud.size(), 20000u);
-  for (const pcl::PointXYZL& q : cloud) {
+  for (const pcl::PointXYZL& q : cloud)
+  {
     EXPECT_EQ(q.label, 0u);
     EXPECT_NEAR(cylinderHeight(q), 0., 1e-3);  // the 128 facets' sagitta is 3e-4
   }
@@ -767,7 +811,8 @@ TEST(LimbGraft, RealBareLimb)
   std::size_t background = 0, on_surface = 0;
   pcl::Indices index;
   std::vector<float> distance;
-  for (const pcl::PointXYZL& q : cloud) {
+  for (const pcl::PointXYZL& q : cloud)
+  {
     labels.insert(q.label);
     pcl::PointXYZ x;
     x.getVector3fMap() = q.getVector3fMap();
@@ -775,7 +820,8 @@ TEST(LimbGraft, RealBareLimb)
     const double d = std::sqrt(distance[0]);
     if (q.label > 0)
       EXPECT_GT(d, 0.03 * R);
-    else {
+    else
+    {
       ++background;
       on_surface += d < 0.01 * R ? 1 : 0;
     }
@@ -830,7 +876,8 @@ TEST(LimbGraft, SynthToolGraftsAndRefusesWhatIsNoLimb)
   const std::string bad = folder / "bad.pcd";
   for (const std::string& arguments :
        {"--graft '" + (folder / "none.ply") + "'", "--graft '" + sphere + "'", "--graft '" + points + "'",
-        std::string("--plain"), "--graft '" + realBareArm() + "' --units mm"}) {
+        std::string("--plain"), "--graft '" + realBareArm() + "' --units mm"})
+  {
     EXPECT_NE(runSynth("'" + bad + "' " + arguments, folder, out, err), 0) << arguments;
     EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << arguments << ": " << err;
     EXPECT_FALSE(std::filesystem::exists(bad)) << arguments;
@@ -843,7 +890,8 @@ TEST(LimbGraft, SynthToolGraftsAndRefusesWhatIsNoLimb)
 namespace
 {
 /** The fork preset without noise, \a count points. */
-SyntheticLimbParameters noiselessFork(std::size_t count)
+SyntheticLimbParameters
+noiselessFork(std::size_t count)
 {
   SyntheticLimbParameters p = SyntheticLimbParameters::preset("fork");
   p.noise = 0.;
@@ -854,19 +902,22 @@ SyntheticLimbParameters noiselessFork(std::size_t count)
 /** Area of the part of \a tube's chart box s in [s0, s1] (radius units), all theta, that lies on
  *  the union (not inside the other tube): midpoint rule on |Ps x Pt| by central differences of the
  *  public surfacePoint, in radius units. */
-double unionBoxArea(const SyntheticLimb& limb, std::size_t tube, double s0, double s1)
+double
+unionBoxArea(const SyntheticLimb& limb, std::size_t tube, double s0, double s1)
 {
   const double R = limb.meanRadius();
   const int ns = static_cast<int>(std::ceil((s1 - s0) / 0.01)), nt = 600;
   const double ds = (s1 - s0) / ns, dt = 2. * kPi / nt, h = 1e-5;
   double area = 0.;
   for (int i = 0; i < ns; ++i)
-    for (int j = 0; j < nt; ++j) {
+    for (int j = 0; j < nt; ++j)
+    {
       const double s = (s0 + (i + 0.5) * ds) * R, t = (j + 0.5) * dt;
       const Eigen::Vector3d P = limb.surfacePoint(s, t, tube);
       if (limb.insideOtherTube(P, tube))
         continue;
-      const Eigen::Vector3d Ps = (limb.surfacePoint(s + h * R, t, tube) - limb.surfacePoint(s - h * R, t, tube)) / (2. * h * R);
+      const Eigen::Vector3d Ps =
+          (limb.surfacePoint(s + h * R, t, tube) - limb.surfacePoint(s - h * R, t, tube)) / (2. * h * R);
       const Eigen::Vector3d Pt = (limb.surfacePoint(s, t + h, tube) - limb.surfacePoint(s, t - h, tube)) / (2. * h);
       area += Ps.cross(Pt).norm() / (R * R) * ds * dt * R;
     }
@@ -917,27 +968,31 @@ TEST(SyntheticLimbFork, LabelsFollowTheUnionGeometry)
   ASSERT_EQ(cloud.size(), 30000u);
   std::map<std::uint32_t, std::set<std::size_t>> tubes_of_label;
   std::size_t bare = 0, bare_off = 0, background = 0, off_surface = 0;
-  for (const auto& q : cloud) {
+  for (const auto& q : cloud)
+  {
     const Eigen::Vector3d x = q.getVector3fMap().cast<double>();
     const pcl_decoration::SurfaceSample foot = limb.nearestSurfacePoint(x);
     off_surface += foot.distance > 2e-3 * R;
     tubes_of_label[q.label].insert(foot.tube);
     const double height = limb.decorationHeight(foot.s, foot.theta, foot.tube);
     const double above = limb.distanceToBackground(x);
-    if (q.label != 0) {
+    if (q.label != 0)
+    {
       // Above half its own peak (every part peaks at 0.1 R or more), standing off the union's
       // background by at most its height.
       EXPECT_GE(height, 0.049 * R) << q.label;
       EXPECT_GT(above, 0.02 * R) << q.label;
       EXPECT_LE(above, height + 2e-3 * R) << q.label;
     }
-    else {
+    else
+    {
       // Bare background lies on the union's background; the rest is a decoration's foot, below
       // half its peak (0.13 R at most).
       ++background;
       EXPECT_LE(height, 0.5 * 0.13 * R + 1e-6 * R);
       EXPECT_LE(above, 0.5 * 0.13 * R + 2e-3 * R);
-      if (height == 0.) {
+      if (height == 0.)
+      {
         ++bare;
         bare_off += above > 1e-4 * R;
       }
@@ -963,7 +1018,8 @@ TEST(SyntheticLimbFork, NoPointOfEitherTubeInsideTheOther)
   pcl::PointCloud<pcl::PointXYZL> cloud;
   limb.generate(cloud);
   std::size_t inside = 0, branch_points = 0, hidden = 0;
-  for (const auto& q : cloud) {
+  for (const auto& q : cloud)
+  {
     const Eigen::Vector3d x = q.getVector3fMap().cast<double>();
     const pcl_decoration::SurfaceSample foot = limb.nearestSurfacePoint(x);
     inside += limb.insideOtherTube(x, foot.tube);
@@ -975,8 +1031,8 @@ TEST(SyntheticLimbFork, NoPointOfEitherTubeInsideTheOther)
   EXPECT_EQ(hidden, 0u);
   EXPECT_GT(branch_points, cloud.size() / 5);
   // The analytic areas follow the union too.
-  EXPECT_NEAR(limb.totalArea() / (R * R),
-              unionBoxArea(limb, 0, 0., 8.) + unionBoxArea(limb, 1, 0., 5.), 0.002 * limb.totalArea() / (R * R));
+  EXPECT_NEAR(limb.totalArea() / (R * R), unionBoxArea(limb, 0, 0., 8.) + unionBoxArea(limb, 1, 0., 5.),
+              0.002 * limb.totalArea() / (R * R));
 }
 
 TEST(SyntheticLimbFork, DensityIsUniformOnTheMainLimbTheBranchAndTheCrotch)
@@ -994,14 +1050,16 @@ TEST(SyntheticLimbFork, DensityIsUniformOnTheMainLimbTheBranchAndTheCrotch)
   };
   const std::vector<Box> boxes{{0, 0.2, 1.5}, {0, 5.6, 6.3}, {1, 3.1, 3.6}, {0, 3.0, 5.4}, {1, 0., 2.6}};
   std::vector<std::size_t> counts(boxes.size(), 0);
-  for (const auto& q : cloud) {
+  for (const auto& q : cloud)
+  {
     const pcl_decoration::SurfaceSample foot = limb.nearestSurfacePoint(q.getVector3fMap().cast<double>());
     for (std::size_t b = 0; b < boxes.size(); ++b)
       if (foot.tube == boxes[b].tube && foot.s >= boxes[b].s0 * R && foot.s < boxes[b].s1 * R)
         ++counts[b];
   }
   const double mean = cloud.size() / (limb.totalArea() / (R * R));
-  for (std::size_t b = 0; b < boxes.size(); ++b) {
+  for (std::size_t b = 0; b < boxes.size(); ++b)
+  {
     const double area = unionBoxArea(limb, boxes[b].tube, boxes[b].s0, boxes[b].s1);
     ASSERT_GT(area, 2.) << b;
     EXPECT_NEAR(counts[b] / area / mean, 1., 0.15) << "box " << b << ": " << counts[b] << " points on " << area;
@@ -1022,7 +1080,8 @@ TEST(SyntheticLimbFork, DeterministicForASeed)
   ASSERT_EQ(a.size(), b.size());
   ASSERT_EQ(a.size(), c.size());
   std::size_t differ = 0, same = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
+  for (std::size_t i = 0; i < a.size(); ++i)
+  {
     differ += a[i].getVector3fMap() != b[i].getVector3fMap() || a[i].label != b[i].label;
     same += a[i].getVector3fMap() == c[i].getVector3fMap();
   }
@@ -1061,6 +1120,9 @@ TEST(SyntheticLimbFork, BadBranchesThrow)
   EXPECT_THROW(SyntheticLimb(with([](BranchParameters& b) { b.position = std::nan(""); })), std::invalid_argument);
   EXPECT_THROW(SyntheticLimb(with([](BranchParameters& b) { b.radius_profile.clear(); })), std::invalid_argument);
   // 30 and 60 degrees are forks too.
-  EXPECT_NO_THROW(SyntheticLimb(with([](BranchParameters& b) { b.angle = kPi / 6.; b.length = 5.; })));
+  EXPECT_NO_THROW(SyntheticLimb(with([](BranchParameters& b) {
+    b.angle = kPi / 6.;
+    b.length = 5.;
+  })));
   EXPECT_NO_THROW(SyntheticLimb(with([](BranchParameters& b) { b.angle = kPi / 3.; })));
 }

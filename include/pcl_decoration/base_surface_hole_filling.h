@@ -26,9 +26,10 @@ struct HoleFillingParameters
 {
   double cell_size = 0.;          ///< side of the fine chart cells (arc length); 0: g / 2
   double density_cell_size = 0.;  ///< side of the cells the density is measured in; 0: 8 g
-  double hole_radius = 1.;        ///< a spot farther than this many local spacings from every background point is a hole
-  double min_hole_size = 0.5;     ///< smallest hole filled, in the points its area holds at the density (smaller: the scan's own gaps)
-  std::uint32_t seed = 1;         ///< of the jitter of the generated points
+  double hole_radius = 1.;  ///< a spot farther than this many local spacings from every background point is a hole
+  double min_hole_size =
+      0.5;  ///< smallest hole filled, in the points its area holds at the density (smaller: the scan's own gaps)
+  std::uint32_t seed = 1;  ///< of the jitter of the generated points
 };
 
 namespace detail
@@ -38,10 +39,9 @@ namespace detail
  *  (removed decoration, which only tells where the scan reaches). Fills \a output with the
  *  generated points and \a chart_out with their (s, theta); \a mean_spacing gets the background's
  *  overall g. Returns false with \a error set on failure (outputs empty). */
-bool
-fillChartHoles (const BSplineSurface& surface, const Eigen::Matrix2Xd& chart, const std::vector<char>& background,
-                const HoleFillingParameters& parameters, pcl::PointCloud<pcl::PointNormal>& output,
-                std::vector<Eigen::Vector2d>& chart_out, double& mean_spacing, std::string& error);
+bool fillChartHoles(const BSplineSurface& surface, const Eigen::Matrix2Xd& chart, const std::vector<char>& background,
+                    const HoleFillingParameters& parameters, pcl::PointCloud<pcl::PointNormal>& output,
+                    std::vector<Eigen::Vector2d>& chart_out, double& mean_spacing, std::string& error);
 }  // namespace detail
 
 /** \brief BaseSurfaceHoleFilling generates points on a limb's base surface (BSplineSurface, from
@@ -92,44 +92,116 @@ class BaseSurfaceHoleFilling : public pcl::PCLBase<PointT>
 public:
   using PointCloudOut = pcl::PointCloud<pcl::PointNormal>;
 
-  BaseSurfaceHoleFilling () = default;
+  BaseSurfaceHoleFilling() = default;
 
   /** \brief The base surface the points are generated on (required). */
-  void setBaseSurface (const BSplineSurface::ConstPtr& surface) { surface_ = surface; }
-  BSplineSurface::ConstPtr getBaseSurface () const { return surface_; }
+  void
+  setBaseSurface(const BSplineSurface::ConstPtr& surface)
+  {
+    surface_ = surface;
+  }
+  BSplineSurface::ConstPtr
+  getBaseSurface() const
+  {
+    return surface_;
+  }
 
   /** \brief All parameters at once. */
-  void setParameters (const HoleFillingParameters& parameters) { parameters_ = parameters; }
-  const HoleFillingParameters& getParameters () const { return parameters_; }
+  void
+  setParameters(const HoleFillingParameters& parameters)
+  {
+    parameters_ = parameters;
+  }
+  const HoleFillingParameters&
+  getParameters() const
+  {
+    return parameters_;
+  }
   /** \brief Side of the fine cells, arc length (default 0: half the mean spacing g). */
-  void setCellSize (double size) { parameters_.cell_size = size; }
-  double getCellSize () const { return parameters_.cell_size; }
+  void
+  setCellSize(double size)
+  {
+    parameters_.cell_size = size;
+  }
+  double
+  getCellSize() const
+  {
+    return parameters_.cell_size;
+  }
   /** \brief Side of the density cells, arc length (default 0: 8 g). */
-  void setDensityCellSize (double size) { parameters_.density_cell_size = size; }
-  double getDensityCellSize () const { return parameters_.density_cell_size; }
+  void
+  setDensityCellSize(double size)
+  {
+    parameters_.density_cell_size = size;
+  }
+  double
+  getDensityCellSize() const
+  {
+    return parameters_.density_cell_size;
+  }
   /** \brief A hole is farther than this many local spacings from every background point (default 1). */
-  void setHoleRadius (double spacings) { parameters_.hole_radius = spacings; }
-  double getHoleRadius () const { return parameters_.hole_radius; }
+  void
+  setHoleRadius(double spacings)
+  {
+    parameters_.hole_radius = spacings;
+  }
+  double
+  getHoleRadius() const
+  {
+    return parameters_.hole_radius;
+  }
   /** \brief Smallest hole filled, in points its area holds at the local density (default 0.5):
    *  the gaps of a random sampling are holes too, mostly tiny ones. */
-  void setMinHoleSize (double points) { parameters_.min_hole_size = points; }
-  double getMinHoleSize () const { return parameters_.min_hole_size; }
+  void
+  setMinHoleSize(double points)
+  {
+    parameters_.min_hole_size = points;
+  }
+  double
+  getMinHoleSize() const
+  {
+    return parameters_.min_hole_size;
+  }
   /** \brief Seed of the jitter (default 1). */
-  void setSeed (std::uint32_t seed) { parameters_.seed = seed; }
-  std::uint32_t getSeed () const { return parameters_.seed; }
+  void
+  setSeed(std::uint32_t seed)
+  {
+    parameters_.seed = seed;
+  }
+  std::uint32_t
+  getSeed() const
+  {
+    return parameters_.seed;
+  }
 
   /** \brief Generate the points: \a output gets them (on the base surface, outward normals), in a
    *  fixed order. On bad input (no cloud or surface, no background point, a bad parameter)
    *  PCL_ERROR, getErrorMessage() and an empty \a output. */
-  void fill (PointCloudOut& output);
+  void fill(PointCloudOut& output);
 
   /** \brief Results of the last fill(): (s, theta) of every generated point, and g. */
-  const std::vector<Eigen::Vector2d>& getGeneratedCoordinates () const { return chart_; }
-  double getMeanSpacing () const { return mean_spacing_; }
+  const std::vector<Eigen::Vector2d>&
+  getGeneratedCoordinates() const
+  {
+    return chart_;
+  }
+  double
+  getMeanSpacing() const
+  {
+    return mean_spacing_;
+  }
   /** \brief One line naming the problem of the last failed fill() (empty after success). */
-  const std::string& getErrorMessage () const { return error_; }
+  const std::string&
+  getErrorMessage() const
+  {
+    return error_;
+  }
 
-  static std::string getClassName () { return "BaseSurfaceHoleFilling"; }
+  static std::string
+  getClassName()
+  {
+    return "BaseSurfaceHoleFilling";
+  }
 
 protected:
   using pcl::PCLBase<PointT>::input_;
@@ -148,21 +220,21 @@ private:
  *  (label 0, in the order of the indices), then the \a generated points (label 1). */
 template <typename PointT>
 pcl::PointCloud<pcl::PointXYZL>
-completedBackground (const pcl::PointCloud<PointT>& cloud, const pcl::Indices& background,
-                     const pcl::PointCloud<pcl::PointNormal>& generated)
+completedBackground(const pcl::PointCloud<PointT>& cloud, const pcl::Indices& background,
+                    const pcl::PointCloud<pcl::PointNormal>& generated)
 {
   pcl::PointCloud<pcl::PointXYZL> filled;
-  filled.reserve (background.size () + generated.size ());
-  const auto add = [&filled] (const Eigen::Vector3f& position, std::uint32_t label) {
+  filled.reserve(background.size() + generated.size());
+  const auto add = [&filled](const Eigen::Vector3f& position, std::uint32_t label) {
     pcl::PointXYZL q;
-    q.getVector3fMap () = position;
+    q.getVector3fMap() = position;
     q.label = label;
-    filled.push_back (q);
+    filled.push_back(q);
   };
   for (const auto k : background)
-    add (cloud[k].getVector3fMap (), 0);
+    add(cloud[k].getVector3fMap(), 0);
   for (const auto& p : generated)
-    add (p.getVector3fMap (), 1);
+    add(p.getVector3fMap(), 1);
   return filled;
 }
 }  // namespace pcl_decoration

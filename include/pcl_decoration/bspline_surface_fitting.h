@@ -22,12 +22,13 @@ namespace pcl_decoration
 /** \brief All parameters of BSplineSurfaceFitting. Zero lengths mean: derive from the cloud. */
 struct BSplineSurfaceParameters
 {
-  double knot_spacing = 0.;   ///< knot spacing along s; 0: 0.75 R
-  int angular_knots = 12;     ///< knot intervals around the limb (periodic)
-  double smoothness = 1e-3;   ///< second-difference penalty, relative to the mean diagonal of the normal equations
-  double upper_cut = 2.5;     ///< residuals above +upper_cut sigma get weight 0 (decoration), reached in max_rounds / 2 rounds
-  double lower_cut = 6.;      ///< residuals below -lower_cut sigma get weight 0 (holes' rims, inner strays)
-  int max_rounds = 10;        ///< trimmed reweighting rounds at most
+  double knot_spacing = 0.;  ///< knot spacing along s; 0: 0.75 R
+  int angular_knots = 12;    ///< knot intervals around the limb (periodic)
+  double smoothness = 1e-3;  ///< second-difference penalty, relative to the mean diagonal of the normal equations
+  double upper_cut =
+      2.5;  ///< residuals above +upper_cut sigma get weight 0 (decoration), reached in max_rounds / 2 rounds
+  double lower_cut = 6.;  ///< residuals below -lower_cut sigma get weight 0 (holes' rims, inner strays)
+  int max_rounds = 10;    ///< trimmed reweighting rounds at most
 };
 
 namespace detail
@@ -38,10 +39,9 @@ namespace detail
  *  than the knot spacing (strays beyond the limb's ends: the grid spans the rest). Sets the grid, coefficients, radius and noise level of \a surface,
  *  the height r - rho of every point, its final weight (1 kept, 0 trimmed or excluded) and the
  *  number of rounds run. Returns false with \a error set (one line) on failure. */
-bool
-fitBaseSurface (const Eigen::Matrix3Xd& coordinates, const std::vector<char>& excluded,
-                const BSplineSurfaceParameters& parameters, BSplineSurface& surface, Eigen::VectorXd& heights,
-                Eigen::VectorXd& weights, int& rounds, std::string& error);
+bool fitBaseSurface(const Eigen::Matrix3Xd& coordinates, const std::vector<char>& excluded,
+                    const BSplineSurfaceParameters& parameters, BSplineSurface& surface, Eigen::VectorXd& heights,
+                    Eigen::VectorXd& weights, int& rounds, std::string& error);
 }  // namespace detail
 
 /** \brief Fits the smooth base surface of a decorated limb: the radius rho(s, theta) over the axis
@@ -92,57 +92,161 @@ public:
   using SurfaceCloud = pcl::PointCloud<RectangularSurfacePoint>;
   using SurfaceCloudConstPtr = typename SurfaceCloud::ConstPtr;
 
-  BSplineSurfaceFitting () = default;
+  BSplineSurfaceFitting() = default;
 
   /** \brief The medial axis: ordered samples with frames (at least two). */
-  void setAxis (const AxisCloudConstPtr& axis) { axis_ = axis; }
-  AxisCloudConstPtr getAxis () const { return axis_; }
+  void
+  setAxis(const AxisCloudConstPtr& axis)
+  {
+    axis_ = axis;
+  }
+  AxisCloudConstPtr
+  getAxis() const
+  {
+    return axis_;
+  }
   /** \brief Optional: the classification of the same cloud and indices (entry k for (*indices_)[k]);
    *  its rings spare the nearest-sample search (default none). */
-  void setSurfaceClassification (const SurfaceCloudConstPtr& surface) { surface_ = surface; }
-  SurfaceCloudConstPtr getSurfaceClassification () const { return surface_; }
+  void
+  setSurfaceClassification(const SurfaceCloudConstPtr& surface)
+  {
+    surface_ = surface;
+  }
+  SurfaceCloudConstPtr
+  getSurfaceClassification() const
+  {
+    return surface_;
+  }
   /** \brief Optional: input indices of known decoration, never used in the fit (default none). */
-  void setDecorationMask (const pcl::IndicesConstPtr& mask) { mask_ = mask; }
-  pcl::IndicesConstPtr getDecorationMask () const { return mask_; }
+  void
+  setDecorationMask(const pcl::IndicesConstPtr& mask)
+  {
+    mask_ = mask;
+  }
+  pcl::IndicesConstPtr
+  getDecorationMask() const
+  {
+    return mask_;
+  }
 
   /** \brief All parameters at once (see BSplineSurfaceParameters). */
-  void setParameters (const BSplineSurfaceParameters& parameters) { parameters_ = parameters; }
-  const BSplineSurfaceParameters& getParameters () const { return parameters_; }
+  void
+  setParameters(const BSplineSurfaceParameters& parameters)
+  {
+    parameters_ = parameters;
+  }
+  const BSplineSurfaceParameters&
+  getParameters() const
+  {
+    return parameters_;
+  }
   /** \brief Knot spacing along s (default 0: 0.75 R). */
-  void setKnotSpacing (double spacing) { parameters_.knot_spacing = spacing; }
-  double getKnotSpacing () const { return parameters_.knot_spacing; }
+  void
+  setKnotSpacing(double spacing)
+  {
+    parameters_.knot_spacing = spacing;
+  }
+  double
+  getKnotSpacing() const
+  {
+    return parameters_.knot_spacing;
+  }
   /** \brief Knot intervals around the limb (default 12). */
-  void setAngularKnots (int count) { parameters_.angular_knots = count; }
-  int getAngularKnots () const { return parameters_.angular_knots; }
+  void
+  setAngularKnots(int count)
+  {
+    parameters_.angular_knots = count;
+  }
+  int
+  getAngularKnots() const
+  {
+    return parameters_.angular_knots;
+  }
   /** \brief Relative second-difference penalty (default 1e-3). */
-  void setSmoothness (double smoothness) { parameters_.smoothness = smoothness; }
-  double getSmoothness () const { return parameters_.smoothness; }
+  void
+  setSmoothness(double smoothness)
+  {
+    parameters_.smoothness = smoothness;
+  }
+  double
+  getSmoothness() const
+  {
+    return parameters_.smoothness;
+  }
   /** \brief Upper trim, in sigma (default 2.5); it opens to this over the first half of the rounds. */
-  void setUpperCut (double cut) { parameters_.upper_cut = cut; }
-  double getUpperCut () const { return parameters_.upper_cut; }
+  void
+  setUpperCut(double cut)
+  {
+    parameters_.upper_cut = cut;
+  }
+  double
+  getUpperCut() const
+  {
+    return parameters_.upper_cut;
+  }
   /** \brief Lower trim, in sigma (default 6). */
-  void setLowerCut (double cut) { parameters_.lower_cut = cut; }
-  double getLowerCut () const { return parameters_.lower_cut; }
+  void
+  setLowerCut(double cut)
+  {
+    parameters_.lower_cut = cut;
+  }
+  double
+  getLowerCut() const
+  {
+    return parameters_.lower_cut;
+  }
   /** \brief Reweighting rounds at most (default 10). */
-  void setMaxRounds (int rounds) { parameters_.max_rounds = rounds; }
-  int getMaxRounds () const { return parameters_.max_rounds; }
+  void
+  setMaxRounds(int rounds)
+  {
+    parameters_.max_rounds = rounds;
+  }
+  int
+  getMaxRounds() const
+  {
+    return parameters_.max_rounds;
+  }
 
   /** \brief Fit the base surface. On bad input (no cloud or axis, too few usable points, a
    *  nonsensical parameter) PCL_ERROR, an empty \a surface and empty per-point results. */
-  void compute (BSplineSurface& surface);
+  void compute(BSplineSurface& surface);
 
   /** \brief Per entry: height above the fitted surface (NaN for non-finite points). */
-  const std::vector<float>& getHeights () const { return heights_; }
+  const std::vector<float>&
+  getHeights() const
+  {
+    return heights_;
+  }
   /** \brief Per entry: (s, theta, r) (NaN for non-finite points). */
-  const std::vector<Eigen::Vector3f>& getCoordinates () const { return coordinates_; }
+  const std::vector<Eigen::Vector3f>&
+  getCoordinates() const
+  {
+    return coordinates_;
+  }
   /** \brief Input indices of the points the final fit used (not trimmed, not masked), ascending. */
-  const pcl::Indices& getInliers () const { return inliers_; }
+  const pcl::Indices&
+  getInliers() const
+  {
+    return inliers_;
+  }
   /** \brief Reweighting rounds of the last compute (). */
-  int getRoundCount () const { return rounds_; }
+  int
+  getRoundCount() const
+  {
+    return rounds_;
+  }
   /** \brief One line naming the problem of the last failed compute () (empty after success). */
-  const std::string& getErrorMessage () const { return error_; }
+  const std::string&
+  getErrorMessage() const
+  {
+    return error_;
+  }
 
-  static std::string getClassName () { return "BSplineSurfaceFitting"; }
+  static std::string
+  getClassName()
+  {
+    return "BSplineSurfaceFitting";
+  }
 
 protected:
   using pcl::PCLBase<PointT>::input_;

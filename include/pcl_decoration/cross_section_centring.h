@@ -52,54 +52,128 @@ public:
   using PointCloud = pcl::PointCloud<pcl::PointXYZ>;
 
   /** \brief The cloud (finite points). */
-  void setInputCloud (const PointCloud::ConstPtr& cloud) { input_ = cloud; }
-  PointCloud::ConstPtr getInputCloud () const { return input_; }
+  void
+  setInputCloud(const PointCloud::ConstPtr& cloud)
+  {
+    input_ = cloud;
+  }
+  PointCloud::ConstPtr
+  getInputCloud() const
+  {
+    return input_;
+  }
 
   /** \brief Centring passes (default 4; 0: measure and extend only). */
-  void setPasses (int passes) { passes_ = passes; }
-  int getPasses () const { return passes_; }
+  void
+  setPasses(int passes)
+  {
+    passes_ = passes;
+  }
+  int
+  getPasses() const
+  {
+    return passes_;
+  }
 
   /** \brief Slab thickness along the axis (default 0: 0.5 R, R the median radius of the slabs). The
    *  thickness is raised to what holds 100 points per slab on average (axis length * 100 / N). */
-  void setSlabThickness (float thickness) { slab_thickness_ = thickness; }
-  float getSlabThickness () const { return slab_thickness_; }
+  void
+  setSlabThickness(float thickness)
+  {
+    slab_thickness_ = thickness;
+  }
+  float
+  getSlabThickness() const
+  {
+    return slab_thickness_;
+  }
 
   /** \brief Bandwidth of the smoothing of the centres along the axis (default 0: 1.0 R). */
-  void setSmoothingBandwidth (float bandwidth) { smoothing_bandwidth_ = bandwidth; }
-  float getSmoothingBandwidth () const { return smoothing_bandwidth_; }
+  void
+  setSmoothingBandwidth(float bandwidth)
+  {
+    smoothing_bandwidth_ = bandwidth;
+  }
+  float
+  getSmoothingBandwidth() const
+  {
+    return smoothing_bandwidth_;
+  }
 
   /** \brief Percentile of the projection the free ends are extended to (default 0.99; the start to 1 - it). */
-  void setEndPercentile (float percentile) { end_percentile_ = percentile; }
-  float getEndPercentile () const { return end_percentile_; }
+  void
+  setEndPercentile(float percentile)
+  {
+    end_percentile_ = percentile;
+  }
+  float
+  getEndPercentile() const
+  {
+    return end_percentile_;
+  }
 
   /** \brief Trimming of the circle fit, in robust standard deviations of the residual (default 2.5). */
-  void setTrimThreshold (float threshold) { trim_threshold_ = threshold; }
-  float getTrimThreshold () const { return trim_threshold_; }
+  void
+  setTrimThreshold(float threshold)
+  {
+    trim_threshold_ = threshold;
+  }
+  float
+  getTrimThreshold() const
+  {
+    return trim_threshold_;
+  }
 
   /** \brief Weight the fit by inverse angular density (default true). */
-  void setAngularWeighting (bool weighting) { angular_weighting_ = weighting; }
-  bool getAngularWeighting () const { return angular_weighting_; }
+  void
+  setAngularWeighting(bool weighting)
+  {
+    angular_weighting_ = weighting;
+  }
+  bool
+  getAngularWeighting() const
+  {
+    return angular_weighting_;
+  }
 
   /** \brief Length of a branch next to a fork that is not moved (default 0: 2 R). */
-  void setForkMargin (float margin) { fork_margin_ = margin; }
-  float getForkMargin () const { return fork_margin_; }
+  void
+  setForkMargin(float margin)
+  {
+    fork_margin_ = margin;
+  }
+  float
+  getForkMargin() const
+  {
+    return fork_margin_;
+  }
 
   /** \brief Refine \a branches in place (each gets radii). False, branches untouched, on bad input
    *  or when fewer than half of the cross-sections of a pass are tube-like (not a limb). */
-  bool
-  compute (std::vector<MedialBranch>& branches);
+  bool compute(std::vector<MedialBranch>& branches);
 
   /** \brief Median radius of the slabs of the last pass. */
-  float getMeanRadius () const { return radius_; }
+  float
+  getMeanRadius() const
+  {
+    return radius_;
+  }
   /** \brief Fraction of slabs whose cross-section was tube-like (enough inliers all around) in the last pass. */
-  float getValidSlabFraction () const { return valid_fraction_; }
+  float
+  getValidSlabFraction() const
+  {
+    return valid_fraction_;
+  }
   /** \brief Passes run by the last compute () (the final measuring pass included). */
-  int getPassCount () const { return pass_count_; }
+  int
+  getPassCount() const
+  {
+    return pass_count_;
+  }
 
 private:
   /** \brief One pass over all branches; \a refine false only measures. */
-  bool
-  centre (std::vector<MedialBranch>& branches, bool refine);
+  bool centre(std::vector<MedialBranch>& branches, bool refine);
 
   PointCloud::ConstPtr input_;
   int passes_ = 4;

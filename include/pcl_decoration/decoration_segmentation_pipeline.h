@@ -27,7 +27,7 @@ namespace pcl_decoration
 /** \brief The decoration method of the pipeline. */
 enum class SegmentationMethod
 {
-  Template, ///< the paper's template method (§3.3-3.4), TemplateDecorationSegmentation
+  Template,  ///< the paper's template method (§3.3-3.4), TemplateDecorationSegmentation
   /** beyond the paper (docs/design.md §1, §6), the default: the template method, then a robust base surface
    *  (BSplineSurfaceFitting, the template detections masked), then HeightRefinement seeded by them */
   Refined
@@ -38,9 +38,9 @@ enum class SegmentationMethod
 struct DecorationSegmentationParameters
 {
   SegmentationMethod method = SegmentationMethod::Refined;
-  MedialAxisParameters axis;                 ///< MedialAxisEstimation (when no axis is given)
-  int sector_count = 0;                      ///< RectangularSurfaceClassification m; 0: strips ~4 h wide
-  double point_spacing = 0.;                 ///< h of the cloud; 0: estimated (a template sample estimates its own)
+  MedialAxisParameters axis;  ///< MedialAxisEstimation (when no axis is given)
+  int sector_count = 0;       ///< RectangularSurfaceClassification m; 0: strips ~4 h wide
+  double point_spacing = 0.;  ///< h of the cloud; 0: estimated (a template sample estimates its own)
   /** \brief Refined only: the template stages (classification, graphs, template segmentation) see
    *  at most this many points, a spatially uniform sample (by a hash of the coordinates: the same
    *  for any order); their detections then seed the refinement and mask the base fit. 0: all.
@@ -49,16 +49,16 @@ struct DecorationSegmentationParameters
    *  took 25 of 69 s; on a sample they find it again (levels 0.38 / 0.65 rad at 3M, 0.60 / 0.89
    *  with all points) in a fraction of the time. */
   std::size_t template_sample = 1500000;
-  double graph_radius = 0.;                  ///< DifferentiationGraphFeature radius; 0: 12 h (measured: 8 h misses thin bands)
-  TemplateSegmentationParameters segmentation;///< TemplateDecorationSegmentation
-  bool modification = true;                  ///< the SOR modification of §3.4
-  int sor_mean_k = 16;                       ///< neighbours of both SOR filters
-  double sor_stddev = 3.;                    ///< standard deviation multiplier of both SOR filters
+  double graph_radius = 0.;  ///< DifferentiationGraphFeature radius; 0: 12 h (measured: 8 h misses thin bands)
+  TemplateSegmentationParameters segmentation;  ///< TemplateDecorationSegmentation
+  bool modification = true;                     ///< the SOR modification of §3.4
+  int sor_mean_k = 16;                          ///< neighbours of both SOR filters
+  double sor_stddev = 3.;                       ///< standard deviation multiplier of both SOR filters
   /** \brief Euclidean clustering distance; 0: 3 h (Template), 4 h (Refined: the refinement labels
    *  a blob's whole flank, also on a sparsely scanned side where 3 h splits it; measured on
    *  elliptic at 45k points: 6 parts, ER 0.083 at 3 h; 3 parts, ER 0.047 at 4 h; no preset worse). */
   double cluster_tolerance = 0.;
-  int min_cluster_size = 20;                 ///< smallest decoration part (points)
+  int min_cluster_size = 20;  ///< smallest decoration part (points)
   /** \brief One part per physical piece: parts closer to each other than this are one part (the
    *  beads of a row, the links of a chain, a band's pieces either side of a scan's crease); 0:
    *  0.25 R, R the median radius of the axis (a bead row's gaps are 0.15-0.2 R, distinct
@@ -69,8 +69,8 @@ struct DecorationSegmentationParameters
    *  default): the local half-peak rule of TemplateDecorationSegmentation (peak_fraction) does this
    *  job point by point; on top of it 0.3 only loses true points (beads, seed 7: ER 0.15 -> 0.22). */
   double part_height_fraction = 0.;
-  BSplineSurfaceParameters base_surface;     ///< BSplineSurfaceFitting (Refined only)
-  HeightRefinementParameters refinement;     ///< HeightRefinement (Refined only)
+  BSplineSurfaceParameters base_surface;  ///< BSplineSurfaceFitting (Refined only)
+  HeightRefinementParameters refinement;  ///< HeightRefinement (Refined only)
   /** \brief The SOR modification of §3.4 after the refinement (Refined only). Off by default:
    *  measured (benchmarks/segmentation.cpp, 21 cases) it never helps after the refinement and
    *  hurts where decoration is thin or small: ER thin_bands 0.064 -> 0.074, beads 0.106 -> 0.127,
@@ -94,8 +94,7 @@ struct DecorationSegmentationTimings
 
 /** \brief Label of every point of a cloud of \a point_count points: 0 background, k for the
  *  points of parts[k - 1]. */
-std::vector<std::uint32_t>
-partLabels(const std::vector<pcl::PointIndices>& parts, std::size_t point_count);
+std::vector<std::uint32_t> partLabels(const std::vector<pcl::PointIndices>& parts, std::size_t point_count);
 
 /** \brief DecorationSegmentationPipeline runs the whole segmentation of docs/design.md §1 on a limb and
  *  returns its decoration parts, largest first (paper §3, Fig. 10):
@@ -144,65 +143,197 @@ public:
   DecorationSegmentationPipeline() = default;
 
   /** \brief All parameters at once. */
-  void setParameters(const DecorationSegmentationParameters& parameters) { parameters_ = parameters; }
-  const DecorationSegmentationParameters& getParameters() const { return parameters_; }
+  void
+  setParameters(const DecorationSegmentationParameters& parameters)
+  {
+    parameters_ = parameters;
+  }
+  const DecorationSegmentationParameters&
+  getParameters() const
+  {
+    return parameters_;
+  }
   /** \brief The method (default SegmentationMethod::Refined). */
-  void setMethod(SegmentationMethod method) { parameters_.method = method; }
-  SegmentationMethod getMethod() const { return parameters_.method; }
+  void
+  setMethod(SegmentationMethod method)
+  {
+    parameters_.method = method;
+  }
+  SegmentationMethod
+  getMethod() const
+  {
+    return parameters_.method;
+  }
   /** \brief An axis from elsewhere (skips MedialAxisEstimation); nullptr: estimate it (default). */
-  void setAxis(const AxisCloud::ConstPtr& axis) { given_axis_ = axis; }
+  void
+  setAxis(const AxisCloud::ConstPtr& axis)
+  {
+    given_axis_ = axis;
+  }
   /** \brief The SOR modification of §3.4 (default true). */
-  void setModification(bool modification) { parameters_.modification = modification; }
-  bool getModification() const { return parameters_.modification; }
+  void
+  setModification(bool modification)
+  {
+    parameters_.modification = modification;
+  }
+  bool
+  getModification() const
+  {
+    return parameters_.modification;
+  }
   /** \brief Neighbours of the SOR filters (default 16). */
-  void setSORMeanK(int k) { parameters_.sor_mean_k = k; }
-  int getSORMeanK() const { return parameters_.sor_mean_k; }
+  void
+  setSORMeanK(int k)
+  {
+    parameters_.sor_mean_k = k;
+  }
+  int
+  getSORMeanK() const
+  {
+    return parameters_.sor_mean_k;
+  }
   /** \brief Standard deviation multiplier of the SOR filters (default 3). */
-  void setSORStddevMul(double multiplier) { parameters_.sor_stddev = multiplier; }
-  double getSORStddevMul() const { return parameters_.sor_stddev; }
+  void
+  setSORStddevMul(double multiplier)
+  {
+    parameters_.sor_stddev = multiplier;
+  }
+  double
+  getSORStddevMul() const
+  {
+    return parameters_.sor_stddev;
+  }
   /** \brief Euclidean clustering distance (default 0: 3 h, Refined 4 h). */
-  void setClusterTolerance(double tolerance) { parameters_.cluster_tolerance = tolerance; }
-  double getClusterTolerance() const { return parameters_.cluster_tolerance; }
+  void
+  setClusterTolerance(double tolerance)
+  {
+    parameters_.cluster_tolerance = tolerance;
+  }
+  double
+  getClusterTolerance() const
+  {
+    return parameters_.cluster_tolerance;
+  }
   /** \brief Smallest decoration part in points (default 20). */
-  void setMinClusterSize(int size) { parameters_.min_cluster_size = size; }
-  int getMinClusterSize() const { return parameters_.min_cluster_size; }
+  void
+  setMinClusterSize(int size)
+  {
+    parameters_.min_cluster_size = size;
+  }
+  int
+  getMinClusterSize() const
+  {
+    return parameters_.min_cluster_size;
+  }
 
   /** \brief Fraction of a part's peak height its points must reach (default 0: off). */
-  void setPartHeightFraction(double fraction) { parameters_.part_height_fraction = fraction; }
-  double getPartHeightFraction() const { return parameters_.part_height_fraction; }
+  void
+  setPartHeightFraction(double fraction)
+  {
+    parameters_.part_height_fraction = fraction;
+  }
+  double
+  getPartHeightFraction() const
+  {
+    return parameters_.part_height_fraction;
+  }
 
   /** \brief Parameters of the base surface fit (Refined; defaults of BSplineSurfaceParameters). */
-  void setBaseSurfaceParameters(const BSplineSurfaceParameters& parameters) { parameters_.base_surface = parameters; }
-  const BSplineSurfaceParameters& getBaseSurfaceParameters() const { return parameters_.base_surface; }
+  void
+  setBaseSurfaceParameters(const BSplineSurfaceParameters& parameters)
+  {
+    parameters_.base_surface = parameters;
+  }
+  const BSplineSurfaceParameters&
+  getBaseSurfaceParameters() const
+  {
+    return parameters_.base_surface;
+  }
   /** \brief Parameters of the height refinement (Refined; defaults of HeightRefinementParameters). */
-  void setRefinementParameters(const HeightRefinementParameters& parameters) { parameters_.refinement = parameters; }
-  const HeightRefinementParameters& getRefinementParameters() const { return parameters_.refinement; }
+  void
+  setRefinementParameters(const HeightRefinementParameters& parameters)
+  {
+    parameters_.refinement = parameters;
+  }
+  const HeightRefinementParameters&
+  getRefinementParameters() const
+  {
+    return parameters_.refinement;
+  }
   /** \brief The SOR modification after the refinement (default false, see DecorationSegmentationParameters). */
-  void setRefinedModification(bool modification) { parameters_.refined_modification = modification; }
-  bool getRefinedModification() const { return parameters_.refined_modification; }
+  void
+  setRefinedModification(bool modification)
+  {
+    parameters_.refined_modification = modification;
+  }
+  bool
+  getRefinedModification() const
+  {
+    return parameters_.refined_modification;
+  }
 
   /** \brief Run every stage; \a parts: the decoration parts, largest first, each sorted by index. */
   void segment(std::vector<pcl::PointIndices>& parts);
 
   /** \brief Results of the last segment(). */
-  const AxisCloud& getAxis() const { return axis_; }
-  const TemplateDecorationSegmentation<PointT>& getTemplateSegmentation() const { return segmentation_; }
+  const AxisCloud&
+  getAxis() const
+  {
+    return axis_;
+  }
+  const TemplateDecorationSegmentation<PointT>&
+  getTemplateSegmentation() const
+  {
+    return segmentation_;
+  }
   /** \brief Decoration found by the template method, before the modification (ascending; among
    *  the template sample's points where the cloud exceeds template_sample, Refined). */
-  const pcl::Indices& getTemplateDecoration() const { return template_decoration_; }
+  const pcl::Indices&
+  getTemplateDecoration() const
+  {
+    return template_decoration_;
+  }
   /** \brief Decoration labelled by the height refinement (Refined; ascending; empty otherwise). */
-  const pcl::Indices& getRefinedDecoration() const { return refined_decoration_; }
+  const pcl::Indices&
+  getRefinedDecoration() const
+  {
+    return refined_decoration_;
+  }
   /** \brief The base surface of the last Refined segment() (nullptr otherwise). */
-  BSplineSurface::ConstPtr getBaseSurface() const { return base_; }
+  BSplineSurface::ConstPtr
+  getBaseSurface() const
+  {
+    return base_;
+  }
   /** \brief Decoration after the modification, before clustering (ascending). */
-  const pcl::Indices& getModifiedDecoration() const { return modified_decoration_; }
+  const pcl::Indices&
+  getModifiedDecoration() const
+  {
+    return modified_decoration_;
+  }
   /** \brief Median point spacing h of the cloud (the clustering's unit). */
-  double getPointSpacing() const { return spacing_; }
-  const DecorationSegmentationTimings& getTimings() const { return timings_; }
+  double
+  getPointSpacing() const
+  {
+    return spacing_;
+  }
+  const DecorationSegmentationTimings&
+  getTimings() const
+  {
+    return timings_;
+  }
   /** \brief One line naming the problem of the last failed segment() (empty after success). */
-  const std::string& getErrorMessage() const { return error_; }
+  const std::string&
+  getErrorMessage() const
+  {
+    return error_;
+  }
 
-  static std::string getClassName() { return "DecorationSegmentationPipeline"; }
+  static std::string
+  getClassName()
+  {
+    return "DecorationSegmentationPipeline";
+  }
 
 protected:
   using pcl::PCLBase<PointT>::input_;

@@ -23,21 +23,21 @@ namespace pcl_decoration
 /** \brief The parameters of DecorationSolid. Zero lengths mean: derive from the part. */
 struct DecorationSolidParameters
 {
-  double cell_size = 0.;     ///< side of the height-field cells (arc length); 0: about 6 part points per cell
-  int rim_cells = 2;         ///< cells around the part whose surrounding points give the foot of its flank
-  double min_thickness = 0.; ///< the thinnest the solid gets (its rim walls); 0: 2e-4 R
+  double cell_size = 0.;      ///< side of the height-field cells (arc length); 0: about 6 part points per cell
+  int rim_cells = 2;          ///< cells around the part whose surrounding points give the foot of its flank
+  double min_thickness = 0.;  ///< the thinnest the solid gets (its rim walls); 0: 2e-4 R
 };
 
 /** \brief What DecorationSolid::compute measured. */
 struct DecorationSolidInfo
 {
-  double cell_size = 0.;       ///< used
-  std::size_t cells = 0;       ///< of the footprint (the part's cells, closed, and the rim)
-  double footprint_area = 0.;  ///< on the base surface
-  double max_height = 0.;      ///< tallest cell above the base
-  std::size_t top_points = 0;  ///< points of the cloud: first the part's own (on top), ...
-  std::size_t base_points = 0; ///< ... then those on the base surface under it, ...
-  std::size_t rim_points = 0;  ///< ... then those on the rim walls
+  double cell_size = 0.;        ///< used
+  std::size_t cells = 0;        ///< of the footprint (the part's cells, closed, and the rim)
+  double footprint_area = 0.;   ///< on the base surface
+  double max_height = 0.;       ///< tallest cell above the base
+  std::size_t top_points = 0;   ///< points of the cloud: first the part's own (on top), ...
+  std::size_t base_points = 0;  ///< ... then those on the base surface under it, ...
+  std::size_t rim_points = 0;   ///< ... then those on the rim walls
 };
 
 namespace detail
@@ -45,11 +45,10 @@ namespace detail
 /** \brief The non-template core of DecorationSolid: the part's points (\a part, columns x y z) and
  *  the surrounding points (\a around), each with its chart coordinates (s, theta, height above the
  *  base) on \a surface. Fills the solid's cloud and mesh; false with \a error set on failure. */
-bool
-buildDecorationSolid (const BSplineSurface& surface, const Eigen::Matrix3Xd& part, const Eigen::Matrix3Xd& part_chart,
-                      const Eigen::Matrix3Xd& around_chart, const DecorationSolidParameters& parameters,
-                      pcl::PointCloud<pcl::PointNormal>& cloud, pcl::PolygonMesh& mesh, DecorationSolidInfo& info,
-                      std::string& error);
+bool buildDecorationSolid(const BSplineSurface& surface, const Eigen::Matrix3Xd& part,
+                          const Eigen::Matrix3Xd& part_chart, const Eigen::Matrix3Xd& around_chart,
+                          const DecorationSolidParameters& parameters, pcl::PointCloud<pcl::PointNormal>& cloud,
+                          pcl::PolygonMesh& mesh, DecorationSolidInfo& info, std::string& error);
 }  // namespace detail
 
 /** \brief DecorationSolid builds the closed solid of one decoration part on the limb's base surface
@@ -90,40 +89,100 @@ template <typename PointT>
 class DecorationSolid : public pcl::PCLBase<PointT>
 {
 public:
-  DecorationSolid () = default;
+  DecorationSolid() = default;
 
   /** \brief The base surface (required). */
-  void setBaseSurface (const BSplineSurface::ConstPtr& surface) { surface_ = surface; }
-  BSplineSurface::ConstPtr getBaseSurface () const { return surface_; }
+  void
+  setBaseSurface(const BSplineSurface::ConstPtr& surface)
+  {
+    surface_ = surface;
+  }
+  BSplineSurface::ConstPtr
+  getBaseSurface() const
+  {
+    return surface_;
+  }
   /** \brief Points around the part that measure its foot (default none: the solid ends at the
    *  part's points, its rim cells at the base). */
-  void setSurroundingIndices (const pcl::IndicesConstPtr& indices) { surrounding_ = indices; }
-  pcl::IndicesConstPtr getSurroundingIndices () const { return surrounding_; }
+  void
+  setSurroundingIndices(const pcl::IndicesConstPtr& indices)
+  {
+    surrounding_ = indices;
+  }
+  pcl::IndicesConstPtr
+  getSurroundingIndices() const
+  {
+    return surrounding_;
+  }
 
   /** \brief All parameters at once. */
-  void setParameters (const DecorationSolidParameters& parameters) { parameters_ = parameters; }
-  const DecorationSolidParameters& getParameters () const { return parameters_; }
+  void
+  setParameters(const DecorationSolidParameters& parameters)
+  {
+    parameters_ = parameters;
+  }
+  const DecorationSolidParameters&
+  getParameters() const
+  {
+    return parameters_;
+  }
   /** \brief Side of the cells, arc length (default 0: about 6 part points per cell). */
-  void setCellSize (double size) { parameters_.cell_size = size; }
-  double getCellSize () const { return parameters_.cell_size; }
+  void
+  setCellSize(double size)
+  {
+    parameters_.cell_size = size;
+  }
+  double
+  getCellSize() const
+  {
+    return parameters_.cell_size;
+  }
   /** \brief Rings of cells added around the part (default 2). */
-  void setRimCells (int cells) { parameters_.rim_cells = cells; }
-  int getRimCells () const { return parameters_.rim_cells; }
+  void
+  setRimCells(int cells)
+  {
+    parameters_.rim_cells = cells;
+  }
+  int
+  getRimCells() const
+  {
+    return parameters_.rim_cells;
+  }
   /** \brief The thinnest the solid gets (default 0: 2e-4 R). */
-  void setMinThickness (double thickness) { parameters_.min_thickness = thickness; }
-  double getMinThickness () const { return parameters_.min_thickness; }
+  void
+  setMinThickness(double thickness)
+  {
+    parameters_.min_thickness = thickness;
+  }
+  double
+  getMinThickness() const
+  {
+    return parameters_.min_thickness;
+  }
 
   /** \brief Build the solid: \a cloud its points with outward normals, \a mesh its closed surface
    *  (vertices x y z normal_x normal_y normal_z). On bad input (no cloud, surface or part points, a
    *  bad parameter) PCL_ERROR, getErrorMessage() and both empty. */
-  void compute (pcl::PointCloud<pcl::PointNormal>& cloud, pcl::PolygonMesh& mesh);
+  void compute(pcl::PointCloud<pcl::PointNormal>& cloud, pcl::PolygonMesh& mesh);
 
   /** \brief What the last compute() measured. */
-  const DecorationSolidInfo& getInfo () const { return info_; }
+  const DecorationSolidInfo&
+  getInfo() const
+  {
+    return info_;
+  }
   /** \brief One line naming the problem of the last failed compute() (empty after success). */
-  const std::string& getErrorMessage () const { return error_; }
+  const std::string&
+  getErrorMessage() const
+  {
+    return error_;
+  }
 
-  static std::string getClassName () { return "DecorationSolid"; }
+  static std::string
+  getClassName()
+  {
+    return "DecorationSolid";
+  }
 
 protected:
   using pcl::PCLBase<PointT>::input_;
@@ -133,7 +192,7 @@ protected:
 
 private:
   /** \brief Positions and (s, theta, height) of the finite points among \a indices. */
-  void project (const pcl::Indices& indices, Eigen::Matrix3Xd& points, Eigen::Matrix3Xd& chart) const;
+  void project(const pcl::Indices& indices, Eigen::Matrix3Xd& points, Eigen::Matrix3Xd& chart) const;
 
   DecorationSolidParameters parameters_;
   BSplineSurface::ConstPtr surface_;

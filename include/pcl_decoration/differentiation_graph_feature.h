@@ -40,12 +40,10 @@ struct DifferentiationGraph : Profile
  *  work is O(n k) for n samples and k samples per l-window of width 2 \a radius.
  *  Synthetic profiles (the standard-form template of §3.3.1) use the same function.
  *  Returns an empty vector for an empty profile or a radius that is not positive. */
-std::vector<float>
-tangentVariation(const Profile& profile, double radius, bool signed_angle = false);
+std::vector<float> tangentVariation(const Profile& profile, double radius, bool signed_angle = false);
 
 /** \brief \a profile together with its tangentVariation(). */
-DifferentiationGraph
-computeDifferentiationGraph(const Profile& profile, double radius, bool signed_angle = false);
+DifferentiationGraph computeDifferentiationGraph(const Profile& profile, double radius, bool signed_angle = false);
 
 /** \brief DifferentiationGraphFeature computes, for every point, the tangent-variation angle
  *  alpha (paper §3.2, Eq. 1; see tangentVariation()) of its u-profile (its ring, periodic) and of
@@ -94,21 +92,57 @@ public:
 
   /** \brief The rings and strips of the input cloud (RectangularSurfaceClassification::getProfiles
    *  or makeRectangularSurfaceProfiles); their indices refer to the input cloud. */
-  void setProfiles(const RectangularSurfaceProfiles::ConstPtr& profiles) { profiles_ = profiles; }
-  RectangularSurfaceProfiles::ConstPtr getProfiles() const { return profiles_; }
+  void
+  setProfiles(const RectangularSurfaceProfiles::ConstPtr& profiles)
+  {
+    profiles_ = profiles;
+  }
+  RectangularSurfaceProfiles::ConstPtr
+  getProfiles() const
+  {
+    return profiles_;
+  }
 
   /** \brief Signed angles (see tangentVariation()). Default false: the paper's alpha in [0, pi]. */
-  void setSignedAngle(bool signed_angle) { signed_angle_ = signed_angle; }
-  bool getSignedAngle() const { return signed_angle_; }
+  void
+  setSignedAngle(bool signed_angle)
+  {
+    signed_angle_ = signed_angle;
+  }
+  bool
+  getSignedAngle() const
+  {
+    return signed_angle_;
+  }
 
   /** \brief The radius used by the last compute() (the search radius or its default). */
-  double getUsedRadius() const { return used_radius_; }
+  double
+  getUsedRadius() const
+  {
+    return used_radius_;
+  }
 
   /** \brief Graphs of the last compute(), one per ring and per strip of the profiles. */
-  const DifferentiationGraph& getRingGraph(std::size_t i) const { return ring_graphs_.at(i); }
-  const DifferentiationGraph& getStripGraph(std::size_t j) const { return strip_graphs_.at(j); }
-  const std::vector<DifferentiationGraph>& getRingGraphs() const { return ring_graphs_; }
-  const std::vector<DifferentiationGraph>& getStripGraphs() const { return strip_graphs_; }
+  const DifferentiationGraph&
+  getRingGraph(std::size_t i) const
+  {
+    return ring_graphs_.at(i);
+  }
+  const DifferentiationGraph&
+  getStripGraph(std::size_t j) const
+  {
+    return strip_graphs_.at(j);
+  }
+  const std::vector<DifferentiationGraph>&
+  getRingGraphs() const
+  {
+    return ring_graphs_;
+  }
+  const std::vector<DifferentiationGraph>&
+  getStripGraphs() const
+  {
+    return strip_graphs_;
+  }
 
 protected:
   using pcl::Feature<PointInT, PointOutT>::input_;
@@ -136,8 +170,8 @@ private:
 // PointXYZL with TangentVariation; include the .hpp for other point types. The instantiations
 // (with their pcl::Feature bases) are declared extern here, so that a user's translation unit does
 // not instantiate pcl::Feature's kd-tree set-up again (it would need FLANN's LZ4 at link time).
-#define PCL_DECORATION_DIFFERENTIATION_GRAPH_EXTERN(T)                                                             \
-  extern template class pcl::Feature<T, pcl_decoration::TangentVariation>;                                         \
+#define PCL_DECORATION_DIFFERENTIATION_GRAPH_EXTERN(T)                                                                 \
+  extern template class pcl::Feature<T, pcl_decoration::TangentVariation>;                                             \
   extern template class pcl_decoration::DifferentiationGraphFeature<T, pcl_decoration::TangentVariation>;
 PCL_DECORATION_DIFFERENTIATION_GRAPH_EXTERN(pcl::PointXYZ)
 PCL_DECORATION_DIFFERENTIATION_GRAPH_EXTERN(pcl::PointXYZI)

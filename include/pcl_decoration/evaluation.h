@@ -19,18 +19,18 @@ namespace pcl_decoration
  *  names); here they are \a undetected_ratio and \a overdetected_ratio. */
 struct SegmentationScore
 {
-  std::size_t points = 0;       ///< all points compared
-  std::size_t N = 0;            ///< ground-truth decoration points
-  std::size_t U_N = 0;          ///< ground-truth decoration labelled background (undetected)
-  std::size_t O_N = 0;          ///< ground-truth background labelled decoration (over-detected)
-  double undetected_ratio = 0.; ///< U_N / N
-  double overdetected_ratio = 0.;///< O_N / N
-  double ER = 0.;               ///< (U_N + O_N) / N
-  double accuracy = 0.;         ///< 1 - ER
-  double IoU = 0.;              ///< |GT and predicted| / |GT or predicted|
-  double F1 = 0.;               ///< 2 TP / (2 TP + U_N + O_N)
-  std::size_t gt_parts = 0;     ///< distinct non-zero ground-truth labels
-  std::size_t predicted_parts = 0; ///< distinct non-zero predicted labels
+  std::size_t points = 0;           ///< all points compared
+  std::size_t N = 0;                ///< ground-truth decoration points
+  std::size_t U_N = 0;              ///< ground-truth decoration labelled background (undetected)
+  std::size_t O_N = 0;              ///< ground-truth background labelled decoration (over-detected)
+  double undetected_ratio = 0.;     ///< U_N / N
+  double overdetected_ratio = 0.;   ///< O_N / N
+  double ER = 0.;                   ///< (U_N + O_N) / N
+  double accuracy = 0.;             ///< 1 - ER
+  double IoU = 0.;                  ///< |GT and predicted| / |GT or predicted|
+  double F1 = 0.;                   ///< 2 TP / (2 TP + U_N + O_N)
+  std::size_t gt_parts = 0;         ///< distinct non-zero ground-truth labels
+  std::size_t predicted_parts = 0;  ///< distinct non-zero predicted labels
 
   /** \brief One JSON line (docs/design.md §4): N, U_N, O_N, ER, accuracy, IoU, F1, then undetected_ratio,
    *  overdetected_ratio, points, gt_parts, predicted_parts. JSON has no infinity: an infinite
@@ -56,6 +56,5 @@ std::size_t foundParts(const std::vector<std::uint32_t>& ground_truth, const std
  *  point counts differ, any point's coordinates differ by more than \a tolerance (absolute,
  *  per coordinate; NaN matches NaN), or \a tolerance is negative or NaN. */
 SegmentationScore evaluateClouds(const pcl::PointCloud<pcl::PointXYZL>& ground_truth,
-                                 const pcl::PointCloud<pcl::PointXYZL>& predicted,
-                                 double tolerance = 1e-6);
+                                 const pcl::PointCloud<pcl::PointXYZL>& predicted, double tolerance = 1e-6);
 }  // namespace pcl_decoration

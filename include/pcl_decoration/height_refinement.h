@@ -24,15 +24,16 @@ namespace pcl_decoration
  *  (its radius R and noise level sigma). */
 struct HeightRefinementParameters
 {
-  int smoothing_neighbours = 24; ///< k_s: neighbours (the point included) averaged to find blobs and fitted for the label
-  int label_neighbours = 8;      ///< k_l: neighbours averaged for the label, and the stray test's neighbour
-  double blob_threshold = 0.;    ///< smoothed height of blob points; 0: max(4 sigma / sqrt(k_s), 0.012 R)
-  double min_blob_area = 0.;     ///< smallest blob area; 0: 0.01 R^2 (seeded blobs: no minimum)
-  double min_peak = 0.;          ///< smallest blob peak; 0: max(3 sigma, 0.02 R)
-  double peak_radius = 0.;       ///< reach of the local peak (strip length); 0: 0.3 R; used within [1e-3 R, length + girth]
-  double peak_percentile = 0.95; ///< percentile of the smoothed heights that is a (local) peak
-  double peak_fraction = 0.5;    ///< a point is decoration above this fraction of its local peak
-  double stray_factor = 4.;      ///< strays: k_l-th neighbour farther than this times the median
+  int smoothing_neighbours =
+      24;                      ///< k_s: neighbours (the point included) averaged to find blobs and fitted for the label
+  int label_neighbours = 8;    ///< k_l: neighbours averaged for the label, and the stray test's neighbour
+  double blob_threshold = 0.;  ///< smoothed height of blob points; 0: max(4 sigma / sqrt(k_s), 0.012 R)
+  double min_blob_area = 0.;   ///< smallest blob area; 0: 0.01 R^2 (seeded blobs: no minimum)
+  double min_peak = 0.;        ///< smallest blob peak; 0: max(3 sigma, 0.02 R)
+  double peak_radius = 0.;  ///< reach of the local peak (strip length); 0: 0.3 R; used within [1e-3 R, length + girth]
+  double peak_percentile = 0.95;  ///< percentile of the smoothed heights that is a (local) peak
+  double peak_fraction = 0.5;     ///< a point is decoration above this fraction of its local peak
+  double stray_factor = 4.;       ///< strays: k_l-th neighbour farther than this times the median
   /** \brief Weight of the height in the neighbour search, in [0, 1]: each point is looked up at its
    *  foot on the base raised by this fraction of its height (1: at the point, the 3D nearest).
    *  0: min(1, a / (2 sigma)), a the mean spacing of the points on the base (detail::defaultHeightWeight). */
@@ -68,24 +69,22 @@ using NeighbourTable = HugePageVector<int>;
  *  smallest base radius): row-major n x k, nearest first, ties by index, the point itself first,
  *  with their squared distances in \a sqr_distances when given. \a clearance in (0, 1]: a lower
  *  bound of the ratio of the 3D distance to the distance along s (chartClearance). Needs n > k. */
-void
-surfaceNeighbours (const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, double min_base_radius,
-                   double clearance, int k, NeighbourTable& neighbours, std::vector<float>* sqr_distances = nullptr);
+void surfaceNeighbours(const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, double min_base_radius,
+                       double clearance, int k, NeighbourTable& neighbours,
+                       std::vector<float>* sqr_distances = nullptr);
 
 /** \brief A lower bound of the ratio of the 3D distance between two points to their distance
  *  along s, for points up to \a max_radius from the axis of \a surface: on the inside of a bend of
  *  curvature kappa the surface is compressed along s by 1 - kappa r. Returns
  *  1 - kappa_max max_radius, in [0.25, 1]. */
-double
-chartClearance (const BSplineSurface& surface, double max_radius);
+double chartClearance(const BSplineSurface& surface, double max_radius);
 
 /** \brief The columns of \a chart (s, theta) in a spatial order: by chart cells of about
  *  \a points_per_cell points each (square in arc length at \a min_base_radius, at most about one
  *  a column), cells by s and then theta, columns in their order within a cell. Returns the column
  *  placed at each position: the identity where a coordinate, the extent or the radius is not finite,
  *  or the radius is not positive. */
-std::vector<int>
-chartCellOrder (const Eigen::Matrix2Xd& chart, double min_base_radius, double points_per_cell);
+std::vector<int> chartCellOrder(const Eigen::Matrix2Xd& chart, double min_base_radius, double points_per_cell);
 
 /** \brief The default height weight of the neighbour search (HeightRefinementParameters::
  *  height_weight): min(1, a / (2 \a sigma)), a the mean spacing of the chart's points over its area
@@ -93,15 +92,13 @@ chartCellOrder (const Eigen::Matrix2Xd& chart, double min_base_radius, double po
  *  the spacing (a dense scan), a point's 3D nearest neighbours are those at its own noisy height:
  *  their mean smooths nothing away (at 10M points of the arm the 24-point means of the background
  *  spread 0.87 sigma, against 0.2 sigma for independent neighbours) and noise blobs grow. */
-double
-defaultHeightWeight (const Eigen::Matrix2Xd& chart, double radius, double sigma);
+double defaultHeightWeight(const Eigen::Matrix2Xd& chart, double radius, double sigma);
 
 /** \brief The positions the neighbour search sees: each of \a points (columns, chart coordinates
  *  and heights alike) moved along its radial direction from the axis of \a surface by
  *  (weight - 1) times its height, i.e. to its foot on the base raised by \a weight of its height. */
-Eigen::Matrix3Xf
-loweredPositions (const BSplineSurface& surface, const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart,
-                  const Eigen::VectorXd& heights, double weight);
+Eigen::Matrix3Xf loweredPositions(const BSplineSurface& surface, const Eigen::Matrix3Xf& points,
+                                  const Eigen::Matrix2Xd& chart, const Eigen::VectorXd& heights, double weight);
 
 /** \brief The non-template core of HeightRefinement, on n finite points: their positions, the
  *  positions their neighbours are searched at (\a search: loweredPositions, or \a points where the
@@ -112,12 +109,11 @@ loweredPositions (const BSplineSurface& surface, const Eigen::Matrix3Xf& points,
  *  result does not depend on the order of the columns beyond ties). Fills per point the labels
  *  (0/1), smoothed heights and stray flags; returns the number of accepted blobs, or -1 with
  *  \a error set on failure. */
-int
-refineByHeight (const Eigen::Matrix3Xf& points, const Eigen::Matrix3Xf& search, const Eigen::Matrix2Xd& chart,
-                const Eigen::VectorXd& heights, double min_base_radius, double clearance, const std::vector<char>& seeds,
-                const std::vector<int>& arrival,
-                double radius, double sigma, const HeightRefinementParameters& parameters,
-                std::vector<std::uint32_t>& labels, std::vector<float>& smoothed, std::vector<char>& strays, std::string& error);
+int refineByHeight(const Eigen::Matrix3Xf& points, const Eigen::Matrix3Xf& search, const Eigen::Matrix2Xd& chart,
+                   const Eigen::VectorXd& heights, double min_base_radius, double clearance,
+                   const std::vector<char>& seeds, const std::vector<int>& arrival, double radius, double sigma,
+                   const HeightRefinementParameters& parameters, std::vector<std::uint32_t>& labels,
+                   std::vector<float>& smoothed, std::vector<char>& strays, std::string& error);
 }  // namespace detail
 
 /** \brief Labels decoration points by their height above a robust base surface of the limb
@@ -175,73 +171,213 @@ public:
   using Ptr = std::shared_ptr<HeightRefinement<PointT>>;
   using ConstPtr = std::shared_ptr<const HeightRefinement<PointT>>;
 
-  HeightRefinement () = default;
+  HeightRefinement() = default;
 
   /** \brief The base surface (with its axis, radius and noise level). */
-  void setBaseSurface (const BSplineSurface::ConstPtr& surface) { surface_ = surface; }
-  BSplineSurface::ConstPtr getBaseSurface () const { return surface_; }
+  void
+  setBaseSurface(const BSplineSurface::ConstPtr& surface)
+  {
+    surface_ = surface;
+  }
+  BSplineSurface::ConstPtr
+  getBaseSurface() const
+  {
+    return surface_;
+  }
   /** \brief Optional: every entry's coordinates (s, theta, r) around the surface's axis, e.g.
    *  BSplineSurfaceFitting::getCoordinates () of the same cloud and indices; spares projecting every
    *  point again (default none: the points are projected; NaN entries count as non-finite). */
-  void setCoordinates (const std::vector<Eigen::Vector3f>& coordinates) { coordinates_ = coordinates; }
-  const std::vector<Eigen::Vector3f>& getCoordinates () const { return coordinates_; }
+  void
+  setCoordinates(const std::vector<Eigen::Vector3f>& coordinates)
+  {
+    coordinates_ = coordinates;
+  }
+  const std::vector<Eigen::Vector3f>&
+  getCoordinates() const
+  {
+    return coordinates_;
+  }
   /** \brief Optional: input indices of seed decoration (the template method's detections; default none). */
-  void setSeeds (const pcl::IndicesConstPtr& seeds) { seeds_ = seeds; }
-  pcl::IndicesConstPtr getSeeds () const { return seeds_; }
+  void
+  setSeeds(const pcl::IndicesConstPtr& seeds)
+  {
+    seeds_ = seeds;
+  }
+  pcl::IndicesConstPtr
+  getSeeds() const
+  {
+    return seeds_;
+  }
 
   /** \brief All parameters at once (see HeightRefinementParameters). */
-  void setParameters (const HeightRefinementParameters& parameters) { parameters_ = parameters; }
-  const HeightRefinementParameters& getParameters () const { return parameters_; }
+  void
+  setParameters(const HeightRefinementParameters& parameters)
+  {
+    parameters_ = parameters;
+  }
+  const HeightRefinementParameters&
+  getParameters() const
+  {
+    return parameters_;
+  }
   /** \brief k_s, neighbours averaged to find blobs and fitted for the label (default 24). */
-  void setSmoothingNeighbours (int k) { parameters_.smoothing_neighbours = k; }
-  int getSmoothingNeighbours () const { return parameters_.smoothing_neighbours; }
+  void
+  setSmoothingNeighbours(int k)
+  {
+    parameters_.smoothing_neighbours = k;
+  }
+  int
+  getSmoothingNeighbours() const
+  {
+    return parameters_.smoothing_neighbours;
+  }
   /** \brief k_l, neighbours averaged for the label and the stray test (default 8). */
-  void setLabelNeighbours (int k) { parameters_.label_neighbours = k; }
-  int getLabelNeighbours () const { return parameters_.label_neighbours; }
+  void
+  setLabelNeighbours(int k)
+  {
+    parameters_.label_neighbours = k;
+  }
+  int
+  getLabelNeighbours() const
+  {
+    return parameters_.label_neighbours;
+  }
   /** \brief Smoothed height of blob points (default 0: max(4 sigma / sqrt(k_s), 0.012 R)). */
-  void setBlobThreshold (double height) { parameters_.blob_threshold = height; }
-  double getBlobThreshold () const { return parameters_.blob_threshold; }
+  void
+  setBlobThreshold(double height)
+  {
+    parameters_.blob_threshold = height;
+  }
+  double
+  getBlobThreshold() const
+  {
+    return parameters_.blob_threshold;
+  }
   /** \brief Smallest blob area (default 0: 0.01 R^2). */
-  void setMinBlobArea (double area) { parameters_.min_blob_area = area; }
-  double getMinBlobArea () const { return parameters_.min_blob_area; }
+  void
+  setMinBlobArea(double area)
+  {
+    parameters_.min_blob_area = area;
+  }
+  double
+  getMinBlobArea() const
+  {
+    return parameters_.min_blob_area;
+  }
   /** \brief Smallest blob peak (default 0: max(3 sigma, 0.02 R)). */
-  void setMinPeak (double height) { parameters_.min_peak = height; }
-  double getMinPeak () const { return parameters_.min_peak; }
+  void
+  setMinPeak(double height)
+  {
+    parameters_.min_peak = height;
+  }
+  double
+  getMinPeak() const
+  {
+    return parameters_.min_peak;
+  }
   /** \brief Reach of the local peak: the strip's length, six times its width (default 0: 0.3 R). */
-  void setPeakRadius (double radius) { parameters_.peak_radius = radius; }
-  double getPeakRadius () const { return parameters_.peak_radius; }
+  void
+  setPeakRadius(double radius)
+  {
+    parameters_.peak_radius = radius;
+  }
+  double
+  getPeakRadius() const
+  {
+    return parameters_.peak_radius;
+  }
   /** \brief Percentile that is a peak (default 0.95). */
-  void setPeakPercentile (double percentile) { parameters_.peak_percentile = percentile; }
-  double getPeakPercentile () const { return parameters_.peak_percentile; }
+  void
+  setPeakPercentile(double percentile)
+  {
+    parameters_.peak_percentile = percentile;
+  }
+  double
+  getPeakPercentile() const
+  {
+    return parameters_.peak_percentile;
+  }
   /** \brief Fraction of the local peak above which a point is decoration (default 0.5). */
-  void setPeakFraction (double fraction) { parameters_.peak_fraction = fraction; }
-  double getPeakFraction () const { return parameters_.peak_fraction; }
+  void
+  setPeakFraction(double fraction)
+  {
+    parameters_.peak_fraction = fraction;
+  }
+  double
+  getPeakFraction() const
+  {
+    return parameters_.peak_fraction;
+  }
   /** \brief Stray factor on the median k_l-th neighbour distance (default 4). */
-  void setStrayFactor (double factor) { parameters_.stray_factor = factor; }
-  double getStrayFactor () const { return parameters_.stray_factor; }
+  void
+  setStrayFactor(double factor)
+  {
+    parameters_.stray_factor = factor;
+  }
+  double
+  getStrayFactor() const
+  {
+    return parameters_.stray_factor;
+  }
   /** \brief Weight of the height in the neighbour search, in [0, 1] (default 0: min(1, a / (2 sigma)),
    *  see HeightRefinementParameters::height_weight). */
-  void setHeightWeight (double weight) { parameters_.height_weight = weight; }
-  double getHeightWeight () const { return parameters_.height_weight; }
+  void
+  setHeightWeight(double weight)
+  {
+    parameters_.height_weight = weight;
+  }
+  double
+  getHeightWeight() const
+  {
+    return parameters_.height_weight;
+  }
 
   /** \brief Label the points; \a decoration gets the input indices labelled 1, ascending. On bad
    *  input (no cloud, no surface, too few points, a nonsensical parameter) PCL_ERROR and empty results. */
-  void segment (pcl::Indices& decoration);
+  void segment(pcl::Indices& decoration);
 
   /** \brief Per entry: 1 decoration, 0 background. */
-  const std::vector<std::uint32_t>& getLabels () const { return labels_; }
+  const std::vector<std::uint32_t>&
+  getLabels() const
+  {
+    return labels_;
+  }
   /** \brief Per entry: height above the base surface (NaN for non-finite points). */
-  const std::vector<float>& getHeights () const { return heights_; }
+  const std::vector<float>&
+  getHeights() const
+  {
+    return heights_;
+  }
   /** \brief Per entry: height averaged over k_s neighbours (NaN for non-finite points). */
-  const std::vector<float>& getSmoothedHeights () const { return smoothed_; }
+  const std::vector<float>&
+  getSmoothedHeights() const
+  {
+    return smoothed_;
+  }
   /** \brief Input indices of the strays, ascending. */
-  const pcl::Indices& getStrays () const { return strays_; }
+  const pcl::Indices&
+  getStrays() const
+  {
+    return strays_;
+  }
   /** \brief Blobs accepted by the last segment (). */
-  int getBlobCount () const { return blobs_; }
+  int
+  getBlobCount() const
+  {
+    return blobs_;
+  }
   /** \brief One line naming the problem of the last failed segment () (empty after success). */
-  const std::string& getErrorMessage () const { return error_; }
+  const std::string&
+  getErrorMessage() const
+  {
+    return error_;
+  }
 
-  static std::string getClassName () { return "HeightRefinement"; }
+  static std::string
+  getClassName()
+  {
+    return "HeightRefinement";
+  }
 
 protected:
   using pcl::PCLBase<PointT>::input_;

@@ -24,7 +24,11 @@ struct MeshTriangles
   std::vector<Eigen::Vector3d> vertices;
   std::vector<Eigen::Vector3i> triangles;
   std::vector<double> cumulative_area;  ///< area of triangles 0..t, for each t
-  double area() const { return cumulative_area.empty() ? 0. : cumulative_area.back(); }
+  double
+  area() const
+  {
+    return cumulative_area.empty() ? 0. : cumulative_area.back();
+  }
 };
 
 /** \brief A point of a mesh's surface: its triangle and barycentric weights (summing to 1). */
@@ -64,9 +68,9 @@ bool sampleMeshSurface(const pcl::PolygonMesh& mesh, std::size_t count, std::uin
 /** \brief What loadInputCloud read. */
 struct InputCloudInfo
 {
-  bool from_mesh = false;       ///< a PLY with faces: the cloud is sampled from its surface
-  bool has_label = false;       ///< the file has a "label" (or PLY "scalar_label") field (else every label is 0)
-  std::string error;            ///< one line naming the problem when loading failed
+  bool from_mesh = false;  ///< a PLY with faces: the cloud is sampled from its surface
+  bool has_label = false;  ///< the file has a "label" (or PLY "scalar_label") field (else every label is 0)
+  std::string error;       ///< one line naming the problem when loading failed
 };
 
 /** \brief Load a .pcd or .ply point cloud (x y z; a "label" field when present goes to

@@ -53,74 +53,192 @@ public:
   using SearchPtr = pcl::search::Search<pcl::PointXYZ>::Ptr;
 
   /** \brief The cloud Q (finite points; evenly sampled works best). */
-  void setInputCloud (const PointCloud::ConstPtr& cloud) { input_ = cloud; }
-  PointCloud::ConstPtr getInputCloud () const { return input_; }
+  void
+  setInputCloud(const PointCloud::ConstPtr& cloud)
+  {
+    input_ = cloud;
+  }
+  PointCloud::ConstPtr
+  getInputCloud() const
+  {
+    return input_;
+  }
 
   /** \brief Search on Q (default: pcl::search::KdTree). */
-  void setSearchMethod (const SearchPtr& search) { search_ = search; }
-  SearchPtr getSearchMethod () const { return search_; }
+  void
+  setSearchMethod(const SearchPtr& search)
+  {
+    search_ = search;
+  }
+  SearchPtr
+  getSearchMethod() const
+  {
+    return search_;
+  }
 
   /** \brief Number of samples x_i, farthest-point sampled from Q (default 400). */
-  void setSampleCount (int count) { sample_count_ = count; }
-  int getSampleCount () const { return sample_count_; }
+  void
+  setSampleCount(int count)
+  {
+    sample_count_ = count;
+  }
+  int
+  getSampleCount() const
+  {
+    return sample_count_;
+  }
 
   /** \brief Repulsion weight mu, in [0, 1/2) (default 0.35). */
-  void setRepulsion (float mu) { mu_ = mu; }
-  float getRepulsion () const { return mu_; }
+  void
+  setRepulsion(float mu)
+  {
+    mu_ = mu;
+  }
+  float
+  getRepulsion() const
+  {
+    return mu_;
+  }
 
   /** \brief Initial neighbourhood size h0 (default 0: 2 d_bb / cbrt (|Q|), d_bb the bounding box diagonal). */
-  void setInitialNeighbourhood (float h0) { h0_ = h0; }
-  float getInitialNeighbourhood () const { return h0_; }
+  void
+  setInitialNeighbourhood(float h0)
+  {
+    h0_ = h0;
+  }
+  float
+  getInitialNeighbourhood() const
+  {
+    return h0_;
+  }
 
   /** \brief Growth of h per stage, as a fraction of h0 (default 0.5). */
-  void setNeighbourhoodGrowth (float growth) { growth_ = growth; }
-  float getNeighbourhoodGrowth () const { return growth_; }
+  void
+  setNeighbourhoodGrowth(float growth)
+  {
+    growth_ = growth;
+  }
+  float
+  getNeighbourhoodGrowth() const
+  {
+    return growth_;
+  }
 
   /** \brief sigma above which a sample counts as on a curve (default 0.97). */
-  void setLinearity (float linearity) { linearity_ = linearity; }
-  float getLinearity () const { return linearity_; }
+  void
+  setLinearity(float linearity)
+  {
+    linearity_ = linearity;
+  }
+  float
+  getLinearity() const
+  {
+    return linearity_;
+  }
 
   /** \brief Fraction of samples on curves that ends the contraction (default 0.9). */
-  void setLinearFraction (float fraction) { linear_fraction_ = fraction; }
-  float getLinearFraction () const { return linear_fraction_; }
+  void
+  setLinearFraction(float fraction)
+  {
+    linear_fraction_ = fraction;
+  }
+  float
+  getLinearFraction() const
+  {
+    return linear_fraction_;
+  }
 
   /** \brief Maximum number of stages (default 20). */
-  void setMaxStages (int stages) { max_stages_ = stages; }
-  int getMaxStages () const { return max_stages_; }
+  void
+  setMaxStages(int stages)
+  {
+    max_stages_ = stages;
+  }
+  int
+  getMaxStages() const
+  {
+    return max_stages_;
+  }
 
   /** \brief Maximum iterations per stage (default 10). */
-  void setMaxIterations (int iterations) { max_iterations_ = iterations; }
-  int getMaxIterations () const { return max_iterations_; }
+  void
+  setMaxIterations(int iterations)
+  {
+    max_iterations_ = iterations;
+  }
+  int
+  getMaxIterations() const
+  {
+    return max_iterations_;
+  }
 
   /** \brief A stage ends when no sample moves by more than this fraction of h0 (default 0.1). */
-  void setConvergenceTolerance (float tolerance) { tolerance_ = tolerance; }
-  float getConvergenceTolerance () const { return tolerance_; }
+  void
+  setConvergenceTolerance(float tolerance)
+  {
+    tolerance_ = tolerance;
+  }
+  float
+  getConvergenceTolerance() const
+  {
+    return tolerance_;
+  }
 
   /** \brief Leaf branches shorter than this are pruned at forks (default 0: 2 x the median distance
    *  from the skeleton to Q, i.e. about two limb radii). */
-  void setTwigLength (float length) { twig_length_ = length; }
-  float getTwigLength () const { return twig_length_; }
+  void
+  setTwigLength(float length)
+  {
+    twig_length_ = length;
+  }
+  float
+  getTwigLength() const
+  {
+    return twig_length_;
+  }
 
   /** \brief Contract the samples and join them into branches (empty and false on bad input). */
-  bool
-  compute (std::vector<MedialBranch>& branches);
+  bool compute(std::vector<MedialBranch>& branches);
 
   /** \brief The contracted samples of the last compute (). */
-  const PointCloud& getSamples () const { return samples_; }
+  const PointCloud&
+  getSamples() const
+  {
+    return samples_;
+  }
   /** \brief sigma_i of each sample after the last iteration. */
-  const std::vector<float>& getSampleLinearity () const { return sigma_; }
+  const std::vector<float>&
+  getSampleLinearity() const
+  {
+    return sigma_;
+  }
   /** \brief Stages and total iterations of the last compute (). */
-  int getStageCount () const { return stages_; }
-  int getIterationCount () const { return iterations_; }
+  int
+  getStageCount() const
+  {
+    return stages_;
+  }
+  int
+  getIterationCount() const
+  {
+    return iterations_;
+  }
   /** \brief h of the last stage. */
-  float getFinalNeighbourhood () const { return h_; }
+  float
+  getFinalNeighbourhood() const
+  {
+    return h_;
+  }
   /** \brief Median distance from the skeleton nodes to Q (about the limb radius). */
-  float getSkeletonRadius () const { return skeleton_radius_; }
+  float
+  getSkeletonRadius() const
+  {
+    return skeleton_radius_;
+  }
 
 private:
   /** \brief Join the contracted samples into branches (merge, spanning tree, twig pruning, forks). */
-  void
-  joinBranches (const Eigen::Matrix3Xf& x, float h0, std::vector<MedialBranch>& branches);
+  void joinBranches(const Eigen::Matrix3Xf& x, float h0, std::vector<MedialBranch>& branches);
 
   PointCloud::ConstPtr input_;
   SearchPtr search_;

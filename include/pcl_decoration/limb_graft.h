@@ -86,7 +86,11 @@ public:
    *  too short for the margins, a non-positive radius). */
   LimbGraft(const pcl::PolygonMesh& mesh, const LimbGraftParameters& parameters);
 
-  const LimbGraftParameters& getParameters() const { return parameters_; }
+  const LimbGraftParameters&
+  getParameters() const
+  {
+    return parameters_;
+  }
   /** \brief The limb's medial axis (MedialAxisEstimation's principal branch). */
   const pcl::PointCloud<AxisPoint>& axis() const;
   /** \brief Mean radius R of the limb (the mean of the axis' radii), output units. */

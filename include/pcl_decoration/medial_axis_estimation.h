@@ -32,10 +32,10 @@ enum class MedialAxisMethod
 struct MedialAxisParameters
 {
   MedialAxisMethod method = MedialAxisMethod::Centred;
-  float step = 0.f;                 ///< arc length between axis samples; 0: 0.1 R
-  int frame_neighbours = 5;         ///< K, normals averaged for N_i
-  int working_point_count = 6000;   ///< size of the voxel-evened copy the skeleton works on
-  float min_elongation = 1.5f;      ///< smallest ratio of the cloud's two largest PCA eigenvalues (below: a short limb)
+  float step = 0.f;                ///< arc length between axis samples; 0: 0.1 R
+  int frame_neighbours = 5;        ///< K, normals averaged for N_i
+  int working_point_count = 6000;  ///< size of the voxel-evened copy the skeleton works on
+  float min_elongation = 1.5f;     ///< smallest ratio of the cloud's two largest PCA eigenvalues (below: a short limb)
   // L1-medial skeleton (L1MedialSkeleton).
   int sample_count = 400;
   float repulsion = 0.35f;
@@ -69,21 +69,20 @@ struct MedialAxisStatistics
   int centring_passes = 0;         ///< centring passes run (the final measuring pass included)
   double centring_seconds = 0.;    ///< centring, extension and radii
   double total_seconds = 0.;
-  bool pca_fallback = false;       ///< the skeleton failed and centring started from PCA
-  bool short_limb = false;         ///< not elongated: centring started from the line along the normals' null direction
-  float radius = 0.f;              ///< median local radius R
-  float valid_slab_fraction = 0.f; ///< tube-like cross-sections in the last centring pass
+  bool pca_fallback = false;        ///< the skeleton failed and centring started from PCA
+  bool short_limb = false;          ///< not elongated: centring started from the line along the normals' null direction
+  float radius = 0.f;               ///< median local radius R
+  float valid_slab_fraction = 0.f;  ///< tube-like cross-sections in the last centring pass
 };
 
 namespace detail
 {
 /** \brief The non-template core of MedialAxisEstimation on finite points (centred on their
  *  centroid by the caller). Returns false with \a error set (one line) on failure. */
-bool
-estimateMedialAxis (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const MedialAxisParameters& parameters,
-                    const pcl::search::Search<pcl::PointXYZ>::Ptr& search,
-                    std::vector<pcl::PointCloud<AxisPoint>>& branches, int& principal,
-                    MedialAxisStatistics& statistics, std::string& error);
+bool estimateMedialAxis(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const MedialAxisParameters& parameters,
+                        const pcl::search::Search<pcl::PointXYZ>::Ptr& search,
+                        std::vector<pcl::PointCloud<AxisPoint>>& branches, int& principal,
+                        MedialAxisStatistics& statistics, std::string& error);
 }  // namespace detail
 
 /** \brief Estimates the medial axis of a limb-like cloud: ordered samples c_i at equal arc length,
@@ -129,101 +128,312 @@ public:
   using SearchPtr = pcl::search::Search<pcl::PointXYZ>::Ptr;
   using AxisCloud = pcl::PointCloud<AxisPoint>;
 
-  MedialAxisEstimation () = default;
+  MedialAxisEstimation() = default;
 
   /** \brief Search used for the skeleton's neighbour queries, on the voxel-evened working copy of
    *  the input (default: pcl::search::KdTree). */
-  void setSearchMethod (const SearchPtr& search) { search_ = search; }
-  SearchPtr getSearchMethod () const { return search_; }
+  void
+  setSearchMethod(const SearchPtr& search)
+  {
+    search_ = search;
+  }
+  SearchPtr
+  getSearchMethod() const
+  {
+    return search_;
+  }
 
   /** \brief All parameters at once (see MedialAxisParameters). */
-  void setParameters (const MedialAxisParameters& parameters) { parameters_ = parameters; }
-  const MedialAxisParameters& getParameters () const { return parameters_; }
+  void
+  setParameters(const MedialAxisParameters& parameters)
+  {
+    parameters_ = parameters;
+  }
+  const MedialAxisParameters&
+  getParameters() const
+  {
+    return parameters_;
+  }
 
   /** \brief Method (default MedialAxisMethod::Centred). */
-  void setMethod (MedialAxisMethod method) { parameters_.method = method; }
-  MedialAxisMethod getMethod () const { return parameters_.method; }
+  void
+  setMethod(MedialAxisMethod method)
+  {
+    parameters_.method = method;
+  }
+  MedialAxisMethod
+  getMethod() const
+  {
+    return parameters_.method;
+  }
   /** \brief Arc length between samples (default 0: 0.1 R). */
-  void setStep (float step) { parameters_.step = step; }
-  float getStep () const { return parameters_.step; }
+  void
+  setStep(float step)
+  {
+    parameters_.step = step;
+  }
+  float
+  getStep() const
+  {
+    return parameters_.step;
+  }
   /** \brief K, neighbouring normals averaged for N_i (default 5). */
-  void setFrameNeighbours (int k) { parameters_.frame_neighbours = k; }
-  int getFrameNeighbours () const { return parameters_.frame_neighbours; }
+  void
+  setFrameNeighbours(int k)
+  {
+    parameters_.frame_neighbours = k;
+  }
+  int
+  getFrameNeighbours() const
+  {
+    return parameters_.frame_neighbours;
+  }
   /** \brief Points of the voxel-evened copy the skeleton works on (default 6000). */
-  void setWorkingPointCount (int count) { parameters_.working_point_count = count; }
-  int getWorkingPointCount () const { return parameters_.working_point_count; }
+  void
+  setWorkingPointCount(int count)
+  {
+    parameters_.working_point_count = count;
+  }
+  int
+  getWorkingPointCount() const
+  {
+    return parameters_.working_point_count;
+  }
   /** \brief Smallest ratio of the two largest PCA eigenvalues of an acceptable cloud (default 1.5). */
-  void setMinElongation (float ratio) { parameters_.min_elongation = ratio; }
-  float getMinElongation () const { return parameters_.min_elongation; }
+  void
+  setMinElongation(float ratio)
+  {
+    parameters_.min_elongation = ratio;
+  }
+  float
+  getMinElongation() const
+  {
+    return parameters_.min_elongation;
+  }
 
   /** \brief Skeleton samples (default 400). */
-  void setSampleCount (int count) { parameters_.sample_count = count; }
-  int getSampleCount () const { return parameters_.sample_count; }
+  void
+  setSampleCount(int count)
+  {
+    parameters_.sample_count = count;
+  }
+  int
+  getSampleCount() const
+  {
+    return parameters_.sample_count;
+  }
   /** \brief Skeleton repulsion mu (default 0.35). */
-  void setRepulsion (float mu) { parameters_.repulsion = mu; }
-  float getRepulsion () const { return parameters_.repulsion; }
+  void
+  setRepulsion(float mu)
+  {
+    parameters_.repulsion = mu;
+  }
+  float
+  getRepulsion() const
+  {
+    return parameters_.repulsion;
+  }
   /** \brief Skeleton h0 (default 0: 2 d_bb / cbrt (|Q|)). */
-  void setInitialNeighbourhood (float h0) { parameters_.initial_neighbourhood = h0; }
-  float getInitialNeighbourhood () const { return parameters_.initial_neighbourhood; }
+  void
+  setInitialNeighbourhood(float h0)
+  {
+    parameters_.initial_neighbourhood = h0;
+  }
+  float
+  getInitialNeighbourhood() const
+  {
+    return parameters_.initial_neighbourhood;
+  }
   /** \brief Skeleton growth of h per stage, fraction of h0 (default 0.5). */
-  void setNeighbourhoodGrowth (float growth) { parameters_.neighbourhood_growth = growth; }
-  float getNeighbourhoodGrowth () const { return parameters_.neighbourhood_growth; }
+  void
+  setNeighbourhoodGrowth(float growth)
+  {
+    parameters_.neighbourhood_growth = growth;
+  }
+  float
+  getNeighbourhoodGrowth() const
+  {
+    return parameters_.neighbourhood_growth;
+  }
   /** \brief Skeleton sigma threshold (default 0.97). */
-  void setLinearity (float sigma) { parameters_.linearity = sigma; }
-  float getLinearity () const { return parameters_.linearity; }
+  void
+  setLinearity(float sigma)
+  {
+    parameters_.linearity = sigma;
+  }
+  float
+  getLinearity() const
+  {
+    return parameters_.linearity;
+  }
   /** \brief Skeleton fraction of linear samples that stops it (default 0.9). */
-  void setLinearFraction (float fraction) { parameters_.linear_fraction = fraction; }
-  float getLinearFraction () const { return parameters_.linear_fraction; }
+  void
+  setLinearFraction(float fraction)
+  {
+    parameters_.linear_fraction = fraction;
+  }
+  float
+  getLinearFraction() const
+  {
+    return parameters_.linear_fraction;
+  }
   /** \brief Skeleton stage limit (default 20). */
-  void setMaxStages (int stages) { parameters_.max_stages = stages; }
-  int getMaxStages () const { return parameters_.max_stages; }
+  void
+  setMaxStages(int stages)
+  {
+    parameters_.max_stages = stages;
+  }
+  int
+  getMaxStages() const
+  {
+    return parameters_.max_stages;
+  }
   /** \brief Skeleton iterations per stage (default 10). */
-  void setMaxIterations (int iterations) { parameters_.max_iterations = iterations; }
-  int getMaxIterations () const { return parameters_.max_iterations; }
+  void
+  setMaxIterations(int iterations)
+  {
+    parameters_.max_iterations = iterations;
+  }
+  int
+  getMaxIterations() const
+  {
+    return parameters_.max_iterations;
+  }
   /** \brief A skeleton stage ends when no sample moves more than this fraction of h0 (default 0.1). */
-  void setConvergenceTolerance (float tolerance) { parameters_.convergence_tolerance = tolerance; }
-  float getConvergenceTolerance () const { return parameters_.convergence_tolerance; }
+  void
+  setConvergenceTolerance(float tolerance)
+  {
+    parameters_.convergence_tolerance = tolerance;
+  }
+  float
+  getConvergenceTolerance() const
+  {
+    return parameters_.convergence_tolerance;
+  }
   /** \brief Skeleton twig length pruned at forks (default 0: 2 R). */
-  void setTwigLength (float length) { parameters_.twig_length = length; }
-  float getTwigLength () const { return parameters_.twig_length; }
+  void
+  setTwigLength(float length)
+  {
+    parameters_.twig_length = length;
+  }
+  float
+  getTwigLength() const
+  {
+    return parameters_.twig_length;
+  }
 
   /** \brief Centring passes (default 4; ignored by MedialAxisMethod::L1Skeleton). */
-  void setCentringPasses (int passes) { parameters_.centring_passes = passes; }
-  int getCentringPasses () const { return parameters_.centring_passes; }
+  void
+  setCentringPasses(int passes)
+  {
+    parameters_.centring_passes = passes;
+  }
+  int
+  getCentringPasses() const
+  {
+    return parameters_.centring_passes;
+  }
   /** \brief Centring slab thickness (default 0: 0.5 R, on a short limb an eighth of its length;
    *  either at least axis length * 100 / N). */
-  void setSlabThickness (float thickness) { parameters_.slab_thickness = thickness; }
-  float getSlabThickness () const { return parameters_.slab_thickness; }
+  void
+  setSlabThickness(float thickness)
+  {
+    parameters_.slab_thickness = thickness;
+  }
+  float
+  getSlabThickness() const
+  {
+    return parameters_.slab_thickness;
+  }
   /** \brief Centring smoothing bandwidth (default 0: R). */
-  void setSmoothingBandwidth (float bandwidth) { parameters_.smoothing_bandwidth = bandwidth; }
-  float getSmoothingBandwidth () const { return parameters_.smoothing_bandwidth; }
+  void
+  setSmoothingBandwidth(float bandwidth)
+  {
+    parameters_.smoothing_bandwidth = bandwidth;
+  }
+  float
+  getSmoothingBandwidth() const
+  {
+    return parameters_.smoothing_bandwidth;
+  }
   /** \brief Percentile of the projection the free ends reach (default 0.99). */
-  void setEndPercentile (float percentile) { parameters_.end_percentile = percentile; }
-  float getEndPercentile () const { return parameters_.end_percentile; }
+  void
+  setEndPercentile(float percentile)
+  {
+    parameters_.end_percentile = percentile;
+  }
+  float
+  getEndPercentile() const
+  {
+    return parameters_.end_percentile;
+  }
   /** \brief Centring trim, robust standard deviations (default 2.5). */
-  void setTrimThreshold (float threshold) { parameters_.trim_threshold = threshold; }
-  float getTrimThreshold () const { return parameters_.trim_threshold; }
+  void
+  setTrimThreshold(float threshold)
+  {
+    parameters_.trim_threshold = threshold;
+  }
+  float
+  getTrimThreshold() const
+  {
+    return parameters_.trim_threshold;
+  }
   /** \brief Centring weighted by inverse angular density (default true). */
-  void setAngularWeighting (bool weighting) { parameters_.angular_weighting = weighting; }
-  bool getAngularWeighting () const { return parameters_.angular_weighting; }
+  void
+  setAngularWeighting(bool weighting)
+  {
+    parameters_.angular_weighting = weighting;
+  }
+  bool
+  getAngularWeighting() const
+  {
+    return parameters_.angular_weighting;
+  }
   /** \brief Length next to a fork left unrefined (default 0: 2 R). */
-  void setForkMargin (float margin) { parameters_.fork_margin = margin; }
-  float getForkMargin () const { return parameters_.fork_margin; }
+  void
+  setForkMargin(float margin)
+  {
+    parameters_.fork_margin = margin;
+  }
+  float
+  getForkMargin() const
+  {
+    return parameters_.fork_margin;
+  }
 
   /** \brief Compute the axis: the principal branch, ordered, in the input's coordinates. Empty on bad input. */
-  void
-  compute (AxisCloud& axis);
+  void compute(AxisCloud& axis);
 
   /** \brief Every branch of the last compute () (the principal one among them). */
-  const std::vector<AxisCloud>& getBranches () const { return branches_; }
+  const std::vector<AxisCloud>&
+  getBranches() const
+  {
+    return branches_;
+  }
   /** \brief Index of the principal (longest) branch in getBranches (), -1 after a failure. */
-  int getPrincipalBranch () const { return principal_; }
+  int
+  getPrincipalBranch() const
+  {
+    return principal_;
+  }
   /** \brief Figures of the last compute (). */
-  const MedialAxisStatistics& getStatistics () const { return statistics_; }
+  const MedialAxisStatistics&
+  getStatistics() const
+  {
+    return statistics_;
+  }
   /** \brief One line naming the problem of the last failed compute () (empty after success). */
-  const std::string& getErrorMessage () const { return error_; }
+  const std::string&
+  getErrorMessage() const
+  {
+    return error_;
+  }
 
-  static std::string getClassName () { return "MedialAxisEstimation"; }
+  static std::string
+  getClassName()
+  {
+    return "MedialAxisEstimation";
+  }
 
 protected:
   using pcl::PCLBase<PointT>::input_;

@@ -22,13 +22,21 @@ namespace pcl_decoration
  */
 struct Profile
 {
-  std::vector<float> l;      ///< expanded horizontal coordinate, ascending
-  std::vector<float> d;      ///< expanded vertical coordinate (distance from c_i or from the axis)
-  pcl::Indices indices;      ///< index of each sample in the input cloud (same size as l, or empty)
-  double period = 0.;        ///< > 0: l is periodic with this period (a ring); 0: open (a strip)
+  std::vector<float> l;  ///< expanded horizontal coordinate, ascending
+  std::vector<float> d;  ///< expanded vertical coordinate (distance from c_i or from the axis)
+  pcl::Indices indices;  ///< index of each sample in the input cloud (same size as l, or empty)
+  double period = 0.;    ///< > 0: l is periodic with this period (a ring); 0: open (a strip)
 
-  std::size_t size() const { return l.size(); }
-  bool periodic() const { return period > 0.; }
+  std::size_t
+  size() const
+  {
+    return l.size();
+  }
+  bool
+  periodic() const
+  {
+    return period > 0.;
+  }
 };
 
 /** \brief Every ring (u-group, fixed i) and strip (v-group, fixed j) of a rectangular surface
@@ -39,10 +47,10 @@ struct RectangularSurfaceProfiles
   using Ptr = std::shared_ptr<RectangularSurfaceProfiles>;
   using ConstPtr = std::shared_ptr<const RectangularSurfaceProfiles>;
 
-  std::vector<Profile> rings;    ///< one per axis sample c_i (possibly empty)
-  std::vector<Profile> strips;   ///< one per sector j = 0..m-1
-  pcl::Indices unassigned;       ///< input indices with ring == -1 (non-finite points), ascending
-  double point_spacing = 0.;     ///< median nearest-neighbour distance h of the input, 0 = unknown
+  std::vector<Profile> rings;   ///< one per axis sample c_i (possibly empty)
+  std::vector<Profile> strips;  ///< one per sector j = 0..m-1
+  pcl::Indices unassigned;      ///< input indices with ring == -1 (non-finite points), ascending
+  double point_spacing = 0.;    ///< median nearest-neighbour distance h of the input, 0 = unknown
 };
 
 /** \brief Group a per-point classification into its ring and strip profiles, each sorted by l
@@ -66,9 +74,8 @@ bool makeRectangularSurfaceProfiles(const pcl::PointCloud<RectangularSurfacePoin
  *  nearest point at a positive distance (exact duplicates are skipped). Returns 0 when fewer than
  *  two distinct finite points exist. */
 template <typename PointT>
-double
-estimatePointSpacing(const typename pcl::PointCloud<PointT>::ConstPtr& cloud, const pcl::Indices& indices,
-                     std::size_t sample_count = 2000);
+double estimatePointSpacing(const typename pcl::PointCloud<PointT>::ConstPtr& cloud, const pcl::Indices& indices,
+                            std::size_t sample_count = 2000);
 
 /** \brief Rectangular surface classification of a limb's points around its medial axis (paper
  *  §3.1, Figs. 2-5; docs/design.md §2).
@@ -126,44 +133,97 @@ public:
   RectangularSurfaceClassification() = default;
 
   /** \brief The medial axis: ordered samples c_i, at least two, with finite positions and frames. */
-  void setAxis(const AxisCloudConstPtr& axis) { axis_ = axis; }
-  AxisCloudConstPtr getAxis() const { return axis_; }
+  void
+  setAxis(const AxisCloudConstPtr& axis)
+  {
+    axis_ = axis;
+  }
+  AxisCloudConstPtr
+  getAxis() const
+  {
+    return axis_;
+  }
 
   /** \brief Number m of radial lines (sectors, strips), at most kMaxSectorCount (more is an error).
    *  Default 0: round(2 pi R / (4 h)), at least 8 and at most kMaxSectorCount, with R the median
    *  axis radius and h the median point spacing, so that a strip is about 4 point spacings wide
    *  (docs/design.md §6). */
-  void setSectorCount(int m) { sector_count_ = m; }
-  int getSectorCount() const { return sector_count_; }
+  void
+  setSectorCount(int m)
+  {
+    sector_count_ = m;
+  }
+  int
+  getSectorCount() const
+  {
+    return sector_count_;
+  }
 
   /** \brief Median point spacing h, used for the default sector count and passed on to the
    *  differentiation graph. Default 0: estimated from the cloud (estimatePointSpacing). */
-  void setPointSpacing(double h) { point_spacing_ = h; }
-  double getPointSpacing() const { return point_spacing_; }
+  void
+  setPointSpacing(double h)
+  {
+    point_spacing_ = h;
+  }
+  double
+  getPointSpacing() const
+  {
+    return point_spacing_;
+  }
 
   /** \brief Classify the points: output entry k for input point (*indices_)[k]. On bad input
    *  (no cloud, empty cloud or indices, bad axis, bad parameter) PCL_ERROR and an empty output. */
   void compute(SurfaceCloud& output);
 
   /** \brief Results of the last compute(). */
-  std::size_t getRingCount() const { return profiles_ ? profiles_->rings.size() : 0; }
-  std::size_t getStripCount() const { return profiles_ ? profiles_->strips.size() : 0; }
+  std::size_t
+  getRingCount() const
+  {
+    return profiles_ ? profiles_->rings.size() : 0;
+  }
+  std::size_t
+  getStripCount() const
+  {
+    return profiles_ ? profiles_->strips.size() : 0;
+  }
   /** \brief Input indices of ring i (u-group), sorted by u_l. */
-  const pcl::Indices& getRingIndices(std::size_t i) const { return profiles_->rings.at(i).indices; }
+  const pcl::Indices&
+  getRingIndices(std::size_t i) const
+  {
+    return profiles_->rings.at(i).indices;
+  }
   /** \brief Input indices of strip j (v-group), sorted by v_l. */
-  const pcl::Indices& getStripIndices(std::size_t j) const { return profiles_->strips.at(j).indices; }
+  const pcl::Indices&
+  getStripIndices(std::size_t j) const
+  {
+    return profiles_->strips.at(j).indices;
+  }
   /** \brief Period 2 pi R_i of ring i's l. */
-  double getRingPeriod(std::size_t i) const { return profiles_->rings.at(i).period; }
+  double
+  getRingPeriod(std::size_t i) const
+  {
+    return profiles_->rings.at(i).period;
+  }
   /** \brief Input indices of the points that could not be assigned (non-finite), ascending. */
-  const pcl::Indices& getUnassignedIndices() const { return profiles_->unassigned; }
+  const pcl::Indices&
+  getUnassignedIndices() const
+  {
+    return profiles_->unassigned;
+  }
   /** \brief Corner e_ij (paper Fig. 3 (b)): the input index of ring i's point nearest in angle to
    *  radial line j, -1 when ring i has no point. */
-  pcl::index_t getCornerIndex(std::size_t i, std::size_t j) const
+  pcl::index_t
+  getCornerIndex(std::size_t i, std::size_t j) const
   {
     return corners_.at(i * getStripCount() + j);
   }
   /** \brief All profiles with the point spacing used: the input of DifferentiationGraphFeature. */
-  RectangularSurfaceProfiles::ConstPtr getProfiles() const { return profiles_; }
+  RectangularSurfaceProfiles::ConstPtr
+  getProfiles() const
+  {
+    return profiles_;
+  }
 
 protected:
   using pcl::PCLBase<PointT>::input_;
@@ -171,7 +231,11 @@ protected:
   using pcl::PCLBase<PointT>::initCompute;
   using pcl::PCLBase<PointT>::deinitCompute;
 
-  const std::string& getClassName() const { return class_name_; }
+  const std::string&
+  getClassName() const
+  {
+    return class_name_;
+  }
 
 private:
   /** \brief The axis sample data in double precision with orthonormal frames and valid arc length. */
@@ -188,8 +252,7 @@ private:
   std::size_t nearestAxisSample(const std::vector<AxisFrame>& frames, const Eigen::Vector3d& p,
                                 std::vector<double>& bounds) const;
   /** \brief The v-profile (l, d) of \a p whose nearest sample is \a i. */
-  Eigen::Vector2d expandAlongAxis(const std::vector<AxisFrame>& frames, std::size_t i,
-                                  const Eigen::Vector3d& p) const;
+  Eigen::Vector2d expandAlongAxis(const std::vector<AxisFrame>& frames, std::size_t i, const Eigen::Vector3d& p) const;
   /** \brief The corners e_ij of every ring from its sorted profile. */
   void findCorners(int m);
 

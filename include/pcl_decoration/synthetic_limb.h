@@ -25,14 +25,14 @@ namespace pcl_decoration
  *  centred at \a gap_center leaves the band open. */
 struct BandDecoration
 {
-  double position = 0.5;          ///< centre along the limb, as a fraction of its length
-  double width = 0.8;             ///< full width along the axis, bevels included (radius units)
-  double height = 0.15;           ///< peak height above the base surface (radius units)
-  double bevel = 0.15;            ///< width of each bevelled edge (radius units)
-  double ornament_amplitude = 0.; ///< relative modulation of the top, 0 = plain
-  int ornament_count = 0;         ///< ornament repeats around the limb, 0..1000
-  double gap = 0.;                ///< angular width of an opening (radians)
-  double gap_center = 0.;         ///< angle of the opening's centre (radians)
+  double position = 0.5;           ///< centre along the limb, as a fraction of its length
+  double width = 0.8;              ///< full width along the axis, bevels included (radius units)
+  double height = 0.15;            ///< peak height above the base surface (radius units)
+  double bevel = 0.15;             ///< width of each bevelled edge (radius units)
+  double ornament_amplitude = 0.;  ///< relative modulation of the top, 0 = plain
+  int ornament_count = 0;          ///< ornament repeats around the limb, 0..1000
+  double gap = 0.;                 ///< angular width of an opening (radians)
+  double gap_center = 0.;          ///< angle of the opening's centre (radians)
 };
 
 /** \brief A narrow strand (a chain or a cord) on the surface: one or more polylines in the
@@ -51,7 +51,7 @@ struct StrandDecoration
 struct BeadRowDecoration
 {
   std::vector<Eigen::Vector2d> path;
-  int count = 8;                  ///< beads, 1..1e5 (bead_radius at most 100)
+  int count = 8;  ///< beads, 1..1e5 (bead_radius at most 100)
   double bead_radius = 0.15;
   double height = 0.12;
 };
@@ -74,12 +74,12 @@ struct ScanHole
  *  in R units (the main limb's mean radius). */
 struct BranchParameters
 {
-  double position = 0.5;        ///< where the axes meet, fraction of the main centreline's length
-  double angle = 0.785398163397448; ///< between the branch and the main tangent (radians, 45 degrees; 10-90 degrees)
-  double azimuth = 0.;          ///< direction around the main limb, the main chart's theta (radians)
-  double length = 5.;           ///< centreline from the main axis to the branch's open end (R units)
-  std::vector<double> radius_profile{0.7}; ///< radius relative to R at even stations, as the main limb's
-  std::vector<BandDecoration> bands;       ///< positions in the branch's chart
+  double position = 0.5;             ///< where the axes meet, fraction of the main centreline's length
+  double angle = 0.785398163397448;  ///< between the branch and the main tangent (radians, 45 degrees; 10-90 degrees)
+  double azimuth = 0.;               ///< direction around the main limb, the main chart's theta (radians)
+  double length = 5.;                ///< centreline from the main axis to the branch's open end (R units)
+  std::vector<double> radius_profile{0.7};  ///< radius relative to R at even stations, as the main limb's
+  std::vector<BandDecoration> bands;        ///< positions in the branch's chart
   std::vector<StrandDecoration> strands;
   std::vector<BeadRowDecoration> bead_rows;
 };
@@ -90,11 +90,12 @@ struct BranchParameters
 struct SyntheticLimbParameters
 {
   // Shape of the limb.
-  double radius = 4.0;        ///< mean radius R, in centimetres (0, 1e6]
-  double length = 8.0;        ///< length of the centreline, radius units (0, 1000]
-  std::vector<double> radius_profile{1.0}; ///< relative radius at evenly spaced stations along the limb, smoothly interpolated
-  double bend = 0.0;          ///< total turning angle of the centreline (radians), a circular arc
-  double ellipse_ratio = 1.0; ///< minor / major semi-axis of the cross-section
+  double radius = 4.0;  ///< mean radius R, in centimetres (0, 1e6]
+  double length = 8.0;  ///< length of the centreline, radius units (0, 1000]
+  std::vector<double> radius_profile{
+      1.0};                    ///< relative radius at evenly spaced stations along the limb, smoothly interpolated
+  double bend = 0.0;           ///< total turning angle of the centreline (radians), a circular arc
+  double ellipse_ratio = 1.0;  ///< minor / major semi-axis of the cross-section
 
   // Decorations; each one is a ground-truth part with its own label, in this order.
   std::vector<BandDecoration> bands;
@@ -107,13 +108,14 @@ struct SyntheticLimbParameters
 
   // The scan.
   std::size_t point_count = 90000;  ///< points on the surface (strays come on top)
-  double noise = 0.01;               ///< Gaussian noise, standard deviation in radius units
-  double density_variation = 0.0;    ///< 0 = uniform; a one-sided density drop to (1 - this) on the side theta = pi
-  double overlap_fraction = 0.0;     ///< fraction of the surface scanned twice by a second pass (the sector around theta = pi/2)...
-  double overlap_offset = 0.005;     ///< ...that is offset along the normal by this much (radius units)
+  double noise = 0.01;              ///< Gaussian noise, standard deviation in radius units
+  double density_variation = 0.0;   ///< 0 = uniform; a one-sided density drop to (1 - this) on the side theta = pi
+  double overlap_fraction =
+      0.0;  ///< fraction of the surface scanned twice by a second pass (the sector around theta = pi/2)...
+  double overlap_offset = 0.005;  ///< ...that is offset along the normal by this much (radius units)
   std::vector<ScanHole> holes;
-  double stray_fraction = 0.0;       ///< stray points, as a fraction of point_count, label 0
-  std::string units = "cm";          ///< "m", "cm" or "mm"
+  double stray_fraction = 0.0;  ///< stray points, as a fraction of point_count, label 0
+  std::string units = "cm";     ///< "m", "cm" or "mm"
   std::uint32_t seed = 1;
 
   /** \brief Named presets: "arm" (a bent arm with an ornamented bracelet and a branched cord near
@@ -128,12 +130,12 @@ struct SyntheticLimbParameters
 /** \brief The nearest point of the true noiseless surface to a query point. */
 struct SurfaceSample
 {
-  Eigen::Vector3d point;  ///< on the surface, output units
-  double s = 0.;          ///< arc length along the centreline, output units
-  double theta = 0.;      ///< angle around the centreline, radians
-  std::uint32_t label = 0;///< ground-truth label there
-  double distance = 0.;   ///< from the query point, output units
-  std::size_t tube = 0;   ///< whose chart (s, theta) is in: 0 the main limb, k branch k
+  Eigen::Vector3d point;    ///< on the surface, output units
+  double s = 0.;            ///< arc length along the centreline, output units
+  double theta = 0.;        ///< angle around the centreline, radians
+  std::uint32_t label = 0;  ///< ground-truth label there
+  double distance = 0.;     ///< from the query point, output units
+  std::size_t tube = 0;     ///< whose chart (s, theta) is in: 0 the main limb, k branch k
 };
 
 /** \brief Generates a decorated limb (docs/design.md §5) with ground truth: the labelled test data of the
@@ -201,12 +203,20 @@ public:
    *  folds over itself, ...). Copies share their (immutable) caches. */
   explicit SyntheticLimb(const SyntheticLimbParameters& parameters);
 
-  const SyntheticLimbParameters& getParameters() const { return parameters_; }
+  const SyntheticLimbParameters&
+  getParameters() const
+  {
+    return parameters_;
+  }
 
   /** \brief Scale from radius units to output units (R in cm times the unit conversion). */
   double unitScale() const;
   /** \brief Mean radius R in output units. */
-  double meanRadius() const { return unitScale(); }
+  double
+  meanRadius() const
+  {
+    return unitScale();
+  }
   /** \brief Centreline length in output units. */
   double centrelineLength() const;
   /** \brief Number of ground-truth decoration parts (labels 1..partCount()). */

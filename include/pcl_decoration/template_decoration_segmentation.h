@@ -24,33 +24,34 @@ namespace pcl_decoration
  *  cloud (h the median point spacing, r the graph's neighbour radius, R a profile's median d). */
 struct TemplateSegmentationParameters
 {
-  double threshold = 0.6;        ///< smallest similarity mu_k of a start or end (paper: 0.3; measured: 0.6)
+  double threshold = 0.6;  ///< smallest similarity mu_k of a start or end (paper: 0.3; measured: 0.6)
   CandidateRule rule = CandidateRule::FootAndTop;  ///< which graph features are candidates
-  bool extend_to_minimum = false;///< move start and end out to the nearest E_min (paper §3.4)
-  double level = 0.;             ///< smallest bend |alpha| of an E_min (radians); 0: from the noise
-  double level_sigmas = 4.;      ///< with level 0: this many robust deviations of alpha (per direction)
-  double min_level = 0.25;       ///< with level 0: at least this (radians)
-  double min_step = 0.;          ///< FootAndTop: smallest level difference across an edge; 0: 1.5 h
-  double radius = 0.;            ///< graph neighbour radius r; 0: 12 h (ignored with given graphs)
-  double ramp_half_width = 0.;   ///< a of the standard form; 0: 2 h
-  double window_half_width = 0.; ///< b of the standard form; 0: a + 2 r
-  double step_height = 0.;       ///< d_l of the standard form; 0: 4 h
-  int half_samples = 16;         ///< N, the template has 2N + 1 samples
-  double edge_width = 0.;        ///< FootAndTop: largest foot-to-top distance; 0: 2 r
-  double max_region_length = 0.; ///< longest region along a profile; 0: R
-  bool use_rings = true;         ///< detect in the u-direction (rings: cords, beads)
-  bool use_strips = true;        ///< detect in the v-direction (strips: bands, cords, beads)
-  double peak_fraction = 0.5;    ///< local half-peak rule (beyond the paper): keep a point at this fraction of its local peak; 0: off
-  double peak_smoothing = 0.;    ///< window of a region's peak (mean height over it); 0: 6 h
-  double peak_radius = 0.;       ///< search radius of the other direction's peaks; 0: r
+  bool extend_to_minimum = false;                  ///< move start and end out to the nearest E_min (paper §3.4)
+  double level = 0.;                               ///< smallest bend |alpha| of an E_min (radians); 0: from the noise
+  double level_sigmas = 4.;       ///< with level 0: this many robust deviations of alpha (per direction)
+  double min_level = 0.25;        ///< with level 0: at least this (radians)
+  double min_step = 0.;           ///< FootAndTop: smallest level difference across an edge; 0: 1.5 h
+  double radius = 0.;             ///< graph neighbour radius r; 0: 12 h (ignored with given graphs)
+  double ramp_half_width = 0.;    ///< a of the standard form; 0: 2 h
+  double window_half_width = 0.;  ///< b of the standard form; 0: a + 2 r
+  double step_height = 0.;        ///< d_l of the standard form; 0: 4 h
+  int half_samples = 16;          ///< N, the template has 2N + 1 samples
+  double edge_width = 0.;         ///< FootAndTop: largest foot-to-top distance; 0: 2 r
+  double max_region_length = 0.;  ///< longest region along a profile; 0: R
+  bool use_rings = true;          ///< detect in the u-direction (rings: cords, beads)
+  bool use_strips = true;         ///< detect in the v-direction (strips: bands, cords, beads)
+  double peak_fraction =
+      0.5;  ///< local half-peak rule (beyond the paper): keep a point at this fraction of its local peak; 0: off
+  double peak_smoothing = 0.;  ///< window of a region's peak (mean height over it); 0: 6 h
+  double peak_radius = 0.;     ///< search radius of the other direction's peaks; 0: r
 };
 
 /** \brief The lengths actually used by the last filter() call. */
 struct TemplateSegmentationScale
 {
-  double spacing = 0.;   ///< h
-  double radius = 0.;    ///< r
-  StandardForm form;     ///< a, b, d_l, N
+  double spacing = 0.;  ///< h
+  double radius = 0.;   ///< r
+  StandardForm form;    ///< a, b, d_l, N
   double edge_width = 0.;
   double min_step = 0.;
   double ring_level = 0.;   ///< level used in the rings
@@ -126,7 +127,7 @@ public:
   using Graphs = std::vector<DifferentiationGraph>;
 
   TemplateDecorationSegmentation(bool extract_removed_indices = false)
-  : pcl::FilterIndices<PointT>(extract_removed_indices)
+    : pcl::FilterIndices<PointT>(extract_removed_indices)
   {
     this->filter_name_ = "TemplateDecorationSegmentation";
   }
@@ -134,7 +135,8 @@ public:
   using pcl::FilterIndices<PointT>::filter;
   /** \brief The decoration (or, with setNegative, the background) among the indices; empty on
    *  bad input (PCL's own filter(indices) would leave it untouched when there is no input). */
-  void filter(pcl::Indices& indices)
+  void
+  filter(pcl::Indices& indices)
   {
     indices.clear();
     pcl::FilterIndices<PointT>::filter(indices);
@@ -142,18 +144,24 @@ public:
 
   /** \brief The rings and strips of the input cloud (RectangularSurfaceClassification::getProfiles);
    *  their signed graphs are computed at filter() time. Clears given graphs. */
-  void setProfiles(const RectangularSurfaceProfiles::ConstPtr& profiles)
+  void
+  setProfiles(const RectangularSurfaceProfiles::ConstPtr& profiles)
   {
     profiles_ = profiles;
     given_rings_.reset();
     given_strips_.reset();
   }
-  RectangularSurfaceProfiles::ConstPtr getProfiles() const { return profiles_; }
+  RectangularSurfaceProfiles::ConstPtr
+  getProfiles() const
+  {
+    return profiles_;
+  }
 
   /** \brief Ready signed differentiation graphs of the rings and strips (indices into the input
    *  cloud) with the radius they were computed with and, optionally, the point spacing h (0:
    *  estimated from the cloud). Clears given profiles. */
-  void setDifferentiationGraphs(Graphs rings, Graphs strips, double radius, double spacing = 0.)
+  void
+  setDifferentiationGraphs(Graphs rings, Graphs strips, double radius, double spacing = 0.)
   {
     given_rings_ = std::make_shared<const Graphs>(std::move(rings));
     given_strips_ = std::make_shared<const Graphs>(std::move(strips));
@@ -163,99 +171,319 @@ public:
   }
 
   /** \brief All parameters at once. */
-  void setParameters(const TemplateSegmentationParameters& parameters) { parameters_ = parameters; }
-  const TemplateSegmentationParameters& getParameters() const { return parameters_; }
+  void
+  setParameters(const TemplateSegmentationParameters& parameters)
+  {
+    parameters_ = parameters;
+  }
+  const TemplateSegmentationParameters&
+  getParameters() const
+  {
+    return parameters_;
+  }
 
   /** \brief Smallest mu_k of a start or end (default 0.6). With the default candidate rule the
    *  error curve is nearly flat (arm preset, seed 11: ER 0.130 at 0.05, 0.128 at the paper's 0.3,
    *  0.126 at 0.6; elliptic, seed 12: 0.172 at 0.3, 0.144 at 0.6). */
-  void setThreshold(double threshold) { parameters_.threshold = threshold; }
-  double getThreshold() const { return parameters_.threshold; }
+  void
+  setThreshold(double threshold)
+  {
+    parameters_.threshold = threshold;
+  }
+  double
+  getThreshold() const
+  {
+    return parameters_.threshold;
+  }
   /** \brief Candidate rule (default CandidateRule::FootAndTop). */
-  void setCandidateRule(CandidateRule rule) { parameters_.rule = rule; }
-  CandidateRule getCandidateRule() const { return parameters_.rule; }
+  void
+  setCandidateRule(CandidateRule rule)
+  {
+    parameters_.rule = rule;
+  }
+  CandidateRule
+  getCandidateRule() const
+  {
+    return parameters_.rule;
+  }
   /** \brief Extend start and end to the nearest E_min (default false). */
-  void setExtendToMinimum(bool extend) { parameters_.extend_to_minimum = extend; }
-  bool getExtendToMinimum() const { return parameters_.extend_to_minimum; }
+  void
+  setExtendToMinimum(bool extend)
+  {
+    parameters_.extend_to_minimum = extend;
+  }
+  bool
+  getExtendToMinimum() const
+  {
+    return parameters_.extend_to_minimum;
+  }
   /** \brief Smallest bend |alpha| of an E_min in radians (default 0: max(min_level, level_sigmas
    *  times the robust deviation 1.4826 MAD of the signed alpha), separately in rings and strips). */
-  void setLevel(double level) { parameters_.level = level; }
-  double getLevel() const { return parameters_.level; }
+  void
+  setLevel(double level)
+  {
+    parameters_.level = level;
+  }
+  double
+  getLevel() const
+  {
+    return parameters_.level;
+  }
   /** \brief Robust deviations of alpha that make the default level (default 4). */
-  void setLevelSigmas(double sigmas) { parameters_.level_sigmas = sigmas; }
-  double getLevelSigmas() const { return parameters_.level_sigmas; }
+  void
+  setLevelSigmas(double sigmas)
+  {
+    parameters_.level_sigmas = sigmas;
+  }
+  double
+  getLevelSigmas() const
+  {
+    return parameters_.level_sigmas;
+  }
   /** \brief Smallest default level, radians (default 0.25). */
-  void setMinLevel(double level) { parameters_.min_level = level; }
-  double getMinLevel() const { return parameters_.min_level; }
+  void
+  setMinLevel(double level)
+  {
+    parameters_.min_level = level;
+  }
+  double
+  getMinLevel() const
+  {
+    return parameters_.min_level;
+  }
   /** \brief FootAndTop: smallest level difference across an edge (default 0: 1.5 h). */
-  void setMinStep(double step) { parameters_.min_step = step; }
-  double getMinStep() const { return parameters_.min_step; }
+  void
+  setMinStep(double step)
+  {
+    parameters_.min_step = step;
+  }
+  double
+  getMinStep() const
+  {
+    return parameters_.min_step;
+  }
   /** \brief Graph radius r when the graphs are computed here (default 0: 12 h). */
-  void setRadius(double radius) { parameters_.radius = radius; }
-  double getRadius() const { return parameters_.radius; }
+  void
+  setRadius(double radius)
+  {
+    parameters_.radius = radius;
+  }
+  double
+  getRadius() const
+  {
+    return parameters_.radius;
+  }
   /** \brief a, half width of the standard form's ramp (default 0: 2 h). */
-  void setRampHalfWidth(double a) { parameters_.ramp_half_width = a; }
-  double getRampHalfWidth() const { return parameters_.ramp_half_width; }
+  void
+  setRampHalfWidth(double a)
+  {
+    parameters_.ramp_half_width = a;
+  }
+  double
+  getRampHalfWidth() const
+  {
+    return parameters_.ramp_half_width;
+  }
   /** \brief b, half width of the template window (default 0: a + 2 r). */
-  void setWindowHalfWidth(double b) { parameters_.window_half_width = b; }
-  double getWindowHalfWidth() const { return parameters_.window_half_width; }
+  void
+  setWindowHalfWidth(double b)
+  {
+    parameters_.window_half_width = b;
+  }
+  double
+  getWindowHalfWidth() const
+  {
+    return parameters_.window_half_width;
+  }
   /** \brief d_l, height of the standard form's step (default 0: 4 h). */
-  void setStepHeight(double d_l) { parameters_.step_height = d_l; }
-  double getStepHeight() const { return parameters_.step_height; }
+  void
+  setStepHeight(double d_l)
+  {
+    parameters_.step_height = d_l;
+  }
+  double
+  getStepHeight() const
+  {
+    return parameters_.step_height;
+  }
   /** \brief N, the template has 2N + 1 samples (default 16). */
-  void setHalfSamples(int n) { parameters_.half_samples = n; }
-  int getHalfSamples() const { return parameters_.half_samples; }
+  void
+  setHalfSamples(int n)
+  {
+    parameters_.half_samples = n;
+  }
+  int
+  getHalfSamples() const
+  {
+    return parameters_.half_samples;
+  }
   /** \brief FootAndTop: largest distance between a foot and its top (default 0: 2 r). */
-  void setEdgeWidth(double width) { parameters_.edge_width = width; }
-  double getEdgeWidth() const { return parameters_.edge_width; }
+  void
+  setEdgeWidth(double width)
+  {
+    parameters_.edge_width = width;
+  }
+  double
+  getEdgeWidth() const
+  {
+    return parameters_.edge_width;
+  }
   /** \brief Longest decoration region along a profile (default 0: its median d, R). */
-  void setMaxRegionLength(double length) { parameters_.max_region_length = length; }
-  double getMaxRegionLength() const { return parameters_.max_region_length; }
+  void
+  setMaxRegionLength(double length)
+  {
+    parameters_.max_region_length = length;
+  }
+  double
+  getMaxRegionLength() const
+  {
+    return parameters_.max_region_length;
+  }
   /** \brief Detect in the rings, u-direction (default true). */
-  void setUseRings(bool use) { parameters_.use_rings = use; }
-  bool getUseRings() const { return parameters_.use_rings; }
+  void
+  setUseRings(bool use)
+  {
+    parameters_.use_rings = use;
+  }
+  bool
+  getUseRings() const
+  {
+    return parameters_.use_rings;
+  }
   /** \brief Detect in the strips, v-direction (default true). */
-  void setUseStrips(bool use) { parameters_.use_strips = use; }
-  bool getUseStrips() const { return parameters_.use_strips; }
+  void
+  setUseStrips(bool use)
+  {
+    parameters_.use_strips = use;
+  }
+  bool
+  getUseStrips() const
+  {
+    return parameters_.use_strips;
+  }
 
   /** \brief Local half-peak rule: a point stays decoration where its height above the
    *  background reaches this fraction of its local peak (default 0.5, the half height that defines
    *  the ground truth; 0: off, the plain union of §3.4). Beyond the paper. */
-  void setPeakFraction(double fraction) { parameters_.peak_fraction = fraction; }
-  double getPeakFraction() const { return parameters_.peak_fraction; }
+  void
+  setPeakFraction(double fraction)
+  {
+    parameters_.peak_fraction = fraction;
+  }
+  double
+  getPeakFraction() const
+  {
+    return parameters_.peak_fraction;
+  }
   /** \brief Window along l over which a region's peak height is averaged (default 0: 6 h). */
-  void setPeakSmoothing(double width) { parameters_.peak_smoothing = width; }
-  double getPeakSmoothing() const { return parameters_.peak_smoothing; }
+  void
+  setPeakSmoothing(double width)
+  {
+    parameters_.peak_smoothing = width;
+  }
+  double
+  getPeakSmoothing() const
+  {
+    return parameters_.peak_smoothing;
+  }
   /** \brief Radius around a point held by one direction in which the other direction's region
    *  peaks count for its local peak (default 0: the graph radius r). */
-  void setPeakRadius(double radius) { parameters_.peak_radius = radius; }
-  double getPeakRadius() const { return parameters_.peak_radius; }
+  void
+  setPeakRadius(double radius)
+  {
+    parameters_.peak_radius = radius;
+  }
+  double
+  getPeakRadius() const
+  {
+    return parameters_.peak_radius;
+  }
 
   /** \brief Candidates (with mu_k) and regions of ring i / strip j after filter(). */
-  const std::vector<DecorationCandidate>& getRingCandidates(std::size_t i) const { return ring_candidates_.at(i); }
-  const std::vector<DecorationCandidate>& getStripCandidates(std::size_t j) const { return strip_candidates_.at(j); }
-  const std::vector<DecorationRegion>& getRingRegions(std::size_t i) const { return ring_regions_.at(i); }
-  const std::vector<DecorationRegion>& getStripRegions(std::size_t j) const { return strip_regions_.at(j); }
-  std::size_t getRingCount() const { return ring_candidates_.size(); }
-  std::size_t getStripCount() const { return strip_candidates_.size(); }
+  const std::vector<DecorationCandidate>&
+  getRingCandidates(std::size_t i) const
+  {
+    return ring_candidates_.at(i);
+  }
+  const std::vector<DecorationCandidate>&
+  getStripCandidates(std::size_t j) const
+  {
+    return strip_candidates_.at(j);
+  }
+  const std::vector<DecorationRegion>&
+  getRingRegions(std::size_t i) const
+  {
+    return ring_regions_.at(i);
+  }
+  const std::vector<DecorationRegion>&
+  getStripRegions(std::size_t j) const
+  {
+    return strip_regions_.at(j);
+  }
+  std::size_t
+  getRingCount() const
+  {
+    return ring_candidates_.size();
+  }
+  std::size_t
+  getStripCount() const
+  {
+    return strip_candidates_.size();
+  }
   /** \brief The graphs used by the last filter() (given or computed). */
-  const Graphs& getRingGraphs() const { return rings_ ? *rings_ : empty_; }
-  const Graphs& getStripGraphs() const { return strips_ ? *strips_ : empty_; }
+  const Graphs&
+  getRingGraphs() const
+  {
+    return rings_ ? *rings_ : empty_;
+  }
+  const Graphs&
+  getStripGraphs() const
+  {
+    return strips_ ? *strips_ : empty_;
+  }
   /** \brief Lengths used by the last filter(). */
-  const TemplateSegmentationScale& getScale() const { return scale_; }
+  const TemplateSegmentationScale&
+  getScale() const
+  {
+    return scale_;
+  }
   /** \brief The templates s_i of the last filter() (start and end). */
-  const std::vector<float>& getRisingTemplate() const { return rising_; }
-  const std::vector<float>& getFallingTemplate() const { return falling_; }
+  const std::vector<float>&
+  getRisingTemplate() const
+  {
+    return rising_;
+  }
+  const std::vector<float>&
+  getFallingTemplate() const
+  {
+    return falling_;
+  }
   /** \brief Per input point, the largest height (level difference) of the regions that hold it
    *  after filter(); 0 outside every region. */
-  const std::vector<float>& getRegionHeights() const { return heights_; }
+  const std::vector<float>&
+  getRegionHeights() const
+  {
+    return heights_;
+  }
   /** \brief Per input point after filter(): its largest height above the background in the
    *  regions that hold it (NaN outside every measured region), and its local peak (0 outside);
    *  both empty when the local half-peak rule is off (peak_fraction 0). */
-  const std::vector<float>& getPointHeights() const { return point_heights_; }
-  const std::vector<float>& getLocalPeaks() const { return local_peaks_; }
+  const std::vector<float>&
+  getPointHeights() const
+  {
+    return point_heights_;
+  }
+  const std::vector<float>&
+  getLocalPeaks() const
+  {
+    return local_peaks_;
+  }
   /** \brief One line naming the problem of the last failed filter() (empty after success). */
-  const std::string& getErrorMessage() const { return error_; }
+  const std::string&
+  getErrorMessage() const
+  {
+    return error_;
+  }
 
 protected:
   using pcl::FilterIndices<PointT>::input_;

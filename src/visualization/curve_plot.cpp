@@ -26,7 +26,6 @@
 #include <vtkTextProperty.h>
 #include <vtkVector.h>
 
-
 namespace pcl_decoration
 {
 namespace visualization
@@ -90,8 +89,8 @@ savePlot(const std::vector<PlotPanel>& panels, const std::string& png_path, int 
     {
       if (series.x.size() != series.y.size())
       {
-        PCL_ERROR("[pcl_decoration::savePlot] series '%s' has %zu x values but %zu y values.\n",
-                  series.name.c_str(), series.x.size(), series.y.size());
+        PCL_ERROR("[pcl_decoration::savePlot] series '%s' has %zu x values but %zu y values.\n", series.name.c_str(),
+                  series.x.size(), series.y.size());
         return false;
       }
       anything = anything || !series.x.empty();

@@ -123,9 +123,7 @@ colouredPoints(const pcl::PointCloud<pcl::PointXYZL>& cloud, const pcl::Indices&
   {
     const std::array<unsigned char, 3> c = labelColour(cloud[indices[k]].label);
     const double brightness = depth_shading ? 1. - 0.5 * (nearest - depth(k)) / range : 1.;
-    const auto shade = [brightness](unsigned char v) {
-      return static_cast<std::uint8_t>(std::lround(brightness * v));
-    };
+    const auto shade = [brightness](unsigned char v) { return static_cast<std::uint8_t>(std::lround(brightness * v)); };
     pcl::PointXYZRGB p(shade(c[0]), shade(c[1]), shade(c[2]));
     p.getVector3fMap() = cloud[indices[k]].getVector3fMap();
     coloured->push_back(p);
@@ -159,15 +157,15 @@ std::array<unsigned char, 3>
 labelColour(std::uint32_t label)
 {
   static const std::array<std::array<unsigned char, 3>, 10> palette{{{{230, 25, 75}},
-                                                                      {{0, 130, 200}},
-                                                                      {{60, 180, 75}},
-                                                                      {{245, 130, 48}},
-                                                                      {{145, 30, 180}},
-                                                                      {{70, 200, 220}},
-                                                                      {{240, 50, 230}},
-                                                                      {{150, 150, 0}},
-                                                                      {{0, 110, 110}},
-                                                                      {{170, 110, 40}}}};
+                                                                     {{0, 130, 200}},
+                                                                     {{60, 180, 75}},
+                                                                     {{245, 130, 48}},
+                                                                     {{145, 30, 180}},
+                                                                     {{70, 200, 220}},
+                                                                     {{240, 50, 230}},
+                                                                     {{150, 150, 0}},
+                                                                     {{0, 110, 110}},
+                                                                     {{170, 110, 40}}}};
   if (label == 0)
     return {{200, 200, 200}};
   return palette[(label - 1) % palette.size()];
@@ -222,8 +220,7 @@ renderLabelledCloud(const pcl::PointCloud<pcl::PointXYZL>& cloud, const std::str
   for (const auto& [port, view] : views)
   {
     const std::string id = "labelled_cloud_" + std::to_string(port);
-    const pcl::PointCloud<pcl::PointXYZRGB>::Ptr coloured =
-        colouredPoints(cloud, finite, view, options.depth_shading);
+    const pcl::PointCloud<pcl::PointXYZRGB>::Ptr coloured = colouredPoints(cloud, finite, view, options.depth_shading);
     const pcl::visualization::PointCloudColorHandlerRGBField<pcl::PointXYZRGB> colours(coloured);
     viewer.addPointCloud<pcl::PointXYZRGB>(coloured, colours, id, port);
     viewer.setPointCloudRenderingProperties(pcl::visualization::PCL_VISUALIZER_POINT_SIZE, options.point_size, id);

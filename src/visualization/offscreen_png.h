@@ -34,8 +34,8 @@ writableLocation(const std::string& path)
   std::error_code ec;
   const std::filesystem::path file(path);
   const std::filesystem::path folder = file.parent_path().empty() ? std::filesystem::path(".") : file.parent_path();
-  return !file.filename().empty() && std::filesystem::is_directory(folder, ec) &&
-         ::access(folder.c_str(), W_OK) == 0 && !std::filesystem::is_directory(file, ec);
+  return !file.filename().empty() && std::filesystem::is_directory(folder, ec) && ::access(folder.c_str(), W_OK) == 0 &&
+         !std::filesystem::is_directory(file, ec);
 }
 
 /** \brief VTK's X render window aborts the program when it finds no X server: refuse early,

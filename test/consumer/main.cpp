@@ -5,7 +5,8 @@
 
 #include <iostream>
 
-int main()
+int
+main()
 {
   auto parameters = pcl_decoration::SyntheticLimbParameters::preset("arm");
   parameters.point_count = 2000;

@@ -26,18 +26,16 @@ public:
   /** \brief \a values[j] belongs to column j of \a points (all finite). A radius that is not
    *  positive and finite (or values that do not match the points) hold no point: every query
    *  then returns its floor. */
-  BallMaximum (const Eigen::Matrix3Xf& points, const std::vector<float>& values, double radius);
+  BallMaximum(const Eigen::Matrix3Xf& points, const std::vector<float>& values, double radius);
 
   /** \brief The largest of \a floor and the values of the points within the radius of \a query
    *  (finite). */
-  float
-  maximum (const Eigen::Vector3f& query, float floor) const;
+  float maximum(const Eigen::Vector3f& query, float floor) const;
 
 private:
-  long
-  cellCoordinate (float x, int axis) const;
+  long cellCoordinate(float x, int axis) const;
 
-  Eigen::Vector3d lowest_ = Eigen::Vector3d::Zero ();
+  Eigen::Vector3d lowest_ = Eigen::Vector3d::Zero();
   double side_ = 1.;
   std::array<long, 3> dims_{{1, 1, 1}};
   long reach_ = 1;                  ///< cells to visit on each side of the query's cell

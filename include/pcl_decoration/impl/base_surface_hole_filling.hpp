@@ -11,56 +11,56 @@ namespace pcl_decoration
 {
 template <typename PointT>
 void
-BaseSurfaceHoleFilling<PointT>::fill (PointCloudOut& output)
+BaseSurfaceHoleFilling<PointT>::fill(PointCloudOut& output)
 {
-  output.clear ();
-  chart_.clear ();
+  output.clear();
+  chart_.clear();
   mean_spacing_ = 0.;
-  error_.clear ();
-  const auto fail = [&] (const std::string& message) {
+  error_.clear();
+  const auto fail = [&](const std::string& message) {
     error_ = message;
-    PCL_ERROR ("[pcl_decoration::%s::fill] %s\n", getClassName ().c_str (), message.c_str ());
-    output.clear ();
-    chart_.clear ();
+    PCL_ERROR("[pcl_decoration::%s::fill] %s\n", getClassName().c_str(), message.c_str());
+    output.clear();
+    chart_.clear();
   };
-  if (!input_ || input_->empty ())
+  if (!input_ || input_->empty())
   {
-    fail ("no input cloud (or an empty one)");
+    fail("no input cloud (or an empty one)");
     return;
   }
-  if (!surface_ || surface_->empty ())
+  if (!surface_ || surface_->empty())
   {
-    fail ("no base surface (fit one with BSplineSurfaceFitting)");
+    fail("no base surface (fit one with BSplineSurfaceFitting)");
     return;
   }
-  if (!initCompute ())
+  if (!initCompute())
   {
-    fail ("no usable input indices");
+    fail("no usable input indices");
     return;
   }
   // Every finite point of the scan, flagged background when it is one of the indices.
-  std::vector<char> background (input_->size (), 0);
+  std::vector<char> background(input_->size(), 0);
   for (const auto index : *indices_)
-    if (index >= 0 && static_cast<std::size_t> (index) < input_->size ())
+    if (index >= 0 && static_cast<std::size_t>(index) < input_->size())
       background[index] = 1;
   std::vector<std::size_t> finite;
-  finite.reserve (input_->size ());
-  for (std::size_t k = 0; k < input_->size (); ++k)
-    if (pcl::isFinite ((*input_)[k]))
-      finite.push_back (k);
-  Eigen::Matrix2Xd chart (2, static_cast<Eigen::Index> (finite.size ()));
-  std::vector<char> is_background (finite.size ());
+  finite.reserve(input_->size());
+  for (std::size_t k = 0; k < input_->size(); ++k)
+    if (pcl::isFinite((*input_)[k]))
+      finite.push_back(k);
+  Eigen::Matrix2Xd chart(2, static_cast<Eigen::Index>(finite.size()));
+  std::vector<char> is_background(finite.size());
   // Each point is projected on its own (any thread count gives the same coordinates).
 #pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t f = 0; f < static_cast<std::ptrdiff_t> (finite.size ()); ++f)
+  for (std::ptrdiff_t f = 0; f < static_cast<std::ptrdiff_t>(finite.size()); ++f)
   {
-    const Eigen::Vector3d c = surface_->project ((*input_)[finite[f]].getVector3fMap ().template cast<double> ());
-    chart.col (f) = c.template head<2> ();
+    const Eigen::Vector3d c = surface_->project((*input_)[finite[f]].getVector3fMap().template cast<double>());
+    chart.col(f) = c.template head<2>();
     is_background[f] = background[finite[f]];
   }
   std::string error;
-  if (!detail::fillChartHoles (*surface_, chart, is_background, parameters_, output, chart_, mean_spacing_, error))
-    fail (error);
-  deinitCompute ();
+  if (!detail::fillChartHoles(*surface_, chart, is_background, parameters_, output, chart_, mean_spacing_, error))
+    fail(error);
+  deinitCompute();
 }
 }  // namespace pcl_decoration

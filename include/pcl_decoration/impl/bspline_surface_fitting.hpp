@@ -13,95 +13,95 @@ namespace pcl_decoration
 {
 template <typename PointT>
 void
-BSplineSurfaceFitting<PointT>::compute (BSplineSurface& surface)
+BSplineSurfaceFitting<PointT>::compute(BSplineSurface& surface)
 {
-  surface = BSplineSurface ();
-  heights_.clear ();
-  coordinates_.clear ();
-  inliers_.clear ();
+  surface = BSplineSurface();
+  heights_.clear();
+  coordinates_.clear();
+  inliers_.clear();
   rounds_ = 0;
-  error_.clear ();
-  const auto fail = [&] (const std::string& message) {
+  error_.clear();
+  const auto fail = [&](const std::string& message) {
     error_ = message;
-    PCL_ERROR ("[pcl_decoration::%s::compute] %s\n", getClassName ().c_str (), message.c_str ());
-    surface = BSplineSurface ();
-    heights_.clear ();
-    coordinates_.clear ();
-    inliers_.clear ();
+    PCL_ERROR("[pcl_decoration::%s::compute] %s\n", getClassName().c_str(), message.c_str());
+    surface = BSplineSurface();
+    heights_.clear();
+    coordinates_.clear();
+    inliers_.clear();
   };
   if (!input_)
   {
-    fail ("no input cloud");
+    fail("no input cloud");
     return;
   }
-  if (!initCompute ())
+  if (!initCompute())
   {
-    fail ("no usable input (empty cloud or indices)");
+    fail("no usable input (empty cloud or indices)");
     return;
   }
-  if (!axis_ || !surface.setAxis (*axis_))
+  if (!axis_ || !surface.setAxis(*axis_))
   {
-    fail ("no usable axis (needs at least two finite samples with frames)");
-    deinitCompute ();
+    fail("no usable axis (needs at least two finite samples with frames)");
+    deinitCompute();
     return;
   }
-  const std::size_t count = indices_->size ();
-  if (surface_ && surface_->size () != count)
+  const std::size_t count = indices_->size();
+  if (surface_ && surface_->size() != count)
   {
-    fail ("the surface classification has " + std::to_string (surface_->size ()) + " entries for " +
-          std::to_string (count) + " points");
-    deinitCompute ();
+    fail("the surface classification has " + std::to_string(surface_->size()) + " entries for " +
+         std::to_string(count) + " points");
+    deinitCompute();
     return;
   }
 
   // Coordinates of the finite points.
-  std::vector<char> masked (input_->size (), 0);
+  std::vector<char> masked(input_->size(), 0);
   if (mask_)
     for (const auto index : *mask_)
-      if (index >= 0 && static_cast<std::size_t> (index) < input_->size ())
+      if (index >= 0 && static_cast<std::size_t>(index) < input_->size())
         masked[index] = 1;
-  const float nan = std::numeric_limits<float>::quiet_NaN ();
-  coordinates_.assign (count, Eigen::Vector3f::Constant (nan));
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  coordinates_.assign(count, Eigen::Vector3f::Constant(nan));
   // Each point is projected on its own (any thread count gives the same coordinates).
 #pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t k = 0; k < static_cast<std::ptrdiff_t> (count); ++k)
+  for (std::ptrdiff_t k = 0; k < static_cast<std::ptrdiff_t>(count); ++k)
   {
     const PointT& p = (*input_)[(*indices_)[k]];
-    if (!pcl::isFinite (p))
+    if (!pcl::isFinite(p))
       continue;
     const int ring = surface_ ? (*surface_)[k].ring : -1;
-    const Eigen::Vector3d c = surface.project (p.getVector3fMap ().template cast<double> (), ring);
-    if (c.allFinite ())
-      coordinates_[k] = c.cast<float> ();
+    const Eigen::Vector3d c = surface.project(p.getVector3fMap().template cast<double>(), ring);
+    if (c.allFinite())
+      coordinates_[k] = c.cast<float>();
   }
   std::vector<std::size_t> finite;
-  finite.reserve (count);
+  finite.reserve(count);
   for (std::size_t k = 0; k < count; ++k)
-    if (coordinates_[k].allFinite ())
-      finite.push_back (k);
-  Eigen::Matrix3Xd c (3, static_cast<Eigen::Index> (finite.size ()));
-  std::vector<char> excluded (finite.size ());
-  for (std::size_t f = 0; f < finite.size (); ++f)
+    if (coordinates_[k].allFinite())
+      finite.push_back(k);
+  Eigen::Matrix3Xd c(3, static_cast<Eigen::Index>(finite.size()));
+  std::vector<char> excluded(finite.size());
+  for (std::size_t f = 0; f < finite.size(); ++f)
   {
-    c.col (static_cast<Eigen::Index> (f)) = coordinates_[finite[f]].template cast<double> ();
+    c.col(static_cast<Eigen::Index>(f)) = coordinates_[finite[f]].template cast<double>();
     excluded[f] = masked[(*indices_)[finite[f]]];
   }
   Eigen::VectorXd heights, weights;
   std::string error;
-  if (!detail::fitBaseSurface (c, excluded, parameters_, surface, heights, weights, rounds_, error))
+  if (!detail::fitBaseSurface(c, excluded, parameters_, surface, heights, weights, rounds_, error))
   {
-    fail (error);
-    deinitCompute ();
+    fail(error);
+    deinitCompute();
     return;
   }
-  heights_.assign (count, nan);
-  for (std::size_t f = 0; f < finite.size (); ++f)
+  heights_.assign(count, nan);
+  for (std::size_t f = 0; f < finite.size(); ++f)
   {
-    heights_[finite[f]] = static_cast<float> (heights (static_cast<Eigen::Index> (f)));
-    if (weights (static_cast<Eigen::Index> (f)) > 0.)
-      inliers_.push_back ((*indices_)[finite[f]]);
+    heights_[finite[f]] = static_cast<float>(heights(static_cast<Eigen::Index>(f)));
+    if (weights(static_cast<Eigen::Index>(f)) > 0.)
+      inliers_.push_back((*indices_)[finite[f]]);
   }
-  std::sort (inliers_.begin (), inliers_.end ());
-  deinitCompute ();
+  std::sort(inliers_.begin(), inliers_.end());
+  deinitCompute();
 }
 }  // namespace pcl_decoration

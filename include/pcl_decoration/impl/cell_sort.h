@@ -20,17 +20,17 @@ namespace detail
  *  \a order is any vector-like container of an integer type (resized to cell.size ()). */
 template <typename CellVector, typename OrderVector>
 std::vector<std::size_t>
-sortByCell (const CellVector& cell, std::size_t cells, OrderVector& order)
+sortByCell(const CellVector& cell, std::size_t cells, OrderVector& order)
 {
-  std::vector<std::size_t> start (cells + 1, 0);
+  std::vector<std::size_t> start(cells + 1, 0);
   for (const auto c : cell)
-    ++start[static_cast<std::size_t> (c) + 1];
-  std::partial_sum (start.begin (), start.end (), start.begin ());
+    ++start[static_cast<std::size_t>(c) + 1];
+  std::partial_sum(start.begin(), start.end(), start.begin());
   using Item = typename OrderVector::value_type;
-  order.resize (cell.size ());
-  std::vector<std::size_t> next (start.begin (), start.end () - 1);
-  for (std::size_t i = 0; i < cell.size (); ++i)
-    order[next[static_cast<std::size_t> (cell[i])]++] = static_cast<Item> (i);
+  order.resize(cell.size());
+  std::vector<std::size_t> next(start.begin(), start.end() - 1);
+  for (std::size_t i = 0; i < cell.size(); ++i)
+    order[next[static_cast<std::size_t>(cell[i])]++] = static_cast<Item>(i);
   return start;
 }
 }  // namespace detail

@@ -147,8 +147,8 @@ DecorationSegmentationPipeline<PointT>::segment(std::vector<pcl::PointIndices>& 
 
   // 2. Rings, strips and their expanded profiles (Refined, of a dense cloud: of a sample).
   watch.reset();
-  const bool sampled = p.method == SegmentationMethod::Refined && p.template_sample > 0 &&
-                       finite.size() > p.template_sample;
+  const bool sampled =
+      p.method == SegmentationMethod::Refined && p.template_sample > 0 && finite.size() > p.template_sample;
   const pcl::IndicesPtr template_indices = sampled ? templateSample(finite) : finite_ptr;
   RectangularSurfaceClassification<PointT> rsc;
   rsc.setInputCloud(input_);
@@ -165,8 +165,9 @@ DecorationSegmentationPipeline<PointT>::segment(std::vector<pcl::PointIndices>& 
     return;
   }
   const double template_spacing = rsc.getProfiles()->point_spacing;
-  spacing_ = !sampled ? template_spacing
-                      : p.point_spacing > 0. ? p.point_spacing : estimatePointSpacing<PointT>(input_, finite);
+  spacing_ = !sampled               ? template_spacing
+             : p.point_spacing > 0. ? p.point_spacing
+                                    : estimatePointSpacing<PointT>(input_, finite);
   timings_.classification = watch.getTimeSeconds();
 
   // 3. The signed differentiation graphs.
@@ -312,8 +313,8 @@ DecorationSegmentationPipeline<PointT>::modify(const pcl::Indices& finite, const
   pcl::Indices candidates, removed;
   std::set_union(outliers.begin(), outliers.end(), decoration.begin(), decoration.end(),
                  std::back_inserter(candidates));
-  detail::statisticalOutliers(*input_, candidates, parameters_.sor_mean_k, parameters_.sor_stddev,
-                              modified_decoration_, removed);
+  detail::statisticalOutliers(*input_, candidates, parameters_.sor_mean_k, parameters_.sor_stddev, modified_decoration_,
+                              removed);
 }
 
 template <typename PointT>
@@ -445,7 +446,8 @@ DecorationSegmentationPipeline<PointT>::mergeBeadRows(std::vector<pcl::PointIndi
       covariance += d * d.transpose();
     }
     covariance /= static_cast<double>(parts[k].indices.size());
-    const Eigen::Vector3d spread = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(covariance, Eigen::EigenvaluesOnly).eigenvalues();
+    const Eigen::Vector3d spread =
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(covariance, Eigen::EigenvaluesOnly).eigenvalues();
     const double diameter = 4. * std::sqrt(std::max(spread(2), 0.));
     if (spread(2) <= kRound * spread(1) && diameter < radius)
       diameters[k] = diameter;

@@ -47,8 +47,8 @@ DifferentiationGraphFeature<PointInT, PointOutT>::initCompute()
   used_radius_ = search_radius_;
   if (used_radius_ == 0.)
   {
-    const double spacing = profiles_->point_spacing > 0. ? profiles_->point_spacing
-                                                         : estimatePointSpacing<PointInT>(input_, *indices_);
+    const double spacing =
+        profiles_->point_spacing > 0. ? profiles_->point_spacing : estimatePointSpacing<PointInT>(input_, *indices_);
     used_radius_ = 8. * spacing;
     if (!(used_radius_ > 0.))
       return fail("Cannot derive the radius from the point spacing (fewer than two finite points).");

@@ -25,8 +25,7 @@ namespace detail
  *  cluster's ids ascending, the clusters in the order of their smallest id. A tolerance that is not
  *  positive links nothing (every point its own component), nor does a point that is not finite;
  *  no cluster at all when \a points has not one column per id. */
-std::vector<pcl::PointIndices>
-euclideanClusters (const Eigen::Matrix3Xf& points, const pcl::Indices& ids, double tolerance, std::size_t min_size,
-                   std::size_t max_size);
+std::vector<pcl::PointIndices> euclideanClusters(const Eigen::Matrix3Xf& points, const pcl::Indices& ids,
+                                                 double tolerance, std::size_t min_size, std::size_t max_size);
 }  // namespace detail
 }  // namespace pcl_decoration

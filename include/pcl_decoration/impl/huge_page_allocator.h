@@ -29,53 +29,52 @@ template <typename T>
 struct HugePageAllocator
 {
   using value_type = T;
-  static constexpr std::size_t huge_page = std::size_t (2) << 20;
+  static constexpr std::size_t huge_page = std::size_t(2) << 20;
 
-  HugePageAllocator () noexcept = default;
+  HugePageAllocator() noexcept = default;
   template <typename U>
-  HugePageAllocator (const HugePageAllocator<U>&) noexcept
-  {
-  }
+  HugePageAllocator(const HugePageAllocator<U>&) noexcept
+  {}
 
   /** \brief Blocks of 2 MB and more are 2 MB aligned, whole huge pages, advised as such. */
   T*
-  allocate (std::size_t count)
+  allocate(std::size_t count)
   {
-    if (count > (std::numeric_limits<std::size_t>::max () - huge_page) / sizeof (T))
-      throw std::bad_array_new_length ();
-    const std::size_t bytes = count * sizeof (T);
+    if (count > (std::numeric_limits<std::size_t>::max() - huge_page) / sizeof(T))
+      throw std::bad_array_new_length();
+    const std::size_t bytes = count * sizeof(T);
     if (bytes < huge_page)
-      return static_cast<T*> (::operator new (bytes, std::align_val_t (alignof (T))));
+      return static_cast<T*>(::operator new(bytes, std::align_val_t(alignof(T))));
     const std::size_t rounded = (bytes + huge_page - 1) / huge_page * huge_page;
-    void* block = std::aligned_alloc (huge_page, rounded);
+    void* block = std::aligned_alloc(huge_page, rounded);
     if (!block)
-      throw std::bad_alloc ();
+      throw std::bad_alloc();
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
-    ::madvise (block, rounded, MADV_HUGEPAGE);  // advice only: a refusal leaves ordinary pages
+    ::madvise(block, rounded, MADV_HUGEPAGE);  // advice only: a refusal leaves ordinary pages
 #endif
-    return static_cast<T*> (block);
+    return static_cast<T*>(block);
   }
 
   void
-  deallocate (T* block, std::size_t count) noexcept
+  deallocate(T* block, std::size_t count) noexcept
   {
-    if (count * sizeof (T) < huge_page)
-      ::operator delete (block, std::align_val_t (alignof (T)));
+    if (count * sizeof(T) < huge_page)
+      ::operator delete(block, std::align_val_t(alignof(T)));
     else
-      std::free (block);
+      std::free(block);
   }
 };
 
 template <typename T, typename U>
 bool
-operator== (const HugePageAllocator<T>&, const HugePageAllocator<U>&) noexcept
+operator==(const HugePageAllocator<T>&, const HugePageAllocator<U>&) noexcept
 {
   return true;
 }
 
 template <typename T, typename U>
 bool
-operator!= (const HugePageAllocator<T>&, const HugePageAllocator<U>&) noexcept
+operator!=(const HugePageAllocator<T>&, const HugePageAllocator<U>&) noexcept
 {
   return false;
 }

@@ -44,8 +44,8 @@ struct BandShape
 /** \brief A short straight piece of a strand's centre polyline, (s, theta), with culling bounds. */
 struct ChartSegment
 {
-  Eigen::Vector2d a, b;  // (s, theta), s in radius units
-  double s_min, s_max;   // for culling, half width included
+  Eigen::Vector2d a, b;           // (s, theta), s in radius units
+  double s_min, s_max;            // for culling, half width included
   double theta_mid, theta_reach;  // for culling: |theta - theta_mid| beyond theta_reach is too far
 };
 
@@ -54,7 +54,7 @@ struct StrandShape
 {
   std::vector<ChartSegment> segments;
   double half_width, reach, height, s_min, s_max;
-  double min_metric;       ///< smallest metric factor m anywhere on the limb (angular culling)
+  double min_metric;  ///< smallest metric factor m anywhere on the limb (angular culling)
   double area_bound = 0.;
 };
 
@@ -80,7 +80,11 @@ struct DecorationShapes
   std::vector<StrandShape> strands;
   std::vector<BeadRowShape> bead_rows;
 
-  std::size_t size() const { return bands.size() + strands.size() + bead_rows.size(); }
+  std::size_t
+  size() const
+  {
+    return bands.size() + strands.size() + bead_rows.size();
+  }
   /** \brief Each decoration is amplitude(s, theta) * shape(s, theta), shape in [0, 1]: the highest
    *  one makes the surface and owns the label where its shape exceeds one half (above half its
    *  own local peak height). */

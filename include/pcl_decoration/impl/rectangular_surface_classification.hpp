@@ -63,8 +63,8 @@ RectangularSurfaceClassification<PointT>::prepareAxis(std::vector<AxisFrame>& fr
 {
   if (!axis_ || axis_->size() < 2)
   {
-    PCL_ERROR("[pcl_decoration::%s::compute] The axis needs at least two samples (has %zu).\n",
-              getClassName().c_str(), axis_ ? axis_->size() : std::size_t(0));
+    PCL_ERROR("[pcl_decoration::%s::compute] The axis needs at least two samples (has %zu).\n", getClassName().c_str(),
+              axis_ ? axis_->size() : std::size_t(0));
     return false;
   }
   const std::size_t n = axis_->size();
@@ -128,8 +128,7 @@ RectangularSurfaceClassification<PointT>::prepareAxis(std::vector<AxisFrame>& fr
 template <typename PointT>
 std::size_t
 RectangularSurfaceClassification<PointT>::nearestAxisSample(const std::vector<AxisFrame>& frames,
-                                                            const Eigen::Vector3d& p,
-                                                            std::vector<double>& bounds) const
+                                                            const Eigen::Vector3d& p, std::vector<double>& bounds) const
 {
   // Lower bound of the distance to any sample of each chunk; scan the most promising chunk first,
   // then every chunk that may still hold a nearer sample. Ties go to the lower sample index.
@@ -258,8 +257,7 @@ RectangularSurfaceClassification<PointT>::compute(SurfaceCloud& output)
     deinitCompute();
     return;
   }
-  if (sector_count_ < 0 || sector_count_ > kMaxSectorCount || !(point_spacing_ >= 0.) ||
-      !std::isfinite(point_spacing_))
+  if (sector_count_ < 0 || sector_count_ > kMaxSectorCount || !(point_spacing_ >= 0.) || !std::isfinite(point_spacing_))
   {
     PCL_ERROR("[pcl_decoration::%s::compute] Invalid parameter: sector count %d (0..%d), point spacing %g.\n",
               getClassName().c_str(), sector_count_, kMaxSectorCount, point_spacing_);
@@ -360,8 +358,8 @@ RectangularSurfaceClassification<PointT>::compute(SurfaceCloud& output)
   int m = sector_count_;
   if (m == 0)
     m = spacing > 0. && limb_radius > 0.
-            ? static_cast<int>(std::lround(std::clamp(2. * M_PI * limb_radius / (4. * spacing), 8.,
-                                                      static_cast<double>(kMaxSectorCount))))
+            ? static_cast<int>(std::lround(
+                  std::clamp(2. * M_PI * limb_radius / (4. * spacing), 8., static_cast<double>(kMaxSectorCount))))
             : 8;
 
   // Pass 2: sectors and u_l.

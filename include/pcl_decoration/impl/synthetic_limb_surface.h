@@ -82,23 +82,55 @@ public:
   /** \brief Throws std::invalid_argument on nonsensical parameters. */
   explicit LimbSurface(const SyntheticLimbParameters& parameters, const LimbPlacement& placement = LimbPlacement());
 
-  double length() const { return length_; }
-  std::size_t partCount() const { return part_count_; }
+  double
+  length() const
+  {
+    return length_;
+  }
+  std::size_t
+  partCount() const
+  {
+    return part_count_;
+  }
   /** \brief Largest base radius, for grid sizing. */
-  double maxBaseRadius() const { return max_base_radius_; }
+  double
+  maxBaseRadius() const
+  {
+    return max_base_radius_;
+  }
   /** \brief Smallest feature (bevel, strand or bead size) the sampling grid must resolve. */
-  double smallestFeature() const { return smallest_feature_; }
+  double
+  smallestFeature() const
+  {
+    return smallest_feature_;
+  }
   /** \brief Bound of rho: largest base radius plus the highest decoration. */
-  double maxRho() const { return max_rho_; }
+  double
+  maxRho() const
+  {
+    return max_rho_;
+  }
   /** \brief Smallest base radius of the section at s. */
-  double minSectionRadius(double s) const { return profileRadius(s) * semi_minor_; }
+  double
+  minSectionRadius(double s) const
+  {
+    return profileRadius(s) * semi_minor_;
+  }
 
   LimbFrame frame(double s) const;
   /** \brief r(s): the radius profile. */
   double profileRadius(double s) const;
   /** \brief r(s) times the mean polar radius of the section. */
-  double meanSectionRadius(double s) const { return profileRadius(s) * mean_ellipse_radius_; }
-  double baseRadius(double s, double theta) const { return profileRadius(s) * ellipseRadius(theta); }
+  double
+  meanSectionRadius(double s) const
+  {
+    return profileRadius(s) * mean_ellipse_radius_;
+  }
+  double
+  baseRadius(double s, double theta) const
+  {
+    return profileRadius(s) * ellipseRadius(theta);
+  }
   /** \brief The decorated surface's value at (s, theta) (theta any real). */
   LimbSurfaceValue value(double s, double theta) const;
   /** \brief rho of the decorated (or background-only) surface. */
@@ -146,9 +178,9 @@ private:
   double mean_ellipse_radius_;
   double max_base_radius_;
   double min_base_radius_;
-  double max_rho_;          ///< largest base radius plus decoration height
-  double base_slope_s_;     ///< bound of |d base / ds|
-  double base_slope_theta_; ///< bound of |d base / d theta|
+  double max_rho_;           ///< largest base radius plus decoration height
+  double base_slope_s_;      ///< bound of |d base / ds|
+  double base_slope_theta_;  ///< bound of |d base / d theta|
   double smallest_feature_;
   DecorationShapes decorations_;  ///< bands, strands, bead rows (impl/limb_decoration_shapes.h)
   std::size_t part_count_;

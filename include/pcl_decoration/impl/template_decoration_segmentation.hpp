@@ -27,13 +27,12 @@ TemplateDecorationSegmentation<PointT>::prepare()
     return fail("The input cloud is empty.");
   if (!profiles_ && !given_rings_)
     return fail("No profiles: call setProfiles or setDifferentiationGraphs.");
-  if (!std::isfinite(p.threshold) || !(p.level >= 0.) || !std::isfinite(p.level) || p.half_samples < 1 || p.half_samples > 4096 ||
-      !(p.level_sigmas >= 0.) || !(p.min_level >= 0.) || !(p.min_step >= 0.) || !std::isfinite(p.min_step) ||
-      (p.level == 0. && !(p.level_sigmas > 0. || p.min_level > 0.)) ||
+  if (!std::isfinite(p.threshold) || !(p.level >= 0.) || !std::isfinite(p.level) || p.half_samples < 1 ||
+      p.half_samples > 4096 || !(p.level_sigmas >= 0.) || !(p.min_level >= 0.) || !(p.min_step >= 0.) ||
+      !std::isfinite(p.min_step) || (p.level == 0. && !(p.level_sigmas > 0. || p.min_level > 0.)) ||
       !(p.radius >= 0.) || !(p.ramp_half_width >= 0.) || !(p.window_half_width >= 0.) || !(p.step_height >= 0.) ||
-      !(p.edge_width >= 0.) || !(p.max_region_length >= 0.) || !(p.peak_fraction >= 0.) ||
-      !(p.peak_fraction <= 1.) || !(p.peak_smoothing >= 0.) || !(p.peak_radius >= 0.) ||
-      !std::isfinite(p.peak_smoothing + p.peak_radius))
+      !(p.edge_width >= 0.) || !(p.max_region_length >= 0.) || !(p.peak_fraction >= 0.) || !(p.peak_fraction <= 1.) ||
+      !(p.peak_smoothing >= 0.) || !(p.peak_radius >= 0.) || !std::isfinite(p.peak_smoothing + p.peak_radius))
     return fail("A parameter is out of range (level must be positive, lengths must not be negative, "
                 "the peak fraction must lie in [0, 1]).");
 
@@ -85,8 +84,8 @@ TemplateDecorationSegmentation<PointT>::prepare()
 
 template <typename PointT>
 void
-TemplateDecorationSegmentation<PointT>::detect(const DifferentiationGraph& graph,
-                                               double level, std::vector<DecorationCandidate>& candidates,
+TemplateDecorationSegmentation<PointT>::detect(const DifferentiationGraph& graph, double level,
+                                               std::vector<DecorationCandidate>& candidates,
                                                std::vector<DecorationRegion>& regions) const
 {
   CandidateParameters cp;
@@ -106,8 +105,8 @@ TemplateDecorationSegmentation<PointT>::detect(const DifferentiationGraph& graph
     std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
     max_length = 1.0 * d[d.size() / 2];
   }
-  regions = decorationRegions(candidates, parameters_.threshold, graph.period, max_length,
-                              parameters_.extend_to_minimum);
+  regions =
+      decorationRegions(candidates, parameters_.threshold, graph.period, max_length, parameters_.extend_to_minimum);
 }
 
 template <typename PointT>
@@ -174,7 +173,8 @@ TemplateDecorationSegmentation<PointT>::applyPeakRule(std::vector<unsigned char>
   for (std::size_t i = 0; i < n; ++i)
   {
     const PointT& point = (*input_)[i];
-    if (!decoration[i] || !directions[i] || !std::isfinite(point.x) || !std::isfinite(point.y) || !std::isfinite(point.z))
+    if (!decoration[i] || !directions[i] || !std::isfinite(point.x) || !std::isfinite(point.y) ||
+        !std::isfinite(point.z))
       continue;
     marked.push_back(static_cast<pcl::index_t>(i));
     for (int group = 0; group < 2; ++group)

@@ -12,7 +12,7 @@ namespace detail
 {
 /** \brief Root of \a i in the forest \a parent (parent[r] == r at a root), halving the path. */
 inline int
-findRoot (std::vector<int>& parent, int i)
+findRoot(std::vector<int>& parent, int i)
 {
   while (parent[i] != i)
   {

@@ -17,11 +17,11 @@ namespace visualization
 /** \brief One series of a plot. */
 struct CurveSeries
 {
-  std::string name;                         ///< legend entry
+  std::string name;  ///< legend entry
   std::vector<double> x;
-  std::vector<double> y;                    ///< same size as x
+  std::vector<double> y;  ///< same size as x
   std::array<unsigned char, 3> colour{{31, 119, 180}};
-  bool points = false;                      ///< draw markers only (a scatter), not a line
+  bool points = false;  ///< draw markers only (a scatter), not a line
 };
 
 /** \brief One chart: its series and labels. Several panels are stacked top to bottom in one PNG. */
@@ -37,7 +37,6 @@ struct PlotPanel
  *  Returns false (and PCL_ERROR) when there is nothing to draw, a series' x and y sizes differ,
  *  the size is outside 1..16384, there is no X display, or the file cannot be written; then no
  *  file is written. */
-bool savePlot(const std::vector<PlotPanel>& panels, const std::string& png_path, int width = 1000,
-              int height = 600);
+bool savePlot(const std::vector<PlotPanel>& panels, const std::string& png_path, int width = 1000, int height = 600);
 }  // namespace visualization
 }  // namespace pcl_decoration

@@ -22,7 +22,7 @@ std::array<unsigned char, 3> labelColour(std::uint32_t label);
 
 struct RenderOptions
 {
-  int width = 1600;      ///< whole image; each of the two views is width / 2
+  int width = 1600;  ///< whole image; each of the two views is width / 2
   int height = 800;
   double point_size = 2.0;
   /** \brief Darken each point with its distance from the camera (nearest: label colour, farthest:
