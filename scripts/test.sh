@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# The test command: installs what is missing, builds, and runs every test through ctest; then the
+# The test command: installs what is missing, builds, checks the formatting (scripts/check_format.sh)
+# and runs every test through ctest; then the
 # whole suite once more under AddressSanitizer + UndefinedBehaviorSanitizer (scripts/sanitize.sh)
 # and a bounded libFuzzer run over file -> pipeline (scripts/fuzz.sh, $FUZZ_RUNS executions).
 # SANITIZE=0 or FUZZ=0 leave those out (a quick local run); CI runs everything.
@@ -29,6 +30,7 @@ finish_build() {  # waits for the background build at the normal priority; fails
 }
 
 PCL_DECORATION_TESTS=1 bash scripts/setup.sh
+bash scripts/check_format.sh
 built=$(date +%s)
 build_dir=${BUILD_DIR:-build}
 [ "${SANITIZE:-1}" = 0 ] || start_build sanitize bash scripts/sanitize.sh build
