@@ -460,7 +460,10 @@ writeBadFiles(const TempFolder& folder)
   add("huge_face_count.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
                              "property float z\nelement face 4000000000\nproperty list uchar int vertex_indices\n"
                              "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
-  add("unknown_extension.xyz", "1 2 3\n4 5 6\n");
+  add("unknown_extension.las", "1 2 3\n4 5 6\n");
+  add("words.txt", "x y z\nfoo bar baz\n");              // a text cloud with no point line
+  add("short_line.xyz", "1 2 3\n4 5\n");                 // a line of two numbers
+  add("comments_only.asc", "# x y z label\n//X Y Z\n");  // no point at all
   std::filesystem::create_directories(folder / "directory.pcd");
   files.push_back(folder / "directory.pcd");
   return files;
