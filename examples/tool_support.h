@@ -33,6 +33,7 @@
 #pragma once
 
 #include <pcl_decoration/io.h>
+#include <pcl_decoration/visualization/labelled_cloud_renderer.h>
 
 #include <pcl/io/pcd_io.h>
 
@@ -283,17 +284,14 @@ public:
   bool
   commit()
   {
-    bool ok = true;
     for (const auto& file : staged_)
-      if (ok)
-        ok = std::rename(file.second.c_str(), file.first.c_str()) == 0;
-      else
-        std::remove(file.second.c_str());
-    if (!ok)
-      for (const auto& file : staged_)
-        std::remove(file.second.c_str());
+      if (std::rename(file.second.c_str(), file.first.c_str()) != 0)
+      {
+        discard();
+        return false;
+      }
     staged_.clear();
-    return ok;
+    return true;
   }
 
 private:
@@ -369,28 +367,6 @@ requireOtherFile(const std::string& output, const std::string& input)
     throw std::invalid_argument("'" + output + "' names the same file as '" + input + "': it would be overwritten");
 }
 
-/** \brief The colour of part \a label in a labelled PLY: grey for the body (0), hues a golden
- *  angle apart for the parts. */
-inline std::array<std::uint8_t, 3>
-partColour(std::uint32_t label)
-{
-  if (label == 0)
-    return {180, 180, 180};
-  const double hue = std::fmod(static_cast<double>(label - 1) * 0.381966, 1.) * 6.;
-  const double f = hue - std::floor(hue);
-  const std::uint8_t v = 230, p = 40, q = static_cast<std::uint8_t>(230 - 190 * f),
-                     u = static_cast<std::uint8_t>(40 + 190 * f);
-  switch (static_cast<int>(hue))
-  {
-  case 0: return {v, u, p};
-  case 1: return {q, v, p};
-  case 2: return {p, v, u};
-  case 3: return {p, q, v};
-  case 4: return {u, p, v};
-  default: return {v, p, q};
-  }
-}
-
 /** \brief Writes \a cloud at \a path in the labelled format \a format (not Unknown). The PLY
  *  label is a float property named scalar_label: CloudCompare shows it as the scalar field
  *  "label", Open3D (open3d.t.io) reads it as "scalar_label"; the colour is for MeshLab. */
@@ -417,7 +393,7 @@ writeLabelled(const std::string& path, const pcl::PointCloud<pcl::PointXYZL>& cl
       const auto& q = cloud[i];
       const float values[3] = {q.x, q.y, q.z};
       const float label = static_cast<float>(q.label);
-      const auto colour = partColour(q.label);
+      const auto colour = pcl_decoration::visualization::labelColour(q.label);  // as the renders draw it
       std::memcpy(record.data(), values, 12);  // x86 and ARM Linux: little endian, as the header says
       std::memcpy(record.data() + 12, colour.data(), 3);
       std::memcpy(record.data() + 15, &label, 4);

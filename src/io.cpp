@@ -438,6 +438,16 @@ consistentBlob(const pcl::PCLPointCloud2& cloud)
   });
 }
 
+/** \brief A label read as a number: its whole part when it is a finite number in 1..2^32-1, else 0
+ *  (the background). */
+std::uint32_t
+labelOf(double value)
+{
+  return std::isfinite(value) && value > 0. && value <= double(std::numeric_limits<std::uint32_t>::max())
+             ? static_cast<std::uint32_t>(value)
+             : 0u;
+}
+
 /** \brief x y z (and the label when present) of a blob into \a cloud, same points, same order. */
 bool
 blobToLabelledCloud(const pcl::PCLPointCloud2& blob, pcl::PointCloud<pcl::PointXYZL>& cloud, bool& has_label,
@@ -473,9 +483,7 @@ blobToLabelledCloud(const pcl::PCLPointCloud2& blob, pcl::PointCloud<pcl::PointX
     p.y = static_cast<float>(fieldValue(blob, *y, i));
     p.z = static_cast<float>(fieldValue(blob, *z, i));
     const double l = label ? fieldValue(blob, *label, i) : 0.;
-    p.label = (std::isfinite(l) && l > 0. && l <= double(std::numeric_limits<std::uint32_t>::max()))
-                  ? static_cast<std::uint32_t>(l)
-                  : 0u;
+    p.label = labelOf(l);
     cloud.is_dense = cloud.is_dense && std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
   }
   return true;
@@ -720,9 +728,7 @@ readTextCloud(const std::string& path, pcl::PointCloud<pcl::PointXYZL>& cloud, b
     p.z = static_cast<float>(fields[2]);
     const double l =
         label_column >= 0 && static_cast<std::size_t>(label_column) < fields.size() ? fields[label_column] : 0.;
-    p.label = (std::isfinite(l) && l > 0. && l <= double(std::numeric_limits<std::uint32_t>::max()))
-                  ? static_cast<std::uint32_t>(l)
-                  : 0u;
+    p.label = labelOf(l);
     cloud.push_back(p);
   }
   if (cloud.empty())
