@@ -67,6 +67,7 @@ printUsage(const char* program, const pcl_decoration::BSplineSurfaceParameters& 
       << "  --max-rounds N         base: reweighting rounds (default " << b.max_rounds << ")\n"
       << "  --smoothing-k K        heights averaged to find blobs (default " << h.smoothing_neighbours << ")\n"
       << "  --label-k K            neighbours of the label and the stray test (default " << h.label_neighbours << ")\n"
+      << "  --smoothing-reach D    smallest reach of the K neighbours; denser: blobs on a sample (default 0: 0.05 R)\n"
       << "  --blob-threshold H     smoothed height of blob points (default 0: max(4 sigma / sqrt(K), 0.012 R))\n"
       << "  --min-blob-area A      (default 0: 0.01 R^2)\n"
       << "  --min-peak H           (default 0: max(3 sigma, 0.02 R))\n"
@@ -128,6 +129,7 @@ main(int argc, char** argv)
         {"--max-rounds", whole(b.max_rounds)},
         {"--smoothing-k", whole(h.smoothing_neighbours)},
         {"--label-k", whole(h.label_neighbours)},
+        {"--smoothing-reach", real(h.smoothing_reach)},
         {"--blob-threshold", real(h.blob_threshold)},
         {"--min-blob-area", real(h.min_blob_area)},
         {"--min-peak", real(h.min_peak)},

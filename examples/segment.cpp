@@ -189,6 +189,8 @@ printHelp(const char* program)
       << "Height refinement (HeightRefinement; --method refined):\n"
       << "  --smoothing-neighbours K  k_s, neighbours averaged for blobs (default " << r.smoothing_neighbours << ")\n"
       << "  --label-neighbours K    k_l, neighbours averaged for the label (default " << r.label_neighbours << ")\n"
+      << "  --smoothing-reach D     smallest reach of the k_s neighbours; a denser cloud's blobs are\n"
+      << "                          found on a sample that reaches it (default 0: 0.05 R)\n"
       << "  --blob-threshold D      smoothed height of blob points (default 0: max(4 sigma / sqrt k_s, 0.012 R))\n"
       << "  --min-blob-area A       smallest blob area (default 0: 0.01 R^2)\n"
       << "  --min-peak D            smallest blob peak (default 0: max(3 sigma, 0.02 R))\n"
@@ -330,6 +332,7 @@ parseOptions(int argc, char** argv, bool& help)
         {"--max-rounds", whole(b.max_rounds, 1)},
         {"--smoothing-neighbours", whole(r.smoothing_neighbours, 1)},
         {"--label-neighbours", whole(r.label_neighbours, 1)},
+        {"--smoothing-reach", length(r.smoothing_reach)},
         {"--blob-threshold", length(r.blob_threshold)},
         {"--min-blob-area", length(r.min_blob_area)},
         {"--min-peak", length(r.min_peak)},

@@ -15,6 +15,7 @@
 #include <limits>
 #include <numeric>
 #include <sstream>
+#include <unordered_map>
 
 namespace pcl_decoration
 {
@@ -540,6 +541,8 @@ invalidParameter(const HeightRefinementParameters& p)
     return bad("minimum blob area", p.min_blob_area, ">= 0");
   if (!(p.min_peak >= 0.))
     return bad("minimum peak", p.min_peak, ">= 0");
+  if (!(p.smoothing_reach >= 0.) || !std::isfinite(p.smoothing_reach))
+    return bad("smoothing reach", p.smoothing_reach, ">= 0 and finite");
   if (!(p.peak_radius >= 0.) || !std::isfinite(p.peak_radius))
     return bad("peak radius", p.peak_radius, ">= 0 and finite");
   if (!(p.peak_percentile >= 0. && p.peak_percentile <= 1.))
@@ -771,57 +774,39 @@ loweredPositions(const BSplineSurface& surface, const Eigen::Matrix3Xf& points, 
   return lowered;
 }
 
-int
-refineByHeight(const Eigen::Matrix3Xf& points, const Eigen::Matrix3Xf& search, const Eigen::Matrix2Xd& chart,
-               const Eigen::VectorXd& heights, double min_base_radius, double clearance, const std::vector<char>& seeds,
-               const std::vector<int>& arrival, double radius, double sigma,
-               const HeightRefinementParameters& parameters, std::vector<std::uint32_t>& labels,
-               std::vector<float>& smoothed, std::vector<char>& strays, std::string& error)
+namespace
 {
-  error = invalidParameter(parameters);
+/** \brief What the blob analysis of a sample hands on to the points it stands for (refineByHeight
+ *  on a dense cloud): per sample point, the height a point near it must exceed to be labelled
+ *  without a local peak (peak_fraction of its blob's maximum) and with one (peak_fraction of its
+ *  local peak); infinity off the accepted blobs. \a body: labelled, then cleared by the body filter. */
+struct BlobThresholds
+{
+  std::vector<float> above, local;
+  std::vector<char> body;
+};
+
+/** \brief The blob analysis of refineByHeight (docs/design.md §6.4) on points with their
+ *  neighbours (n x k, the first \a ks for the smoothing), squared spreads and stray flags: smoothed
+ *  heights, blobs, their acceptance, local peaks, labels and the body filter. With \a thresholds,
+ *  also every accepted blob point's thresholds (BlobThresholds). Returns the accepted blobs. */
+int
+labelBlobs(const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, const Eigen::VectorXd& heights,
+           const std::vector<char>& seeds, const std::vector<int>& arrival, const NeighbourTable& neighbours, int k,
+           const std::vector<float>& spread, const std::vector<char>& strays, double radius, double sigma,
+           const HeightRefinementParameters& parameters, std::vector<std::uint32_t>& labels,
+           std::vector<float>& smoothed, BlobThresholds* thresholds)
+{
   const int ks = parameters.smoothing_neighbours, kl = parameters.label_neighbours;
-  if (error.empty() && (ks > 1000 || kl > 1000))
-    error = "invalid neighbour counts (at most 1000)";
-  if (!error.empty())
-    return -1;
-  const int k = std::max(ks, kl + 1);
   const std::size_t n = static_cast<std::size_t>(heights.size());
-  if (error.empty() && (ks < 2 || kl < 1))
-    error = "invalid neighbour counts (smoothing >= 2, label >= 1)";
-  if (error.empty() && n <= static_cast<std::size_t>(k))
-    error = "too few finite points: " + std::to_string(n);
-  if (error.empty() && (static_cast<std::size_t>(points.cols()) != n || search.cols() != points.cols()))
-    error = "the positions do not match the heights";
-  if (error.empty() && arrival.size() != n)
-    error = "the arrival order has " + std::to_string(arrival.size()) + " entries for " + std::to_string(n) + " points";
-  if (error.empty() && !(radius > 0. && min_base_radius > 0. && clearance > 0. && clearance <= 1.))
-    error = "the base surface has no positive radius";
-  if (!error.empty())
-    return -1;
-  NeighbourTable neighbours;
-  surfaceNeighbours(search, chart, min_base_radius, clearance, k, neighbours);
   labels.assign(n, 0);
   smoothed.assign(n, 0.f);
-  strays.assign(n, 0);
-  // Squared distances to the kl-th other neighbour (strays: in 3D) and to the (ks - 1)-th (the area
-  // a point stands for: where the search sees it): the two the refinement needs of the n x k (half
-  // the memory to fill).
-  std::vector<float> far(n), spread(n);
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t pi = 0; pi < static_cast<std::ptrdiff_t>(n); ++pi)
+  if (thresholds)
   {
-    const auto i = static_cast<std::size_t>(pi);
-    far[i] = sqrDistance(points, i, neighbours[i * k + kl]);
-    spread[i] = sqrDistance(search, i, neighbours[i * k + ks - 1]);
+    thresholds->above.assign(n, std::numeric_limits<float>::infinity());
+    thresholds->local.assign(n, std::numeric_limits<float>::infinity());
+    thresholds->body.assign(n, 0);
   }
-
-  // Strays: the kl-th other neighbour far beyond the median.
-  std::vector<float> sorted = far;
-  const float median = percentile(sorted, 0.5);
-  const float limit = static_cast<float>(parameters.stray_factor * parameters.stray_factor) * median;
-  for (std::size_t i = 0; i < n; ++i)
-    strays[i] = far[i] > limit;
-
   // Smoothed heights and blob points.
   const double blob_threshold =
       parameters.blob_threshold > 0. ? parameters.blob_threshold : std::max(4. * sigma / std::sqrt(ks), 0.012 * radius);
@@ -982,7 +967,8 @@ refineByHeight(const Eigen::Matrix3Xf& points, const Eigen::Matrix3Xf& search, c
       if (blob[i] < 0 || !accepted[blob[i]] || strays[i])
         continue;
       const float label_height = neighbourhoodHeight(heights, neighbours, strays, i, k, kl);
-      if (label_height > parameters.peak_fraction * blob_max[blob[i]])
+      const float above = static_cast<float>(parameters.peak_fraction) * blob_max[blob[i]];
+      if (label_height > above && !thresholds)
       {
         labels[i] = 1;
         continue;
@@ -1044,13 +1030,355 @@ refineByHeight(const Eigen::Matrix3Xf& points, const Eigen::Matrix3Xf& search, c
           }
         }
       }
-      labels[i] = footHeight(points, heights, neighbours, strays, i, k, ks) >
-                  parameters.peak_fraction * percentile(gathered, parameters.peak_percentile);
+      const float local =
+          static_cast<float>(parameters.peak_fraction) * percentile(gathered, parameters.peak_percentile);
+      if (thresholds)
+      {
+        thresholds->above[i] = above;
+        thresholds->local[i] = local;
+      }
+      labels[i] = label_height > above || footHeight(points, heights, neighbours, strays, i, k, ks) > local;
     }
   }
   if (parameters.body_filter)
+  {
+    const std::vector<std::uint32_t> before = thresholds ? labels : std::vector<std::uint32_t>();
     dropBodyParts(chart, smoothed, spread, neighbours, strays, k, ks, radius, parameters, labels);
+    if (thresholds)
+      for (std::size_t i = 0; i < n; ++i)
+        thresholds->body[i] = before[i] && !labels[i];
+  }
   return accepted_count;
+}
+
+/** \brief The neighbourhoods of refineByHeight: every point's k nearest (in \a search, through the
+ *  chart grid), the squared distance to its (ks - 1)-th in \a search (the area it stands for:
+ *  where the search sees it) and its stray flag (its kl-th other neighbour, in 3D, farther than
+ *  stray_factor times the median). */
+void
+neighbourhoods(const Eigen::Matrix3Xf& points, const Eigen::Matrix3Xf& search, const Eigen::Matrix2Xd& chart,
+               double min_base_radius, double clearance, const HeightRefinementParameters& parameters, int k,
+               NeighbourTable& neighbours, std::vector<float>& spread, std::vector<char>& strays)
+{
+  const int ks = parameters.smoothing_neighbours, kl = parameters.label_neighbours;
+  const std::size_t n = static_cast<std::size_t>(points.cols());
+  surfaceNeighbours(search, chart, min_base_radius, clearance, k, neighbours);
+  // The two distances the refinement needs of the n x k (half the memory to fill).
+  std::vector<float> far(n);
+  spread.resize(n);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t pi = 0; pi < static_cast<std::ptrdiff_t>(n); ++pi)
+  {
+    const auto i = static_cast<std::size_t>(pi);
+    far[i] = sqrDistance(points, i, neighbours[i * k + kl]);
+    spread[i] = sqrDistance(search, i, neighbours[i * k + ks - 1]);
+  }
+  std::vector<float> sorted = far;
+  const float median = percentile(sorted, 0.5);
+  const float limit = static_cast<float>(parameters.stray_factor * parameters.stray_factor) * median;
+  strays.assign(n, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    strays[i] = far[i] > limit;
+}
+
+/** \brief The sample of labelFromSample: the columns of \a points whose coordinates hash below \a
+ *  keep of the 64-bit range (spatially random; the same whatever the thread count or the points'
+ *  order). */
+std::vector<Eigen::Index>
+densitySample(const Eigen::Matrix3Xf& points, double keep)
+{
+  // splitmix64's finaliser over the coordinates' bit patterns: independent of the multiplicative
+  // hash that picks the strips' members.
+  const auto mix = [](std::uint64_t x) {
+    x += 0x9E3779B97F4A7C15ull;
+    x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+    x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+    return x ^ (x >> 31);
+  };
+  const auto cut = static_cast<std::uint64_t>(std::clamp(keep, 0., 1.) * 18446744073709549568.);
+  std::vector<Eigen::Index> sample;
+  for (Eigen::Index i = 0; i < points.cols(); ++i)
+  {
+    std::uint32_t bits[3];
+    std::memcpy(bits, points.col(i).data(), sizeof bits);
+    const std::uint64_t h = mix(mix(bits[0] | static_cast<std::uint64_t>(bits[1]) << 32) ^ bits[2]);
+    if (h < cut)
+      sample.push_back(i);
+  }
+  return sample;
+}
+
+/** \brief The exact nearest points of a fixed set to any query, through a grid of cubes: a query
+ *  reads the cubes within r of its own, r = 1, 2, ..., until the count-th nearest lies within r
+ *  cube sides (then no point outside can be nearer). Ties by index: the same answer whatever the
+ *  thread count. */
+class NearestInGrid
+{
+public:
+  NearestInGrid(const Eigen::Matrix3Xf& points, double side) : points_(points), side_(static_cast<float>(side))
+  {
+    const auto n = static_cast<std::size_t>(points.cols());
+    std::vector<std::pair<std::uint64_t, int>> keyed(n);
+    for (std::size_t i = 0; i < n; ++i)
+      keyed[i] = {key(cell(points.col(static_cast<Eigen::Index>(i)))), static_cast<int>(i)};
+    std::sort(keyed.begin(), keyed.end());
+    order_.resize(n);
+    for (std::size_t a = 0; a < n; ++a)
+    {
+      order_[a] = keyed[a].second;
+      if (a == 0 || keyed[a].first != keyed[a - 1].first)
+        cells_[keyed[a].first] = {a, a};
+      cells_[keyed[a].first].second = a + 1;
+    }
+  }
+
+  /** \brief The \a count nearest points to \a q (fewer when the set is smaller), nearest first, into
+   *  \a found as (squared distance, index) pairs (its memory reused between calls). */
+  void
+  nearest(const Eigen::Vector3f& q, int count, std::vector<std::pair<float, int>>& found) const
+  {
+    found.clear();
+    const Eigen::Vector3i c = cell(q);
+    const auto wanted = static_cast<std::size_t>(count);
+    for (int r = 1;; ++r)
+    {
+      found.clear();
+      for (int dx = -r; dx <= r; ++dx)
+        for (int dy = -r; dy <= r; ++dy)
+          for (int dz = -r; dz <= r; ++dz)
+          {
+            const auto it = cells_.find(key(c + Eigen::Vector3i(dx, dy, dz)));
+            if (it == cells_.end())
+              continue;
+            for (std::size_t a = it->second.first; a < it->second.second; ++a)
+              found.push_back({(points_.col(order_[a]) - q).squaredNorm(), order_[a]});
+          }
+      const std::size_t kept = std::min(wanted, found.size());
+      std::partial_sort(found.begin(), found.begin() + static_cast<std::ptrdiff_t>(kept), found.end());
+      found.resize(kept);
+      const float reach = static_cast<float>(r) * side_;
+      if (found.size() == static_cast<std::size_t>(points_.cols()) ||
+          (kept == wanted && found.back().first <= reach * reach))
+        return;
+    }
+  }
+
+private:
+  Eigen::Vector3i
+  cell(const Eigen::Vector3f& p) const
+  {
+    return (p / side_).array().floor().cast<int>();
+  }
+  static std::uint64_t
+  key(const Eigen::Vector3i& c)
+  {
+    const auto part = [](int v) { return static_cast<std::uint64_t>(static_cast<std::uint32_t>(v) & 0x1FFFFFu); };
+    return part(c(0)) | part(c(1)) << 21 | part(c(2)) << 42;
+  }
+
+  const Eigen::Matrix3Xf& points_;
+  float side_;
+  std::vector<int> order_;
+  std::unordered_map<std::uint64_t, std::pair<std::size_t, std::size_t>> cells_;
+};
+
+/** \brief The median distance to the (\a ks - 1)-th neighbour on the surface, from the density of
+ *  the chart: the points counted in cells of 0.1 R by 0.1 R (around at \a radius), the median over
+ *  the occupied cells (holes, fragments and the ends do not thin it). */
+double
+smoothingReach(const Eigen::Matrix2Xd& chart, double radius, int ks)
+{
+  const double cell = 0.1 * radius;
+  const double s_min = chart.row(0).minCoeff();
+  const long around = std::max(1l, std::lround(2. * M_PI * radius / cell));
+  std::vector<long> keys(static_cast<std::size_t>(chart.cols()));
+  for (Eigen::Index i = 0; i < chart.cols(); ++i)
+    keys[static_cast<std::size_t>(i)] =
+        static_cast<long>((chart(0, i) - s_min) / cell) * around +
+        std::clamp(static_cast<long>(chart(1, i) / (2. * M_PI) * static_cast<double>(around)), 0l, around - 1);
+  std::sort(keys.begin(), keys.end());
+  std::vector<float> counts;
+  for (std::size_t a = 0; a < keys.size();)
+  {
+    std::size_t b = a;
+    while (b < keys.size() && keys[b] == keys[a])
+      ++b;
+    counts.push_back(static_cast<float>(b - a));
+    a = b;
+  }
+  const double density = percentile(counts, 0.5) / (cell * cell);
+  return density > 0. ? std::sqrt((ks - 1) / (M_PI * density)) : std::numeric_limits<double>::infinity();
+}
+
+/** \brief refineByHeight on a dense cloud (docs/design.md §6.7): the points of a sample (a share \a
+ *  keep of them, densitySample) go through the whole blob analysis, and every point is then
+ *  labelled as a point of the sample would be: its heights averaged over, and its foot fitted to,
+ *  itself and its nearest sample points (searched at the sample's height weight), against the
+ *  thresholds of the nearest; a
+ *  stray where its k_l-th is as far as a stray's of the sample; cleared where the nearest labelled
+ *  sample point was cleared by the body filter. Its smoothed height is the nearest's. Returns the
+ *  sample's accepted blobs, or -2 when the sample is too small to stand for the cloud. */
+int
+labelFromSample(const BSplineSurface& surface, const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart,
+                const Eigen::VectorXd& heights, double min_base_radius, double clearance,
+                const std::vector<char>& seeds, const std::vector<int>& arrival, double radius, double sigma,
+                const HeightRefinementParameters& parameters, int k, double smoothing_reach, double keep,
+                std::vector<std::uint32_t>& labels, std::vector<float>& smoothed, std::vector<char>& strays)
+{
+  const int ks = parameters.smoothing_neighbours, kl = parameters.label_neighbours;
+  const std::size_t n = static_cast<std::size_t>(heights.size());
+  const std::vector<Eigen::Index> sample = densitySample(points, keep);
+  const std::size_t m = sample.size();
+  if (m <= static_cast<std::size_t>(std::max(10 * k, 1000)))
+    return -2;
+  const Eigen::Matrix2Xd sample_chart = chart(Eigen::all, sample);
+  // Every point is searched for among the sample at the sample's own height weight (the weight of
+  // the whole cloud's spacing would flatten the heights more than the sample's spacing asks for).
+  const double weight =
+      parameters.height_weight > 0. ? parameters.height_weight : defaultHeightWeight(sample_chart, radius, sigma);
+  const Eigen::Matrix3Xf search =
+      weight < 1. ? loweredPositions(surface, points, chart, heights, weight) : Eigen::Matrix3Xf(points);
+  const Eigen::Matrix3Xf sample_points = points(Eigen::all, sample), sample_search = search(Eigen::all, sample);
+  const Eigen::VectorXd sample_heights = heights(sample);
+  std::vector<char> sample_seeds(m);
+  std::vector<int> sample_arrival(m), sample_of(n, -1);
+  for (std::size_t q = 0; q < m; ++q)
+  {
+    sample_seeds[q] = seeds[static_cast<std::size_t>(sample[q])];
+    sample_arrival[q] = arrival[static_cast<std::size_t>(sample[q])];
+    sample_of[static_cast<std::size_t>(sample[q])] = static_cast<int>(q);
+  }
+  NeighbourTable sample_neighbours;
+  std::vector<float> sample_spread, sample_smoothed;
+  std::vector<char> sample_strays;
+  neighbourhoods(sample_points, sample_search, sample_chart, min_base_radius, clearance, parameters, k,
+                 sample_neighbours, sample_spread, sample_strays);
+  std::vector<std::uint32_t> sample_labels;
+  BlobThresholds thresholds;
+  const int accepted =
+      labelBlobs(sample_points, sample_chart, sample_heights, sample_seeds, sample_arrival, sample_neighbours, k,
+                 sample_spread, sample_strays, radius, sigma, parameters, sample_labels, sample_smoothed, &thresholds);
+  // The stray limit of the sample (neighbourhoods): its points' kl-th neighbour distances.
+  std::vector<float> far(m);
+  for (std::size_t q = 0; q < m; ++q)
+    far[q] = sqrDistance(sample_points, q, sample_neighbours[q * static_cast<std::size_t>(k) + kl]);
+  const float stray_limit =
+      static_cast<float>(parameters.stray_factor * parameters.stray_factor) * percentile(far, 0.5);
+
+  const NearestInGrid grid(sample_search, smoothing_reach);
+  labels.assign(n, 0);
+  smoothed.assign(n, 0.f);
+  strays.assign(n, 0);
+#pragma omp parallel
+  {
+    std::vector<std::pair<float, int>> found;
+    // A point's own neighbourhood: itself first, then its nearest sample points.
+    Eigen::Matrix3Xf local_points(3, k);
+    Eigen::VectorXd local_heights(k);
+    NeighbourTable local_table(static_cast<std::size_t>(k));
+    std::iota(local_table.begin(), local_table.end(), 0);
+    std::vector<char> local_strays(static_cast<std::size_t>(k));
+#pragma omp for schedule(dynamic, 256)
+    for (std::ptrdiff_t pi = 0; pi < static_cast<std::ptrdiff_t>(n); ++pi)
+    {
+      const auto i = static_cast<std::size_t>(pi);
+      const int own = sample_of[i];
+      std::size_t nearest = static_cast<std::size_t>(own);
+      if (own < 0)
+      {
+        grid.nearest(search.col(pi), 1, found);
+        nearest = static_cast<std::size_t>(found[0].second);
+      }
+      smoothed[i] = sample_smoothed[nearest];
+      if (!(thresholds.above[nearest] < std::numeric_limits<float>::infinity()))
+        continue;
+      if (own >= 0)  // a sample point: as the sample labelled it, its neighbourhood the sample's own
+      {
+        strays[i] = sample_strays[nearest];
+        labels[i] = sample_labels[nearest];
+        continue;
+      }
+      grid.nearest(search.col(pi), k - 1, found);
+      local_points.col(0) = points.col(pi);
+      local_heights(0) = heights(pi);
+      local_strays[0] = 0;
+      for (int j = 1; j < k; ++j)
+      {
+        const auto q = static_cast<Eigen::Index>(found[static_cast<std::size_t>(j - 1)].second);
+        local_points.col(j) = sample_points.col(q);
+        local_heights(j) = sample_heights(q);
+        local_strays[static_cast<std::size_t>(j)] = sample_strays[static_cast<std::size_t>(q)];
+      }
+      strays[i] = (local_points.col(kl) - local_points.col(0)).squaredNorm() > stray_limit;
+      if (strays[i])
+        continue;
+      // The nearest sample point that was labelled before the body filter: a part it cleared.
+      bool cleared = false;
+      for (int j = 0; j < k - 1; ++j)
+      {
+        const auto q = static_cast<std::size_t>(found[static_cast<std::size_t>(j)].second);
+        if (sample_labels[q] || thresholds.body[q])
+        {
+          cleared = thresholds.body[q];
+          break;
+        }
+      }
+      if (cleared)
+        continue;
+      labels[i] =
+          neighbourhoodHeight(local_heights, local_table, local_strays, 0, k, kl) > thresholds.above[nearest] ||
+          footHeight(local_points, local_heights, local_table, local_strays, 0, k, ks) > thresholds.local[nearest];
+    }
+  }
+  return accepted;
+}
+}  // namespace
+
+int
+refineByHeight(const BSplineSurface& surface, const Eigen::Matrix3Xf& points, const Eigen::Matrix3Xf& search,
+               const Eigen::Matrix2Xd& chart, const Eigen::VectorXd& heights, double min_base_radius, double clearance,
+               const std::vector<char>& seeds, const std::vector<int>& arrival, double radius, double sigma,
+               const HeightRefinementParameters& parameters, std::vector<std::uint32_t>& labels,
+               std::vector<float>& smoothed, std::vector<char>& strays, std::string& error)
+{
+  error = invalidParameter(parameters);
+  const int ks = parameters.smoothing_neighbours, kl = parameters.label_neighbours;
+  if (error.empty() && (ks > 1000 || kl > 1000))
+    error = "invalid neighbour counts (at most 1000)";
+  if (!error.empty())
+    return -1;
+  const int k = std::max(ks, kl + 1);
+  const std::size_t n = static_cast<std::size_t>(heights.size());
+  if (error.empty() && (ks < 2 || kl < 1))
+    error = "invalid neighbour counts (smoothing >= 2, label >= 1)";
+  if (error.empty() && n <= static_cast<std::size_t>(k))
+    error = "too few finite points: " + std::to_string(n);
+  if (error.empty() && (static_cast<std::size_t>(points.cols()) != n || search.cols() != points.cols()))
+    error = "the positions do not match the heights";
+  if (error.empty() && arrival.size() != n)
+    error = "the arrival order has " + std::to_string(arrival.size()) + " entries for " + std::to_string(n) + " points";
+  if (error.empty() && !(radius > 0. && min_base_radius > 0. && clearance > 0. && clearance <= 1.))
+    error = "the base surface has no positive radius";
+  if (!error.empty())
+    return -1;
+  // A dense scan: k_s neighbours span less of the surface as the density rises, and the blobs,
+  // peaks and rims would read a sharper, noisier height. Below the smoothing reach the cloud is
+  // labelled from a sample that reaches it (labelFromSample).
+  const double reach = smoothingReach(chart, radius, ks);
+  const double smoothing_reach = parameters.smoothing_reach > 0. ? parameters.smoothing_reach : 0.05 * radius;
+  if (reach < smoothing_reach)
+  {
+    const double keep = (reach / smoothing_reach) * (reach / smoothing_reach);
+    const int accepted = labelFromSample(surface, points, chart, heights, min_base_radius, clearance, seeds, arrival,
+                                         radius, sigma, parameters, k, smoothing_reach, keep, labels, smoothed, strays);
+    if (accepted != -2)
+      return accepted;
+  }
+  NeighbourTable neighbours;
+  std::vector<float> spread;
+  neighbourhoods(points, search, chart, min_base_radius, clearance, parameters, k, neighbours, spread, strays);
+  return labelBlobs(points, chart, heights, seeds, arrival, neighbours, k, spread, strays, radius, sigma, parameters,
+                    labels, smoothed, nullptr);
 }
 }  // namespace detail
 }  // namespace pcl_decoration

@@ -74,7 +74,7 @@ pcl_decoration_add_test(test_medial_axis medial_axis SOURCES test_medial_axis.cp
   ACCURACY MedialAxis.AccuracyOnGeneratorLimbs)
 pcl_decoration_add_test(test_base_surface base_surface SOURCES test_base_surface.cpp
   ACCURACY BSplineSurface.FollowsTheTrueBackgroundOnEveryPreset
-           HeightRefinement.PresetsWithinThreeHundredthsOfTheLabellingFloor
+           HeightRefinement.PresetsWithinThreeHundredthsOfTheLabellingFloor HeightRefinement.DenseScanErrorDoesNotGrowWithTheDensity
            HeightRefinement.FreshVariationsWithinThreeHundredthsOfTheFloor)
 pcl_decoration_add_test(test_segmentation segmentation SOURCES test_segmentation.cpp
   ACCURACY Pipeline.ArmPresetMeetsTarget Pipeline.OtherDecoratedPresetsMeetTarget Pipeline.BeadsPresetMeetsTarget

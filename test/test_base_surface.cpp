@@ -580,9 +580,11 @@ TEST(HeightRefinement, StraysAreNeverDecoration)
 }
 
 /* A dense scan, whose noise is several times its point spacing (sigma about 4.5 spacings, as the
- * arm at 10M points): the neighbours searched with the heights scaled down (the default height weight)
- * average the noise away and find the band; the 3D nearest (weight 1) are the points at the same
- * noisy height, whose means keep most of the noise, and noise blobs grow over the background. */
+ * arm at 10M points). By default its blobs are found on a sample (docs/design.md §6.7), which
+ * averages the noise away and finds the band. On the whole cloud (the smoothing reach set below
+ * its own), the neighbours searched with the heights scaled down (the default height weight) do
+ * the same; the 3D nearest (weight 1) are the points at the same noisy height, whose means keep
+ * most of the noise, and noise blobs grow over the background. */
 TEST(HeightRefinement, DenseNoisyScanSmoothsTheNoiseAway)
 {
   SyntheticLimbParameters p = SyntheticLimbParameters::preset("plain");
@@ -613,6 +615,11 @@ TEST(HeightRefinement, DenseNoisyScanSmoothsTheNoiseAway)
   };
   segment(run);
   const double floor = run.floor();
+  EXPECT_LT(backgroundSpread(run), 0.35);
+  EXPECT_LE(run.score.ER, floor + 0.03) << "floor " << floor;
+  pcl_decoration::HeightRefinementParameters whole;
+  whole.smoothing_reach = 1e-3 * run.radius();
+  segment(run, nullptr, nullptr, true, whole);
   const double spread = backgroundSpread(run);
   const pcl_decoration::SegmentationScore lowered = run.score;
 #ifdef _OPENMP
@@ -620,19 +627,73 @@ TEST(HeightRefinement, DenseNoisyScanSmoothsTheNoiseAway)
   const std::vector<std::uint32_t> labels = run.labels;
   const int threads = omp_get_max_threads();
   omp_set_num_threads(1);
-  segment(run);
+  segment(run, nullptr, nullptr, true, whole);
   omp_set_num_threads(threads);
   EXPECT_EQ(run.labels, labels);
 #endif
   // Means of 24 independent heights spread 1 / sqrt (24) = 0.20 sigma (measured 0.26; 3D nearest 0.76).
   EXPECT_LT(spread, 0.35);
   EXPECT_LE(lowered.ER, floor + 0.03) << "floor " << floor;
-  pcl_decoration::HeightRefinementParameters nearest_3d;
+  pcl_decoration::HeightRefinementParameters nearest_3d = whole;
   nearest_3d.height_weight = 1.;
   segment(run, nullptr, nullptr, true, nearest_3d);
   EXPECT_GT(backgroundSpread(run), 0.5);
   // Measured: ER 0.072 lowered, 0.53 with the 3D nearest (floor 0.063).
   EXPECT_GT(run.score.ER, lowered.ER + 0.05) << "3D nearest " << run.score.ER << ", lowered " << lowered.ER;
+}
+
+/* A dense scan is labelled as well as a sparse one (docs/design.md §6.7): the arm at 8 times the
+ * preset's density (its k_s neighbours reach 0.023 R, under the smoothing reach of 0.05 R) takes
+ * the sampled refinement and stays within half a hundredth of the preset's error; the whole cloud's
+ * own neighbourhoods (the smoothing reach set below the cloud's) fall behind. */
+TEST(HeightRefinement, DenseScanErrorDoesNotGrowWithTheDensity)
+{
+  SyntheticLimbParameters p = SyntheticLimbParameters::preset("arm");
+  LimbRun sparse = generate(p, true);
+  segment(sparse);
+  p.point_count *= 8;
+  LimbRun dense = generate(p, true);
+  segment(dense);
+  EXPECT_LE(dense.score.ER, sparse.score.ER + 0.005) << "preset density " << sparse.score.ER;
+  const pcl_decoration::SegmentationScore sampled = dense.score;
+  pcl_decoration::HeightRefinementParameters whole;
+  whole.smoothing_reach = 1e-3 * dense.radius();
+  segment(dense, nullptr, nullptr, true, whole);
+  EXPECT_GT(dense.score.ER, sampled.ER + 0.002) << "sampled " << sampled.ER << ", whole " << dense.score.ER;
+}
+
+/* The sampled refinement (here forced on a small arm by a smoothing reach beyond its own) labels
+ * within a few hundredths of the whole cloud's refinement, only points the whole one calls
+ * raised, and the same labels on one thread and on two. */
+TEST(HeightRefinement, SampledRefinementAgreesWithTheWholeCloud)
+{
+  SyntheticLimbParameters p = SyntheticLimbParameters::preset("arm");
+  p.point_count = 40000;
+  p.seed = 71;
+  LimbRun run = generate(p, true);
+  segment(run);
+  const pcl_decoration::SegmentationScore whole = run.score;
+  pcl_decoration::HeightRefinementParameters sampled;
+  sampled.smoothing_reach = 0.13 * run.radius();  // a third beyond the reach of this density's k_s
+  segment(run, nullptr, nullptr, true, sampled);
+  EXPECT_LE(run.score.ER, whole.ER + 0.03) << "whole " << whole.ER;
+  std::size_t labelled = 0;
+  for (std::size_t i = 0; i < run.labels.size(); ++i)
+  {
+    ASSERT_LE(run.labels[i], 1u);
+    labelled += run.labels[i];
+    if (run.labels[i])
+      ASSERT_GT(run.smoothed[i], 0.f) << "point " << i << " labelled off every blob";
+  }
+  EXPECT_GT(labelled, run.labels.size() / 20);
+#ifdef _OPENMP
+  const std::vector<std::uint32_t> labels = run.labels;
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  segment(run, nullptr, nullptr, true, sampled);
+  omp_set_num_threads(threads);
+  EXPECT_EQ(run.labels, labels);
+#endif
 }
 
 /* The positions the neighbour search sees keep each point's chart position and scale its height

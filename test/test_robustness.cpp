@@ -766,6 +766,7 @@ TEST(RobustnessParameters, BSplineSurfaceFittingAndHeightRefinement)
     return refinement.getErrorMessage();
   };
   const std::vector<std::pair<std::string, double HeightRefinementParameters::*>> height_reals{
+      {"smoothing_reach", &HeightRefinementParameters::smoothing_reach},
       {"blob_threshold", &HeightRefinementParameters::blob_threshold},
       {"min_blob_area", &HeightRefinementParameters::min_blob_area},
       {"min_peak", &HeightRefinementParameters::min_peak},

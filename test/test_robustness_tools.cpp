@@ -325,6 +325,7 @@ TEST(RobustnessTools, SegmentOptionValues)
                               "--max-rounds",
                               "--smoothing-neighbours",
                               "--label-neighbours",
+                              "--smoothing-reach",
                               "--blob-threshold",
                               "--min-blob-area",
                               "--min-peak",
@@ -398,11 +399,11 @@ TEST(RobustnessTools, ProfilesBaseSurfaceAndSweepOptionValues)
 {
   tryOptionValues("profiles", {"--sectors", "--spacing", "--radius", "--ring", "--strip", "--mesh-points"});
   tryOptionValues("base_surface",
-                  {"--knot-spacing",  "--angular-knots", "--smoothness",      "--upper-cut",      "--lower-cut",
-                   "--max-rounds",    "--smoothing-k",   "--label-k",         "--blob-threshold", "--min-blob-area",
-                   "--min-peak",      "--peak-radius",   "--peak-percentile", "--peak-fraction",  "--stray-factor",
-                   "--height-weight", "--max-rim-rise",  "--min-rim-slope",   "--proud-height",   "--max-part-height",
-                   "--end-zone",      "--mesh-samples"});
+                  {"--knot-spacing",    "--angular-knots", "--smoothness",   "--upper-cut",       "--lower-cut",
+                   "--max-rounds",      "--smoothing-k",   "--label-k",      "--smoothing-reach", "--blob-threshold",
+                   "--min-blob-area",   "--min-peak",      "--peak-radius",  "--peak-percentile", "--peak-fraction",
+                   "--stray-factor",    "--height-weight", "--max-rim-rise", "--min-rim-slope",   "--proud-height",
+                   "--max-part-height", "--end-zone",      "--mesh-samples"});
   tryOptionValues("threshold_sweep", {"--from", "--to", "--step", "--rule"});
 }
 

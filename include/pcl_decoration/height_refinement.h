@@ -25,8 +25,13 @@ namespace pcl_decoration
 struct HeightRefinementParameters
 {
   int smoothing_neighbours =
-      24;                      ///< k_s: neighbours (the point included) averaged to find blobs and fitted for the label
-  int label_neighbours = 8;    ///< k_l: neighbours averaged for the label, and the stray test's neighbour
+      24;                    ///< k_s: neighbours (the point included) averaged to find blobs and fitted for the label
+  int label_neighbours = 8;  ///< k_l: neighbours averaged for the label, and the stray test's neighbour
+  /** \brief Smallest reach of the smoothing: where the (k_s - 1)-th neighbours lie closer (the median
+   *  distance; a dense scan), the blobs, their peaks and rims are found on a sample that reaches
+   *  it, and every point is labelled by its own height against its nearest sample point's
+   *  thresholds (docs/design.md §6.7); 0: 0.05 R. */
+  double smoothing_reach = 0.;
   double blob_threshold = 0.;  ///< smoothed height of blob points; 0: max(4 sigma / sqrt(k_s), 0.012 R)
   double min_blob_area = 0.;   ///< smallest blob area; 0: 0.01 R^2 (seeded blobs: no minimum)
   double min_peak = 0.;        ///< smallest blob peak; 0: max(3 sigma, 0.02 R)
@@ -100,19 +105,19 @@ double defaultHeightWeight(const Eigen::Matrix2Xd& chart, double radius, double 
 Eigen::Matrix3Xf loweredPositions(const BSplineSurface& surface, const Eigen::Matrix3Xf& points,
                                   const Eigen::Matrix2Xd& chart, const Eigen::VectorXd& heights, double weight);
 
-/** \brief The non-template core of HeightRefinement, on n finite points: their positions, the
- *  positions their neighbours are searched at (\a search: loweredPositions, or \a points where the
- *  height weight is 1; the point areas are measured there, the stray test and the label's plane
+/** \brief The non-template core of HeightRefinement, on n finite points of the limb of \a surface:
+ *  their positions, the positions their neighbours are searched at (\a search: loweredPositions, or
+ *  \a points where the height weight is 1; a dense cloud's sample is searched at its own weight; the point areas are measured there, the stray test and the label's plane
  *  fit on \a points), chart coordinates (s, theta) (columns), their heights above the base, the
  *  smallest base radius (for the chart grid), the seed flags and each point's place in the caller's
  *  order (\a arrival, a permutation of [0, n): the strips' sample of members hashes it, so that the
  *  result does not depend on the order of the columns beyond ties). Fills per point the labels
  *  (0/1), smoothed heights and stray flags; returns the number of accepted blobs, or -1 with
  *  \a error set on failure. */
-int refineByHeight(const Eigen::Matrix3Xf& points, const Eigen::Matrix3Xf& search, const Eigen::Matrix2Xd& chart,
-                   const Eigen::VectorXd& heights, double min_base_radius, double clearance,
-                   const std::vector<char>& seeds, const std::vector<int>& arrival, double radius, double sigma,
-                   const HeightRefinementParameters& parameters, std::vector<std::uint32_t>& labels,
+int refineByHeight(const BSplineSurface& surface, const Eigen::Matrix3Xf& points, const Eigen::Matrix3Xf& search,
+                   const Eigen::Matrix2Xd& chart, const Eigen::VectorXd& heights, double min_base_radius,
+                   double clearance, const std::vector<char>& seeds, const std::vector<int>& arrival, double radius,
+                   double sigma, const HeightRefinementParameters& parameters, std::vector<std::uint32_t>& labels,
                    std::vector<float>& smoothed, std::vector<char>& strays, std::string& error);
 }  // namespace detail
 

@@ -148,7 +148,7 @@ HeightRefinement<PointT>::segment(pcl::Indices& decoration)
   std::vector<float> smoothed;
   std::vector<char> strays;
   std::string error;
-  blobs_ = detail::refineByHeight(points, weight < 1. ? lowered : points, chart, heights, min_base_radius,
+  blobs_ = detail::refineByHeight(*surface_, points, weight < 1. ? lowered : points, chart, heights, min_base_radius,
                                   detail::chartClearance(*surface_, max_radius), seeds, arrival, surface_->getRadius(),
                                   surface_->getNoiseLevel(), parameters_, labels, smoothed, strays, error);
   if (blobs_ < 0)
