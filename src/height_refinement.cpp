@@ -1081,30 +1081,46 @@ neighbourhoods(const Eigen::Matrix3Xf& points, const Eigen::Matrix3Xf& search, c
     strays[i] = far[i] > limit;
 }
 
-/** \brief The sample of labelFromSample: the columns of \a points whose coordinates hash below \a
- *  keep of the 64-bit range (spatially random; the same whatever the thread count or the points'
- *  order). */
+/** \brief The sample of labelFromSample: in every occupied cell of the chart (\a side along s by
+ *  about \a side of arc around at \a radius; the noise's thickness does not count), the point
+ *  nearest to the cell's centre (ties by the coordinates of \a points). It depends on the geometry
+ *  only: not on the points' order, the thread count, or a jitter far below the side. Columns in
+ *  order. */
 std::vector<Eigen::Index>
-densitySample(const Eigen::Matrix3Xf& points, double keep)
+chartCellSample(const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, double radius, double side)
 {
-  // splitmix64's finaliser over the coordinates' bit patterns: independent of the multiplicative
-  // hash that picks the strips' members.
-  const auto mix = [](std::uint64_t x) {
-    x += 0x9E3779B97F4A7C15ull;
-    x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-    x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-    return x ^ (x >> 31);
-  };
-  const auto cut = static_cast<std::uint64_t>(std::clamp(keep, 0., 1.) * 18446744073709549568.);
-  std::vector<Eigen::Index> sample;
-  for (Eigen::Index i = 0; i < points.cols(); ++i)
+  struct Entry
   {
-    std::uint32_t bits[3];
-    std::memcpy(bits, points.col(i).data(), sizeof bits);
-    const std::uint64_t h = mix(mix(bits[0] | static_cast<std::uint64_t>(bits[1]) << 32) ^ bits[2]);
-    if (h < cut)
-      sample.push_back(i);
+    long cell;
+    double distance;
+    Eigen::Index column;
+  };
+  const double s_min = chart.row(0).minCoeff();
+  const long around = std::max(1l, std::lround(2. * M_PI * radius / side));
+  const double arc = 2. * M_PI * radius / static_cast<double>(around);
+  std::vector<Entry> entries(static_cast<std::size_t>(chart.cols()));
+#pragma omp parallel for schedule(static)
+  for (Eigen::Index i = 0; i < chart.cols(); ++i)
+  {
+    const double u = (chart(0, i) - s_min) / side, v = chart(1, i) * radius / arc;
+    const double cu = std::floor(u), cv = std::floor(v);
+    const long column = std::clamp(static_cast<long>(cv), 0l, around - 1);
+    entries[static_cast<std::size_t>(i)] = {static_cast<long>(cu) * around + column,
+                                            (u - cu - 0.5) * (u - cu - 0.5) + (v - cv - 0.5) * (v - cv - 0.5), i};
   }
+  std::sort(entries.begin(), entries.end(), [&](const Entry& a, const Entry& b) {
+    if (a.cell != b.cell)
+      return a.cell < b.cell;
+    if (a.distance != b.distance)
+      return a.distance < b.distance;
+    const auto pa = points.col(a.column), pb = points.col(b.column);
+    return std::lexicographical_compare(pa.data(), pa.data() + 3, pb.data(), pb.data() + 3);
+  });
+  std::vector<Eigen::Index> sample;
+  for (std::size_t a = 0; a < entries.size(); ++a)
+    if (a == 0 || entries[a].cell != entries[a - 1].cell)
+      sample.push_back(entries[a].column);
+  std::sort(sample.begin(), sample.end());
   return sample;
 }
 
@@ -1211,7 +1227,7 @@ smoothingReach(const Eigen::Matrix2Xd& chart, double radius, int ks)
 }
 
 /** \brief refineByHeight on a dense cloud (docs/design.md §6.7): the points of a sample (a share \a
- *  keep of them, densitySample) go through the whole blob analysis, and every point is then
+ *  point per chart cell of side \a side, chartCellSample) go through the whole blob analysis, and every point is then
  *  labelled as a point of the sample would be: its heights averaged over, and its foot fitted to,
  *  itself and its nearest sample points (searched at the sample's height weight), against the
  *  thresholds of the nearest; a
@@ -1222,12 +1238,12 @@ int
 labelFromSample(const BSplineSurface& surface, const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart,
                 const Eigen::VectorXd& heights, double min_base_radius, double clearance,
                 const std::vector<char>& seeds, const std::vector<int>& arrival, double radius, double sigma,
-                const HeightRefinementParameters& parameters, int k, double smoothing_reach, double keep,
+                const HeightRefinementParameters& parameters, int k, double smoothing_reach, double side,
                 std::vector<std::uint32_t>& labels, std::vector<float>& smoothed, std::vector<char>& strays)
 {
   const int ks = parameters.smoothing_neighbours, kl = parameters.label_neighbours;
   const std::size_t n = static_cast<std::size_t>(heights.size());
-  const std::vector<Eigen::Index> sample = densitySample(points, keep);
+  const std::vector<Eigen::Index> sample = chartCellSample(points, chart, radius, side);
   const std::size_t m = sample.size();
   if (m <= static_cast<std::size_t>(std::max(10 * k, 1000)))
     return -2;
@@ -1366,11 +1382,14 @@ refineByHeight(const BSplineSurface& surface, const Eigen::Matrix3Xf& points, co
   // labelled from a sample that reaches it (labelFromSample).
   const double reach = smoothingReach(chart, radius, ks);
   const double smoothing_reach = parameters.smoothing_reach > 0. ? parameters.smoothing_reach : 0.05 * radius;
-  if (reach < smoothing_reach)
+  // The sample keeps one point per chart cell: a cloud with fewer than three points per cell on
+  // average would leave a share of the cells empty (e^-3 = 5 % at three) and the sample patchy.
+  if (reach < smoothing_reach / std::sqrt(3.))
   {
-    const double keep = (reach / smoothing_reach) * (reach / smoothing_reach);
+    // One point per chart cell of the side that leaves (k_s - 1) points within the reach.
+    const double side = smoothing_reach * std::sqrt(M_PI / (ks - 1));
     const int accepted = labelFromSample(surface, points, chart, heights, min_base_radius, clearance, seeds, arrival,
-                                         radius, sigma, parameters, k, smoothing_reach, keep, labels, smoothed, strays);
+                                         radius, sigma, parameters, k, smoothing_reach, side, labels, smoothed, strays);
     if (accepted != -2)
       return accepted;
   }

@@ -662,19 +662,22 @@ TEST(HeightRefinement, DenseScanErrorDoesNotGrowWithTheDensity)
   EXPECT_GT(dense.score.ER, sampled.ER + 0.002) << "sampled " << sampled.ER << ", whole " << dense.score.ER;
 }
 
-/* The sampled refinement (here forced on a small arm by a smoothing reach beyond its own) labels
- * within a few hundredths of the whole cloud's refinement, only points the whole one calls
- * raised, and the same labels on one thread and on two. */
+/* The sampled refinement (here forced on a small arm by a smoothing reach 1.75 times its own, so
+ * three points to a sample cell) labels within a few hundredths of the whole cloud's refinement
+ * smoothed over as far (k_s 3 times as many), only points in blobs, and the same labels on one
+ * thread and on two. */
 TEST(HeightRefinement, SampledRefinementAgreesWithTheWholeCloud)
 {
   SyntheticLimbParameters p = SyntheticLimbParameters::preset("arm");
   p.point_count = 40000;
   p.seed = 71;
   LimbRun run = generate(p, true);
-  segment(run);
+  pcl_decoration::HeightRefinementParameters as_far;
+  as_far.smoothing_neighbours = 70;
+  segment(run, nullptr, nullptr, true, as_far);
   const pcl_decoration::SegmentationScore whole = run.score;
   pcl_decoration::HeightRefinementParameters sampled;
-  sampled.smoothing_reach = 0.13 * run.radius();  // a third beyond the reach of this density's k_s
+  sampled.smoothing_reach = 0.17 * run.radius();  // this density's k_s reach 0.0975 R
   segment(run, nullptr, nullptr, true, sampled);
   EXPECT_LE(run.score.ER, whole.ER + 0.03) << "whole " << whole.ER;
   std::size_t labelled = 0;

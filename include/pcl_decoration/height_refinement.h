@@ -27,8 +27,9 @@ struct HeightRefinementParameters
   int smoothing_neighbours =
       24;                    ///< k_s: neighbours (the point included) averaged to find blobs and fitted for the label
   int label_neighbours = 8;  ///< k_l: neighbours averaged for the label, and the stray test's neighbour
-  /** \brief Smallest reach of the smoothing: where the (k_s - 1)-th neighbours lie closer (the median
-   *  distance; a dense scan), the blobs, their peaks and rims are found on a sample that reaches
+  /** \brief Smallest reach of the smoothing: where the (k_s - 1)-th neighbours lie closer than this
+   *  over sqrt 3 (the median distance; a dense scan), the blobs, their peaks and rims are found on a
+   *  sample (a point per chart cell) that reaches
    *  it, and every point is labelled by its own height against its nearest sample point's
    *  thresholds (docs/design.md §6.7); 0: 0.05 R. */
   double smoothing_reach = 0.;
