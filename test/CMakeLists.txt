@@ -72,10 +72,14 @@ set_tests_properties(InstallConsumer PROPERTIES TIMEOUT 900 LABELS "install" COS
 pcl_decoration_add_test(test_profiles profiles SOURCES test_profiles.cpp)
 pcl_decoration_add_test(test_medial_axis medial_axis SOURCES test_medial_axis.cpp
   ACCURACY MedialAxis.AccuracyOnGeneratorLimbs)
+# DenseNoisyScanSmoothsTheNoiseAway: the smoothed heights' spread and the error on a 400k-point
+# noisy scan (accuracy); its one-thread rerun is HeightRefinement.DeterministicAnyThreadCount's
+# check, which runs under the sanitizers.
 pcl_decoration_add_test(test_base_surface base_surface SOURCES test_base_surface.cpp
   ACCURACY BSplineSurface.FollowsTheTrueBackgroundOnEveryPreset
            HeightRefinement.PresetsWithinThreeHundredthsOfTheLabellingFloor
-           HeightRefinement.FreshVariationsWithinThreeHundredthsOfTheFloor)
+           HeightRefinement.FreshVariationsWithinThreeHundredthsOfTheFloor
+           HeightRefinement.DenseNoisyScanSmoothsTheNoiseAway)
 pcl_decoration_add_test(test_segmentation segmentation SOURCES test_segmentation.cpp
   ACCURACY Pipeline.ArmPresetMeetsTarget Pipeline.OtherDecoratedPresetsMeetTarget Pipeline.BeadsPresetMeetsTarget
            Pipeline.PlainTubeIsAlmostNeverFlagged Pipeline.VariationsNotTunedOn
@@ -86,5 +90,10 @@ pcl_decoration_add_test(test_robustness robustness SOURCES test_robustness.cpp t
   TOOLS RobustnessTools.*
   LONG Robustness.EveryStageOnEveryAwkwardCloud RobustnessParameters.Pipeline RobustnessParameters.MedialAxisEstimation
        Invariants.EveryStageIsIdenticalAcrossRunsAndThreadCounts Invariants.RigidMotionAndUniformScaleChangeAtMostHalfAPercent)
+# The hole-filling target tests are accuracy bars (density, coverage, volume within 15 %) on
+# full-size presets; under the sanitizers the elliptic uneven scan with holes stays (the filling
+# and the solids on scan holes and decorations), and the tool test fills and meshes a 40k arm.
 pcl_decoration_add_test(test_hole_filling hole_filling SOURCES test_hole_filling.cpp
+  ACCURACY HoleFilling.ArmMeetsTheTargets HoleFilling.ArmInMillimetresOtherSeedMeetsTheTargets
+           HoleFilling.ThinBandsMeetTheTargets
   TOOLS HoleFilling.ToolWritesFilledAndParts)
