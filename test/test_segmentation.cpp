@@ -33,6 +33,7 @@
 #include <limits>
 #include <numeric>
 #include <random>
+#include <tuple>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -860,13 +861,14 @@ TEST(PipelineRefined, ABeadRowIsOnePiece)
 
 // A fragment 1.5-3 R long with a band (too short to be elongated: its axis comes from its normals)
 // is segmented as well as a whole limb; before, it was refused (measured ER within 0.003 of the
-// floor). So are decorated presets squeezed to 2.5-3 R.
+// floor). So are decorated presets squeezed to 2.5-3 R. Under the sanitizers the shortest fragment
+// and the first squeezed preset (sweepCases): the other lengths and presets take the same stages
+// at the same sizes, against the same bars.
 TEST(PipelineRefined, ShortLimbsWithinTheLabellingFloor)
 {
-  std::uint32_t seed = 51;
-  for (const double length : {1.5, 2., 3.})
+  for (const auto& [length, seed] : sweepCases<std::pair<double, std::uint32_t>>({{1.5, 51}, {2., 52}, {3., 53}}))
   {
-    SyntheticLimbParameters p = preset("plain", seed++);
+    SyntheticLimbParameters p = preset("plain", seed);
     p.length = length;
     p.bend = 0.;
     BandDecoration band;
@@ -885,9 +887,10 @@ TEST(PipelineRefined, ShortLimbsWithinTheLabellingFloor)
   // Presets squeezed so that decoration covers a quarter to a third of the surface: the base fit's
   // opening cut finds the body under it (before: nothing labelled on thin_bands, ER 0.28 in 11
   // parts on the arm at 3 R).
-  for (const auto& [name, length] : {std::pair<std::string, double>("thin_bands", 2.5), {"arm", 3.}})
+  for (const auto& [name, length, seed] :
+       sweepCases<std::tuple<std::string, double, std::uint32_t>>({{"thin_bands", 2.5, 54}, {"arm", 3., 55}}))
   {
-    SyntheticLimbParameters p = preset(name, seed++);
+    SyntheticLimbParameters p = preset(name, seed);
     p.length = length;
     const Limb limb(p);
     std::vector<pcl::PointIndices> parts;
