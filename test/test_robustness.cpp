@@ -490,9 +490,12 @@ tryValues(const std::string& name, const std::vector<Value>& values, const std::
   }
 }
 
+/** The arm every parameter sweep runs on, with its axis, surface and profiles. Under the sanitizers
+ *  (sanitized()) half as big: a bad value takes the same code on 3000 points, each run a whole
+ *  instrumented stage (or pipeline). */
 struct Fixture
 {
-  Cloud::Ptr cloud = xyz(smallArm(6000));
+  Cloud::Ptr cloud = xyz(smallArm(sanitized() ? 3000 : 6000));
   AxisCloud::Ptr axis{new AxisCloud};
   pcl::PointCloud<RectangularSurfacePoint>::Ptr surface{new pcl::PointCloud<RectangularSurfacePoint>};
   RectangularSurfaceProfiles::ConstPtr profiles;
