@@ -42,7 +42,9 @@ export LSAN_OPTIONS="suppressions=$PWD/scripts/sanitizers/lsan.supp:print_suppre
 # sweeps over tools, bad files, awkward clouds, options and parameters a share of the cases per
 # item, in turn (sweepShare: every case still tried by some item, every item still trying some).
 # The cases left out take the same code, each a whole instrumented run (for a tool, a sanitized
-# program that loads PCL and VTK first); the Release run has them all.
+# program that loads PCL and VTK first); the Release run has them all. The awkward clouds and the
+# parameter sweeps' arm are half as big here (test/robustness_support.h, test_robustness.cpp):
+# the same code on fewer points.
 export PCL_DECORATION_SANITIZED=1
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
 # The rendering tests run without leak detection: at exit, VTK and OpenGL under Xvfb
