@@ -306,7 +306,9 @@ TEST(Invariants, HeightRefinementLabelsEveryPointOnce)
 
 TEST(Invariants, EveryStageIsIdenticalAcrossRunsAndThreadCounts)
 {
-  const Cloud::Ptr cloud = xyz(smallArm(30000, 10));
+  // Under the sanitizers (sanitized()) half the arm: the same parallel loops over 15000 points, each
+  // of the four runs a whole instrumented one; the Release run keeps the 30000.
+  const Cloud::Ptr cloud = xyz(smallArm(sanitized() ? 15000 : 30000, 10));
   const StageResults first = runStages(cloud);
   EXPECT_FALSE(first.parts_refined.empty());
 #ifdef _OPENMP
