@@ -254,6 +254,30 @@ TEST(RobustnessTools, StageToolsOnEveryAwkwardCloud)
 
 namespace
 {
+/** The entry of \a option in \a help (a tool's --help output): from "  --option " to the end of its
+ *  line or to the next entry on the same line ("  --"); "" when the help does not list it. */
+std::string
+helpEntry(const std::string& help, const std::string& option)
+{
+  const std::size_t at = help.find("  " + option + " ");
+  if (at == std::string::npos)
+    return "";
+  const std::size_t end = std::min(help.find('\n', at), help.find("  --", at + 2));
+  return help.substr(at, end == std::string::npos ? std::string::npos : end - at);
+}
+
+/** Whether \a entry of a tool's help gives its option the default 0: "(default 0:" (0 = derived
+ *  from the cloud), "(default 0)" or "(default 0;". Such an option given 0 runs exactly the default
+ *  program. */
+bool
+defaultIsZero(const std::string& entry)
+{
+  for (const char* zero : {"(default 0:", "(default 0)", "(default 0;"})
+    if (entry.find(zero) != std::string::npos)
+      return true;
+  return false;
+}
+
 /** Every option of \a tool in \a names with each bad value, on a small arm: refused (exit 2, one
  *  line, no output) or run to a complete output. */
 void
@@ -262,11 +286,17 @@ tryOptionValues(const std::string& tool, const std::vector<std::string>& names)
   if (!toolsBuilt())
     GTEST_SKIP() << "the tools are not built";
   const TempFolder folder;
+  // An option whose default is 0 (its help says so) given 0 runs the default program, which every
+  // other option's accepted run takes too: 0 is left out for it (0 is still tried on every option
+  // with another default). Every option tried is listed in its tool's help.
+  const std::string help_file = folder / "help.txt";
+  ASSERT_EQ(std::system((quote(toolPath(tool)) + " --help >" + quote(help_file)).c_str()), 0) << tool << " --help";
+  const std::string help = readText(help_file);
   // Under the sanitizers (scripts/sanitize.sh sets PCL_DECORATION_SANITIZED) each accepted value is
-  // a whole instrumented run: only 0 (the derived default) and the largest int (the allocation
-  // bounds) there, and each option one of the two in turn (sweepShare); the values refused while
-  // parsing are the Release run's. The arm there is half as big: 1500 points still take every
-  // stage of every tool (an axis, profiles, a base surface, parts), at two thirds of the time.
+  // a whole instrumented run: only 0 and the largest int (the allocation bounds) there, and each
+  // option one of the two in turn (sweepShare); the values refused while parsing are the Release
+  // run's (an option with neither, "-1"). The arm there is half as big: 1500 points still take
+  // every stage of every tool (an axis, profiles, a base surface, parts), at two thirds of the time.
   const std::string in = folder / "arm.pcd";
   pcl::io::savePCDFileBinary(in, smallArm(sanitized() ? 1500 : 3000));
   const std::string out = folder / (tool == "threshold_sweep" ? "out.csv" : "out.pcd");
@@ -276,14 +306,20 @@ tryOptionValues(const std::string& tool, const std::vector<std::string>& names)
   for (std::size_t k = 0; k < names.size(); ++k)
   {
     const std::string& option = names[k];
+    const std::string entry = helpEntry(help, option);
+    EXPECT_FALSE(entry.empty()) << tool << " --help does not list " << option;
+    const bool default_zero = defaultIsZero(entry);
     // A graph radius, ramp or window of 2^31 units spans every profile whole: each point's graph
     // then sweeps the whole profile, far too slow for a test (the library refuses a standard form
     // of more than 1e7 samples: RobustnessParameters.HugeCountsAreRefused).
     std::vector<std::string> option_values;
     for (const std::string& value : values)
-      if (!(value == "2147483647" &&
+      if (!(value == "0" && default_zero) &&
+          !(value == "2147483647" &&
             (option == "--graph-radius" || option == "--ramp-half-width" || option == "--window-half-width")))
         option_values.push_back(value);
+    if (option_values.empty())
+      option_values.push_back("-1");
     for (const std::string& value : sweepShare(option_values, k))
     {
       fs::remove(out);
