@@ -477,8 +477,10 @@ TEST(RobustnessTools, UnwritableOutputsLeaveNothingBehind)
   if (!toolsBuilt())
     GTEST_SKIP() << "the tools are not built";
   const TempFolder folder;
+  // Each tool runs its whole work before the write fails: under the sanitizers on the option
+  // sweeps' 1500-point arm (every stage still runs), in Release on 3000 points.
   const std::string in = folder / "arm.pcd";
-  pcl::io::savePCDFileBinary(in, smallArm(3000));
+  pcl::io::savePCDFileBinary(in, smallArm(sanitized() ? 1500 : 3000));
   const std::string nowhere = folder / "no_such_folder/out.pcd", nowhere_csv = folder / "no_such_folder/out.csv";
   fs::create_directories(folder / "a_folder.pcd");
   // Each tool to a folder that does not exist and to a path that is a folder; under the sanitizers
