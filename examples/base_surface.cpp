@@ -81,7 +81,7 @@ printUsage(const char* program, const pcl_decoration::BSplineSurfaceParameters& 
       << "  --min-rim-slope S      flattest rim of a low part (default " << h.min_rim_slope << ")\n"
       << "  --proud-height H       (default 0: 0.07 R)\n"
       << "  --max-part-height H    (default 0: 0.4 R)\n"
-      << "  --end-zone L           (default 0: 0.3 R)"
+      << "  --end-zone L           (default 0: 0.3 R)\n"
       << "  --mesh-samples N       points sampled on a mesh input (default 100000)\n"
       << "  --help                 this text\n";
 }
