@@ -1,4 +1,5 @@
 #include <pcl_decoration/impl/base_surface_hole_filling.hpp>
+#include "detail/instantiate.h"
 #include <pcl_decoration/impl/cell_sort.h>
 #include <pcl_decoration/impl/unit_hash.h>
 
@@ -747,8 +748,4 @@ fillChartHoles(const BSplineSurface& surface, const Eigen::Matrix2Xd& chart, con
 }  // namespace detail
 }  // namespace pcl_decoration
 
-template class pcl_decoration::BaseSurfaceHoleFilling<pcl::PointXYZ>;
-template class pcl_decoration::BaseSurfaceHoleFilling<pcl::PointXYZI>;
-template class pcl_decoration::BaseSurfaceHoleFilling<pcl::PointXYZRGB>;
-template class pcl_decoration::BaseSurfaceHoleFilling<pcl::PointNormal>;
-template class pcl_decoration::BaseSurfaceHoleFilling<pcl::PointXYZL>;
+PCL_DECORATION_INSTANTIATE(pcl_decoration::BaseSurfaceHoleFilling)

@@ -1,4 +1,5 @@
 #include <pcl_decoration/impl/bspline_surface_fitting.hpp>
+#include "detail/instantiate.h"
 #include <pcl_decoration/impl/cell_sort.h>
 #include <pcl_decoration/impl/huge_page_allocator.h>
 
@@ -383,8 +384,4 @@ fitBaseSurface(const Eigen::Matrix3Xd& coordinates, const std::vector<char>& exc
 }  // namespace detail
 }  // namespace pcl_decoration
 
-template class pcl_decoration::BSplineSurfaceFitting<pcl::PointXYZ>;
-template class pcl_decoration::BSplineSurfaceFitting<pcl::PointXYZI>;
-template class pcl_decoration::BSplineSurfaceFitting<pcl::PointXYZRGB>;
-template class pcl_decoration::BSplineSurfaceFitting<pcl::PointNormal>;
-template class pcl_decoration::BSplineSurfaceFitting<pcl::PointXYZL>;
+PCL_DECORATION_INSTANTIATE(pcl_decoration::BSplineSurfaceFitting)

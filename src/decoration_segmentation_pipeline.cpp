@@ -1,4 +1,5 @@
 #include <pcl_decoration/impl/decoration_segmentation_pipeline.hpp>
+#include "detail/instantiate.h"
 #include <pcl/segmentation/extract_clusters.h>
 
 #include <pcl/point_types.h>
@@ -17,19 +18,11 @@ partLabels(const std::vector<pcl::PointIndices>& parts, std::size_t point_count)
 }
 }  // namespace pcl_decoration
 
-template class pcl_decoration::DecorationSegmentationPipeline<pcl::PointXYZ>;
-template class pcl_decoration::DecorationSegmentationPipeline<pcl::PointXYZI>;
-template class pcl_decoration::DecorationSegmentationPipeline<pcl::PointXYZRGB>;
-template class pcl_decoration::DecorationSegmentationPipeline<pcl::PointNormal>;
-template class pcl_decoration::DecorationSegmentationPipeline<pcl::PointXYZL>;
+PCL_DECORATION_INSTANTIATE(pcl_decoration::DecorationSegmentationPipeline)
 
 // pcl::EuclideanClusterExtraction stays instantiated here although the pipeline clusters on its own
 // grid: this library compiles PCL's templates with PCL_NO_PRECOMPILE and exports them, so a program
 // that links it and PCL's precompiled segmentation (examples/segmentation_pipeline_pcl.cpp) would
 // otherwise allocate a search object in PCL's extract () and free it with this library's
 // destructor (AddressSanitizer: bad-free of an OrganizedNeighbor on an organized cloud).
-template class pcl::EuclideanClusterExtraction<pcl::PointXYZ>;
-template class pcl::EuclideanClusterExtraction<pcl::PointXYZI>;
-template class pcl::EuclideanClusterExtraction<pcl::PointXYZRGB>;
-template class pcl::EuclideanClusterExtraction<pcl::PointNormal>;
-template class pcl::EuclideanClusterExtraction<pcl::PointXYZL>;
+PCL_DECORATION_INSTANTIATE(pcl::EuclideanClusterExtraction)

@@ -1,4 +1,5 @@
 #include <pcl_decoration/impl/decoration_solid.hpp>
+#include "detail/instantiate.h"
 #include <pcl_decoration/impl/unit_hash.h>
 
 #include <pcl/conversions.h>
@@ -510,8 +511,4 @@ buildDecorationSolid(const BSplineSurface& surface, const Eigen::Matrix3Xd& part
 }  // namespace detail
 }  // namespace pcl_decoration
 
-template class pcl_decoration::DecorationSolid<pcl::PointXYZ>;
-template class pcl_decoration::DecorationSolid<pcl::PointXYZI>;
-template class pcl_decoration::DecorationSolid<pcl::PointXYZRGB>;
-template class pcl_decoration::DecorationSolid<pcl::PointNormal>;
-template class pcl_decoration::DecorationSolid<pcl::PointXYZL>;
+PCL_DECORATION_INSTANTIATE(pcl_decoration::DecorationSolid)

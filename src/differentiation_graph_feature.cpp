@@ -1,4 +1,5 @@
 #include <pcl_decoration/impl/differentiation_graph_feature.hpp>
+#include "detail/instantiate.h"
 
 #include <pcl/point_types.h>
 
@@ -296,12 +297,8 @@ computeDifferentiationGraph(const Profile& profile, double radius, bool signed_a
 }
 }  // namespace pcl_decoration
 
-#define PCL_DECORATION_DIFFERENTIATION_GRAPH_INSTANTIATE(T)                                                            \
+#define PCL_DECORATION_DIFFERENTIATION_GRAPH_INSTANTIATE(T, unused)                                                    \
   template class pcl::Feature<T, pcl_decoration::TangentVariation>;                                                    \
   template class pcl_decoration::DifferentiationGraphFeature<T, pcl_decoration::TangentVariation>;
-PCL_DECORATION_DIFFERENTIATION_GRAPH_INSTANTIATE(pcl::PointXYZ)
-PCL_DECORATION_DIFFERENTIATION_GRAPH_INSTANTIATE(pcl::PointXYZI)
-PCL_DECORATION_DIFFERENTIATION_GRAPH_INSTANTIATE(pcl::PointXYZRGB)
-PCL_DECORATION_DIFFERENTIATION_GRAPH_INSTANTIATE(pcl::PointNormal)
-PCL_DECORATION_DIFFERENTIATION_GRAPH_INSTANTIATE(pcl::PointXYZL)
+PCL_DECORATION_FOR_EACH_POINT_TYPE(PCL_DECORATION_DIFFERENTIATION_GRAPH_INSTANTIATE, )
 #undef PCL_DECORATION_DIFFERENTIATION_GRAPH_INSTANTIATE

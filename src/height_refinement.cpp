@@ -1,4 +1,5 @@
 #include <pcl_decoration/impl/height_refinement.hpp>
+#include "detail/instantiate.h"
 #include <pcl_decoration/impl/cell_sort.h>
 #include <pcl_decoration/impl/union_find.h>
 
@@ -1402,8 +1403,4 @@ refineByHeight(const BSplineSurface& surface, const Eigen::Matrix3Xf& points, co
 }  // namespace detail
 }  // namespace pcl_decoration
 
-template class pcl_decoration::HeightRefinement<pcl::PointXYZ>;
-template class pcl_decoration::HeightRefinement<pcl::PointXYZI>;
-template class pcl_decoration::HeightRefinement<pcl::PointXYZRGB>;
-template class pcl_decoration::HeightRefinement<pcl::PointNormal>;
-template class pcl_decoration::HeightRefinement<pcl::PointXYZL>;
+PCL_DECORATION_INSTANTIATE(pcl_decoration::HeightRefinement)

@@ -1,4 +1,5 @@
 #include <pcl_decoration/cross_section_centring.h>
+#include "detail/instantiate.h"
 #include <pcl_decoration/l1_medial_skeleton.h>
 #include <pcl_decoration/medial_axis_estimation.h>
 
@@ -447,8 +448,4 @@ estimateMedialAxis(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const 
 }  // namespace detail
 }  // namespace pcl_decoration
 
-template class pcl_decoration::MedialAxisEstimation<pcl::PointXYZ>;
-template class pcl_decoration::MedialAxisEstimation<pcl::PointXYZI>;
-template class pcl_decoration::MedialAxisEstimation<pcl::PointXYZRGB>;
-template class pcl_decoration::MedialAxisEstimation<pcl::PointNormal>;
-template class pcl_decoration::MedialAxisEstimation<pcl::PointXYZL>;
+PCL_DECORATION_INSTANTIATE(pcl_decoration::MedialAxisEstimation)

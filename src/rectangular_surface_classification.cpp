@@ -1,4 +1,5 @@
 #include <pcl_decoration/impl/rectangular_surface_classification.hpp>
+#include "detail/instantiate.h"
 
 #include <pcl/point_types.h>
 
@@ -99,18 +100,10 @@ makeRectangularSurfaceProfiles(const pcl::PointCloud<RectangularSurfacePoint>& s
 }
 }  // namespace pcl_decoration
 
-template class pcl_decoration::RectangularSurfaceClassification<pcl::PointXYZ>;
-template class pcl_decoration::RectangularSurfaceClassification<pcl::PointXYZI>;
-template class pcl_decoration::RectangularSurfaceClassification<pcl::PointXYZRGB>;
-template class pcl_decoration::RectangularSurfaceClassification<pcl::PointNormal>;
-template class pcl_decoration::RectangularSurfaceClassification<pcl::PointXYZL>;
+PCL_DECORATION_INSTANTIATE(pcl_decoration::RectangularSurfaceClassification)
 
-#define PCL_DECORATION_INSTANTIATE_SPACING(T)                                                                          \
+#define PCL_DECORATION_INSTANTIATE_SPACING(T, unused)                                                                  \
   template double pcl_decoration::estimatePointSpacing<T>(const pcl::PointCloud<T>::ConstPtr&, const pcl::Indices&,    \
                                                           std::size_t);
-PCL_DECORATION_INSTANTIATE_SPACING(pcl::PointXYZ)
-PCL_DECORATION_INSTANTIATE_SPACING(pcl::PointXYZI)
-PCL_DECORATION_INSTANTIATE_SPACING(pcl::PointXYZRGB)
-PCL_DECORATION_INSTANTIATE_SPACING(pcl::PointNormal)
-PCL_DECORATION_INSTANTIATE_SPACING(pcl::PointXYZL)
+PCL_DECORATION_FOR_EACH_POINT_TYPE(PCL_DECORATION_INSTANTIATE_SPACING, )
 #undef PCL_DECORATION_INSTANTIATE_SPACING
