@@ -294,7 +294,7 @@ tryOptionValues(const std::string& tool, const std::vector<std::string>& names)
   const std::string help = readText(help_file);
   // Under the sanitizers (scripts/sanitize.sh sets PCL_DECORATION_SANITIZED) each accepted value is
   // a whole instrumented run: only 0 and the largest int (the allocation bounds) there, and each
-  // option one of the two in turn (sweepShare); the values refused while parsing are the Release
+  // option tried one of the two in turn (sweepShare); the values refused while parsing are the Release
   // run's (an option with neither, "-1"). The arm there is half as big: 1500 points still take
   // every stage of every tool (an axis, profiles, a base surface, parts), at two thirds of the time.
   const std::string in = folder / "arm.pcd";
@@ -308,6 +308,11 @@ tryOptionValues(const std::string& tool, const std::vector<std::string>& names)
     const std::string& option = names[k];
     const std::string entry = helpEntry(help, option);
     EXPECT_FALSE(entry.empty()) << tool << " --help does not list " << option;
+    // Under the sanitizers every other option only: an option's value reaches the library's own
+    // parameter checks, which RobustnessParameters.* run in-process under the sanitizers for every
+    // parameter; the Release run tries every option with every value.
+    if (sanitized() && k % 2 == 1)
+      continue;
     const bool default_zero = defaultIsZero(entry);
     // A graph radius, ramp or window of 2^31 units spans every profile whole: each point's graph
     // then sweeps the whole profile, far too slow for a test (the library refuses a standard form
@@ -320,7 +325,7 @@ tryOptionValues(const std::string& tool, const std::vector<std::string>& names)
         option_values.push_back(value);
     if (option_values.empty())
       option_values.push_back("-1");
-    for (const std::string& value : sweepShare(option_values, k))
+    for (const std::string& value : sweepShare(option_values, k / 2))
     {
       fs::remove(out);
       const std::string arguments = quote(in) + " " + quote(out) + " " + option + " " + quote(value);
