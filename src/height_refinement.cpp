@@ -1055,8 +1055,8 @@ labelBlobs(const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, const 
 /** \brief The neighbourhoods of refineByHeight: every point's k nearest (in \a search, through the
  *  chart grid), the squared distance to its (ks - 1)-th in \a search (the area it stands for:
  *  where the search sees it) and its stray flag (its kl-th other neighbour, in 3D, farther than
- *  stray_factor times the median). */
-void
+ *  stray_factor times the median). Returns the stray limit (that squared distance). */
+float
 neighbourhoods(const Eigen::Matrix3Xf& points, const Eigen::Matrix3Xf& search, const Eigen::Matrix2Xd& chart,
                double min_base_radius, double clearance, const HeightRefinementParameters& parameters, int k,
                NeighbourTable& neighbours, std::vector<float>& spread, std::vector<char>& strays)
@@ -1080,6 +1080,7 @@ neighbourhoods(const Eigen::Matrix3Xf& points, const Eigen::Matrix3Xf& search, c
   strays.assign(n, 0);
   for (std::size_t i = 0; i < n; ++i)
     strays[i] = far[i] > limit;
+  return limit;
 }
 
 /** \brief The sample of labelFromSample: in every occupied cell of the chart (\a side along s by
@@ -1253,8 +1254,9 @@ labelFromSample(const BSplineSurface& surface, const Eigen::Matrix3Xf& points, c
   // the whole cloud's spacing would flatten the heights more than the sample's spacing asks for).
   const double weight =
       parameters.height_weight > 0. ? parameters.height_weight : defaultHeightWeight(sample_chart, radius, sigma);
-  const Eigen::Matrix3Xf search =
-      weight < 1. ? loweredPositions(surface, points, chart, heights, weight) : Eigen::Matrix3Xf(points);
+  const Eigen::Matrix3Xf lowered =
+      weight < 1. ? loweredPositions(surface, points, chart, heights, weight) : Eigen::Matrix3Xf();
+  const Eigen::Matrix3Xf& search = weight < 1. ? lowered : points;  // no copy of the points at weight 1
   const Eigen::Matrix3Xf sample_points = points(Eigen::all, sample), sample_search = search(Eigen::all, sample);
   const Eigen::VectorXd sample_heights = heights(sample);
   std::vector<char> sample_seeds(m);
@@ -1268,19 +1270,13 @@ labelFromSample(const BSplineSurface& surface, const Eigen::Matrix3Xf& points, c
   NeighbourTable sample_neighbours;
   std::vector<float> sample_spread, sample_smoothed;
   std::vector<char> sample_strays;
-  neighbourhoods(sample_points, sample_search, sample_chart, min_base_radius, clearance, parameters, k,
-                 sample_neighbours, sample_spread, sample_strays);
+  const float stray_limit = neighbourhoods(sample_points, sample_search, sample_chart, min_base_radius, clearance,
+                                           parameters, k, sample_neighbours, sample_spread, sample_strays);
   std::vector<std::uint32_t> sample_labels;
   BlobThresholds thresholds;
   const int accepted =
       labelBlobs(sample_points, sample_chart, sample_heights, sample_seeds, sample_arrival, sample_neighbours, k,
                  sample_spread, sample_strays, radius, sigma, parameters, sample_labels, sample_smoothed, &thresholds);
-  // The stray limit of the sample (neighbourhoods): its points' kl-th neighbour distances.
-  std::vector<float> far(m);
-  for (std::size_t q = 0; q < m; ++q)
-    far[q] = sqrDistance(sample_points, q, sample_neighbours[q * static_cast<std::size_t>(k) + kl]);
-  const float stray_limit =
-      static_cast<float>(parameters.stray_factor * parameters.stray_factor) * percentile(far, 0.5);
 
   const NearestInGrid grid(sample_search, smoothing_reach);
   labels.assign(n, 0);
