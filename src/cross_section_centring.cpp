@@ -39,24 +39,56 @@ median(std::vector<float> values)
   return *middle;
 }
 
-/** \brief The median of \a values (where \a mask, when given, is set), estimated from an even
- *  stride of at most 2047 of them: cheap on the large sections of dense clouds, deterministic. */
+/** \brief The median of \a values (where \a mask, when given, is set), located by two rounds of
+ *  a 1024-bin histogram (to a 2^-20 share of the values' range) and interpolated within its bin:
+ *  linear in the count, so cheap on the large sections of dense clouds, and a function of the values
+ *  alone, not of their order (an even stride of them would change with a permutation of the cloud). */
 float
-stridedMedian(const Eigen::ArrayXf& values, const Eigen::Array<bool, Eigen::Dynamic, 1>* mask = nullptr)
+histogramMedian(const Eigen::ArrayXf& values, const Eigen::Array<bool, Eigen::Dynamic, 1>* mask = nullptr)
 {
+  constexpr int kBins = 1024;
   const Eigen::Index n = values.size();
-  const Eigen::Index kept = mask ? mask->count() : n;
-  const Eigen::Index stride = std::max<Eigen::Index>(1, (kept + 2046) / 2047);
-  std::vector<float> sample;
-  sample.reserve(static_cast<std::size_t>(kept / stride + 1));
-  for (Eigen::Index i = 0, k = 0; i < n; ++i)
-    if (!mask || (*mask)(i))
+  const auto used = [&](Eigen::Index i) { return !mask || (*mask)(i); };
+  float lo = std::numeric_limits<float>::max(), hi = std::numeric_limits<float>::lowest();
+  Eigen::Index kept = 0;
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (used(i))
     {
-      if (k % stride == 0)
-        sample.push_back(values(i));
-      ++k;
+      lo = std::min(lo, values(i));
+      hi = std::max(hi, values(i));
+      ++kept;
     }
-  return median(std::move(sample));
+  if (kept == 0)
+    return 0.f;
+  if (!(hi > lo))
+    return lo;
+  const double width = (static_cast<double>(hi) - lo) / kBins;
+  const auto position = [&](Eigen::Index i) { return (values(i) - static_cast<double>(lo)) / width; };
+  const auto coarseBin = [&](double x) { return std::min(kBins - 1, static_cast<int>(x)); };
+  // The bin that holds the median, then the sub-bin within it, counting the values below.
+  const double half = 0.5 * static_cast<double>(kept);
+  const auto medianBin = [&](const std::array<Eigen::Index, kBins>& counts, double& below) {
+    int k = 0;
+    while (k < kBins - 1 && below + static_cast<double>(counts[k]) < half)
+      below += static_cast<double>(counts[k++]);
+    return k;
+  };
+  std::array<Eigen::Index, kBins> coarse{}, fine{};
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (used(i))
+      ++coarse[coarseBin(position(i))];
+  double below = 0.;
+  const int k = medianBin(coarse, below);
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (used(i))
+    {
+      const double x = position(i);
+      if (coarseBin(x) == k)
+        ++fine[std::clamp(static_cast<int>((x - k) * kBins), 0, kBins - 1)];
+    }
+  const int j = medianBin(fine, below);
+  const double within = (half - below) / std::max<double>(1., static_cast<double>(fine[j]));
+  return static_cast<float>(lo + width * (k + (j + std::min(1., within)) / kBins));
 }
 
 /** \brief Index of the 16 equal angular sectors (22.5 degrees, counter-clockwise from +x) that
@@ -222,7 +254,7 @@ fitCrossSection(const Eigen::ArrayXf& u, const Eigen::ArrayXf& v, float trim, bo
     return fit;
   Eigen::ArrayXf dist = (u.square() + v.square()).sqrt();
   float a = 0.f, b = 0.f;
-  float r = stridedMedian(dist);
+  float r = histogramMedian(dist);
   const float median_distance = r;
   Eigen::Array<bool, Eigen::Dynamic, 1> inlier = dist < 3.f * r;  // far strays out of the first fit
   Eigen::ArrayXf weight(n);
@@ -240,27 +272,28 @@ fitCrossSection(const Eigen::ArrayXf& u, const Eigen::ArrayXf& v, float trim, bo
     coverage = static_cast<int>(std::count_if(counts.begin(), counts.end(), [](int c) { return c > 0; }));
     for (Eigen::Index i = 0; i < n; ++i)
       weight(i) = inlier(i) ? (angular_weighting ? 1.f / static_cast<float>(counts[bin[i]]) : 1.f) : 0.f;
-    // Kasa: u^2 + v^2 = 2 a u + 2 b v + c, weighted least squares.
-    Eigen::Matrix<float, Eigen::Dynamic, 3> design(n, 3);
-    design << u, v, Eigen::ArrayXf::Ones(n);
-    const Eigen::Matrix<float, Eigen::Dynamic, 3> weighted = design.array().colwise() * weight;
-    const Eigen::Matrix3f normal = weighted.transpose() * design;
-    const Eigen::Vector3f rhs = weighted.transpose() * (u.square() + v.square()).matrix();
-    const Eigen::Vector3f solution = normal.ldlt().solve(rhs);
-    a = 0.5f * solution(0);
-    b = 0.5f * solution(1);
-    const float r2 = solution(2) + a * a + b * b;
+    // Kasa: u^2 + v^2 = 2 a u + 2 b v + c, weighted least squares, summed in double so that the
+    // fit does not depend on the points' order.
+    Eigen::Matrix<double, Eigen::Dynamic, 3> design(n, 3);
+    design << u.cast<double>(), v.cast<double>(), Eigen::ArrayXd::Ones(n);
+    const Eigen::Matrix<double, Eigen::Dynamic, 3> weighted = design.array().colwise() * weight.cast<double>();
+    const Eigen::Matrix3d normal = weighted.transpose() * design;
+    const Eigen::Vector3d rhs = weighted.transpose() * (u.square() + v.square()).cast<double>().matrix();
+    const Eigen::Vector3d solution = normal.ldlt().solve(rhs);
+    a = static_cast<float>(0.5 * solution(0));
+    b = static_cast<float>(0.5 * solution(1));
+    const float r2 = static_cast<float>(solution(2) + 0.25 * (solution(0) * solution(0) + solution(1) * solution(1)));
     if (!std::isfinite(r2) || !(r2 > 0.f))
       return fit;
     r = std::sqrt(r2);
     dist = ((u - a).square() + (v - b).square()).sqrt();
-    const float sigma = std::max(1.4826f * stridedMedian((dist - r).abs(), &inlier), 1e-3f * r);
+    const float sigma = std::max(1.4826f * histogramMedian((dist - r).abs(), &inlier), 1e-3f * r);
     inlier = (dist - r).abs() <= trim * sigma;
   }
   fit.inliers = static_cast<int>(inlier.count());
   fit.centre = Eigen::Vector2f(a, b);
-  const float weight_sum = (inlier.select(weight, 0.f)).sum();
-  fit.radius = weight_sum > 0.f ? (inlier.select(weight * dist, 0.f)).sum() / weight_sum : r;
+  const double weight_sum = inlier.select(weight, 0.f).cast<double>().sum();
+  fit.radius = weight_sum > 0. ? static_cast<float>(inlier.select(weight * dist, 0.f).cast<double>().sum() / weight_sum) : r;
   fit.valid = fit.inliers >= 12 && coverage >= (3 * kAngularBins) / 4 && fit.radius < 10.f * median_distance;
   return fit;
 }

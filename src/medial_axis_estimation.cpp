@@ -118,11 +118,13 @@ voxelEvenedCopy(const pcl::PointCloud<pcl::PointXYZ>& cloud, int target)
   {
     if (run.second - run.first < minimum)
       continue;
-    Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+    // Summed in double: exact for the few float points of a voxel, so the centroid does not
+    // depend on the points' order.
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
     for (std::size_t k = run.first; k < run.second; ++k)
-      sum += p.col(keys[k].second);
-    sum /= static_cast<float>(run.second - run.first);
-    evened->push_back(pcl::PointXYZ(sum.x(), sum.y(), sum.z()));
+      sum += p.col(keys[k].second).cast<double>();
+    const Eigen::Vector3f centroid = (sum / static_cast<double>(run.second - run.first)).cast<float>();
+    evened->push_back(pcl::PointXYZ(centroid.x(), centroid.y(), centroid.z()));
   }
   return evened;
 }

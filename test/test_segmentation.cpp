@@ -1094,3 +1094,55 @@ TEST(PipelineRefined, BareRealLegWithItsFootRuns)
   ASSERT_EQ(leg->size(), 100000u) << "missing " << PCL_DECORATION_REAL_DATA_DIR << "/plain/jenner_child_legs.ply";
   EXPECT_LE(flaggedShare(leg), 0.15);
 }
+
+// Labels hang on the geometry, not on the bits (docs/design.md §6.8: the medial axis sums and
+// takes medians independently of the points' order). The real scan as the tool reads it (100k points sampled from the mesh), the same
+// points in a shuffled order, and with a 1e-7 relative jitter (about one float ulp): at most 0.5 %
+// of the decoration / background labels change.
+TEST(PipelineRefined, RealScanLabelsFollowTheGeometryNotTheBits)
+{
+  const std::string path = std::string(PCL_DECORATION_REAL_DATA_DIR) + "/zenobia_right_forearm.ply";
+  pcl::PointCloud<pcl::PointXYZL> sampled;
+  pcl_decoration::InputCloudInfo info;
+  ASSERT_TRUE(pcl_decoration::loadInputCloud(path, sampled, info, 100000, 1)) << path << ": " << info.error;
+  const pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+  pcl::copyPointCloud(sampled, *cloud);
+
+  std::vector<std::size_t> order(cloud->size());
+  std::iota(order.begin(), order.end(), 0);
+  std::shuffle(order.begin(), order.end(), std::mt19937(5));
+  const pcl::PointCloud<pcl::PointXYZ>::Ptr shuffled(new pcl::PointCloud<pcl::PointXYZ>);
+  for (const auto k : order)
+    shuffled->push_back((*cloud)[k]);
+  std::mt19937 random(11);
+  std::normal_distribution<double> jitter(0., 1e-7);
+  const pcl::PointCloud<pcl::PointXYZ>::Ptr jittered(new pcl::PointCloud<pcl::PointXYZ>);
+  for (const auto& p : *cloud)
+    jittered->push_back(pcl::PointXYZ(static_cast<float>(p.x * (1. + jitter(random))),
+                                      static_cast<float>(p.y * (1. + jitter(random))),
+                                      static_cast<float>(p.z * (1. + jitter(random)))));
+
+  const auto decorationMask = [](const pcl::PointCloud<pcl::PointXYZ>::Ptr& input) {
+    DecorationSegmentationPipeline<pcl::PointXYZ> pipeline;
+    pipeline.setInputCloud(input);
+    std::vector<pcl::PointIndices> parts;
+    pipeline.segment(parts);
+    EXPECT_EQ(pipeline.getErrorMessage(), "");
+    std::vector<bool> mask(input->size(), false);
+    for (const auto& part : parts)
+      for (const auto index : part.indices)
+        mask[index] = true;
+    return mask;
+  };
+  const std::vector<bool> reference = decorationMask(cloud), permuted = decorationMask(shuffled),
+                          moved = decorationMask(jittered);
+  ASSERT_GT(std::count(reference.begin(), reference.end(), true), 5000) << "the manacle and the chain";
+  std::size_t order_changed = 0, bits_changed = 0;
+  for (std::size_t k = 0; k < order.size(); ++k)
+  {
+    order_changed += permuted[k] != reference[order[k]];
+    bits_changed += moved[k] != reference[k];
+  }
+  EXPECT_LE(order_changed, cloud->size() / 200) << "labels that follow the point order";
+  EXPECT_LE(bits_changed, cloud->size() / 200) << "labels that follow a last-bit jitter";
+}
