@@ -259,6 +259,7 @@ main(int argc, char** argv)
               s.working_points, s.samples, s.stages, s.iterations, s.skeleton_seconds,
               s.short_limb     ? " (short limb: no skeleton, the normals' axis)"
               : s.pca_fallback ? " (failed: PCA start)"
+              : s.limbs > 1    ? " (forked: its limbs from the level sets)"
                                : "",
               s.centring_passes, s.centring_seconds, s.total_seconds);
   return 0;

@@ -1,6 +1,7 @@
 #include <pcl_decoration/cross_section_centring.h>
 #include "detail/instantiate.h"
 #include <pcl_decoration/l1_medial_skeleton.h>
+#include <pcl_decoration/level_set_skeleton.h>
 #include <pcl_decoration/medial_axis_estimation.h>
 
 #include <pcl/search/kdtree.h>
@@ -381,6 +382,22 @@ estimateMedialAxis(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const 
         return false;
       }
       statistics.pca_fallback = true;
+    }
+    // A forked cloud (a Y): its limbs from the level sets of the geodesic distance instead, where
+    // the skeleton's samples contract into the junction (docs/design.md §6.9).
+    if (parameters.method == MedialAxisMethod::Centred)
+    {
+      LevelSetSkeleton level_sets;
+      level_sets.setInputCloud(evened);
+      level_sets.setSearchMethod(search);
+      level_sets.setTwigLength(parameters.twig_length);
+      std::vector<MedialBranch> limbs;
+      if (level_sets.compute(limbs))
+      {
+        axis = std::move(limbs);
+        statistics.limbs = axis.size();
+        statistics.pca_fallback = false;
+      }
     }
     statistics.skeleton_seconds = secondsSince(start);
   }

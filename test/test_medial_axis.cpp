@@ -431,6 +431,61 @@ TEST(MedialAxis, BranchesOfAY)
   }
 }
 
+// The fork preset (an 8 R limb, a 5 R branch of 0.7 R leaving it at 45 degrees): two limbs, the
+// main one straight through the junction, the branch from the fork, each on its true centreline.
+// The L1 skeleton alone contracts the junction and gives one path from the stem into the branch.
+TEST(MedialAxis, ForkedLimbGivesTheMainLimbAndItsBranch)
+{
+  const pcl_decoration::SyntheticLimb generator(pcl_decoration::SyntheticLimbParameters::preset("fork"));
+  const pcl::PointCloud<pcl::PointXYZL>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZL>);
+  generator.generate(*cloud);
+  const double R = generator.meanRadius();
+  AxisCloud main_truth, branch_truth;
+  generator.centreline(main_truth);
+  generator.branchCentreline(1, branch_truth);
+  const auto line = [](const AxisCloud& axis) {
+    std::vector<Eigen::Vector3d> points;
+    for (const AxisPoint& a : axis)
+      points.push_back(a.getVector3fMap().cast<double>());
+    return points;
+  };
+  MedialAxisEstimation<pcl::PointXYZL> mae;
+  const AxisCloud axis = runAxis(cloud, MedialAxisMethod::Centred, &mae);
+  EXPECT_EQ(mae.getStatistics().limbs, 2u);
+  ASSERT_EQ(mae.getBranches().size(), 2u);
+  const AxisCloud& side = mae.getBranches()[1 - mae.getPrincipalBranch()];
+  // The main limb: all of it, on the true main centreline.
+  std::vector<double> radius(main_truth.size(), R);
+  const AxisFigures f = measure(axis, line(main_truth), radius, R);
+  printFigures("fork, main limb", f);
+  EXPECT_LE(f.mean, 0.03);
+  EXPECT_LE(f.max, 0.15);
+  EXPECT_GE(f.coverage, 0.95);
+  // The branch: from the junction (its first 2 R, inside the main tube and its crotch, are left
+  // out) to its free end, on the true branch centreline.
+  ASSERT_GT(side.size(), 10u);
+  double sum = 0., worst = 0.;
+  int count = 0;
+  for (const AxisPoint& a : side)
+    if (a.arc_length > 2. * R)
+    {
+      const double d = distanceToPolyline(a.getVector3fMap().cast<double>(), line(branch_truth)).first / R;
+      sum += d;
+      worst = std::max(worst, d);
+      ++count;
+    }
+  ASSERT_GT(count, 10);
+  std::printf("  fork, branch: %zu samples, %.2f R long, mean %.4f R, max %.4f R (beyond 2 R)\n", side.size(),
+              side.back().arc_length / R, sum / count, worst);
+  EXPECT_LE(sum / count, 0.05);
+  EXPECT_LE(worst, 0.15);
+  EXPECT_LT((side.back().getVector3fMap() - branch_truth.back().getVector3fMap()).norm(), 0.5 * R);
+  // A limb that does not fork is not split: the arm preset keeps its one branch.
+  MedialAxisEstimation<pcl::PointXYZL> tube;
+  runAxis(makeLimb(pcl_decoration::SyntheticLimbParameters::preset("arm")).cloud, MedialAxisMethod::Centred, &tube);
+  EXPECT_EQ(tube.getStatistics().limbs, 0u);
+}
+
 // Bad input: PCL_ERROR, empty output, an error message, no crash.
 TEST(MedialAxis, BadInput)
 {

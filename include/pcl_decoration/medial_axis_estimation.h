@@ -71,6 +71,7 @@ struct MedialAxisStatistics
   double total_seconds = 0.;
   bool pca_fallback = false;        ///< the skeleton failed and centring started from PCA
   bool short_limb = false;          ///< not elongated: centring started from the line along the normals' null direction
+  std::size_t limbs = 0;            ///< limbs of a forked cloud (LevelSetSkeleton); 0 where it does not fork
   float radius = 0.f;               ///< median local radius R
   float valid_slab_fraction = 0.f;  ///< tube-like cross-sections in the last centring pass
 };
