@@ -85,7 +85,7 @@ pcl_decoration_add_test(test_segmentation segmentation SOURCES test_segmentation
            Pipeline.PlainTubeIsAlmostNeverFlagged Pipeline.VariationsNotTunedOn
            PipelineRefined.DecoratedPresetsWithinTheLabellingFloor PipelineRefined.PlainTubeAlmostNeverFlagged
            PipelineRefined.VariationsNotTunedOn PipelineRefined.GraftedRealArmPartsArePieces
-           PipelineRefined.RealScanLabelsFollowTheGeometryNotTheBits
+           PipelineRefined.RealScanLabelsFollowTheGeometryNotTheBits PipelineRefined.ForkedLimb*
            PipelineRefined.BareReal*)
 pcl_decoration_add_test(test_robustness robustness SOURCES test_robustness.cpp test_robustness_tools.cpp test_invariants.cpp
   TOOLS RobustnessTools.*

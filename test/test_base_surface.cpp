@@ -396,8 +396,8 @@ TEST(HeightRefinement, PresetsWithinThreeHundredthsOfTheLabellingFloor)
 {
   for (const std::string& name : sweepCases(SyntheticLimbParameters::presetNames(), 2))
   {
-    // The fork is segmented along one path of the Y only (the medial axis finds one branch on
-    // it): not yet within the floor (docs/results.md §1).
+    // The fork: these two stages work on one limb's chart; the pipeline segments a forked cloud
+    // limb by limb (PipelineRefined.ForkedLimbEveryLimbSegmentedTheJunctionLeftAlone).
     if (name == "plain" || name == "fork")
       continue;
     SCOPED_TRACE(name);

@@ -830,6 +830,37 @@ TEST(PipelineRefined, DecoratedPresetsWithinTheLabellingFloor)
   }
 }
 
+// A forked limb (the fork preset: a band on the main limb and one on its branch, a helical cord
+// below the junction, a row of beads beyond the crotch): each limb is segmented on its own chart,
+// the junction is left alone. With one axis from the stem into the branch the main limb's band and
+// most beads were lost (ER 0.54 against a floor of 0.04).
+TEST(PipelineRefined, ForkedLimbEveryLimbSegmentedTheJunctionLeftAlone)
+{
+  const Limb limb(preset("fork", 43));
+  std::vector<pcl::PointIndices> parts;
+  const auto score = segmentLimb(limb, parts, SegmentationMethod::Refined);
+  const double floor = limb.limb.labellingFloor(limb.labelled);
+  EXPECT_LE(score.ER, floor + 0.03) << "floor " << floor;
+  EXPECT_EQ(partsFound(limb, parts), 4u);
+  EXPECT_GE(parts.size(), 4u);
+  EXPECT_LE(parts.size(), 5u);
+  // Nothing flagged where the two tubes meet: within 1.5 R of the branch's root on the main axis.
+  pcl::PointCloud<AxisPoint> branch_axis;
+  limb.limb.branchCentreline(1, branch_axis);
+  ASSERT_FALSE(branch_axis.empty());
+  const Eigen::Vector3f junction = branch_axis.front().getVector3fMap();
+  const auto labels = partLabels(parts, limb.labelled.size());
+  std::size_t near = 0, flagged = 0;
+  for (std::size_t k = 0; k < labels.size(); ++k)
+    if ((limb.labelled[k].getVector3fMap() - junction).norm() < 1.5 * limb.limb.meanRadius())
+    {
+      ++near;
+      flagged += labels[k] > 0 && limb.truth[k] == 0;
+    }
+  EXPECT_GT(near, 1000u);
+  EXPECT_LE(flagged, near / 200) << "falsely flagged at the junction";
+}
+
 // Parts are pieces: ten beads round the limb, 0.3 R apart (wider than the gap between pieces,
 // piece_gap), make one part, their row; a band 2.5 R from the row stays a part of its own.
 TEST(PipelineRefined, ABeadRowIsOnePiece)

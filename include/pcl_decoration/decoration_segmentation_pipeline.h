@@ -360,6 +360,13 @@ private:
    *  part per row. */
   void mergeBeadRows(std::vector<pcl::PointIndices>& parts, double radius) const;
   bool fail(const std::string& message);
+  /** \brief A forked cloud: each of its \a limbs (MedialAxisEstimation's branches of a forked
+   *  cloud) segmented as a limb of its own, on the points it owns (limbOwners), the junction left
+   *  background; the results of the \a principal limb stand for the stages' results. */
+  void segmentLimbs(const std::vector<AxisCloud>& limbs, int principal, const pcl::Indices& finite,
+                    std::vector<pcl::PointIndices>& parts);
+  /** \brief For each of \a finite, the limb it belongs to, or -1 at the junction. */
+  std::vector<int> limbOwners(const std::vector<AxisCloud>& limbs, const pcl::Indices& finite) const;
 
   DecorationSegmentationParameters parameters_;
   AxisCloud::ConstPtr given_axis_;

@@ -142,6 +142,14 @@ DecorationSegmentationPipeline<PointT>::segment(std::vector<pcl::PointIndices>& 
       deinitCompute();
       return;
     }
+    if (mae.getStatistics().limbs > 1)
+    {
+      timings_.axis = watch.getTimeSeconds();
+      segmentLimbs(mae.getBranches(), mae.getPrincipalBranch(), finite, parts);
+      timings_.total = total_watch.getTimeSeconds();
+      deinitCompute();
+      return;
+    }
   }
   timings_.axis = watch.getTimeSeconds();
 
@@ -297,6 +305,115 @@ DecorationSegmentationPipeline<PointT>::refine(const pcl::IndicesPtr& finite,
   std::sort(refined_decoration_.begin(), refined_decoration_.end());
   timings_.refinement = watch.getTimeSeconds();
   return true;
+}
+
+template <typename PointT>
+std::vector<int>
+DecorationSegmentationPipeline<PointT>::limbOwners(const std::vector<AxisCloud>& limbs, const pcl::Indices& finite) const
+{
+  // Distance to the nearest axis sample of each limb over that sample's radius: near 1 on the
+  // limb's own surface. A point nearer (so measured) to one limb than kJunction times to every
+  // other belongs to it; the rest, the crotch where two tubes meet, is the junction (-1).
+  constexpr float kJunction = 1.2f;
+  std::vector<pcl::search::KdTree<pcl::PointXYZ>> trees(limbs.size());
+  for (std::size_t b = 0; b < limbs.size(); ++b)
+  {
+    const pcl::PointCloud<pcl::PointXYZ>::Ptr samples(new pcl::PointCloud<pcl::PointXYZ>);
+    for (const AxisPoint& a : limbs[b])
+      samples->push_back(pcl::PointXYZ(a.x, a.y, a.z));
+    trees[b].setInputCloud(samples);
+  }
+  std::vector<int> owner(finite.size(), -1);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t k = 0; k < static_cast<std::ptrdiff_t>(finite.size()); ++k)
+  {
+    const PointT& point = (*input_)[finite[k]];
+    const pcl::PointXYZ query(point.x, point.y, point.z);
+    pcl::Indices nearest(1);
+    std::vector<float> squared(1);
+    float best = std::numeric_limits<float>::max(), second = best;
+    int best_limb = -1;
+    for (std::size_t b = 0; b < limbs.size(); ++b)
+    {
+      if (trees[b].nearestKSearch(query, 1, nearest, squared) < 1)
+        continue;
+      const float radius = limbs[b][nearest[0]].radius;
+      const float relative = std::sqrt(squared[0]) / (radius > 0.f ? radius : 1.f);
+      if (relative < best)
+      {
+        second = best;
+        best = relative;
+        best_limb = static_cast<int>(b);
+      }
+      else
+        second = std::min(second, relative);
+    }
+    owner[k] = second > kJunction * best ? best_limb : -1;
+  }
+  return owner;
+}
+
+template <typename PointT>
+void
+DecorationSegmentationPipeline<PointT>::segmentLimbs(const std::vector<AxisCloud>& limbs, int principal,
+                                                     const pcl::Indices& finite, std::vector<pcl::PointIndices>& parts)
+{
+  // Each limb is segmented as a limb of its own, on its own points with its own axis; the junction
+  // stays background.
+  const std::vector<int> owner = limbOwners(limbs, finite);
+  std::vector<pcl::Indices> members(limbs.size());
+  for (std::size_t k = 0; k < finite.size(); ++k)
+    if (owner[k] >= 0)
+      members[owner[k]].push_back(finite[k]);
+  for (std::size_t b = 0; b < limbs.size(); ++b)
+  {
+    DecorationSegmentationPipeline<PointT> limb;
+    limb.setInputCloud(input_);
+    limb.setIndices(pcl::IndicesPtr(new pcl::Indices(members[b])));
+    limb.setParameters(parameters_);
+    limb.setAxis(typename AxisCloud::ConstPtr(new AxisCloud(limbs[b])));
+    std::vector<pcl::PointIndices> limb_parts;
+    limb.segment(limb_parts);
+    if (!limb.getErrorMessage().empty())
+    {
+      if (static_cast<int>(b) == principal)
+      {
+        fail("The main limb of a forked cloud: " + limb.getErrorMessage());
+        parts.clear();
+        return;
+      }
+      continue;  // a side limb too short or too thin to segment stays background
+    }
+    parts.insert(parts.end(), limb_parts.begin(), limb_parts.end());
+    const auto gather = [](pcl::Indices& into, const pcl::Indices& from) {
+      into.insert(into.end(), from.begin(), from.end());
+    };
+    gather(template_decoration_, limb.getTemplateDecoration());
+    gather(refined_decoration_, limb.getRefinedDecoration());
+    gather(modified_decoration_, limb.getModifiedDecoration());
+    const DecorationSegmentationTimings& t = limb.getTimings();
+    timings_.classification += t.classification;
+    timings_.graph += t.graph;
+    timings_.segmentation += t.segmentation;
+    timings_.base_surface += t.base_surface;
+    timings_.refinement += t.refinement;
+    timings_.modification += t.modification;
+    timings_.clustering += t.clustering;
+    if (static_cast<int>(b) == principal)
+    {
+      axis_ = limbs[b];
+      base_ = limb.getBaseSurface();
+      spacing_ = limb.getPointSpacing();
+      segmentation_ = limb.getTemplateSegmentation();
+    }
+  }
+  for (pcl::Indices* list : {&template_decoration_, &refined_decoration_, &modified_decoration_})
+    std::sort(list->begin(), list->end());
+  std::sort(parts.begin(), parts.end(), [](const pcl::PointIndices& x, const pcl::PointIndices& y) {
+    if (x.indices.size() != y.indices.size())
+      return x.indices.size() > y.indices.size();
+    return x.indices.front() < y.indices.front();
+  });
 }
 
 template <typename PointT>
