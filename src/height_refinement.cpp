@@ -787,39 +787,14 @@ struct BlobThresholds
   std::vector<char> body;
 };
 
-/** \brief The blob analysis of refineByHeight (docs/design.md §6.4) on points with their
- *  neighbours (n x k, the first \a ks for the smoothing), squared spreads and stray flags: smoothed
- *  heights, blobs, their acceptance, local peaks, labels and the body filter. With \a thresholds,
- *  also every accepted blob point's thresholds (BlobThresholds). Returns the accepted blobs. */
-int
-labelBlobs(const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, const Eigen::VectorXd& heights,
-           const std::vector<char>& seeds, const std::vector<int>& arrival, const NeighbourTable& neighbours, int k,
-           const std::vector<float>& spread, const std::vector<char>& strays, double radius, double sigma,
-           const HeightRefinementParameters& parameters, std::vector<std::uint32_t>& labels,
-           std::vector<float>& smoothed, BlobThresholds* thresholds)
+/** \brief The smoothed heights (the mean over each point's first \a ks neighbours that are not
+ *  strays, into \a smoothed) and the blob points: those that are not strays and whose smoothed
+ *  height exceeds \a blob_threshold. */
+std::vector<char>
+smoothHeights(const Eigen::VectorXd& heights, const NeighbourTable& neighbours, const std::vector<char>& strays, int k,
+              int ks, double blob_threshold, std::vector<float>& smoothed)
 {
-  const int ks = parameters.smoothing_neighbours, kl = parameters.label_neighbours;
   const std::size_t n = static_cast<std::size_t>(heights.size());
-  labels.assign(n, 0);
-  smoothed.assign(n, 0.f);
-  if (thresholds)
-  {
-    thresholds->above.assign(n, std::numeric_limits<float>::infinity());
-    thresholds->local.assign(n, std::numeric_limits<float>::infinity());
-    thresholds->body.assign(n, 0);
-  }
-  // Smoothed heights and blob points.
-  const double blob_threshold =
-      parameters.blob_threshold > 0. ? parameters.blob_threshold : std::max(4. * sigma / std::sqrt(ks), 0.012 * radius);
-  const double min_area = parameters.min_blob_area > 0. ? parameters.min_blob_area : 0.01 * radius * radius;
-  const double min_peak = parameters.min_peak > 0. ? parameters.min_peak : std::max(3. * sigma, 0.02 * radius);
-  // A strip longer than the limb's length plus its girth sees nothing more, and one below a
-  // thousandth of the radius holds no neighbour: the bounds keep the cell counts finite (a huge or
-  // tiny given radius would overflow them).
-  const double chart_reach = chart.row(0).maxCoeff() - chart.row(0).minCoeff() + 2. * M_PI * radius;
-  const double peak_radius =
-      std::clamp(parameters.peak_radius > 0. ? parameters.peak_radius : 0.3 * radius, 1e-3 * radius, chart_reach);
-  const double peak_members = 50.;  // heights per strip for its percentile (the 90k presets: 20-40)
   std::vector<char> raised(n, 0);
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t pi = 0; pi < static_cast<std::ptrdiff_t>(n); ++pi)
@@ -828,8 +803,15 @@ labelBlobs(const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, const 
     smoothed[i] = neighbourhoodHeight(heights, neighbours, strays, i, k, ks);
     raised[i] = !strays[i] && smoothed[i] > blob_threshold;
   }
+  return raised;
+}
 
-  // Blobs: connected raised points (through their ks neighbourhoods).
+/** \brief The blobs: the raised points connected through their first \a ks neighbours. The blob of
+ *  each point (-1 where not raised) into \a blob; returns the number of blobs. */
+int
+findBlobs(const std::vector<char>& raised, const NeighbourTable& neighbours, int k, int ks, std::vector<int>& blob)
+{
+  const std::size_t n = raised.size();
   std::vector<int> parent(n);
   std::iota(parent.begin(), parent.end(), 0);
   for (std::size_t i = 0; i < n; ++i)
@@ -843,7 +825,7 @@ labelBlobs(const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, const 
         if (a != b)
           parent[std::max(a, b)] = std::min(a, b);
       }
-  std::vector<int> blob(n, -1);
+  blob.assign(n, -1);
   std::vector<int> root_blob(n, -1);
   int blob_count = 0;
   for (std::size_t i = 0; i < n; ++i)
@@ -854,10 +836,21 @@ labelBlobs(const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, const 
         root_blob[root] = blob_count++;
       blob[i] = root_blob[root];
     }
+  return blob_count;
+}
+
+/** \brief Which of the \a blob_count blobs are accepted: those of area at least \a min_area (each
+ *  point standing for the disc of its (ks - 1) nearest) or holding a seed, whose peak_percentile of
+ *  the smoothed heights exceeds \a min_peak. */
+std::vector<char>
+acceptBlobs(const std::vector<int>& blob, int blob_count, const std::vector<float>& spread,
+            const std::vector<char>& seeds, const std::vector<float>& smoothed, int ks, double min_area,
+            double min_peak, double peak_percentile)
+{
   std::vector<double> area(blob_count, 0.);
   std::vector<char> seeded(blob_count, 0);
   std::vector<std::vector<float>> blob_heights(blob_count);
-  for (std::size_t i = 0; i < n; ++i)
+  for (std::size_t i = 0; i < blob.size(); ++i)
     if (blob[i] >= 0)
     {
       // Area per point from the density of its neighbourhood: (ks - 1) others within d.
@@ -866,98 +859,232 @@ labelBlobs(const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, const 
       blob_heights[blob[i]].push_back(smoothed[i]);
     }
   std::vector<char> accepted(blob_count, 0);
-  int accepted_count = 0;
   for (int b = 0; b < blob_count; ++b)
-  {
-    accepted[b] =
-        (area[b] >= min_area || seeded[b]) && percentile(blob_heights[b], parameters.peak_percentile) > min_peak;
-    accepted_count += accepted[b];
-  }
+    accepted[b] = (area[b] >= min_area || seeded[b]) && percentile(blob_heights[b], peak_percentile) > min_peak;
+  return accepted;
+}
 
-  // Local peaks. The ground truth's peak is that of the decoration's own profile through the point
-  // (a bevel's top at the same angle of an ornamented band, a bead's own apex): the percentile of
-  // the blob's smoothed heights in an uphill strip from the point, along the gradient of the
-  // smoothed height, peak_radius long and a sixth of it wide (narrow: an ornament varies the peak
-  // around the limb); a disc where there is no gradient.
-  // Points above the fraction of their blob's maximum need no local peak.
-  // Cells half the strip wide (larger where that would make more than about 4 per point: a tiny
-  // given radius; the strips find the same members in any cells, only the cost changes). Cells a
-  // third of the strip long made a strip scan ten members for each it kept (1000 a point at 1M):
-  // these scan fewer (smaller ones cost more cell visits than they save).
-  const double s_min = chart.row(0).minCoeff(), s_length = chart.row(0).maxCoeff() - s_min;
-  const double most_cells = std::max(4. * static_cast<double>(n), 65536.);
-  double cell = peak_radius / 12.;
-  while ((s_length / cell + 1.) * (2. * M_PI * radius / cell + 1.) > most_cells)
-    cell *= 2.;
-  const int around = std::max(1, static_cast<int>(std::lround(2. * M_PI * radius / cell)));
-  const double cell_theta = 2. * M_PI / around;
-  const long cells_s = static_cast<long>(s_length / cell) + 1;
-  // The cell (is, it), cyclic around; -1 for a row outside the chart (which holds no members).
-  const auto cellIndex = [&](long is, long it) -> long {
-    if (is < 0 || is >= cells_s)
-      return -1;
-    return is * around + ((it % around) + around) % around;
-  };
-  // The chart offset from point i to a chart position (s, theta), around at the radius.
-  const auto offset = [&](std::size_t i, double s, double theta) { return chartOffset(chart, i, s, theta, radius); };
-  // A strip's percentile needs a few hundred heights, not all: on a denser scan only every
-  // stride-th blob point (by a hash of its index: spatially random, deterministic) is a member, so
-  // that a strip holds about peak_members of them whatever the density (the cost stays linear).
-  const double strip_area = peak_radius * peak_radius / 6.;
-  double point_area = 0.;
-  std::size_t blob_points = 0;
-  for (std::size_t i = 0; i < n; ++i)
+/** \brief The highest smoothed height of each accepted blob (0 for the others). */
+std::vector<float>
+blobMaxima(const std::vector<int>& blob, const std::vector<char>& accepted, const std::vector<float>& smoothed)
+{
+  std::vector<float> blob_max(accepted.size(), 0.f);
+  for (std::size_t i = 0; i < blob.size(); ++i)
     if (blob[i] >= 0 && accepted[blob[i]])
-    {
-      point_area += M_PI * spread[i] / (ks - 1);
-      ++blob_points;
-    }
-  const std::uint64_t stride =
-      blob_points > 0 ? std::max<std::uint64_t>(
-                            1, static_cast<std::uint64_t>(strip_area / (point_area / blob_points) / peak_members))
-                      : 1;
-  // Members by cell, in column order within a cell, each with its chart position, smoothed height
-  // and blob (a strip reads the cells it crosses in order and keeps its own blob's).
+      blob_max[blob[i]] = std::max(blob_max[blob[i]], smoothed[i]);
+  return blob_max;
+}
+
+/** \brief The members of the local-peak strips (labelBlobs) in cells of the chart, with the strips'
+ *  geometry: a strip from a point runs uphill along the gradient of the smoothed height,
+ *  peak_radius long and a sixth of it wide (a disc of that radius where there is no gradient). */
+struct PeakGrid
+{
+  /** \brief A member: its chart position, smoothed height and blob (a strip keeps its own blob's). */
   struct Member
   {
     double s, theta;
     float height;
     int blob;
   };
-  std::vector<Member> members;
+  double radius = 1., peak_radius = 1., half_width = 1.;
+  double s_min = 0., cell = 1., cell_theta = 1.;
+  double reach = 1.;  ///< cells from a point's own to the edge of its disc
+  int around = 1;
+  long cells_s = 1;
+  std::vector<Member> members;                    ///< by cell, in column order within a cell
+  std::vector<std::size_t> start;                 ///< the members [start[c], start[c + 1]) of cell c
+  std::vector<std::pair<long, long>> point_cell;  ///< the cell (is, it) of each accepted blob point
+
+  /** \brief The cell (is, it), cyclic around; -1 for a row outside the chart (which holds no members). */
+  long
+  index(long is, long it) const
+  {
+    if (is < 0 || is >= cells_s)
+      return -1;
+    return is * around + ((it % around) + around) % around;
+  }
+
+  /** \brief Cell offsets within the grid's own bounds (a row outside the chart holds nothing, a
+   *  cyclic row has `around` columns): a radius far below the peak radius would overflow an int. */
+  int
+  rowOffset(double offset) const
+  {
+    return static_cast<int>(std::clamp(offset, -static_cast<double>(cells_s), static_cast<double>(cells_s)));
+  }
+  int
+  columnOffset(double offset) const
+  {
+    return static_cast<int>(std::clamp(offset, -static_cast<double>(around + 1), static_cast<double>(around + 1)));
+  }
+};
+
+/** \brief Every how many-th accepted blob point is a strip member. A strip's percentile needs a few
+ *  hundred heights, not all: on a denser scan only every stride-th blob point (by a hash of its
+ *  index: spatially random, deterministic) is a member, so that a strip holds about
+ *  \a peak_members of them whatever the density (the cost stays linear). */
+std::uint64_t
+memberStride(const std::vector<int>& blob, const std::vector<char>& accepted, const std::vector<float>& spread, int ks,
+             double peak_radius, double peak_members)
+{
+  const double strip_area = peak_radius * peak_radius / 6.;
+  double point_area = 0.;
+  std::size_t blob_points = 0;
+  for (std::size_t i = 0; i < blob.size(); ++i)
+    if (blob[i] >= 0 && accepted[blob[i]])
+    {
+      point_area += M_PI * spread[i] / (ks - 1);
+      ++blob_points;
+    }
+  return blob_points > 0 ? std::max<std::uint64_t>(
+                               1, static_cast<std::uint64_t>(strip_area / (point_area / blob_points) / peak_members))
+                         : 1;
+}
+
+/** \brief The local-peak grid of the accepted blobs. Cells half the strip wide (larger where that
+ *  would make more than about 4 per point: a tiny given radius; the strips find the same members in
+ *  any cells, only the cost changes). Cells a third of the strip long made a strip scan ten members
+ *  for each it kept (1000 a point at 1M): these scan fewer (smaller ones cost more cell visits than
+ *  they save). */
+PeakGrid
+peakGrid(const Eigen::Matrix2Xd& chart, const std::vector<int>& blob, const std::vector<char>& accepted,
+         const std::vector<float>& spread, const std::vector<float>& smoothed, const std::vector<int>& arrival, int ks,
+         double radius, double peak_radius)
+{
+  const std::size_t n = blob.size();
+  const double peak_members = 50.;  // heights per strip for its percentile (the 90k presets: 20-40)
+  PeakGrid grid;
+  grid.radius = radius;
+  grid.peak_radius = peak_radius;
+  grid.half_width = peak_radius / 12.;
+  grid.s_min = chart.row(0).minCoeff();
+  const double s_length = chart.row(0).maxCoeff() - grid.s_min;
+  const double most_cells = std::max(4. * static_cast<double>(n), 65536.);
+  grid.cell = peak_radius / 12.;
+  while ((s_length / grid.cell + 1.) * (2. * M_PI * radius / grid.cell + 1.) > most_cells)
+    grid.cell *= 2.;
+  grid.around = std::max(1, static_cast<int>(std::lround(2. * M_PI * radius / grid.cell)));
+  grid.cell_theta = 2. * M_PI / grid.around;
+  grid.cells_s = static_cast<long>(s_length / grid.cell) + 1;
+  grid.reach = std::ceil(peak_radius / std::min(grid.cell, grid.cell_theta * radius));
+  const std::uint64_t stride = memberStride(blob, accepted, spread, ks, peak_radius, peak_members);
+  std::vector<PeakGrid::Member> members;
   std::vector<long> member_cell;
-  std::vector<std::pair<long, long>> point_index(n);
-  std::vector<float> blob_max(blob_count, 0.f);
+  grid.point_cell.resize(n);
   for (std::size_t i = 0; i < n; ++i)
     if (blob[i] >= 0 && accepted[blob[i]])
     {
-      point_index[i] = {static_cast<long>((chart(0, i) - s_min) / cell), static_cast<long>(chart(1, i) / cell_theta)};
+      grid.point_cell[i] = {static_cast<long>((chart(0, i) - grid.s_min) / grid.cell),
+                            static_cast<long>(chart(1, i) / grid.cell_theta)};
       if ((static_cast<std::uint64_t>(arrival[i]) * 0x9E3779B97F4A7C15ull >> 32) % stride == 0)
       {
         members.push_back({chart(0, i), chart(1, i), smoothed[i], blob[i]});
-        member_cell.push_back(cellIndex(point_index[i].first, point_index[i].second));
+        member_cell.push_back(grid.index(grid.point_cell[i].first, grid.point_cell[i].second));
       }
-      blob_max[blob[i]] = std::max(blob_max[blob[i]], smoothed[i]);
     }
-  std::vector<std::size_t> member_start;
+  std::vector<std::size_t> order;
+  grid.start = detail::sortByCell(member_cell, static_cast<std::size_t>(grid.cells_s * grid.around), order);
+  grid.members.resize(members.size());
+  for (std::size_t m = 0; m < order.size(); ++m)
+    grid.members[m] = members[order[m]];
+  return grid;
+}
+
+/** \brief The cell offsets a strip from a point reaches, along s [ds_lo, ds_hi] and around
+ *  [dt_lo, dt_hi]: its bounding box (the disc's without a gradient); every column once on a thin
+ *  limb. */
+struct StripBox
+{
+  int ds_lo, ds_hi, dt_lo, dt_hi;
+  bool every_column;
+};
+
+StripBox
+stripBox(const PeakGrid& grid, const Eigen::Vector2d& up, bool strip)
+{
+  StripBox box{grid.rowOffset(-grid.reach), grid.rowOffset(grid.reach), grid.columnOffset(-grid.reach),
+               grid.columnOffset(grid.reach), false};
+  if (strip)
   {
-    std::vector<std::size_t> order;
-    member_start = detail::sortByCell(member_cell, static_cast<std::size_t>(cells_s * around), order);
-    std::vector<Member> by_cell(members.size());
-    for (std::size_t m = 0; m < order.size(); ++m)
-      by_cell[m] = members[order[m]];
-    members = std::move(by_cell);
+    const Eigen::Vector2d tip = grid.peak_radius * up, back = -grid.half_width * up;
+    const double margin = grid.half_width, arc = grid.cell_theta * grid.radius;
+    box.ds_lo = grid.rowOffset(std::floor((std::min(tip(0), back(0)) - margin) / grid.cell) - 1.);
+    box.ds_hi = grid.rowOffset(std::ceil((std::max(tip(0), back(0)) + margin) / grid.cell) + 1.);
+    box.dt_lo = grid.columnOffset(std::floor((std::min(tip(1), back(1)) - margin) / arc) - 1.);
+    box.dt_hi = grid.columnOffset(std::ceil((std::max(tip(1), back(1)) + margin) / arc) + 1.);
   }
-  // Cell offsets within the grid's own bounds (a row outside the chart holds nothing, a cyclic row
-  // has `around` columns): a radius far below the peak radius would overflow an int.
-  const auto rowOffset = [&](double offset) {
-    return static_cast<int>(std::clamp(offset, -static_cast<double>(cells_s), static_cast<double>(cells_s)));
-  };
-  const auto columnOffset = [&](double offset) {
-    return static_cast<int>(std::clamp(offset, -static_cast<double>(around + 1), static_cast<double>(around + 1)));
-  };
-  const double reach = std::ceil(peak_radius / std::min(cell, cell_theta * radius));
-  const double half_width = peak_radius / 12.;
+  box.every_column = box.dt_hi - box.dt_lo + 1 > grid.around;
+  if (box.every_column)
+  {
+    box.dt_lo = 0;
+    box.dt_hi = grid.around - 1;
+  }
+  return box;
+}
+
+/** \brief The local peak of point \a i of blob \a b: the peak_percentile (\a q) of its blob's
+ *  members in its strip uphill along \a up (unit; in its disc where \a strip is false).
+ *  \a gathered: the members' heights (its memory reused between calls). */
+float
+localPeak(const PeakGrid& grid, const Eigen::Matrix2Xd& chart, std::size_t i, int b, const Eigen::Vector2d& up,
+          bool strip, double q, std::vector<float>& gathered)
+{
+  const StripBox box = stripBox(grid, up, strip);
+  const double peak_radius = grid.peak_radius, half_width = grid.half_width, arc = grid.cell_theta * grid.radius;
+  const auto [is, it] = grid.point_cell[i];
+  gathered.clear();
+  for (int ds = box.ds_lo; ds <= box.ds_hi; ++ds)
+  {
+    // A strip crosses only some of the box's cells of a row: those of its extent around within
+    // the row's band along s (padded for rounding), one cell more on each side as for the box.
+    int row_lo = box.dt_lo, row_hi = box.dt_hi;
+    if (strip && !box.every_column)
+    {
+      const double pad = 1e-6 * peak_radius;
+      const double band = grid.s_min + static_cast<double>(is + ds) * grid.cell - chart(0, i);
+      double t_lo, t_hi;
+      if (!rectangleSpanInBand(up, -half_width - pad, peak_radius + pad, half_width + pad, band - pad,
+                               band + grid.cell + pad, t_lo, t_hi))
+        continue;
+      row_lo = std::max(box.dt_lo, static_cast<int>(std::floor(t_lo / arc)) - 1);
+      row_hi = std::min(box.dt_hi, static_cast<int>(std::ceil(t_hi / arc)) + 1);
+    }
+    for (int dt = row_lo; dt <= row_hi; ++dt)
+    {
+      const long c = grid.index(is + ds, it + dt);
+      if (c < 0)
+        continue;
+      for (std::size_t m = grid.start[c]; m < grid.start[c + 1]; ++m)
+      {
+        const PeakGrid::Member& member = grid.members[m];
+        if (member.blob != b)
+          continue;
+        const Eigen::Vector2d d = chartOffset(chart, i, member.s, member.theta, grid.radius);
+        const double along = d.dot(up), across = std::abs(d(0) * up(1) - d(1) * up(0));
+        if (strip ? (along >= -half_width && along <= peak_radius && across <= half_width)
+                  : d.squaredNorm() <= peak_radius * peak_radius)
+          gathered.push_back(member.height);
+      }
+    }
+  }
+  return percentile(gathered, q);
+}
+
+/** \brief The labels of the accepted blobs' points (docs/design.md §6.4): above peak_fraction of
+ *  their blob's maximum, or with a foot height above peak_fraction of their local peak (the
+ *  ground truth's peak is that of the decoration's own profile through the point: a bevel's top at
+ *  the same angle of an ornamented band, a bead's own apex). With \a thresholds, also their
+ *  thresholds (BlobThresholds). */
+void
+labelAboveLocalPeaks(const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, const Eigen::VectorXd& heights,
+                     const NeighbourTable& neighbours, int k, const std::vector<char>& strays,
+                     const std::vector<float>& smoothed, const std::vector<int>& blob,
+                     const std::vector<char>& accepted, const std::vector<float>& blob_max, const PeakGrid& grid,
+                     const HeightRefinementParameters& parameters, std::vector<std::uint32_t>& labels,
+                     BlobThresholds* thresholds)
+{
+  const int ks = parameters.smoothing_neighbours, kl = parameters.label_neighbours;
+  const std::size_t n = blob.size();
 #pragma omp parallel
   {
     std::vector<float> gathered;
@@ -969,70 +1096,17 @@ labelBlobs(const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, const 
         continue;
       const float label_height = neighbourhoodHeight(heights, neighbours, strays, i, k, kl);
       const float above = static_cast<float>(parameters.peak_fraction) * blob_max[blob[i]];
-      if (label_height > above && !thresholds)
+      if (label_height > above && !thresholds)  // above the fraction of the maximum: no local peak needed
       {
         labels[i] = 1;
         continue;
       }
-      Eigen::Vector2d up = smoothedGradient(chart, smoothed, neighbours, strays, i, k, ks, radius);
+      Eigen::Vector2d up = smoothedGradient(chart, smoothed, neighbours, strays, i, k, ks, grid.radius);
       const bool strip = up.norm() > 0.;
       if (strip)
         up.normalize();
-      // Cells of the strip's bounding box (of the disc without a gradient).
-      int ds_lo = rowOffset(-reach), ds_hi = rowOffset(reach), dt_lo = columnOffset(-reach),
-          dt_hi = columnOffset(reach);
-      if (strip)
-      {
-        const Eigen::Vector2d tip = peak_radius * up, back = -half_width * up;
-        const double margin = half_width;
-        ds_lo = rowOffset(std::floor((std::min(tip(0), back(0)) - margin) / cell) - 1.);
-        ds_hi = rowOffset(std::ceil((std::max(tip(0), back(0)) + margin) / cell) + 1.);
-        dt_lo = columnOffset(std::floor((std::min(tip(1), back(1)) - margin) / (cell_theta * radius)) - 1.);
-        dt_hi = columnOffset(std::ceil((std::max(tip(1), back(1)) + margin) / (cell_theta * radius)) + 1.);
-      }
-      const bool every_column = dt_hi - dt_lo + 1 > around;
-      if (every_column)  // a thin limb: every column once
-      {
-        dt_lo = 0;
-        dt_hi = around - 1;
-      }
-      gathered.clear();
-      for (int ds = ds_lo; ds <= ds_hi; ++ds)
-      {
-        // A strip crosses only some of the box's cells of a row: those of its extent around within
-        // the row's band along s (padded for rounding), one cell more on each side as for the box.
-        int row_lo = dt_lo, row_hi = dt_hi;
-        if (strip && !every_column)
-        {
-          const double pad = 1e-6 * peak_radius;
-          const double band = s_min + static_cast<double>(point_index[i].first + ds) * cell - chart(0, i);
-          double t_lo, t_hi;
-          if (!rectangleSpanInBand(up, -half_width - pad, peak_radius + pad, half_width + pad, band - pad,
-                                   band + cell + pad, t_lo, t_hi))
-            continue;
-          row_lo = std::max(dt_lo, static_cast<int>(std::floor(t_lo / (cell_theta * radius))) - 1);
-          row_hi = std::min(dt_hi, static_cast<int>(std::ceil(t_hi / (cell_theta * radius))) + 1);
-        }
-        for (int dt = row_lo; dt <= row_hi; ++dt)
-        {
-          const long c = cellIndex(point_index[i].first + ds, point_index[i].second + dt);
-          if (c < 0)
-            continue;
-          for (std::size_t q = member_start[c]; q < member_start[c + 1]; ++q)
-          {
-            const Member& m = members[q];
-            if (m.blob != blob[i])
-              continue;
-            const Eigen::Vector2d d = offset(i, m.s, m.theta);
-            const double along = d.dot(up), across = std::abs(d(0) * up(1) - d(1) * up(0));
-            if (strip ? (along >= -half_width && along <= peak_radius && across <= half_width)
-                      : d.squaredNorm() <= peak_radius * peak_radius)
-              gathered.push_back(m.height);
-          }
-        }
-      }
-      const float local =
-          static_cast<float>(parameters.peak_fraction) * percentile(gathered, parameters.peak_percentile);
+      const float local = static_cast<float>(parameters.peak_fraction) *
+                          localPeak(grid, chart, i, blob[i], up, strip, parameters.peak_percentile, gathered);
       if (thresholds)
       {
         thresholds->above[i] = above;
@@ -1041,6 +1115,48 @@ labelBlobs(const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, const 
       labels[i] = label_height > above || footHeight(points, heights, neighbours, strays, i, k, ks) > local;
     }
   }
+}
+
+/** \brief The blob analysis of refineByHeight (docs/design.md §6.4) on points with their
+ *  neighbours (n x k, the first \a ks for the smoothing), squared spreads and stray flags: smoothed
+ *  heights, blobs, their acceptance, local peaks, labels and the body filter. With \a thresholds,
+ *  also every accepted blob point's thresholds (BlobThresholds). Returns the accepted blobs. */
+int
+labelBlobs(const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, const Eigen::VectorXd& heights,
+           const std::vector<char>& seeds, const std::vector<int>& arrival, const NeighbourTable& neighbours, int k,
+           const std::vector<float>& spread, const std::vector<char>& strays, double radius, double sigma,
+           const HeightRefinementParameters& parameters, std::vector<std::uint32_t>& labels,
+           std::vector<float>& smoothed, BlobThresholds* thresholds)
+{
+  const int ks = parameters.smoothing_neighbours;
+  const std::size_t n = static_cast<std::size_t>(heights.size());
+  labels.assign(n, 0);
+  smoothed.assign(n, 0.f);
+  if (thresholds)
+  {
+    thresholds->above.assign(n, std::numeric_limits<float>::infinity());
+    thresholds->local.assign(n, std::numeric_limits<float>::infinity());
+    thresholds->body.assign(n, 0);
+  }
+  const double blob_threshold =
+      parameters.blob_threshold > 0. ? parameters.blob_threshold : std::max(4. * sigma / std::sqrt(ks), 0.012 * radius);
+  const double min_area = parameters.min_blob_area > 0. ? parameters.min_blob_area : 0.01 * radius * radius;
+  const double min_peak = parameters.min_peak > 0. ? parameters.min_peak : std::max(3. * sigma, 0.02 * radius);
+  // A strip longer than the limb's length plus its girth sees nothing more, and one below a
+  // thousandth of the radius holds no neighbour: the bounds keep the cell counts finite (a huge or
+  // tiny given radius would overflow them).
+  const double chart_reach = chart.row(0).maxCoeff() - chart.row(0).minCoeff() + 2. * M_PI * radius;
+  const double peak_radius =
+      std::clamp(parameters.peak_radius > 0. ? parameters.peak_radius : 0.3 * radius, 1e-3 * radius, chart_reach);
+  const std::vector<char> raised = smoothHeights(heights, neighbours, strays, k, ks, blob_threshold, smoothed);
+  std::vector<int> blob;
+  const int blob_count = findBlobs(raised, neighbours, k, ks, blob);
+  const std::vector<char> accepted =
+      acceptBlobs(blob, blob_count, spread, seeds, smoothed, ks, min_area, min_peak, parameters.peak_percentile);
+  const int accepted_count = static_cast<int>(std::count(accepted.begin(), accepted.end(), 1));
+  const PeakGrid grid = peakGrid(chart, blob, accepted, spread, smoothed, arrival, ks, radius, peak_radius);
+  labelAboveLocalPeaks(points, chart, heights, neighbours, k, strays, smoothed, blob, accepted,
+                       blobMaxima(blob, accepted, smoothed), grid, parameters, labels, thresholds);
   if (parameters.body_filter)
   {
     const std::vector<std::uint32_t> before = thresholds ? labels : std::vector<std::uint32_t>();
