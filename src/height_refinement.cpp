@@ -1344,6 +1344,110 @@ smoothingReach(const Eigen::Matrix2Xd& chart, double radius, int ks)
   return density > 0. ? std::sqrt((ks - 1) / (M_PI * density)) : std::numeric_limits<double>::infinity();
 }
 
+/** \brief The sample of labelFromSample with what its blob analysis found. */
+struct LabelledSample
+{
+  Eigen::Matrix3Xf points, search;  ///< the sample's positions and search positions
+  Eigen::VectorXd heights;
+  std::vector<int> of;  ///< the sample index of each point of the cloud, -1 off the sample
+  std::vector<std::uint32_t> labels;
+  std::vector<float> smoothed;
+  std::vector<char> strays;
+  BlobThresholds thresholds;
+  float stray_limit = 0.f;  ///< the squared distance to the k_l-th neighbour past which a point is a stray
+  int accepted = 0;         ///< the accepted blobs
+};
+
+/** \brief The neighbourhoods and the blob analysis (labelBlobs) of the points \a sample of the
+ *  cloud (their chart \a sample_chart), searched among themselves at the positions \a search. */
+LabelledSample
+analyseSample(const Eigen::Matrix3Xf& points, const Eigen::Matrix3Xf& search, const Eigen::Matrix2Xd& sample_chart,
+              const Eigen::VectorXd& heights, const std::vector<Eigen::Index>& sample, double min_base_radius,
+              double clearance, const std::vector<char>& seeds, const std::vector<int>& arrival, double radius,
+              double sigma, const HeightRefinementParameters& parameters, int k)
+{
+  const std::size_t n = static_cast<std::size_t>(heights.size()), m = sample.size();
+  LabelledSample labelled;
+  labelled.points = points(Eigen::all, sample);
+  labelled.search = search(Eigen::all, sample);
+  labelled.heights = heights(sample);
+  std::vector<char> sample_seeds(m);
+  std::vector<int> sample_arrival(m);
+  labelled.of.assign(n, -1);
+  for (std::size_t q = 0; q < m; ++q)
+  {
+    sample_seeds[q] = seeds[static_cast<std::size_t>(sample[q])];
+    sample_arrival[q] = arrival[static_cast<std::size_t>(sample[q])];
+    labelled.of[static_cast<std::size_t>(sample[q])] = static_cast<int>(q);
+  }
+  NeighbourTable sample_neighbours;
+  std::vector<float> sample_spread;
+  labelled.stray_limit = neighbourhoods(labelled.points, labelled.search, sample_chart, min_base_radius, clearance,
+                                        parameters, k, sample_neighbours, sample_spread, labelled.strays);
+  labelled.accepted = labelBlobs(labelled.points, sample_chart, labelled.heights, sample_seeds, sample_arrival,
+                                 sample_neighbours, k, sample_spread, labelled.strays, radius, sigma, parameters,
+                                 labelled.labels, labelled.smoothed, &labelled.thresholds);
+  return labelled;
+}
+
+/** \brief A point's own neighbourhood off the sample: itself first, then its nearest sample points,
+ *  as a neighbour table of one row (its memory reused between points). */
+struct LocalNeighbourhood
+{
+  Eigen::Matrix3Xf points;
+  Eigen::VectorXd heights;
+  NeighbourTable table;
+  std::vector<char> strays;
+
+  explicit LocalNeighbourhood(int k)
+    : points(3, k), heights(k), table(static_cast<std::size_t>(k)), strays(static_cast<std::size_t>(k))
+  {
+    std::iota(table.begin(), table.end(), 0);
+  }
+};
+
+/** \brief Whether the nearest of the sample points \a found that was labelled before the body
+ *  filter was cleared by it (a part it cleared). */
+bool
+clearedByBodyFilter(const LabelledSample& sample, const std::vector<std::pair<float, int>>& found, int k)
+{
+  for (int j = 0; j < k - 1; ++j)
+  {
+    const auto q = static_cast<std::size_t>(found[static_cast<std::size_t>(j)].second);
+    if (sample.labels[q] || sample.thresholds.body[q])
+      return sample.thresholds.body[q];
+  }
+  return false;
+}
+
+/** \brief The label of point \a i off the sample, its k - 1 nearest sample points \a found (the
+ *  first, \a nearest, on an accepted blob), and its stray flag into \a stray: a stray where its
+ *  k_l-th is as far as a stray's of the sample; cleared as the body filter cleared the sample;
+ *  otherwise labelled against the thresholds of the nearest. */
+std::uint32_t
+labelOffSample(const LabelledSample& sample, const Eigen::Matrix3Xf& points, const Eigen::VectorXd& heights,
+               Eigen::Index i, std::size_t nearest, const std::vector<std::pair<float, int>>& found, int k,
+               const HeightRefinementParameters& parameters, LocalNeighbourhood& local, char& stray)
+{
+  const int ks = parameters.smoothing_neighbours, kl = parameters.label_neighbours;
+  local.points.col(0) = points.col(i);
+  local.heights(0) = heights(i);
+  local.strays[0] = 0;
+  for (int j = 1; j < k; ++j)
+  {
+    const auto q = static_cast<Eigen::Index>(found[static_cast<std::size_t>(j - 1)].second);
+    local.points.col(j) = sample.points.col(q);
+    local.heights(j) = sample.heights(q);
+    local.strays[static_cast<std::size_t>(j)] = sample.strays[static_cast<std::size_t>(q)];
+  }
+  stray = (local.points.col(kl) - local.points.col(0)).squaredNorm() > sample.stray_limit;
+  if (stray || clearedByBodyFilter(sample, found, k))
+    return 0;
+  return neighbourhoodHeight(local.heights, local.table, local.strays, 0, k, kl) > sample.thresholds.above[nearest] ||
+         footHeight(local.points, local.heights, local.table, local.strays, 0, k, ks) >
+             sample.thresholds.local[nearest];
+}
+
 /** \brief refineByHeight on a dense cloud (docs/design.md §6.7): the points of a sample (a share \a
  *  point per chart cell of side \a side, chartCellSample) go through the whole blob analysis, and every point is then
  *  labelled as a point of the sample would be: its heights averaged over, and its foot fitted to,
@@ -1359,13 +1463,11 @@ labelFromSample(const BSplineSurface& surface, const Eigen::Matrix3Xf& points, c
                 const HeightRefinementParameters& parameters, int k, double smoothing_reach, double side,
                 std::vector<std::uint32_t>& labels, std::vector<float>& smoothed, std::vector<char>& strays)
 {
-  const int ks = parameters.smoothing_neighbours, kl = parameters.label_neighbours;
   const std::size_t n = static_cast<std::size_t>(heights.size());
-  const std::vector<Eigen::Index> sample = chartCellSample(points, chart, radius, side);
-  const std::size_t m = sample.size();
-  if (m <= static_cast<std::size_t>(std::max(10 * k, 1000)))
+  const std::vector<Eigen::Index> sample_columns = chartCellSample(points, chart, radius, side);
+  if (sample_columns.size() <= static_cast<std::size_t>(std::max(10 * k, 1000)))
     return -2;
-  const Eigen::Matrix2Xd sample_chart = chart(Eigen::all, sample);
+  const Eigen::Matrix2Xd sample_chart = chart(Eigen::all, sample_columns);
   // Every point is searched for among the sample at the sample's own height weight (the weight of
   // the whole cloud's spacing would flatten the heights more than the sample's spacing asks for).
   const double weight =
@@ -1373,93 +1475,42 @@ labelFromSample(const BSplineSurface& surface, const Eigen::Matrix3Xf& points, c
   const Eigen::Matrix3Xf lowered =
       weight < 1. ? loweredPositions(surface, points, chart, heights, weight) : Eigen::Matrix3Xf();
   const Eigen::Matrix3Xf& search = weight < 1. ? lowered : points;  // no copy of the points at weight 1
-  const Eigen::Matrix3Xf sample_points = points(Eigen::all, sample), sample_search = search(Eigen::all, sample);
-  const Eigen::VectorXd sample_heights = heights(sample);
-  std::vector<char> sample_seeds(m);
-  std::vector<int> sample_arrival(m), sample_of(n, -1);
-  for (std::size_t q = 0; q < m; ++q)
-  {
-    sample_seeds[q] = seeds[static_cast<std::size_t>(sample[q])];
-    sample_arrival[q] = arrival[static_cast<std::size_t>(sample[q])];
-    sample_of[static_cast<std::size_t>(sample[q])] = static_cast<int>(q);
-  }
-  NeighbourTable sample_neighbours;
-  std::vector<float> sample_spread, sample_smoothed;
-  std::vector<char> sample_strays;
-  const float stray_limit = neighbourhoods(sample_points, sample_search, sample_chart, min_base_radius, clearance,
-                                           parameters, k, sample_neighbours, sample_spread, sample_strays);
-  std::vector<std::uint32_t> sample_labels;
-  BlobThresholds thresholds;
-  const int accepted =
-      labelBlobs(sample_points, sample_chart, sample_heights, sample_seeds, sample_arrival, sample_neighbours, k,
-                 sample_spread, sample_strays, radius, sigma, parameters, sample_labels, sample_smoothed, &thresholds);
+  const LabelledSample sample = analyseSample(points, search, sample_chart, heights, sample_columns, min_base_radius,
+                                              clearance, seeds, arrival, radius, sigma, parameters, k);
 
-  const NearestInGrid grid(sample_search, smoothing_reach);
+  const NearestInGrid grid(sample.search, smoothing_reach);
   labels.assign(n, 0);
   smoothed.assign(n, 0.f);
   strays.assign(n, 0);
 #pragma omp parallel
   {
     std::vector<std::pair<float, int>> found;
-    // A point's own neighbourhood: itself first, then its nearest sample points.
-    Eigen::Matrix3Xf local_points(3, k);
-    Eigen::VectorXd local_heights(k);
-    NeighbourTable local_table(static_cast<std::size_t>(k));
-    std::iota(local_table.begin(), local_table.end(), 0);
-    std::vector<char> local_strays(static_cast<std::size_t>(k));
+    LocalNeighbourhood local(k);
 #pragma omp for schedule(dynamic, 256)
     for (std::ptrdiff_t pi = 0; pi < static_cast<std::ptrdiff_t>(n); ++pi)
     {
       const auto i = static_cast<std::size_t>(pi);
-      const int own = sample_of[i];
+      const int own = sample.of[i];
       std::size_t nearest = static_cast<std::size_t>(own);
       if (own < 0)
       {
         grid.nearest(search.col(pi), 1, found);
         nearest = static_cast<std::size_t>(found[0].second);
       }
-      smoothed[i] = sample_smoothed[nearest];
-      if (!(thresholds.above[nearest] < std::numeric_limits<float>::infinity()))
+      smoothed[i] = sample.smoothed[nearest];
+      if (!(sample.thresholds.above[nearest] < std::numeric_limits<float>::infinity()))
         continue;
       if (own >= 0)  // a sample point: as the sample labelled it, its neighbourhood the sample's own
       {
-        strays[i] = sample_strays[nearest];
-        labels[i] = sample_labels[nearest];
+        strays[i] = sample.strays[nearest];
+        labels[i] = sample.labels[nearest];
         continue;
       }
       grid.nearest(search.col(pi), k - 1, found);
-      local_points.col(0) = points.col(pi);
-      local_heights(0) = heights(pi);
-      local_strays[0] = 0;
-      for (int j = 1; j < k; ++j)
-      {
-        const auto q = static_cast<Eigen::Index>(found[static_cast<std::size_t>(j - 1)].second);
-        local_points.col(j) = sample_points.col(q);
-        local_heights(j) = sample_heights(q);
-        local_strays[static_cast<std::size_t>(j)] = sample_strays[static_cast<std::size_t>(q)];
-      }
-      strays[i] = (local_points.col(kl) - local_points.col(0)).squaredNorm() > stray_limit;
-      if (strays[i])
-        continue;
-      // The nearest sample point that was labelled before the body filter: a part it cleared.
-      bool cleared = false;
-      for (int j = 0; j < k - 1; ++j)
-      {
-        const auto q = static_cast<std::size_t>(found[static_cast<std::size_t>(j)].second);
-        if (sample_labels[q] || thresholds.body[q])
-        {
-          cleared = thresholds.body[q];
-          break;
-        }
-      }
-      if (cleared)
-        continue;
-      labels[i] =
-          neighbourhoodHeight(local_heights, local_table, local_strays, 0, k, kl) > thresholds.above[nearest] ||
-          footHeight(local_points, local_heights, local_table, local_strays, 0, k, ks) > thresholds.local[nearest];
+      labels[i] = labelOffSample(sample, points, heights, pi, nearest, found, k, parameters, local, strays[i]);
     }
   }
-  return accepted;
+  return sample.accepted;
 }
 }  // namespace
 
