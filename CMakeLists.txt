@@ -25,7 +25,8 @@ find_package(OpenMP)
 # ---------------------------------------------------------------------------------------------
 # Core library: every pipeline stage. Each template stage has its body in
 # include/pcl_decoration/impl/*.hpp and is instantiated once, for the common point types, in
-# src/<stage>.cpp. It links no PCL module that pulls in VTK (pcl_io and pcl_surface do).
+# src/<stage>.cpp (their private parts in src/detail/). It links no PCL module that pulls in VTK
+# (pcl_io and pcl_surface do).
 # Data library (pcl_decoration_io): reading clouds and meshes (io.h), the synthetic limbs and the
 # grafts with their ground truth (synthetic_limb.h, limb_graft.h) and scoring (evaluation.h).
 set(PCL_DECORATION_IO_SOURCES
@@ -35,7 +36,8 @@ set(PCL_DECORATION_IO_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/src/limb_graft.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/synthetic_limb.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/synthetic_limb_surface.cpp)
-file(GLOB PCL_DECORATION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+file(GLOB PCL_DECORATION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/detail/*.cpp)
 list(REMOVE_ITEM PCL_DECORATION_SOURCES ${PCL_DECORATION_IO_SOURCES})
 add_library(pcl_decoration SHARED ${PCL_DECORATION_SOURCES})
 add_library(pcl_decoration::pcl_decoration ALIAS pcl_decoration)

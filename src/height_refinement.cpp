@@ -1,5 +1,6 @@
 #include <pcl_decoration/impl/height_refinement.hpp>
 #include "detail/instantiate.h"
+#include "detail/nearest_in_grid.h"
 #include <pcl_decoration/impl/cell_sort.h>
 #include <pcl_decoration/impl/union_find.h>
 
@@ -16,7 +17,6 @@
 #include <limits>
 #include <numeric>
 #include <sstream>
-#include <unordered_map>
 
 namespace pcl_decoration
 {
@@ -1241,80 +1241,6 @@ chartCellSample(const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, d
   std::sort(sample.begin(), sample.end());
   return sample;
 }
-
-/** \brief The exact nearest points of a fixed set to any query, through a grid of cubes: a query
- *  reads the cubes within r of its own, r = 1, 2, ..., until the count-th nearest lies within r
- *  cube sides (then no point outside can be nearer). Ties by index: the same answer whatever the
- *  thread count. */
-class NearestInGrid
-{
-public:
-  NearestInGrid(const Eigen::Matrix3Xf& points, double side) : points_(points), side_(static_cast<float>(side))
-  {
-    const auto n = static_cast<std::size_t>(points.cols());
-    std::vector<std::pair<std::uint64_t, int>> keyed(n);
-    for (std::size_t i = 0; i < n; ++i)
-      keyed[i] = {key(cell(points.col(static_cast<Eigen::Index>(i)))), static_cast<int>(i)};
-    std::sort(keyed.begin(), keyed.end());
-    order_.resize(n);
-    for (std::size_t a = 0; a < n; ++a)
-    {
-      order_[a] = keyed[a].second;
-      if (a == 0 || keyed[a].first != keyed[a - 1].first)
-        cells_[keyed[a].first] = {a, a};
-      cells_[keyed[a].first].second = a + 1;
-    }
-  }
-
-  /** \brief The \a count nearest points to \a q (fewer when the set is smaller), nearest first, into
-   *  \a found as (squared distance, index) pairs (its memory reused between calls). */
-  void
-  nearest(const Eigen::Vector3f& q, int count, std::vector<std::pair<float, int>>& found) const
-  {
-    found.clear();
-    const Eigen::Vector3i c = cell(q);
-    const auto wanted = static_cast<std::size_t>(count);
-    for (int r = 1;; ++r)
-    {
-      found.clear();
-      for (int dx = -r; dx <= r; ++dx)
-        for (int dy = -r; dy <= r; ++dy)
-          for (int dz = -r; dz <= r; ++dz)
-          {
-            const auto it = cells_.find(key(c + Eigen::Vector3i(dx, dy, dz)));
-            if (it == cells_.end())
-              continue;
-            for (std::size_t a = it->second.first; a < it->second.second; ++a)
-              found.push_back({(points_.col(order_[a]) - q).squaredNorm(), order_[a]});
-          }
-      const std::size_t kept = std::min(wanted, found.size());
-      std::partial_sort(found.begin(), found.begin() + static_cast<std::ptrdiff_t>(kept), found.end());
-      found.resize(kept);
-      const float reach = static_cast<float>(r) * side_;
-      if (found.size() == static_cast<std::size_t>(points_.cols()) ||
-          (kept == wanted && found.back().first <= reach * reach))
-        return;
-    }
-  }
-
-private:
-  Eigen::Vector3i
-  cell(const Eigen::Vector3f& p) const
-  {
-    return (p / side_).array().floor().cast<int>();
-  }
-  static std::uint64_t
-  key(const Eigen::Vector3i& c)
-  {
-    const auto part = [](int v) { return static_cast<std::uint64_t>(static_cast<std::uint32_t>(v) & 0x1FFFFFu); };
-    return part(c(0)) | part(c(1)) << 21 | part(c(2)) << 42;
-  }
-
-  const Eigen::Matrix3Xf& points_;
-  float side_;
-  std::vector<int> order_;
-  std::unordered_map<std::uint64_t, std::pair<std::size_t, std::size_t>> cells_;
-};
 
 /** \brief The median distance to the (\a ks - 1)-th neighbour on the surface, from the density of
  *  the chart: the points counted in cells of 0.1 R by 0.1 R (around at \a radius), the median over
