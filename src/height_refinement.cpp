@@ -1,4 +1,5 @@
 #include <pcl_decoration/impl/height_refinement.hpp>
+#include "detail/chart_cells.h"
 #include "detail/instantiate.h"
 #include "detail/nearest_in_grid.h"
 #include <pcl_decoration/impl/cell_sort.h>
@@ -1213,18 +1214,15 @@ chartCellSample(const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, d
     double distance;
     Eigen::Index column;
   };
-  const double s_min = chart.row(0).minCoeff();
-  const long around = std::max(1l, std::lround(2. * M_PI * radius / side));
-  const double arc = 2. * M_PI * radius / static_cast<double>(around);
+  const ChartCells cells(chart, radius, side);
   std::vector<Entry> entries(static_cast<std::size_t>(chart.cols()));
 #pragma omp parallel for schedule(static)
   for (Eigen::Index i = 0; i < chart.cols(); ++i)
   {
-    const double u = (chart(0, i) - s_min) / side, v = chart(1, i) * radius / arc;
-    const double cu = std::floor(u), cv = std::floor(v);
-    const long column = std::clamp(static_cast<long>(cv), 0l, around - 1);
-    entries[static_cast<std::size_t>(i)] = {static_cast<long>(cu) * around + column,
-                                            (u - cu - 0.5) * (u - cu - 0.5) + (v - cv - 0.5) * (v - cv - 0.5), i};
+    const Eigen::Vector2d f = cells.position(chart, i);
+    const double cu = std::floor(f(0)), cv = std::floor(f(1));
+    entries[static_cast<std::size_t>(i)] = {
+        cells.key(f), (f(0) - cu - 0.5) * (f(0) - cu - 0.5) + (f(1) - cv - 0.5) * (f(1) - cv - 0.5), i};
   }
   std::sort(entries.begin(), entries.end(), [&](const Entry& a, const Entry& b) {
     if (a.cell != b.cell)
@@ -1249,13 +1247,10 @@ double
 smoothingReach(const Eigen::Matrix2Xd& chart, double radius, int ks)
 {
   const double cell = 0.1 * radius;
-  const double s_min = chart.row(0).minCoeff();
-  const long around = std::max(1l, std::lround(2. * M_PI * radius / cell));
+  const ChartCells cells(chart, radius, cell);
   std::vector<long> keys(static_cast<std::size_t>(chart.cols()));
   for (Eigen::Index i = 0; i < chart.cols(); ++i)
-    keys[static_cast<std::size_t>(i)] =
-        static_cast<long>((chart(0, i) - s_min) / cell) * around +
-        std::clamp(static_cast<long>(chart(1, i) / (2. * M_PI) * static_cast<double>(around)), 0l, around - 1);
+    keys[static_cast<std::size_t>(i)] = cells.key(cells.position(chart, i));
   std::sort(keys.begin(), keys.end());
   std::vector<float> counts;
   for (std::size_t a = 0; a < keys.size();)
