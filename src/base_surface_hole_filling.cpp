@@ -279,10 +279,40 @@ struct Filler
   /** \brief Per fine cell its hole radius and the points it holds at the density; per density
    *  cell the largest radius around it. */
   void scales();
+  /** \brief The rows of cells a background point in density cell \a coarse can mark along s. */
+  long
+  reachAlong(long coarse) const
+  {
+    return static_cast<long>(std::ceil(reach[coarse] / (metric[coarse].along * grid.ds)));
+  }
+  /** \brief The holes: the scanned cells no background point covers (see markCoverage). */
   void markHoles();
+  /** \brief Per fine cell whether a background point lies within its radius (\a covered) and within
+   *  half of it (\a near). */
+  void markCoverage(std::vector<char>& covered, std::vector<char>& near) const;
+  /** \brief The marks of background point \a q in the masks of a share of rows (\a covered and
+   *  \a near, from fine cell \a offset on); \a across: its offsets around (memory reused). */
+  void markPoint(const Eigen::Vector2d& q, long offset, std::vector<double>& across, std::vector<char>& covered,
+                 std::vector<char>& near) const;
+  /** \brief The hole and clear masks from the coverage masks. */
+  void holesFromCoverage(const std::vector<char>& covered, const std::vector<char>& near);
+  /** \brief Clears the holes too small to be a gap of the scan and marks the large ones. */
   void dropSmallHoles();
+  /** \brief The hole component of \a seed (8-neighbours, periodic around) into \a members, marked
+   *  in \a seen; returns the points its area holds at the local density. */
+  double holeComponent(long seed, std::vector<char>& seen, std::vector<long>& stack, std::vector<long>& members) const;
+  /** \brief Grows each large hole by one cell where no background point lies within half the radius. */
+  void growLargeHoles();
   void diffuse();
   void cover();
+  /** \brief The scanned rows per density column, the background points by fine cell and the
+   *  background and removed counts per density cell, from the usable chart points. */
+  void readScan(const Eigen::Matrix2Xd& chart, const std::vector<char>& background,
+                const std::vector<Eigen::Index>& usable, std::size_t bg_total, std::vector<double>& bg_count,
+                std::vector<double>& removed_count);
+  /** \brief Density, holes; then the density again without the holes' area, and the holes at it;
+   *  the hole points. */
+  void fill(const std::vector<double>& bg_count, const std::vector<double>& removed_count);
 };
 
 bool
@@ -395,14 +425,20 @@ Filler::markHoles()
   // Every background point marks the cells whose centre lies within their radius (and within
   // half of it) of it; the unmarked scanned cells are the holes.
   scales();
+  std::vector<char> covered, near;
+  markCoverage(covered, near);
+  holesFromCoverage(covered, near);
+}
+
+void
+Filler::markCoverage(std::vector<char>& covered, std::vector<char>& near) const
+{
   const long cells = grid.rows * grid.cols;
   // The marks are ORs, so any split of the points gives the same masks: shares of rows of cells,
   // each marked by its own points (in cell order: the cells a point marks are near the last
   // one's) in masks of its own over the rows it reaches, merged after.
-  std::vector<char> covered(cells, 0), near(cells, 0);
-  const auto reachAlong = [this](long coarse) {
-    return static_cast<long>(std::ceil(reach[coarse] / (metric[coarse].along * grid.ds)));
-  };
+  covered.assign(cells, 0);
+  near.assign(cells, 0);
   long farthest = 0;
   for (long coarse = 0; coarse < grid.coarse_rows * grid.coarse_cols; ++coarse)
     farthest = std::max(farthest, reachAlong(coarse));
@@ -416,44 +452,7 @@ Filler::markHoles()
     std::vector<char> own_covered(span, 0), own_near(span, 0);
     std::vector<double> across;  // the point's offsets around (arc length) to the columns of its window
     for (std::size_t k = bg_start[row_lo * grid.cols]; k < bg_start[row_hi * grid.cols]; ++k)
-    {
-      const Eigen::Vector2d& q = bg[k];
-      const long i0 = grid.row(q(0)), j0 = grid.col(q(1));
-      const long coarse = grid.coarse(i0, j0);
-      const Metric& m = metric[coarse];
-      const long reach_s = reachAlong(coarse);
-      const long reach_t =
-          std::min((grid.cols - 1) / 2, static_cast<long>(std::ceil(reach[coarse] / (m.around * grid.dtheta))));
-      const long j_first = grid.wrap(j0 - reach_t);
-      across.resize(static_cast<std::size_t>(2 * reach_t + 1));
-      double y = (centreTheta(j0 - reach_t) - q(1)) * m.around;
-      for (double& a : across)
-        a = y, y += grid.dtheta * m.around;
-      // Within the density cells around the point's own (the window reaches no farther), no
-      // cell's radius exceeds reach[coarse]: cells beyond it from the point are passed over (with
-      // a margin far above rounding, so the marks are those of the whole window).
-      const bool bounded = reach_s <= grid.block && reach_t <= grid.block;
-      const double outer2 =
-          bounded ? (1. + 1e-9) * reach[coarse] * reach[coarse] : std::numeric_limits<double>::infinity();
-      for (long i = std::max(0L, i0 - reach_s); i <= std::min(grid.rows - 1, i0 + reach_s); ++i)
-      {
-        const double x = (centreS(i) - q(0)) * m.along;
-        if (!(x * x <= outer2))
-          continue;
-        const double half = std::sqrt(outer2 - x * x);
-        const auto n_lo = std::lower_bound(across.begin(), across.end(), -half) - across.begin();
-        const auto n_hi = std::upper_bound(across.begin(), across.end(), half) - across.begin();
-        // Columns j_first + n, split where they wrap around.
-        const long row = i * grid.cols - offset;
-        for (long n = n_lo; n < n_hi;)
-        {
-          const long j = (j_first + n) % grid.cols, run = std::min<long>(n_hi - n, grid.cols - j);
-          markRun(&across[static_cast<std::size_t>(n)], run, x, &radius[row + offset + j], &own_covered[row + j],
-                  &own_near[row + j]);
-          n += run;
-        }
-      }
-    }
+      markPoint(bg[k], offset, across, own_covered, own_near);
 #pragma omp critical(pcl_decoration_mark_holes)
     for (long c = 0; c < span; ++c)
     {
@@ -461,6 +460,52 @@ Filler::markHoles()
       near[offset + c] |= own_near[c];
     }
   }
+}
+
+void
+Filler::markPoint(const Eigen::Vector2d& q, long offset, std::vector<double>& across, std::vector<char>& covered,
+                  std::vector<char>& near) const
+{
+  const long i0 = grid.row(q(0)), j0 = grid.col(q(1));
+  const long coarse = grid.coarse(i0, j0);
+  const Metric& m = metric[coarse];
+  const long reach_s = reachAlong(coarse);
+  const long reach_t =
+      std::min((grid.cols - 1) / 2, static_cast<long>(std::ceil(reach[coarse] / (m.around * grid.dtheta))));
+  const long j_first = grid.wrap(j0 - reach_t);
+  across.resize(static_cast<std::size_t>(2 * reach_t + 1));
+  double y = (centreTheta(j0 - reach_t) - q(1)) * m.around;
+  for (double& a : across)
+    a = y, y += grid.dtheta * m.around;
+  // Within the density cells around the point's own (the window reaches no farther), no
+  // cell's radius exceeds reach[coarse]: cells beyond it from the point are passed over (with
+  // a margin far above rounding, so the marks are those of the whole window).
+  const bool bounded = reach_s <= grid.block && reach_t <= grid.block;
+  const double outer2 = bounded ? (1. + 1e-9) * reach[coarse] * reach[coarse] : std::numeric_limits<double>::infinity();
+  for (long i = std::max(0L, i0 - reach_s); i <= std::min(grid.rows - 1, i0 + reach_s); ++i)
+  {
+    const double x = (centreS(i) - q(0)) * m.along;
+    if (!(x * x <= outer2))
+      continue;
+    const double half = std::sqrt(outer2 - x * x);
+    const auto n_lo = std::lower_bound(across.begin(), across.end(), -half) - across.begin();
+    const auto n_hi = std::upper_bound(across.begin(), across.end(), half) - across.begin();
+    // Columns j_first + n, split where they wrap around.
+    const long row = i * grid.cols - offset;
+    for (long n = n_lo; n < n_hi;)
+    {
+      const long j = (j_first + n) % grid.cols, run = std::min<long>(n_hi - n, grid.cols - j);
+      markRun(&across[static_cast<std::size_t>(n)], run, x, &radius[row + offset + j], &covered[row + j],
+              &near[row + j]);
+      n += run;
+    }
+  }
+}
+
+void
+Filler::holesFromCoverage(const std::vector<char>& covered, const std::vector<char>& near)
+{
+  const long cells = grid.rows * grid.cols;
   hole.assign(cells, 0);
   clear.assign(cells, 0);
 #pragma omp parallel for schedule(static)
@@ -491,29 +536,7 @@ Filler::dropSmallHoles()
   {
     if (!hole[seed] || seen[seed])
       continue;
-    members.clear();
-    stack.assign(1, seed);
-    seen[seed] = 1;
-    double expected = 0.;
-    while (!stack.empty())
-    {
-      const long c = stack.back();
-      stack.pop_back();
-      members.push_back(c);
-      const long i = c / grid.cols, j = c % grid.cols;
-      expected += expectedPoints(i, j);
-      const long around[3] = {grid.previous(j), j, grid.next(j)};
-      for (long a = std::max(0L, i - 1); a <= std::min(grid.rows - 1, i + 1); ++a)
-        for (const long b : around)
-        {
-          const long e = a * grid.cols + b;
-          if (hole[e] && !seen[e])
-          {
-            seen[e] = 1;
-            stack.push_back(e);
-          }
-        }
-    }
+    const double expected = holeComponent(seed, seen, stack, members);
     if (expected < parameters.min_hole_size)
       for (const long c : members)
         hole[c] = 0;
@@ -521,9 +544,45 @@ Filler::dropSmallHoles()
       for (const long c : members)
         large[c] = 1;
   }
+  growLargeHoles();
+}
+
+double
+Filler::holeComponent(long seed, std::vector<char>& seen, std::vector<long>& stack, std::vector<long>& members) const
+{
+  members.clear();
+  stack.assign(1, seed);
+  seen[seed] = 1;
+  double expected = 0.;
+  while (!stack.empty())
+  {
+    const long c = stack.back();
+    stack.pop_back();
+    members.push_back(c);
+    const long i = c / grid.cols, j = c % grid.cols;
+    expected += expectedPoints(i, j);
+    const long around[3] = {grid.previous(j), j, grid.next(j)};
+    for (long a = std::max(0L, i - 1); a <= std::min(grid.rows - 1, i + 1); ++a)
+      for (const long b : around)
+      {
+        const long e = a * grid.cols + b;
+        if (hole[e] && !seen[e])
+        {
+          seen[e] = 1;
+          stack.push_back(e);
+        }
+      }
+  }
+  return expected;
+}
+
+void
+Filler::growLargeHoles()
+{
   // A large hole reaches one cell further where no background point lies within half the radius:
   // its edge cells' centres are a radius from the background, which would leave a band of lower
   // density around it.
+  const long cells = grid.rows * grid.cols;
   std::vector<long> grown;
   for (long c = 0; c < cells; ++c)
   {
@@ -620,6 +679,119 @@ Filler::cover()
         probe(i, j, centreS(i), centreTheta(j));
     }
 }
+void
+Filler::readScan(const Eigen::Matrix2Xd& chart, const std::vector<char>& background,
+                 const std::vector<Eigen::Index>& usable, std::size_t bg_total, std::vector<double>& bg_count,
+                 std::vector<double>& removed_count)
+{
+  const long cr = grid.coarse_rows, cc = grid.coarse_cols;
+  first_row.assign(cc, grid.rows);
+  last_row.assign(cc, -1);
+  bg_count.assign(cr * cc, 0.);
+  removed_count.assign(cr * cc, 0.);
+  std::vector<long> bg_cell;
+  bg.reserve(bg_total);
+  bg_cell.reserve(bg_total);
+  for (const Eigen::Index k : usable)
+  {
+    const long i = grid.row(chart(0, k)), j = grid.col(chart(1, k));
+    const long jc = j / grid.block;
+    first_row[jc] = std::min(first_row[jc], i);
+    last_row[jc] = std::max(last_row[jc], i);
+    if (background[k])
+    {
+      ++bg_count[grid.coarse(i, j)];
+      bg.emplace_back(chart(0, k), chart(1, k));
+      bg_cell.push_back(i * grid.cols + j);
+    }
+    else
+      ++removed_count[grid.coarse(i, j)];
+  }
+  bg_start = sortPointsByCell(bg, bg_cell, grid.rows * grid.cols);
+}
+
+void
+Filler::fill(const std::vector<double>& bg_count, const std::vector<double>& removed_count)
+{
+  measureDensity(bg_count, removed_count);
+  markHoles();
+  dropSmallHoles();
+  if (measureDensity(bg_count, removed_count))
+  {
+    markHoles();
+    dropSmallHoles();
+  }
+  gen_head.assign(grid.rows * grid.cols, -1);
+  diffuse();
+  cover();
+}
+
+/** \brief The chart points with finite coordinates, how many of them are background, and their
+ *  extent along s. */
+struct ScannedPoints
+{
+  std::vector<Eigen::Index> usable;
+  std::size_t background = 0;
+  double s_lo = std::numeric_limits<double>::infinity(), s_hi = -std::numeric_limits<double>::infinity();
+};
+
+ScannedPoints
+scannedPoints(const Eigen::Matrix2Xd& chart, const std::vector<char>& background)
+{
+  ScannedPoints scan;
+  for (Eigen::Index k = 0; k < chart.cols(); ++k)
+    if (chart.col(k).allFinite())
+    {
+      scan.usable.push_back(k);
+      scan.background += background[k] != 0;
+      scan.s_lo = std::min(scan.s_lo, chart(0, k));
+      scan.s_hi = std::max(scan.s_hi, chart(0, k));
+    }
+  return scan;
+}
+
+/** \brief The chart grid over [\a s_lo, \a s_hi] at the overall spacing \a mean_spacing (the
+ *  parameters' cell sizes, or half a spacing and eight spacings) on a surface of \a radius. */
+ChartGrid
+fillGrid(const HoleFillingParameters& p, double radius, double s_lo, double s_hi, double mean_spacing)
+{
+  const double cell = p.cell_size > 0. ? p.cell_size : 0.5 * mean_spacing;
+  const double coarse = p.density_cell_size > 0. ? p.density_cell_size : 8. * mean_spacing;
+  ChartGrid grid;
+  grid.block = std::max(2L, std::lround(coarse / cell));
+  grid.coarse_cols = std::max(3L, std::lround(kTwoPi * radius / (cell * grid.block)));
+  grid.coarse_rows = std::max(1L, static_cast<long>(std::ceil((s_hi - s_lo) / (cell * grid.block))));
+  grid.cols = grid.coarse_cols * grid.block;
+  grid.rows = grid.coarse_rows * grid.block;
+  grid.s0 = s_lo;
+  grid.ds = (s_hi - s_lo) / static_cast<double>(grid.rows) * (1. + 1e-12);
+  grid.dtheta = kTwoPi / static_cast<double>(grid.cols);
+  return grid;
+}
+
+/** \brief The points and normals on the surface at the chart positions \a chart (their angles
+ *  brought into [0, 2 pi)), each on its own: any thread count gives the same cloud. */
+void
+surfacePoints(const BSplineSurface& surface, std::vector<Eigen::Vector2d>& chart,
+              pcl::PointCloud<pcl::PointNormal>& output)
+{
+  output.resize(chart.size());
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t k = 0; k < static_cast<std::ptrdiff_t>(chart.size()); ++k)
+  {
+    double theta = chart[k](1);
+    theta -= kTwoPi * std::floor(theta / kTwoPi);
+    chart[k](1) = theta;
+    const Eigen::Vector3d q = surface.point(chart[k](0), theta), n = surface.normal(chart[k](0), theta);
+    pcl::PointNormal& out = output[k];
+    out.getVector3fMap() = q.cast<float>();
+    out.getNormalVector3fMap() = n.cast<float>();
+    out.curvature = 0.f;
+  }
+  output.width = static_cast<std::uint32_t>(output.size());
+  output.height = 1;
+  output.is_dense = true;
+}
 }  // namespace
 
 namespace detail
@@ -646,20 +818,11 @@ fillChartHoles(const BSplineSurface& surface, const Eigen::Matrix2Xd& chart, con
     return false;
   }
   // Finite chart points; the scanned length along the axis.
-  std::vector<Eigen::Index> usable;
-  std::size_t bg_total = 0;
-  double s_lo = std::numeric_limits<double>::infinity(), s_hi = -s_lo;
-  for (Eigen::Index k = 0; k < chart.cols(); ++k)
-    if (chart.col(k).allFinite())
-    {
-      usable.push_back(k);
-      bg_total += background[k] != 0;
-      s_lo = std::min(s_lo, chart(0, k));
-      s_hi = std::max(s_hi, chart(0, k));
-    }
-  if (bg_total < 10)
+  const ScannedPoints scan = scannedPoints(chart, background);
+  const double s_lo = scan.s_lo, s_hi = scan.s_hi;
+  if (scan.background < 10)
   {
-    error = "too few background points (" + std::to_string(bg_total) + ")";
+    error = "too few background points (" + std::to_string(scan.background) + ")";
     return false;
   }
   const double radius = surface.getRadius() > 0. ? surface.getRadius() : surface.radius(0.5 * (s_lo + s_hi), 0.);
@@ -669,80 +832,19 @@ fillChartHoles(const BSplineSurface& surface, const Eigen::Matrix2Xd& chart, con
     return false;
   }
   // Overall spacing g from the scanned area, then the grid.
-  mean_spacing = std::sqrt(kTwoPi * radius * (s_hi - s_lo) / static_cast<double>(bg_total));
-  const double cell = p.cell_size > 0. ? p.cell_size : 0.5 * mean_spacing;
-  const double coarse = p.density_cell_size > 0. ? p.density_cell_size : 8. * mean_spacing;
-  ChartGrid grid;
-  grid.block = std::max(2L, std::lround(coarse / cell));
-  grid.coarse_cols = std::max(3L, std::lround(kTwoPi * radius / (cell * grid.block)));
-  grid.coarse_rows = std::max(1L, static_cast<long>(std::ceil((s_hi - s_lo) / (cell * grid.block))));
-  grid.cols = grid.coarse_cols * grid.block;
-  grid.rows = grid.coarse_rows * grid.block;
+  mean_spacing = std::sqrt(kTwoPi * radius * (s_hi - s_lo) / static_cast<double>(scan.background));
+  const ChartGrid grid = fillGrid(p, radius, s_lo, s_hi, mean_spacing);
   if (static_cast<double>(grid.rows) * static_cast<double>(grid.cols) > 2e8)
   {
     error = "the cells are too small for the cloud's extent (more than 2e8 cells)";
     return false;
   }
-  grid.s0 = s_lo;
-  grid.ds = (s_hi - s_lo) / static_cast<double>(grid.rows) * (1. + 1e-12);
-  grid.dtheta = kTwoPi / static_cast<double>(grid.cols);
-
   Filler filler(surface, p, grid);
-  // Scanned rows per density column; background and removed counts per density cell.
-  const long cr = grid.coarse_rows, cc = grid.coarse_cols;
-  filler.first_row.assign(cc, grid.rows);
-  filler.last_row.assign(cc, -1);
-  std::vector<double> bg_count(cr * cc, 0.), removed_count(cr * cc, 0.);
-  std::vector<long> bg_cell;
-  filler.bg.reserve(bg_total);
-  bg_cell.reserve(bg_total);
-  for (const Eigen::Index k : usable)
-  {
-    const long i = grid.row(chart(0, k)), j = grid.col(chart(1, k));
-    const long jc = j / grid.block;
-    filler.first_row[jc] = std::min(filler.first_row[jc], i);
-    filler.last_row[jc] = std::max(filler.last_row[jc], i);
-    if (background[k])
-    {
-      ++bg_count[grid.coarse(i, j)];
-      filler.bg.emplace_back(chart(0, k), chart(1, k));
-      bg_cell.push_back(i * grid.cols + j);
-    }
-    else
-      ++removed_count[grid.coarse(i, j)];
-  }
-  filler.bg_start = sortPointsByCell(filler.bg, bg_cell, grid.rows * grid.cols);
-  // Density, holes; then the density again without the holes' area, and the holes at it.
-  filler.measureDensity(bg_count, removed_count);
-  filler.markHoles();
-  filler.dropSmallHoles();
-  if (filler.measureDensity(bg_count, removed_count))
-  {
-    filler.markHoles();
-    filler.dropSmallHoles();
-  }
-  filler.gen_head.assign(grid.rows * grid.cols, -1);
-  filler.diffuse();
-  filler.cover();
-
-  // Points and normals on the surface (each on its own: any thread count gives the same cloud).
+  std::vector<double> bg_count, removed_count;
+  filler.readScan(chart, background, scan.usable, scan.background, bg_count, removed_count);
+  filler.fill(bg_count, removed_count);
   chart_out = std::move(filler.generated);
-  output.resize(chart_out.size());
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t k = 0; k < static_cast<std::ptrdiff_t>(chart_out.size()); ++k)
-  {
-    double theta = chart_out[k](1);
-    theta -= kTwoPi * std::floor(theta / kTwoPi);
-    chart_out[k](1) = theta;
-    const Eigen::Vector3d q = surface.point(chart_out[k](0), theta), n = surface.normal(chart_out[k](0), theta);
-    pcl::PointNormal& out = output[k];
-    out.getVector3fMap() = q.cast<float>();
-    out.getNormalVector3fMap() = n.cast<float>();
-    out.curvature = 0.f;
-  }
-  output.width = static_cast<std::uint32_t>(output.size());
-  output.height = 1;
-  output.is_dense = true;
+  surfacePoints(surface, chart_out, output);
   return true;
 }
 }  // namespace detail
