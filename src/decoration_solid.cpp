@@ -190,9 +190,40 @@ struct SolidBuilder
     return ps.cross(pt).norm();
   }
 
+  /** \brief The cell of each used part point (\a point_cell), the part's own cells (\a part_cells)
+   *  and the heights of the points in each cell (\a samples). */
+  void samplePart(const Eigen::Matrix3Xd& part_chart, const std::vector<Eigen::Index>& used,
+                  std::vector<long>& point_cell, std::vector<char>& part_cells,
+                  std::vector<std::vector<double>>& samples) const;
+  /** \brief The footprint: the part's cells, closed, widened by \a rim_cells, corners joined. */
+  void footprintOf(const std::vector<char>& part_cells, int rim_cells);
+  /** \brief Adds to \a samples the heights of the surrounding points over the footprint, up to
+   *  \a top_height (a surrounding point higher than the part's highest is a stray, not its flank). */
+  void sampleFlank(const Eigen::Matrix3Xd& around_chart, double top_height,
+                   std::vector<std::vector<double>>& samples) const;
   void heights(const std::vector<std::vector<double>>& samples, double min_thickness);
   void vertices();
   void faces();
+  /** \brief The area of every footprint cell (\a area) and the footprint's measures in \a info;
+   *  returns the area of the part's own cells. */
+  double measureFootprint(const std::vector<char>& part_cells, std::vector<double>& area,
+                          DecorationSolidInfo& info) const;
+  /** \brief The unit normal of the top of cell \a c, outwards. */
+  Eigen::Vector3f topNormal(long c) const;
+  /** \brief The part's points with the normal of their cell's top. */
+  void topPoints(const Eigen::Matrix3Xd& part, const std::vector<Eigen::Index>& used,
+                 const std::vector<long>& point_cell, pcl::PointCloud<pcl::PointNormal>& cloud) const;
+  /** \brief Base-surface points under the footprint at \a density, normals into the limb. */
+  void basePoints(const std::vector<double>& area, double density, pcl::PointCloud<pcl::PointNormal>& cloud) const;
+  /** \brief Points on the walls (the rim) at \a density. */
+  void rimPoints(double density, pcl::PointCloud<pcl::PointNormal>& cloud) const;
+  /** \brief The solid's points: the part's own on top, base-surface points under the footprint and
+   *  points on the rim, at the part's \a density (their counts in \a info). */
+  void solidPoints(const Eigen::Matrix3Xd& part, const std::vector<Eigen::Index>& used,
+                   const std::vector<long>& point_cell, const std::vector<double>& area, double density,
+                   pcl::PointCloud<pcl::PointNormal>& cloud, DecorationSolidInfo& info) const;
+  /** \brief The mesh into \a out, with area-weighted vertex normals (the triangles are moved). */
+  void finishMesh(pcl::PolygonMesh& out);
 };
 
 void
@@ -300,6 +331,205 @@ SolidBuilder::faces()
         }
     }
 }
+void
+SolidBuilder::samplePart(const Eigen::Matrix3Xd& part_chart, const std::vector<Eigen::Index>& used,
+                         std::vector<long>& point_cell, std::vector<char>& part_cells,
+                         std::vector<std::vector<double>>& samples) const
+{
+  const long cells = grid.rows * grid.cols;
+  samples.assign(cells, {});
+  part_cells.assign(cells, 0);
+  point_cell.resize(used.size());
+  for (std::size_t u = 0; u < used.size(); ++u)
+  {
+    const Eigen::Index k = used[u];
+    point_cell[u] = grid.cellOf(part_chart(0, k), part_chart(1, k));
+    part_cells[point_cell[u]] = 1;
+    samples[point_cell[u]].push_back(part_chart(2, k));
+  }
+}
+
+void
+SolidBuilder::footprintOf(const std::vector<char>& part_cells, int rim_cells)
+{
+  footprint = morph(grid, morph(grid, part_cells, true), false);
+  for (long c = 0; c < grid.rows * grid.cols; ++c)
+    footprint[c] = footprint[c] || part_cells[c];
+  for (int r = 0; r < rim_cells; ++r)
+    footprint = morph(grid, footprint, true);
+  joinCorners(grid, footprint);
+}
+
+void
+SolidBuilder::sampleFlank(const Eigen::Matrix3Xd& around_chart, double top_height,
+                          std::vector<std::vector<double>>& samples) const
+{
+  for (Eigen::Index k = 0; k < around_chart.cols(); ++k)
+    if (around_chart.col(k).allFinite() && around_chart(2, k) <= top_height)
+    {
+      const long c = grid.cellOf(around_chart(0, k), around_chart(1, k));
+      if (c >= 0 && footprint[c])
+        samples[c].push_back(around_chart(2, k));
+    }
+}
+
+double
+SolidBuilder::measureFootprint(const std::vector<char>& part_cells, std::vector<double>& area,
+                               DecorationSolidInfo& info) const
+{
+  double part_area = 0.;
+  area.assign(grid.rows * grid.cols, 0.);
+  for (long i = 0; i < grid.rows; ++i)
+    for (long j = 0; j < grid.cols; ++j)
+    {
+      const long c = grid.index(i, j);
+      if (!footprint[c])
+        continue;
+      area[c] = cellArea(i, j);
+      info.footprint_area += area[c];
+      part_area += part_cells[c] ? area[c] : 0.;
+      info.max_height = std::max(info.max_height, cell_height[c]);
+      ++info.cells;
+    }
+  return part_area;
+}
+
+Eigen::Vector3f
+SolidBuilder::topNormal(long c) const
+{
+  const auto& v = mesh.vertices;
+  const long i = c / grid.cols, j = c % grid.cols;
+  const Eigen::Vector3f d1 = v[top[node(i + 1, j + 1)]].getVector3fMap() - v[top[node(i, j)]].getVector3fMap();
+  const Eigen::Vector3f d2 = v[top[node(i, j + 1)]].getVector3fMap() - v[top[node(i + 1, j)]].getVector3fMap();
+  const Eigen::Vector3f n = d1.cross(d2).normalized();
+  return mesh.flip ? Eigen::Vector3f(-n) : n;
+}
+
+void
+SolidBuilder::topPoints(const Eigen::Matrix3Xd& part, const std::vector<Eigen::Index>& used,
+                        const std::vector<long>& point_cell, pcl::PointCloud<pcl::PointNormal>& cloud) const
+{
+  for (std::size_t u = 0; u < used.size(); ++u)
+  {
+    pcl::PointNormal q;
+    q.getVector3fMap() = part.col(used[u]).cast<float>();
+    q.getNormalVector3fMap() = topNormal(point_cell[u]);
+    q.curvature = 0.f;
+    cloud.push_back(q);
+  }
+}
+
+void
+SolidBuilder::basePoints(const std::vector<double>& area, double density,
+                         pcl::PointCloud<pcl::PointNormal>& cloud) const
+{
+  double carry = 0.;
+  for (long c = 0; c < grid.rows * grid.cols; ++c)
+  {
+    if (!footprint[c])
+      continue;
+    const double expected = density * area[c] + carry;
+    const long count = std::max(0L, static_cast<long>(std::floor(expected + 0.5)));
+    carry = expected - static_cast<double>(count);
+    for (long k = 0; k < count; ++k)
+    {
+      const double s = grid.s0 + (static_cast<double>(c / grid.cols) + unitHash(c, 2 * k)) * grid.ds;
+      const double theta = (static_cast<double>(c % grid.cols) + unitHash(c, 2 * k + 1)) * grid.dtheta;
+      pcl::PointNormal q;
+      q.getVector3fMap() = surface.point(s, theta).cast<float>();
+      q.getNormalVector3fMap() = -surface.normal(s, theta).cast<float>();
+      q.curvature = 0.f;
+      cloud.push_back(q);
+    }
+  }
+}
+
+void
+SolidBuilder::rimPoints(double density, pcl::PointCloud<pcl::PointNormal>& cloud) const
+{
+  const auto& v = mesh.vertices;
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
+  {
+    const auto& tri = mesh.triangles[t].vertices;
+    const Eigen::Vector3d a = v[tri[0]].getVector3fMap().cast<double>(),
+                          e1 = v[tri[1]].getVector3fMap().cast<double>() - a,
+                          e2 = v[tri[2]].getVector3fMap().cast<double>() - a;
+    const Eigen::Vector3d n = e1.cross(e2);
+    if (!mesh.wall[t] || !(n.norm() > 0.))
+      continue;
+    const double expected = 0.5 * n.norm() * density;
+    const long count = static_cast<long>(std::floor(expected + unitHash(t, 1u << 20)));
+    for (long k = 0; k < count; ++k)
+    {
+      double x = unitHash(t, 2 * k), y = unitHash(t, 2 * k + 1);
+      if (x + y > 1.)
+      {
+        x = 1. - x;
+        y = 1. - y;
+      }
+      pcl::PointNormal q;
+      q.getVector3fMap() = (a + x * e1 + y * e2).cast<float>();
+      q.getNormalVector3fMap() = n.normalized().cast<float>();
+      q.curvature = 0.f;
+      cloud.push_back(q);
+    }
+  }
+}
+
+void
+SolidBuilder::solidPoints(const Eigen::Matrix3Xd& part, const std::vector<Eigen::Index>& used,
+                          const std::vector<long>& point_cell, const std::vector<double>& area, double density,
+                          pcl::PointCloud<pcl::PointNormal>& cloud, DecorationSolidInfo& info) const
+{
+  topPoints(part, used, point_cell, cloud);
+  info.top_points = cloud.size();
+  basePoints(area, density, cloud);
+  info.base_points = cloud.size() - info.top_points;
+  rimPoints(density, cloud);
+  info.rim_points = cloud.size() - info.top_points - info.base_points;
+  cloud.width = static_cast<std::uint32_t>(cloud.size());
+  cloud.height = 1;
+  cloud.is_dense = true;
+}
+
+void
+SolidBuilder::finishMesh(pcl::PolygonMesh& out)
+{
+  auto& v = mesh.vertices;
+  for (std::size_t k = 0; k < v.size(); ++k)
+    v[k].getNormalVector3fMap() = mesh.normal_sums[k].normalized().cast<float>();
+  v.width = static_cast<std::uint32_t>(v.size());
+  v.height = 1;
+  pcl::toPCLPointCloud2(v, out.cloud);
+  out.polygons = std::move(mesh.triangles);
+}
+
+/** \brief The cell grid of side \a cell over the part's extent [\a s_lo, \a s_hi] along s, with a
+ *  margin of rim_cells + 2 cells at both ends, on a surface of \a radius. */
+CellGrid
+cellGrid(double cell, double s_lo, double s_hi, double radius, int rim_cells)
+{
+  CellGrid g;
+  const long margin = rim_cells + 2;
+  g.ds = cell;
+  g.s0 = s_lo - margin * cell;
+  g.rows = static_cast<long>(std::ceil((s_hi - s_lo) / cell)) + 2 * margin;
+  g.cols = std::max(3L, std::lround(kTwoPi * radius / cell));
+  g.dtheta = kTwoPi / static_cast<double>(g.cols);
+  return g;
+}
+
+/** \brief The part points with finite chart coordinates. */
+std::vector<Eigen::Index>
+finiteColumns(const Eigen::Matrix3Xd& part_chart)
+{
+  std::vector<Eigen::Index> used;
+  for (Eigen::Index k = 0; k < part_chart.cols(); ++k)
+    if (part_chart.col(k).allFinite())
+      used.push_back(k);
+  return used;
+}
+
 }  // namespace
 
 namespace detail
@@ -325,20 +555,18 @@ buildDecorationSolid(const BSplineSurface& surface, const Eigen::Matrix3Xd& part
     error = "no base surface";
     return false;
   }
-  std::vector<Eigen::Index> used;
-  for (Eigen::Index k = 0; k < part_chart.cols(); ++k)
-    if (part_chart.col(k).allFinite())
-      used.push_back(k);
+  const std::vector<Eigen::Index> used = finiteColumns(part_chart);
   if (used.size() < 3)
   {
     error = "too few part points (" + std::to_string(used.size()) + ")";
     return false;
   }
-  double s_lo = std::numeric_limits<double>::infinity(), s_hi = -s_lo;
+  double s_lo = std::numeric_limits<double>::infinity(), s_hi = -s_lo, top_height = 0.;
   for (const Eigen::Index k : used)
   {
     s_lo = std::min(s_lo, part_chart(0, k));
     s_hi = std::max(s_hi, part_chart(0, k));
+    top_height = std::max(top_height, part_chart(2, k));
   }
   const double radius = surface.getRadius() > 0. ? surface.getRadius() : surface.radius(0.5 * (s_lo + s_hi), 0.);
   if (!(radius > 0.))
@@ -346,166 +574,39 @@ buildDecorationSolid(const BSplineSurface& surface, const Eigen::Matrix3Xd& part
     error = "the base surface has no positive radius";
     return false;
   }
-  const auto makeGrid = [&](double cell) {
-    CellGrid g;
-    const long margin = p.rim_cells + 2;
-    g.ds = cell;
-    g.s0 = s_lo - margin * cell;
-    g.rows = static_cast<long>(std::ceil((s_hi - s_lo) / cell)) + 2 * margin;
-    g.cols = std::max(3L, std::lround(kTwoPi * radius / cell));
-    g.dtheta = kTwoPi / static_cast<double>(g.cols);
-    return g;
-  };
   // Cell size: about 6 part points per cell, the density from a first grid of R / 20 cells.
   double cell = p.cell_size;
   if (cell == 0.)
   {
-    const CellGrid first = makeGrid(radius / 20.);
+    const CellGrid first = cellGrid(radius / 20., s_lo, s_hi, radius, p.rim_cells);
     std::vector<char> hit(first.rows * first.cols, 0);
     for (const Eigen::Index k : used)
       hit[first.cellOf(part_chart(0, k), part_chart(1, k))] = 1;
     const double occupied = static_cast<double>(std::count(hit.begin(), hit.end(), 1));
     cell = std::sqrt(6. * occupied / static_cast<double>(used.size())) * radius / 20.;
   }
-  SolidBuilder b{surface, makeGrid(cell), {}, {}, {}, {}, {}, {}};
-  const CellGrid& g = b.grid;
-  if (static_cast<double>(g.rows) * static_cast<double>(g.cols) > 5e7)
+  SolidBuilder b{surface, cellGrid(cell, s_lo, s_hi, radius, p.rim_cells), {}, {}, {}, {}, {}, {}};
+  if (static_cast<double>(b.grid.rows) * static_cast<double>(b.grid.cols) > 5e7)
   {
     error = "the cells are too small for the part's extent (more than 5e7 cells)";
     return false;
   }
-  const long cells = g.rows * g.cols;
-  // Footprint: the part's cells, closed, widened by the rim, corners joined.
-  std::vector<std::vector<double>> samples(cells);
-  std::vector<char> part_cells(cells, 0);
-  std::vector<long> point_cell(used.size());
-  for (std::size_t u = 0; u < used.size(); ++u)
-  {
-    const Eigen::Index k = used[u];
-    point_cell[u] = g.cellOf(part_chart(0, k), part_chart(1, k));
-    part_cells[point_cell[u]] = 1;
-    samples[point_cell[u]].push_back(part_chart(2, k));
-  }
-  b.footprint = morph(g, morph(g, part_cells, true), false);
-  for (long c = 0; c < cells; ++c)
-    b.footprint[c] = b.footprint[c] || part_cells[c];
-  for (int r = 0; r < p.rim_cells; ++r)
-    b.footprint = morph(g, b.footprint, true);
-  joinCorners(g, b.footprint);
-  // Surrounding points higher than the part's highest are strays, not its flank.
-  double top_height = 0.;
-  for (const Eigen::Index k : used)
-    top_height = std::max(top_height, part_chart(2, k));
-  for (Eigen::Index k = 0; k < around_chart.cols(); ++k)
-    if (around_chart.col(k).allFinite() && around_chart(2, k) <= top_height)
-    {
-      const long c = g.cellOf(around_chart(0, k), around_chart(1, k));
-      if (c >= 0 && b.footprint[c])
-        samples[c].push_back(around_chart(2, k));
-    }
-  const double min_thickness = p.min_thickness > 0. ? p.min_thickness : 2e-4 * radius;
-  b.heights(samples, min_thickness);
+  std::vector<std::vector<double>> samples;
+  std::vector<char> part_cells;
+  std::vector<long> point_cell;
+  b.samplePart(part_chart, used, point_cell, part_cells, samples);
+  b.footprintOf(part_cells, p.rim_cells);
+  b.sampleFlank(around_chart, top_height, samples);
+  b.heights(samples, p.min_thickness > 0. ? p.min_thickness : 2e-4 * radius);
   b.vertices();
   b.faces();
-
   // Areas: the footprint's, and the part's own cells' (for the density of the backside points).
-  double part_area = 0.;
-  std::vector<double> area(cells, 0.);
-  for (long i = 0; i < g.rows; ++i)
-    for (long j = 0; j < g.cols; ++j)
-    {
-      const long c = g.index(i, j);
-      if (!b.footprint[c])
-        continue;
-      area[c] = b.cellArea(i, j);
-      info.footprint_area += area[c];
-      part_area += part_cells[c] ? area[c] : 0.;
-      info.max_height = std::max(info.max_height, b.cell_height[c]);
-      ++info.cells;
-    }
+  std::vector<double> area;
+  const double part_area = b.measureFootprint(part_cells, area, info);
   info.cell_size = cell;
   const double density = static_cast<double>(used.size()) / std::max(part_area, 1e-300);
-
-  // The cloud: the part's points with the normal of their cell's top, ...
-  auto& v = b.mesh.vertices;
-  const auto topNormal = [&](long c) {
-    const long i = c / g.cols, j = c % g.cols;
-    const Eigen::Vector3f d1 =
-        v[b.top[b.node(i + 1, j + 1)]].getVector3fMap() - v[b.top[b.node(i, j)]].getVector3fMap();
-    const Eigen::Vector3f d2 =
-        v[b.top[b.node(i, j + 1)]].getVector3fMap() - v[b.top[b.node(i + 1, j)]].getVector3fMap();
-    const Eigen::Vector3f n = d1.cross(d2).normalized();
-    return b.mesh.flip ? Eigen::Vector3f(-n) : n;
-  };
-  for (std::size_t u = 0; u < used.size(); ++u)
-  {
-    pcl::PointNormal q;
-    q.getVector3fMap() = part.col(used[u]).cast<float>();
-    q.getNormalVector3fMap() = topNormal(point_cell[u]);
-    q.curvature = 0.f;
-    cloud.push_back(q);
-  }
-  info.top_points = cloud.size();
-  // ... base-surface points under the footprint at the part's density, normals into the limb, ...
-  double carry = 0.;
-  for (long c = 0; c < cells; ++c)
-  {
-    if (!b.footprint[c])
-      continue;
-    const double expected = density * area[c] + carry;
-    const long count = std::max(0L, static_cast<long>(std::floor(expected + 0.5)));
-    carry = expected - static_cast<double>(count);
-    for (long k = 0; k < count; ++k)
-    {
-      const double s = g.s0 + (static_cast<double>(c / g.cols) + unitHash(c, 2 * k)) * g.ds;
-      const double theta = (static_cast<double>(c % g.cols) + unitHash(c, 2 * k + 1)) * g.dtheta;
-      pcl::PointNormal q;
-      q.getVector3fMap() = surface.point(s, theta).cast<float>();
-      q.getNormalVector3fMap() = -surface.normal(s, theta).cast<float>();
-      q.curvature = 0.f;
-      cloud.push_back(q);
-    }
-  }
-  info.base_points = cloud.size() - info.top_points;
-  // ... and points on the walls (the rim), at the same density.
-  for (std::size_t t = 0; t < b.mesh.triangles.size(); ++t)
-  {
-    const auto& tri = b.mesh.triangles[t].vertices;
-    const Eigen::Vector3d a = v[tri[0]].getVector3fMap().cast<double>(),
-                          e1 = v[tri[1]].getVector3fMap().cast<double>() - a,
-                          e2 = v[tri[2]].getVector3fMap().cast<double>() - a;
-    const Eigen::Vector3d n = e1.cross(e2);
-    if (!b.mesh.wall[t] || !(n.norm() > 0.))
-      continue;
-    const double expected = 0.5 * n.norm() * density;
-    const long count = static_cast<long>(std::floor(expected + unitHash(t, 1u << 20)));
-    for (long k = 0; k < count; ++k)
-    {
-      double x = unitHash(t, 2 * k), y = unitHash(t, 2 * k + 1);
-      if (x + y > 1.)
-      {
-        x = 1. - x;
-        y = 1. - y;
-      }
-      pcl::PointNormal q;
-      q.getVector3fMap() = (a + x * e1 + y * e2).cast<float>();
-      q.getNormalVector3fMap() = n.normalized().cast<float>();
-      q.curvature = 0.f;
-      cloud.push_back(q);
-    }
-  }
-  info.rim_points = cloud.size() - info.top_points - info.base_points;
-  cloud.width = static_cast<std::uint32_t>(cloud.size());
-  cloud.height = 1;
-  cloud.is_dense = true;
-
-  // The mesh, with area-weighted vertex normals.
-  for (std::size_t k = 0; k < v.size(); ++k)
-    v[k].getNormalVector3fMap() = b.mesh.normal_sums[k].normalized().cast<float>();
-  v.width = static_cast<std::uint32_t>(v.size());
-  v.height = 1;
-  pcl::toPCLPointCloud2(v, mesh.cloud);
-  mesh.polygons = std::move(b.mesh.triangles);
+  b.solidPoints(part, used, point_cell, area, density, cloud, info);
+  b.finishMesh(mesh);
   return true;
 }
 }  // namespace detail
