@@ -272,6 +272,253 @@ tangentAt(const std::vector<Eigen::Vector3f>& polyline, const Eigen::VectorXf& a
   const Eigen::Vector3f d = pointAtArcLength(polyline, arc, s + eps) - pointAtArcLength(polyline, arc, s - eps);
   return d.norm() > 0.f ? d.normalized() : Eigen::Vector3f::UnitX();
 }
+
+/** \brief The scales and options of one centring pass (CrossSectionCentring::centre). */
+struct CentringScales
+{
+  float radius;          ///< the tube's radius
+  float thickness;       ///< a slab's thickness along the axis
+  float bandwidth;       ///< the smoothing bandwidth of the centres and radii
+  float fork_margin;     ///< the length along a branch from a fork left unrefined
+  float end_percentile;  ///< the percentile of the projection that is a free end
+  float trim;            ///< the circle fit's trim threshold
+  bool angular_weighting;
+};
+
+/** \brief The extent [\a s_lo, \a s_hi] along branch \a branch_index (of \a length) of the cloud:
+ *  the percentiles of the projection of the points within 2 R of it at free ends, the fork at
+ *  forks. False when fewer than 12 points lie near it or the extent is not thicker than a slab. */
+bool
+branchExtent(const AxisProjection& projection, const MedialBranch& branch, int branch_index, Eigen::Index n,
+             float length, const CentringScales& scales, float& s_lo, float& s_hi)
+{
+  const Buckets near_points(n, 1, [&](Eigen::Index i) {
+    return projection.branch[i] == branch_index && projection.distance[i] < 2.f * scales.radius ? 0 : -1;
+  });
+  std::vector<float> near(near_points.size(0));
+  for (std::size_t k = 0; k < near.size(); ++k)
+    near[k] = projection.s[near_points.begin(0)[k]];
+  if (near.size() < 12)
+    return false;
+  s_lo = quantile(near, 1.f - scales.end_percentile);
+  s_hi = quantile(near, scales.end_percentile);
+  if (branch.start_at_fork)
+    s_lo = 0.f;
+  if (branch.end_at_fork)
+    s_hi = length;
+  return s_hi - s_lo > scales.thickness;
+}
+
+/** \brief The circles of a branch's slabs, each in the plane through the axis point at the slab's
+ *  middle, with the planes (their axis point and their axes u, v). */
+struct SlabFits
+{
+  std::vector<SectionFit> fits;
+  std::vector<Eigen::Vector3f> centre, u, v;
+};
+
+/** \brief A circle per slab of \a branch (its arc lengths \a arc): the \a slabs slabs of length
+ *  \a slab from \a s_lo, holding the points \a in_slab of \a p. */
+template <typename Points>
+SlabFits
+fitSlabs(const Points& p, const MedialBranch& branch, const Eigen::VectorXf& arc, const Buckets& in_slab, float s_lo,
+         float slab, int slabs, const CentringScales& scales)
+{
+  SlabFits slab_fits;
+  slab_fits.fits.resize(slabs);
+  slab_fits.centre.resize(slabs);
+  slab_fits.u.resize(slabs);
+  slab_fits.v.resize(slabs);
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int k = 0; k < slabs; ++k)
+  {
+    const float s_k = s_lo + (static_cast<float>(k) + 0.5f) * slab;
+    slab_fits.centre[k] = pointAtArcLength(branch.points, arc, s_k);
+    const Eigen::Vector3f t = tangentAt(branch.points, arc, s_k, 0.5f * scales.thickness);
+    slab_fits.u[k] = t.unitOrthogonal();
+    slab_fits.v[k] = t.cross(slab_fits.u[k]);
+    const Eigen::Index count = static_cast<Eigen::Index>(in_slab.size(k));
+    Eigen::ArrayXf u(count), v(count);
+    for (Eigen::Index j = 0; j < count; ++j)
+    {
+      const Eigen::Vector3f offset = p.col(in_slab.begin(k)[j]) - slab_fits.centre[k];
+      u(j) = offset.dot(slab_fits.u[k]);
+      v(j) = offset.dot(slab_fits.v[k]);
+    }
+    slab_fits.fits[k] = fitCrossSection(u, v, scales.trim, scales.angular_weighting);
+  }
+  return slab_fits;
+}
+
+/** \brief A branch's stations: the arc length, centre, radius and inlier count of each valid slab fit. */
+struct Stations
+{
+  std::vector<float> s, radius, count;
+  std::vector<Eigen::Vector3f> centre;
+};
+
+/** \brief The stations of the fits of a branch's slabs (\a slab long from \a s_lo to \a s_hi), the
+ *  slabs of its free ends left out; counts the slabs in \a slab_total and the valid ones in
+ *  \a slab_valid, and adds their radii to \a all_radii. */
+Stations
+slabStations(const MedialBranch& branch, const SlabFits& slab_fits, float s_lo, float s_hi, float slab, float thickness,
+             int& slab_total, int& slab_valid, std::vector<float>& all_radii)
+{
+  Stations stations;
+  const std::vector<SectionFit>& fits = slab_fits.fits;
+  for (int k = 0; k < static_cast<int>(fits.size()); ++k)
+  {
+    // Within a slab of a free end the cut of the tube is oblique to a tilted axis, so the
+    // section is partial and pulls the fit sideways: leave it to the end extension.
+    const float s_k = s_lo + (static_cast<float>(k) + 0.5f) * slab;
+    if ((!branch.start_at_fork && s_k < s_lo + thickness) || (!branch.end_at_fork && s_k > s_hi - thickness))
+      continue;
+    ++slab_total;
+    if (!fits[k].valid)
+      continue;
+    ++slab_valid;
+    stations.s.push_back(s_k);
+    stations.centre.push_back(slab_fits.centre[k] + fits[k].centre.x() * slab_fits.u[k] +
+                              fits[k].centre.y() * slab_fits.v[k]);
+    stations.radius.push_back(fits[k].radius);
+    stations.count.push_back(static_cast<float>(fits[k].inliers));
+    all_radii.push_back(fits[k].radius);
+  }
+  return stations;
+}
+
+/** \brief The refined polyline of a branch (of \a length) at the arc lengths \a s_new, into \a points:
+ *  the smoothed centres of the stations (\a s_fit, weighted by \a weight) outside the fork margins,
+ *  continued beyond the first and last of them. False when the branch is too short to refine
+ *  away from its forks (then \a points are its own vertices). */
+bool
+refinedPoints(const MedialBranch& branch, float length, const Eigen::VectorXf& s_fit, const Eigen::VectorXf& weight,
+              const std::vector<Eigen::Vector3f>& slab_centre, const Eigen::VectorXf& s_new,
+              const CentringScales& scales, std::vector<Eigen::Vector3f>& points)
+{
+  const Eigen::Index valid = s_fit.size();
+  const int steps = static_cast<int>(s_new.size()) - 1;
+  // Smoothed centres between the first and the last fitted slab, outside the fork margins...
+  const float keep_lo = branch.start_at_fork ? scales.fork_margin : -std::numeric_limits<float>::max();
+  const float keep_hi = branch.end_at_fork ? length - scales.fork_margin : std::numeric_limits<float>::max();
+  std::vector<Eigen::Index> used;
+  for (Eigen::Index k = 0; k < valid; ++k)
+    if (s_fit(k) >= keep_lo && s_fit(k) <= keep_hi)
+      used.push_back(k);
+  if (used.size() < 3)
+  {
+    points = branch.points;
+    return false;
+  }
+  const Eigen::Index u = static_cast<Eigen::Index>(used.size());
+  Eigen::VectorXf s_used(u), w_used(u);
+  Eigen::MatrixXf centres(u, 3);
+  for (Eigen::Index k = 0; k < u; ++k)
+  {
+    s_used(k) = s_fit(used[k]);
+    w_used(k) = weight(used[k]);
+    centres.row(k) = slab_centre[used[k]].transpose();
+  }
+  // ...continued beyond the first and last fitted slab by the same local quadratic (the end
+  // tangent and curvature) at free ends, and straight along the tangent of the refined part
+  // within the fork margins (each branch then reaches the fork along its own centreline).
+  const float first = s_used(0), last = s_used(u - 1);
+  Eigen::VectorXf s_eval(steps + 5);
+  s_eval << s_new, first, first + 0.5f * scales.thickness, last - 0.5f * scales.thickness, last;
+  const Eigen::MatrixXf smooth = localQuadraticRegression(s_used, centres, w_used, scales.bandwidth, s_eval);
+  const Eigen::Vector3f start_point = smooth.row(steps + 1).transpose(), end_point = smooth.row(steps + 4).transpose();
+  const Eigen::Vector3f start_tangent = (smooth.row(steps + 2) - smooth.row(steps + 1)).transpose().normalized();
+  const Eigen::Vector3f end_tangent = (smooth.row(steps + 4) - smooth.row(steps + 3)).transpose().normalized();
+  for (int k = 0; k <= steps; ++k)
+  {
+    const float s = s_new(k);
+    if (branch.start_at_fork && s < first)
+      points.push_back(start_point + (s - first) * start_tangent);
+    else if (branch.end_at_fork && s > last)
+      points.push_back(end_point + (s - last) * end_tangent);
+    else
+      points.push_back(smooth.row(k).transpose());
+  }
+  return true;
+}
+
+/** \brief Branch \a branch_index centred on the cloud \a p (\a n points, their \a projection on
+ *  the axis): a circle per slab, then the new polyline every thickness / 4 of the old arc length
+ *  (the smoothed centres with \a refine, else the old axis resampled) with its radii, into
+ *  \a moved. False when the branch has too few points or valid sections. */
+template <typename Points>
+bool
+centreBranch(const Points& p, Eigen::Index n, const AxisProjection& projection, const MedialBranch& branch,
+             int branch_index, bool refine, const CentringScales& scales, int& slab_total, int& slab_valid,
+             std::vector<float>& all_radii, MedialBranch& moved)
+{
+  const Eigen::VectorXf arc = arcLengths(branch.points);
+  const float length = arc.tail<1>()(0), thickness = scales.thickness, radius = scales.radius;
+  float s_lo = 0.f, s_hi = 0.f;
+  if (!branchExtent(projection, branch, branch_index, n, length, scales, s_lo, s_hi))
+    return false;
+  const int slabs = stepCount(s_hi - s_lo, thickness, 1, n);
+  const float slab = (s_hi - s_lo) / static_cast<float>(slabs);
+  const Buckets in_slab(n, slabs, [&](Eigen::Index i) {
+    if (projection.branch[i] != branch_index || !(projection.s[i] >= s_lo && projection.s[i] <= s_hi) ||
+        !(projection.distance[i] < 3.f * radius))
+      return -1;
+    return std::min(slabs - 1, static_cast<int>((projection.s[i] - s_lo) / slab));
+  });
+  const SlabFits slab_fits = fitSlabs(p, branch, arc, in_slab, s_lo, slab, slabs, scales);
+  const Stations stations =
+      slabStations(branch, slab_fits, s_lo, s_hi, slab, thickness, slab_total, slab_valid, all_radii);
+  const Eigen::Index valid = static_cast<Eigen::Index>(stations.s.size());
+  if (valid < 3)
+    return false;
+  const Eigen::VectorXf s_fit = Eigen::Map<const Eigen::VectorXf>(stations.s.data(), valid);
+  const float median_count = median(stations.count);
+  const Eigen::VectorXf weight =
+      (Eigen::Map<const Eigen::ArrayXf>(stations.count.data(), valid) / median_count).min(1.f).matrix();
+  // The new polyline, every thickness / 4 of the old arc length.
+  const int steps = stepCount(s_hi - s_lo, 0.25f * thickness, 2, 4 * n);
+  Eigen::VectorXf s_new(steps + 1);
+  for (int k = 0; k <= steps; ++k)
+    s_new(k) = s_lo + (s_hi - s_lo) * static_cast<float>(k) / static_cast<float>(steps);
+  moved = MedialBranch();
+  bool kept_vertices = false;  // the branch's own vertices were kept (not the s_new grid)
+  moved.start_at_fork = branch.start_at_fork;
+  moved.end_at_fork = branch.end_at_fork;
+  if (refine)
+    kept_vertices = !refinedPoints(branch, length, s_fit, weight, stations.centre, s_new, scales, moved.points);
+  else
+    for (int k = 0; k <= steps; ++k)
+      moved.points.push_back(pointAtArcLength(branch.points, arc, s_new(k)));
+  // Radii at the new vertices, by their arc length along the old axis.
+  const Eigen::VectorXf s_radius = kept_vertices ? Eigen::VectorXf(arc) : s_new;
+  const Eigen::MatrixXf radii =
+      localQuadraticRegression(s_fit, Eigen::Map<const Eigen::VectorXf>(stations.radius.data(), valid), weight,
+                               scales.bandwidth, s_radius.cwiseMax(s_fit(0)).cwiseMin(s_fit(valid - 1)));
+  moved.radii.assign(radii.data(), radii.data() + radii.size());
+  return true;
+}
+
+/** \brief A fork whose other branches were dropped (too few points or sections) is a free end now:
+ *  the next pass extends it to the cloud's end. An end meets another branch within \a meeting of
+ *  one of its ends. */
+void
+freeLoneForks(std::vector<MedialBranch>& result, float meeting)
+{
+  const auto meetsAnother = [&result, meeting](std::size_t self, const Eigen::Vector3f& end) {
+    for (std::size_t other = 0; other < result.size(); ++other)
+      if (other != self && ((result[other].points.front() - end).norm() < meeting ||
+                            (result[other].points.back() - end).norm() < meeting))
+        return true;
+    return false;
+  };
+  for (std::size_t b = 0; b < result.size(); ++b)
+  {
+    const bool start_meets = meetsAnother(b, result[b].points.front());
+    const bool end_meets = meetsAnother(b, result[b].points.back());
+    result[b].start_at_fork = result[b].start_at_fork && start_meets;
+    result[b].end_at_fork = result[b].end_at_fork && end_meets;
+  }
+}
 }  // namespace
 
 bool
@@ -344,6 +591,8 @@ CrossSectionCentring::centre(std::vector<MedialBranch>& branches, bool refine)
   const float thickness = std::max(slab_thickness_ > 0.f ? slab_thickness_ : 0.5f * radius, thinnest);
   const float bandwidth = smoothing_bandwidth_ > 0.f ? smoothing_bandwidth_ : radius;
   const float fork_margin = fork_margin_ > 0.f ? fork_margin_ : 2.f * radius;
+  const CentringScales scales{radius,          thickness,       bandwidth,         fork_margin,
+                              end_percentile_, trim_threshold_, angular_weighting_};
   const AxisProjection projection = projectOnAxis(p, branches, thickness);
 
   std::vector<float> all_radii;
@@ -351,152 +600,10 @@ CrossSectionCentring::centre(std::vector<MedialBranch>& branches, bool refine)
   std::vector<MedialBranch> result;
   for (std::size_t b = 0; b < branches.size(); ++b)
   {
-    const MedialBranch& branch = branches[b];
-    const Eigen::VectorXf arc = arcLengths(branch.points);
-    const float length = arc.tail<1>()(0);
-    // Extent along the branch: the percentiles of the projection at free ends, the fork at forks.
-    const int branch_index = static_cast<int>(b);
-    const Buckets near_points(n, 1, [&](Eigen::Index i) {
-      return projection.branch[i] == branch_index && projection.distance[i] < 2.f * radius ? 0 : -1;
-    });
-    std::vector<float> near(near_points.size(0));
-    for (std::size_t k = 0; k < near.size(); ++k)
-      near[k] = projection.s[near_points.begin(0)[k]];
-    if (near.size() < 12)
-      continue;
-    float s_lo = quantile(near, 1.f - end_percentile_), s_hi = quantile(near, end_percentile_);
-    if (branch.start_at_fork)
-      s_lo = 0.f;
-    if (branch.end_at_fork)
-      s_hi = length;
-    if (!(s_hi - s_lo > thickness))
-      continue;
-    const int slabs = stepCount(s_hi - s_lo, thickness, 1, n);
-    const float slab = (s_hi - s_lo) / static_cast<float>(slabs);
-    const Buckets in_slab(n, slabs, [&](Eigen::Index i) {
-      if (projection.branch[i] != branch_index || !(projection.s[i] >= s_lo && projection.s[i] <= s_hi) ||
-          !(projection.distance[i] < 3.f * radius))
-        return -1;
-      return std::min(slabs - 1, static_cast<int>((projection.s[i] - s_lo) / slab));
-    });
-
-    // A circle per slab, in the plane through the axis point at the slab's middle.
-    std::vector<SectionFit> fits(slabs);
-    std::vector<Eigen::Vector3f> plane_centre(slabs), plane_u(slabs), plane_v(slabs);
-#pragma omp parallel for schedule(dynamic, 1)
-    for (int k = 0; k < slabs; ++k)
-    {
-      const float s_k = s_lo + (static_cast<float>(k) + 0.5f) * slab;
-      plane_centre[k] = pointAtArcLength(branch.points, arc, s_k);
-      const Eigen::Vector3f t = tangentAt(branch.points, arc, s_k, 0.5f * thickness);
-      plane_u[k] = t.unitOrthogonal();
-      plane_v[k] = t.cross(plane_u[k]);
-      const Eigen::Index count = static_cast<Eigen::Index>(in_slab.size(k));
-      Eigen::ArrayXf u(count), v(count);
-      for (Eigen::Index j = 0; j < count; ++j)
-      {
-        const Eigen::Vector3f offset = p.col(in_slab.begin(k)[j]) - plane_centre[k];
-        u(j) = offset.dot(plane_u[k]);
-        v(j) = offset.dot(plane_v[k]);
-      }
-      fits[k] = fitCrossSection(u, v, trim_threshold_, angular_weighting_);
-    }
-    std::vector<float> slab_s, slab_radius, slab_count;
-    std::vector<Eigen::Vector3f> slab_centre;
-    for (int k = 0; k < slabs; ++k)
-    {
-      // Within a slab of a free end the cut of the tube is oblique to a tilted axis, so the
-      // section is partial and pulls the fit sideways: leave it to the end extension.
-      const float s_k = s_lo + (static_cast<float>(k) + 0.5f) * slab;
-      if ((!branch.start_at_fork && s_k < s_lo + thickness) || (!branch.end_at_fork && s_k > s_hi - thickness))
-        continue;
-      ++slab_total;
-      if (!fits[k].valid)
-        continue;
-      ++slab_valid;
-      slab_s.push_back(s_k);
-      slab_centre.push_back(plane_centre[k] + fits[k].centre.x() * plane_u[k] + fits[k].centre.y() * plane_v[k]);
-      slab_radius.push_back(fits[k].radius);
-      slab_count.push_back(static_cast<float>(fits[k].inliers));
-      all_radii.push_back(fits[k].radius);
-    }
-    const Eigen::Index valid = static_cast<Eigen::Index>(slab_s.size());
-    if (valid < 3)
-      continue;
-    const Eigen::VectorXf s_fit = Eigen::Map<const Eigen::VectorXf>(slab_s.data(), valid);
-    const float median_count = median(slab_count);
-    const Eigen::VectorXf weight =
-        (Eigen::Map<const Eigen::ArrayXf>(slab_count.data(), valid) / median_count).min(1.f).matrix();
-
-    // The new polyline, every thickness / 4 of the old arc length.
-    const int steps = stepCount(s_hi - s_lo, 0.25f * thickness, 2, 4 * n);
-    Eigen::VectorXf s_new(steps + 1);
-    for (int k = 0; k <= steps; ++k)
-      s_new(k) = s_lo + (s_hi - s_lo) * static_cast<float>(k) / static_cast<float>(steps);
     MedialBranch moved;
-    bool kept_vertices = false;  // the branch's own vertices were kept (not the s_new grid)
-    moved.start_at_fork = branch.start_at_fork;
-    moved.end_at_fork = branch.end_at_fork;
-    if (refine)
-    {
-      // Smoothed centres between the first and the last fitted slab, outside the fork margins...
-      const float keep_lo = branch.start_at_fork ? fork_margin : -std::numeric_limits<float>::max();
-      const float keep_hi = branch.end_at_fork ? length - fork_margin : std::numeric_limits<float>::max();
-      std::vector<Eigen::Index> used;
-      for (Eigen::Index k = 0; k < valid; ++k)
-        if (s_fit(k) >= keep_lo && s_fit(k) <= keep_hi)
-          used.push_back(k);
-      if (used.size() < 3)
-      {
-        moved.points = branch.points;  // too short to refine away from its forks
-        kept_vertices = true;
-      }
-      else
-      {
-        const Eigen::Index u = static_cast<Eigen::Index>(used.size());
-        Eigen::VectorXf s_used(u), w_used(u);
-        Eigen::MatrixXf centres(u, 3);
-        for (Eigen::Index k = 0; k < u; ++k)
-        {
-          s_used(k) = s_fit(used[k]);
-          w_used(k) = weight(used[k]);
-          centres.row(k) = slab_centre[used[k]].transpose();
-        }
-        // ...continued beyond the first and last fitted slab by the same local quadratic (the end
-        // tangent and curvature) at free ends, and straight along the tangent of the refined part
-        // within the fork margins (each branch then reaches the fork along its own centreline).
-        const float first = s_used(0), last = s_used(u - 1);
-        Eigen::VectorXf s_eval(steps + 5);
-        s_eval << s_new, first, first + 0.5f * thickness, last - 0.5f * thickness, last;
-        const Eigen::MatrixXf smooth = localQuadraticRegression(s_used, centres, w_used, bandwidth, s_eval);
-        const Eigen::Vector3f start_point = smooth.row(steps + 1).transpose(),
-                              end_point = smooth.row(steps + 4).transpose();
-        const Eigen::Vector3f start_tangent = (smooth.row(steps + 2) - smooth.row(steps + 1)).transpose().normalized();
-        const Eigen::Vector3f end_tangent = (smooth.row(steps + 4) - smooth.row(steps + 3)).transpose().normalized();
-        for (int k = 0; k <= steps; ++k)
-        {
-          const float s = s_new(k);
-          if (branch.start_at_fork && s < first)
-            moved.points.push_back(start_point + (s - first) * start_tangent);
-          else if (branch.end_at_fork && s > last)
-            moved.points.push_back(end_point + (s - last) * end_tangent);
-          else
-            moved.points.push_back(smooth.row(k).transpose());
-        }
-      }
-    }
-    else
-    {
-      for (int k = 0; k <= steps; ++k)
-        moved.points.push_back(pointAtArcLength(branch.points, arc, s_new(k)));
-    }
-    // Radii at the new vertices, by their arc length along the old axis.
-    const Eigen::VectorXf s_radius = kept_vertices ? Eigen::VectorXf(arc) : s_new;
-    const Eigen::MatrixXf radii =
-        localQuadraticRegression(s_fit, Eigen::Map<const Eigen::VectorXf>(slab_radius.data(), valid), weight, bandwidth,
-                                 s_radius.cwiseMax(s_fit(0)).cwiseMin(s_fit(valid - 1)));
-    moved.radii.assign(radii.data(), radii.data() + radii.size());
-    result.push_back(std::move(moved));
+    if (centreBranch(p, n, projection, branches[b], static_cast<int>(b), refine, scales, slab_total, slab_valid,
+                     all_radii, moved))
+      result.push_back(std::move(moved));
   }
   ++pass_count_;
   valid_fraction_ = static_cast<float>(slab_valid) / static_cast<float>(std::max(1, slab_total));
@@ -506,23 +613,7 @@ CrossSectionCentring::centre(std::vector<MedialBranch>& branches, bool refine)
     return false;
   }
   radius_ = median(all_radii);
-  // A fork whose other branches were dropped (too few points or sections) is a free end now:
-  // the next pass extends it to the cloud's end.
-  const float meeting = 2.f * radius_;
-  const auto meetsAnother = [&result, meeting](std::size_t self, const Eigen::Vector3f& end) {
-    for (std::size_t other = 0; other < result.size(); ++other)
-      if (other != self && ((result[other].points.front() - end).norm() < meeting ||
-                            (result[other].points.back() - end).norm() < meeting))
-        return true;
-    return false;
-  };
-  for (std::size_t b = 0; b < result.size(); ++b)
-  {
-    const bool start_meets = meetsAnother(b, result[b].points.front());
-    const bool end_meets = meetsAnother(b, result[b].points.back());
-    result[b].start_at_fork = result[b].start_at_fork && start_meets;
-    result[b].end_at_fork = result[b].end_at_fork && end_meets;
-  }
+  freeLoneForks(result, 2.f * radius_);
   branches = std::move(result);
   return true;
 }
