@@ -20,6 +20,8 @@ namespace
 constexpr int kGraphNeighbours = 8;  ///< k of the neighbour graph
 constexpr int kRingBins = 16;        ///< angular bins of a ring's coverage
 constexpr float kRingCoverage = 0.75f;  ///< a ring covers this share of the bins around its axis
+constexpr float kRingSpread = 0.25f;  ///< a ring's distances from its centre vary by at most this share (1 sd)
+constexpr float kThinnest = 0.4f;  ///< a limb's rings are at least this share of R wide (a chain is not a limb)
 constexpr float kThroughCosine = 0.866f;  ///< a limb runs on through a junction bending by at most 30 degrees
 
 /** \brief The symmetric k-nearest-neighbour graph of a cloud: per point its neighbours and distances. */
@@ -96,8 +98,10 @@ struct LevelNode
   std::vector<int> points;
   Eigen::Vector3f centroid = Eigen::Vector3f::Zero();
   float radius = 0.f;  ///< mean distance of its points from the centroid
+  float spread = 0.f;  ///< standard deviation of that distance over the mean: small on a ring
   int parent = -1;     ///< the node of the level before that it touches most (-1: the root)
   std::vector<int> children;
+  std::vector<int> next;  ///< the parts of the next level it touches
   bool alive = true;
 };
 
@@ -135,14 +139,21 @@ levelNodes(const pcl::PointCloud<pcl::PointXYZ>& cloud, const NeighbourGraph& gr
           node.points.push_back(edge.first);
         }
     std::sort(node.points.begin(), node.points.end());
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    Eigen::Vector3d position = Eigen::Vector3d::Zero();
     for (const int i : node.points)
-      sum += cloud[i].getVector3fMap().cast<double>();
-    node.centroid = (sum / static_cast<double>(node.points.size())).cast<float>();
-    double spread = 0.;
+      position += cloud[i].getVector3fMap().cast<double>();
+    node.centroid = (position / static_cast<double>(node.points.size())).cast<float>();
+    double sum = 0., squares = 0.;
     for (const int i : node.points)
-      spread += (cloud[i].getVector3fMap() - node.centroid).norm();
-    node.radius = static_cast<float>(spread / static_cast<double>(node.points.size()));
+    {
+      const double d = (cloud[i].getVector3fMap() - node.centroid).norm();
+      sum += d;
+      squares += d * d;
+    }
+    const double count = static_cast<double>(node.points.size());
+    node.radius = static_cast<float>(sum / count);
+    const double variance = std::max(0., squares / count - (sum / count) * (sum / count));
+    node.spread = sum > 0. ? static_cast<float>(std::sqrt(variance) / (sum / count)) : 1.f;
     nodes.push_back(std::move(node));
   }
   for (LevelNode& node : nodes)
@@ -150,8 +161,14 @@ levelNodes(const pcl::PointCloud<pcl::PointXYZ>& cloud, const NeighbourGraph& gr
     std::map<int, int> shared;  // node of the level before -> edges to it
     for (const int i : node.points)
       for (const auto& edge : graph[i])
+      {
         if (level[edge.first] == node.level - 1)
           ++shared[node_of[edge.first]];
+        if (level[edge.first] == node.level + 1)
+          node.next.push_back(node_of[edge.first]);
+      }
+    std::sort(node.next.begin(), node.next.end());
+    node.next.erase(std::unique(node.next.begin(), node.next.end()), node.next.end());
     int best = 0;
     for (const auto& [candidate, count] : shared)
       if (count > best)
@@ -239,9 +256,25 @@ pathCoverage(const pcl::PointCloud<pcl::PointXYZ>& cloud, const std::vector<Leve
   return coverage[coverage.size() / 2];
 }
 
-/** \brief Prune, round by round, the twigs: leaf-to-fork paths shorter than \a twig or not made of rings. */
+/** \brief The median of \a field over the nodes of \a path, the last (the fork) left out. */
+float
+pathMedian(const std::vector<LevelNode>& nodes, const std::vector<int>& path, float LevelNode::*field)
+{
+  std::vector<float> values;
+  for (std::size_t k = 0; k + 1 < path.size(); ++k)
+    values.push_back(nodes[path[k]].*field);
+  if (values.empty())
+    return 0.f;
+  std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
+  return values[values.size() / 2];
+}
+
+/** \brief Prune, round by round, the twigs: leaf-to-fork paths shorter than \a twig, not a tube
+ *  (rings thinner than kThinnest \a radius, not round, or not all around), or whose leaf touches a
+ *  living part of the next level (another strand). */
 void
-pruneTwigs(const pcl::PointCloud<pcl::PointXYZ>& cloud, std::vector<LevelNode>& nodes, int root, float twig)
+pruneTwigs(const pcl::PointCloud<pcl::PointXYZ>& cloud, std::vector<LevelNode>& nodes, int root, float twig,
+           float radius)
 {
   for (bool changed = true; changed;)
   {
@@ -253,7 +286,14 @@ pruneTwigs(const pcl::PointCloud<pcl::PointXYZ>& cloud, std::vector<LevelNode>& 
         continue;
       bool at_fork = false;
       const std::vector<int> path = twigOf(nodes, id, at_fork);
-      if (at_fork && (pathLength(nodes, path) < twig || pathCoverage(cloud, nodes, path) < kRingCoverage))
+      // A leaf that touches a living part of the next level is a strand that met another one
+      // again (around a cut end's rim, or a scan hole), not the end of a limb.
+      const bool rejoins = std::any_of(nodes[id].next.begin(), nodes[id].next.end(),
+                                       [&nodes](int next) { return nodes[next].alive; });
+      const bool tube = pathMedian(nodes, path, &LevelNode::radius) >= kThinnest * radius &&
+                        pathMedian(nodes, path, &LevelNode::spread) <= kRingSpread &&
+                        pathCoverage(cloud, nodes, path) >= kRingCoverage;
+      if (at_fork && (rejoins || pathLength(nodes, path) < twig || !tube))
         twigs.push_back(path);
     }
     for (const std::vector<int>& path : twigs)
@@ -329,10 +369,14 @@ readLimbs(const std::vector<LevelNode>& nodes, int root, int reach)
       int straightest = next.front();
       if (next.size() > 1)
       {
-        // Lines through the centroids 3 radii before the fork and down each child: the child
-        // whose line best continues the way in.
+        // Lines through the centroids from 1 to 4 radii before the fork (the rings of the junction
+        // lean, and the fork's centroid sits in the crotch) and 3 radii down each child: the
+        // child whose line best continues the way in.
         std::vector<int> before;
-        for (int up = nodes[id].parent; up >= 0 && static_cast<int>(before.size()) < 3 * reach; up = nodes[up].parent)
+        int up = id;
+        for (int k = 0; k < reach && nodes[up].parent >= 0; ++k)
+          up = nodes[up].parent;
+        for (; up >= 0 && static_cast<int>(before.size()) < 3 * reach; up = nodes[up].parent)
           before.push_back(up);
         const Eigen::Vector3f in = -awayFrom(nodes, id, before);
         float best = -2.f;
@@ -399,7 +443,7 @@ limbsFrom(const pcl::PointCloud<pcl::PointXYZ>& cloud, const NeighbourGraph& gra
     return {};
   const float twig = twig_length > 0.f ? twig_length : 2.f * radius;
   const int root = 0;  // the source's own level-0 part comes first
-  pruneTwigs(cloud, nodes, root, twig);
+  pruneTwigs(cloud, nodes, root, twig, radius);
   // Forked: some node keeps two living children, and the root's branch up to it is a limb too.
   bool forked = false;
   for (int id = 0; id < static_cast<int>(nodes.size()); ++id)
@@ -415,13 +459,14 @@ limbsFrom(const pcl::PointCloud<pcl::PointXYZ>& cloud, const NeighbourGraph& gra
   return readLimbs(nodes, root, std::max(1, static_cast<int>(std::lround(radius / width))));
 }
 
-/** \brief How straight the first limb (the one from the source) runs: chord over length. */
+/** \brief The length of the longest of \a limbs (0 for none). */
 float
-firstLimbStraightness(const std::vector<MedialBranch>& limbs)
+longestLimb(const std::vector<MedialBranch>& limbs)
 {
-  if (limbs.empty() || !(limbs.front().length() > 0.f))
-    return 0.f;
-  return (limbs.front().points.back() - limbs.front().points.front()).norm() / limbs.front().length();
+  float longest = 0.f;
+  for (const MedialBranch& limb : limbs)
+    longest = std::max(longest, limb.length());
+  return longest;
 }
 }  // namespace
 
@@ -447,9 +492,9 @@ LevelSetSkeleton::compute(std::vector<MedialBranch>& limbs)
 
   // The two ends of the geodesic diameter (the point farthest from point 0, and the farthest from
   // it). From the end of a side branch, the front spreads both ways along the main limb at the
-  // junction (the shorter way can fall under the twig length), and the side branch would continue
-  // into one half of the main limb: both ends are tried, and the forked view whose first limb runs
-  // straightest is kept (one diameter end lies on the main limb).
+  // junction (the shorter way can fall under the twig length), and the way in can be too short to
+  // tell which child continues it: both ends are tried, and the forked view with the longest limb
+  // is kept (the main limb, where it runs on through the junction).
   const int first = farthestFrom(geodesicDistance(graph, 0));
   if (first < 0)
     return false;
@@ -458,7 +503,7 @@ LevelSetSkeleton::compute(std::vector<MedialBranch>& limbs)
   {
     float radius = 0.f;
     std::vector<MedialBranch> seen = limbsFrom(cloud, graph, spacing, source, level_width_, twig_length_, radius);
-    if (seen.size() > 1 && firstLimbStraightness(seen) > firstLimbStraightness(limbs))
+    if (seen.size() > 1 && longestLimb(seen) > longestLimb(limbs))
     {
       limbs = std::move(seen);
       radius_ = radius;

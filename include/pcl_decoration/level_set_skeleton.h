@@ -23,9 +23,11 @@ namespace pcl_decoration
  * sets of g are rings around the axis; at a fork one ring splits into two. The connected parts of
  * the level sets {w k <= g < w (k + 1)} (w = \a level_width, 0.5 R by default, R the median ring
  * radius found by a first, fine round) become nodes at their centroids, each linked to the node of
- * the level before that it touches most: a tree rooted at the end. Twigs (a leaf to its fork)
- * shorter than the twig length, or whose nodes are not rings (the two strips a scan hole splits a
- * ring into, which meet again beyond it), are pruned. A fork with three or more long, ring-like
+ * the level before that it touches most: a tree rooted at the end. Twigs (a leaf to its fork) are
+ * pruned where they are shorter than the twig length, where their nodes are not rings, or where
+ * their leaf touches the next level: the two strands a front runs in around a cut end's rim, or
+ * around a scan hole, meet again, and one of them then ends in the tree without ending on the
+ * surface. A fork with three or more long, ring-like
  * branches left makes the cloud forked; its limbs are then read from the root, each continuing at
  * a fork along the straightest branch where that bends by at most 30 degrees (else it ends there,
  * MedialBranch::end_at_fork), and every other branch starts a limb of its own (its first point at
