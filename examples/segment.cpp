@@ -375,51 +375,87 @@ struct Solid
   pcl::PolygonMesh mesh;
 };
 
-/** \brief The completed background: background points (label 0), then generated ones (label 1).
- *  False, with a one-line error on stderr, when the filling fails. */
-bool
-fillBackground(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const std::vector<std::uint32_t>& labels,
-               const pcl_decoration::BSplineSurface::ConstPtr& base, pcl::PointCloud<pcl::PointXYZL>& filled)
+using SegmentedLimbs = std::vector<pcl_decoration::DecorationSegmentationPipeline<pcl::PointXYZ>::SegmentedLimb>;
+
+/** \brief The background points (label 0) of \a limb. */
+pcl::IndicesPtr
+limbBackground(const SegmentedLimbs::value_type& limb, const std::vector<std::uint32_t>& labels)
 {
   pcl::IndicesPtr background(new pcl::Indices);
+  for (const auto k : limb.points)
+    if (labels[k] == 0)
+      background->push_back(k);
+  return background;
+}
+
+/** \brief The completed background: background points (label 0), then the ones generated on each
+ *  limb's base surface (label 1); of a forked cloud, each limb keeps the generated points on its own
+ *  ground (limbOwnership: not inside another limb, not where the limbs meet). False, with a
+ *  one-line error on stderr, when the filling fails. */
+bool
+fillBackground(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const std::vector<std::uint32_t>& labels,
+               const SegmentedLimbs& limbs, pcl::PointCloud<pcl::PointXYZL>& filled)
+{
+  pcl::Indices background;
   for (std::size_t k = 0; k < labels.size(); ++k)
     if (labels[k] == 0)
-      background->push_back(static_cast<pcl::index_t>(k));
-  pcl_decoration::BaseSurfaceHoleFilling<pcl::PointXYZ> filling;
-  filling.setInputCloud(cloud);
-  filling.setIndices(background);
-  filling.setBaseSurface(base);
+      background.push_back(static_cast<pcl::index_t>(k));
+  std::vector<pcl::PointCloud<pcl_decoration::AxisPoint>> axes;
+  for (const auto& limb : limbs)
+    axes.push_back(limb.axis);
   pcl::PointCloud<pcl::PointNormal> generated;
-  filling.fill(generated);
-  if (!filling.getErrorMessage().empty())
+  for (std::size_t b = 0; b < limbs.size(); ++b)
   {
-    std::cerr << "error: hole filling: " << filling.getErrorMessage() << "\n";
-    return false;
+    const auto& limb = limbs[b];
+    pcl_decoration::BaseSurfaceHoleFilling<pcl::PointXYZ> filling;
+    filling.setInputCloud(cloud);
+    filling.setIndices(limbBackground(limb, labels));
+    filling.setBaseSurface(limb.base);
+    pcl::PointCloud<pcl::PointNormal> on_limb;
+    filling.fill(on_limb);
+    if (!filling.getErrorMessage().empty())
+    {
+      std::cerr << "error: hole filling: " << filling.getErrorMessage() << "\n";
+      return false;
+    }
+    if (limbs.size() > 1)
+    {
+      Eigen::Matrix3Xf positions(3, static_cast<Eigen::Index>(on_limb.size()));
+      for (std::size_t k = 0; k < on_limb.size(); ++k)
+        positions.col(static_cast<Eigen::Index>(k)) = on_limb[k].getVector3fMap();
+      const std::vector<int> owner = pcl_decoration::limbOwnership(axes, positions);
+      pcl::PointCloud<pcl::PointNormal> own;
+      for (std::size_t k = 0; k < on_limb.size(); ++k)
+        if (owner[k] == static_cast<int>(b))
+          own.push_back(on_limb[k]);
+      on_limb.swap(own);
+    }
+    generated += on_limb;
   }
-  filled = pcl_decoration::completedBackground(*cloud, *background, generated);
-  std::printf("filled: %zu background points, %zu generated on the base surface\n", background->size(),
+  filled = pcl_decoration::completedBackground(*cloud, background, generated);
+  std::printf("filled: %zu background points, %zu generated on the base surface\n", background.size(),
               generated.size());
   return true;
 }
 
-/** \brief The solid of every part. False, with a one-line error on stderr, when one fails. */
+/** \brief The solid of every part, on its limb's base surface. False, with a one-line error on
+ *  stderr, when one fails. */
 bool
 partSolids(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const std::vector<pcl::PointIndices>& parts,
-           const std::vector<std::uint32_t>& labels, const pcl_decoration::BSplineSurface::ConstPtr& base,
+           const std::vector<std::uint32_t>& labels, const SegmentedLimbs& limbs, const std::vector<int>& part_limbs,
            std::vector<Solid>& solids)
 {
-  pcl::IndicesPtr background(new pcl::Indices);
-  for (std::size_t k = 0; k < labels.size(); ++k)
-    if (labels[k] == 0)
-      background->push_back(static_cast<pcl::index_t>(k));
+  std::vector<pcl::IndicesPtr> backgrounds;
+  for (const auto& limb : limbs)
+    backgrounds.push_back(limbBackground(limb, labels));
   solids.assign(parts.size(), Solid());
   for (std::size_t p = 0; p < parts.size(); ++p)
   {
     pcl_decoration::DecorationSolid<pcl::PointXYZ> solid;
     solid.setInputCloud(cloud);
     solid.setIndices(pcl::IndicesPtr(new pcl::Indices(parts[p].indices)));
-    solid.setSurroundingIndices(background);
-    solid.setBaseSurface(base);
+    solid.setSurroundingIndices(backgrounds[part_limbs[p]]);
+    solid.setBaseSurface(limbs[part_limbs[p]].base);
     solid.compute(solids[p].points, solids[p].mesh);
     if (!solid.getErrorMessage().empty())
     {
@@ -537,9 +573,9 @@ main(int argc, char** argv)
   // The filled background and the solids (--method refined), before any file is written.
   pcl::PointCloud<pcl::PointXYZL> filled;
   std::vector<Solid> solids;
-  if (!options.filled.empty() && !fillBackground(cloud, labels, pipeline.getBaseSurface(), filled))
+  if (!options.filled.empty() && !fillBackground(cloud, labels, pipeline.getLimbs(), filled))
     return 1;
-  if (!options.parts.empty() && !partSolids(cloud, parts, labels, pipeline.getBaseSurface(), solids))
+  if (!options.parts.empty() && !partSolids(cloud, parts, labels, pipeline.getLimbs(), pipeline.getPartLimbs(), solids))
     return 1;
 
   // The picture first: a failure leaves no output file.

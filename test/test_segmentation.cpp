@@ -6,6 +6,7 @@
  *        synthetic limbs with ground truth (fresh seeds, presets and variations).
  */
 
+#include <pcl_decoration/base_surface_hole_filling.h>
 #include <pcl_decoration/decoration_candidates.h>
 #include <pcl_decoration/decoration_segmentation_pipeline.h>
 #include <pcl_decoration/differentiation_graph_feature.h>
@@ -838,7 +839,11 @@ TEST(PipelineRefined, ForkedLimbEveryLimbSegmentedTheJunctionLeftAlone)
 {
   const Limb limb(preset("fork", 43));
   std::vector<pcl::PointIndices> parts;
-  const auto score = segmentLimb(limb, parts, SegmentationMethod::Refined);
+  DecorationSegmentationPipeline<pcl::PointXYZ> pipeline;
+  pipeline.setInputCloud(limb.cloud);
+  pipeline.segment(parts);
+  ASSERT_EQ(pipeline.getErrorMessage(), "");
+  const auto score = evaluateLabels(limb.truth, partLabels(parts, limb.cloud->size()));
   const double floor = limb.limb.labellingFloor(limb.labelled);
   EXPECT_LE(score.ER, floor + 0.03) << "floor " << floor;
   EXPECT_EQ(partsFound(limb, parts), 4u);
@@ -859,6 +864,60 @@ TEST(PipelineRefined, ForkedLimbEveryLimbSegmentedTheJunctionLeftAlone)
     }
   EXPECT_GT(near, 1000u);
   EXPECT_LE(flagged, near / 200) << "falsely flagged at the junction";
+
+  // Two limbs, each part on one of them, each with its base surface; each limb's hole filling
+  // kept on its own ground (limbOwnership, as the segment tool does) fills the decoration's place
+  // on both tubes, and nothing inside the main tube or over the branch's opening in it.
+  const auto& limbs = pipeline.getLimbs();
+  ASSERT_EQ(limbs.size(), 2u);
+  ASSERT_EQ(pipeline.getPartLimbs().size(), parts.size());
+  for (std::size_t p = 0; p < parts.size(); ++p)
+  {
+    const pcl::Indices& own = limbs[pipeline.getPartLimbs()[p]].points;
+    for (const auto index : parts[p].indices)
+      ASSERT_TRUE(std::binary_search(own.begin(), own.end(), index)) << "part " << p;
+  }
+  std::vector<pcl::PointCloud<AxisPoint>> axes;
+  for (const auto& l : limbs)
+  {
+    ASSERT_TRUE(l.base);
+    axes.push_back(l.axis);
+  }
+  pcl::PointCloud<AxisPoint> main_axis;
+  limb.limb.centreline(main_axis);
+  const double R = limb.limb.meanRadius();
+  std::size_t on_branch = 0, inside = 0, kept = 0;
+  for (std::size_t b = 0; b < limbs.size(); ++b)
+  {
+    pcl::IndicesPtr background(new pcl::Indices);
+    for (const auto index : limbs[b].points)
+      if (labels[index] == 0)
+        background->push_back(index);
+    BaseSurfaceHoleFilling<pcl::PointXYZ> filling;
+    filling.setInputCloud(limb.cloud);
+    filling.setIndices(background);
+    filling.setBaseSurface(limbs[b].base);
+    pcl::PointCloud<pcl::PointNormal> generated;
+    filling.fill(generated);
+    ASSERT_EQ(filling.getErrorMessage(), "");
+    Eigen::Matrix3Xf positions(3, static_cast<Eigen::Index>(generated.size()));
+    for (std::size_t k = 0; k < generated.size(); ++k)
+      positions.col(static_cast<Eigen::Index>(k)) = generated[k].getVector3fMap();
+    const std::vector<int> owner = limbOwnership(axes, positions);
+    for (std::size_t k = 0; k < generated.size(); ++k)
+    {
+      if (owner[k] != static_cast<int>(b))
+        continue;
+      ++kept;
+      double nearest_main = std::numeric_limits<double>::max();
+      for (const AxisPoint& a : main_axis)
+        nearest_main = std::min(nearest_main, double((a.getVector3fMap() - generated[k].getVector3fMap()).norm()));
+      inside += nearest_main < 0.8 * R;
+      on_branch += nearest_main > 2. * R;
+    }
+  }
+  EXPECT_GT(on_branch, 2000u) << "the branch's band and beads filled";
+  EXPECT_LE(inside, kept / 1000) << "filled inside the main tube";
 }
 
 // Parts are pieces: ten beads round the limb, 0.3 R apart (wider than the gap between pieces,

@@ -96,6 +96,12 @@ struct DecorationSegmentationTimings
  *  points of parts[k - 1]. */
 std::vector<std::uint32_t> partLabels(const std::vector<pcl::PointIndices>& parts, std::size_t point_count);
 
+/** \brief For each column of \a points, the limb of a forked cloud it belongs to (an index into
+ *  \a axes, the limbs' axes): the limb whose axis is nearest relative to the nearest axis sample's
+ *  radius, where every other limb is more than 1.2 times as far so measured; -1 at the junction,
+ *  where two limbs hold it alike (docs/design.md §6.9). */
+std::vector<int> limbOwnership(const std::vector<pcl::PointCloud<AxisPoint>>& axes, const Eigen::Matrix3Xf& points);
+
 /** \brief DecorationSegmentationPipeline runs the whole segmentation of docs/design.md §1 on a limb and
  *  returns its decoration parts, largest first (paper §3, Fig. 10):
  *
@@ -299,11 +305,34 @@ public:
   {
     return refined_decoration_;
   }
-  /** \brief The base surface of the last Refined segment() (nullptr otherwise). */
+  /** \brief The base surface of the last Refined segment() (nullptr otherwise); of the main limb
+   *  where the cloud forks (getLimbs). */
   BSplineSurface::ConstPtr
   getBaseSurface() const
   {
     return base_;
+  }
+  /** \brief One limb of the last segment(): its points (ascending), its axis and its base surface
+   *  (Refined; nullptr otherwise). */
+  struct SegmentedLimb
+  {
+    pcl::Indices points;
+    AxisCloud axis;
+    BSplineSurface::ConstPtr base;
+  };
+  /** \brief The limbs of the last segment(): one (every finite point) where the cloud does not
+   *  fork; for a forked cloud each limb, the points of the junction in none of them. The hole
+   *  filling and the solids of a part take its limb's base surface (getPartLimbs). */
+  const std::vector<SegmentedLimb>&
+  getLimbs() const
+  {
+    return limbs_;
+  }
+  /** \brief For each part of the last segment(), the index of its limb in getLimbs(). */
+  const std::vector<int>&
+  getPartLimbs() const
+  {
+    return part_limbs_;
   }
   /** \brief Decoration after the modification, before clustering (ascending). */
   const pcl::Indices&
@@ -361,12 +390,10 @@ private:
   void mergeBeadRows(std::vector<pcl::PointIndices>& parts, double radius) const;
   bool fail(const std::string& message);
   /** \brief A forked cloud: each of its \a limbs (MedialAxisEstimation's branches of a forked
-   *  cloud) segmented as a limb of its own, on the points it owns (limbOwners), the junction left
+   *  cloud) segmented as a limb of its own, on the points it owns (limbOwnership), the junction left
    *  background; the results of the \a principal limb stand for the stages' results. */
   void segmentLimbs(const std::vector<AxisCloud>& limbs, int principal, const pcl::Indices& finite,
                     std::vector<pcl::PointIndices>& parts);
-  /** \brief For each of \a finite, the limb it belongs to, or -1 at the junction. */
-  std::vector<int> limbOwners(const std::vector<AxisCloud>& limbs, const pcl::Indices& finite) const;
 
   DecorationSegmentationParameters parameters_;
   AxisCloud::ConstPtr given_axis_;
@@ -374,6 +401,8 @@ private:
   TemplateDecorationSegmentation<PointT> segmentation_;
   pcl::Indices template_decoration_, refined_decoration_, modified_decoration_;
   BSplineSurface::ConstPtr base_;
+  std::vector<SegmentedLimb> limbs_;
+  std::vector<int> part_limbs_;
   double spacing_ = 0.;
   DecorationSegmentationTimings timings_;
   std::string error_;

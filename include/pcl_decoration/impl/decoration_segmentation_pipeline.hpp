@@ -92,6 +92,8 @@ DecorationSegmentationPipeline<PointT>::segment(std::vector<pcl::PointIndices>& 
   refined_decoration_.clear();
   modified_decoration_.clear();
   base_.reset();
+  limbs_.clear();
+  part_limbs_.clear();
   timings_ = DecorationSegmentationTimings();
   error_.clear();
   spacing_ = 0.;
@@ -234,6 +236,8 @@ DecorationSegmentationPipeline<PointT>::segment(std::vector<pcl::PointIndices>& 
   cluster(parts);
   timings_.clustering = watch.getTimeSeconds();
   timings_.total = total_watch.getTimeSeconds();
+  limbs_.push_back(SegmentedLimb{finite, axis_, base_});
+  part_limbs_.assign(parts.size(), 0);
   deinitCompute();
 }
 
@@ -308,59 +312,16 @@ DecorationSegmentationPipeline<PointT>::refine(const pcl::IndicesPtr& finite,
 }
 
 template <typename PointT>
-std::vector<int>
-DecorationSegmentationPipeline<PointT>::limbOwners(const std::vector<AxisCloud>& limbs, const pcl::Indices& finite) const
-{
-  // Distance to the nearest axis sample of each limb over that sample's radius: near 1 on the
-  // limb's own surface. A point nearer (so measured) to one limb than kJunction times to every
-  // other belongs to it; the rest, the crotch where two tubes meet, is the junction (-1).
-  constexpr float kJunction = 1.2f;
-  std::vector<pcl::search::KdTree<pcl::PointXYZ>> trees(limbs.size());
-  for (std::size_t b = 0; b < limbs.size(); ++b)
-  {
-    const pcl::PointCloud<pcl::PointXYZ>::Ptr samples(new pcl::PointCloud<pcl::PointXYZ>);
-    for (const AxisPoint& a : limbs[b])
-      samples->push_back(pcl::PointXYZ(a.x, a.y, a.z));
-    trees[b].setInputCloud(samples);
-  }
-  std::vector<int> owner(finite.size(), -1);
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t k = 0; k < static_cast<std::ptrdiff_t>(finite.size()); ++k)
-  {
-    const PointT& point = (*input_)[finite[k]];
-    const pcl::PointXYZ query(point.x, point.y, point.z);
-    pcl::Indices nearest(1);
-    std::vector<float> squared(1);
-    float best = std::numeric_limits<float>::max(), second = best;
-    int best_limb = -1;
-    for (std::size_t b = 0; b < limbs.size(); ++b)
-    {
-      if (trees[b].nearestKSearch(query, 1, nearest, squared) < 1)
-        continue;
-      const float radius = limbs[b][nearest[0]].radius;
-      const float relative = std::sqrt(squared[0]) / (radius > 0.f ? radius : 1.f);
-      if (relative < best)
-      {
-        second = best;
-        best = relative;
-        best_limb = static_cast<int>(b);
-      }
-      else
-        second = std::min(second, relative);
-    }
-    owner[k] = second > kJunction * best ? best_limb : -1;
-  }
-  return owner;
-}
-
-template <typename PointT>
 void
 DecorationSegmentationPipeline<PointT>::segmentLimbs(const std::vector<AxisCloud>& limbs, int principal,
                                                      const pcl::Indices& finite, std::vector<pcl::PointIndices>& parts)
 {
   // Each limb is segmented as a limb of its own, on its own points with its own axis; the junction
   // stays background.
-  const std::vector<int> owner = limbOwners(limbs, finite);
+  Eigen::Matrix3Xf positions(3, static_cast<Eigen::Index>(finite.size()));
+  for (Eigen::Index k = 0; k < positions.cols(); ++k)
+    positions.col(k) = (*input_)[finite[static_cast<std::size_t>(k)]].getVector3fMap();
+  const std::vector<int> owner = limbOwnership(limbs, positions);
   std::vector<pcl::Indices> members(limbs.size());
   for (std::size_t k = 0; k < finite.size(); ++k)
     if (owner[k] >= 0)
@@ -380,11 +341,15 @@ DecorationSegmentationPipeline<PointT>::segmentLimbs(const std::vector<AxisCloud
       {
         fail("The main limb of a forked cloud: " + limb.getErrorMessage());
         parts.clear();
+        limbs_.clear();
+        part_limbs_.clear();
         return;
       }
       continue;  // a side limb too short or too thin to segment stays background
     }
     parts.insert(parts.end(), limb_parts.begin(), limb_parts.end());
+    part_limbs_.insert(part_limbs_.end(), limb_parts.size(), static_cast<int>(limbs_.size()));
+    limbs_.push_back(SegmentedLimb{members[b], limbs[b], limb.getBaseSurface()});
     const auto gather = [](pcl::Indices& into, const pcl::Indices& from) {
       into.insert(into.end(), from.begin(), from.end());
     };
@@ -409,11 +374,23 @@ DecorationSegmentationPipeline<PointT>::segmentLimbs(const std::vector<AxisCloud
   }
   for (pcl::Indices* list : {&template_decoration_, &refined_decoration_, &modified_decoration_})
     std::sort(list->begin(), list->end());
-  std::sort(parts.begin(), parts.end(), [](const pcl::PointIndices& x, const pcl::PointIndices& y) {
-    if (x.indices.size() != y.indices.size())
-      return x.indices.size() > y.indices.size();
-    return x.indices.front() < y.indices.front();
+  // Largest first, as on one limb; each part keeps its limb.
+  std::vector<std::size_t> order(parts.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&parts](std::size_t x, std::size_t y) {
+    if (parts[x].indices.size() != parts[y].indices.size())
+      return parts[x].indices.size() > parts[y].indices.size();
+    return parts[x].indices.front() < parts[y].indices.front();
   });
+  std::vector<pcl::PointIndices> sorted;
+  std::vector<int> limb_of;
+  for (const std::size_t k : order)
+  {
+    sorted.push_back(std::move(parts[k]));
+    limb_of.push_back(part_limbs_[k]);
+  }
+  parts.swap(sorted);
+  part_limbs_.swap(limb_of);
 }
 
 template <typename PointT>
