@@ -20,6 +20,7 @@
  * (pcl_decoration_segment --filled FILE --parts DIR does the same inside the whole tool.)
  */
 
+#include "limb_filling.h"
 #include "tool_support.h"
 
 #include <pcl_decoration/base_surface_hole_filling.h>
@@ -181,23 +182,19 @@ main(int argc, char** argv)
     if (labels[k] == 0)
       background->push_back(static_cast<pcl::index_t>(k));
 
-  // 2. Hole filling on the base surface, at the background's density.
+  // 2. Hole filling on each limb's base surface, at the background's density.
   pcl::StopWatch watch;
-  pcl_decoration::BaseSurfaceHoleFilling<pcl::PointXYZ> filling;
-  filling.setInputCloud(cloud);
-  filling.setIndices(background);
-  filling.setBaseSurface(pipeline.getBaseSurface());
   pcl::PointCloud<pcl::PointNormal> generated;
-  filling.fill(generated);
-  if (!filling.getErrorMessage().empty())
+  std::string error;
+  if (!tools::fillLimbs(cloud, labels, pipeline.getLimbs(), generated, error))
   {
-    std::cerr << "error: " << filling.getErrorMessage() << "\n";
+    std::cerr << "error: " << error << "\n";
     return 1;
   }
   const double fill_time = watch.getTimeSeconds();
   const pcl::PointCloud<pcl::PointXYZL> filled = pcl_decoration::completedBackground(*cloud, *background, generated);
-  std::printf("%zu points, %zu parts; background %zu points, %zu generated (mean spacing %.4g) in %.3f s\n",
-              cloud->size(), parts.size(), background->size(), generated.size(), filling.getMeanSpacing(), fill_time);
+  std::printf("%zu points, %zu parts, %zu limb(s); background %zu points, %zu generated in %.3f s\n", cloud->size(),
+              parts.size(), pipeline.getLimbs().size(), background->size(), generated.size(), fill_time);
 
   // 3. The solid of each part, checked.
   std::vector<pcl::PointCloud<pcl::PointNormal>> solid_points(parts.size());
@@ -208,8 +205,9 @@ main(int argc, char** argv)
     pcl_decoration::DecorationSolid<pcl::PointXYZ> solid;
     solid.setInputCloud(cloud);
     solid.setIndices(pcl::IndicesPtr(new pcl::Indices(parts[p].indices)));
-    solid.setSurroundingIndices(background);
-    solid.setBaseSurface(pipeline.getBaseSurface());
+    const auto& limb = pipeline.getLimbs()[pipeline.getPartLimbs()[p]];
+    solid.setSurroundingIndices(tools::limbBackground(limb, labels));
+    solid.setBaseSurface(limb.base);
     solid.compute(solid_points[p], meshes[p]);
     if (!solid.getErrorMessage().empty())
     {

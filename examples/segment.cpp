@@ -30,6 +30,7 @@
  * Every result is computed before any file is written; on any failure nothing is left behind.
  */
 
+#include "limb_filling.h"
 #include "tool_support.h"
 
 #include <pcl_decoration/base_surface_hole_filling.h>
@@ -375,62 +376,23 @@ struct Solid
   pcl::PolygonMesh mesh;
 };
 
-using SegmentedLimbs = std::vector<pcl_decoration::DecorationSegmentationPipeline<pcl::PointXYZ>::SegmentedLimb>;
-
-/** \brief The background points (label 0) of \a limb. */
-pcl::IndicesPtr
-limbBackground(const SegmentedLimbs::value_type& limb, const std::vector<std::uint32_t>& labels)
-{
-  pcl::IndicesPtr background(new pcl::Indices);
-  for (const auto k : limb.points)
-    if (labels[k] == 0)
-      background->push_back(k);
-  return background;
-}
-
 /** \brief The completed background: background points (label 0), then the ones generated on each
- *  limb's base surface (label 1); of a forked cloud, each limb keeps the generated points on its own
- *  ground (limbOwnership: not inside another limb, not where the limbs meet). False, with a
- *  one-line error on stderr, when the filling fails. */
+ *  limb's base surface (label 1, tools::fillLimbs). False, with a one-line error on stderr, when
+ *  the filling fails. */
 bool
 fillBackground(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const std::vector<std::uint32_t>& labels,
-               const SegmentedLimbs& limbs, pcl::PointCloud<pcl::PointXYZL>& filled)
+               const tools::SegmentedLimbs& limbs, pcl::PointCloud<pcl::PointXYZL>& filled)
 {
   pcl::Indices background;
   for (std::size_t k = 0; k < labels.size(); ++k)
     if (labels[k] == 0)
       background.push_back(static_cast<pcl::index_t>(k));
-  std::vector<pcl::PointCloud<pcl_decoration::AxisPoint>> axes;
-  for (const auto& limb : limbs)
-    axes.push_back(limb.axis);
   pcl::PointCloud<pcl::PointNormal> generated;
-  for (std::size_t b = 0; b < limbs.size(); ++b)
+  std::string error;
+  if (!tools::fillLimbs(cloud, labels, limbs, generated, error))
   {
-    const auto& limb = limbs[b];
-    pcl_decoration::BaseSurfaceHoleFilling<pcl::PointXYZ> filling;
-    filling.setInputCloud(cloud);
-    filling.setIndices(limbBackground(limb, labels));
-    filling.setBaseSurface(limb.base);
-    pcl::PointCloud<pcl::PointNormal> on_limb;
-    filling.fill(on_limb);
-    if (!filling.getErrorMessage().empty())
-    {
-      std::cerr << "error: hole filling: " << filling.getErrorMessage() << "\n";
-      return false;
-    }
-    if (limbs.size() > 1)
-    {
-      Eigen::Matrix3Xf positions(3, static_cast<Eigen::Index>(on_limb.size()));
-      for (std::size_t k = 0; k < on_limb.size(); ++k)
-        positions.col(static_cast<Eigen::Index>(k)) = on_limb[k].getVector3fMap();
-      const std::vector<int> owner = pcl_decoration::limbOwnership(axes, positions);
-      pcl::PointCloud<pcl::PointNormal> own;
-      for (std::size_t k = 0; k < on_limb.size(); ++k)
-        if (owner[k] == static_cast<int>(b))
-          own.push_back(on_limb[k]);
-      on_limb.swap(own);
-    }
-    generated += on_limb;
+    std::cerr << "error: hole filling: " << error << "\n";
+    return false;
   }
   filled = pcl_decoration::completedBackground(*cloud, background, generated);
   std::printf("filled: %zu background points, %zu generated on the base surface\n", background.size(),
@@ -442,12 +404,12 @@ fillBackground(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const std:
  *  stderr, when one fails. */
 bool
 partSolids(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const std::vector<pcl::PointIndices>& parts,
-           const std::vector<std::uint32_t>& labels, const SegmentedLimbs& limbs, const std::vector<int>& part_limbs,
+           const std::vector<std::uint32_t>& labels, const tools::SegmentedLimbs& limbs, const std::vector<int>& part_limbs,
            std::vector<Solid>& solids)
 {
   std::vector<pcl::IndicesPtr> backgrounds;
   for (const auto& limb : limbs)
-    backgrounds.push_back(limbBackground(limb, labels));
+    backgrounds.push_back(tools::limbBackground(limb, labels));
   solids.assign(parts.size(), Solid());
   for (std::size_t p = 0; p < parts.size(); ++p)
   {

@@ -60,7 +60,10 @@ function(pcl_decoration_add_test name label)
 endfunction()
 
 # Foundation: generator, evaluation, pictures.
+# The fork's density bar measures the generator's uniformity on 150k points (the same generator
+# code runs under the sanitizers in the other SyntheticLimbFork tests, on fewer points).
 pcl_decoration_add_test(test_foundation foundation SOURCES test_synthetic_limb.cpp test_evaluation.cpp
+  ACCURACY SyntheticLimbFork.DensityIsUniformOnTheMainLimbTheBranchAndTheCrotch
   TOOLS Evaluation.ToolPrintsJsonAndRefusesBadInput)
 pcl_decoration_add_test(test_visualization visualization SOURCES test_render.cpp
   TOOLS Render.ToolRendersUnlabelledCloudAndRefusesMissingInput)
