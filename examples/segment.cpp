@@ -404,8 +404,8 @@ fillBackground(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const std:
  *  stderr, when one fails. */
 bool
 partSolids(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const std::vector<pcl::PointIndices>& parts,
-           const std::vector<std::uint32_t>& labels, const tools::SegmentedLimbs& limbs, const std::vector<int>& part_limbs,
-           std::vector<Solid>& solids)
+           const std::vector<std::uint32_t>& labels, const tools::SegmentedLimbs& limbs,
+           const std::vector<int>& part_limbs, std::vector<Solid>& solids)
 {
   std::vector<pcl::IndicesPtr> backgrounds;
   for (const auto& limb : limbs)

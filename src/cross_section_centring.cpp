@@ -293,7 +293,8 @@ fitCrossSection(const Eigen::ArrayXf& u, const Eigen::ArrayXf& v, float trim, bo
   fit.inliers = static_cast<int>(inlier.count());
   fit.centre = Eigen::Vector2f(a, b);
   const double weight_sum = inlier.select(weight, 0.f).cast<double>().sum();
-  fit.radius = weight_sum > 0. ? static_cast<float>(inlier.select(weight * dist, 0.f).cast<double>().sum() / weight_sum) : r;
+  fit.radius =
+      weight_sum > 0. ? static_cast<float>(inlier.select(weight * dist, 0.f).cast<double>().sum() / weight_sum) : r;
   fit.valid = fit.inliers >= 12 && coverage >= (3 * kAngularBins) / 4 && fit.radius < 10.f * median_distance;
   return fit;
 }

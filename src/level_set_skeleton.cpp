@@ -17,11 +17,11 @@ namespace pcl_decoration
 {
 namespace
 {
-constexpr int kGraphNeighbours = 8;  ///< k of the neighbour graph
-constexpr int kRingBins = 16;        ///< angular bins of a ring's coverage
-constexpr float kRingCoverage = 0.75f;  ///< a ring covers this share of the bins around its axis
-constexpr float kRingSpread = 0.25f;  ///< a ring's distances from its centre vary by at most this share (1 sd)
-constexpr float kThinnest = 0.4f;  ///< a limb's rings are at least this share of R wide (a chain is not a limb)
+constexpr int kGraphNeighbours = 8;       ///< k of the neighbour graph
+constexpr int kRingBins = 16;             ///< angular bins of a ring's coverage
+constexpr float kRingCoverage = 0.75f;    ///< a ring covers this share of the bins around its axis
+constexpr float kRingSpread = 0.25f;      ///< a ring's distances from its centre vary by at most this share (1 sd)
+constexpr float kThinnest = 0.4f;         ///< a limb's rings are at least this share of R wide (a chain is not a limb)
 constexpr float kThroughCosine = 0.866f;  ///< a limb runs on through a junction bending by at most 30 degrees
 
 /** \brief The symmetric k-nearest-neighbour graph of a cloud: per point its neighbours and distances. */
@@ -48,8 +48,7 @@ neighbourGraph(const pcl::PointCloud<pcl::PointXYZ>& cloud, pcl::search::Search<
   for (auto& list : graph)  // both directions once, in index order: the graph does not depend on the search
   {
     std::sort(list.begin(), list.end());
-    list.erase(std::unique(list.begin(), list.end(),
-                           [](const auto& a, const auto& b) { return a.first == b.first; }),
+    list.erase(std::unique(list.begin(), list.end(), [](const auto& a, const auto& b) { return a.first == b.first; }),
                list.end());
   }
   return graph;
@@ -288,8 +287,8 @@ pruneTwigs(const pcl::PointCloud<pcl::PointXYZ>& cloud, std::vector<LevelNode>& 
       const std::vector<int> path = twigOf(nodes, id, at_fork);
       // A leaf that touches a living part of the next level is a strand that met another one
       // again (around a cut end's rim, or a scan hole), not the end of a limb.
-      const bool rejoins = std::any_of(nodes[id].next.begin(), nodes[id].next.end(),
-                                       [&nodes](int next) { return nodes[next].alive; });
+      const bool rejoins =
+          std::any_of(nodes[id].next.begin(), nodes[id].next.end(), [&nodes](int next) { return nodes[next].alive; });
       const bool tube = pathMedian(nodes, path, &LevelNode::radius) >= kThinnest * radius &&
                         pathMedian(nodes, path, &LevelNode::spread) <= kRingSpread &&
                         pathCoverage(cloud, nodes, path) >= kRingCoverage;
