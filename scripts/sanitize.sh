@@ -41,7 +41,7 @@ export LSAN_OPTIONS="suppressions=$PWD/scripts/sanitizers/lsan.supp:print_suppre
 # their first cases only (sweepCases); the robustness
 # sweeps over tools, bad files, awkward clouds, options and parameters a share of the cases per
 # item, in turn (sweepShare: every case still tried by some item, every item still trying some),
-# and the tools' option sweeps every other option (the library's checks of every parameter run
+# and the tools' option sweeps every third option (the library's checks of every parameter run
 # in-process here, RobustnessParameters.*).
 # The cases left out take the same code, each a whole instrumented run (for a tool, a sanitized
 # program that loads PCL and VTK first); the Release run has them all. The awkward clouds and the

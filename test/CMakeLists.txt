@@ -95,11 +95,10 @@ pcl_decoration_add_test(test_robustness robustness SOURCES test_robustness.cpp t
   LONG Robustness.EveryStageOnEveryAwkwardCloud RobustnessParameters.Pipeline RobustnessParameters.MedialAxisEstimation
        Invariants.EveryStageIsIdenticalAcrossRunsAndThreadCounts Invariants.RigidMotionAndUniformScaleChangeAtMostHalfAPercent)
 # The hole-filling target tests are accuracy bars (density, coverage, volume within 15 %) on
-# full-size presets; under the sanitizers the elliptic uneven scan with holes stays (the filling
-# and the solids on scan holes and decorations; about 100 CPU-s there, LONG so that it does not
-# start last), and the tool test fills and meshes a 40k arm.
+# full-size presets. Under the sanitizers the filling on scan holes runs in
+# HoleFilling.SameOutputForAnyThreadCount (the elliptic scan with holes, 30k points), and the tool
+# test fills and meshes a 40k arm.
 pcl_decoration_add_test(test_hole_filling hole_filling SOURCES test_hole_filling.cpp
   ACCURACY HoleFilling.ArmMeetsTheTargets HoleFilling.ArmInMillimetresOtherSeedMeetsTheTargets
-           HoleFilling.ThinBandsMeetTheTargets
-  TOOLS HoleFilling.ToolWritesFilledAndParts
-  LONG HoleFilling.EllipticUnevenScanWithHolesMeetsTheTargets)
+           HoleFilling.ThinBandsMeetTheTargets HoleFilling.EllipticUnevenScanWithHolesMeetsTheTargets
+  TOOLS HoleFilling.ToolWritesFilledAndParts)

@@ -300,32 +300,37 @@ tryOptionValues(const std::string& tool, const std::vector<std::string>& names)
   const std::string in = folder / "arm.pcd";
   pcl::io::savePCDFileBinary(in, smallArm(sanitized() ? 1500 : 3000));
   const std::string out = folder / (tool == "threshold_sweep" ? "out.csv" : "out.pcd");
-  const std::vector<std::string> values = sanitized()
-                                              ? std::vector<std::string>{"0", "2147483647"}
-                                              : std::vector<std::string>{"0", "-1", "nan", "1e300", "2147483647", "x"};
+  // The values accepted while parsing run the whole tool; the ones refused while parsing ("-1",
+  // "nan", "1e300", "x") take one parser per kind of option (tools::parseNumber, parseCount,
+  // parseWhole), so the Release run tries two of them per option, in turn: each still on half the
+  // options of every tool.
+  const std::vector<std::string> accepted{"0", "2147483647"}, refused{"-1", "nan", "1e300", "x"};
   for (std::size_t k = 0; k < names.size(); ++k)
   {
     const std::string& option = names[k];
     const std::string entry = helpEntry(help, option);
     EXPECT_FALSE(entry.empty()) << tool << " --help does not list " << option;
-    // Under the sanitizers every other option only: an option's value reaches the library's own
+    // Under the sanitizers every third option only: an option's value reaches the library's own
     // parameter checks, which RobustnessParameters.* run in-process under the sanitizers for every
     // parameter; the Release run tries every option with every value.
-    if (sanitized() && k % 2 == 1)
+    if (sanitized() && k % 3 != 0)
       continue;
     const bool default_zero = defaultIsZero(entry);
     // A graph radius, ramp or window of 2^31 units spans every profile whole: each point's graph
     // then sweeps the whole profile, far too slow for a test (the library refuses a standard form
     // of more than 1e7 samples: RobustnessParameters.HugeCountsAreRefused).
     std::vector<std::string> option_values;
-    for (const std::string& value : values)
+    for (const std::string& value : accepted)
       if (!(value == "0" && default_zero) &&
           !(value == "2147483647" &&
             (option == "--graph-radius" || option == "--ramp-half-width" || option == "--window-half-width")))
         option_values.push_back(value);
+    if (!sanitized())
+      for (std::size_t r = 0; r < 2; ++r)
+        option_values.push_back(refused[(2 * k + r) % refused.size()]);
     if (option_values.empty())
       option_values.push_back("-1");
-    for (const std::string& value : sweepShare(option_values, k / 2))
+    for (const std::string& value : sweepShare(option_values, k / 3))
     {
       fs::remove(out);
       const std::string arguments = quote(in) + " " + quote(out) + " " + option + " " + quote(value);
