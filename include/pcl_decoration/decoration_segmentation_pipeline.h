@@ -126,6 +126,12 @@ std::vector<int> limbOwnership(const std::vector<pcl::PointCloud<AxisPoint>>& ax
  *  the profiles of all points are noise. SegmentationMethod::Template is the paper's method as
  *  before, on every point.
  *
+ *  A forked cloud (MedialAxisEstimation finds its limbs with LevelSetSkeleton; beyond the paper,
+ *  docs/design.md §6.9) is segmented limb by limb: each point goes to its limb (limbOwnership),
+ *  each limb runs the stages above on its own points and axis, and the junction where two limbs
+ *  meet stays background. getLimbs() gives each limb's points, axis and base surface, and
+ *  getPartLimbs() each part's limb, for the hole filling and the solids.
+ *
  *  Every stage's parameters are in DecorationSegmentationParameters; the stage objects are
  *  inspectable after segment() (candidates, graphs, axis). Bad input (no or empty cloud, no usable
  *  axis, a nonsensical parameter) gives PCL_ERROR, no parts and getErrorMessage().

@@ -103,7 +103,11 @@ bool estimateMedialAxis(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, c
  * when the normals of the evened copy all lie across one direction (their smallest second moment
  * below 0.4 of the middle one; a sphere, a cube or a blob: about 1), centring starts from the line
  * through the centroid along it, in slabs an eighth of its length, and an axis of 1 R is
- * enough (MedialAxisStatistics::short_limb; 2 R for an elongated cloud).
+ * enough (MedialAxisStatistics::short_limb; 2 R for an elongated cloud). A cloud that forks (a
+ * limb with a branch of 2 R or more) takes its limbs from the level sets of the geodesic distance
+ * instead (LevelSetSkeleton, docs/design.md §6.9; MedialAxisStatistics::limbs): the L1 skeleton
+ * contracts a junction. The main limb runs straight through the junction, each branch starts at
+ * its fork; then they are centred like the skeleton's branches.
  *
  * compute () returns the principal branch (the longest); getBranches () returns every branch.
  * Every length defaults from the cloud (its radius R, bounding box), so the same defaults work in
