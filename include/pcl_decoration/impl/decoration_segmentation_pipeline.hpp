@@ -25,6 +25,16 @@ namespace pcl_decoration
 {
 namespace detail
 {
+/** \brief The parts' order, largest first; equal sizes by their smallest index (each part sorted),
+ *  so the order never depends on the sort. */
+inline bool
+largerPart(const pcl::PointIndices& x, const pcl::PointIndices& y)
+{
+  if (x.indices.size() != y.indices.size())
+    return x.indices.size() > y.indices.size();
+  return x.indices.front() < y.indices.front();
+}
+
 /** \brief Joins the trees of \a a and \a b in the union-find forest \a parent (the smaller root wins). */
 inline void
 unite(std::vector<int>& parent, int a, int b)
@@ -377,11 +387,8 @@ DecorationSegmentationPipeline<PointT>::segmentLimbs(const std::vector<AxisCloud
   // Largest first, as on one limb; each part keeps its limb.
   std::vector<std::size_t> order(parts.size());
   std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&parts](std::size_t x, std::size_t y) {
-    if (parts[x].indices.size() != parts[y].indices.size())
-      return parts[x].indices.size() > parts[y].indices.size();
-    return parts[x].indices.front() < parts[y].indices.front();
-  });
+  std::sort(order.begin(), order.end(),
+            [&parts](std::size_t x, std::size_t y) { return detail::largerPart(parts[x], parts[y]); });
   std::vector<pcl::PointIndices> sorted;
   std::vector<int> limb_of;
   for (const std::size_t k : order)
@@ -473,11 +480,7 @@ DecorationSegmentationPipeline<PointT>::cluster(std::vector<pcl::PointIndices>& 
   // Largest first; equal sizes by their smallest index, so the order never depends on the sort.
   for (auto& part : parts)
     std::sort(part.indices.begin(), part.indices.end());
-  std::sort(parts.begin(), parts.end(), [](const pcl::PointIndices& x, const pcl::PointIndices& y) {
-    if (x.indices.size() != y.indices.size())
-      return x.indices.size() > y.indices.size();
-    return x.indices.front() < y.indices.front();
-  });
+  std::sort(parts.begin(), parts.end(), detail::largerPart);
 }
 
 template <typename PointT>
