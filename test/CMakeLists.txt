@@ -19,6 +19,12 @@ set(PCL_DECORATION_REAL_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data/real" CAC
 # (RobustnessTools.*OptionValues, hundreds of tool runs) are the longest of the Release run. LONG
 # marks other tests as long as those (a stage on every awkward cloud, a parameter sweep): they come
 # last in the binary's discovery order, and without a COST would start after everything else.
+# Every test runs with OpenMP's passive wait policy: ctest -j runs two tests (each with a thread
+# per core) on two cores, and a thread that spins at a barrier while its partner is descheduled
+# burns the other test's CPU. Passive waiting takes a third of the time for a tool on a small cloud
+# under such load and changes no result (docs/design.md §4, testing).
+set(PCL_DECORATION_TEST_ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
+
 function(pcl_decoration_add_test name label)
   cmake_parse_arguments(arg "" "" "SOURCES;ACCURACY;TOOLS;LONG" ${ARGN})
   string(JOIN ":" arg_ACCURACY ${arg_ACCURACY})
@@ -36,24 +42,24 @@ function(pcl_decoration_add_test name label)
   set(others "")
   if(arg_ACCURACY)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "${arg_ACCURACY}" TEST_LIST ${name}_accuracy
-                         PROPERTIES TIMEOUT 900 COST 1000)
+                         PROPERTIES TIMEOUT 900 COST 1000 ENVIRONMENT ${PCL_DECORATION_TEST_ENVIRONMENT})
     string(APPEND labels "if(${name}_accuracy)\n  set_tests_properties(\${${name}_accuracy} PROPERTIES LABELS \"${label};accuracy\")\nendif()\n")
     set(others "${arg_ACCURACY}")
   endif()
   if(arg_TOOLS)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "${arg_TOOLS}-${others}" TEST_LIST ${name}_tools
-                         PROPERTIES TIMEOUT 900 COST 2000)
+                         PROPERTIES TIMEOUT 900 COST 2000 ENVIRONMENT ${PCL_DECORATION_TEST_ENVIRONMENT})
     string(APPEND labels "if(${name}_tools)\n  set_tests_properties(\${${name}_tools} PROPERTIES LABELS \"${label};tools\")\nendif()\n")
     set(others "${others}:${arg_TOOLS}")
   endif()
   if(arg_LONG)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "${arg_LONG}-${others}" TEST_LIST ${name}_long
-                         PROPERTIES TIMEOUT 900 COST 1500)
+                         PROPERTIES TIMEOUT 900 COST 1500 ENVIRONMENT ${PCL_DECORATION_TEST_ENVIRONMENT})
     string(APPEND labels "if(${name}_long)\n  set_tests_properties(\${${name}_long} PROPERTIES LABELS \"${label}\")\nendif()\n")
     set(others "${others}:${arg_LONG}")
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "-${others}" TEST_LIST ${name}_other
-                       PROPERTIES TIMEOUT 900)
+                       PROPERTIES TIMEOUT 900 ENVIRONMENT ${PCL_DECORATION_TEST_ENVIRONMENT})
   string(APPEND labels "if(${name}_other)\n  set_tests_properties(\${${name}_other} PROPERTIES LABELS \"${label}\")\nendif()\n")
   file(WRITE "${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake" "${labels}")
   set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake")
@@ -63,7 +69,7 @@ endfunction()
 # The fork's density bar measures the generator's uniformity on 150k points (the same generator
 # code runs under the sanitizers in the other SyntheticLimbFork tests, on fewer points).
 pcl_decoration_add_test(test_foundation foundation SOURCES test_synthetic_limb.cpp test_evaluation.cpp
-  ACCURACY SyntheticLimbFork.DensityIsUniformOnTheMainLimbTheBranchAndTheCrotch
+  ACCURACY SyntheticLimbFork.DensityIsUniformOnTheMainLimbTheBranchAndTheCrotch LimbGraft.RealBareLimb
   TOOLS Evaluation.ToolPrintsJsonAndRefusesBadInput)
 pcl_decoration_add_test(test_visualization visualization SOURCES test_render.cpp
   TOOLS Render.ToolRendersUnlabelledCloudAndRefusesMissingInput)
@@ -71,7 +77,8 @@ pcl_decoration_add_test(test_visualization visualization SOURCES test_render.cpp
 # The installed package is found and used by an outside project.
 add_test(NAME InstallConsumer
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
-set_tests_properties(InstallConsumer PROPERTIES TIMEOUT 900 LABELS "install" COST 500)
+set_tests_properties(InstallConsumer PROPERTIES TIMEOUT 900 LABELS "install" COST 500
+  ENVIRONMENT ${PCL_DECORATION_TEST_ENVIRONMENT})
 pcl_decoration_add_test(test_profiles profiles SOURCES test_profiles.cpp)
 pcl_decoration_add_test(test_medial_axis medial_axis SOURCES test_medial_axis.cpp
   ACCURACY MedialAxis.AccuracyOnGeneratorLimbs)
@@ -89,7 +96,7 @@ pcl_decoration_add_test(test_segmentation segmentation SOURCES test_segmentation
            PipelineRefined.DecoratedPresetsWithinTheLabellingFloor PipelineRefined.PlainTubeAlmostNeverFlagged
            PipelineRefined.VariationsNotTunedOn PipelineRefined.GraftedRealArmPartsArePieces
            PipelineRefined.RealScanLabelsFollowTheGeometryNotTheBits PipelineRefined.ForkedLimb*
-           PipelineRefined.BareReal*)
+           PipelineRefined.BareReal* PipelineRefined.TemplateSampleSeedsTheWholeCloud)
 pcl_decoration_add_test(test_robustness robustness SOURCES test_robustness.cpp test_robustness_tools.cpp test_invariants.cpp
   TOOLS RobustnessTools.*
   LONG Robustness.EveryStageOnEveryAwkwardCloud RobustnessParameters.Pipeline RobustnessParameters.MedialAxisEstimation
