@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs what the build, the tests and the examples need (Debian packages, only when missing),
 # then configures and builds pcl_decoration in Release into ./build (or $BUILD_DIR).
+#   bash scripts/setup.sh packages    # the packages only (scripts/test.sh starts other builds then)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -19,6 +20,8 @@ if [ ${#missing[@]} -gt 0 ]; then
   $SUDO apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
+
+[ "${1:-}" = packages ] && exit 0
 
 build_dir=${BUILD_DIR:-build}
 jobs=${JOBS:-$(nproc)}

@@ -4,10 +4,11 @@
 # whole suite once more under AddressSanitizer + UndefinedBehaviorSanitizer (scripts/sanitize.sh)
 # and a bounded libFuzzer run over file -> pipeline (scripts/fuzz.sh, $FUZZ_RUNS executions).
 # SANITIZE=0 or FUZZ=0 leave those out (a quick local run); CI runs everything.
-# The sanitizer build runs during the Release suite, and the fuzzer's build during the sanitizer
-# suite, in the background at the lowest priority: a suite leaves part of the CPU idle (serial
-# stretches, tests waiting on the programs they run) and the build takes only that; it gets the
-# normal priority back when the suite ends, and its output is shown when it is waited for.
+# The sanitizer build runs during the Release build and suite, and the fuzzer's build during the
+# sanitizer suite, in the background at the lowest priority: a build or a suite leaves part of the
+# CPU idle (configuring, linking, serial stretches, tests waiting on the programs they run) and the
+# background build takes only that; it gets the normal priority back when the suite ends, and its
+# output is shown when it is waited for.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 start=$(date +%s)
@@ -29,11 +30,12 @@ finish_build() {  # waits for the background build at the normal priority; fails
   return $status
 }
 
+PCL_DECORATION_TESTS=1 bash scripts/setup.sh packages
+[ "${SANITIZE:-1}" = 0 ] || start_build sanitize bash scripts/sanitize.sh build
 PCL_DECORATION_TESTS=1 bash scripts/setup.sh
 bash scripts/check_format.sh
 built=$(date +%s)
 build_dir=${BUILD_DIR:-build}
-[ "${SANITIZE:-1}" = 0 ] || start_build sanitize bash scripts/sanitize.sh build
 bash scripts/with_display.sh ctest --test-dir "$build_dir" --output-on-failure -j "${JOBS:-$(nproc)}"
 echo "test: Release build $(( built - start )) s, suite $(( $(date +%s) - built )) s"
 if [ "${SANITIZE:-1}" != 0 ]; then
