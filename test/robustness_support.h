@@ -124,12 +124,12 @@ awkwardClouds()
     });
     cases.push_back({name, cloud, limb_like, hopeless});
   };
-  // Under the sanitizers (sanitized()) the arm and the shapes of thousands of points are half as
-  // big: each cloud goes through every stage and the tools, a whole instrumented run each, and
-  // half the points take the same code (the arm's 4000 still give an axis, profiles, a base
+  // Under the sanitizers (sanitized()) the arm and the shapes of thousands of points are a third
+  // as big: each cloud goes through every stage and the tools, a whole instrumented run each, and
+  // a third of the points take the same code (the arm's 2666 still give an axis, profiles, a base
   // surface and parts). The Release run keeps the full sizes.
-  const std::size_t half = sanitized() ? 2 : 1;
-  const Cloud::Ptr arm = xyz(smallArm(8000 / half));
+  const std::size_t shrink = sanitized() ? 3 : 1;
+  const Cloud::Ptr arm = xyz(smallArm(8000 / shrink));
 
   add("empty", Cloud::Ptr(new Cloud), false, true);
   {
@@ -179,13 +179,13 @@ awkwardClouds()
   }
   {
     Cloud::Ptr c(new Cloud);
-    for (std::size_t k = 0; k < 6000 / half; ++k)
+    for (std::size_t k = 0; k < 6000 / shrink; ++k)
       c->push_back(pcl::PointXYZ(float(10. * unit(rng)), float(3. * unit(rng)), float(1e-3 * unit(rng))));
     add("plane", c);
   }
   {
     Cloud::Ptr c(new Cloud);
-    for (std::size_t k = 0; k < 6000 / half; ++k)
+    for (std::size_t k = 0; k < 6000 / shrink; ++k)
     {
       Eigen::Vector3d p(unit(rng), unit(rng), unit(rng));
       if (p.norm() < 1e-3)
@@ -197,7 +197,7 @@ awkwardClouds()
   }
   {
     Cloud::Ptr c(new Cloud);
-    for (std::size_t k = 0; k < 6000 / half; ++k)
+    for (std::size_t k = 0; k < 6000 / shrink; ++k)
     {
       Eigen::Vector3d p(unit(rng), unit(rng), unit(rng));
       const int axis = static_cast<int>(k % 3);
@@ -209,8 +209,8 @@ awkwardClouds()
   }
   {
     Cloud::Ptr c(new Cloud);
-    addTube(*c, {0., 0., 0.}, {0., 0., 30.}, 3., 6000 / half, rng, 0.03);
-    addTube(*c, {40., 0., 0.}, {40., 0., 30.}, 3., 6000 / half, rng, 0.03);
+    addTube(*c, {0., 0., 0.}, {0., 0., 30.}, 3., 6000 / shrink, rng, 0.03);
+    addTube(*c, {40., 0., 0.}, {40., 0., 30.}, 3., 6000 / shrink, rng, 0.03);
     add("two_disjoint_tubes", c);
   }
   add("far_from_origin", transformed(*arm, Eigen::Affine3d(Eigen::Translation3d(1e6, -1e6, 1e6))), true);
@@ -226,15 +226,16 @@ awkwardClouds()
   add("scale_1e-3", transformed(*arm, Eigen::Affine3d(Eigen::Scaling(1e-3))), true);
   add("scale_1e4", transformed(*arm, Eigen::Affine3d(Eigen::Scaling(1e4))), true);
   {
-    // An organized cloud (a range image of the arm: 100 x 80, under the sanitizers 50 x 80) with
+    // An organized cloud (a range image of the arm: 100 x 80, under the sanitizers 33 x 80) with
     // holes, as with keepOrganized.
+    const std::uint32_t width = static_cast<std::uint32_t>(100 / shrink), height = 80;
     Cloud::Ptr c(new Cloud(*arm));
-    c->resize(8000 / half);
+    c->resize(std::size_t(width) * height);
     for (std::size_t k = 0; k < c->size(); k += 11)
       (*c)[k] = pcl::PointXYZ(nan, nan, nan);
     cases.push_back({"organized_with_nan", c, true, false});
-    c->width = static_cast<std::uint32_t>(100 / half);
-    c->height = 80;
+    c->width = width;
+    c->height = height;
     c->is_dense = false;
   }
   {

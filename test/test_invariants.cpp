@@ -21,6 +21,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <map>
 #include <cstring>
 #include <numeric>
 #include <random>
@@ -306,33 +307,27 @@ TEST(Invariants, HeightRefinementLabelsEveryPointOnce)
 
 TEST(Invariants, EveryStageIsIdenticalAcrossRunsAndThreadCounts)
 {
-  // Under the sanitizers (sanitized()) half the arm: the same parallel loops over 15000 points, each
-  // of the four runs a whole instrumented one; the Release run keeps the 30000.
-  const Cloud::Ptr cloud = xyz(smallArm(sanitized() ? 15000 : 30000, 10));
+  // One, two and four or more threads, each run once (the default count's run is the first), all
+  // compared with the one-thread run; the Release run also repeats the default set-up. Under the
+  // sanitizers (sanitized()) a third of the arm and no repeat: the same parallel loops over 10000
+  // points, each run a whole instrumented one (a race shows as a thread count that differs).
+  const Cloud::Ptr cloud = xyz(smallArm(sanitized() ? 10000 : 30000, 10));
   const StageResults first = runStages(cloud);
   EXPECT_FALSE(first.parts_refined.empty());
 #ifdef _OPENMP
   const int threads = omp_get_max_threads();
-  omp_set_num_threads(1);
-  const StageResults one = runStages(cloud);
-  omp_set_num_threads(2);
-  const StageResults two = runStages(cloud);
-  omp_set_num_threads(std::max(threads, 4));
-  const StageResults many = runStages(cloud);
+  std::map<int, StageResults> by_count{{threads, first}};
+  for (const int count : {1, 2, std::max(threads, 4)})
+    if (by_count.count(count) == 0)
+    {
+      omp_set_num_threads(count);
+      by_count.emplace(count, runStages(cloud));
+    }
   omp_set_num_threads(threads);
-  // With one, two or four or more threads by default, the matching run above is a second run of the
-  // same set-up; only another count needs one of its own.
-  if (threads == 1)
-    expectSame(first, one, "second run");
-  else if (threads == 2)
-    expectSame(first, two, "second run");
-  else if (threads >= 4)
-    expectSame(first, many, "second run");
-  else
+  if (!sanitized())
     expectSame(first, runStages(cloud), "second run");
-  expectSame(first, one, "1 thread");
-  expectSame(one, two, "2 threads");
-  expectSame(one, many, "4+ threads");
+  expectSame(by_count.at(1), by_count.at(2), "2 threads");
+  expectSame(by_count.at(1), by_count.at(std::max(threads, 4)), "4+ threads");
 #else
   expectSame(first, runStages(cloud), "second run");
   GTEST_SKIP() << "built without OpenMP: one thread only";

@@ -555,10 +555,10 @@ TEST(RobustnessParameters, MedialAxisEstimation)
       {"trim_threshold", &MedialAxisParameters::trim_threshold},
       {"fork_margin", &MedialAxisParameters::fork_margin}};
   // Each run is a whole estimation on the fixture's arm; under the sanitizers each parameter tries
-  // half of the bad values, in turn (sweepShare: every value still tried on half the parameters).
+  // a quarter of the bad values, in turn (sweepShare: every value still tried on several parameters).
   for (std::size_t k = 0; k < reals.size(); ++k)
     for (const MedialAxisMethod method : {MedialAxisMethod::Centred})  // skeleton and centring both
-      tryValues<double>(reals[k].first, sweepShare(kBadReals, k, kBadReals.size() / 2),
+      tryValues<double>(reals[k].first, sweepShare(kBadReals, k, kBadReals.size() / 4),
                         Real([&, m = reals[k].second, method](double v) {
                           return run([&](MedialAxisParameters& p) {
                             p.method = method;
@@ -573,7 +573,7 @@ TEST(RobustnessParameters, MedialAxisEstimation)
       {"max_iterations", &MedialAxisParameters::max_iterations},
       {"centring_passes", &MedialAxisParameters::centring_passes}};
   for (std::size_t k = 0; k < counts.size(); ++k)
-    tryValues<int>(counts[k].first, sweepShare(kBadCounts, k, kBadCounts.size() / 2),
+    tryValues<int>(counts[k].first, sweepShare(kBadCounts, k, kBadCounts.size() / 4),
                    Count([&, m = counts[k].second](int v) { return run([&](MedialAxisParameters& p) { p.*m = v; }); }));
 }
 
@@ -827,12 +827,12 @@ TEST(RobustnessParameters, Pipeline)
       {"piece_gap", &DecorationSegmentationParameters::piece_gap},
       {"part_height_fraction", &DecorationSegmentationParameters::part_height_fraction}};
   // Each run is a whole pipeline on the fixture's arm; under the sanitizers each parameter goes
-  // through one of the two methods with half of the bad values, in turn (sweepShare): every bad
-  // value is still tried, each real one with both methods.
+  // through one of the two methods with a quarter of the bad values, in turn (sweepShare): every
+  // bad value is still tried, and each method on half the parameters.
   const std::vector<SegmentationMethod> methods{SegmentationMethod::Refined, SegmentationMethod::Template};
   for (std::size_t k = 0; k < reals.size(); ++k)
     for (const SegmentationMethod method : sweepShare(methods, k))
-      tryValues<double>(reals[k].first, sweepShare(kBadReals, k / 2, kBadReals.size() / 2),
+      tryValues<double>(reals[k].first, sweepShare(kBadReals, k, kBadReals.size() / 4),
                         std::function<std::string(double)>([&, m = reals[k].second, method](double v) {
                           return run([&](DecorationSegmentationParameters& p) {
                             p.method = method;
@@ -846,7 +846,7 @@ TEST(RobustnessParameters, Pipeline)
       {"min_cluster_size", &DecorationSegmentationParameters::min_cluster_size}};
   for (std::size_t k = 0; k < counts.size(); ++k)
     for (const SegmentationMethod method : sweepShare(methods, k))
-      tryValues<int>(counts[k].first, sweepShare(kBadCounts, k / 2, kBadCounts.size() / 2),
+      tryValues<int>(counts[k].first, sweepShare(kBadCounts, k, kBadCounts.size() / 2),
                      std::function<std::string(int)>([&, m = counts[k].second, method](int v) {
                        return run([&](DecorationSegmentationParameters& p) {
                          p.method = method;

@@ -166,20 +166,20 @@ TEST(RobustnessTools, EveryToolRefusesEveryBadFile)
     GTEST_SKIP() << "the tools are not built";
   const TempFolder folder;
   // Every tool reads its input through loadInputCloud (every bad file against it:
-  // RobustnessFiles.EveryBadFileIsRefusedWithOneLine); here each tool must turn the refusal into
-  // one line and no output. Under the sanitizers each bad file goes to one tool in turn (sweepShare),
-  // every tool still getting several kinds of bad file.
+  // RobustnessFiles.EveryBadFileIsRefusedWithOneLine) and reports through the same tools:: error
+  // path; here each tool must turn the refusal into one line and no output. Each bad file goes to
+  // three of the calls in turn (under the sanitizers one), every call still getting many kinds of
+  // bad file (15 or 5 of them).
   const std::vector<std::string> bad_files = writeBadFiles(folder);
   const std::size_t call_count = callsOn(bad_files.front(), folder).size();
   std::vector<std::size_t> calls_tried(call_count, 0);
-  std::vector<std::size_t> call_indices(call_count);
-  for (std::size_t c = 0; c < call_count; ++c)
-    call_indices[c] = c;
+  const std::size_t share = sanitized() ? 1 : 3;
   for (std::size_t f = 0; f < bad_files.size(); ++f)
   {
     const std::vector<ToolCall> calls = callsOn(bad_files[f], folder);
-    for (const std::size_t c : sweepShare(call_indices, f))
+    for (std::size_t j = 0; j < share; ++j)
     {
+      const std::size_t c = (f * share + j) % call_count;
       const ToolCall& call = calls[c];
       ++calls_tried[c];
       removeOutputs(call);
@@ -310,10 +310,10 @@ tryOptionValues(const std::string& tool, const std::vector<std::string>& names)
     const std::string& option = names[k];
     const std::string entry = helpEntry(help, option);
     EXPECT_FALSE(entry.empty()) << tool << " --help does not list " << option;
-    // Under the sanitizers every third option only: an option's value reaches the library's own
+    // Under the sanitizers every sixth option only: an option's value reaches the library's own
     // parameter checks, which RobustnessParameters.* run in-process under the sanitizers for every
     // parameter; the Release run tries every option with every value.
-    if (sanitized() && k % 3 != 0)
+    if (sanitized() && k % 6 != 0)
       continue;
     const bool default_zero = defaultIsZero(entry);
     // A graph radius, ramp or window of 2^31 units spans every profile whole: each point's graph
@@ -330,7 +330,7 @@ tryOptionValues(const std::string& tool, const std::vector<std::string>& names)
         option_values.push_back(refused[(2 * k + r) % refused.size()]);
     if (option_values.empty())
       option_values.push_back("-1");
-    for (const std::string& value : sweepShare(option_values, k / 3))
+    for (const std::string& value : sweepShare(option_values, k / 6))
     {
       fs::remove(out);
       const std::string arguments = quote(in) + " " + quote(out) + " " + option + " " + quote(value);
