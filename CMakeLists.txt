@@ -34,6 +34,7 @@ set(PCL_DECORATION_IO_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/src/evaluation.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/limb_decoration_shapes.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/limb_graft.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/mesh_labels.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/synthetic_limb.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/synthetic_limb_surface.cpp)
 file(GLOB PCL_DECORATION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp

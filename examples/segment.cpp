@@ -11,8 +11,10 @@
  * extension names: .pcd (binary, x y z label), .ply (binary, x y z, a colour per part and the
  * label as the float property scalar_label, which CloudCompare shows as the scalar field "label"
  * and open3d.t.io reads), .txt or .xyz (lines "x y z label"); the same points in the same order as
- * the input (for a mesh: the sampled points), label 0 for background and 1..K for the decoration
- * parts, largest first. Another extension, or an OUTPUT that is the INPUT file, is refused before
+ * the input, label 0 for background and 1..K for the decoration parts, largest first. For a mesh
+ * input a .ply OUTPUT is the mesh itself, every vertex and face labelled and coloured in the
+ * input's order (transferLabelsToMesh: the nearest sample's label); a .pcd or text OUTPUT holds
+ * the labelled samples. Another extension, or an OUTPUT that is the INPUT file, is refused before
  * any work; the files are written all or nothing (an earlier file at a path survives a failure).
  *
  * Methods (--method): "refined", the default (SegmentationMethod::Refined: the template method,
@@ -26,7 +28,8 @@
  *                  base surface where decoration was removed and the scan had holes (label 1);
  *   --parts DIR    per part k (k = 1..K, as in OUTPUT): DIR/part_00k.pcd, its closed solid as points
  *                  with normals (DecorationSolid: the part's points on top, the base surface under
- *                  it, the rim), and DIR/part_00k.ply, the solid's watertight triangle mesh.
+ *                  it, the rim), and DIR/part_00k.ply, the solid's watertight triangle mesh; for a
+ *                  mesh input also DIR/part_00k_scan.ply, the part's own faces of the scan.
  * Every result is computed before any file is written; on any failure nothing is left behind.
  */
 
@@ -38,6 +41,7 @@
 #include <pcl_decoration/decoration_solid.h>
 #include <pcl_decoration/evaluation.h>
 #include <pcl_decoration/io.h>
+#include <pcl_decoration/mesh_labels.h>
 #include <pcl_decoration/polygon_mesh_checks.h>
 #include <pcl_decoration/visualization/labelled_cloud_renderer.h>
 
@@ -45,12 +49,14 @@
 #include <pcl/console/print.h>
 #include <pcl/io/ply_io.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -103,7 +109,8 @@ printHelp(const char* program)
       << "Separate the decoration of a scanned limb from its body (paper §3, docs/design.md §4).\n"
       << "INPUT: .pcd/.ply point cloud or .ply mesh. OUTPUT by its extension: .pcd (x y z label),\n"
       << ".ply (x y z, colour, scalar_label: CloudCompare, MeshLab, Open3D), .txt/.xyz (x y z label\n"
-      << "lines); input order; label 0 background, 1..K decoration parts, largest first. Lengths 0 = derived from the\n"
+      << "lines); input order; label 0 background, 1..K decoration parts, largest first. A mesh INPUT with\n"
+      << "a .ply OUTPUT gives the mesh back, each vertex and face labelled and coloured. Lengths 0 = derived from the\n"
       << "cloud (h = median point spacing, R = limb radius), so defaults work in m, cm and mm.\n"
       << "General:\n"
       << "  --method NAME           refined (template, base surface, height refinement; beyond the\n"
@@ -116,7 +123,8 @@ printHelp(const char* program)
       << "                          the base surface where decoration was removed or the scan had holes\n"
       << "  --parts DIR             per part k (--method refined): DIR/part_00k.pcd, its closed solid as\n"
       << "                          points with normals (part on top, base surface under it, the rim), and\n"
-      << "                          DIR/part_00k.ply, the solid's watertight triangle mesh (DIR is created)\n"
+      << "                          DIR/part_00k.ply, the solid's watertight triangle mesh (DIR is created);\n"
+      << "                          for a mesh INPUT also DIR/part_00k_scan.ply, the part's own faces\n"
       << "Medial axis (MedialAxisEstimation):\n"
       << "  --axis-method M         centred | l1 | pca (default centred)\n"
       << "  --axis-step S           arc length between axis samples (default 0: 0.1 R)\n"
@@ -436,13 +444,17 @@ partSolids(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const std::vec
  *  all or nothing: on a failure no file is renamed over an earlier one, the parts folder goes when
  *  it was made here, and the file is named in one line on stderr. */
 bool
-writeOutputs(const Options& options, const pcl::PointCloud<pcl::PointXYZL>& output,
+writeOutputs(const Options& options, const pcl::PointCloud<pcl::PointXYZL>& output, const tools::LabelledMesh* mesh,
              const pcl::PointCloud<pcl::PointXYZL>& filled, const std::vector<Solid>& solids)
 {
   tools::StagedOutputs out;
   std::string failed;
   bool made_folder = false;
-  if (!tools::stageLabelled(out, options.out, output))
+  const bool mesh_out = mesh && tools::labelledFormat(options.out) == tools::LabelledFormat::Ply;
+  if (mesh_out &&
+      !out.stage(options.out, [&](const std::string& file) { return tools::writeLabelledMesh(file, *mesh); }))
+    failed = options.out;
+  else if (!mesh_out && !tools::stageLabelled(out, options.out, output))
     failed = options.out;
   else if (!options.filled.empty() && !tools::stageLabelled(out, options.filled, filled))
     failed = options.filled;
@@ -466,6 +478,10 @@ writeOutputs(const Options& options, const pcl::PointCloud<pcl::PointXYZL>& outp
                  return pcl::io::savePLYFileBinary(file, solids[p].mesh) == 0;
                }))
         failed = base + ".ply";
+      else if (mesh && !out.stage(base + "_scan.ply", [&](const std::string& file) {
+                 return tools::writeLabelledMesh(file, tools::meshPart(*mesh, static_cast<std::uint32_t>(p + 1)));
+               }))
+        failed = base + "_scan.ply";
     }
   }
   if (failed.empty() && !out.commit())
@@ -546,7 +562,19 @@ main(int argc, char** argv)
     std::cerr << "error: cannot render '" << options.render << "' (no X display? run under xvfb-run -a)\n";
     return 1;
   }
-  if (!writeOutputs(options, output, filled, solids))
+  // A mesh input: its own vertices and faces labelled (OUTPUT .ply, and each part's faces in --parts).
+  std::optional<tools::LabelledMesh> mesh;
+  if (info.mesh)
+  {
+    pcl_decoration::MeshLabels mesh_labels;
+    if (!pcl_decoration::transferLabelsToMesh(*info.mesh, output, mesh_labels))
+    {
+      std::cerr << "error: cannot carry the labels to the mesh of '" << options.in << "'\n";
+      return 1;
+    }
+    mesh = tools::labelledMesh(*info.mesh, std::move(mesh_labels));
+  }
+  if (!writeOutputs(options, output, mesh ? &*mesh : nullptr, filled, solids))
     return 1;
 
   std::size_t decoration = 0;
@@ -562,6 +590,16 @@ main(int argc, char** argv)
               "refinement %.3f s, SOR %.3f s, clusters %.3f s, total %.3f s\n",
               t.axis, t.classification, t.graph, t.segmentation, t.base_surface, t.refinement, t.modification,
               t.clustering, t.total);
+  if (mesh)
+  {
+    const auto decorated = [](const std::vector<std::uint32_t>& labels) {
+      return std::count_if(labels.begin(), labels.end(), [](std::uint32_t l) { return l != 0; });
+    };
+    std::printf("mesh: %zu vertices (%td decoration), %zu faces (%td decoration)%s\n", mesh->vertices.size(),
+                decorated(mesh->labels.vertices), mesh->polygons.size(), decorated(mesh->labels.faces),
+                tools::labelledFormat(options.out) == tools::LabelledFormat::Ply ? ", written as OUTPUT"
+                                                                                 : "; OUTPUT holds the samples");
+  }
   if (options.evaluate)
   {
     std::vector<std::uint32_t> truth(input.size());

@@ -33,6 +33,7 @@
 #pragma once
 
 #include <pcl_decoration/io.h>
+#include <pcl_decoration/mesh_labels.h>
 #include <pcl_decoration/visualization/labelled_cloud_renderer.h>
 
 #include <pcl/io/pcd_io.h>
@@ -40,6 +41,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cctype>
 #include <cmath>
@@ -405,6 +407,125 @@ writeLabelled(const std::string& path, const pcl::PointCloud<pcl::PointXYZL>& cl
     ok = std::fputs("# x y z label\n", file) >= 0;
     for (std::size_t i = 0; ok && i < cloud.size(); ++i)
       ok = std::fprintf(file, "%.9g %.9g %.9g %u\n", cloud[i].x, cloud[i].y, cloud[i].z, cloud[i].label) > 0;
+  }
+  ok = std::fflush(file) == 0 && ok;
+  return std::fclose(file) == 0 && ok;
+}
+
+/** \brief A mesh's vertices and polygons with a label each (the input mesh labelled, or the faces
+ *  of one part), as writeLabelledMesh writes them. */
+struct LabelledMesh
+{
+  std::vector<Eigen::Vector3f> vertices;
+  std::vector<pcl::Vertices> polygons;
+  pcl_decoration::MeshLabels labels;
+};
+
+/** \brief \a mesh with \a labels (transferLabelsToMesh), its vertices and polygons in its order. */
+inline LabelledMesh
+labelledMesh(const pcl::PolygonMesh& mesh, pcl_decoration::MeshLabels labels)
+{
+  pcl_decoration::MeshTriangles triangles;
+  pcl_decoration::extractMeshTriangles(mesh, triangles);
+  LabelledMesh out;
+  out.vertices.reserve(triangles.vertices.size());
+  for (const Eigen::Vector3d& v : triangles.vertices)
+    out.vertices.push_back(v.cast<float>());
+  out.polygons = mesh.polygons;
+  out.labels = std::move(labels);
+  return out;
+}
+
+/** \brief The polygons of \a mesh labelled \a label and the vertices they use (in their order),
+ *  re-indexed: one part's own piece of the scan. */
+inline LabelledMesh
+meshPart(const LabelledMesh& mesh, std::uint32_t label)
+{
+  LabelledMesh part;
+  std::vector<int> index(mesh.vertices.size(), -1);
+  for (std::size_t f = 0; f < mesh.polygons.size(); ++f)
+  {
+    if (mesh.labels.faces[f] != label)
+      continue;
+    pcl::Vertices polygon;
+    for (const pcl::index_t v : mesh.polygons[f].vertices)
+    {
+      if (v < 0 || static_cast<std::size_t>(v) >= mesh.vertices.size())
+        continue;
+      if (index[v] < 0)
+      {
+        index[v] = static_cast<int>(part.vertices.size());
+        part.vertices.push_back(mesh.vertices[v]);
+        part.labels.vertices.push_back(mesh.labels.vertices[v]);
+      }
+      polygon.vertices.push_back(index[v]);
+    }
+    part.polygons.push_back(polygon);
+    part.labels.faces.push_back(label);
+  }
+  return part;
+}
+
+/** \brief Writes \a mesh as a binary PLY at \a path: each vertex x y z, a colour per part and the
+ *  float scalar_label (as writeLabelled), each face its vertex indices, the same colour and
+ *  scalar_label; vertices and faces in the mesh's order. MeshLab shows the vertex and face
+ *  colours, CloudCompare the vertex scalar_label as the scalar field "label". */
+inline bool
+writeLabelledMesh(const std::string& path, const LabelledMesh& mesh)
+{
+  std::FILE* file = std::fopen(path.c_str(), "wb");
+  if (!file)
+    return false;
+  std::size_t widest = 0;
+  for (const pcl::Vertices& polygon : mesh.polygons)
+    widest = std::max(widest, polygon.vertices.size());
+  const bool wide = widest > 255;  // more corners than a uchar counts
+  bool ok = std::fprintf(file,
+                         "ply\nformat binary_little_endian 1.0\ncomment pcl_decoration: scalar_label 0 body, "
+                         "k > 0 decoration part k\nelement vertex %zu\nproperty float x\nproperty float y\n"
+                         "property float z\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n"
+                         "property float scalar_label\nelement face %zu\nproperty list %s int vertex_indices\n"
+                         "property uchar red\nproperty uchar green\nproperty uchar blue\n"
+                         "property float scalar_label\nend_header\n",
+                         mesh.vertices.size(), mesh.polygons.size(), wide ? "int" : "uchar") > 0;
+  std::vector<unsigned char> record;
+  const auto put = [&record](const void* data, std::size_t size) {
+    const auto* bytes = static_cast<const unsigned char*>(data);
+    record.insert(record.end(), bytes, bytes + size);  // x86 and ARM Linux: little endian
+  };
+  const auto putLabel = [&put](std::uint32_t label) {
+    put(pcl_decoration::visualization::labelColour(label).data(), 3);
+    const float value = static_cast<float>(label);
+    put(&value, 4);
+  };
+  for (std::size_t i = 0; ok && i < mesh.vertices.size(); ++i)
+  {
+    record.clear();
+    put(mesh.vertices[i].data(), 12);
+    putLabel(mesh.labels.vertices[i]);
+    ok = std::fwrite(record.data(), 1, record.size(), file) == record.size();
+  }
+  for (std::size_t f = 0; ok && f < mesh.polygons.size(); ++f)
+  {
+    record.clear();
+    const auto& corners = mesh.polygons[f].vertices;
+    if (wide)
+    {
+      const std::int32_t count = static_cast<std::int32_t>(corners.size());
+      put(&count, 4);
+    }
+    else
+    {
+      const unsigned char count = static_cast<unsigned char>(corners.size());
+      put(&count, 1);
+    }
+    for (const pcl::index_t v : corners)
+    {
+      const std::int32_t index = static_cast<std::int32_t>(v);
+      put(&index, 4);
+    }
+    putLabel(mesh.labels.faces[f]);
+    ok = std::fwrite(record.data(), 1, record.size(), file) == record.size();
   }
   ok = std::fflush(file) == 0 && ok;
   return std::fclose(file) == 0 && ok;

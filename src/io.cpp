@@ -30,6 +30,7 @@
 #include <map>
 #include <random>
 #include <sstream>
+#include <utility>
 #include <vector>
 
 namespace pcl_decoration
@@ -791,6 +792,7 @@ loadInputCloudUnguarded(const std::string& path, pcl::PointCloud<pcl::PointXYZL>
         return fail("the mesh has no usable triangle");
       pcl::copyPointCloud(samples, cloud);  // labels 0
       info.from_mesh = true;
+      info.mesh = std::make_shared<const pcl::PolygonMesh>(std::move(mesh));
       return true;
     }
     if (!blobToLabelledCloud(mesh.cloud, cloud, info.has_label, error))

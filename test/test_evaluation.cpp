@@ -2,6 +2,7 @@
 
 #include <pcl_decoration/evaluation.h>
 #include <pcl_decoration/io.h>
+#include <pcl_decoration/synthetic_limb.h>
 
 #include <pcl/PolygonMesh.h>
 #include <pcl/common/io.h>
@@ -19,8 +20,10 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -30,6 +33,7 @@
 #include <random>
 #include <regex>
 #include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -37,6 +41,8 @@ namespace
 {
 namespace fs = std::filesystem;
 
+using pcl_decoration::SyntheticLimb;
+using pcl_decoration::SyntheticLimbParameters;
 using pcl_decoration_test::TempFolder;
 using pcl_decoration_test::toolPath;
 
@@ -836,4 +842,173 @@ TEST(ToolOutput, CloudCompareAndOpen3DSeeTheLabel)
             0)
       << "Open3D (Debian package python3-open3d) failed or is missing: " << readBytes(folder / "py.txt");
   EXPECT_EQ(lastColumn(read), labels);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Mesh in, mesh out: the input mesh's own vertices and faces labelled.
+
+namespace
+{
+/** \brief The labelled mesh the segment tool writes (tools::writeLabelledMesh), read by its own
+ *  parser: each vertex x y z (float), r g b, scalar_label (float); each face a uchar count, int
+ *  indices, r g b, scalar_label. */
+struct LabelledMeshFile
+{
+  std::vector<Eigen::Vector3f> vertices;
+  std::vector<std::vector<int>> faces;
+  std::vector<std::uint32_t> vertex_labels, face_labels;
+};
+
+bool
+readLabelledMeshFile(const std::string& path, LabelledMeshFile& mesh)
+{
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  std::size_t vertices = 0, faces = 0;
+  while (std::getline(in, line) && line != "end_header")
+  {
+    std::istringstream words(line);
+    std::string keyword, element;
+    words >> keyword >> element;
+    if (keyword == "element" && element == "vertex")
+      words >> vertices;
+    else if (keyword == "element" && element == "face")
+      words >> faces;
+  }
+  const auto read = [&in](void* data, std::size_t size) {
+    return static_cast<bool>(in.read(static_cast<char*>(data), static_cast<std::streamsize>(size)));
+  };
+  for (std::size_t i = 0; i < vertices; ++i)
+  {
+    float xyz[3], label;
+    unsigned char rgb[3];
+    if (!read(xyz, 12) || !read(rgb, 3) || !read(&label, 4))
+      return false;
+    mesh.vertices.emplace_back(xyz[0], xyz[1], xyz[2]);
+    mesh.vertex_labels.push_back(static_cast<std::uint32_t>(label));
+  }
+  for (std::size_t f = 0; f < faces; ++f)
+  {
+    unsigned char count, rgb[3];
+    float label;
+    if (!read(&count, 1))
+      return false;
+    std::vector<int> corners(count);
+    if (!read(corners.data(), 4 * std::size_t(count)) || !read(rgb, 3) || !read(&label, 4))
+      return false;
+    mesh.faces.push_back(corners);
+    mesh.face_labels.push_back(static_cast<std::uint32_t>(label));
+  }
+  return vertices > 0 && in.peek() == std::char_traits<char>::eof();
+}
+}  // namespace
+
+TEST(ToolOutput, MeshInMeshOutLabelsTheMeshesOwnVerticesAndFaces)
+{
+  // The arm preset meshed on its analytic surface: a grid in (s, theta), each vertex with the
+  // generator's label there, each face with the label at its middle (its truth).
+  const SyntheticLimb limb(SyntheticLimbParameters::preset("arm"));
+  const int rings = 400, around = 256;
+  const double length = limb.centrelineLength(), step = 2. * M_PI / around;
+  pcl::PointCloud<pcl::PointXYZ> grid;
+  std::vector<std::uint32_t> vertex_truth, face_truth;
+  for (int i = 0; i < rings; ++i)
+    for (int j = 0; j < around; ++j)
+    {
+      const double s = length * (i + 0.5) / rings;
+      const Eigen::Vector3d p = limb.surfacePoint(s, j * step);
+      grid.push_back(pcl::PointXYZ(float(p.x()), float(p.y()), float(p.z())));
+      vertex_truth.push_back(limb.labelAt(s, j * step));
+    }
+  pcl::PolygonMesh mesh;
+  pcl::toPCLPointCloud2(grid, mesh.cloud);
+  // Two triangles per grid cell; a face's truth is the label at the mean (s, theta) of its corners.
+  const auto s_of = [&](int i) { return length * (i + 0.5) / rings; };
+  for (int i = 0; i + 1 < rings; ++i)
+    for (int j = 0; j < around; ++j)
+      for (const std::array<std::pair<int, int>, 3>& corners :
+           {std::array<std::pair<int, int>, 3>{{{i, j}, {i + 1, j}, {i + 1, j + 1}}},
+            std::array<std::pair<int, int>, 3>{{{i, j}, {i + 1, j + 1}, {i, j + 1}}}})
+      {
+        pcl::Vertices face;
+        double s = 0., theta = 0.;
+        for (const auto& [a, b] : corners)
+        {
+          face.vertices.push_back(a * around + b % around);
+          s += s_of(a) / 3.;
+          theta += b * step / 3.;
+        }
+        mesh.polygons.push_back(face);
+        face_truth.push_back(limb.labelAt(s, theta));
+      }
+  const TempFolder folder;
+  const std::string in = folder / "arm_mesh.ply";
+  ASSERT_EQ(pcl::io::savePLYFileBinary(in, mesh), 0);
+
+  // The samples the segmentation ran on (OUTPUT .pcd), scored against the true surface's labels.
+  ASSERT_EQ(segmentTool(in + " " + (folder / "samples.pcd"), folder), 0) << readBytes(folder / "err.txt");
+  pcl::PointCloud<pcl::PointXYZL> samples;
+  pcl_decoration::InputCloudInfo info;
+  ASSERT_TRUE(pcl_decoration::loadInputCloud(folder / "samples.pcd", samples, info)) << info.error;
+  std::vector<std::uint32_t> sample_truth, sample_labels;
+  for (const auto& q : samples)
+  {
+    sample_truth.push_back(limb.nearestSurfacePoint(q.getVector3fMap().cast<double>()).label);
+    sample_labels.push_back(q.label);
+  }
+  const double cloud_er = pcl_decoration::evaluateLabels(sample_truth, sample_labels).ER;
+
+  // The mesh back (OUTPUT .ply): the same vertices and faces in the same order, each labelled.
+  ASSERT_EQ(segmentTool(in + " " + (folder / "out.ply") + " --parts " + (folder / "parts"), folder), 0)
+      << readBytes(folder / "err.txt");
+  LabelledMeshFile out;
+  ASSERT_TRUE(readLabelledMeshFile(folder / "out.ply", out));
+  ASSERT_EQ(out.vertices.size(), grid.size());
+  ASSERT_EQ(out.faces.size(), mesh.polygons.size());
+  for (std::size_t k = 0; k < grid.size(); ++k)
+    ASSERT_EQ(out.vertices[k], grid[k].getVector3fMap()) << "vertex " << k;
+  for (std::size_t f = 0; f < mesh.polygons.size(); ++f)
+    ASSERT_EQ(out.faces[f], std::vector<int>(mesh.polygons[f].vertices.begin(), mesh.polygons[f].vertices.end()));
+  const double vertex_er = pcl_decoration::evaluateLabels(vertex_truth, out.vertex_labels).ER;
+  const double face_er = pcl_decoration::evaluateLabels(face_truth, out.face_labels).ER;
+  std::printf("ER: samples %.4f, mesh vertices %.4f, mesh faces %.4f\n", cloud_er, vertex_er, face_er);
+  EXPECT_LE(vertex_er, cloud_er + 0.01) << "samples " << cloud_er;
+  EXPECT_LE(face_er, cloud_er + 0.01) << "samples " << cloud_er;
+  EXPECT_LT(cloud_er, 0.15);
+
+  // The viewers of the field see the labelled mesh: CloudCompare the vertices' scalar field
+  // "label", Open3D the vertex scalar_label and the mesh with a colour per vertex.
+  const std::string display = std::getenv("DISPLAY") ? "" : "xvfb-run -a ";
+  const std::string exported = folder / "vertices.asc";
+  ASSERT_EQ(run(display + "CloudCompare -SILENT -AUTO_SAVE OFF -O " + (folder / "out.ply") +
+                " -EXTRACT_VERTICES -C_EXPORT_FMT ASC -ADD_HEADER -SAVE_CLOUDS FILE " + exported + " >" +
+                (folder / "cc.txt") + " 2>&1"),
+            0)
+      << "CloudCompare (Debian package cloudcompare) failed or is missing: " << readBytes(folder / "cc.txt");
+  EXPECT_EQ(readBytes(exported).substr(0, readBytes(exported).find('\n')), "//X Y Z R G B label");
+  EXPECT_EQ(lastColumn(exported), out.vertex_labels);
+  const std::string script = folder / "read.py", read = folder / "open3d.txt";
+  writeBytes(script, "import sys, open3d\n"
+                     "mesh = open3d.io.read_triangle_mesh(sys.argv[1])\n"
+                     "assert mesh.has_vertex_colors() and len(mesh.triangles) == int(sys.argv[2])\n"
+                     "for value in open3d.t.io.read_point_cloud(sys.argv[1]).point['scalar_label'].numpy().ravel():\n"
+                     "    print('%d' % value)\n");
+  ASSERT_EQ(run("/usr/bin/python3 " + script + " " + (folder / "out.ply") + " " + std::to_string(out.faces.size()) +
+                " >" + read + " 2>" + (folder / "py.txt")),
+            0)
+      << "Open3D (Debian package python3-open3d) failed or is missing: " << readBytes(folder / "py.txt");
+  EXPECT_EQ(lastColumn(read), out.vertex_labels);
+
+  // Each part's own faces of the scan beside its solid: the faces labelled k, no other.
+  const std::uint32_t parts = *std::max_element(out.face_labels.begin(), out.face_labels.end());
+  ASSERT_GE(parts, 1u);
+  for (std::uint32_t k = 1; k <= parts; ++k)
+  {
+    char name[32];
+    std::snprintf(name, sizeof(name), "part_%03u_scan.ply", k);
+    LabelledMeshFile part;
+    ASSERT_TRUE(readLabelledMeshFile(folder / ("parts/" + std::string(name)), part)) << name;
+    EXPECT_EQ(part.faces.size(), std::size_t(std::count(out.face_labels.begin(), out.face_labels.end(), k)));
+    EXPECT_TRUE(std::all_of(part.face_labels.begin(), part.face_labels.end(), [k](std::uint32_t l) { return l == k; }));
+  }
 }

@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -71,6 +72,9 @@ struct InputCloudInfo
   bool from_mesh = false;  ///< a PLY with faces: the cloud is sampled from its surface
   bool has_label = false;  ///< the file has a "label" (or PLY "scalar_label") field (else every label is 0)
   std::string error;       ///< one line naming the problem when loading failed
+  /** the mesh itself when from_mesh (its vertices and faces, in the file's order), else null:
+   *  the samples' labels go back onto it with transferLabelsToMesh (mesh_labels.h) */
+  std::shared_ptr<const pcl::PolygonMesh> mesh;
 };
 
 /** \brief Load a .pcd or .ply point cloud (x y z; a "label" field when present goes to
