@@ -346,6 +346,14 @@ public:
   {
     return modified_decoration_;
   }
+  /** \brief Per input point, its height above its limb's base surface (HeightRefinement::getHeights)
+   *  after a Refined segment(); NaN at the points that have none (non-finite, a forked cloud's
+   *  junction or a side limb left unsegmented). Empty after the Template method or a failure. */
+  const std::vector<float>&
+  getHeights() const
+  {
+    return heights_;
+  }
   /** \brief Median point spacing h of the cloud (the clustering's unit). */
   double
   getPointSpacing() const
@@ -406,6 +414,7 @@ private:
   AxisCloud axis_;
   TemplateDecorationSegmentation<PointT> segmentation_;
   pcl::Indices template_decoration_, refined_decoration_, modified_decoration_;
+  std::vector<float> heights_;
   BSplineSurface::ConstPtr base_;
   std::vector<SegmentedLimb> limbs_;
   std::vector<int> part_limbs_;

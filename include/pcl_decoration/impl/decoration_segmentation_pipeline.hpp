@@ -19,6 +19,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iterator>
+#include <limits>
 #include <numeric>
 
 namespace pcl_decoration
@@ -101,6 +102,7 @@ DecorationSegmentationPipeline<PointT>::segment(std::vector<pcl::PointIndices>& 
   template_decoration_.clear();
   refined_decoration_.clear();
   modified_decoration_.clear();
+  heights_.clear();
   base_.reset();
   limbs_.clear();
   part_limbs_.clear();
@@ -316,6 +318,10 @@ DecorationSegmentationPipeline<PointT>::refine(const pcl::IndicesPtr& finite,
   refinement.segment(refined_decoration_);
   if (!refinement.getErrorMessage().empty())
     return fail("No height refinement: " + refinement.getErrorMessage());
+  const std::vector<float>& heights = refinement.getHeights();
+  heights_.assign(input_->size(), std::numeric_limits<float>::quiet_NaN());
+  for (std::size_t e = 0; e < finite->size(); ++e)
+    heights_[(*finite)[e]] = heights[e];
   std::sort(refined_decoration_.begin(), refined_decoration_.end());
   timings_.refinement = watch.getTimeSeconds();
   return true;
@@ -353,6 +359,7 @@ DecorationSegmentationPipeline<PointT>::segmentLimbs(const std::vector<AxisCloud
         parts.clear();
         limbs_.clear();
         part_limbs_.clear();
+        heights_.clear();
         return;
       }
       continue;  // a side limb too short or too thin to segment stays background
@@ -366,6 +373,13 @@ DecorationSegmentationPipeline<PointT>::segmentLimbs(const std::vector<AxisCloud
     gather(template_decoration_, limb.getTemplateDecoration());
     gather(refined_decoration_, limb.getRefinedDecoration());
     gather(modified_decoration_, limb.getModifiedDecoration());
+    if (!limb.getHeights().empty())
+    {
+      if (heights_.empty())
+        heights_.assign(input_->size(), std::numeric_limits<float>::quiet_NaN());
+      for (const auto index : members[b])
+        heights_[index] = limb.getHeights()[index];
+    }
     const DecorationSegmentationTimings& t = limb.getTimings();
     timings_.classification += t.classification;
     timings_.graph += t.graph;
