@@ -13,6 +13,7 @@ endif()
 option(PCL_DECORATION_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PCL_DECORATION_BUILD_EXAMPLES "Build the example programs" ON)
 option(PCL_DECORATION_BUILD_BENCHMARKS "Build the benchmark programs" ON)
+option(PCL_DECORATION_BUILD_PYTHON "Build the Python module pcl_decoration (pybind11; python/)" ON)
 option(PCL_DECORATION_FUZZ "Build the libFuzzer target fuzz/segment_fuzzer (clang only; scripts/fuzz.sh)" OFF)
 
 include(GNUInstallDirs)
@@ -88,6 +89,12 @@ if(PCL_DECORATION_BUILD_EXAMPLES)
       pcl_decoration_visualization)
     install(TARGETS pcl_decoration_${example_name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   endforeach()
+endif()
+
+# Not with the fuzzer's instrumented library: an ASan-built extension needs the ASan runtime
+# preloaded into the interpreter.
+if(PCL_DECORATION_BUILD_PYTHON AND NOT PCL_DECORATION_FUZZ)
+  add_subdirectory(python)
 endif()
 
 if(PCL_DECORATION_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/CMakeLists.txt)

@@ -12,6 +12,7 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   set(PCL_DECORATION_BUILD_TESTS OFF)
   set(PCL_DECORATION_BUILD_EXAMPLES OFF)
   set(PCL_DECORATION_BUILD_BENCHMARKS OFF)
+  set(PCL_DECORATION_BUILD_PYTHON OFF)  # an ASan-built extension needs the ASan runtime preloaded into python3
   set(PCL_DECORATION_FUZZ OFF)  # the parent must not come back here
   add_subdirectory(.. pcl_decoration)
 endif()

@@ -17,7 +17,8 @@ flags="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-fr
 start=$(date +%s)
 if [ "$step" != test ]; then
 echo "sanitize: configuring $build_dir (g++, -O1 -g1, asserts on, $flags)"
-cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Sanitize -DPCL_DECORATION_BUILD_BENCHMARKS=OFF \
+# No Python module: an ASan-instrumented extension needs the ASan runtime preloaded into the interpreter.
+cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Sanitize -DPCL_DECORATION_BUILD_BENCHMARKS=OFF -DPCL_DECORATION_BUILD_PYTHON=OFF \
   -DCMAKE_C_FLAGS_SANITIZE="-O1 -g1 $flags" -DCMAKE_CXX_FLAGS_SANITIZE="-O1 -g1 $flags" \
   -DCMAKE_EXE_LINKER_FLAGS_SANITIZE="$flags" -DCMAKE_SHARED_LINKER_FLAGS_SANITIZE="$flags" >/dev/null
 echo "sanitize: building everything with -j $jobs"

@@ -1,0 +1,585 @@
+/**
+ * \file pcl_decoration_module.cpp
+ * \brief The Python module pcl_decoration (pybind11): DecorationSegmentationPipeline and
+ *        MedialAxisEstimation on numpy arrays (docs/design.md §7).
+ *
+ *   import pcl_decoration
+ *   labels = pcl_decoration.segment(xyz)                  # (N, 3) float32/float64 -> (N,) uint32
+ *   labels, heights = pcl_decoration.segment(xyz, method="template", return_heights=True)
+ *   axis = pcl_decoration.medial_axis(xyz)                # (M, 14) float32, AXIS_COLUMNS
+ *
+ * Every field of DecorationSegmentationParameters is a keyword argument of segment(): the top
+ * level ones by their own name, the stages' ones by the stage's member name and their own
+ * (axis_step, segmentation_threshold, base_surface_knot_spacing, refinement_blob_threshold); the
+ * enums as the segment tool's option values ("refined" / "template", "centred" / "l1" / "pca",
+ * "foot-top" / "literal"). medial_axis() takes the fields of MedialAxisParameters by their own
+ * names. The defaults are those of the default-constructed structs (default_parameters()).
+ *
+ * The labels are the segment tool's on the same float32 points, bit for bit: the points go into
+ * a pcl::PointCloud<pcl::PointXYZ> in their order, float64 rounded to float32 as the tool's loader
+ * does (static_cast), non-finite points kept (the pipeline skips them, label 0) and is_dense set
+ * as the loader sets it; the same pipeline then runs with the same parameters.
+ */
+
+#include <pcl_decoration/decoration_segmentation_pipeline.h>
+#include <pcl_decoration/medial_axis_estimation.h>
+
+#include <pcl/console/print.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace py = pybind11;
+
+namespace
+{
+using pcl_decoration::CandidateRule;
+using pcl_decoration::DecorationSegmentationParameters;
+using pcl_decoration::MedialAxisMethod;
+using pcl_decoration::MedialAxisParameters;
+using pcl_decoration::SegmentationMethod;
+
+// ---------------------------------------------------------------------------------------------
+// Keyword values: each C++ field type takes the Python values that mean it (a bool only True or
+// False, a count only an integer, a length any real number) and refuses the others with a
+// TypeError naming the keyword. Ranges are the library's to check (ValueError, its message).
+
+std::string
+typeName(py::handle value)
+{
+  return py::str(py::type::handle_of(value).attr("__name__"));
+}
+
+bool
+isBool(py::handle value)
+{
+  return PyBool_Check(value.ptr()) || typeName(value) == "bool_";
+}
+
+void
+assign(bool& target, py::handle value, const std::string& name)
+{
+  if (!isBool(value))
+    throw py::type_error(name + " must be a bool, not " + typeName(value));
+  target = value.cast<bool>();
+}
+
+long long
+integer(py::handle value, const std::string& name)
+{
+  if (isBool(value) || !PyIndex_Check(value.ptr()))
+    throw py::type_error(name + " must be an int, not " + typeName(value));
+  const py::int_ number = py::reinterpret_steal<py::int_>(PyNumber_Index(value.ptr()));
+  int overflow = 0;
+  const long long result = PyLong_AsLongLongAndOverflow(number.ptr(), &overflow);
+  if (overflow != 0)
+    throw py::value_error(name + " is out of range");
+  return result;
+}
+
+void
+assign(int& target, py::handle value, const std::string& name)
+{
+  const long long number = integer(value, name);
+  if (number < std::numeric_limits<int>::min() || number > std::numeric_limits<int>::max())
+    throw py::value_error(name + " is out of range");
+  target = static_cast<int>(number);
+}
+
+void
+assign(std::size_t& target, py::handle value, const std::string& name)
+{
+  const long long number = integer(value, name);
+  if (number < 0)
+    throw py::value_error(name + " must not be negative");
+  target = static_cast<std::size_t>(number);
+}
+
+void
+assign(double& target, py::handle value, const std::string& name)
+{
+  if (isBool(value) || PyUnicode_Check(value.ptr()) || PyBytes_Check(value.ptr()))
+    throw py::type_error(name + " must be a real number, not " + typeName(value));
+  const double number = PyFloat_AsDouble(value.ptr());
+  if (number == -1. && PyErr_Occurred())
+  {
+    PyErr_Clear();
+    throw py::type_error(name + " must be a real number, not " + typeName(value));
+  }
+  target = number;
+}
+
+void
+assign(float& target, py::handle value, const std::string& name)
+{
+  double number = 0.;
+  assign(number, value, name);
+  target = static_cast<float>(number);  // as the segment tool's options
+}
+
+/** \brief An enum field from one of its \a names (the segment tool's option values). */
+template <typename Enum>
+void
+assignEnum(Enum& target, py::handle value, const std::string& name,
+           const std::vector<std::pair<std::string, Enum>>& names)
+{
+  if (!PyUnicode_Check(value.ptr()))
+    throw py::type_error(name + " must be a str, not " + typeName(value));
+  const std::string text = value.cast<std::string>();
+  std::string choices;
+  for (const auto& entry : names)
+  {
+    if (entry.first == text)
+    {
+      target = entry.second;
+      return;
+    }
+    choices += (choices.empty() ? "'" : ", '") + entry.first + "'";
+  }
+  throw py::value_error(name + " must be one of " + choices + ", not '" + text + "'");
+}
+
+const std::vector<std::pair<std::string, SegmentationMethod>> segmentation_methods{
+    {"refined", SegmentationMethod::Refined}, {"template", SegmentationMethod::Template}};
+const std::vector<std::pair<std::string, MedialAxisMethod>> axis_methods{{"centred", MedialAxisMethod::Centred},
+                                                                         {"l1", MedialAxisMethod::L1Skeleton},
+                                                                         {"pca", MedialAxisMethod::PcaCentred}};
+const std::vector<std::pair<std::string, CandidateRule>> candidate_rules{{"foot-top", CandidateRule::FootAndTop},
+                                                                         {"literal", CandidateRule::EveryAreaEdge}};
+
+void
+assign(SegmentationMethod& target, py::handle value, const std::string& name)
+{
+  assignEnum(target, value, name, segmentation_methods);
+}
+void
+assign(MedialAxisMethod& target, py::handle value, const std::string& name)
+{
+  assignEnum(target, value, name, axis_methods);
+}
+void
+assign(CandidateRule& target, py::handle value, const std::string& name)
+{
+  assignEnum(target, value, name, candidate_rules);
+}
+
+template <typename Enum>
+py::object
+enumName(Enum value, const std::vector<std::pair<std::string, Enum>>& names)
+{
+  for (const auto& entry : names)
+    if (entry.second == value)
+      return py::str(entry.first);
+  return py::none();
+}
+
+py::object
+toPython(bool value)
+{
+  return py::bool_(value);
+}
+py::object
+toPython(int value)
+{
+  return py::int_(value);
+}
+py::object
+toPython(std::size_t value)
+{
+  return py::int_(value);
+}
+py::object
+toPython(double value)
+{
+  return py::float_(value);
+}
+/** \brief The shortest decimal that rounds to \a value (0.35, not 0.3499999940395355): given back as
+ *  a keyword, it gives the same float. */
+py::object
+toPython(float value)
+{
+  for (int digits = 6; digits < 9; ++digits)
+  {
+    char text[32];
+    std::snprintf(text, sizeof(text), "%.*g", digits, static_cast<double>(value));
+    const double shortest = std::strtod(text, nullptr);
+    if (static_cast<float>(shortest) == value)
+      return py::float_(shortest);
+  }
+  return py::float_(static_cast<double>(value));  // 9 digits: exact
+}
+py::object
+toPython(SegmentationMethod value)
+{
+  return enumName(value, segmentation_methods);
+}
+py::object
+toPython(MedialAxisMethod value)
+{
+  return enumName(value, axis_methods);
+}
+py::object
+toPython(CandidateRule value)
+{
+  return enumName(value, candidate_rules);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The keyword table: one entry per field of the parameter structs, written once each (the X
+// lists below). A field added to a struct needs its line here.
+
+template <typename Struct>
+struct Field
+{
+  const char* name;
+  void (*set)(Struct&, py::handle, const std::string&);
+  py::object (*get)(const Struct&);
+};
+
+#define PCL_DECORATION_AXIS_FIELDS(X)                                                                                  \
+  X(method)                                                                                                            \
+  X(step)                                                                                                              \
+  X(frame_neighbours)                                                                                                  \
+  X(working_point_count)                                                                                               \
+  X(min_elongation)                                                                                                    \
+  X(sample_count)                                                                                                      \
+  X(repulsion)                                                                                                         \
+  X(initial_neighbourhood)                                                                                             \
+  X(neighbourhood_growth)                                                                                              \
+  X(linearity)                                                                                                         \
+  X(linear_fraction)                                                                                                   \
+  X(max_stages)                                                                                                        \
+  X(max_iterations)                                                                                                    \
+  X(convergence_tolerance)                                                                                             \
+  X(twig_length)                                                                                                       \
+  X(centring_passes)                                                                                                   \
+  X(slab_thickness)                                                                                                    \
+  X(smoothing_bandwidth)                                                                                               \
+  X(end_percentile)                                                                                                    \
+  X(trim_threshold)                                                                                                    \
+  X(angular_weighting)                                                                                                 \
+  X(fork_margin)
+
+#define PCL_DECORATION_PIPELINE_FIELDS(X)                                                                              \
+  X(method)                                                                                                            \
+  X(sector_count)                                                                                                      \
+  X(point_spacing)                                                                                                     \
+  X(template_sample)                                                                                                   \
+  X(graph_radius)                                                                                                      \
+  X(modification)                                                                                                      \
+  X(sor_mean_k)                                                                                                        \
+  X(sor_stddev)                                                                                                        \
+  X(cluster_tolerance)                                                                                                 \
+  X(min_cluster_size)                                                                                                  \
+  X(piece_gap)                                                                                                         \
+  X(part_height_fraction)                                                                                              \
+  X(refined_modification)
+
+#define PCL_DECORATION_SEGMENTATION_FIELDS(X)                                                                          \
+  X(threshold)                                                                                                         \
+  X(rule)                                                                                                              \
+  X(extend_to_minimum)                                                                                                 \
+  X(level)                                                                                                             \
+  X(level_sigmas)                                                                                                      \
+  X(min_level)                                                                                                         \
+  X(min_step)                                                                                                          \
+  X(radius)                                                                                                            \
+  X(ramp_half_width)                                                                                                   \
+  X(window_half_width)                                                                                                 \
+  X(step_height)                                                                                                       \
+  X(half_samples)                                                                                                      \
+  X(edge_width)                                                                                                        \
+  X(max_region_length)                                                                                                 \
+  X(use_rings)                                                                                                         \
+  X(use_strips)                                                                                                        \
+  X(peak_fraction)                                                                                                     \
+  X(peak_smoothing)                                                                                                    \
+  X(peak_radius)
+
+#define PCL_DECORATION_BASE_SURFACE_FIELDS(X)                                                                          \
+  X(knot_spacing)                                                                                                      \
+  X(angular_knots)                                                                                                     \
+  X(smoothness)                                                                                                        \
+  X(upper_cut)                                                                                                         \
+  X(lower_cut)                                                                                                         \
+  X(max_rounds)
+
+#define PCL_DECORATION_REFINEMENT_FIELDS(X)                                                                            \
+  X(smoothing_neighbours)                                                                                              \
+  X(label_neighbours)                                                                                                  \
+  X(smoothing_reach)                                                                                                   \
+  X(blob_threshold)                                                                                                    \
+  X(min_blob_area)                                                                                                     \
+  X(min_peak)                                                                                                          \
+  X(peak_radius)                                                                                                       \
+  X(peak_percentile)                                                                                                   \
+  X(peak_fraction)                                                                                                     \
+  X(stray_factor)                                                                                                      \
+  X(height_weight)                                                                                                     \
+  X(body_filter)                                                                                                       \
+  X(max_rim_rise)                                                                                                      \
+  X(min_rim_slope)                                                                                                     \
+  X(proud_height)                                                                                                      \
+  X(max_part_height)                                                                                                   \
+  X(end_zone)
+
+using PipelineField = Field<DecorationSegmentationParameters>;
+using AxisField = Field<MedialAxisParameters>;
+
+#define PCL_DECORATION_TOP(field)                                                                                      \
+  PipelineField{                                                                                                       \
+      #field, [](DecorationSegmentationParameters& p, py::handle v, const std::string& n) { assign(p.field, v, n); },  \
+      [](const DecorationSegmentationParameters& p) { return toPython(p.field); }},
+#define PCL_DECORATION_NESTED(member, field)                                                                           \
+  PipelineField{                                                                                                       \
+      #member "_" #field,                                                                                              \
+      [](DecorationSegmentationParameters& p, py::handle v, const std::string& n) { assign(p.member.field, v, n); },   \
+      [](const DecorationSegmentationParameters& p) { return toPython(p.member.field); }},
+#define PCL_DECORATION_IN_AXIS(field) PCL_DECORATION_NESTED(axis, field)
+#define PCL_DECORATION_IN_SEGMENTATION(field) PCL_DECORATION_NESTED(segmentation, field)
+#define PCL_DECORATION_IN_BASE_SURFACE(field) PCL_DECORATION_NESTED(base_surface, field)
+#define PCL_DECORATION_IN_REFINEMENT(field) PCL_DECORATION_NESTED(refinement, field)
+#define PCL_DECORATION_AXIS_OWN(field)                                                                                 \
+  AxisField{#field, [](MedialAxisParameters& p, py::handle v, const std::string& n) { assign(p.field, v, n); },        \
+            [](const MedialAxisParameters& p) { return toPython(p.field); }},
+
+// clang-format off
+const std::vector<PipelineField> pipeline_fields{
+    PCL_DECORATION_PIPELINE_FIELDS(PCL_DECORATION_TOP)
+    PCL_DECORATION_AXIS_FIELDS(PCL_DECORATION_IN_AXIS)
+    PCL_DECORATION_SEGMENTATION_FIELDS(PCL_DECORATION_IN_SEGMENTATION)
+    PCL_DECORATION_BASE_SURFACE_FIELDS(PCL_DECORATION_IN_BASE_SURFACE)
+    PCL_DECORATION_REFINEMENT_FIELDS(PCL_DECORATION_IN_REFINEMENT)};
+// clang-format on
+const std::vector<AxisField> axis_fields{PCL_DECORATION_AXIS_FIELDS(PCL_DECORATION_AXIS_OWN)};
+
+/** \brief \a defaults with the keywords of \a kwargs set; a keyword that is no field is a TypeError
+ *  as Python gives for an unexpected keyword argument (\a skip: the function's own keywords). */
+template <typename Struct>
+Struct
+parametersFrom(const py::kwargs& kwargs, const std::vector<Field<Struct>>& fields, const char* function,
+               const char* skip = nullptr)
+{
+  Struct parameters;
+  for (const auto& item : kwargs)
+  {
+    const std::string name = py::str(item.first);
+    if (skip && name == skip)
+      continue;
+    bool known = false;
+    for (const auto& field : fields)
+      if (name == field.name)
+      {
+        field.set(parameters, item.second, name);
+        known = true;
+        break;
+      }
+    if (!known)
+      throw py::type_error(std::string(function) + "() got an unexpected keyword argument '" + name + "'");
+  }
+  return parameters;
+}
+
+template <typename Struct>
+py::dict
+defaultsOf(const std::vector<Field<Struct>>& fields)
+{
+  const Struct defaults{};
+  py::dict result;
+  for (const auto& field : fields)
+    result[field.name] = field.get(defaults);
+  return result;
+}
+
+template <typename Struct>
+std::string
+keywordList(const std::vector<Field<Struct>>& fields)
+{
+  const Struct defaults{};
+  std::string text;
+  for (const auto& field : fields)
+    text += std::string("\n    ") + field.name + "=" + std::string(py::repr(field.get(defaults)));
+  return text;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Points in, labels and arrays out.
+
+/** \brief The rows of \a xyz as float32 points in their order (float64 rounded as the tool's
+ *  loader rounds, static_cast; non-finite points kept, is_dense as the loader sets it). */
+template <typename Scalar>
+void
+copyPoints(const py::array& xyz, pcl::PointCloud<pcl::PointXYZ>& cloud)
+{
+  const auto array = py::array_t<Scalar>::ensure(xyz);
+  const auto view = array.template unchecked<2>();
+  const auto n = static_cast<std::size_t>(view.shape(0));
+  cloud.resize(n);
+  cloud.width = static_cast<std::uint32_t>(n);
+  cloud.height = 1;
+  bool dense = true;
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    pcl::PointXYZ& p = cloud[i];
+    const auto row = static_cast<py::ssize_t>(i);
+    p.x = static_cast<float>(view(row, 0));
+    p.y = static_cast<float>(view(row, 1));
+    p.z = static_cast<float>(view(row, 2));
+    dense = dense && std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+  }
+  cloud.is_dense = dense;
+}
+
+pcl::PointCloud<pcl::PointXYZ>::Ptr
+cloudFrom(const py::handle& object)
+{
+  if (!py::isinstance<py::array>(object))
+    throw py::type_error("xyz must be a numpy array of shape (N, 3), not " + typeName(object));
+  const auto xyz = py::reinterpret_borrow<py::array>(object);
+  const py::dtype dtype = xyz.dtype();
+  if (dtype.kind() != 'f' || (dtype.itemsize() != 4 && dtype.itemsize() != 8))
+    throw py::type_error("xyz must be a float32 or float64 array, not " + std::string(py::str(py::handle(dtype))));
+  if (xyz.ndim() != 2 || xyz.shape(1) != 3)
+  {
+    std::string shape;
+    for (py::ssize_t k = 0; k < xyz.ndim(); ++k)
+      shape += (k ? ", " : "") + std::to_string(xyz.shape(k));
+    throw py::value_error("xyz must have shape (N, 3), not (" + shape + (xyz.ndim() == 1 ? ",)" : ")"));
+  }
+  if (static_cast<std::uint64_t>(xyz.shape(0)) > std::numeric_limits<std::uint32_t>::max())
+    throw py::value_error("xyz has more points than a PCL cloud holds");
+  const pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+  if (dtype.itemsize() == 4)
+    copyPoints<float>(xyz, *cloud);
+  else
+    copyPoints<double>(xyz, *cloud);
+  return cloud;
+}
+
+py::object
+segment(const py::object& xyz, const py::kwargs& kwargs)
+{
+  bool return_heights = false;
+  if (kwargs.contains("return_heights"))
+    assign(return_heights, kwargs["return_heights"], "return_heights");
+  const DecorationSegmentationParameters parameters =
+      parametersFrom(kwargs, pipeline_fields, "segment", "return_heights");
+  const pcl::PointCloud<pcl::PointXYZ>::Ptr cloud = cloudFrom(xyz);
+
+  pcl_decoration::DecorationSegmentationPipeline<pcl::PointXYZ> pipeline;
+  std::vector<std::uint32_t> labels;
+  {
+    py::gil_scoped_release released;
+    pipeline.setInputCloud(cloud);
+    pipeline.setParameters(parameters);
+    std::vector<pcl::PointIndices> parts;
+    pipeline.segment(parts);
+    if (pipeline.getErrorMessage().empty())
+      labels = pcl_decoration::partLabels(parts, cloud->size());
+  }
+  if (!pipeline.getErrorMessage().empty())
+    throw py::value_error(pipeline.getErrorMessage());
+
+  py::array_t<std::uint32_t> result(static_cast<py::ssize_t>(labels.size()));
+  std::copy(labels.begin(), labels.end(), result.mutable_data());
+  if (!return_heights)
+    return std::move(result);
+  py::array_t<float> heights(static_cast<py::ssize_t>(cloud->size()));
+  const std::vector<float>& h = pipeline.getHeights();
+  if (h.size() == cloud->size())
+    std::copy(h.begin(), h.end(), heights.mutable_data());
+  else  // the Template method has no base surface
+    std::fill(heights.mutable_data(), heights.mutable_data() + heights.size(), std::numeric_limits<float>::quiet_NaN());
+  return py::make_tuple(result, heights);
+}
+
+/** \brief The columns of medial_axis(): the fields of pcl_decoration::AxisPoint. */
+const char* const axis_columns[] = {"x",          "y",          "z",        "tangent_x", "tangent_y",
+                                    "tangent_z",  "normal_x",   "normal_y", "normal_z",  "binormal_x",
+                                    "binormal_y", "binormal_z", "radius",   "arc_length"};
+constexpr py::ssize_t axis_column_count = sizeof(axis_columns) / sizeof(axis_columns[0]);
+
+py::array_t<float>
+medialAxis(const py::object& xyz, const py::kwargs& kwargs)
+{
+  const MedialAxisParameters parameters = parametersFrom(kwargs, axis_fields, "medial_axis");
+  const pcl::PointCloud<pcl::PointXYZ>::Ptr cloud = cloudFrom(xyz);
+  pcl_decoration::MedialAxisEstimation<pcl::PointXYZ> estimation;
+  pcl::PointCloud<pcl_decoration::AxisPoint> axis;
+  {
+    py::gil_scoped_release released;
+    estimation.setInputCloud(cloud);
+    estimation.setParameters(parameters);
+    estimation.compute(axis);
+  }
+  if (axis.empty())
+    throw py::value_error(estimation.getErrorMessage().empty() ? std::string("No medial axis.")
+                                                               : estimation.getErrorMessage());
+  py::array_t<float> result({static_cast<py::ssize_t>(axis.size()), axis_column_count});
+  auto out = result.mutable_unchecked<2>();
+  for (std::size_t i = 0; i < axis.size(); ++i)
+  {
+    const pcl_decoration::AxisPoint& a = axis[i];
+    const float values[axis_column_count] = {a.x,           a.y,           a.z,         a.tangent[0], a.tangent[1],
+                                             a.tangent[2],  a.normal[0],   a.normal[1], a.normal[2],  a.binormal[0],
+                                             a.binormal[1], a.binormal[2], a.radius,    a.arc_length};
+    for (py::ssize_t c = 0; c < axis_column_count; ++c)
+      out(static_cast<py::ssize_t>(i), c) = values[c];
+  }
+  return result;
+}
+}  // namespace
+
+PYBIND11_MODULE(pcl_decoration, m)
+{
+  m.doc() = "Segmentation of the decoration (bands, cords, beads) of a scanned limb from its body "
+            "(DecorationSegmentationPipeline of the C++ library pcl_decoration).";
+  // Failures come back as exceptions carrying the library's message: PCL's console copy of it
+  // would only repeat it on stderr (the segment tool silences it alike).
+  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+
+  m.def("segment", &segment, py::arg("xyz"),
+        ("segment(xyz, *, return_heights=False, **parameters)\n\n"
+         "Labels of the points xyz (a float32 or float64 numpy array of shape (N, 3); float64 is "
+         "rounded to float32): a uint32 array of shape (N,), 0 for the background and k for the "
+         "points of the k-th decoration part, largest first; the segment tool's labels on the same "
+         "points, bit for bit. Non-finite points get 0.\n"
+         "return_heights=True: (labels, heights), heights a float32 array of shape (N,), each "
+         "point's height above the base surface (method 'refined'; NaN where a point has none, "
+         "and everywhere with method 'template').\n"
+         "A bad parameter or a cloud the pipeline cannot segment raises ValueError with the "
+         "library's message; an unknown keyword TypeError. Keywords, with their defaults (the "
+         "fields of DecorationSegmentationParameters; axis_*, segmentation_*, base_surface_*, "
+         "refinement_* those of its stages):" +
+         keywordList(pipeline_fields))
+            .c_str());
+  m.def("medial_axis", &medialAxis, py::arg("xyz"),
+        ("medial_axis(xyz, **parameters)\n\n"
+         "The medial axis of the limb xyz (as for segment()), the principal branch in order: a "
+         "float32 array of shape (M, 14), the columns AXIS_COLUMNS (x y z, the frame's tangent, "
+         "normal and binormal, the local radius and the arc length). Failure: ValueError with the "
+         "library's message. Keywords, with their defaults (the fields of MedialAxisParameters):" +
+         keywordList(axis_fields))
+            .c_str());
+  m.def(
+      "default_parameters", [] { return defaultsOf(pipeline_fields); },
+      "The keywords of segment() and their defaults (a default-constructed DecorationSegmentationParameters).");
+  m.def(
+      "default_axis_parameters", [] { return defaultsOf(axis_fields); },
+      "The keywords of medial_axis() and their defaults (a default-constructed MedialAxisParameters).");
+  py::tuple columns(axis_column_count);
+  for (py::ssize_t c = 0; c < axis_column_count; ++c)
+    columns[static_cast<std::size_t>(c)] = py::str(axis_columns[c]);
+  m.attr("AXIS_COLUMNS") = columns;
+}
