@@ -72,6 +72,14 @@ pcl_decoration_add_test(test_visualization visualization SOURCES test_render.cpp
 add_test(NAME InstallConsumer
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(InstallConsumer PROPERTIES TIMEOUT 900 LABELS "install" COST 500)
+# The Python module from the installed prefix: the segment tool's labels bit for bit, its keywords
+# and errors, and the Open3D example (python/, examples/python/).
+if(TARGET pcl_decoration_python)
+  add_test(NAME PythonModule
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python_module_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+            ${PCL_DECORATION_PYTHON_EXECUTABLE})
+  set_tests_properties(PythonModule PROPERTIES TIMEOUT 300 LABELS "install;python" COST 500)
+endif()
 pcl_decoration_add_test(test_profiles profiles SOURCES test_profiles.cpp)
 pcl_decoration_add_test(test_medial_axis medial_axis SOURCES test_medial_axis.cpp
   ACCURACY MedialAxis.AccuracyOnGeneratorLimbs)
