@@ -548,6 +548,8 @@ PYBIND11_MODULE(pcl_decoration, m)
   // Failures come back as exceptions carrying the library's message: PCL's console copy of it
   // would only repeat it on stderr (the segment tool silences it alike).
   pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+  py::options options;
+  options.disable_function_signatures();  // each docstring starts with its own, keywords included
 
   m.def("segment", &segment, py::arg("xyz"),
         ("segment(xyz, *, return_heights=False, **parameters)\n\n"
@@ -574,10 +576,12 @@ PYBIND11_MODULE(pcl_decoration, m)
             .c_str());
   m.def(
       "default_parameters", [] { return defaultsOf(pipeline_fields); },
-      "The keywords of segment() and their defaults (a default-constructed DecorationSegmentationParameters).");
+      "default_parameters()\n\nThe keywords of segment() and their defaults (a default-constructed "
+      "DecorationSegmentationParameters).");
   m.def(
       "default_axis_parameters", [] { return defaultsOf(axis_fields); },
-      "The keywords of medial_axis() and their defaults (a default-constructed MedialAxisParameters).");
+      "default_axis_parameters()\n\nThe keywords of medial_axis() and their defaults (a default-constructed "
+      "MedialAxisParameters).");
   py::tuple columns(axis_column_count);
   for (py::ssize_t c = 0; c < axis_column_count; ++c)
     columns[static_cast<std::size_t>(c)] = py::str(axis_columns[c]);
