@@ -35,6 +35,7 @@ set(PCL_DECORATION_IO_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/src/evaluation.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/limb_decoration_shapes.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/limb_graft.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/mesh_formats.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/mesh_labels.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/synthetic_limb.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/synthetic_limb_surface.cpp)

@@ -5,7 +5,7 @@
  *
  *   pcl_decoration_base_surface IN OUT [--base BASE.pcd] [options]
  *
- * IN is a .pcd or .ply point cloud, or a .ply triangle mesh (its surface is sampled first). OUT
+ * IN is a .pcd or .ply point cloud, or a .ply, .obj or .stl mesh (its surface is sampled first). OUT
  * gets the same points in the same order as a binary PCD with fields x y z label (0 background,
  * 1 decoration; the parts come from clustering later). --base also writes the fitted base surface
  * as points (x y z) at every input point's (s, theta): the body with the decoration taken off.
@@ -55,7 +55,7 @@ printUsage(const char* program, const pcl_decoration::BSplineSurfaceParameters& 
 {
   std::cout
       << "usage: " << program << " IN OUT [options]\n"
-      << "  IN   .pcd or .ply point cloud, or .ply triangle mesh (surface sampled)\n"
+      << "  IN   .pcd or .ply point cloud, or .ply/.obj/.stl mesh (surface sampled)\n"
       << "  OUT  .pcd of the same points, x y z label (1 decoration, 0 background)\n"
       << "options (lengths in the cloud's units; 0 = derived from the cloud's radius R and noise sigma):\n"
       << "  --base FILE            also write the fitted base surface at every point's (s, theta)\n"

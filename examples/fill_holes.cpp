@@ -5,7 +5,7 @@
  *
  *   pcl_decoration_fill_holes IN FILLED [--parts DIR] [--render PNG] [--solid-render PNG] [--mesh-render PNG]
  *
- * IN is a .pcd or .ply point cloud, or a .ply triangle mesh (its surface is sampled first).
+ * IN is a .pcd or .ply point cloud, or a .ply, .obj or .stl mesh (its surface is sampled first).
  * FILLED gets the completed background as a binary PCD with x y z label: the background points
  * (label 0) and the points generated on the base surface (label 1). --parts DIR writes each part's
  * solid (DIR/part_00k.pcd, points with normals; DIR/part_00k.ply, the closed mesh). --render draws
@@ -66,7 +66,7 @@ void
 printUsage(const char* program)
 {
   std::cout << "usage: " << program << " IN FILLED [options]\n"
-            << "  IN     .pcd or .ply point cloud, or .ply triangle mesh (surface sampled)\n"
+            << "  IN     .pcd or .ply point cloud, or .ply/.obj/.stl mesh (surface sampled)\n"
             << "  FILLED .pcd, x y z label: background points (0) and points generated on the base surface (1)\n"
             << "options:\n"
             << "  --parts DIR          each part's solid: DIR/part_00k.pcd (points, normals), DIR/part_00k.ply (mesh)\n"

@@ -4,7 +4,7 @@
  *
  *   pcl_decoration_medial_axis IN OUT [--ply POLY.ply] [--method l1|centred|pca] [options]
  *
- * IN is a .pcd or .ply point cloud, or a .ply triangle mesh (its surface is sampled first). OUT
+ * IN is a .pcd or .ply point cloud, or a .ply, .obj or .stl mesh (its surface is sampled first). OUT
  * gets the ordered samples c_i of the principal branch as a binary PCD of AxisPoint: x y z, the
  * frame (tangent, normal, binormal), the local radius and the arc length. --ply also writes every
  * branch as a polyline PLY (vertices x y z radius, edges) for viewers. On bad input the program
@@ -39,7 +39,7 @@ void
 printUsage(const char* program, const pcl_decoration::MedialAxisParameters& d)
 {
   std::cout << "usage: " << program << " IN OUT [options]\n"
-            << "  IN   .pcd or .ply point cloud, or .ply triangle mesh (surface sampled)\n"
+            << "  IN   .pcd or .ply point cloud, or .ply/.obj/.stl mesh (surface sampled)\n"
             << "  OUT  .pcd of the ordered axis samples (x y z tangent normal binormal radius arc_length)\n"
             << "options (lengths in the cloud's units; 0 = derived from the cloud):\n"
             << "  --ply FILE             also write every branch as a polyline PLY\n"

@@ -69,7 +69,7 @@ printHelp(const char* program)
 {
   std::cout << "Usage: " << program << " IN OUT.pcd [options]\n"
             << "Classify a limb's points into rings and strips around its medial axis and compute\n"
-            << "their differentiation graphs (paper §3.1-3.2). IN: .pcd/.ply cloud or .ply mesh.\n"
+            << "their differentiation graphs (paper §3.1-3.2). IN: .pcd/.ply cloud or .ply/.obj/.stl mesh.\n"
             << "OUT: binary PCD, x y z ring sector u_l u_d v_l v_d alpha_u alpha_v, input order.\n"
             << "Options:\n"
             << "  --axis AXIS.pcd   read the axis (AxisPoint PCD, e.g. pcl_decoration_synth --axis)\n"

@@ -7,7 +7,7 @@
  *   pcl_decoration_segment arm.pcd arm_labels.pcd --evaluate --render arm_labels.png
  *
  * INPUT: a .pcd or .ply point cloud (x y z; other fields ignored, except "label" for --evaluate)
- * or a .ply triangle mesh (its surface is sampled first, --mesh-points). OUTPUT, in the format its
+ * or a .ply, .obj or .stl mesh (its surface is sampled first, --mesh-points). OUTPUT, in the format its
  * extension names: .pcd (binary, x y z label), .ply (binary, x y z, a colour per part and the
  * label as the float property scalar_label, which CloudCompare shows as the scalar field "label"
  * and open3d.t.io reads), .txt or .xyz (lines "x y z label"); the same points in the same order as
@@ -107,7 +107,7 @@ printHelp(const char* program)
   std::cout
       << "Usage: " << program << " INPUT OUTPUT [options]\n"
       << "Separate the decoration of a scanned limb from its body (paper §3, docs/design.md §4).\n"
-      << "INPUT: .pcd/.ply point cloud or .ply mesh. OUTPUT by its extension: .pcd (x y z label),\n"
+      << "INPUT: .pcd/.ply point cloud or .ply/.obj/.stl mesh. OUTPUT by its extension: .pcd (x y z label),\n"
       << ".ply (x y z, colour, scalar_label: CloudCompare, MeshLab, Open3D), .txt/.xyz (x y z label\n"
       << "lines); input order; label 0 background, 1..K decoration parts, largest first. A mesh INPUT with\n"
       << "a .ply OUTPUT gives the mesh back, each vertex and face labelled and coloured. Lengths 0 = derived from the\n"

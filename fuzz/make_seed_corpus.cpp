@@ -16,8 +16,11 @@
 #include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <limits>
 #include <string>
@@ -68,6 +71,68 @@ tubeMesh(int rings, int sectors)
   }
   return mesh;
 }
+/** \brief \a mesh as OBJ text ("v", then "f" lines, 1-based), or 0 on success as PCL's savers. */
+int
+saveObj(const std::string& path, const pcl::PolygonMesh& mesh)
+{
+  pcl::PointCloud<pcl::PointXYZ> vertices;
+  pcl::fromPCLPointCloud2(mesh.cloud, vertices);
+  std::ofstream out(path);
+  out.precision(9);
+  for (const auto& v : vertices)
+    out << "v " << v.x << " " << v.y << " " << v.z << "\n";
+  for (const pcl::Vertices& f : mesh.polygons)
+  {
+    out << "f";
+    for (const pcl::index_t v : f.vertices)
+      out << " " << v + 1;
+    out << "\n";
+  }
+  return out ? 0 : 1;
+}
+
+/** \brief \a mesh's triangles as STL: binary (header "binary stl", so that the fuzzer names it
+ *  .stl) or ASCII ("solid"); 0 on success. */
+int
+saveStl(const std::string& path, const pcl::PolygonMesh& mesh, bool binary)
+{
+  pcl::PointCloud<pcl::PointXYZ> vertices;
+  pcl::fromPCLPointCloud2(mesh.cloud, vertices);
+  std::ofstream out(path, std::ios::binary);
+  std::string header = "binary stl";
+  header.resize(80, ' ');
+  const std::uint32_t count = static_cast<std::uint32_t>(mesh.polygons.size());
+  if (binary)
+  {
+    out << header;
+    out.write(reinterpret_cast<const char*>(&count), 4);
+  }
+  else
+    out << "solid seed\n";
+  for (const pcl::Vertices& f : mesh.polygons)
+  {
+    const float normal[3] = {0.f, 0.f, 0.f};
+    if (binary)
+      out.write(reinterpret_cast<const char*>(normal), 12);
+    else
+      out << "facet normal 0 0 0\nouter loop\n";
+    for (std::size_t c = 0; c < 3; ++c)
+    {
+      const pcl::PointXYZ& v = vertices[f.vertices[std::min(c, f.vertices.size() - 1)]];
+      if (binary)
+        out.write(reinterpret_cast<const char*>(v.data), 12);
+      else
+        out << "vertex " << v.x << " " << v.y << " " << v.z << "\n";
+    }
+    if (binary)
+      out.write("\0\0", 2);
+    else
+      out << "endloop\nendfacet\n";
+  }
+  if (!binary)
+    out << "endsolid seed\n";
+  return out ? 0 : 1;
+}
 }  // namespace
 
 int
@@ -105,11 +170,14 @@ main(int argc, char** argv)
   }
   ok(pcl::io::savePLYFile(path("tube_mesh_ascii.ply"), tubeMesh(24, 16)));
   ok(pcl::io::savePLYFileBinary(path("tube_mesh_binary.ply"), tubeMesh(12, 10)));
+  ok(saveObj(path("tube_mesh.obj"), tubeMesh(12, 10)));
+  ok(saveStl(path("tube_mesh_binary.stl"), tubeMesh(12, 10), true));
+  ok(saveStl(path("tube_mesh_ascii.stl"), tubeMesh(10, 8), false));
   if (failures > 0)
   {
     std::cerr << "make_seed_corpus: " << failures << " files could not be written to " << folder << "\n";
     return 1;
   }
-  std::cout << "make_seed_corpus: 9 seed files in " << folder << "\n";
+  std::cout << "make_seed_corpus: 12 seed files in " << folder << "\n";
   return 0;
 }

@@ -1,7 +1,8 @@
 /**
  * \file segment_fuzzer.cpp
  * \brief libFuzzer target over the tools' path from a file to the parts (issue 9): the bytes are
- *        written to a file (.ply when they start with "ply", else .pcd), read by
+ *        written to a file (.ply when they start with "ply", .stl with "solid" or "binary stl",
+ *        .obj with "v ", else .pcd), read by
  *        pcl_decoration::loadInputCloud (a PLY mesh is sampled to 2000 points) and, when that
  *        succeeds, segmented by the whole DecorationSegmentationPipeline (the default refined
  *        method; every fourth input also the template method). It checks the contract on the way:
@@ -116,8 +117,14 @@ LLVMFuzzerInitialize(int*, char***)
 extern "C" int
 LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
 {
-  const bool ply = size >= 3 && std::memcmp(data, "ply", 3) == 0;
-  const std::string path = scratchPath(ply ? ".ply" : ".pcd");
+  const auto startsWith = [&](const char* prefix) {
+    const std::size_t n = std::strlen(prefix);
+    return size >= n && std::memcmp(data, prefix, n) == 0;
+  };
+  const std::string path = scratchPath(startsWith("ply")                                 ? ".ply"
+                                       : startsWith("solid") || startsWith("binary stl") ? ".stl"
+                                       : startsWith("v ")                                ? ".obj"
+                                                                                         : ".pcd");
   {
     std::FILE* file = std::fopen(path.c_str(), "wb");
     if (!file)

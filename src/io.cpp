@@ -11,6 +11,8 @@
 
 #include <pcl_decoration/io.h>
 
+#include "detail/mesh_formats.h"
+
 #include <pcl/common/io.h>
 #include <pcl/console/print.h>
 #include <pcl/io/pcd_io.h>
@@ -776,11 +778,14 @@ loadInputCloudUnguarded(const std::string& path, pcl::PointCloud<pcl::PointXYZL>
       return fail(error);
     return true;
   }
-  if (extension == ".ply")
+  if (extension == ".ply" || extension == ".obj" || extension == ".stl")
   {
     bool has_faces = false;
     pcl::PolygonMesh mesh;
-    if (!readPly(path, file_size, mesh, has_faces, error))
+    const bool read = extension == ".ply"   ? readPly(path, file_size, mesh, has_faces, error)
+                      : extension == ".obj" ? detail::readObjMesh(path, mesh, error)
+                                            : detail::readStlMesh(path, file_size, mesh, error);
+    if (!read)
       return fail(error);
     if (has_faces || !mesh.polygons.empty())
     {
@@ -795,7 +800,7 @@ loadInputCloudUnguarded(const std::string& path, pcl::PointCloud<pcl::PointXYZL>
       info.mesh = std::make_shared<const pcl::PolygonMesh>(std::move(mesh));
       return true;
     }
-    if (!blobToLabelledCloud(mesh.cloud, cloud, info.has_label, error))
+    if (!blobToLabelledCloud(mesh.cloud, cloud, info.has_label, error))  // a PLY or OBJ of vertices only
       return fail(error);
     return true;
   }
@@ -805,7 +810,7 @@ loadInputCloudUnguarded(const std::string& path, pcl::PointCloud<pcl::PointXYZL>
       return fail(error);
     return true;
   }
-  return fail("unknown file type '" + extension + "' (expected .pcd, .ply, .txt, .xyz or .asc)");
+  return fail("unknown file type '" + extension + "' (expected .pcd, .ply, .obj, .stl, .txt, .xyz or .asc)");
 }
 }  // namespace
 
@@ -838,10 +843,16 @@ loadInputMesh(const std::string& path, pcl::PolygonMesh& mesh, std::string& erro
     std::uint64_t file_size = 0;
     bool has_faces = false;
     const bool readable = checkInputFile(path, file_size, error);
-    if (readable && lowerCase(std::filesystem::path(path).extension().string()) != ".ply")
-      error = "a mesh must be a .ply file";
-    else if (readable && readPly(path, file_size, mesh, has_faces, error) && !has_faces && mesh.polygons.empty())
+    const std::string extension = lowerCase(std::filesystem::path(path).extension().string());
+    if (readable && extension != ".ply" && extension != ".obj" && extension != ".stl")
+      error = "a mesh must be a .ply, .obj or .stl file";
+    else if (readable && extension == ".ply" && readPly(path, file_size, mesh, has_faces, error) && !has_faces &&
+             mesh.polygons.empty())
       error = "the PLY file has no faces (a point cloud, not a mesh)";
+    else if (readable && extension == ".obj" && detail::readObjMesh(path, mesh, error) && mesh.polygons.empty())
+      error = "the OBJ file has no faces (a point cloud, not a mesh)";
+    else if (readable && extension == ".stl")
+      detail::readStlMesh(path, file_size, mesh, error);
   }
   catch (const std::exception& e)
   {

@@ -30,8 +30,7 @@ nearestLabel(const pcl::KdTreeFLANN<pcl::PointXYZ>& search, const std::vector<st
 }  // namespace
 
 bool
-transferLabelsToMesh(const pcl::PolygonMesh& mesh, const pcl::PointCloud<pcl::PointXYZL>& samples,
-                     MeshLabels& labels)
+transferLabelsToMesh(const pcl::PolygonMesh& mesh, const pcl::PointCloud<pcl::PointXYZL>& samples, MeshLabels& labels)
 {
   labels = MeshLabels();
   MeshTriangles triangles;

@@ -467,6 +467,9 @@ writeBadFiles(const TempFolder& folder)
   add("huge_face_count.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
                              "property float z\nelement face 4000000000\nproperty list uchar int vertex_indices\n"
                              "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  add("bad_corner.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 x\n");
+  add("truncated_binary.stl", std::string(80, ' ') + std::string("\x02\0\0\0", 4) + std::string(60, '\0'));
+  add("short_facet.stl", "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n");
   add("unknown_extension.las", "1 2 3\n4 5 6\n");
   add("words.txt", "x y z\nfoo bar baz\n");              // a text cloud with no point line
   add("short_line.xyz", "1 2 3\n4 5\n");                 // a line of two numbers

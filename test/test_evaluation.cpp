@@ -476,6 +476,74 @@ TEST(Io, PlyMeshIsSampledOnItsTriangles)
   }
 }
 
+TEST(Io, ObjAndStlMeshesAreSampledLikeTheirPly)
+{
+  // The tetrahedron as PLY, OBJ (its own vertices, corners as "a/t/n" and negative indices), binary
+  // STL and ASCII STL (a triangle's own three vertices each): the same triangles in the same order,
+  // so the same samples bit for bit.
+  const TempFolder folder;
+  std::vector<Eigen::Vector3d> corners;
+  const pcl::PolygonMesh mesh = tetrahedron(corners);
+  pcl::io::savePLYFileBinary(folder / "mesh.ply", mesh);
+  std::string obj = "# a tetrahedron\no tetra\n";
+  for (const Eigen::Vector3d& c : corners)
+    obj += "v " + std::to_string(c.x()) + " " + std::to_string(c.y()) + " " + std::to_string(c.z()) + "\n";
+  obj += "vn 0 0 1\nf 1/1/1 3/1/1 2/1/1\nf 1//1 2//1 4//1\nf -4 -1 -2\nf 2 3 4\n";
+  writeBytes(folder / "mesh.obj", obj);
+  std::string binary(80, ' '), ascii = "solid tetra\n";
+  const std::uint32_t count = 4;
+  binary.append(reinterpret_cast<const char*>(&count), 4);
+  for (const pcl::Vertices& face : mesh.polygons)
+  {
+    const float normal[3] = {0.f, 0.f, 0.f};
+    binary.append(reinterpret_cast<const char*>(normal), 12);
+    ascii += "  facet normal 0 0 0\n    outer loop\n";
+    for (const pcl::index_t v : face.vertices)
+    {
+      const float xyz[3] = {float(corners[v].x()), float(corners[v].y()), float(corners[v].z())};
+      binary.append(reinterpret_cast<const char*>(xyz), 12);
+      ascii +=
+          "      vertex " + std::to_string(xyz[0]) + " " + std::to_string(xyz[1]) + " " + std::to_string(xyz[2]) + "\n";
+    }
+    binary.append(2, '\0');
+    ascii += "    endloop\n  endfacet\n";
+  }
+  writeBytes(folder / "binary.stl", binary);
+  writeBytes(folder / "ascii.stl", ascii + "endsolid tetra\n");
+
+  pcl::PointCloud<pcl::PointXYZL> reference;
+  pcl_decoration::InputCloudInfo info;
+  ASSERT_TRUE(pcl_decoration::loadInputCloud(folder / "mesh.ply", reference, info, 2000, 3)) << info.error;
+  for (const std::string name : {"mesh.obj", "binary.stl", "ascii.stl"})
+  {
+    pcl::PointCloud<pcl::PointXYZL> cloud;
+    ASSERT_TRUE(pcl_decoration::loadInputCloud(folder / name, cloud, info, 2000, 3)) << info.error;
+    EXPECT_TRUE(info.from_mesh) << name;
+    ASSERT_TRUE(info.mesh) << name;
+    EXPECT_EQ(info.mesh->polygons.size(), 4u) << name;
+    ASSERT_EQ(cloud.size(), reference.size()) << name;
+    for (std::size_t k = 0; k < cloud.size(); ++k)
+      ASSERT_EQ(cloud[k].getVector3fMap(), reference[k].getVector3fMap()) << name << " sample " << k;
+    pcl::PolygonMesh loaded;
+    std::string error;
+    EXPECT_TRUE(pcl_decoration::loadInputMesh(folder / name, loaded, error)) << error;
+  }
+
+  // Bad ones: one line naming the problem, nothing loaded.
+  writeBytes(folder / "bad_corner.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 x\n");
+  writeBytes(folder / "nan_vertex.obj", "v 0 0 nan\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  writeBytes(folder / "truncated.stl", binary.substr(0, binary.size() - 10));
+  writeBytes(folder / "short_facet.stl", "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n");
+  for (const std::string name : {"bad_corner.obj", "nan_vertex.obj", "truncated.stl", "short_facet.stl"})
+  {
+    pcl::PointCloud<pcl::PointXYZL> cloud;
+    EXPECT_FALSE(pcl_decoration::loadInputCloud(folder / name, cloud, info)) << name;
+    EXPECT_TRUE(cloud.empty()) << name;
+    EXPECT_EQ(info.error.find('\n'), std::string::npos) << info.error;
+    EXPECT_NE(info.error.find(name), std::string::npos) << info.error;
+  }
+}
+
 TEST(Io, MeshSamplingIsDeterministicPerSeed)
 {
   std::vector<Eigen::Vector3d> corners;

@@ -1,7 +1,7 @@
 #pragma once
 /**
  * \file io.h
- * \brief Reading the inputs of the tools: PCD or PLY point clouds, and PLY triangle meshes whose
+ * \brief Reading the inputs of the tools: PCD, PLY or text point clouds, and PLY, OBJ or STL meshes whose
  *        surface is sampled to a point cloud (area-weighted), as a scanner would have produced.
  */
 
@@ -57,7 +57,7 @@ meshSurfacePosition(const MeshTriangles& mesh, const MeshSurfacePoint& sample)
          sample.weights[2] * mesh.vertices[t[2]];
 }
 
-/** \brief Load a .ply triangle mesh. Never throws: on a missing, empty, truncated or garbage file,
+/** \brief Load a .ply, .obj or .stl mesh (STL: binary or ASCII). Never throws: on a missing, empty, truncated or garbage file,
  *  or one without faces, returns false with \a error set to one line naming the file and the problem. */
 bool loadInputMesh(const std::string& path, pcl::PolygonMesh& mesh, std::string& error);
 
@@ -69,7 +69,7 @@ bool sampleMeshSurface(const pcl::PolygonMesh& mesh, std::size_t count, std::uin
 /** \brief What loadInputCloud read. */
 struct InputCloudInfo
 {
-  bool from_mesh = false;  ///< a PLY with faces: the cloud is sampled from its surface
+  bool from_mesh = false;  ///< a mesh (PLY with faces, OBJ, STL): the cloud is sampled from its surface
   bool has_label = false;  ///< the file has a "label" (or PLY "scalar_label") field (else every label is 0)
   std::string error;       ///< one line naming the problem when loading failed
   /** the mesh itself when from_mesh (its vertices and faces, in the file's order), else null:
@@ -79,7 +79,7 @@ struct InputCloudInfo
 
 /** \brief Load a .pcd or .ply point cloud (x y z; a "label" field when present goes to
  *  each point's label), a text cloud (.txt, .xyz, .asc: lines "x y z [more columns]", a column
- *  named "label" in a "# x y z ..." header read as the label), or a .ply triangle mesh, whose
+ *  named "label" in a "# x y z ..." header read as the label), or a .ply, .obj or .stl mesh, whose
  *  surface is then sampled to \a mesh_samples points.
  *  Never throws: on a missing, empty, truncated or garbage file, or one with no points, returns
  *  false with info.error set, and leaves \a cloud empty. */
