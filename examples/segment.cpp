@@ -440,12 +440,14 @@ partSolids(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const std::vec
   return true;
 }
 
-/** \brief Writes the files (OUTPUT and --filled in the formats their extensions name, --parts),
+/** \brief Writes the files (OUTPUT and --filled in the formats their extensions name, --parts;
+ *  OUTPUT with the input cloud's own \a fields beside the label, a mesh input's \a mesh labelled),
  *  all or nothing: on a failure no file is renamed over an earlier one, the parts folder goes when
  *  it was made here, and the file is named in one line on stderr. */
 bool
-writeOutputs(const Options& options, const pcl::PointCloud<pcl::PointXYZL>& output, const tools::LabelledMesh* mesh,
-             const pcl::PointCloud<pcl::PointXYZL>& filled, const std::vector<Solid>& solids)
+writeOutputs(const Options& options, const pcl::PointCloud<pcl::PointXYZL>& output, const pcl::PCLPointCloud2* fields,
+             const tools::LabelledMesh* mesh, const pcl::PointCloud<pcl::PointXYZL>& filled,
+             const std::vector<Solid>& solids)
 {
   tools::StagedOutputs out;
   std::string failed;
@@ -454,7 +456,7 @@ writeOutputs(const Options& options, const pcl::PointCloud<pcl::PointXYZL>& outp
   if (mesh_out &&
       !out.stage(options.out, [&](const std::string& file) { return tools::writeLabelledMesh(file, *mesh); }))
     failed = options.out;
-  else if (!mesh_out && !tools::stageLabelled(out, options.out, output))
+  else if (!mesh_out && !tools::stageLabelled(out, options.out, output, fields))
     failed = options.out;
   else if (!options.filled.empty() && !tools::stageLabelled(out, options.filled, filled))
     failed = options.filled;
@@ -574,7 +576,7 @@ main(int argc, char** argv)
     }
     mesh = tools::labelledMesh(*info.mesh, std::move(mesh_labels));
   }
-  if (!writeOutputs(options, output, mesh ? &*mesh : nullptr, filled, solids))
+  if (!writeOutputs(options, output, info.fields.get(), mesh ? &*mesh : nullptr, filled, solids))
     return 1;
 
   std::size_t decoration = 0;

@@ -37,6 +37,7 @@
 #include <pcl_decoration/visualization/labelled_cloud_renderer.h>
 
 #include <pcl/io/pcd_io.h>
+#include <pcl/io/ply_io.h>
 
 #include <sys/stat.h>
 #include <unistd.h>
@@ -369,6 +370,102 @@ requireOtherFile(const std::string& output, const std::string& input)
     throw std::invalid_argument("'" + output + "' names the same file as '" + input + "': it would be overwritten");
 }
 
+/** \brief The input's own fields \a fields (InputCloudInfo::fields) with the labels of \a cloud (the
+ *  same points in the same order): every field kept but an earlier label ("label", "scalar_label")
+ *  and padding ("_"), then for a PLY a colour per part ("rgb") when the input has none, and the
+ *  label: a uint32 "label" for a PCD, a float "scalar_label" for a PLY (as writeLabelled). */
+inline pcl::PCLPointCloud2
+labelledFields(const pcl::PCLPointCloud2& fields, const pcl::PointCloud<pcl::PointXYZL>& cloud, LabelledFormat format)
+{
+  const bool ply = format == LabelledFormat::Ply;
+  bool coloured = false;
+  pcl::PCLPointCloud2 out;
+  out.width = fields.width;
+  out.height = fields.height;
+  out.is_dense = fields.is_dense;
+  std::vector<std::pair<const pcl::PCLPointField*, std::uint32_t>> kept;  // (input field, its size)
+  std::uint32_t offset = 0;
+  for (const pcl::PCLPointField& f : fields.fields)
+  {
+    if (f.name == "label" || f.name == "scalar_label" || f.name == "_" || f.name.empty())
+      continue;
+    coloured = coloured || f.name == "rgb" || f.name == "rgba" || f.name == "red";
+    const std::uint32_t size = f.count * static_cast<std::uint32_t>(pcl::getFieldSize(f.datatype));
+    kept.emplace_back(&f, size);
+    out.fields.push_back(f);
+    out.fields.back().offset = offset;
+    // PCL keeps a packed "rgb" in a float field, and its PLY writer reads it so: an integer one
+    // (as some PCD writers give it) is the same four bytes.
+    if (f.name == "rgb" && f.count == 1 && pcl::getFieldSize(f.datatype) == 4)
+      out.fields.back().datatype = pcl::PCLPointField::FLOAT32;
+    offset += size;
+  }
+  const auto addField = [&](const std::string& name, std::uint8_t datatype) {
+    pcl::PCLPointField f;
+    f.name = name;
+    f.offset = offset;
+    f.datatype = datatype;
+    f.count = 1;
+    out.fields.push_back(f);
+    offset += 4;
+    return f.offset;
+  };
+  const std::uint32_t colour_at = ply && !coloured ? addField("rgb", pcl::PCLPointField::FLOAT32) : 0;
+  const std::uint32_t label_at =
+      addField(ply ? "scalar_label" : "label", ply ? pcl::PCLPointField::FLOAT32 : pcl::PCLPointField::UINT32);
+  out.point_step = offset;
+  out.row_step = out.point_step * out.width;
+  out.data.resize(std::size_t(out.row_step) * out.height);
+  for (std::size_t i = 0; i < cloud.size(); ++i)
+  {
+    const std::uint8_t* from = fields.data.data() + i * fields.point_step;
+    std::uint8_t* to = out.data.data() + i * out.point_step;
+    for (std::size_t k = 0; k < kept.size(); ++k)
+      std::memcpy(to + out.fields[k].offset, from + kept[k].first->offset, kept[k].second);
+    if (ply && !coloured)
+    {
+      const auto c = pcl_decoration::visualization::labelColour(cloud[i].label);
+      const std::uint32_t packed = std::uint32_t(c[0]) << 16 | std::uint32_t(c[1]) << 8 | std::uint32_t(c[2]);
+      std::memcpy(to + colour_at, &packed, 4);  // PCL's rgb: the packed bytes in a float field
+    }
+    if (ply)
+    {
+      const float label = static_cast<float>(cloud[i].label);
+      std::memcpy(to + label_at, &label, 4);
+    }
+    else
+      std::memcpy(to + label_at, &cloud[i].label, 4);
+  }
+  return out;
+}
+
+/** \brief Whether \a fields hold more than float x y z (and a label, and padding): only then has
+ *  the output more to carry than x y z label. */
+inline bool
+moreThanXyz(const pcl::PCLPointCloud2& fields)
+{
+  for (const pcl::PCLPointField& f : fields.fields)
+  {
+    const bool xyz =
+        (f.name == "x" || f.name == "y" || f.name == "z") && f.datatype == pcl::PCLPointField::FLOAT32 && f.count == 1;
+    if (!xyz && f.name != "label" && f.name != "scalar_label" && f.name != "_" && !f.name.empty())
+      return true;
+  }
+  return false;
+}
+
+/** \brief Writes \a cloud at \a path as a binary PCD or PLY with the input's own fields \a fields
+ *  beside the label (labelledFields); a text format gets x y z label (writeLabelled). */
+inline bool
+writeLabelledWithFields(const std::string& path, const pcl::PointCloud<pcl::PointXYZL>& cloud,
+                        const pcl::PCLPointCloud2& fields, LabelledFormat format)
+{
+  const pcl::PCLPointCloud2 blob = labelledFields(fields, cloud, format);
+  if (format == LabelledFormat::Pcd)
+    return pcl::PCDWriter().writeBinary(path, blob) == 0;
+  return pcl::PLYWriter().writeBinary(path, blob, Eigen::Vector4f::Zero(), Eigen::Quaternionf::Identity(), false) == 0;
+}
+
 /** \brief Writes \a cloud at \a path in the labelled format \a format (not Unknown). The PLY
  *  label is a float property named scalar_label: CloudCompare shows it as the scalar field
  *  "label", Open3D (open3d.t.io) reads it as "scalar_label"; the colour is for MeshLab. */
@@ -531,13 +628,18 @@ writeLabelledMesh(const std::string& path, const LabelledMesh& mesh)
   return std::fclose(file) == 0 && ok;
 }
 
-/** \brief Stages \a cloud for \a path in the format its extension names (labelledFormat). */
+/** \brief Stages \a cloud for \a path in the format its extension names (labelledFormat); with the
+ *  input's own fields \a fields (not null, the same points) beside the label in a PCD or PLY. */
 inline bool
-stageLabelled(StagedOutputs& out, const std::string& path, const pcl::PointCloud<pcl::PointXYZL>& cloud)
+stageLabelled(StagedOutputs& out, const std::string& path, const pcl::PointCloud<pcl::PointXYZL>& cloud,
+              const pcl::PCLPointCloud2* fields = nullptr)
 {
   const LabelledFormat format = labelledFormat(path);
-  return format != LabelledFormat::Unknown &&
-         out.stage(path, [&](const std::string& file) { return writeLabelled(file, cloud, format); });
+  const bool with_fields = fields && format != LabelledFormat::Text && moreThanXyz(*fields) &&
+                           std::size_t(fields->width) * fields->height == cloud.size();
+  return format != LabelledFormat::Unknown && out.stage(path, [&](const std::string& file) {
+    return with_fields ? writeLabelledWithFields(file, cloud, *fields, format) : writeLabelled(file, cloud, format);
+  });
 }
 
 /** \brief Writes \a cloud at \a path in the format its extension names, all or nothing. */

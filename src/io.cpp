@@ -776,6 +776,7 @@ loadInputCloudUnguarded(const std::string& path, pcl::PointCloud<pcl::PointXYZL>
       return fail("truncated or malformed PCD file" + (error.empty() ? std::string() : ": " + error));
     if (!blobToLabelledCloud(blob, cloud, info.has_label, error))
       return fail(error);
+    info.fields = std::make_shared<const pcl::PCLPointCloud2>(std::move(blob));
     return true;
   }
   if (extension == ".ply" || extension == ".obj" || extension == ".stl")
@@ -802,6 +803,8 @@ loadInputCloudUnguarded(const std::string& path, pcl::PointCloud<pcl::PointXYZL>
     }
     if (!blobToLabelledCloud(mesh.cloud, cloud, info.has_label, error))  // a PLY or OBJ of vertices only
       return fail(error);
+    if (extension == ".ply")
+      info.fields = std::make_shared<const pcl::PCLPointCloud2>(std::move(mesh.cloud));
     return true;
   }
   if (extension == ".txt" || extension == ".xyz" || extension == ".asc")

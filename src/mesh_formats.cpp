@@ -121,7 +121,7 @@ readStlMesh(const std::string& path, std::uint64_t file_size, pcl::PolygonMesh& 
   std::ifstream in(path, std::ios::binary);
   char header[84] = {};
   pcl::PointCloud<pcl::PointXYZ> vertices;
-  const auto addTriangle = [&](const float (&corners)[9]) {
+  const auto addTriangle = [&](const float(&corners)[9]) {
     pcl::Vertices face;
     for (int c = 0; c < 3; ++c)
     {

@@ -1080,3 +1080,73 @@ TEST(ToolOutput, MeshInMeshOutLabelsTheMeshesOwnVerticesAndFaces)
     EXPECT_TRUE(std::all_of(part.face_labels.begin(), part.face_labels.end(), [k](std::uint32_t l) { return l == k; }));
   }
 }
+
+TEST(ToolOutput, TheInputsOwnFieldsAreKeptBesideTheLabel)
+{
+  // A small arm with colours (a packed uint32 rgb, as some writers give it), normals, an intensity
+  // and an old label: every field comes back in the PCD and PLY outputs, value for value, with the
+  // label replaced by the same labels as for the bare x y z.
+  const TempFolder folder;
+  const std::string arm = smallArmFile(folder);
+  pcl::PointCloud<pcl::PointXYZL> xyz;
+  pcl_decoration::InputCloudInfo info;
+  ASSERT_TRUE(pcl_decoration::loadInputCloud(arm, xyz, info)) << info.error;
+  std::string text = "VERSION 0.7\nFIELDS x y z rgb normal_x normal_y normal_z intensity label\n"
+                     "SIZE 4 4 4 4 4 4 4 4 4\nTYPE F F F U F F F F U\nCOUNT 1 1 1 1 1 1 1 1 1\nWIDTH " +
+                     std::to_string(xyz.size()) + "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " +
+                     std::to_string(xyz.size()) + "\nDATA ascii\n";
+  char line[256];
+  for (std::size_t k = 0; k < xyz.size(); ++k)
+  {
+    const std::uint32_t rgb = std::uint32_t(k % 251) << 16 | std::uint32_t(k % 13) << 8 | 200u;
+    std::snprintf(line, sizeof(line), "%.9g %.9g %.9g %u %.9g %.9g %.9g %.9g 7\n", xyz[k].x, xyz[k].y, xyz[k].z, rgb,
+                  0.25 + k % 3, -0.5, 1., 0.125 * double(k), 7u);
+    text += line;
+  }
+  writeBytes(folder / "rich.pcd", text);
+  ASSERT_EQ(segmentTool(arm + " " + (folder / "bare.pcd"), folder), 0) << readBytes(folder / "err.txt");
+  ASSERT_EQ(segmentTool((folder / "rich.pcd") + " " + (folder / "rich_out.pcd"), folder), 0)
+      << readBytes(folder / "err.txt");
+  ASSERT_EQ(segmentTool((folder / "rich.pcd") + " " + (folder / "rich_out.ply"), folder), 0)
+      << readBytes(folder / "err.txt");
+  pcl::PointCloud<pcl::PointXYZL> bare;
+  ASSERT_TRUE(pcl_decoration::loadInputCloud(folder / "bare.pcd", bare, info)) << info.error;
+
+  pcl::PointCloud<pcl::PointXYZRGBNormal> input, pcd, ply;
+  pcl::PointCloud<pcl::PointXYZI> input_i, pcd_i, ply_i;
+  pcl::PointCloud<pcl::PointXYZL> pcd_l;
+  ASSERT_EQ(pcl::io::loadPCDFile(folder / "rich.pcd", input), 0);
+  ASSERT_EQ(pcl::io::loadPCDFile(folder / "rich.pcd", input_i), 0);
+  ASSERT_EQ(pcl::io::loadPCDFile(folder / "rich_out.pcd", pcd), 0);
+  ASSERT_EQ(pcl::io::loadPCDFile(folder / "rich_out.pcd", pcd_i), 0);
+  ASSERT_EQ(pcl::io::loadPCDFile(folder / "rich_out.pcd", pcd_l), 0);
+  ASSERT_EQ(pcl::io::loadPLYFile(folder / "rich_out.ply", ply), 0);
+  ASSERT_EQ(pcl::io::loadPLYFile(folder / "rich_out.ply", ply_i), 0);
+  pcl::PointCloud<pcl::PointXYZL> ply_l;
+  ASSERT_TRUE(pcl_decoration::loadInputCloud(folder / "rich_out.ply", ply_l, info)) << info.error;
+  ASSERT_EQ(pcd.size(), input.size());
+  ASSERT_EQ(ply.size(), input.size());
+  ASSERT_EQ(bare.size(), input.size());
+  for (std::size_t k = 0; k < input.size(); ++k)
+  {
+    for (const auto* out : {&pcd, &ply})
+    {
+      ASSERT_EQ((*out)[k].getVector3fMap(), input[k].getVector3fMap()) << k;
+      ASSERT_EQ((*out)[k].rgb, input[k].rgb) << k;
+      ASSERT_EQ((*out)[k].getNormalVector3fMap(), input[k].getNormalVector3fMap()) << k;
+    }
+    ASSERT_EQ(pcd_i[k].intensity, input_i[k].intensity) << k;
+    ASSERT_EQ(ply_i[k].intensity, input_i[k].intensity) << k;
+    ASSERT_EQ(pcd_l[k].label, bare[k].label) << k;
+    ASSERT_EQ(ply_l[k].label, bare[k].label) << k;
+  }
+
+  // CloudCompare sees the colours, the normals, the intensity and the label.
+  const std::string display = std::getenv("DISPLAY") ? "" : "xvfb-run -a ";
+  const std::string exported = folder / "rich.asc";
+  ASSERT_EQ(run(display + "CloudCompare -SILENT -AUTO_SAVE OFF -O " + (folder / "rich_out.ply") +
+                " -C_EXPORT_FMT ASC -ADD_HEADER -SAVE_CLOUDS FILE " + exported + " >" + (folder / "cc.txt") + " 2>&1"),
+            0)
+      << "CloudCompare (Debian package cloudcompare) failed or is missing: " << readBytes(folder / "cc.txt");
+  EXPECT_EQ(readBytes(exported).substr(0, readBytes(exported).find('\n')), "//X Y Z R G B intensity label Nx Ny Nz");
+}

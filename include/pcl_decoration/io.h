@@ -75,6 +75,9 @@ struct InputCloudInfo
   /** the mesh itself when from_mesh (its vertices and faces, in the file's order), else null:
    *  the samples' labels go back onto it with transferLabelsToMesh (mesh_labels.h) */
   std::shared_ptr<const pcl::PolygonMesh> mesh;
+  /** the file's own point fields (rgb, normals, intensity, ...: every point, in order) for a PCD or
+   *  PLY point cloud, else null: the tools write them back beside the label */
+  std::shared_ptr<const pcl::PCLPointCloud2> fields;
 };
 
 /** \brief Load a .pcd or .ply point cloud (x y z; a "label" field when present goes to
