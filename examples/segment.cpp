@@ -46,10 +46,13 @@
 #include <pcl_decoration/visualization/labelled_cloud_renderer.h>
 
 #include <pcl/common/io.h>
+#include <pcl/common/time.h>
 #include <pcl/console/print.h>
 #include <pcl/io/ply_io.h>
 
 #include <algorithm>
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -93,6 +96,8 @@ struct Options
 {
   std::string in, out, render, filled, parts;
   bool evaluate = false;
+  /** stage names on stderr as the run goes: 1 on (--progress), 0 off (-q), -1 when stderr is a terminal */
+  int progress = -1;
   std::size_t mesh_points = 100000;
   DecorationSegmentationParameters parameters;
 };
@@ -118,6 +123,8 @@ printHelp(const char* program)
       << "  --evaluate              compare with the input's label field, print one JSON line\n"
       << "  --render PNG            picture of the result (needs X: run under xvfb-run -a)\n"
       << "  --mesh-points N         points sampled from a mesh input (default 100000)\n"
+      << "  --progress, -q          each stage's name and the time on stderr as it starts (default: when\n"
+      << "                          stderr is a terminal), or none (-q, --quiet)\n"
       << "  --filled FILE           the completed background (--method refined): binary .pcd, x y z label,\n"
       << "                          label 0 the background points (input order), 1 the points generated on\n"
       << "                          the base surface where decoration was removed or the scan had holes\n"
@@ -243,6 +250,9 @@ parseOptions(int argc, char** argv, bool& help)
   };
   tools::OptionTable table;
   table.switches = {{"--evaluate", [&] { options.evaluate = true; }},
+                    {"--progress", [&] { options.progress = 1; }},
+                    {"-q", [&] { options.progress = 0; }},
+                    {"--quiet", [&] { options.progress = 0; }},
                     {"--extend-to-minimum", [&] { t.extend_to_minimum = true; }},
                     {"--no-rings", [&] { t.use_rings = false; }},
                     {"--no-strips", [&] { t.use_strips = false; }},
@@ -536,6 +546,13 @@ main(int argc, char** argv)
   pcl_decoration::DecorationSegmentationPipeline<pcl::PointXYZ> pipeline;
   pipeline.setInputCloud(cloud);
   pipeline.setParameters(options.parameters);
+  const pcl::StopWatch clock;
+  const bool progress = options.progress == 1 || (options.progress < 0 && ::isatty(STDERR_FILENO));
+  const auto report = [&clock, progress](const std::string& stage) {
+    if (progress)
+      std::fprintf(stderr, "[%7.2f s] %s\n", clock.getTimeSeconds(), stage.c_str());
+  };
+  pipeline.setProgressCallback(report);
   std::vector<pcl::PointIndices> parts;
   pipeline.segment(parts);
   if (!pipeline.getErrorMessage().empty())
@@ -553,10 +570,18 @@ main(int argc, char** argv)
   // The filled background and the solids (--method refined), before any file is written.
   pcl::PointCloud<pcl::PointXYZL> filled;
   std::vector<Solid> solids;
-  if (!options.filled.empty() && !fillBackground(cloud, labels, pipeline.getLimbs(), filled))
-    return 1;
-  if (!options.parts.empty() && !partSolids(cloud, parts, labels, pipeline.getLimbs(), pipeline.getPartLimbs(), solids))
-    return 1;
+  if (!options.filled.empty())
+  {
+    report("hole filling");
+    if (!fillBackground(cloud, labels, pipeline.getLimbs(), filled))
+      return 1;
+  }
+  if (!options.parts.empty())
+  {
+    report("solids");
+    if (!partSolids(cloud, parts, labels, pipeline.getLimbs(), pipeline.getPartLimbs(), solids))
+      return 1;
+  }
 
   // The picture first: a failure leaves no output file.
   if (!options.render.empty() && !pcl_decoration::visualization::renderLabelledCloud(output, options.render))
@@ -576,6 +601,7 @@ main(int argc, char** argv)
     }
     mesh = tools::labelledMesh(*info.mesh, std::move(mesh_labels));
   }
+  report("writing " + options.out);
   if (!writeOutputs(options, output, info.fields.get(), mesh ? &*mesh : nullptr, filled, solids))
     return 1;
 

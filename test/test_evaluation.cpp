@@ -1150,3 +1150,60 @@ TEST(ToolOutput, TheInputsOwnFieldsAreKeptBesideTheLabel)
       << "CloudCompare (Debian package cloudcompare) failed or is missing: " << readBytes(folder / "cc.txt");
   EXPECT_EQ(readBytes(exported).substr(0, readBytes(exported).find('\n')), "//X Y Z R G B intensity label Nx Ny Nz");
 }
+
+TEST(ToolOutput, ProgressOnStderrWhenAskedOrOnATerminal)
+{
+  // --progress: every stage's name on stderr as it starts, in the pipeline's order, and the same
+  // output file; stderr not a terminal (as here): nothing; on a terminal (script(1) gives one):
+  // the stages unless -q.
+  const TempFolder folder;
+  const std::string arm = smallArmFile(folder);
+  ASSERT_EQ(segmentTool(arm + " " + (folder / "quiet.pcd"), folder), 0) << readBytes(folder / "err.txt");
+  EXPECT_EQ(readBytes(folder / "err.txt"), "");
+  ASSERT_EQ(segmentTool(arm + " " + (folder / "shown.pcd") + " --progress", folder), 0);
+  const std::string shown = readBytes(folder / "err.txt");
+  EXPECT_EQ(readBytes(folder / "shown.pcd"), readBytes(folder / "quiet.pcd"));
+  std::size_t at = 0;
+  for (const std::string stage :
+       {"] medial axis\n", "] rings and strips\n", "] differentiation graphs\n", "] template\n", "] base surface\n",
+        "] height refinement\n", "] parts\n", "] writing "})
+  {
+    const std::size_t found = shown.find(stage, at);
+    ASSERT_NE(found, std::string::npos) << stage << " in\n" << shown;
+    at = found;
+  }
+  ASSERT_EQ(segmentTool(arm + " " + (folder / "q.pcd") + " --progress -q", folder), 0);
+  EXPECT_EQ(readBytes(folder / "err.txt"), "");
+
+  const auto onTerminal = [&](const std::string& options) {
+    const std::string typescript = folder / "typescript.txt";
+    EXPECT_EQ(run("script -qec \"" + toolPath("segment") + " " + arm + " " + (folder / "t.pcd") + options + "\" " +
+                  typescript + " >/dev/null 2>&1"),
+              0);
+    return readBytes(typescript);
+  };
+  EXPECT_NE(onTerminal("").find("] height refinement"), std::string::npos);
+  EXPECT_EQ(onTerminal(" -q").find("] height refinement"), std::string::npos);
+}
+
+TEST(ToolOutput, AFolderOfScansThroughGnuParallel)
+{
+  // The README's recipe for a folder of scans: GNU parallel runs one tool per file; a bad file
+  // fails alone (parallel's exit status counts the failed jobs), the others are written.
+  const TempFolder folder;
+  const std::string arm = smallArmFile(folder);
+  fs::create_directories(folder / "scans");
+  fs::create_directories(folder / "out");
+  fs::copy_file(arm, folder / "scans/a.pcd");
+  fs::copy_file(arm, folder / "scans/b.pcd");
+  writeBytes(folder / "scans/broken.pcd", "not a cloud\n");
+  const int status = run("cd " + (folder / "") + " && parallel -j 2 " + toolPath("segment") +
+                         " {} out/{/.}.ply ::: scans/*.pcd >" + (folder / "parallel.txt") + " 2>&1");
+  EXPECT_EQ(status, 1) << "GNU parallel (Debian package parallel): " << readBytes(folder / "parallel.txt");
+  std::set<std::string> written;
+  for (const auto& entry : fs::directory_iterator(fs::path(folder / "out")))
+    written.insert(entry.path().filename().string());
+  EXPECT_EQ(written, (std::set<std::string>{"a.ply", "b.ply"}));
+  EXPECT_EQ(readBytes(folder / "out/a.ply"), readBytes(folder / "out/b.ply"));
+  EXPECT_NE(readBytes(folder / "parallel.txt").find("broken.pcd"), std::string::npos);
+}

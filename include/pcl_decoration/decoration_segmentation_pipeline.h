@@ -19,7 +19,9 @@
 #include <pcl/point_cloud.h>
 
 #include <cstdint>
+#include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace pcl_decoration
@@ -181,6 +183,14 @@ public:
   setAxis(const AxisCloud::ConstPtr& axis)
   {
     given_axis_ = axis;
+  }
+  /** \brief Called with each stage's name as the stage starts ("medial axis", "rings and strips",
+   *  ..., "parts"; on a forked cloud "limb k of n: " before a limb's stages), for a progress
+   *  display on long runs; none by default. It runs on the calling thread, between the stages. */
+  void
+  setProgressCallback(std::function<void(const std::string&)> progress)
+  {
+    progress_ = std::move(progress);
   }
   /** \brief The SOR modification of §3.4 (default true). */
   void
@@ -403,6 +413,13 @@ private:
    *  part per row. */
   void mergeBeadRows(std::vector<pcl::PointIndices>& parts, double radius) const;
   bool fail(const std::string& message);
+  /** \brief Tells the progress callback, if any, that \a stage starts. */
+  void
+  report(const std::string& stage) const
+  {
+    if (progress_)
+      progress_(stage);
+  }
   /** \brief A forked cloud: each of its \a limbs (MedialAxisEstimation's branches of a forked
    *  cloud) segmented as a limb of its own, on the points it owns (limbOwnership), the junction left
    *  background; the results of the \a principal limb stand for the stages' results. */
@@ -421,6 +438,7 @@ private:
   double spacing_ = 0.;
   DecorationSegmentationTimings timings_;
   std::string error_;
+  std::function<void(const std::string&)> progress_;
 };
 }  // namespace pcl_decoration
 

@@ -145,6 +145,7 @@ DecorationSegmentationPipeline<PointT>::segment(std::vector<pcl::PointIndices>& 
     axis_ = *given_axis_;
   else
   {
+    report("medial axis");
     MedialAxisEstimation<PointT> mae;
     mae.setInputCloud(input_);
     mae.setIndices(finite_ptr);
@@ -168,6 +169,7 @@ DecorationSegmentationPipeline<PointT>::segment(std::vector<pcl::PointIndices>& 
   timings_.axis = watch.getTimeSeconds();
 
   // 2. Rings, strips and their expanded profiles (Refined, of a dense cloud: of a sample).
+  report("rings and strips");
   watch.reset();
   const bool sampled =
       p.method == SegmentationMethod::Refined && p.template_sample > 0 && finite.size() > p.template_sample;
@@ -193,6 +195,7 @@ DecorationSegmentationPipeline<PointT>::segment(std::vector<pcl::PointIndices>& 
   timings_.classification = watch.getTimeSeconds();
 
   // 3. The signed differentiation graphs.
+  report("differentiation graphs");
   watch.reset();
   DifferentiationGraphFeature<PointT, TangentVariation> dg;
   dg.setInputCloud(input_);
@@ -211,6 +214,7 @@ DecorationSegmentationPipeline<PointT>::segment(std::vector<pcl::PointIndices>& 
   timings_.graph = watch.getTimeSeconds();
 
   // 4. The template segmentation (paper §3.3).
+  report("template");
   watch.reset();
   segmentation_.setInputCloud(input_);
   segmentation_.setIndices(template_indices);
@@ -236,6 +240,7 @@ DecorationSegmentationPipeline<PointT>::segment(std::vector<pcl::PointIndices>& 
   }
 
   // 6. The modification of §3.4, then the parts.
+  report("parts");
   watch.reset();
   const bool refined = p.method == SegmentationMethod::Refined;
   const pcl::Indices& decoration = refined ? refined_decoration_ : template_decoration_;
@@ -291,6 +296,7 @@ bool
 DecorationSegmentationPipeline<PointT>::refine(const pcl::IndicesPtr& finite,
                                                const pcl::PointCloud<RectangularSurfacePoint>::ConstPtr& surface)
 {
+  report("base surface");
   pcl::StopWatch watch;
   const pcl::IndicesConstPtr seeds(new pcl::Indices(template_decoration_));
   BSplineSurfaceFitting<PointT> fitting;
@@ -307,6 +313,7 @@ DecorationSegmentationPipeline<PointT>::refine(const pcl::IndicesPtr& finite,
   base_ = base;
   timings_.base_surface = watch.getTimeSeconds();
 
+  report("height refinement");
   watch.reset();
   HeightRefinement<PointT> refinement;
   refinement.setInputCloud(input_);
@@ -349,6 +356,10 @@ DecorationSegmentationPipeline<PointT>::segmentLimbs(const std::vector<AxisCloud
     limb.setIndices(pcl::IndicesPtr(new pcl::Indices(members[b])));
     limb.setParameters(parameters_);
     limb.setAxis(typename AxisCloud::ConstPtr(new AxisCloud(limbs[b])));
+    if (progress_)
+      limb.setProgressCallback([this, b, n = limbs.size()](const std::string& stage) {
+        report("limb " + std::to_string(b + 1) + " of " + std::to_string(n) + ": " + stage);
+      });
     std::vector<pcl::PointIndices> limb_parts;
     limb.segment(limb_parts);
     if (!limb.getErrorMessage().empty())
