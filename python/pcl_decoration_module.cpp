@@ -406,10 +406,9 @@ template <typename Struct>
 std::string
 keywordList(const std::vector<Field<Struct>>& fields)
 {
-  const Struct defaults{};
   std::string text;
-  for (const auto& field : fields)
-    text += std::string("\n    ") + field.name + "=" + std::string(py::repr(field.get(defaults)));
+  for (const auto& [name, value] : defaultsOf(fields))  // a dict keeps the fields' order
+    text += "\n    " + std::string(py::str(name)) + "=" + std::string(py::repr(value));
   return text;
 }
 

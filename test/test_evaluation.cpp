@@ -976,7 +976,11 @@ TEST(ToolOutput, MeshInMeshOutLabelsTheMeshesOwnVerticesAndFaces)
   // The arm preset meshed on its analytic surface: a grid in (s, theta), each vertex with the
   // generator's label there, each face with the label at its middle (its truth).
   const SyntheticLimb limb(SyntheticLimbParameters::preset("arm"));
-  const int rings = 400, around = 256;
+  // Under the sanitizers (sanitized()) a quarter of the grid and of the sample: the same transfer
+  // and writer, each run a whole instrumented one.
+  const bool small = pcl_decoration_test::sanitized();
+  const int rings = small ? 200 : 400, around = small ? 128 : 256;
+  const std::string samples_option = small ? " --mesh-points 25000" : "";
   const double length = limb.centrelineLength(), step = 2. * M_PI / around;
   pcl::PointCloud<pcl::PointXYZ> grid;
   std::vector<std::uint32_t> vertex_truth, face_truth;
@@ -1014,7 +1018,8 @@ TEST(ToolOutput, MeshInMeshOutLabelsTheMeshesOwnVerticesAndFaces)
   ASSERT_EQ(pcl::io::savePLYFileBinary(in, mesh), 0);
 
   // The samples the segmentation ran on (OUTPUT .pcd), scored against the true surface's labels.
-  ASSERT_EQ(segmentTool(in + " " + (folder / "samples.pcd"), folder), 0) << readBytes(folder / "err.txt");
+  ASSERT_EQ(segmentTool(in + " " + (folder / "samples.pcd") + samples_option, folder), 0)
+      << readBytes(folder / "err.txt");
   pcl::PointCloud<pcl::PointXYZL> samples;
   pcl_decoration::InputCloudInfo info;
   ASSERT_TRUE(pcl_decoration::loadInputCloud(folder / "samples.pcd", samples, info)) << info.error;
@@ -1027,7 +1032,7 @@ TEST(ToolOutput, MeshInMeshOutLabelsTheMeshesOwnVerticesAndFaces)
   const double cloud_er = pcl_decoration::evaluateLabels(sample_truth, sample_labels).ER;
 
   // The mesh back (OUTPUT .ply): the same vertices and faces in the same order, each labelled.
-  ASSERT_EQ(segmentTool(in + " " + (folder / "out.ply") + " --parts " + (folder / "parts"), folder), 0)
+  ASSERT_EQ(segmentTool(in + " " + (folder / "out.ply") + samples_option + " --parts " + (folder / "parts"), folder), 0)
       << readBytes(folder / "err.txt");
   LabelledMeshFile out;
   ASSERT_TRUE(readLabelledMeshFile(folder / "out.ply", out));
