@@ -82,6 +82,8 @@ printUsage(const char* program, const pcl_decoration::BSplineSurfaceParameters& 
       << "  --proud-height H       (default 0: 0.07 R)\n"
       << "  --max-part-height H    (default 0: 0.4 R)\n"
       << "  --end-zone L           (default 0: 0.3 R)\n"
+      << "  --max-part-width W     (default 0: 0.8 R)\n"
+      << "  --max-soft-rim-rise L  (default 0: 0.4 R)\n"
       << "  --mesh-samples N       points sampled on a mesh input (default 100000)\n"
       << "  --help                 this text\n";
 }
@@ -143,6 +145,8 @@ main(int argc, char** argv)
         {"--proud-height", real(h.proud_height)},
         {"--max-part-height", real(h.max_part_height)},
         {"--end-zone", real(h.end_zone)},
+        {"--max-part-width", real(h.max_part_width)},
+        {"--max-soft-rim-rise", real(h.max_soft_rim_rise)},
         {"--mesh-samples",
          [&](const std::string& o, const std::string& v) {
            const int n = integer(o, v);

@@ -215,6 +215,9 @@ printHelp(const char* program)
       << "  --proud-height H        (default 0: 0.07 R)\n"
       << "  --max-part-height H     a part standing higher is R-sized anatomy (default 0: 0.4 R)\n"
       << "  --end-zone L            a part at either end of the limb within L is the end (default 0: 0.3 R)\n"
+      << "  --max-part-width W      a part's regions wider than W are body (default 0: 0.8 R)\n"
+      << "  --max-soft-rim-rise L   a part whose rim is flatter than --min-rim-slope and climbs over more\n"
+      << "                          than L is body (default 0: 0.4 R)\n"
       << "  --no-body-filter        keep every part (default: parts of smooth anatomy, a hand, a foot,\n"
       << "                          a crease or a limb's end are dropped; see HeightRefinementParameters)\n"
       << "  --refined-modification  run the SOR passes of §3.4 after the refinement too (default off:\n"
@@ -354,7 +357,9 @@ parseOptions(int argc, char** argv, bool& help)
         {"--min-rim-slope", length(r.min_rim_slope)},
         {"--proud-height", length(r.proud_height)},
         {"--max-part-height", length(r.max_part_height)},
-        {"--end-zone", length(r.end_zone)}};
+        {"--end-zone", length(r.end_zone)},
+        {"--max-part-width", length(r.max_part_width)},
+        {"--max-soft-rim-rise", length(r.max_soft_rim_rise)}};
   std::vector<std::string> positional;
   help = tools::walkOptions(argc, argv, table, positional);
   if (help)

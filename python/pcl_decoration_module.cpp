@@ -332,7 +332,9 @@ struct Field
   X(min_rim_slope)                                                                                                     \
   X(proud_height)                                                                                                      \
   X(max_part_height)                                                                                                   \
-  X(end_zone)
+  X(end_zone)                                                                                                          \
+  X(max_part_width)                                                                                                    \
+  X(max_soft_rim_rise)
 
 using PipelineField = Field<DecorationSegmentationParameters>;
 using AxisField = Field<MedialAxisParameters>;

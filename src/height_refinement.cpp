@@ -17,6 +17,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <queue>
 #include <sstream>
 
 namespace pcl_decoration
@@ -480,6 +481,17 @@ partShapes(const Eigen::Matrix2Xd& chart, const std::vector<float>& smoothed, co
   return shapes;
 }
 
+/** \brief Whether a part's rim is both soft and long (HeightRefinementParameters::max_soft_rim_rise):
+ *  flatter than min_rim_slope and rising over more than max_soft_rim_rise (never below 4 times the
+ *  smoothing's reach, as the rise limit of isBody), the flank of a hump (a foot's sole: a slope of
+ *  0.22 over 0.42 R) rather than a soft-edged decoration's (0.15-0.19 over 0.36-0.37 R). */
+bool
+isSoftHump(const PartShape& shape, const HeightRefinementParameters& p, double radius)
+{
+  const double soft_rise = p.max_soft_rim_rise > 0. ? p.max_soft_rim_rise : 0.4 * radius;
+  return shape.rim_slope < p.min_rim_slope && shape.rim_rise > std::max(soft_rise, 4. * shape.reach);
+}
+
 /** \brief Whether a part of shape \a shape is body rather than decoration (the rules of
  *  HeightRefinementParameters::body_filter), on a limb spanning [\a limb_low, \a limb_high] along s. */
 bool
@@ -499,14 +511,85 @@ isBody(const PartShape& shape, const HeightRefinementParameters& p, double radiu
   const double min_slope = shape.peak >= proud ? p.min_rim_slope / 3. : std::min(p.min_rim_slope, step_slope);
   const bool at_low_end = shape.s_low < limb_low + zone && shape.s_median < limb_low + 5. * zone;
   const bool at_high_end = shape.s_high > limb_high - zone && shape.s_median > limb_high - 5. * zone;
-  return !shape.has_rim || shape.rim_rise > rise_limit || shape.rim_slope < min_slope || shape.peak > tallest ||
-         at_low_end || at_high_end;
+  return !shape.has_rim || shape.rim_rise > rise_limit || isSoftHump(shape, p, radius) || shape.rim_slope < min_slope ||
+         shape.peak > tallest || at_low_end || at_high_end;
 }
 
-/** \brief Clears the labels of the parts that are body (isBody). */
+/** \brief Each labelled point's distance from the nearest of the \a sources (points of its own
+ *  part, labelledParts), along the first \a ks neighbours within the part (3D edge lengths,
+ *  Dijkstra), up to \a reach; infinity off the parts and where no source lies within reach. */
+std::vector<float>
+partDistances(const Eigen::Matrix3Xf& points, const detail::NeighbourTable& neighbours, int k, int ks,
+              const std::vector<int>& part, const std::vector<char>& sources, float reach)
+{
+  const std::size_t n = part.size();
+  std::vector<float> distance(n, std::numeric_limits<float>::infinity());
+  using Entry = std::pair<float, int>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> front;  // ties by index
+  for (std::size_t i = 0; i < n; ++i)
+    if (part[i] >= 0 && sources[i])
+    {
+      distance[i] = 0.f;
+      front.emplace(0.f, static_cast<int>(i));
+    }
+  while (!front.empty())
+  {
+    const auto [d, i] = front.top();
+    front.pop();
+    if (d > distance[i])
+      continue;
+    for (int j = 1; j < ks; ++j)
+    {
+      const int g = neighbours[static_cast<std::size_t>(i) * k + j];
+      if (part[g] != part[i])
+        continue;
+      const float e = d + std::sqrt(sqrDistance(points, static_cast<std::size_t>(i), g));
+      if (e < distance[g] && e <= reach)
+      {
+        distance[g] = e;
+        front.emplace(e, g);
+      }
+    }
+  }
+  return distance;
+}
+
+/** \brief Clears the labels of the parts' wide regions (HeightRefinementParameters::max_part_width;
+ *  the parts of \a part, -1 off them): the morphological opening of each part by a disc of radius
+ *  \a half_width, the points within
+ *  half_width (along the part) of a point farther than half_width from the part's rim. A band, a
+ *  cord, a bead is narrower; a foot's sole or instep is not. Returns whether a label was cleared. */
+bool
+clearWideRegions(const Eigen::Matrix3Xf& points, const detail::NeighbourTable& neighbours, int k, int ks,
+                 const std::vector<int>& part, const std::vector<char>& rim, double half_width,
+                 std::vector<std::uint32_t>& labels)
+{
+  const float reach = static_cast<float>(half_width);
+  const std::vector<float> inside =
+      partDistances(points, neighbours, k, ks, part, rim, std::numeric_limits<float>::max());
+  std::vector<char> core(part.size(), 0);
+  bool any = false;
+  for (std::size_t i = 0; i < part.size(); ++i)
+    if (part[i] >= 0 && std::isfinite(inside[i]) && inside[i] > reach)
+    {
+      core[i] = 1;
+      any = true;
+    }
+  if (!any)
+    return false;
+  const std::vector<float> near = partDistances(points, neighbours, k, ks, part, core, reach);
+  for (std::size_t i = 0; i < part.size(); ++i)
+    if (std::isfinite(near[i]))
+      labels[i] = 0;
+  return true;
+}
+
+/** \brief Clears the labels of the parts that are body (isBody), then those of the wide regions of
+ *  the parts left (clearWideRegions), then those of the pieces left that are body. */
 void
-dropBodyParts(const Eigen::Matrix2Xd& chart, const std::vector<float>& smoothed, const std::vector<float>& spread,
-              const detail::NeighbourTable& neighbours, const std::vector<char>& strays, int k, int ks, double radius,
+dropBodyParts(const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, const std::vector<float>& smoothed,
+              const std::vector<float>& spread, const detail::NeighbourTable& neighbours,
+              const std::vector<char>& strays, int k, int ks, double radius,
               const HeightRefinementParameters& parameters, std::vector<std::uint32_t>& labels)
 {
   std::vector<int> part;
@@ -526,6 +609,28 @@ dropBodyParts(const Eigen::Matrix2Xd& chart, const std::vector<float>& smoothed,
     body[c] = isBody(shapes[c], parameters, radius, limb_low, limb_high);
   for (std::size_t i = 0; i < labels.size(); ++i)
     if (part[i] >= 0 && body[part[i]])
+      labels[i] = 0;
+  // The wide regions of the parts left whose rim is no sharp step (it rises over more than 0.6 of
+  // max_rim_rise, 0.27 R; a sharp step's rise is about the smoothing's width: the presets 0.19-0.26
+  // R, a band 0.95 R wide 0.20-0.23 R): a foot's sole (0.42 R), also where it joined a band or a
+  // cord (0.29-0.42 R). They are cleared, and the pieces left judged by the same rules.
+  const double half_width = 0.5 * (parameters.max_part_width > 0. ? parameters.max_part_width : 0.8 * radius);
+  const double soft_rim = 0.6 * (parameters.max_rim_rise > 0. ? parameters.max_rim_rise : 0.45 * radius);
+  bool open = false;
+  for (std::size_t i = 0; i < labels.size(); ++i)
+    if (part[i] >= 0 && (body[part[i]] || !(shapes[part[i]].rim_rise > soft_rim)))
+      part[i] = -1;
+    else if (part[i] >= 0)
+      open = true;
+  if (!open || !clearWideRegions(points, neighbours, k, ks, part, rim, half_width, labels))
+    return;
+  const int pieces = labelledParts(labels, neighbours, strays, k, ks, part, rim);
+  if (pieces == 0)
+    return;
+  const std::vector<PartShape> piece_shapes =
+      partShapes(chart, smoothed, spread, neighbours, strays, k, ks, radius, part, rim, pieces);
+  for (std::size_t i = 0; i < labels.size(); ++i)
+    if (part[i] >= 0 && isBody(piece_shapes[part[i]], parameters, radius, limb_low, limb_high))
       labels[i] = 0;
 }
 
@@ -565,6 +670,10 @@ invalidParameter(const HeightRefinementParameters& p)
     return bad("maximum part height", p.max_part_height, ">= 0 and finite");
   if (!(p.end_zone >= 0.) || !std::isfinite(p.end_zone))
     return bad("end zone", p.end_zone, ">= 0 and finite");
+  if (!(p.max_part_width >= 0.) || !std::isfinite(p.max_part_width))
+    return bad("maximum part width", p.max_part_width, ">= 0 and finite");
+  if (!(p.max_soft_rim_rise >= 0.) || !std::isfinite(p.max_soft_rim_rise))
+    return bad("maximum soft rim rise", p.max_soft_rim_rise, ">= 0 and finite");
   return std::string();
 }
 /** \brief The k nearest of sorted point \a q in cell \a c (its keys sorted in the block returned in \a used,
@@ -1161,7 +1270,7 @@ labelBlobs(const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, const 
   if (parameters.body_filter)
   {
     const std::vector<std::uint32_t> before = thresholds ? labels : std::vector<std::uint32_t>();
-    dropBodyParts(chart, smoothed, spread, neighbours, strays, k, ks, radius, parameters, labels);
+    dropBodyParts(points, chart, smoothed, spread, neighbours, strays, k, ks, radius, parameters, labels);
     if (thresholds)
       for (std::size_t i = 0; i < n; ++i)
         thresholds->body[i] = before[i] && !labels[i];

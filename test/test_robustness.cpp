@@ -782,7 +782,9 @@ TEST(RobustnessParameters, BSplineSurfaceFittingAndHeightRefinement)
       {"min_rim_slope", &HeightRefinementParameters::min_rim_slope},
       {"proud_height", &HeightRefinementParameters::proud_height},
       {"max_part_height", &HeightRefinementParameters::max_part_height},
-      {"end_zone", &HeightRefinementParameters::end_zone}};
+      {"end_zone", &HeightRefinementParameters::end_zone},
+      {"max_part_width", &HeightRefinementParameters::max_part_width},
+      {"max_soft_rim_rise", &HeightRefinementParameters::max_soft_rim_rise}};
   for (const auto& [name, member] : height_reals)
     tryValues<double>(name, kBadReals, std::function<std::string(double)>([&, m = member](double v) {
                         HeightRefinementParameters p;

@@ -385,6 +385,8 @@ TEST(RobustnessTools, SegmentOptionValues)
                               "--proud-height",
                               "--max-part-height",
                               "--end-zone",
+                              "--max-part-width",
+                              "--max-soft-rim-rise",
                               "--mesh-points",
                               "--method",
                               "--rule"});
@@ -444,12 +446,13 @@ TEST(RobustnessTools, MedialAxisOptionValues)
 TEST(RobustnessTools, ProfilesBaseSurfaceAndSweepOptionValues)
 {
   tryOptionValues("profiles", {"--sectors", "--spacing", "--radius", "--ring", "--strip", "--mesh-points"});
-  tryOptionValues("base_surface",
-                  {"--knot-spacing",    "--angular-knots", "--smoothness",   "--upper-cut",       "--lower-cut",
-                   "--max-rounds",      "--smoothing-k",   "--label-k",      "--smoothing-reach", "--blob-threshold",
-                   "--min-blob-area",   "--min-peak",      "--peak-radius",  "--peak-percentile", "--peak-fraction",
-                   "--stray-factor",    "--height-weight", "--max-rim-rise", "--min-rim-slope",   "--proud-height",
-                   "--max-part-height", "--end-zone",      "--mesh-samples"});
+  tryOptionValues("base_surface", {"--knot-spacing",    "--angular-knots",   "--smoothness",     "--upper-cut",
+                                   "--lower-cut",       "--max-rounds",      "--smoothing-k",    "--label-k",
+                                   "--smoothing-reach", "--blob-threshold",  "--min-blob-area",  "--min-peak",
+                                   "--peak-radius",     "--peak-percentile", "--peak-fraction",  "--stray-factor",
+                                   "--height-weight",   "--max-rim-rise",    "--min-rim-slope",  "--proud-height",
+                                   "--max-part-height", "--end-zone",        "--max-part-width", "--max-soft-rim-rise",
+                                   "--mesh-samples"});
   tryOptionValues("threshold_sweep", {"--from", "--to", "--step", "--rule"});
 }
 

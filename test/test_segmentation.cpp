@@ -1178,11 +1178,14 @@ TEST(PipelineRefined, GraftedRealArmPartsArePieces)
 TEST(PipelineRefined, BareRealLegWithItsFootRuns)
 {
   // A closed foot at one end: the base radius reaches zero at the toes (this stopped the run with
-  // "the base surface has no positive radius"). The foot is still partly flagged (11.5 %; 22 %
-  // without the body filter): the bound guards what is reached, the 1 % target is not yet met.
+  // "the base surface has no positive radius"). The foot's sole and instep can pass the rim and
+  // height rules (11.5 % flagged here; 22 % without the body filter); the rules on wide regions
+  // (max_part_width) and soft humps (max_soft_rim_rise) leave 6.2 % here, where a narrower piece
+  // of the sole keeps a steep rim (0 % in the real limbs benchmark's noise, 0-6.2 % over five noise
+  // seeds): the bound guards what is reached, the 1 % target is not met on every noise.
   const auto leg = bareRealLimb("jenner_child_legs.ply", 0.020);
   ASSERT_EQ(leg->size(), 100000u) << "missing " << PCL_DECORATION_REAL_DATA_DIR << "/plain/jenner_child_legs.ply";
-  EXPECT_LE(flaggedShare(leg), 0.15);
+  EXPECT_LE(flaggedShare(leg), 0.07);
 }
 
 // Labels hang on the geometry, not on the bits (docs/design.md §6.8: the medial axis sums and

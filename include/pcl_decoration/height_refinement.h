@@ -48,8 +48,11 @@ struct HeightRefinementParameters
    *  through their k_s neighbourhoods) is smooth anatomy, a scan's crease or a limb's end, not
    *  decoration, and loses its labels, when its rim (its points with an unlabelled neighbour) rises
    *  over more than max_rim_rise, is flatter than min_rim_slope (a third of it for a part standing
-   *  proud_height or more), when it stands higher than max_part_height, or when it reaches into the
-   *  end_zone of either end of the limb with half of it within five end zones of that end. */
+   *  proud_height or more), when its rim is flatter than min_rim_slope and rises over more than
+   *  max_soft_rim_rise, when it stands higher than max_part_height, or when it reaches into the
+   *  end_zone of either end of the limb with half of it within five end zones of that end; and the
+   *  regions wider than max_part_width of a part whose rim is no sharp step lose theirs (the pieces
+   *  left are judged again). */
   bool body_filter = true;
   /** \brief Longest rim rise: the median over the rim points of twice the smoothed height over its
    *  slope, the length over which the flank climbs from the body to the peak (a bevel or a cord's
@@ -63,6 +66,16 @@ struct HeightRefinementParameters
   double proud_height = 0.;     ///< a part this high needs only a third of min_rim_slope; 0: 0.07 R
   double max_part_height = 0.;  ///< a part higher than this (95th percentile) is R-sized anatomy; 0: 0.4 R
   double end_zone = 0.;         ///< the ends of the limb along s; 0: 0.3 R
+  /** \brief Widest decoration with a soft rim: where a part whose rim rises over more than 0.6
+   *  max_rim_rise (no sharp step) is wider, the points within half of this (along the part) of a
+   *  point farther than half of it from the part's rim are body (the opening of the part by a disc
+   *  of half this width: a foot's sole, 0.86 R wide; the measured bands, cords, beads and a manacle
+   *  at most 0.68 R; a wider band's rim is a step), and the pieces left are judged again; 0: 0.8 R. */
+  double max_part_width = 0.;
+  /** \brief Longest soft rim: a part whose rim is flatter than min_rim_slope and rises over more
+   *  than this is body (a foot's hump: slope 0.22 over 0.42 R; soft-edged decoration of a marble
+   *  scan rises over 0.36-0.37 R); 0: 0.4 R. */
+  double max_soft_rim_rise = 0.;
 };
 
 namespace detail
