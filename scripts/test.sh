@@ -5,9 +5,9 @@
 # and a bounded libFuzzer run over file -> pipeline (scripts/fuzz.sh, $FUZZ_RUNS executions).
 # SANITIZE=0 or FUZZ=0 leave those out (a quick local run); CI runs everything.
 # The sanitizer build runs during the Release build and suite, and the fuzzer's build during the
-# sanitizer suite, in the background, in a session of its own (so that it can be stopped as one
-# group) at nice 19. Under the kernel's autogroup scheduling (on in Debian's kernels) a session
-# shares the CPU evenly with the others, so the background build takes about half of it, not only
+# sanitizer suite, in the background, started with setsid (so that it can be stopped as one
+# group) at nice 19. Under the kernel's autogroup scheduling (on in Debian's kernels) each setsid
+# group shares the CPU evenly with the others, so the background build takes about half of it, not only
 # what the foreground leaves idle: the work is the same and the cores stay busy either way. It gets
 # the normal priority back when the suite ends, and its output is shown when it is waited for.
 set -euo pipefail
