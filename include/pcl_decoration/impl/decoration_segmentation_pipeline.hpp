@@ -4,6 +4,7 @@
 #include <pcl_decoration/differentiation_graph_feature.h>
 #include <pcl_decoration/rectangular_surface_classification.h>
 #include <pcl_decoration/impl/euclidean_clusters.h>
+#include <pcl_decoration/impl/part_order.h>
 #include <pcl_decoration/impl/union_find.h>
 #include <pcl_decoration/impl/unit_hash.h>
 #include <pcl_decoration/impl/template_decoration_segmentation.hpp>
@@ -26,26 +27,6 @@ namespace pcl_decoration
 {
 namespace detail
 {
-/** \brief The parts' order, largest first; equal sizes by their smallest index (each part sorted),
- *  so the order never depends on the sort. */
-inline bool
-largerPart(const pcl::PointIndices& x, const pcl::PointIndices& y)
-{
-  if (x.indices.size() != y.indices.size())
-    return x.indices.size() > y.indices.size();
-  return x.indices.front() < y.indices.front();
-}
-
-/** \brief Joins the trees of \a a and \a b in the union-find forest \a parent (the smaller root wins). */
-inline void
-unite(std::vector<int>& parent, int a, int b)
-{
-  a = findRoot(parent, a);
-  b = findRoot(parent, b);
-  if (a != b)
-    parent[std::max(a, b)] = std::min(a, b);
-}
-
 /** \brief Replaces \a parts by one part per tree of \a parent (each in the order of its first
  *  member, the members' indices appended in their order). */
 inline void

@@ -1,9 +1,11 @@
 #pragma once
 /**
  * \file union_find.h
- * \brief The root of an element in a union-find forest (parent links), with path halving.
+ * \brief A union-find forest (parent links): the root of an element, with path halving, and the
+ *        union of two trees.
  */
 
+#include <algorithm>
 #include <vector>
 
 namespace pcl_decoration
@@ -20,6 +22,16 @@ findRoot(std::vector<int>& parent, int i)
     i = parent[i];
   }
   return i;
+}
+
+/** \brief Joins the trees of \a a and \a b in the union-find forest \a parent (the smaller root wins). */
+inline void
+unite(std::vector<int>& parent, int a, int b)
+{
+  a = findRoot(parent, a);
+  b = findRoot(parent, b);
+  if (a != b)
+    parent[std::max(a, b)] = std::min(a, b);
 }
 }  // namespace detail
 }  // namespace pcl_decoration
