@@ -309,9 +309,9 @@ TEST(Invariants, EveryStageIsIdenticalAcrossRunsAndThreadCounts)
 {
   // One, two and four or more threads, each run once (the default count's run is the first), all
   // compared with the one-thread run; the Release run also repeats the default set-up. Under the
-  // sanitizers (sanitized()) a third of the arm and no repeat: the same parallel loops over 10000
+  // sanitizers (sanitized()) a fifth of the arm and no repeat: the same parallel loops over 6000
   // points, each run a whole instrumented one (a race shows as a thread count that differs).
-  const Cloud::Ptr cloud = xyz(smallArm(sanitized() ? 10000 : 30000, 10));
+  const Cloud::Ptr cloud = xyz(smallArm(sanitized() ? 6000 : 30000, 10));
   const StageResults first = runStages(cloud);
   EXPECT_FALSE(first.parts_refined.empty());
 #ifdef _OPENMP
@@ -367,9 +367,9 @@ TEST(Invariants, RigidMotionAndUniformScaleChangeAtMostHalfAPercent)
       {"scale 0.01 (cm to m), rotation", Affine(Eigen::AngleAxisd(-0.6, axis1)) * Affine(Eigen::Scaling(0.01))},
       {"scale 10 (cm to mm), shift", Affine(Eigen::Translation3d(500., 500., -200.)) * Affine(Eigen::Scaling(10.))},
       {"half turn", Affine(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitY()))}};
-  // Under the sanitizers the first two motions (sweepCases): the others take the same code at the
+  // Under the sanitizers the first motion (sweepCases): the others take the same code at the
   // same size, each a whole instrumented 90k-point run.
-  for (const Motion& m : pcl_decoration_test::sweepCases(motions, 2))
+  for (const Motion& m : pcl_decoration_test::sweepCases(motions))
   {
     const std::vector<std::uint32_t> moved = pipelineLabels(transformed(*cloud, m.transform));
     const double changed = changedFraction(reference, moved);

@@ -72,10 +72,11 @@ finitePoint(const pcl::PointXYZ& p)
 }
 
 /** Every stage from the axis on, on one cloud, checked as it goes: sizes, index bookkeeping, the
- *  error contract (a failure: a one-line error and an empty result). \a axis_in: the axis to use
- *  when the estimation refuses the cloud (nullptr: a straight stand-in). */
+ *  error contract (a failure: a one-line error and an empty result). When the estimation refuses
+ *  the cloud the later stages take a straight stand-in axis. \a item: the cloud's position in the
+ *  sweep (sweepShare picks the pipeline's method by it under the sanitizers). */
 void
-runEveryStage(const AwkwardCloud& c)
+runEveryStage(const AwkwardCloud& c, std::size_t item)
 {
   SCOPED_TRACE(c.name);
   const Cloud& cloud = *c.cloud;
@@ -245,8 +246,10 @@ runEveryStage(const AwkwardCloud& c)
     EXPECT_FALSE(c.limb_like) << refinement.getErrorMessage();
   }
 
-  // 7. The whole pipeline, both methods.
-  for (const SegmentationMethod method : {SegmentationMethod::Refined, SegmentationMethod::Template})
+  // 7. The whole pipeline, both methods (under the sanitizers one of them per cloud, in turn:
+  // sweepShare; the limb-like clouds still give each method several).
+  const std::vector<SegmentationMethod> methods{SegmentationMethod::Refined, SegmentationMethod::Template};
+  for (const SegmentationMethod method : pcl_decoration_test::sweepShare(methods, item))
   {
     SCOPED_TRACE(method == SegmentationMethod::Refined ? "refined" : "template");
     DecorationSegmentationPipeline<pcl::PointXYZ> pipeline;
@@ -277,8 +280,10 @@ runEveryStage(const AwkwardCloud& c)
 
 TEST(Robustness, EveryStageOnEveryAwkwardCloud)
 {
+  // The limb-like clouds and the others each take the pipeline's methods in turn.
+  std::size_t turn[2] = {0, 0};
   for (const AwkwardCloud& c : awkwardClouds())
-    runEveryStage(c);
+    runEveryStage(c, turn[c.limb_like]++);
 }
 
 TEST(Robustness, NoInputCloudIsAnError)
@@ -555,11 +560,10 @@ TEST(RobustnessParameters, MedialAxisEstimation)
       {"trim_threshold", &MedialAxisParameters::trim_threshold},
       {"fork_margin", &MedialAxisParameters::fork_margin}};
   // Each run is a whole estimation on the fixture's arm; under the sanitizers each parameter tries
-  // a quarter of the bad values, in turn (sweepShare: every value still tried on several parameters).
+  // one of the bad values, in turn (sweepShare: the 14 parameters still try every value).
   for (std::size_t k = 0; k < reals.size(); ++k)
     for (const MedialAxisMethod method : {MedialAxisMethod::Centred})  // skeleton and centring both
-      tryValues<double>(reals[k].first, sweepShare(kBadReals, k, kBadReals.size() / 4),
-                        Real([&, m = reals[k].second, method](double v) {
+      tryValues<double>(reals[k].first, sweepShare(kBadReals, k), Real([&, m = reals[k].second, method](double v) {
                           return run([&](MedialAxisParameters& p) {
                             p.method = method;
                             p.*m = static_cast<float>(v);

@@ -706,7 +706,8 @@ TEST(LimbGraft, DeterministicForASeed)
 {
   const pcl::PolygonMesh mesh = meshedCylinder(128, 80);
   LimbGraftParameters p = cylinderGraft();
-  p.point_count = 20000;
+  // Under the sanitizers a quarter of the points: the same parallel sampling, each run instrumented.
+  p.point_count = pcl_decoration_test::sanitized() ? 5000 : 20000;
   p.noise = 0.005;
   pcl::PointCloud<pcl::PointXYZL> first, second, one_thread, other_seed;
   LimbGraft(mesh, p).generate(first);
@@ -1013,7 +1014,8 @@ TEST(SyntheticLimbFork, LabelsFollowTheUnionGeometry)
 
 TEST(SyntheticLimbFork, NoPointOfEitherTubeInsideTheOther)
 {
-  const SyntheticLimb limb(noiselessFork(60000));
+  // Under the sanitizers a quarter of the points: each is a nearest-surface search, instrumented.
+  const SyntheticLimb limb(noiselessFork(pcl_decoration_test::sanitized() ? 15000 : 60000));
   const double R = limb.meanRadius();
   pcl::PointCloud<pcl::PointXYZL> cloud;
   limb.generate(cloud);
