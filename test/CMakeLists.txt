@@ -105,7 +105,8 @@ pcl_decoration_add_test(test_segmentation segmentation SOURCES test_segmentation
            PipelineRefined.DecoratedPresetsWithinTheLabellingFloor PipelineRefined.PlainTubeAlmostNeverFlagged
            PipelineRefined.VariationsNotTunedOn PipelineRefined.GraftedRealArmPartsArePieces
            PipelineRefined.RealScanLabelsFollowTheGeometryNotTheBits PipelineRefined.ForkedLimb*
-           PipelineRefined.BareReal* PipelineRefined.TemplateSampleSeedsTheWholeCloud)
+           PipelineRefined.BareReal* PipelineRefined.TemplateSampleSeedsTheWholeCloud
+           ChunkedSegmentation.DenseArmInSlabsWithinHalfAPercentOfTheOnePieceRun)
 pcl_decoration_add_test(test_robustness robustness SOURCES test_robustness.cpp test_robustness_tools.cpp test_invariants.cpp
   TOOLS RobustnessTools.*
   LONG Robustness.EveryStageOnEveryAwkwardCloud RobustnessParameters.Pipeline RobustnessParameters.MedialAxisEstimation

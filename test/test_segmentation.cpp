@@ -7,6 +7,7 @@
  */
 
 #include <pcl_decoration/base_surface_hole_filling.h>
+#include <pcl_decoration/chunked_decoration_segmentation.h>
 #include <pcl_decoration/decoration_candidates.h>
 #include <pcl_decoration/decoration_segmentation_pipeline.h>
 #include <pcl_decoration/differentiation_graph_feature.h>
@@ -1238,4 +1239,167 @@ TEST(PipelineRefined, RealScanLabelsFollowTheGeometryNotTheBits)
   }
   EXPECT_LE(order_changed, cloud->size() / 200) << "labels that follow the point order";
   EXPECT_LE(bits_changed, cloud->size() / 200) << "labels that follow a last-bit jitter";
+}
+
+// ---------------------------------------------------------------------------------------------
+// A cloud in slabs (ChunkedDecorationSegmentation)
+
+namespace
+{
+/** \brief The chunked run on \a cloud with runs of at most \a most points and \a overlap radii
+ *  on each side of a slab: its parts (checked:
+ *  disjoint, finite, sorted, largest first, none below the pipeline's smallest part). */
+std::vector<pcl::PointIndices>
+chunkedParts(const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud, std::size_t most, double overlap,
+             std::size_t* chunk_count = nullptr)
+{
+  ChunkedDecorationSegmentation<pcl::PointXYZ> chunked;
+  chunked.setInputCloud(cloud);
+  chunked.setMaxChunkPoints(most);
+  chunked.setOverlap(overlap);
+  std::vector<pcl::PointIndices> parts;
+  chunked.segment(parts);
+  EXPECT_TRUE(chunked.getErrorMessage().empty()) << chunked.getErrorMessage();
+  std::vector<int> count(cloud->size(), 0);
+  for (std::size_t k = 0; k < parts.size(); ++k)
+  {
+    if (k > 0)
+      EXPECT_GE(parts[k - 1].indices.size(), parts[k].indices.size());
+    EXPECT_TRUE(std::is_sorted(parts[k].indices.begin(), parts[k].indices.end()));
+    EXPECT_GE(parts[k].indices.size(), static_cast<std::size_t>(DecorationSegmentationParameters().min_cluster_size));
+    for (const auto i : parts[k].indices)
+    {
+      ++count.at(static_cast<std::size_t>(i));
+      EXPECT_TRUE(std::isfinite((*cloud)[i].x));
+    }
+  }
+  EXPECT_TRUE(std::all_of(count.begin(), count.end(), [](int n) { return n <= 1; }));
+  std::size_t own = 0;
+  for (const SegmentationChunk& c : chunked.getChunks())
+  {
+    EXPECT_LE(c.run_points, most);
+    EXPECT_LE(c.own_points, c.run_points);
+    own += c.own_points;
+  }
+  std::size_t finite = 0;
+  for (const auto& p : *cloud)
+    finite += std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+  EXPECT_EQ(own, finite) << "every finite point labelled by exactly one run";
+  if (chunk_count)
+    *chunk_count = chunked.getChunks().size();
+  return parts;
+}
+
+/** \brief Points labelled decoration by one of \a a, \a b and not the other, as a fraction. */
+double
+decorationDisagreement(const std::vector<std::uint32_t>& a, const std::vector<std::uint32_t>& b)
+{
+  std::size_t differ = 0;
+  for (std::size_t k = 0; k < a.size(); ++k)
+    differ += (a[k] != 0) != (b[k] != 0);
+  return static_cast<double>(differ) / static_cast<double>(a.size());
+}
+}  // namespace
+
+TEST(ChunkedSegmentation, ACloudThatFitsOneRunIsThePipelinesRun)
+{
+  auto p = preset("arm", 5);
+  p.point_count = 20000;
+  const Limb limb(p);
+  std::vector<pcl::PointIndices> plain;
+  segmentLimb(limb, plain, SegmentationMethod::Refined);
+  std::size_t chunks = 0;
+  const std::vector<pcl::PointIndices> chunked =
+      chunkedParts(limb.cloud, limb.cloud->size(), ChunkParameters().overlap, &chunks);
+  EXPECT_EQ(chunks, 1u);
+  ASSERT_EQ(chunked.size(), plain.size());
+  for (std::size_t k = 0; k < plain.size(); ++k)
+    EXPECT_EQ(chunked[k].indices, plain[k].indices);
+}
+
+TEST(ChunkedSegmentation, SlabsLabelEveryPointOnceTheSameForAnyThreadCountOrOrder)
+{
+  // The arm at 30000 points in runs of at most 12000 with a thin overlap (0.5 R): four or more
+  // slabs, every point labelled by one run, the labels near the one-piece run's. The same labels
+  // for any thread count and for the cloud reversed.
+  auto p = preset("arm", 5);
+  p.point_count = 30000;
+  const Limb limb(p);
+  std::vector<pcl::PointIndices> plain;
+  segmentLimb(limb, plain, SegmentationMethod::Refined);
+  std::size_t chunks = 0;
+  const std::vector<pcl::PointIndices> parts = chunkedParts(limb.cloud, 12000, 0.5, &chunks);
+  EXPECT_GE(chunks, 4u);
+  EXPECT_FALSE(parts.empty());
+  const auto labels = partLabels(parts, limb.cloud->size());
+  EXPECT_LE(decorationDisagreement(labels, partLabels(plain, limb.cloud->size())), 0.05);
+#ifdef _OPENMP
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(threads > 1 ? 1 : 2);
+  EXPECT_EQ(partLabels(chunkedParts(limb.cloud, 12000, 0.5), limb.cloud->size()), labels);
+  omp_set_num_threads(threads);
+#endif
+  pcl::PointCloud<pcl::PointXYZ>::Ptr reversed(new pcl::PointCloud<pcl::PointXYZ>(*limb.cloud));
+  std::reverse(reversed->begin(), reversed->end());
+  auto reversed_labels = partLabels(chunkedParts(reversed, 12000, 0.5), reversed->size());
+  std::reverse(reversed_labels.begin(), reversed_labels.end());
+  EXPECT_LE(decorationDisagreement(labels, reversed_labels), 0.001);
+}
+
+TEST(ChunkedSegmentation, DenseArmInSlabsWithinHalfAPercentOfTheOnePieceRun)
+{
+  // On a cloud where both fit: the arm at 400k points in runs of at most 340k (two slabs, each
+  // run its own half and the default overlap, 2 R, of the other) against one run: at most 0.5 %
+  // of the labels differ, the ER within 0.005, the same number of parts.
+  auto p = preset("arm", 7);
+  p.point_count = 400000;
+  const Limb limb(p);
+  std::vector<pcl::PointIndices> plain;
+  const SegmentationScore one_piece = segmentLimb(limb, plain, SegmentationMethod::Refined);
+  std::size_t chunks = 0;
+  const std::vector<pcl::PointIndices> parts = chunkedParts(limb.cloud, 340000, ChunkParameters().overlap, &chunks);
+  EXPECT_EQ(chunks, 2u);
+  const auto labels = partLabels(parts, limb.cloud->size());
+  const double differ = decorationDisagreement(labels, partLabels(plain, limb.cloud->size()));
+  const SegmentationScore score = evaluateLabels(limb.truth, labels);
+  std::printf("chunked: %zu slabs, %.3f %% of the labels differ from one run; ER %.4f (one run %.4f), parts %zu "
+              "(one run %zu)\n",
+              chunks, 100. * differ, score.ER, one_piece.ER, parts.size(), plain.size());
+  EXPECT_LE(differ, 0.005);
+  EXPECT_NEAR(score.ER, one_piece.ER, 0.005);
+  EXPECT_EQ(parts.size(), plain.size());
+}
+
+TEST(ChunkedSegmentation, BadParametersAndCloudsAreOneLineErrors)
+{
+  auto p = preset("arm", 5);
+  p.point_count = 6000;
+  const Limb limb(p);
+  for (const ChunkParameters& bad :
+       {ChunkParameters{999, 1.}, ChunkParameters{8000000, 0.}, ChunkParameters{8000000, -1.},
+        ChunkParameters{8000000, std::numeric_limits<double>::quiet_NaN()}})
+  {
+    ChunkedDecorationSegmentation<pcl::PointXYZ> chunked;
+    chunked.setInputCloud(limb.cloud);
+    chunked.setParameters(bad);
+    std::vector<pcl::PointIndices> parts(1);
+    chunked.segment(parts);
+    EXPECT_TRUE(parts.empty());
+    EXPECT_FALSE(chunked.getErrorMessage().empty());
+    EXPECT_EQ(chunked.getErrorMessage().find('\n'), std::string::npos);
+  }
+  // Runs too small for the overlap: refused, not cut into slabs of nothing but overlap.
+  ChunkedDecorationSegmentation<pcl::PointXYZ> chunked;
+  chunked.setInputCloud(limb.cloud);
+  chunked.setMaxChunkPoints(1000);
+  chunked.setOverlap(4.);
+  std::vector<pcl::PointIndices> parts(1);
+  chunked.segment(parts);
+  EXPECT_TRUE(parts.empty());
+  EXPECT_NE(chunked.getErrorMessage().find("overlap"), std::string::npos) << chunked.getErrorMessage();
+  // No cloud.
+  ChunkedDecorationSegmentation<pcl::PointXYZ> empty;
+  empty.segment(parts);
+  EXPECT_TRUE(parts.empty());
+  EXPECT_FALSE(empty.getErrorMessage().empty());
 }
