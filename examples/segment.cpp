@@ -37,6 +37,7 @@
 #include "tool_support.h"
 
 #include <pcl_decoration/base_surface_hole_filling.h>
+#include <pcl_decoration/chunked_decoration_segmentation.h>
 #include <pcl_decoration/decoration_segmentation_pipeline.h>
 #include <pcl_decoration/decoration_solid.h>
 #include <pcl_decoration/evaluation.h>
@@ -46,6 +47,7 @@
 #include <pcl_decoration/visualization/labelled_cloud_renderer.h>
 
 #include <pcl/common/io.h>
+#include <pcl/common/point_tests.h>
 #include <pcl/common/time.h>
 #include <pcl/console/print.h>
 #include <pcl/io/ply_io.h>
@@ -99,6 +101,8 @@ struct Options
   /** stage names on stderr as the run goes: 1 on (--progress), 0 off (-q), -1 when stderr is a terminal */
   int progress = -1;
   std::size_t mesh_points = 100000;
+  /** most points of one run; a cloud with more is segmented in slabs (0: always one run) */
+  std::size_t chunk_points = 0;
   DecorationSegmentationParameters parameters;
 };
 
@@ -123,6 +127,10 @@ printHelp(const char* program)
       << "  --evaluate              compare with the input's label field, print one JSON line\n"
       << "  --render PNG            picture of the result (needs X: run under xvfb-run -a)\n"
       << "  --mesh-points N         points sampled from a mesh input (default 100000)\n"
+      << "  --chunk-points N        a cloud of more than N finite points (N >= 1000) is segmented in slabs\n"
+      << "                          across the limb, each run at most N points and 2 R wider than its slab on\n"
+      << "                          each side, the seams merged (ChunkedDecorationSegmentation; no --filled or\n"
+      << "                          --parts then); 8000000 keeps a run near 2 GB (default 0: one run)\n"
       << "  --progress, -q          each stage's name and the time on stderr as it starts (default: when\n"
       << "                          stderr is a terminal), or none (-q, --quiet)\n"
       << "  --filled FILE           the completed background (--method refined): binary .pcd, x y z label,\n"
@@ -269,6 +277,12 @@ parseOptions(int argc, char** argv, bool& help)
         {"--filled", [&](const std::string&, const std::string& v) { options.filled = v; }},
         {"--parts", [&](const std::string&, const std::string& v) { options.parts = v; }},
         {"--mesh-points", [&](const std::string& arg, const std::string& v) { options.mesh_points = parseCount(arg, v, 1); }},
+        {"--chunk-points",
+         [&](const std::string& arg, const std::string& v) {
+           options.chunk_points = static_cast<std::size_t>(parseCount(arg, v, 0));
+           if (options.chunk_points > 0 && options.chunk_points < 1000)
+             throw std::invalid_argument(arg + " must be 0 or at least 1000, not '" + v + "'");
+         }},
         {"--axis-method",
          [&](const std::string& arg, const std::string& v) {
            if (v == "centred")
@@ -559,10 +573,32 @@ main(int argc, char** argv)
   };
   pipeline.setProgressCallback(report);
   std::vector<pcl::PointIndices> parts;
-  pipeline.segment(parts);
-  if (!pipeline.getErrorMessage().empty())
+  // Slabs only when the cloud exceeds --chunk-points (ChunkedDecorationSegmentation runs a cloud
+  // that fits as the pipeline would, but the pipeline's own results are printed below).
+  const std::size_t finite = static_cast<std::size_t>(
+      std::count_if(cloud->begin(), cloud->end(), [](const pcl::PointXYZ& q) { return pcl::isFinite(q); }));
+  const bool in_slabs = options.chunk_points > 0 && finite > options.chunk_points;
+  pcl_decoration::ChunkedDecorationSegmentation<pcl::PointXYZ> chunked;
+  if (in_slabs)
   {
-    std::cerr << "error: " << pipeline.getErrorMessage() << "\n";
+    if (!options.filled.empty() || !options.parts.empty())
+    {
+      std::cerr << "error: --filled and --parts need one run: the cloud's " << finite
+                << " finite points exceed --chunk-points " << options.chunk_points << "\n";
+      return 1;
+    }
+    chunked.setInputCloud(cloud);
+    chunked.setPipelineParameters(options.parameters);
+    chunked.setMaxChunkPoints(options.chunk_points);
+    chunked.setProgressCallback(report);
+    chunked.segment(parts);
+  }
+  else
+    pipeline.segment(parts);
+  const std::string& error = in_slabs ? chunked.getErrorMessage() : pipeline.getErrorMessage();
+  if (!error.empty())
+  {
+    std::cerr << "error: " << error << "\n";
     return 1;
   }
   const std::vector<std::uint32_t> labels = pcl_decoration::partLabels(parts, cloud->size());
@@ -613,16 +649,37 @@ main(int argc, char** argv)
   std::size_t decoration = 0;
   for (const auto& part : parts)
     decoration += part.indices.size();
-  const auto& tds = pipeline.getTemplateSegmentation().getScale();
-  std::printf("points %zu%s, decoration %zu in %zu parts; h %.4g, graph radius %.4g, levels %.3f (rings) %.3f "
-              "(strips), axis samples %zu\n",
-              cloud->size(), info.from_mesh ? " (sampled from the mesh)" : "", decoration, parts.size(),
-              pipeline.getPointSpacing(), tds.radius, tds.ring_level, tds.strip_level, pipeline.getAxis().size());
-  const auto& t = pipeline.getTimings();
-  std::printf("time: axis %.3f s, classification %.3f s, graph %.3f s, template %.3f s, base surface %.3f s, "
-              "refinement %.3f s, SOR %.3f s, clusters %.3f s, total %.3f s\n",
-              t.axis, t.classification, t.graph, t.segmentation, t.base_surface, t.refinement, t.modification,
-              t.clustering, t.total);
+  if (in_slabs)
+  {
+    const Eigen::Vector3d& d = chunked.getDirection();
+    std::printf("points %zu%s, decoration %zu in %zu parts; %zu slabs across (%.3f, %.3f, %.3f), overlap %.4g "
+                "(2 R, R %.4g)\n",
+                cloud->size(), info.from_mesh ? " (sampled from the mesh)" : "", decoration, parts.size(),
+                chunked.getChunks().size(), d.x(), d.y(), d.z(), chunked.getParameters().overlap * chunked.getRadius(),
+                chunked.getRadius());
+    double total = 0.;
+    for (std::size_t c = 0; c < chunked.getChunks().size(); ++c)
+    {
+      const pcl_decoration::SegmentationChunk& chunk = chunked.getChunks()[c];
+      std::printf("slab %zu: %zu points of its own, %zu in the run, %zu parts, %.3f s\n", c + 1, chunk.own_points,
+                  chunk.run_points, chunk.part_count, chunk.seconds);
+      total += chunk.seconds;
+    }
+    std::printf("time: runs %.3f s\n", total);
+  }
+  else
+  {
+    const auto& tds = pipeline.getTemplateSegmentation().getScale();
+    std::printf("points %zu%s, decoration %zu in %zu parts; h %.4g, graph radius %.4g, levels %.3f (rings) %.3f "
+                "(strips), axis samples %zu\n",
+                cloud->size(), info.from_mesh ? " (sampled from the mesh)" : "", decoration, parts.size(),
+                pipeline.getPointSpacing(), tds.radius, tds.ring_level, tds.strip_level, pipeline.getAxis().size());
+    const auto& t = pipeline.getTimings();
+    std::printf("time: axis %.3f s, classification %.3f s, graph %.3f s, template %.3f s, base surface %.3f s, "
+                "refinement %.3f s, SOR %.3f s, clusters %.3f s, total %.3f s\n",
+                t.axis, t.classification, t.graph, t.segmentation, t.base_surface, t.refinement, t.modification,
+                t.clustering, t.total);
+  }
   if (mesh)
   {
     const auto decorated = [](const std::vector<std::uint32_t>& labels) {

@@ -839,6 +839,41 @@ TEST(ToolOutput, TheInputIsNeverOverwritten)
   }
 }
 
+// A cloud above --chunk-points is segmented in slabs (ChunkedDecorationSegmentation): every point
+// written once, the labels near the one-run tool's; --parts, which needs one run's base surface,
+// is refused then with one line and no file.
+TEST(ToolOutput, ACloudAboveTheChunkPointsIsSegmentedInSlabs)
+{
+  const TempFolder folder;
+  const std::string arm = folder / "arm.pcd", one = folder / "one.pcd", slabs = folder / "slabs.pcd";
+  ASSERT_EQ(run(toolPath("synth") + " " + arm + " --points 12000 >/dev/null"), 0);
+  ASSERT_EQ(segmentTool(arm + " " + one, folder), 0) << readBytes(folder / "err.txt");
+  ASSERT_EQ(segmentTool(arm + " " + slabs + " --chunk-points 10000", folder), 0) << readBytes(folder / "err.txt");
+  EXPECT_NE(readBytes(folder / "log.txt").find("2 slabs across"), std::string::npos) << readBytes(folder / "log.txt");
+  pcl::PointCloud<pcl::PointXYZL> input, a, b;
+  pcl_decoration::InputCloudInfo info;
+  ASSERT_TRUE(pcl_decoration::loadInputCloud(arm, input, info)) << info.error;
+  ASSERT_TRUE(pcl_decoration::loadInputCloud(one, a, info)) << info.error;
+  ASSERT_TRUE(pcl_decoration::loadInputCloud(slabs, b, info)) << info.error;
+  ASSERT_EQ(b.size(), input.size());
+  ASSERT_EQ(a.size(), input.size());
+  std::size_t differ = 0, decoration = 0;
+  for (std::size_t k = 0; k < b.size(); ++k)
+  {
+    EXPECT_EQ(b[k].getVector3fMap(), input[k].getVector3fMap());
+    differ += (a[k].label != 0) != (b[k].label != 0);
+    decoration += b[k].label != 0;
+  }
+  EXPECT_GT(decoration, 0u);
+  EXPECT_LE(differ, b.size() / 100) << "labels that differ from one run";
+  fs::remove(slabs);
+  EXPECT_EQ(segmentTool(arm + " " + slabs + " --chunk-points 10000 --parts " + (folder / "parts"), folder), 1);
+  const std::string message = readBytes(folder / "err.txt");
+  EXPECT_EQ(std::count(message.begin(), message.end(), '\n'), 1) << message;
+  EXPECT_FALSE(fs::exists(slabs));
+  EXPECT_FALSE(fs::exists(folder / "parts"));
+}
+
 // A write that fails (a file size limit; a second output that cannot be written) leaves the file
 // already at the output path as it was, and no other file behind.
 TEST(ToolOutput, AFailedWriteLeavesTheEarlierFile)

@@ -389,7 +389,8 @@ TEST(RobustnessTools, SegmentOptionValues)
                               "--max-soft-rim-rise",
                               "--mesh-points",
                               "--method",
-                              "--rule"});
+                              "--rule",
+                              "--chunk-points"});
 }
 
 TEST(RobustnessTools, SegmentAxisOptionValues)
