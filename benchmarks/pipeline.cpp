@@ -10,6 +10,13 @@
  *        pcl::RegionGrowing on the 90k cloud as the reference, with our total as a ratio to each.
  *
  *   pcl_decoration_bench_pipeline [--sizes N,N,...] [--repeat R] [--no-reference]
+ *   pcl_decoration_bench_pipeline --chunked N [--chunk-points P] [--length L] [--compare]
+ *
+ * --chunked: ChunkedDecorationSegmentation (runs of at most P points, default 8M) on the arm
+ * preset made L radii long (default 24: three arms end to end, the decorations where the preset
+ * puts them along it), N points: time, peak memory, slabs, ER and parts; with --compare also the
+ * one-piece pipeline on the same cloud afterwards (the peak printed is the chunked run's) and the
+ * share of the labels that differ.
  *
  * Each size runs in a child process of its own (this program with --child N R), so that its peak
  * resident memory (VmHWM, generation of the cloud included) is its own. --repeat R: runs per size
@@ -23,6 +30,7 @@
 #include "part_solids.h"
 
 #include <pcl_decoration/base_surface_hole_filling.h>
+#include <pcl_decoration/chunked_decoration_segmentation.h>
 #include <pcl_decoration/decoration_segmentation_pipeline.h>
 #include <pcl_decoration/evaluation.h>
 #include <pcl_decoration/synthetic_limb.h>
@@ -72,10 +80,12 @@ peakMemoryMB()
 }
 
 pcl::PointCloud<pcl::PointXYZL>::Ptr
-generate(std::size_t points, double& seconds)
+generate(std::size_t points, double& seconds, double length = 0.)
 {
   pcl_decoration::SyntheticLimbParameters parameters = pcl_decoration::SyntheticLimbParameters::preset("arm");
   parameters.point_count = points;
+  if (length > 0.)
+    parameters.length = length;
   parameters.seed = 7;
   pcl::StopWatch watch;
   pcl::PointCloud<pcl::PointXYZL>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZL>);
@@ -159,13 +169,61 @@ child(std::size_t points, int repeat)
   return 0;
 }
 
+/** \brief The chunked run on \a points points of an arm \a length radii long, in runs of at most
+ *  \a chunk_points; with \a compare the one-piece run after it. Prints "key value" lines. */
+int
+chunkedChild(std::size_t points, std::size_t chunk_points, double length, bool compare)
+{
+  double generation = 0.;
+  auto labelled = generate(points, generation, length);
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+  pcl::copyPointCloud(*labelled, *cloud);
+  std::vector<std::uint32_t> truth(labelled->size());
+  for (std::size_t i = 0; i < truth.size(); ++i)
+    truth[i] = (*labelled)[i].label != 0;
+  labelled.reset();
+  pcl_decoration::ChunkedDecorationSegmentation<pcl::PointXYZ> chunked;
+  chunked.setInputCloud(cloud);
+  chunked.setMaxChunkPoints(chunk_points);
+  std::vector<pcl::PointIndices> parts;
+  pcl::StopWatch watch;
+  chunked.segment(parts);
+  const double seconds = watch.getTimeSeconds();
+  if (!chunked.getErrorMessage().empty())
+  {
+    std::fprintf(stderr, "chunked run failed: %s\n", chunked.getErrorMessage().c_str());
+    return 1;
+  }
+  std::size_t run_points = 0;
+  for (const auto& c : chunked.getChunks())
+    run_points += c.run_points;
+  const auto labels = pcl_decoration::partLabels(parts, cloud->size());
+  std::printf("points %zu\ngeneration %.4f\ntotal %.4f\nslabs %zu\nrun_points %zu\nradius %.4f\ner %.4f\nparts %zu\n"
+              "peak_mb %.0f\n",
+              cloud->size(), generation, seconds, chunked.getChunks().size(), run_points, chunked.getRadius(),
+              pcl_decoration::evaluateLabels(truth, labels).ER, parts.size(), peakMemoryMB());
+  if (!compare)
+    return 0;
+  pcl_decoration::DecorationSegmentationPipeline<pcl::PointXYZ> pipeline;
+  pipeline.setInputCloud(cloud);
+  watch.reset();
+  pipeline.segment(parts);
+  const double one_seconds = watch.getTimeSeconds();
+  const auto one = pcl_decoration::partLabels(parts, cloud->size());
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < one.size(); ++i)
+    differ += (one[i] != 0) != (labels[i] != 0);
+  std::printf("one_total %.4f\none_er %.4f\none_parts %zu\ndiffer %.6f\none_peak_mb %.0f\n", one_seconds,
+              pcl_decoration::evaluateLabels(truth, one).ER, parts.size(),
+              static_cast<double>(differ) / static_cast<double>(one.size()), peakMemoryMB());
+  return 0;
+}
+
 /** \brief Runs one size in a child process and reads its "key value" lines. */
 std::map<std::string, double>
-runChild(const char* self, std::size_t points, int repeat)
+runChild(const std::string& command)
 {
   std::map<std::string, double> values;
-  const std::string command =
-      std::string("'") + self + "' --child " + std::to_string(points) + " " + std::to_string(repeat);
   FILE* pipe = popen(command.c_str(), "r");
   if (!pipe)
     return values;
@@ -241,13 +299,27 @@ main(int argc, char** argv)
 {
   std::vector<std::size_t> sizes = {90000, 1000000, 10000000};
   int repeat = 0;
-  bool reference = true;
+  bool reference = true, compare = false;
+  std::size_t chunked = 0, chunk_points = pcl_decoration::ChunkParameters().max_chunk_points;
+  double length = 24.;
   for (int a = 1; a < argc; ++a)
   {
     const std::string arg = argv[a];
     if (arg == "--child" && a + 2 < argc)
       return child(static_cast<std::size_t>(std::stod(argv[a + 1])), std::max(1, std::atoi(argv[a + 2])));
-    if (arg == "--sizes" && a + 1 < argc)
+    if (arg == "--chunked-child" && a + 4 < argc)
+      return chunkedChild(static_cast<std::size_t>(std::stod(argv[a + 1])),
+                          static_cast<std::size_t>(std::stod(argv[a + 2])), std::atof(argv[a + 3]),
+                          std::atoi(argv[a + 4]) != 0);
+    if (arg == "--chunked" && a + 1 < argc)
+      chunked = static_cast<std::size_t>(std::stod(argv[++a]));
+    else if (arg == "--chunk-points" && a + 1 < argc)
+      chunk_points = static_cast<std::size_t>(std::stod(argv[++a]));
+    else if (arg == "--length" && a + 1 < argc)
+      length = std::atof(argv[++a]);
+    else if (arg == "--compare")
+      compare = true;
+    else if (arg == "--sizes" && a + 1 < argc)
       sizes = parseSizes(argv[++a]);
     else if (arg == "--repeat" && a + 1 < argc)
       repeat = std::max(1, std::atoi(argv[++a]));
@@ -255,9 +327,33 @@ main(int argc, char** argv)
       reference = false;
     else
     {
-      std::fprintf(stderr, "usage: %s [--sizes N,N,...] [--repeat R] [--no-reference]\n", argv[0]);
+      std::fprintf(stderr,
+                   "usage: %s [--sizes N,N,...] [--repeat R] [--no-reference]\n"
+                   "       %s --chunked N [--chunk-points P] [--length L] [--compare]\n",
+                   argv[0], argv[0]);
       return 2;
     }
+  }
+  if (chunked > 0)
+  {
+    const auto v = runChild(std::string("'") + argv[0] + "' --chunked-child " + std::to_string(chunked) + " " +
+                            std::to_string(chunk_points) + " " + std::to_string(length) + " " + (compare ? "1" : "0"));
+    if (v.empty())
+    {
+      std::printf("chunked run of %zu points failed\n", chunked);
+      return 1;
+    }
+    std::printf("ChunkedDecorationSegmentation, arm preset %.0f R long, %.0f points (generated in %.1f s), runs of at "
+                "most %zu points: %.0f slabs, %.0f points in the runs (%.2f per point), R %.3f\n",
+                length, v.at("points"), v.at("generation"), chunk_points, v.at("slabs"), v.at("run_points"),
+                v.at("run_points") / v.at("points"), v.at("radius"));
+    std::printf("chunked: %.2f s, peak %.0f MB, ER %.4f, %.0f parts\n", v.at("total"), v.at("peak_mb"), v.at("er"),
+                v.at("parts"));
+    if (compare)
+      std::printf("one piece: %.2f s, peak %.0f MB (the process's, after the chunked run), ER %.4f, %.0f parts; "
+                  "labels that differ: %.3f %%\n",
+                  v.at("one_total"), v.at("one_peak_mb"), v.at("one_er"), v.at("one_parts"), 100. * v.at("differ"));
+    return 0;
   }
 #ifdef _OPENMP
   const int threads = omp_get_max_threads();
@@ -276,7 +372,7 @@ main(int argc, char** argv)
   for (const std::size_t n : sizes)
   {
     const int runs = repeat > 0 ? repeat : (n <= 1000000 ? 5 : 1);
-    const auto v = runChild(argv[0], n, runs);
+    const auto v = runChild(std::string("'") + argv[0] + "' --child " + std::to_string(n) + " " + std::to_string(runs));
     if (v.empty())
     {
       std::printf("%9zu  failed\n", n);
