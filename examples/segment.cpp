@@ -128,7 +128,7 @@ printHelp(const char* program)
       << "  --render PNG            picture of the result (needs X: run under xvfb-run -a)\n"
       << "  --mesh-points N         points sampled from a mesh input (default 100000)\n"
       << "  --chunk-points N        a cloud of more than N finite points (N >= 1000) is segmented in slabs\n"
-      << "                          across the limb, each run at most N points and 2 R wider than its slab on\n"
+      << "                          across the limb, each run at most N points and 1 R wider than its slab on\n"
       << "                          each side, the seams merged (ChunkedDecorationSegmentation; no --filled or\n"
       << "                          --parts then); 8000000 keeps a run near 2 GB (default 0: one run)\n"
       << "  --progress, -q          each stage's name and the time on stderr as it starts (default: when\n"
@@ -653,10 +653,10 @@ main(int argc, char** argv)
   {
     const Eigen::Vector3d& d = chunked.getDirection();
     std::printf("points %zu%s, decoration %zu in %zu parts; %zu slabs across (%.3f, %.3f, %.3f), overlap %.4g "
-                "(2 R, R %.4g)\n",
+                "(%.3g R, R %.4g)\n",
                 cloud->size(), info.from_mesh ? " (sampled from the mesh)" : "", decoration, parts.size(),
                 chunked.getChunks().size(), d.x(), d.y(), d.z(), chunked.getParameters().overlap * chunked.getRadius(),
-                chunked.getRadius());
+                chunked.getParameters().overlap, chunked.getRadius());
     double total = 0.;
     for (std::size_t c = 0; c < chunked.getChunks().size(); ++c)
     {

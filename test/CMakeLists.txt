@@ -106,7 +106,7 @@ pcl_decoration_add_test(test_segmentation segmentation SOURCES test_segmentation
            PipelineRefined.VariationsNotTunedOn PipelineRefined.GraftedRealArmPartsArePieces
            PipelineRefined.RealScanLabelsFollowTheGeometryNotTheBits PipelineRefined.ForkedLimb*
            PipelineRefined.BareReal* PipelineRefined.TemplateSampleSeedsTheWholeCloud
-           ChunkedSegmentation.DenseArmInSlabsWithinHalfAPercentOfTheOnePieceRun)
+           ChunkedSegmentation.ALongArmInSlabsWithinHalfAPercentOfTheOnePieceRun)
 pcl_decoration_add_test(test_robustness robustness SOURCES test_robustness.cpp test_robustness_tools.cpp test_invariants.cpp
   TOOLS RobustnessTools.*
   LONG Robustness.EveryStageOnEveryAwkwardCloud RobustnessParameters.Pipeline RobustnessParameters.MedialAxisEstimation

@@ -1346,19 +1346,22 @@ TEST(ChunkedSegmentation, SlabsLabelEveryPointOnceTheSameForAnyThreadCountOrOrde
   EXPECT_LE(decorationDisagreement(labels, reversed_labels), 0.001);
 }
 
-TEST(ChunkedSegmentation, DenseArmInSlabsWithinHalfAPercentOfTheOnePieceRun)
+TEST(ChunkedSegmentation, ALongArmInSlabsWithinHalfAPercentOfTheOnePieceRun)
 {
-  // On a cloud where both fit: the arm at 400k points in runs of at most 340k (two slabs, each
-  // run its own half and the default overlap, 2 R, of the other) against one run: at most 0.5 %
-  // of the labels differ, the ER within 0.005, the same number of parts.
+  // On a cloud where both fit: the arm made 24 R long (its cord's branches run along it for about
+  // 4 R) at 300k points in runs of at most 100k (five slabs, each run 1 R wider on both sides)
+  // against one run: at most 0.5 % of the labels differ, the ER within 0.005, the same number of
+  // parts. (When the runs took a part that crosses their cut ends for a limb's end, the branches
+  // lost a slab's worth of points: ER 0.091 against 0.049, with a 2 R overlap.)
   auto p = preset("arm", 7);
-  p.point_count = 400000;
+  p.point_count = 300000;
+  p.length = 24.;
   const Limb limb(p);
   std::vector<pcl::PointIndices> plain;
   const SegmentationScore one_piece = segmentLimb(limb, plain, SegmentationMethod::Refined);
   std::size_t chunks = 0;
-  const std::vector<pcl::PointIndices> parts = chunkedParts(limb.cloud, 340000, ChunkParameters().overlap, &chunks);
-  EXPECT_EQ(chunks, 2u);
+  const std::vector<pcl::PointIndices> parts = chunkedParts(limb.cloud, 100000, ChunkParameters().overlap, &chunks);
+  EXPECT_GE(chunks, 5u);
   const auto labels = partLabels(parts, limb.cloud->size());
   const double differ = decorationDisagreement(labels, partLabels(plain, limb.cloud->size()));
   const SegmentationScore score = evaluateLabels(limb.truth, labels);

@@ -25,12 +25,11 @@ struct ChunkParameters
   /** Most points one run may hold, its overlap included; a cloud with no more finite points is
    *  one run, the plain pipeline's. 8M: one run of that size peaks near 2 GB. */
   std::size_t max_chunk_points = 8000000;
-  /** The overlap on each side of a slab's own part, in limb radii: a decoration that crosses a
-   *  seam lies whole in the runs on both sides when it is narrower than this, and each run sees
-   *  the body on both sides of it (with 1 R the base surface of a run, fitted up to a band cut by
-   *  the run's end, misses part of the band: design.md). A run holds its slab and up to twice
-   *  this, so slabs pay off on limbs much longer than 4 R. */
-  double overlap = 2.;
+  /** The overlap on each side of a slab's own part, in limb radii: each run sees the body and
+   *  the decoration on both sides of its slab, so that a part that crosses a seam is judged whole
+   *  (the 0.8 R bracelet) and the base surface is fitted past the seam. A run holds its slab and
+   *  up to twice this, so slabs pay off on limbs much longer than 2 R (design.md §1). */
+  double overlap = 1.;
 };
 
 /** \brief One slab of the last ChunkedDecorationSegmentation::segment(). */
@@ -41,6 +40,7 @@ struct SegmentationChunk
   std::size_t own_points = 0;  ///< points whose labels come from this run
   std::size_t run_points = 0;  ///< points of the run, the overlap included
   std::size_t part_count = 0;  ///< parts the run found
+  double radius = 0.;          ///< the limb radius of the run's base surface (0: none)
   double seconds = 0.;         ///< the run's wall-clock time
 };
 
@@ -55,7 +55,9 @@ struct SegmentationChunk
  * slabs of equal point counts, each widened by ChunkParameters::overlap limb radii on both sides
  * and segmented as a cloud of its own; a point's label comes from the run of the slab it belongs
  * to. Parts that two runs find on the same points of an overlap are one part; parts smaller than
- * the pipeline's min_cluster_size after the merge are background. The limb radius for the overlap
+ * the pipeline's min_cluster_size after the merge are background. A run's ends are mostly cuts of
+ * the slabbing, so the runs leave out HeightRefinement's rule that a part at a limb's end is the
+ * end; it is applied to the merged parts at the cloud's own two ends, along the direction. The limb radius for the overlap
  * is the median, over 32 slabs, of the median distance of a slab's points from its centroid across
  * the direction (computed on a sample of about 200k points chosen by a hash of their coordinates).
  * A cloud that fits one run (max_chunk_points) is the plain pipeline's run, label for label.
@@ -176,6 +178,11 @@ private:
    *  equal-count slabs whose runs, \a margin wider on each side, hold at most max_chunk_points;
    *  empty (error set) when no count does. */
   std::vector<float> slabBoundaries(const std::vector<float>& sorted_along, float margin);
+  /** \brief Removes the \a parts (input indices) at either end of the cloud by HeightRefinement's
+   *  end rule, along the direction (\a positions: those of the points \a finite); the runs leave
+   *  it out at their ends, most of which are cuts of the slabbing. */
+  void dropEndParts(const pcl::Indices& finite, const std::vector<float>& positions,
+                    std::vector<pcl::PointIndices>& parts) const;
   bool fail(const std::string& message);
 
   DecorationSegmentationParameters pipeline_parameters_;

@@ -15,6 +15,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <sstream>
 
 namespace pcl_decoration
 {
@@ -134,8 +135,10 @@ ChunkedDecorationSegmentation<PointT>::slabBoundaries(const std::vector<float>& 
     if (static_cast<double>(n) / static_cast<double>(count) < 0.1 * static_cast<double>(count_between(-margin, margin)))
       break;
   }
-  fail("Runs of at most " + std::to_string(most) + " points cannot hold an overlap of " +
-       std::to_string(parameters_.overlap) + " limb radii; allow more points per run or a smaller overlap.");
+  std::ostringstream message;
+  message << "Runs of at most " << most << " points cannot hold an overlap of " << parameters_.overlap
+          << " limb radii (R " << radius_ << ") on both sides of a slab; allow more points per run.";
+  fail(message.str());
   return {};
 }
 
@@ -149,10 +152,17 @@ ChunkedDecorationSegmentation<PointT>::runChunk(const pcl::Indices& members, con
   pcl::copyPointCloud(*input_, members, *cloud);
   DecorationSegmentationPipeline<PointT> pipeline;
   pipeline.setInputCloud(cloud);
-  pipeline.setParameters(pipeline_parameters_);
+  // A run's ends are cuts of the slabbing, not the limb's ends: the smallest positive end zone,
+  // which no part reaches into, keeps the refinement from taking a part that crosses one for a
+  // limb's end (a cord running along the limb past a run's end would lose its slab's points).
+  // The cloud's own two ends get the rule after the merge (dropEndParts).
+  DecorationSegmentationParameters parameters = pipeline_parameters_;
+  parameters.refinement.end_zone = std::numeric_limits<double>::min();
+  pipeline.setParameters(parameters);
   if (progress_)
     pipeline.setProgressCallback([this, &name](const std::string& stage) { progress_(name + stage); });
   pipeline.segment(parts);
+  chunk.radius = pipeline.getBaseSurface() ? pipeline.getBaseSurface()->getRadius() : 0.;
   chunk.run_points = members.size();
   chunk.part_count = parts.size();
   chunk.seconds = watch.getTimeSeconds();
@@ -308,11 +318,42 @@ ChunkedDecorationSegmentation<PointT>::segment(std::vector<pcl::PointIndices>& p
   };
   parts.erase(std::remove_if(parts.begin(), parts.end(), small), parts.end());
   for (pcl::PointIndices& part : parts)
-  {
-    std::sort(part.indices.begin(), part.indices.end());
     part.header = input_->header;
-  }
+  dropEndParts(finite, positions, parts);
+  for (pcl::PointIndices& part : parts)
+    std::sort(part.indices.begin(), part.indices.end());
   std::sort(parts.begin(), parts.end(), detail::largerPart);
   deinitCompute();
+}
+
+template <typename PointT>
+void
+ChunkedDecorationSegmentation<PointT>::dropEndParts(const pcl::Indices& finite, const std::vector<float>& positions,
+                                                    std::vector<pcl::PointIndices>& parts) const
+{
+  // HeightRefinement's rule, along the slabs' direction: a part that reaches into the end zone of
+  // one of the cloud's two ends, with half of it within five end zones of that end, is the end.
+  const auto [lowest, highest] = std::minmax_element(positions.begin(), positions.end());
+  const auto zone = [this](const SegmentationChunk& chunk) {
+    const double end_zone = pipeline_parameters_.refinement.end_zone;
+    return static_cast<float>(end_zone > 0. ? end_zone : 0.3 * (chunk.radius > 0. ? chunk.radius : radius_));
+  };
+  const float low_zone = zone(chunks_.front()), high_zone = zone(chunks_.back());
+  std::vector<float> position_of(input_->size(), 0.f);
+  for (std::size_t k = 0; k < finite.size(); ++k)
+    position_of[static_cast<std::size_t>(finite[k])] = positions[k];
+  const auto at_end = [&](const pcl::PointIndices& part) {
+    std::vector<float> t;
+    t.reserve(part.indices.size());
+    for (const auto i : part.indices)
+      t.push_back(position_of[static_cast<std::size_t>(i)]);
+    const auto middle = t.begin() + static_cast<std::ptrdiff_t>(t.size() / 2);
+    std::nth_element(t.begin(), middle, t.end());
+    const float median = *middle;
+    const auto [low, high] = std::minmax_element(t.begin(), t.end());
+    return (*low < *lowest + low_zone && median < *lowest + 5.f * low_zone) ||
+           (*high > *highest - high_zone && median > *highest - 5.f * high_zone);
+  };
+  parts.erase(std::remove_if(parts.begin(), parts.end(), at_end), parts.end());
 }
 }  // namespace pcl_decoration
