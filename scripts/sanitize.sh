@@ -39,15 +39,15 @@ export LSAN_OPTIONS="suppressions=$PWD/scripts/sanitizers/lsan.supp:print_suppre
 # robustness and bead-row tests. (Run under the sanitizers by hand, `ctest -L accuracy`, they take
 # their first cases only, sweepCases.)
 # Under the sanitizers the sweeps run fewer cases (test/test_support.h): the invariants' motions
-# their first cases only (sweepCases); the robustness
-# sweeps over tools, bad files, awkward clouds, options and parameters a share of the cases per
-# item, in turn (sweepShare: every case still tried by some item, every item still trying some),
-# and the tools' option sweeps every third option (the library's checks of every parameter run
-# in-process here, RobustnessParameters.*).
+# their first case only (sweepCases); the robustness
+# sweeps over tools, bad files, awkward clouds, options, parameters and the pipeline's two methods
+# a share of the cases per item, in turn (sweepShare: every case still tried by some item, every
+# item still trying some), and the tools' option sweeps every sixth option (the library's checks
+# of every parameter run in-process here, RobustnessParameters.*).
 # The cases left out take the same code, each a whole instrumented run (for a tool, a sanitized
-# program that loads PCL and VTK first); the Release run has them all. The awkward clouds and the
-# parameter sweeps' arm are half as big here (test/robustness_support.h, test_robustness.cpp):
-# the same code on fewer points.
+# program that loads PCL and VTK first); the Release run has them all. The awkward clouds are a
+# third as big here, the parameter sweeps' arm half, and the determinism and generator checks
+# run on fewer points (each test says so where it asks sanitized()): the same code on fewer points.
 export PCL_DECORATION_SANITIZED=1
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
 # The rendering tests run without leak detection: at exit, VTK and OpenGL under Xvfb

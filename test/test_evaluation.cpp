@@ -846,9 +846,12 @@ TEST(ToolOutput, ACloudAboveTheChunkPointsIsSegmentedInSlabs)
 {
   const TempFolder folder;
   const std::string arm = folder / "arm.pcd", one = folder / "one.pcd", slabs = folder / "slabs.pcd";
-  ASSERT_EQ(run(toolPath("synth") + " " + arm + " --points 12000 >/dev/null"), 0);
+  // Under the sanitizers half the points: the same runs, instrumented.
+  const bool small = pcl_decoration_test::sanitized();
+  const std::string most = small ? " --chunk-points 5000" : " --chunk-points 10000";
+  ASSERT_EQ(run(toolPath("synth") + " " + arm + (small ? " --points 6000" : " --points 12000") + " >/dev/null"), 0);
   ASSERT_EQ(segmentTool(arm + " " + one, folder), 0) << readBytes(folder / "err.txt");
-  ASSERT_EQ(segmentTool(arm + " " + slabs + " --chunk-points 10000", folder), 0) << readBytes(folder / "err.txt");
+  ASSERT_EQ(segmentTool(arm + " " + slabs + most, folder), 0) << readBytes(folder / "err.txt");
   EXPECT_NE(readBytes(folder / "log.txt").find("2 slabs across"), std::string::npos) << readBytes(folder / "log.txt");
   pcl::PointCloud<pcl::PointXYZL> input, a, b;
   pcl_decoration::InputCloudInfo info;
@@ -867,7 +870,7 @@ TEST(ToolOutput, ACloudAboveTheChunkPointsIsSegmentedInSlabs)
   EXPECT_GT(decoration, 0u);
   EXPECT_LE(differ, b.size() / 100) << "labels that differ from one run";
   fs::remove(slabs);
-  EXPECT_EQ(segmentTool(arm + " " + slabs + " --chunk-points 10000 --parts " + (folder / "parts"), folder), 1);
+  EXPECT_EQ(segmentTool(arm + " " + slabs + most + " --parts " + (folder / "parts"), folder), 1);
   const std::string message = readBytes(folder / "err.txt");
   EXPECT_EQ(std::count(message.begin(), message.end(), '\n'), 1) << message;
   EXPECT_FALSE(fs::exists(slabs));

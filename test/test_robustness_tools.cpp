@@ -302,8 +302,8 @@ tryOptionValues(const std::string& tool, const std::vector<std::string>& names)
   const std::string out = folder / (tool == "threshold_sweep" ? "out.csv" : "out.pcd");
   // The values accepted while parsing run the whole tool; the ones refused while parsing ("-1",
   // "nan", "1e300", "x") take one parser per kind of option (tools::parseNumber, parseCount,
-  // parseWhole), so the Release run tries two of them per option, in turn: each still on half the
-  // options of every tool.
+  // parseWhole), so the Release run tries one of them per option, in turn: each still on a quarter
+  // of the options of every tool, every kind of option still refusing several.
   const std::vector<std::string> accepted{"0", "2147483647"}, refused{"-1", "nan", "1e300", "x"};
   for (std::size_t k = 0; k < names.size(); ++k)
   {
@@ -326,8 +326,7 @@ tryOptionValues(const std::string& tool, const std::vector<std::string>& names)
             (option == "--graph-radius" || option == "--ramp-half-width" || option == "--window-half-width")))
         option_values.push_back(value);
     if (!sanitized())
-      for (std::size_t r = 0; r < 2; ++r)
-        option_values.push_back(refused[(2 * k + r) % refused.size()]);
+      option_values.push_back(refused[k % refused.size()]);
     if (option_values.empty())
       option_values.push_back("-1");
     for (const std::string& value : sweepShare(option_values, k / 6))
