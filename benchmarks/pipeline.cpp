@@ -94,18 +94,36 @@ generate(std::size_t points, double& seconds, double length = 0.)
   return cloud;
 }
 
+/** \brief A generated arm as the pipeline sees it: its points, whether each is decoration, the
+ *  generation's seconds. */
+struct Generated
+{
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud{new pcl::PointCloud<pcl::PointXYZ>};
+  std::vector<std::uint32_t> truth;
+  double seconds = 0.;
+};
+
+/** \brief The arm of generate() without its labelled copy (freed before any run). */
+Generated
+generateUnlabelled(std::size_t points, double length = 0.)
+{
+  Generated g;
+  const auto labelled = generate(points, g.seconds, length);
+  pcl::copyPointCloud(*labelled, *g.cloud);
+  g.truth.resize(labelled->size());
+  for (std::size_t i = 0; i < g.truth.size(); ++i)
+    g.truth[i] = (*labelled)[i].label != 0;
+  return g;
+}
+
 /** \brief One size: \a repeat runs of the pipeline; prints "key value" lines for the parent. */
 int
 child(std::size_t points, int repeat)
 {
-  double generation = 0.;
-  auto labelled = generate(points, generation);
-  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
-  pcl::copyPointCloud(*labelled, *cloud);
-  std::vector<std::uint32_t> truth(labelled->size());
-  for (std::size_t i = 0; i < truth.size(); ++i)
-    truth[i] = (*labelled)[i].label != 0;
-  labelled.reset();
+  const Generated g = generateUnlabelled(points);
+  const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud = g.cloud;
+  const std::vector<std::uint32_t>& truth = g.truth;
+  const double generation = g.seconds;
   std::map<std::string, std::vector<double>> runs;
   std::vector<pcl::PointIndices> parts;
   for (int r = 0; r < repeat; ++r)
@@ -174,14 +192,10 @@ child(std::size_t points, int repeat)
 int
 chunkedChild(std::size_t points, std::size_t chunk_points, double length, bool compare)
 {
-  double generation = 0.;
-  auto labelled = generate(points, generation, length);
-  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
-  pcl::copyPointCloud(*labelled, *cloud);
-  std::vector<std::uint32_t> truth(labelled->size());
-  for (std::size_t i = 0; i < truth.size(); ++i)
-    truth[i] = (*labelled)[i].label != 0;
-  labelled.reset();
+  const Generated g = generateUnlabelled(points, length);
+  const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud = g.cloud;
+  const std::vector<std::uint32_t>& truth = g.truth;
+  const double generation = g.seconds;
   pcl_decoration::ChunkedDecorationSegmentation<pcl::PointXYZ> chunked;
   chunked.setInputCloud(cloud);
   chunked.setMaxChunkPoints(chunk_points);
