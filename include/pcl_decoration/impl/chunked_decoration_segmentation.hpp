@@ -333,7 +333,8 @@ ChunkedDecorationSegmentation<PointT>::dropEndParts(const pcl::Indices& finite, 
 {
   // HeightRefinement's rule, along the slabs' direction: a part that reaches into the end zone of
   // one of the cloud's two ends, with half of it within five end zones of that end, is the end.
-  const auto [lowest, highest] = std::minmax_element(positions.begin(), positions.end());
+  const auto extremes = std::minmax_element(positions.begin(), positions.end());
+  const float lowest = *extremes.first, highest = *extremes.second;
   const auto zone = [this](const SegmentationChunk& chunk) {
     const double end_zone = pipeline_parameters_.refinement.end_zone;
     return static_cast<float>(end_zone > 0. ? end_zone : 0.3 * (chunk.radius > 0. ? chunk.radius : radius_));
@@ -351,8 +352,8 @@ ChunkedDecorationSegmentation<PointT>::dropEndParts(const pcl::Indices& finite, 
     std::nth_element(t.begin(), middle, t.end());
     const float median = *middle;
     const auto [low, high] = std::minmax_element(t.begin(), t.end());
-    return (*low < *lowest + low_zone && median < *lowest + 5.f * low_zone) ||
-           (*high > *highest - high_zone && median > *highest - 5.f * high_zone);
+    return (*low < lowest + low_zone && median < lowest + 5.f * low_zone) ||
+           (*high > highest - high_zone && median > highest - 5.f * high_zone);
   };
   parts.erase(std::remove_if(parts.begin(), parts.end(), at_end), parts.end());
 }
