@@ -163,10 +163,13 @@ protected:
   using pcl::PCLBase<PointT>::deinitCompute;
 
 private:
-  /** \brief One pipeline run on the points \a members of the input (ascending); \a parts in
-   *  positions of \a members. False (error set, prefixed by \a name) when it fails. */
-  bool runChunk(const pcl::Indices& members, const std::string& name, std::vector<pcl::PointIndices>& parts,
-                SegmentationChunk& chunk);
+  using PointCloudConstPtr = typename pcl::PointCloud<PointT>::ConstPtr;
+  /** \brief One pipeline run with \a parameters on \a cloud (\a indices of it; nullptr: all),
+   *  its parts in \a parts, its radius, parts and time in \a chunk. False (error set, prefixed by
+   *  \a name) when it fails. */
+  bool runChunk(const PointCloudConstPtr& cloud, const pcl::IndicesConstPtr& indices,
+                const DecorationSegmentationParameters& parameters, const std::string& name,
+                std::vector<pcl::PointIndices>& parts, SegmentationChunk& chunk);
   /** \brief The centroid and principal direction of the points \a finite, into centre_, direction_. */
   void principalDirection(const pcl::Indices& finite);
   /** \brief The position of input point \a index along direction_. */

@@ -144,26 +144,21 @@ ChunkedDecorationSegmentation<PointT>::slabBoundaries(const std::vector<float>& 
 
 template <typename PointT>
 bool
-ChunkedDecorationSegmentation<PointT>::runChunk(const pcl::Indices& members, const std::string& name,
-                                                std::vector<pcl::PointIndices>& parts, SegmentationChunk& chunk)
+ChunkedDecorationSegmentation<PointT>::runChunk(const PointCloudConstPtr& cloud, const pcl::IndicesConstPtr& indices,
+                                                const DecorationSegmentationParameters& parameters,
+                                                const std::string& name, std::vector<pcl::PointIndices>& parts,
+                                                SegmentationChunk& chunk)
 {
   const pcl::StopWatch watch;
-  typename pcl::PointCloud<PointT>::Ptr cloud(new pcl::PointCloud<PointT>);
-  pcl::copyPointCloud(*input_, members, *cloud);
   DecorationSegmentationPipeline<PointT> pipeline;
   pipeline.setInputCloud(cloud);
-  // A run's ends are cuts of the slabbing, not the limb's ends: the smallest positive end zone,
-  // which no part reaches into, keeps the refinement from taking a part that crosses one for a
-  // limb's end (a cord running along the limb past a run's end would lose its slab's points).
-  // The cloud's own two ends get the rule after the merge (dropEndParts).
-  DecorationSegmentationParameters parameters = pipeline_parameters_;
-  parameters.refinement.end_zone = std::numeric_limits<double>::min();
+  if (indices)
+    pipeline.setIndices(indices);
   pipeline.setParameters(parameters);
   if (progress_)
     pipeline.setProgressCallback([this, &name](const std::string& stage) { progress_(name + stage); });
   pipeline.segment(parts);
   chunk.radius = pipeline.getBaseSurface() ? pipeline.getBaseSurface()->getRadius() : 0.;
-  chunk.run_points = members.size();
   chunk.part_count = parts.size();
   chunk.seconds = watch.getTimeSeconds();
   if (!pipeline.getErrorMessage().empty())
@@ -205,21 +200,9 @@ ChunkedDecorationSegmentation<PointT>::segment(std::vector<pcl::PointIndices>& p
     SegmentationChunk chunk;
     chunk.begin = -kInf;
     chunk.end = kInf;
-    chunk.own_points = finite.size();
-    const pcl::StopWatch watch;
-    DecorationSegmentationPipeline<PointT> pipeline;
-    pipeline.setInputCloud(input_);
-    pipeline.setIndices(indices_);
-    pipeline.setParameters(pipeline_parameters_);
-    if (progress_)
-      pipeline.setProgressCallback(progress_);
-    pipeline.segment(parts);
-    chunk.run_points = finite.size();
-    chunk.part_count = parts.size();
-    chunk.seconds = watch.getTimeSeconds();
+    chunk.own_points = chunk.run_points = finite.size();
+    runChunk(input_, indices_, pipeline_parameters_, "", parts, chunk);
     chunks_.push_back(chunk);
-    if (!pipeline.getErrorMessage().empty())
-      fail(pipeline.getErrorMessage());
     deinitCompute();
     return;
   }
@@ -230,11 +213,12 @@ ChunkedDecorationSegmentation<PointT>::segment(std::vector<pcl::PointIndices>& p
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t k = 0; k < static_cast<std::ptrdiff_t>(finite.size()); ++k)
     positions[static_cast<std::size_t>(k)] = along(finite[static_cast<std::size_t>(k)]);
+  float margin = 0.f;
   {
     std::vector<float> sorted = positions;
     std::sort(sorted.begin(), sorted.end());
     limbRadius(finite, sorted);
-    const float margin = static_cast<float>(parameters_.overlap * radius_);
+    margin = static_cast<float>(parameters_.overlap * radius_);
     const std::vector<float> bounds = slabBoundaries(sorted, margin);
     if (bounds.empty())
     {
@@ -249,7 +233,6 @@ ChunkedDecorationSegmentation<PointT>::segment(std::vector<pcl::PointIndices>& p
       chunks_.push_back(chunk);
     }
   }
-  const float margin = static_cast<float>(parameters_.overlap * radius_);
   const auto slabOf = [this](float t) {
     std::size_t c = 0;
     while (c + 1 < chunks_.size() && t >= chunks_[c].end)
@@ -262,6 +245,12 @@ ChunkedDecorationSegmentation<PointT>::segment(std::vector<pcl::PointIndices>& p
   std::vector<int> own_part(finite.size(), -1);
   std::vector<std::pair<std::size_t, int>> overlap_labels;  // (position in finite, part)
   int part_count = 0;                                       // every run's parts, numbered in turn
+  // A run's ends are cuts of the slabbing, not the limb's ends: the smallest positive end zone,
+  // which no part reaches into, keeps the refinement from taking a part that crosses one for a
+  // limb's end (a cord running along the limb past a run's end would lose its slab's points).
+  // The cloud's own two ends get the rule after the merge (dropEndParts).
+  DecorationSegmentationParameters run_parameters = pipeline_parameters_;
+  run_parameters.refinement.end_zone = std::numeric_limits<double>::min();
   for (std::size_t c = 0; c < chunks_.size(); ++c)
   {
     SegmentationChunk& chunk = chunks_[c];
@@ -275,7 +264,10 @@ ChunkedDecorationSegmentation<PointT>::segment(std::vector<pcl::PointIndices>& p
       }
     std::vector<pcl::PointIndices> run_parts;
     const std::string name = "chunk " + std::to_string(c + 1) + " of " + std::to_string(chunks_.size()) + ": ";
-    if (!runChunk(members, name, run_parts, chunk))
+    typename pcl::PointCloud<PointT>::Ptr cloud(new pcl::PointCloud<PointT>);
+    pcl::copyPointCloud(*input_, members, *cloud);
+    chunk.run_points = members.size();
+    if (!runChunk(cloud, nullptr, run_parameters, name, run_parts, chunk))
     {
       chunks_.clear();
       deinitCompute();
