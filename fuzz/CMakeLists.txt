@@ -28,6 +28,8 @@ endif()
 set(PCL_DECORATION_FUZZ_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=undefined
     -fno-omit-frame-pointer)
 foreach(library pcl_decoration pcl_decoration_io)
+  # The fuzzer segments pcl::PointXYZ clouds only: the stages are instantiated for it alone.
+  target_compile_definitions(${library} PRIVATE PCL_DECORATION_INSTANTIATE_XYZ_ONLY)
   target_compile_options(${library} PRIVATE -fsanitize=fuzzer-no-link ${PCL_DECORATION_FUZZ_SANITIZERS})
   target_link_options(${library} PUBLIC -fsanitize=address,undefined)
 endforeach()

@@ -4,8 +4,8 @@
 # whole suite once more under AddressSanitizer + UndefinedBehaviorSanitizer (scripts/sanitize.sh)
 # and a bounded libFuzzer run over file -> pipeline (scripts/fuzz.sh, $FUZZ_RUNS executions).
 # SANITIZE=0 or FUZZ=0 leave those out (a quick local run); CI runs everything.
-# The sanitizer build runs during the Release build and suite, and the fuzzer's build during the
-# sanitizer suite, in the background, started with setsid (so that it can be stopped as one
+# The sanitizer build runs during the Release build and suite, and the fuzzer's build and run during
+# the sanitizer suite, in the background, started with setsid (so that it can be stopped as one
 # group) at nice 19. Under the kernel's autogroup scheduling (on in Debian's kernels) each setsid
 # group shares the CPU evenly with the others, so the background build takes about half of it, not only
 # what the foreground leaves idle: the work is the same and the cores stay busy either way. It gets
@@ -39,17 +39,17 @@ built=$(date +%s)
 build_dir=${BUILD_DIR:-build}
 bash scripts/with_display.sh ctest --test-dir "$build_dir" --output-on-failure -j "${JOBS:-$(nproc)}"
 echo "test: Release build $(( built - start )) s, suite $(( $(date +%s) - built )) s"
+export FUZZ_RUNS=${FUZZ_RUNS:-500} FUZZ_SECONDS=${FUZZ_SECONDS:-300}
 if [ "${SANITIZE:-1}" != 0 ]; then
   finish_build
-  [ "${FUZZ:-1}" = 0 ] || start_build fuzz bash scripts/fuzz.sh build
+  [ "${FUZZ:-1}" = 0 ] || start_build fuzz bash scripts/fuzz.sh
   bash scripts/sanitize.sh test
 fi
 if [ "${FUZZ:-1}" != 0 ]; then
   if [ -n "$background" ]; then
     finish_build
   else
-    bash scripts/fuzz.sh build
+    bash scripts/fuzz.sh
   fi
-  FUZZ_RUNS=${FUZZ_RUNS:-500} FUZZ_SECONDS=${FUZZ_SECONDS:-300} bash scripts/fuzz.sh run
 fi
 echo "test: everything passed in $(( $(date +%s) - start )) s"
