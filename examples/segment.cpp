@@ -58,6 +58,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <functional>
 #include <iostream>
 #include <map>
@@ -103,6 +104,7 @@ struct Options
   std::size_t mesh_points = 100000;
   /** most points of one run; a cloud with more is segmented in slabs (0: always one run) */
   std::size_t chunk_points = 0;
+  bool heights = false;  ///< --heights: each point's height above the base surface in OUTPUT
   DecorationSegmentationParameters parameters;
 };
 
@@ -131,6 +133,9 @@ printHelp(const char* program)
       << "                          across the limb, each run at most N points and 1 R wider than its slab on\n"
       << "                          each side, the seams merged (ChunkedDecorationSegmentation; no --filled or\n"
       << "                          --parts then); 8000000 keeps a run near 2 GB (default 0: one run)\n"
+      << "  --heights               OUTPUT also holds each point's height above its limb's base surface\n"
+      << "                          (--method refined; a float field \"height\" in .pcd and .ply, a last\n"
+      << "                          column in .txt/.xyz; NaN where a point has none; not for a mesh OUTPUT)\n"
       << "  --progress, -q          each stage's name and the time on stderr as it starts (default: when\n"
       << "                          stderr is a terminal), or none (-q, --quiet)\n"
       << "  --filled FILE           the completed background (--method refined): binary .pcd, x y z label,\n"
@@ -262,6 +267,7 @@ parseOptions(int argc, char** argv, bool& help)
   tools::OptionTable table;
   table.switches = {{"--evaluate", [&] { options.evaluate = true; }},
                     {"--progress", [&] { options.progress = 1; }},
+                    {"--heights", [&] { options.heights = true; }},
                     {"-q", [&] { options.progress = 0; }},
                     {"--quiet", [&] { options.progress = 0; }},
                     {"--extend-to-minimum", [&] { t.extend_to_minimum = true; }},
@@ -401,8 +407,9 @@ parseOptions(int argc, char** argv, bool& help)
     if (options.filled == options.out || tools::sameFile(options.filled, options.out))
       throw std::invalid_argument("--filled and OUTPUT name the same file '" + options.out + "'");
   }
-  if ((!options.filled.empty() || !options.parts.empty()) && p.method != pcl_decoration::SegmentationMethod::Refined)
-    throw std::invalid_argument("--filled and --parts need the base surface of --method refined");
+  if ((!options.filled.empty() || !options.parts.empty() || options.heights) &&
+      p.method != pcl_decoration::SegmentationMethod::Refined)
+    throw std::invalid_argument("--filled, --parts and --heights need the base surface of --method refined");
   return options;
 }
 
@@ -470,13 +477,14 @@ partSolids(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const std::vec
 }
 
 /** \brief Writes the files (OUTPUT and --filled in the formats their extensions name, --parts;
- *  OUTPUT with the input cloud's own \a fields beside the label, a mesh input's \a mesh labelled),
+ *  OUTPUT with the input cloud's own \a fields beside the label and, when not null, the \a heights; a
+ *  mesh input's \a mesh labelled),
  *  all or nothing: on a failure no file is renamed over an earlier one, the parts folder goes when
  *  it was made here, and the file is named in one line on stderr. */
 bool
 writeOutputs(const Options& options, const pcl::PointCloud<pcl::PointXYZL>& output, const pcl::PCLPointCloud2* fields,
-             const tools::LabelledMesh* mesh, const pcl::PointCloud<pcl::PointXYZL>& filled,
-             const std::vector<Solid>& solids)
+             const std::vector<float>* heights, const tools::LabelledMesh* mesh,
+             const pcl::PointCloud<pcl::PointXYZL>& filled, const std::vector<Solid>& solids)
 {
   tools::StagedOutputs out;
   std::string failed;
@@ -485,7 +493,7 @@ writeOutputs(const Options& options, const pcl::PointCloud<pcl::PointXYZL>& outp
   if (mesh_out &&
       !out.stage(options.out, [&](const std::string& file) { return tools::writeLabelledMesh(file, *mesh); }))
     failed = options.out;
-  else if (!mesh_out && !tools::stageLabelled(out, options.out, output, fields))
+  else if (!mesh_out && !tools::stageLabelled(out, options.out, output, fields, heights))
     failed = options.out;
   else if (!options.filled.empty() && !tools::stageLabelled(out, options.filled, filled))
     failed = options.filled;
@@ -559,6 +567,11 @@ main(int argc, char** argv)
     std::cerr << "error: --evaluate needs a label field in '" << options.in << "'\n";
     return 1;
   }
+  if (options.heights && info.mesh && tools::labelledFormat(options.out) == tools::LabelledFormat::Ply)
+  {
+    std::cerr << "error: --heights is not written on a mesh OUTPUT: name a .pcd or .txt OUTPUT for the samples\n";
+    return 1;
+  }
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
   pcl::copyPointCloud(input, *cloud);
 
@@ -581,9 +594,9 @@ main(int argc, char** argv)
   pcl_decoration::ChunkedDecorationSegmentation<pcl::PointXYZ> chunked;
   if (in_slabs)
   {
-    if (!options.filled.empty() || !options.parts.empty())
+    if (!options.filled.empty() || !options.parts.empty() || options.heights)
     {
-      std::cerr << "error: --filled and --parts need one run: the cloud's " << finite
+      std::cerr << "error: --filled, --parts and --heights need one run: the cloud's " << finite
                 << " finite points exceed --chunk-points " << options.chunk_points << "\n";
       return 1;
     }
@@ -643,7 +656,12 @@ main(int argc, char** argv)
     mesh = tools::labelledMesh(*info.mesh, std::move(mesh_labels));
   }
   report("writing " + options.out);
-  if (!writeOutputs(options, output, info.fields.get(), mesh ? &*mesh : nullptr, filled, solids))
+  // Every point's height (NaN where it has none, also were the pipeline to give none at all).
+  std::vector<float> heights = pipeline.getHeights();
+  if (heights.size() != output.size())
+    heights.assign(output.size(), std::numeric_limits<float>::quiet_NaN());
+  if (!writeOutputs(options, output, info.fields.get(), options.heights ? &heights : nullptr, mesh ? &*mesh : nullptr,
+                    filled, solids))
     return 1;
 
   std::size_t decoration = 0;

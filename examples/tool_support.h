@@ -454,6 +454,55 @@ moreThanXyz(const pcl::PCLPointCloud2& fields)
   return false;
 }
 
+/** \brief The input's own \a fields (null, or not of the same points: \a cloud's float x y z) with a
+ *  float field "height" appended (replacing one of that name): each point's height above its
+ *  limb's base surface (DecorationSegmentationPipeline::getHeights), NaN where it has none. */
+inline pcl::PCLPointCloud2
+withHeights(const pcl::PCLPointCloud2* fields, const pcl::PointCloud<pcl::PointXYZL>& cloud,
+            const std::vector<float>& heights)
+{
+  pcl::PCLPointCloud2 xyz;
+  if (!fields || std::size_t(fields->width) * fields->height != cloud.size())
+  {
+    pcl::PointCloud<pcl::PointXYZ> points;
+    pcl::copyPointCloud(cloud, points);
+    pcl::toPCLPointCloud2(points, xyz);
+    fields = &xyz;
+  }
+  pcl::PCLPointCloud2 out;
+  out.width = fields->width;
+  out.height = fields->height;
+  out.is_dense = fields->is_dense;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> kept;  // (offset in the input, size)
+  std::uint32_t offset = 0;
+  for (const pcl::PCLPointField& f : fields->fields)
+    if (f.name != "height")
+    {
+      kept.emplace_back(f.offset, f.count * static_cast<std::uint32_t>(pcl::getFieldSize(f.datatype)));
+      out.fields.push_back(f);
+      out.fields.back().offset = offset;
+      offset += kept.back().second;
+    }
+  pcl::PCLPointField height;
+  height.name = "height";
+  height.offset = offset;
+  height.datatype = pcl::PCLPointField::FLOAT32;
+  height.count = 1;
+  out.fields.push_back(height);
+  out.point_step = offset + 4;
+  out.row_step = out.point_step * out.width;
+  out.data.resize(std::size_t(out.row_step) * out.height);
+  for (std::size_t i = 0; i < cloud.size(); ++i)
+  {
+    const std::uint8_t* from = fields->data.data() + i * fields->point_step;
+    std::uint8_t* to = out.data.data() + i * out.point_step;
+    for (std::size_t k = 0; k < kept.size(); ++k)
+      std::memcpy(to + out.fields[k].offset, from + kept[k].first, kept[k].second);
+    std::memcpy(to + offset, &heights[i], 4);
+  }
+  return out;
+}
+
 /** \brief Writes \a cloud at \a path as a binary PCD or PLY with the input's own fields \a fields
  *  beside the label (labelledFields); a text format gets x y z label (writeLabelled). */
 inline bool
@@ -470,7 +519,8 @@ writeLabelledWithFields(const std::string& path, const pcl::PointCloud<pcl::Poin
  *  label is a float property named scalar_label: CloudCompare shows it as the scalar field
  *  "label", Open3D (open3d.t.io) reads it as "scalar_label"; the colour is for MeshLab. */
 inline bool
-writeLabelled(const std::string& path, const pcl::PointCloud<pcl::PointXYZL>& cloud, LabelledFormat format)
+writeLabelled(const std::string& path, const pcl::PointCloud<pcl::PointXYZL>& cloud, LabelledFormat format,
+              const std::vector<float>* heights = nullptr)
 {
   if (format == LabelledFormat::Pcd)
     return writePCD(path, cloud);
@@ -501,9 +551,10 @@ writeLabelled(const std::string& path, const pcl::PointCloud<pcl::PointXYZL>& cl
   }
   else
   {
-    ok = std::fputs("# x y z label\n", file) >= 0;
+    ok = std::fputs(heights ? "# x y z label height\n" : "# x y z label\n", file) >= 0;
     for (std::size_t i = 0; ok && i < cloud.size(); ++i)
-      ok = std::fprintf(file, "%.9g %.9g %.9g %u\n", cloud[i].x, cloud[i].y, cloud[i].z, cloud[i].label) > 0;
+      ok = std::fprintf(file, "%.9g %.9g %.9g %u", cloud[i].x, cloud[i].y, cloud[i].z, cloud[i].label) > 0 &&
+           (!heights || std::fprintf(file, " %.9g", (*heights)[i]) > 0) && std::fputc('\n', file) != EOF;
   }
   ok = std::fflush(file) == 0 && ok;
   return std::fclose(file) == 0 && ok;
@@ -629,16 +680,23 @@ writeLabelledMesh(const std::string& path, const LabelledMesh& mesh)
 }
 
 /** \brief Stages \a cloud for \a path in the format its extension names (labelledFormat); with the
- *  input's own fields \a fields (not null, the same points) beside the label in a PCD or PLY. */
+ *  input's own fields \a fields (not null, the same points) beside the label in a PCD or PLY, and
+ *  with \a heights (not null, one per point) a float field "height" (withHeights), in a text
+ *  format a last column. */
 inline bool
 stageLabelled(StagedOutputs& out, const std::string& path, const pcl::PointCloud<pcl::PointXYZL>& cloud,
-              const pcl::PCLPointCloud2* fields = nullptr)
+              const pcl::PCLPointCloud2* fields = nullptr, const std::vector<float>* heights = nullptr)
 {
   const LabelledFormat format = labelledFormat(path);
-  const bool with_fields = fields && format != LabelledFormat::Text && moreThanXyz(*fields) &&
-                           std::size_t(fields->width) * fields->height == cloud.size();
+  const bool text = format == LabelledFormat::Text;
+  const pcl::PCLPointCloud2 measured = heights && !text ? withHeights(fields, cloud, *heights) : pcl::PCLPointCloud2();
+  if (heights && !text)
+    fields = &measured;
+  const bool with_fields =
+      fields && !text && moreThanXyz(*fields) && std::size_t(fields->width) * fields->height == cloud.size();
   return format != LabelledFormat::Unknown && out.stage(path, [&](const std::string& file) {
-    return with_fields ? writeLabelledWithFields(file, cloud, *fields, format) : writeLabelled(file, cloud, format);
+    return with_fields ? writeLabelledWithFields(file, cloud, *fields, format)
+                       : writeLabelled(file, cloud, format, text ? heights : nullptr);
   });
 }
 

@@ -25,6 +25,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -819,6 +820,74 @@ TEST(ToolOutput, FormatsFollowTheExtension)
   EXPECT_NE(message.find("unknown extension"), std::string::npos) << message;
   EXPECT_EQ(std::count(message.begin(), message.end(), '\n'), 1) << message;
   EXPECT_EQ(filesIn(folder), before);
+}
+
+TEST(ToolOutput, HeightsAreTheDistancesAboveTheTrueBackground)
+{
+  // --heights writes each point's height above the base surface: on a synthetic arm, against the
+  // generator's own distance of the point from the true background (the limb without decoration).
+  // Under the sanitizers a third of the points: the same fields written, instrumented.
+  const TempFolder folder;
+  auto p = pcl_decoration::SyntheticLimbParameters::preset("arm");
+  p.point_count = pcl_decoration_test::sanitized() ? 6000 : 18000;
+  const pcl_decoration::SyntheticLimb limb(p);
+  pcl::PointCloud<pcl::PointXYZL> input;
+  limb.generate(input);
+  const std::string arm = folder / "arm.pcd";
+  ASSERT_EQ(pcl::io::savePCDFileBinary(arm, input), 0);
+  ASSERT_EQ(segmentTool(arm + " " + (folder / "h.pcd") + " --heights", folder), 0) << readBytes(folder / "err.txt");
+  ASSERT_EQ(segmentTool(arm + " " + (folder / "h.txt") + " --heights", folder), 0) << readBytes(folder / "err.txt");
+  pcl::PCLPointCloud2 blob;
+  ASSERT_EQ(pcl::io::loadPCDFile(folder / "h.pcd", blob), 0);
+  pcl::PointCloud<pcl::PointXYZL> labelled;
+  pcl::fromPCLPointCloud2(blob, labelled);
+  const auto height = std::find_if(blob.fields.begin(), blob.fields.end(),
+                                   [](const pcl::PCLPointField& f) { return f.name == "height"; });
+  ASSERT_NE(height, blob.fields.end());
+  ASSERT_EQ(height->datatype, pcl::PCLPointField::FLOAT32);
+  ASSERT_EQ(labelled.size(), input.size());
+  // The text output: the same labels and heights, "x y z label height" (9 digits: a float exactly).
+  EXPECT_EQ(readBytes(folder / "h.txt").rfind("# x y z label height\n", 0), 0u);
+  std::ifstream text(folder / "h.txt");
+  std::string line;
+  std::getline(text, line);
+  std::vector<double> error, decoration_error;
+  for (std::size_t i = 0; i < labelled.size(); ++i)
+  {
+    float h;
+    std::memcpy(&h, blob.data.data() + i * blob.point_step + height->offset, 4);
+    ASSERT_TRUE(std::getline(text, line));
+    std::istringstream columns(line);
+    float x, y, z, h_text;
+    std::uint32_t label;
+    columns >> x >> y >> z >> label >> h_text;
+    ASSERT_EQ(label, labelled[i].label) << i;
+    ASSERT_EQ(h_text, h) << i;
+    ASSERT_TRUE(std::isfinite(h)) << i;
+    const double truth = limb.distanceToBackground(input[i].getVector3fMap().cast<double>());
+    error.push_back(std::abs(h - truth) / p.radius);
+    if (input[i].label != 0)
+      decoration_error.push_back(error.back());
+  }
+  const auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  ASSERT_FALSE(decoration_error.empty());
+  EXPECT_LT(median(error), 0.01) << "of R, all points";
+  EXPECT_LT(median(decoration_error), 0.01) << "of R, the true decoration";
+  // Without a base surface (--method template) or on a mesh OUTPUT there are no heights: one line.
+  EXPECT_EQ(segmentTool(arm + " " + (folder / "t.pcd") + " --heights --method template", folder), 2);
+  std::string message = readBytes(folder / "err.txt");
+  EXPECT_EQ(std::count(message.begin(), message.end(), '\n'), 1) << message;
+  EXPECT_FALSE(fs::exists(folder / "t.pcd"));
+  std::vector<Eigen::Vector3d> corners;
+  pcl::io::savePLYFileBinary(folder / "mesh.ply", tetrahedron(corners));
+  EXPECT_EQ(segmentTool((folder / "mesh.ply") + " " + (folder / "m.ply") + " --heights", folder), 1);
+  message = readBytes(folder / "err.txt");
+  EXPECT_EQ(std::count(message.begin(), message.end(), '\n'), 1) << message;
+  EXPECT_NE(message.find("--heights"), std::string::npos) << message;
+  EXPECT_FALSE(fs::exists(folder / "m.ply"));
 }
 
 TEST(ToolOutput, TheInputIsNeverOverwritten)
