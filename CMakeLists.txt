@@ -15,6 +15,9 @@ option(PCL_DECORATION_BUILD_EXAMPLES "Build the example programs" ON)
 option(PCL_DECORATION_BUILD_BENCHMARKS "Build the benchmark programs" ON)
 option(PCL_DECORATION_BUILD_PYTHON "Build the Python module pcl_decoration (pybind11; python/)" ON)
 option(PCL_DECORATION_FUZZ "Build the libFuzzer target fuzz/segment_fuzzer (clang only; scripts/fuzz.sh)" OFF)
+option(PCL_DECORATION_RUN_POINT_TYPES_ONLY
+       "Instantiate the stages for the point types the tests and tools run only (PointXYZ, PointXYZL): the sanitizer build's, faster to compile; a library to install needs all five"
+       OFF)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -57,6 +60,9 @@ if(OpenMP_CXX_FOUND)
   target_link_libraries(pcl_decoration PUBLIC OpenMP::OpenMP_CXX)
 endif()
 target_compile_options(pcl_decoration PRIVATE -Wall -Wextra)
+if(PCL_DECORATION_RUN_POINT_TYPES_ONLY)
+  target_compile_definitions(pcl_decoration PRIVATE PCL_DECORATION_INSTANTIATE_RUN_TYPES_ONLY)
+endif()
 set_target_properties(pcl_decoration PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0 EXPORT_NAME pcl_decoration)
 
 add_library(pcl_decoration_io SHARED ${PCL_DECORATION_IO_SOURCES})

@@ -18,7 +18,10 @@ start=$(date +%s)
 if [ "$step" != test ]; then
 echo "sanitize: configuring $build_dir (g++, -O1 -g1, asserts on, $flags)"
 # No Python module: an ASan-instrumented extension needs the ASan runtime preloaded into the interpreter.
+# The stages only for the point types the tests and tools run (PointXYZ, PointXYZL): the other three
+# are instantiations that no test runs, compiled in the Release build.
 cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Sanitize -DPCL_DECORATION_BUILD_BENCHMARKS=OFF -DPCL_DECORATION_BUILD_PYTHON=OFF \
+  -DPCL_DECORATION_RUN_POINT_TYPES_ONLY=ON \
   -DCMAKE_C_FLAGS_SANITIZE="-O1 -g1 $flags" -DCMAKE_CXX_FLAGS_SANITIZE="-O1 -g1 $flags" \
   -DCMAKE_EXE_LINKER_FLAGS_SANITIZE="$flags" -DCMAKE_SHARED_LINKER_FLAGS_SANITIZE="$flags" >/dev/null
 echo "sanitize: building everything with -j $jobs"

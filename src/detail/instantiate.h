@@ -8,12 +8,17 @@
 
 #include <pcl/point_types.h>
 
-/** \brief Expands \a MACRO (T, ARGUMENT) for each point type T of the library. A build that
- *  defines PCL_DECORATION_INSTANTIATE_XYZ_ONLY (the fuzzer's, fuzz/CMakeLists.txt: it segments
- *  pcl::PointXYZ only) instantiates the first alone and compiles its instrumented library in two
- *  thirds of the time. */
-#ifdef PCL_DECORATION_INSTANTIATE_XYZ_ONLY
+/** \brief Expands \a MACRO (T, ARGUMENT) for each point type T of the library. Two builds that
+ *  run the library rather than ship it instantiate fewer, to compile faster: the fuzzer's
+ *  (PCL_DECORATION_INSTANTIATE_XYZ_ONLY, fuzz/CMakeLists.txt: it segments pcl::PointXYZ alone) and
+ *  the sanitizer build's (PCL_DECORATION_INSTANTIATE_RUN_TYPES_ONLY, the CMake option
+ *  PCL_DECORATION_RUN_POINT_TYPES_ONLY: pcl::PointXYZ and pcl::PointXYZL, the types the tests and
+ *  the tools run the stages on). */
+#if defined(PCL_DECORATION_INSTANTIATE_XYZ_ONLY)
 #define PCL_DECORATION_FOR_EACH_POINT_TYPE(MACRO, ARGUMENT) MACRO(pcl::PointXYZ, ARGUMENT)
+#elif defined(PCL_DECORATION_INSTANTIATE_RUN_TYPES_ONLY)
+#define PCL_DECORATION_FOR_EACH_POINT_TYPE(MACRO, ARGUMENT)                                                            \
+  MACRO(pcl::PointXYZ, ARGUMENT) MACRO(pcl::PointXYZL, ARGUMENT)
 #else
 #define PCL_DECORATION_FOR_EACH_POINT_TYPE(MACRO, ARGUMENT)                                                            \
   MACRO(pcl::PointXYZ, ARGUMENT)                                                                                       \
