@@ -58,9 +58,9 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <limits>
 #include <functional>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <optional>
 #include <stdexcept>
@@ -656,10 +656,14 @@ main(int argc, char** argv)
     mesh = tools::labelledMesh(*info.mesh, std::move(mesh_labels));
   }
   report("writing " + options.out);
-  // Every point's height (NaN where it has none, also were the pipeline to give none at all).
-  std::vector<float> heights = pipeline.getHeights();
-  if (heights.size() != output.size())
-    heights.assign(output.size(), std::numeric_limits<float>::quiet_NaN());
+  // --heights: every point's height (NaN where it has none, also were the pipeline to give none).
+  std::vector<float> heights;
+  if (options.heights)
+  {
+    heights = pipeline.getHeights();
+    if (heights.size() != output.size())
+      heights.assign(output.size(), std::numeric_limits<float>::quiet_NaN());
+  }
   if (!writeOutputs(options, output, info.fields.get(), options.heights ? &heights : nullptr, mesh ? &*mesh : nullptr,
                     filled, solids))
     return 1;

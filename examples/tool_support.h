@@ -372,10 +372,13 @@ requireOtherFile(const std::string& output, const std::string& input)
 
 /** \brief The input's own fields \a fields (InputCloudInfo::fields) with the labels of \a cloud (the
  *  same points in the same order): every field kept but an earlier label ("label", "scalar_label")
- *  and padding ("_"), then for a PLY a colour per part ("rgb") when the input has none, and the
+ *  and padding ("_"), then for a PLY a colour per part ("rgb") when the input has none, with
+ *  \a heights (not null, one per point) a float "height" (replacing one of that name: each point's
+ *  height above its limb's base surface, DecorationSegmentationPipeline::getHeights), and the
  *  label: a uint32 "label" for a PCD, a float "scalar_label" for a PLY (as writeLabelled). */
 inline pcl::PCLPointCloud2
-labelledFields(const pcl::PCLPointCloud2& fields, const pcl::PointCloud<pcl::PointXYZL>& cloud, LabelledFormat format)
+labelledFields(const pcl::PCLPointCloud2& fields, const pcl::PointCloud<pcl::PointXYZL>& cloud, LabelledFormat format,
+               const std::vector<float>* heights = nullptr)
 {
   const bool ply = format == LabelledFormat::Ply;
   bool coloured = false;
@@ -387,7 +390,8 @@ labelledFields(const pcl::PCLPointCloud2& fields, const pcl::PointCloud<pcl::Poi
   std::uint32_t offset = 0;
   for (const pcl::PCLPointField& f : fields.fields)
   {
-    if (f.name == "label" || f.name == "scalar_label" || f.name == "_" || f.name.empty())
+    if (f.name == "label" || f.name == "scalar_label" || f.name == "_" || f.name.empty() ||
+        (heights && f.name == "height"))
       continue;
     coloured = coloured || f.name == "rgb" || f.name == "rgba" || f.name == "red";
     const std::uint32_t size = f.count * static_cast<std::uint32_t>(pcl::getFieldSize(f.datatype));
@@ -411,6 +415,7 @@ labelledFields(const pcl::PCLPointCloud2& fields, const pcl::PointCloud<pcl::Poi
     return f.offset;
   };
   const std::uint32_t colour_at = ply && !coloured ? addField("rgb", pcl::PCLPointField::FLOAT32) : 0;
+  const std::uint32_t height_at = heights ? addField("height", pcl::PCLPointField::FLOAT32) : 0;
   const std::uint32_t label_at =
       addField(ply ? "scalar_label" : "label", ply ? pcl::PCLPointField::FLOAT32 : pcl::PCLPointField::UINT32);
   out.point_step = offset;
@@ -428,6 +433,8 @@ labelledFields(const pcl::PCLPointCloud2& fields, const pcl::PointCloud<pcl::Poi
       const std::uint32_t packed = std::uint32_t(c[0]) << 16 | std::uint32_t(c[1]) << 8 | std::uint32_t(c[2]);
       std::memcpy(to + colour_at, &packed, 4);  // PCL's rgb: the packed bytes in a float field
     }
+    if (heights)
+      std::memcpy(to + height_at, &(*heights)[i], 4);
     if (ply)
     {
       const float label = static_cast<float>(cloud[i].label);
@@ -454,62 +461,14 @@ moreThanXyz(const pcl::PCLPointCloud2& fields)
   return false;
 }
 
-/** \brief The input's own \a fields (null, or not of the same points: \a cloud's float x y z) with a
- *  float field "height" appended (replacing one of that name): each point's height above its
- *  limb's base surface (DecorationSegmentationPipeline::getHeights), NaN where it has none. */
-inline pcl::PCLPointCloud2
-withHeights(const pcl::PCLPointCloud2* fields, const pcl::PointCloud<pcl::PointXYZL>& cloud,
-            const std::vector<float>& heights)
-{
-  pcl::PCLPointCloud2 xyz;
-  if (!fields || std::size_t(fields->width) * fields->height != cloud.size())
-  {
-    pcl::PointCloud<pcl::PointXYZ> points;
-    pcl::copyPointCloud(cloud, points);
-    pcl::toPCLPointCloud2(points, xyz);
-    fields = &xyz;
-  }
-  pcl::PCLPointCloud2 out;
-  out.width = fields->width;
-  out.height = fields->height;
-  out.is_dense = fields->is_dense;
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> kept;  // (offset in the input, size)
-  std::uint32_t offset = 0;
-  for (const pcl::PCLPointField& f : fields->fields)
-    if (f.name != "height")
-    {
-      kept.emplace_back(f.offset, f.count * static_cast<std::uint32_t>(pcl::getFieldSize(f.datatype)));
-      out.fields.push_back(f);
-      out.fields.back().offset = offset;
-      offset += kept.back().second;
-    }
-  pcl::PCLPointField height;
-  height.name = "height";
-  height.offset = offset;
-  height.datatype = pcl::PCLPointField::FLOAT32;
-  height.count = 1;
-  out.fields.push_back(height);
-  out.point_step = offset + 4;
-  out.row_step = out.point_step * out.width;
-  out.data.resize(std::size_t(out.row_step) * out.height);
-  for (std::size_t i = 0; i < cloud.size(); ++i)
-  {
-    const std::uint8_t* from = fields->data.data() + i * fields->point_step;
-    std::uint8_t* to = out.data.data() + i * out.point_step;
-    for (std::size_t k = 0; k < kept.size(); ++k)
-      std::memcpy(to + out.fields[k].offset, from + kept[k].first, kept[k].second);
-    std::memcpy(to + offset, &heights[i], 4);
-  }
-  return out;
-}
-
 /** \brief Writes \a cloud at \a path as a binary PCD or PLY with the input's own fields \a fields
- *  beside the label (labelledFields); a text format gets x y z label (writeLabelled). */
+ *  and the \a heights (when not null) beside the label (labelledFields). */
 inline bool
 writeLabelledWithFields(const std::string& path, const pcl::PointCloud<pcl::PointXYZL>& cloud,
-                        const pcl::PCLPointCloud2& fields, LabelledFormat format)
+                        const pcl::PCLPointCloud2& fields, LabelledFormat format,
+                        const std::vector<float>* heights = nullptr)
 {
-  const pcl::PCLPointCloud2 blob = labelledFields(fields, cloud, format);
+  const pcl::PCLPointCloud2 blob = labelledFields(fields, cloud, format, heights);
   if (format == LabelledFormat::Pcd)
     return pcl::PCDWriter().writeBinary(path, blob) == 0;
   return pcl::PLYWriter().writeBinary(path, blob, Eigen::Vector4f::Zero(), Eigen::Quaternionf::Identity(), false) == 0;
@@ -681,21 +640,26 @@ writeLabelledMesh(const std::string& path, const LabelledMesh& mesh)
 
 /** \brief Stages \a cloud for \a path in the format its extension names (labelledFormat); with the
  *  input's own fields \a fields (not null, the same points) beside the label in a PCD or PLY, and
- *  with \a heights (not null, one per point) a float field "height" (withHeights), in a text
- *  format a last column. */
+ *  with \a heights (not null, one per point) a float field "height" there (labelledFields; on
+ *  \a cloud's x y z when the input has no fields of its own), in a text format a last column. */
 inline bool
 stageLabelled(StagedOutputs& out, const std::string& path, const pcl::PointCloud<pcl::PointXYZL>& cloud,
               const pcl::PCLPointCloud2* fields = nullptr, const std::vector<float>* heights = nullptr)
 {
   const LabelledFormat format = labelledFormat(path);
   const bool text = format == LabelledFormat::Text;
-  const pcl::PCLPointCloud2 measured = heights && !text ? withHeights(fields, cloud, *heights) : pcl::PCLPointCloud2();
-  if (heights && !text)
-    fields = &measured;
-  const bool with_fields =
-      fields && !text && moreThanXyz(*fields) && std::size_t(fields->width) * fields->height == cloud.size();
+  const bool own = fields && std::size_t(fields->width) * fields->height == cloud.size();
+  pcl::PCLPointCloud2 xyz;
+  if (heights && !text && !own)
+  {
+    pcl::PointCloud<pcl::PointXYZ> points;
+    pcl::copyPointCloud(cloud, points);
+    pcl::toPCLPointCloud2(points, xyz);
+  }
+  const pcl::PCLPointCloud2* kept = own ? fields : &xyz;
+  const bool with_fields = !text && (heights || (own && moreThanXyz(*fields)));
   return format != LabelledFormat::Unknown && out.stage(path, [&](const std::string& file) {
-    return with_fields ? writeLabelledWithFields(file, cloud, *fields, format)
+    return with_fields ? writeLabelledWithFields(file, cloud, *kept, format, heights)
                        : writeLabelled(file, cloud, format, text ? heights : nullptr);
   });
 }
