@@ -1142,14 +1142,14 @@ TEST(PipelineRefined, BareRealArmWithItsElbowIsNotDecoration)
 {
   const auto arm = bareRealLimb("dancinggirl_arm.ply", 0.037);
   ASSERT_EQ(arm->size(), 100000u) << "missing " << PCL_DECORATION_REAL_DATA_DIR << "/plain/dancinggirl_arm.ply";
-  // Facet creases, a muscle, the elbow and two cut ends: at most 1 % flagged (2.3 % without the
-  // body filter).
+  // Facet creases, a muscle, the elbow and two cut ends: at most 1 % flagged (0.28 % here; 2.3 %
+  // without the body filter).
   EXPECT_LE(flaggedShare(arm), 0.01);
 }
 
 // Known decoration grafted on the bare arm (LimbGraft: two bands, a helical cord, a ring of 12
 // beads 0.5 R apart): every true part found, one part per piece within one, and an error that
-// guards what is reached (ER 0.110 against a floor of 0.022; the target floor + 0.05 is not met).
+// guards what is reached (ER 0.093 against a floor of 0.022; the target floor + 0.05 is not met).
 TEST(PipelineRefined, GraftedRealArmPartsArePieces)
 {
   pcl::PolygonMesh mesh;
@@ -1173,17 +1173,18 @@ TEST(PipelineRefined, GraftedRealArmPartsArePieces)
   EXPECT_EQ(foundParts(truth, predicted), 4u);
   EXPECT_GE(parts.size(), 3u);
   EXPECT_LE(parts.size(), 5u);
-  EXPECT_LE(evaluateLabels(truth, predicted).ER, 0.13);
+  EXPECT_LE(evaluateLabels(truth, predicted).ER, 0.11);
 }
 
 TEST(PipelineRefined, BareRealLegWithItsFootRuns)
 {
   // A closed foot at one end: the base radius reaches zero at the toes (this stopped the run with
   // "the base surface has no positive radius"). The foot's sole and instep can pass the rim and
-  // height rules (11.5 % flagged here; 22 % without the body filter); the rules on wide regions
-  // (max_part_width) and soft humps (max_soft_rim_rise) leave 6.2 % here, where a narrower piece
-  // of the sole keeps a steep rim (0 % in the real limbs benchmark's noise, 0-6.2 % over five noise
-  // seeds): the bound guards what is reached, the 1 % target is not met on every noise.
+  // height rules (22 % flagged without the body filter); the rules on wide regions
+  // (max_part_width) and soft humps (max_soft_rim_rise) leave the ball of the foot, whose rim is
+  // a steep one (1.6 % here, 3.2-6.1 % over six noise seeds of the real limbs benchmark; with 12
+  // knot intervals around the limb instead of 20, 6.2 % here and 0-9.8 %): the bound guards what
+  // is reached, the 1 % target is not met.
   const auto leg = bareRealLimb("jenner_child_legs.ply", 0.020);
   ASSERT_EQ(leg->size(), 100000u) << "missing " << PCL_DECORATION_REAL_DATA_DIR << "/plain/jenner_child_legs.ply";
   EXPECT_LE(flaggedShare(leg), 0.07);

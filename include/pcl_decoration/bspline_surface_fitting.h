@@ -23,7 +23,8 @@ namespace pcl_decoration
 struct BSplineSurfaceParameters
 {
   double knot_spacing = 0.;  ///< knot spacing along s; 0: 0.75 R
-  int angular_knots = 12;    ///< knot intervals around the limb (periodic)
+  int angular_knots =
+      20;  ///< knot intervals around the limb (periodic; 0.31 R of arc: a foot's section, docs/design.md §6.3)
   double smoothness = 1e-3;  ///< second-difference penalty, relative to the mean diagonal of the normal equations
   double upper_cut =
       2.5;  ///< residuals above +upper_cut sigma get weight 0 (decoration), reached in max_rounds / 2 rounds
@@ -151,7 +152,7 @@ public:
   {
     return parameters_.knot_spacing;
   }
-  /** \brief Knot intervals around the limb (default 12). */
+  /** \brief Knot intervals around the limb (default 20). */
   void
   setAngularKnots(int count)
   {
