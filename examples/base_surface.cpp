@@ -84,6 +84,7 @@ printUsage(const char* program, const pcl_decoration::BSplineSurfaceParameters& 
       << "  --end-zone L           (default 0: 0.3 R)\n"
       << "  --max-part-width W     (default 0: 0.8 R)\n"
       << "  --max-soft-rim-rise L  (default 0: 0.4 R)\n"
+      << "  --min-hump-plateau F   (default " << h.min_hump_plateau << "; 0: off)\n"
       << "  --mesh-samples N       points sampled on a mesh input (default 100000)\n"
       << "  --help                 this text\n";
 }
@@ -147,6 +148,7 @@ main(int argc, char** argv)
         {"--end-zone", real(h.end_zone)},
         {"--max-part-width", real(h.max_part_width)},
         {"--max-soft-rim-rise", real(h.max_soft_rim_rise)},
+        {"--min-hump-plateau", real(h.min_hump_plateau)},
         {"--mesh-samples",
          [&](const std::string& o, const std::string& v) {
            const int n = integer(o, v);

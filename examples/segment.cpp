@@ -238,6 +238,9 @@ printHelp(const char* program)
       << "  --max-part-width W      a part's regions wider than W are body (default 0: 0.8 R)\n"
       << "  --max-soft-rim-rise L   a part whose rim is flatter than --min-rim-slope and climbs over more\n"
       << "                          than L is body (default 0: 0.4 R)\n"
+      << "  --min-hump-plateau F    a hump higher than 0.6 --max-part-height whose median height is under\n"
+      << "                          F of its top is body (a foot's ball; default " << r.min_hump_plateau
+      << "; 0: off)\n"
       << "  --no-body-filter        keep every part (default: parts of smooth anatomy, a hand, a foot,\n"
       << "                          a crease or a limb's end are dropped; see HeightRefinementParameters)\n"
       << "  --refined-modification  run the SOR passes of §3.4 after the refinement too (default off:\n"
@@ -389,7 +392,8 @@ parseOptions(int argc, char** argv, bool& help)
         {"--max-part-height", length(r.max_part_height)},
         {"--end-zone", length(r.end_zone)},
         {"--max-part-width", length(r.max_part_width)},
-        {"--max-soft-rim-rise", length(r.max_soft_rim_rise)}};
+        {"--max-soft-rim-rise", length(r.max_soft_rim_rise)},
+        {"--min-hump-plateau", length(r.min_hump_plateau)}};
   std::vector<std::string> positional;
   help = tools::walkOptions(argc, argv, table, positional);
   if (help)

@@ -334,7 +334,8 @@ struct Field
   X(max_part_height)                                                                                                   \
   X(end_zone)                                                                                                          \
   X(max_part_width)                                                                                                    \
-  X(max_soft_rim_rise)
+  X(max_soft_rim_rise)                                                                                                 \
+  X(min_hump_plateau)
 
 using PipelineField = Field<DecorationSegmentationParameters>;
 using AxisField = Field<MedialAxisParameters>;

@@ -481,6 +481,13 @@ partShapes(const Eigen::Matrix2Xd& chart, const std::vector<float>& smoothed, co
   return shapes;
 }
 
+/** \brief The height above which a part is R-sized anatomy (HeightRefinementParameters::max_part_height). */
+double
+tallestPart(const HeightRefinementParameters& p, double radius)
+{
+  return p.max_part_height > 0. ? p.max_part_height : 0.4 * radius;
+}
+
 /** \brief Whether a part's rim is both soft and long (HeightRefinementParameters::max_soft_rim_rise):
  *  flatter than min_rim_slope and rising over more than max_soft_rim_rise (never below 4 times the
  *  smoothing's reach, as the rise limit of isBody), the flank of a hump (a foot's sole: a slope of
@@ -499,7 +506,7 @@ isBody(const PartShape& shape, const HeightRefinementParameters& p, double radiu
 {
   const double max_rise = p.max_rim_rise > 0. ? p.max_rim_rise : 0.45 * radius;
   const double proud = p.proud_height > 0. ? p.proud_height : 0.07 * radius;
-  const double tallest = p.max_part_height > 0. ? p.max_part_height : 0.4 * radius;
+  const double tallest = tallestPart(p, radius);
   const double zone = p.end_zone > 0. ? p.end_zone : 0.3 * radius;
   // The smoothing (a mean over a disc of radius `reach`, the gradient fitted over the same disc)
   // blurs a sharp step of height H into a rim rise of about 3 reach (measured: 0.2 R at a reach of
@@ -584,14 +591,94 @@ clearWideRegions(const Eigen::Matrix3Xf& points, const detail::NeighbourTable& n
   return true;
 }
 
-/** \brief Clears the labels of the parts that are body (isBody), then those of the wide regions of
- *  the parts left (clearWideRegions), then those of the pieces left that are body. */
+/** \brief Clears the labels of the smooth humps (HeightRefinementParameters::min_hump_plateau). The
+ *  labelled points fall into the basins of the smoothed height's maxima: a watershed from the top
+ *  down over the first \a ks neighbours, where a basin whose maximum stands less than \a
+ *  prominence above the saddle at which it meets a higher one joins it. A basin whose maximum
+ *  exceeds \a tall and whose median height is under \a plateau of its maximum is a swelling of the
+ *  body (a foot's ball), not decoration, which stands on a plateau. Unlike the rules on parts, a
+ *  hump that joins a band is cleared while the band, a basin of its own behind the band's step,
+ *  keeps its labels. */
+void
+clearSmoothHumps(const std::vector<float>& smoothed, const detail::NeighbourTable& neighbours,
+                 const std::vector<char>& strays, int k, int ks, double tall, double plateau, double prominence,
+                 std::vector<std::uint32_t>& labels)
+{
+  std::vector<int> order;
+  for (std::size_t i = 0; i < labels.size(); ++i)
+    if (labels[i] && !strays[i])
+      order.push_back(static_cast<int>(i));
+  std::sort(order.begin(), order.end(),
+            [&](int a, int b) { return smoothed[a] > smoothed[b] || (smoothed[a] == smoothed[b] && a < b); });
+  std::vector<int> parent(labels.size(), -1);  // -1: not reached yet
+  std::vector<float> top(labels.size(), 0.f);  // a basin's maximum, at its root
+  std::vector<int> roots;
+  for (const int i : order)
+  {
+    roots.clear();
+    for (int j = 1; j < ks; ++j)
+    {
+      const int g = neighbours[static_cast<std::size_t>(i) * k + j];
+      if (parent[g] < 0)
+        continue;
+      const int root = detail::findRoot(parent, g);
+      if (std::find(roots.begin(), roots.end(), root) == roots.end())
+        roots.push_back(root);
+    }
+    if (roots.empty())  // a maximum: a new basin
+    {
+      parent[i] = i;
+      top[i] = smoothed[i];
+      continue;
+    }
+    const int highest = *std::min_element(roots.begin(), roots.end(),
+                                          [&](int a, int b) { return top[a] > top[b] || (top[a] == top[b] && a < b); });
+    parent[i] = highest;
+    for (const int root : roots)
+      if (root != highest && top[root] - smoothed[i] < prominence)
+        parent[root] = highest;
+  }
+  std::vector<int> hump(labels.size(), -1);  // index of each tall basin's root
+  std::vector<std::vector<float>> heights;
+  for (const int i : order)
+  {
+    const int root = detail::findRoot(parent, i);
+    if (!(top[root] > tall))
+      continue;
+    if (hump[root] < 0)
+    {
+      hump[root] = static_cast<int>(heights.size());
+      heights.emplace_back();
+    }
+    heights[hump[root]].push_back(smoothed[i]);
+  }
+  std::vector<char> smooth(heights.size());
+  for (std::size_t b = 0; b < heights.size(); ++b)
+  {
+    const float maximum = *std::max_element(heights[b].begin(), heights[b].end());
+    smooth[b] = percentile(heights[b], 0.5) < plateau * maximum;
+  }
+  for (const int i : order)
+  {
+    const int b = hump[detail::findRoot(parent, i)];
+    if (b >= 0 && smooth[b])
+      labels[i] = 0;
+  }
+}
+
+/** \brief Clears the labels of the smooth humps (clearSmoothHumps, a hump standing less than \a
+ *  min_peak above its saddle joining its neighbour), then those of the parts that are body
+ *  (isBody), then those of the wide regions of the parts left (clearWideRegions), then those of
+ *  the pieces left that are body. */
 void
 dropBodyParts(const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, const std::vector<float>& smoothed,
               const std::vector<float>& spread, const detail::NeighbourTable& neighbours,
-              const std::vector<char>& strays, int k, int ks, double radius,
+              const std::vector<char>& strays, int k, int ks, double radius, double min_peak,
               const HeightRefinementParameters& parameters, std::vector<std::uint32_t>& labels)
 {
+  if (parameters.min_hump_plateau > 0.)
+    clearSmoothHumps(smoothed, neighbours, strays, k, ks, 0.6 * tallestPart(parameters, radius),
+                     parameters.min_hump_plateau, min_peak, labels);
   std::vector<int> part;
   std::vector<char> rim;
   const int count = labelledParts(labels, neighbours, strays, k, ks, part, rim);
@@ -674,6 +761,8 @@ invalidParameter(const HeightRefinementParameters& p)
     return bad("maximum part width", p.max_part_width, ">= 0 and finite");
   if (!(p.max_soft_rim_rise >= 0.) || !std::isfinite(p.max_soft_rim_rise))
     return bad("maximum soft rim rise", p.max_soft_rim_rise, ">= 0 and finite");
+  if (!(p.min_hump_plateau >= 0. && p.min_hump_plateau < 1.))
+    return bad("minimum hump plateau", p.min_hump_plateau, "in [0, 1)");
   return std::string();
 }
 /** \brief The k nearest of sorted point \a q in cell \a c (its keys sorted in the block returned in \a used,
@@ -1270,7 +1359,7 @@ labelBlobs(const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, const 
   if (parameters.body_filter)
   {
     const std::vector<std::uint32_t> before = thresholds ? labels : std::vector<std::uint32_t>();
-    dropBodyParts(points, chart, smoothed, spread, neighbours, strays, k, ks, radius, parameters, labels);
+    dropBodyParts(points, chart, smoothed, spread, neighbours, strays, k, ks, radius, min_peak, parameters, labels);
     if (thresholds)
       for (std::size_t i = 0; i < n; ++i)
         thresholds->body[i] = before[i] && !labels[i];

@@ -788,7 +788,8 @@ TEST(RobustnessParameters, BSplineSurfaceFittingAndHeightRefinement)
       {"max_part_height", &HeightRefinementParameters::max_part_height},
       {"end_zone", &HeightRefinementParameters::end_zone},
       {"max_part_width", &HeightRefinementParameters::max_part_width},
-      {"max_soft_rim_rise", &HeightRefinementParameters::max_soft_rim_rise}};
+      {"max_soft_rim_rise", &HeightRefinementParameters::max_soft_rim_rise},
+      {"min_hump_plateau", &HeightRefinementParameters::min_hump_plateau}};
   for (const auto& [name, member] : height_reals)
     tryValues<double>(name, kBadReals, std::function<std::string(double)>([&, m = member](double v) {
                         HeightRefinementParameters p;

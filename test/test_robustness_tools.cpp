@@ -386,6 +386,7 @@ TEST(RobustnessTools, SegmentOptionValues)
                               "--end-zone",
                               "--max-part-width",
                               "--max-soft-rim-rise",
+                              "--min-hump-plateau",
                               "--mesh-points",
                               "--method",
                               "--rule",
@@ -446,13 +447,13 @@ TEST(RobustnessTools, MedialAxisOptionValues)
 TEST(RobustnessTools, ProfilesBaseSurfaceAndSweepOptionValues)
 {
   tryOptionValues("profiles", {"--sectors", "--spacing", "--radius", "--ring", "--strip", "--mesh-points"});
-  tryOptionValues("base_surface", {"--knot-spacing",    "--angular-knots",   "--smoothness",     "--upper-cut",
-                                   "--lower-cut",       "--max-rounds",      "--smoothing-k",    "--label-k",
-                                   "--smoothing-reach", "--blob-threshold",  "--min-blob-area",  "--min-peak",
-                                   "--peak-radius",     "--peak-percentile", "--peak-fraction",  "--stray-factor",
-                                   "--height-weight",   "--max-rim-rise",    "--min-rim-slope",  "--proud-height",
-                                   "--max-part-height", "--end-zone",        "--max-part-width", "--max-soft-rim-rise",
-                                   "--mesh-samples"});
+  tryOptionValues("base_surface", {"--knot-spacing",     "--angular-knots",   "--smoothness",     "--upper-cut",
+                                   "--lower-cut",        "--max-rounds",      "--smoothing-k",    "--label-k",
+                                   "--smoothing-reach",  "--blob-threshold",  "--min-blob-area",  "--min-peak",
+                                   "--peak-radius",      "--peak-percentile", "--peak-fraction",  "--stray-factor",
+                                   "--height-weight",    "--max-rim-rise",    "--min-rim-slope",  "--proud-height",
+                                   "--max-part-height",  "--end-zone",        "--max-part-width", "--max-soft-rim-rise",
+                                   "--min-hump-plateau", "--mesh-samples"});
   tryOptionValues("threshold_sweep", {"--from", "--to", "--step", "--rule"});
 }
 

@@ -52,7 +52,8 @@ struct HeightRefinementParameters
    *  max_soft_rim_rise, when it stands higher than max_part_height, or when it reaches into the
    *  end_zone of either end of the limb with half of it within five end zones of that end; and the
    *  regions wider than max_part_width of a part whose rim is no sharp step lose theirs (the pieces
-   *  left are judged again). */
+   *  left are judged again); before the parts are judged, tall smooth humps (min_hump_plateau)
+   *  lose their labels. */
   bool body_filter = true;
   /** \brief Longest rim rise: the median over the rim points of twice the smoothed height over its
    *  slope, the length over which the flank climbs from the body to the peak (a bevel or a cord's
@@ -76,6 +77,13 @@ struct HeightRefinementParameters
    *  than this is body (a foot's hump: slope 0.22 over 0.42 R; soft-edged decoration of a marble
    *  scan rises over 0.36-0.37 R); 0: 0.4 R. */
   double max_soft_rim_rise = 0.;
+  /** \brief Flattest top of a tall hump: the labelled points fall into the basins of the smoothed
+   *  height's maxima (a watershed; a basin standing less than min_peak above the saddle where it
+   *  meets a higher one joins it), and a basin higher than 0.6 max_part_height whose median
+   *  height is under this fraction of its maximum is a smooth swelling of the body, not
+   *  decoration, which stands on a plateau (a foot's ball: 0.23-0.30; the real scans' tall
+   *  basins 0.37-0.98); 0: off. */
+  double min_hump_plateau = 0.35;
 };
 
 namespace detail
