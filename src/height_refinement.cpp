@@ -666,10 +666,37 @@ clearSmoothHumps(const std::vector<float>& smoothed, const detail::NeighbourTabl
   }
 }
 
+/** \brief Per part (labelledParts' \a part and \a rim, \a count parts): the share of its rim points
+ *  that have one of their first \a ks neighbours among the \a marked points (0 for a part without
+ *  rim). */
+std::vector<double>
+rimShareBordering(const std::vector<int>& part, const std::vector<char>& rim, const std::vector<std::uint32_t>& marked,
+                  const detail::NeighbourTable& neighbours, int k, int ks, int count)
+{
+  std::vector<int> rims(count, 0), bordering(count, 0);
+  for (std::size_t i = 0; i < part.size(); ++i)
+  {
+    if (part[i] < 0 || !rim[i])
+      continue;
+    ++rims[part[i]];
+    for (int j = 1; j < ks; ++j)
+      if (marked[neighbours[i * k + j]])
+      {
+        ++bordering[part[i]];
+        break;
+      }
+  }
+  std::vector<double> share(count, 0.);
+  for (int c = 0; c < count; ++c)
+    if (rims[c] > 0)
+      share[c] = static_cast<double>(bordering[c]) / rims[c];
+  return share;
+}
+
 /** \brief Clears the labels of the smooth humps (clearSmoothHumps, a hump standing less than \a
  *  min_peak above its saddle joining its neighbour), then those of the parts that are body
  *  (isBody), then those of the wide regions of the parts left (clearWideRegions), then those of
- *  the pieces left that are body. */
+ *  the pieces left that are body or the cleared regions' flanks. */
 void
 dropBodyParts(const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, const std::vector<float>& smoothed,
               const std::vector<float>& spread, const detail::NeighbourTable& neighbours,
@@ -709,6 +736,7 @@ dropBodyParts(const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, con
       part[i] = -1;
     else if (part[i] >= 0)
       open = true;
+  const std::vector<std::uint32_t> opened = labels;
   if (!open || !clearWideRegions(points, neighbours, k, ks, part, rim, half_width, labels))
     return;
   const int pieces = labelledParts(labels, neighbours, strays, k, ks, part, rim);
@@ -716,8 +744,17 @@ dropBodyParts(const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, con
     return;
   const std::vector<PartShape> piece_shapes =
       partShapes(chart, smoothed, spread, neighbours, strays, k, ks, radius, part, rim, pieces);
+  // A piece whose rim borders the cleared region over more than kFlankShare of it is that
+  // region's flank (a ring round an ankle bone's core: 0.44-0.70), not a piece of decoration
+  // the region had joined (a band or a cord joined to a foot: 0-0.15).
+  constexpr double kFlankShare = 0.3;
+  std::vector<std::uint32_t> cleared(labels.size());
   for (std::size_t i = 0; i < labels.size(); ++i)
-    if (part[i] >= 0 && isBody(piece_shapes[part[i]], parameters, radius, limb_low, limb_high))
+    cleared[i] = opened[i] && !labels[i];
+  const std::vector<double> flank = rimShareBordering(part, rim, cleared, neighbours, k, ks, pieces);
+  for (std::size_t i = 0; i < labels.size(); ++i)
+    if (part[i] >= 0 &&
+        (isBody(piece_shapes[part[i]], parameters, radius, limb_low, limb_high) || flank[part[i]] > kFlankShare))
       labels[i] = 0;
 }
 

@@ -71,7 +71,8 @@ struct HeightRefinementParameters
    *  max_rim_rise (no sharp step) is wider, the points within half of this (along the part) of a
    *  point farther than half of it from the part's rim are body (the opening of the part by a disc
    *  of half this width: a foot's sole, 0.86 R wide; the measured bands, cords, beads and a manacle
-   *  at most 0.68 R; a wider band's rim is a step), and the pieces left are judged again; 0: 0.8 R. */
+   *  at most 0.68 R; a wider band's rim is a step), and the pieces left are judged again, a piece
+   *  whose rim borders the cleared points over more than 0.3 of it being their flank; 0: 0.8 R. */
   double max_part_width = 0.;
   /** \brief Longest soft rim: a part whose rim is flatter than min_rim_slope and rises over more
    *  than this is body (a foot's hump: slope 0.22 over 0.42 R; soft-edged decoration of a marble
