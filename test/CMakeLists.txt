@@ -103,7 +103,7 @@ pcl_decoration_add_test(test_segmentation segmentation SOURCES test_segmentation
   ACCURACY Pipeline.ArmPresetMeetsTarget Pipeline.OtherDecoratedPresetsMeetTarget Pipeline.BeadsPresetMeetsTarget
            Pipeline.PlainTubeIsAlmostNeverFlagged Pipeline.VariationsNotTunedOn
            PipelineRefined.DecoratedPresetsWithinTheLabellingFloor PipelineRefined.PlainTubeAlmostNeverFlagged
-           PipelineRefined.VariationsNotTunedOn PipelineRefined.GraftedRealArmPartsArePieces
+           PipelineRefined.VariationsNotTunedOn PipelineRefined.GraftedReal*
            PipelineRefined.RealScanLabelsFollowTheGeometryNotTheBits PipelineRefined.ForkedLimb*
            PipelineRefined.BareReal* PipelineRefined.TemplateSampleSeedsTheWholeCloud
            ChunkedSegmentation.ALongArmInSlabsWithinHalfAPercentOfTheOnePieceRun)

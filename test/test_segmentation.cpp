@@ -1147,16 +1147,27 @@ TEST(PipelineRefined, BareRealArmWithItsElbowIsNotDecoration)
   EXPECT_LE(flaggedShare(arm), 0.01);
 }
 
-// Known decoration grafted on the bare arm (LimbGraft: two bands, a helical cord, a ring of 12
-// beads 0.5 R apart): every true part found, one part per piece within one, and an error that
-// guards what is reached (ER 0.093 against a floor of 0.022; the target floor + 0.05 is not met).
-TEST(PipelineRefined, GraftedRealArmPartsArePieces)
+namespace
 {
+/** \brief LimbGraftParameters::standard() (two bands, a helical cord, a ring of 12 beads 0.5 R
+ *  apart) grafted on the bare real limb \a name and segmented by the default pipeline: the true
+ *  parts found, the parts returned and the error ratio. */
+struct GraftedRun
+{
+  std::size_t found = 0, returned = 0;
+  double er = 1.;
+};
+
+GraftedRun
+segmentGraftedRealLimb(const std::string& name)
+{
+  GraftedRun run;
   pcl::PolygonMesh mesh;
   std::string error;
-  ASSERT_TRUE(pcl_decoration::loadInputMesh(std::string(PCL_DECORATION_REAL_DATA_DIR) + "/plain/dancinggirl_arm.ply",
-                                            mesh, error))
-      << error;
+  const std::string path = std::string(PCL_DECORATION_REAL_DATA_DIR) + "/plain/" + name;
+  EXPECT_TRUE(pcl_decoration::loadInputMesh(path, mesh, error)) << path << ": " << error;
+  if (!error.empty())
+    return run;
   pcl::PointCloud<pcl::PointXYZL> labelled;
   LimbGraft(mesh, LimbGraftParameters::standard()).generate(labelled);
   const pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
@@ -1168,12 +1179,38 @@ TEST(PipelineRefined, GraftedRealArmPartsArePieces)
   pipeline.setInputCloud(cloud);
   std::vector<pcl::PointIndices> parts;
   pipeline.segment(parts);
-  ASSERT_EQ(pipeline.getErrorMessage(), "");
+  EXPECT_EQ(pipeline.getErrorMessage(), "");
   const auto predicted = partLabels(parts, cloud->size());
-  EXPECT_EQ(foundParts(truth, predicted), 4u);
-  EXPECT_GE(parts.size(), 3u);
-  EXPECT_LE(parts.size(), 5u);
-  EXPECT_LE(evaluateLabels(truth, predicted).ER, 0.11);
+  run.found = foundParts(truth, predicted);
+  run.returned = parts.size();
+  run.er = evaluateLabels(truth, predicted).ER;
+  return run;
+}
+}  // namespace
+
+// Known decoration grafted on the bare arm: every true part found, one part per piece within one,
+// and an error that guards what is reached (ER 0.093 against a floor of 0.022; the target floor +
+// 0.05 is not met).
+TEST(PipelineRefined, GraftedRealArmPartsArePieces)
+{
+  const GraftedRun run = segmentGraftedRealLimb("dancinggirl_arm.ply");
+  EXPECT_EQ(run.found, 4u);
+  EXPECT_GE(run.returned, 3u);
+  EXPECT_LE(run.returned, 5u);
+  EXPECT_LE(run.er, 0.11);
+}
+
+// The same on the child's leg with its foot: the base surface's twenty intervals around follow the
+// foot's section (ER 0.464 with twelve), and the ring left round the ankle bone by the wide-region
+// opening is its flank (7 parts without that rule). ER 0.168 against a floor of 0.021: what is
+// left is the ball of the foot and the toes' side joined to the lowest band; the target is not met.
+TEST(PipelineRefined, GraftedRealLegPartsArePieces)
+{
+  const GraftedRun run = segmentGraftedRealLimb("jenner_child_legs.ply");
+  EXPECT_EQ(run.found, 4u);
+  EXPECT_GE(run.returned, 3u);
+  EXPECT_LE(run.returned, 5u);
+  EXPECT_LE(run.er, 0.19);
 }
 
 TEST(PipelineRefined, BareRealLegWithItsFootRuns)
