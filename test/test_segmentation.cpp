@@ -1186,6 +1186,18 @@ segmentGraftedRealLimb(const std::string& name)
   run.er = evaluateLabels(truth, predicted).ER;
   return run;
 }
+
+/** \brief The grafted limb \a name's four true parts all found, as 3-5 parts, with an error ratio
+ *  of at most \a max_er. */
+void
+expectGraftedPartsFound(const std::string& name, double max_er)
+{
+  const GraftedRun run = segmentGraftedRealLimb(name);
+  EXPECT_EQ(run.found, 4u) << name;
+  EXPECT_GE(run.returned, 3u) << name;
+  EXPECT_LE(run.returned, 5u) << name;
+  EXPECT_LE(run.er, max_er) << name;
+}
 }  // namespace
 
 // Known decoration grafted on the bare arm: every true part found, one part per piece within one,
@@ -1193,11 +1205,7 @@ segmentGraftedRealLimb(const std::string& name)
 // 0.05 is not met).
 TEST(PipelineRefined, GraftedRealArmPartsArePieces)
 {
-  const GraftedRun run = segmentGraftedRealLimb("dancinggirl_arm.ply");
-  EXPECT_EQ(run.found, 4u);
-  EXPECT_GE(run.returned, 3u);
-  EXPECT_LE(run.returned, 5u);
-  EXPECT_LE(run.er, 0.11);
+  expectGraftedPartsFound("dancinggirl_arm.ply", 0.11);
 }
 
 // The same on the child's leg with its foot: the base surface's twenty intervals around follow the
@@ -1206,11 +1214,7 @@ TEST(PipelineRefined, GraftedRealArmPartsArePieces)
 // left is the ball of the foot and the toes' side joined to the lowest band; the target is not met.
 TEST(PipelineRefined, GraftedRealLegPartsArePieces)
 {
-  const GraftedRun run = segmentGraftedRealLimb("jenner_child_legs.ply");
-  EXPECT_EQ(run.found, 4u);
-  EXPECT_GE(run.returned, 3u);
-  EXPECT_LE(run.returned, 5u);
-  EXPECT_LE(run.er, 0.19);
+  expectGraftedPartsFound("jenner_child_legs.ply", 0.19);
 }
 
 TEST(PipelineRefined, BareRealLegWithItsFootRuns)
