@@ -1210,7 +1210,7 @@ TEST(PipelineRefined, GraftedRealArmPartsArePieces)
 
 // The same on the child's leg with its foot: the base surface's twenty intervals around follow the
 // foot's section (ER 0.464 with twelve), and the ring left round the ankle bone by the wide-region
-// opening is its flank (7 parts without that rule). ER 0.168 against a floor of 0.021: what is
+// opening is its flank (7 parts without that rule). ER 0.169 against a floor of 0.021: what is
 // left is the ball of the foot and the toes' side joined to the lowest band; the target is not met.
 TEST(PipelineRefined, GraftedRealLegPartsArePieces)
 {
