@@ -36,6 +36,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <mutex>
 #include <string>
 #include <utility>
 #include <vector>
@@ -469,6 +470,48 @@ cloudFrom(const py::handle& object)
   return cloud;
 }
 
+/** \brief PCL's console quiet while a call runs: the library's errors come back as exceptions,
+ *  and PCL's copy of them on stderr would only repeat them (the segment tool silences it alike).
+ *  The console level is the process's, so the calls running at once (the GIL released) share one
+ *  count: the first sets L_ALWAYS, the last to finish puts back the level it found. */
+class QuietPclConsole
+{
+public:
+  QuietPclConsole()
+  {
+    State& s = state();
+    const std::lock_guard<std::mutex> lock(s.mutex);
+    if (s.depth++ == 0)
+    {
+      s.saved = pcl::console::getVerbosityLevel();
+      pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+    }
+  }
+  ~QuietPclConsole()
+  {
+    State& s = state();
+    const std::lock_guard<std::mutex> lock(s.mutex);
+    if (--s.depth == 0)
+      pcl::console::setVerbosityLevel(s.saved);
+  }
+  QuietPclConsole(const QuietPclConsole&) = delete;
+  QuietPclConsole& operator=(const QuietPclConsole&) = delete;
+
+private:
+  struct State
+  {
+    std::mutex mutex;
+    int depth = 0;
+    pcl::console::VERBOSITY_LEVEL saved = pcl::console::L_INFO;
+  };
+  static State&
+  state()
+  {
+    static State shared;  // one per process, as PCL's level is
+    return shared;
+  }
+};
+
 py::object
 segment(const py::object& xyz, const py::kwargs& kwargs)
 {
@@ -483,6 +526,7 @@ segment(const py::object& xyz, const py::kwargs& kwargs)
   std::vector<std::uint32_t> labels;
   {
     py::gil_scoped_release released;
+    const QuietPclConsole quiet;
     pipeline.setInputCloud(cloud);
     pipeline.setParameters(parameters);
     std::vector<pcl::PointIndices> parts;
@@ -521,6 +565,7 @@ medialAxis(const py::object& xyz, const py::kwargs& kwargs)
   pcl::PointCloud<pcl_decoration::AxisPoint> axis;
   {
     py::gil_scoped_release released;
+    const QuietPclConsole quiet;
     estimation.setInputCloud(cloud);
     estimation.setParameters(parameters);
     estimation.compute(axis);
@@ -547,9 +592,6 @@ PYBIND11_MODULE(pcl_decoration, m)
 {
   m.doc() = "Segmentation of the decoration (bands, cords, beads) of a scanned limb from its body "
             "(DecorationSegmentationPipeline of the C++ library pcl_decoration).";
-  // Failures come back as exceptions carrying the library's message: PCL's console copy of it
-  // would only repeat it on stderr (the segment tool silences it alike).
-  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
   py::options options;
   options.disable_function_signatures();  // each docstring starts with its own, keywords included
 
@@ -576,6 +618,11 @@ PYBIND11_MODULE(pcl_decoration, m)
          "library's message. Keywords, with their defaults (the fields of MedialAxisParameters):" +
          keywordList(axis_fields))
             .c_str());
+  m.def(
+      "pcl_console_level", [] { return static_cast<int>(pcl::console::getVerbosityLevel()); },
+      "pcl_console_level()\n\nPCL's console verbosity in this process (pcl::console::VERBOSITY_LEVEL: "
+      "0 always ... 5 verbose). segment() and medial_axis() set it to 0 while they run (their "
+      "errors are exceptions) and put it back when they return.");
   m.def(
       "default_parameters", [] { return defaultsOf(pipeline_fields); },
       "default_parameters()\n\nThe keywords of segment() and their defaults (a default-constructed "

@@ -19,7 +19,7 @@ BIN = os.path.join(PREFIX, "bin")
 
 
 def read_pcd(path):
-    """The fields of a binary PCD file (one element each) as a dict of numpy arrays."""
+    """The fields of a binary PCD file as a dict of numpy arrays, (N,) or (N, COUNT)."""
     with open(path, "rb") as f:
         header = {}
         while True:
@@ -33,9 +33,9 @@ def read_pcd(path):
         assert header["DATA"] == ["binary"], header["DATA"]
         kinds = {("F", "4"): "<f4", ("F", "8"): "<f8", ("U", "4"): "<u4", ("I", "4"): "<i4",
                  ("U", "1"): "u1", ("I", "1"): "i1", ("U", "2"): "<u2", ("I", "2"): "<i2"}
-        assert all(c == "1" for c in header["COUNT"]), header["COUNT"]
-        dtype = np.dtype([(name, kinds[(t, s)]) for name, t, s in
-                          zip(header["FIELDS"], header["TYPE"], header["SIZE"])])
+        dtype = np.dtype([(name, kinds[(t, s)]) if c == "1" else (name, kinds[(t, s)], (int(c),))
+                          for name, t, s, c in zip(header["FIELDS"], header["TYPE"], header["SIZE"],
+                                                   header["COUNT"])])
         data = np.frombuffer(f.read(), dtype=dtype, count=int(header["POINTS"][0]))
     return {name: data[name] for name in dtype.names}
 
@@ -191,6 +191,38 @@ class Module(unittest.TestCase):
         self.assertTrue((radius > 0).all())
         with self.assertRaises(ValueError):
             pcl_decoration.medial_axis(self.xyz, sample_count=0)
+
+    def test_medial_axis_is_the_tools(self):
+        out = os.path.join(WORK, "tool_axis.pcd")
+        run = run_tool("pcl_decoration_medial_axis", ARM, out)
+        self.assertEqual(run.returncode, 0, run.stderr)
+        fields = read_pcd(out)
+        tool = np.column_stack([fields["x"], fields["y"], fields["z"], fields["tangent"], fields["normal"],
+                                fields["binormal"], fields["radius"], fields["arc_length"]])
+        np.testing.assert_array_equal(pcl_decoration.medial_axis(self.xyz), tool)
+        # a keyword and the tool's option of the same parameter
+        run = run_tool("pcl_decoration_medial_axis", ARM, out, "--step", "0.8")
+        self.assertEqual(run.returncode, 0, run.stderr)
+        fields = read_pcd(out)
+        axis = pcl_decoration.medial_axis(self.xyz, step=0.8)
+        np.testing.assert_array_equal(axis[:, pcl_decoration.AXIS_COLUMNS.index("arc_length")], fields["arc_length"])
+        np.testing.assert_array_equal(axis[:, :3], xyz_of(fields))
+
+    def test_pcl_console_level_is_put_back(self):
+        level = pcl_decoration.pcl_console_level()
+        self.assertGreater(level, 0)  # importing the module left PCL's console as it was
+        pcl_decoration.segment(self.xyz)
+        self.assertEqual(pcl_decoration.pcl_console_level(), level)
+        with self.assertRaises(ValueError):
+            pcl_decoration.medial_axis(self.xyz, sample_count=0)
+        self.assertEqual(pcl_decoration.pcl_console_level(), level)
+        # while a call runs the console is quiet: a failing call prints nothing on stderr
+        code = ("import numpy as np, pcl_decoration\n"
+                "try:\n    pcl_decoration.segment(np.full((50, 3), np.nan, dtype=np.float32))\n"
+                "except ValueError:\n    pass\n")
+        run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+        self.assertEqual(run.returncode, 0, run.stderr)
+        self.assertEqual(run.stderr, "")
 
     def test_heights(self):
         labels, heights = pcl_decoration.segment(self.xyz, return_heights=True)
