@@ -6,15 +6,16 @@
  *   pcl_decoration_synth arm.pcd --preset arm
  *   pcl_decoration_segment arm.pcd arm_labels.pcd --evaluate --render arm_labels.png
  *
- * INPUT: a .pcd or .ply point cloud (x y z; other fields ignored, except "label" for --evaluate)
- * or a .ply, .obj or .stl mesh (its surface is sampled first, --mesh-points). OUTPUT, in the format its
- * extension names: .pcd (binary, x y z label), .ply (binary, x y z, a colour per part and the
- * label as the float property scalar_label, which CloudCompare shows as the scalar field "label"
- * and open3d.t.io reads), .txt or .xyz (lines "x y z label"); the same points in the same order as
- * the input, label 0 for background and 1..K for the decoration parts, largest first. For a mesh
+ * INPUT: a .pcd, .ply or text point cloud (x y z; a "label" for --evaluate) or a .ply, .obj or
+ * .stl mesh (its surface is sampled first, --mesh-points). OUTPUT, in the format its extension
+ * names: .pcd (binary, x y z label), .ply (binary, x y z, a colour per part and the label as the
+ * float property scalar_label, which CloudCompare shows as the scalar field "label" and
+ * open3d.t.io reads), .txt or .xyz (lines "x y z label"); the input's own fields (colours,
+ * normals, further text columns) kept beside the label; the same points in the same order as the
+ * input, label 0 for background and 1..K for the decoration parts, largest first. For a mesh
  * input a .ply OUTPUT is the mesh itself, every vertex and face labelled and coloured in the
- * input's order (transferLabelsToMesh: the nearest sample's label); a .pcd or text OUTPUT holds
- * the labelled samples. Another extension, or an OUTPUT that is the INPUT file, is refused before
+ * input's order (transferLabelsToMesh: the nearest sample's label), its vertices' own properties
+ * kept; a .pcd or text OUTPUT holds the labelled samples. Another extension, or an OUTPUT that is the INPUT file, is refused before
  * any work; the files are written all or nothing (an earlier file at a path survives a failure).
  *
  * Methods (--method): "refined", the default (SegmentationMethod::Refined: the template method,
@@ -118,10 +119,11 @@ printHelp(const char* program)
   std::cout
       << "Usage: " << program << " INPUT OUTPUT [options]\n"
       << "Separate the decoration of a scanned limb from its body (paper §3, docs/design.md §4).\n"
-      << "INPUT: .pcd/.ply point cloud or .ply/.obj/.stl mesh. OUTPUT by its extension: .pcd (x y z label),\n"
-      << ".ply (x y z, colour, scalar_label: CloudCompare, MeshLab, Open3D), .txt/.xyz (x y z label\n"
-      << "lines); input order; label 0 background, 1..K decoration parts, largest first. A mesh INPUT with\n"
-      << "a .ply OUTPUT gives the mesh back, each vertex and face labelled and coloured. Lengths 0 = derived from the\n"
+      << "INPUT: .pcd/.ply/.txt/.xyz point cloud or .ply/.obj/.stl mesh. OUTPUT by its extension: .pcd\n"
+      << "(x y z label), .ply (x y z, colour, scalar_label: CloudCompare, MeshLab, Open3D), .txt/.xyz\n"
+      << "(x y z label lines), the input's own fields (colours, normals, columns) kept; input order;\n"
+      << "label 0 background, 1..K decoration parts, largest first. A mesh INPUT with a .ply OUTPUT gives\n"
+      << "the mesh back, each vertex and face labelled and coloured. Lengths 0 = derived from the\n"
       << "cloud (h = median point spacing, R = limb radius), so defaults work in m, cm and mm.\n"
       << "General:\n"
       << "  --method NAME           refined (template, base surface, height refinement; beyond the\n"
@@ -135,7 +137,8 @@ printHelp(const char* program)
       << "                          --parts then); 8000000 keeps a run near 2 GB (default 0: one run)\n"
       << "  --heights               OUTPUT also holds each point's height above its limb's base surface\n"
       << "                          (--method refined; a float field \"height\" in .pcd and .ply, a last\n"
-      << "                          column in .txt/.xyz; NaN where a point has none; not for a mesh OUTPUT)\n"
+      << "                          column in .txt/.xyz; NaN where a point has none; on a mesh OUTPUT\n"
+      << "                          each vertex's, from the sample its label comes from)\n"
       << "  --progress, -q          each stage's name and the time on stderr as it starts (default: when\n"
       << "                          stderr is a terminal), or none (-q, --quiet)\n"
       << "  --filled FILE           the completed background (--method refined): binary .pcd, x y z label,\n"
@@ -571,11 +574,6 @@ main(int argc, char** argv)
     std::cerr << "error: --evaluate needs a label field in '" << options.in << "'\n";
     return 1;
   }
-  if (options.heights && info.mesh && tools::labelledFormat(options.out) == tools::LabelledFormat::Ply)
-  {
-    std::cerr << "error: --heights is not written on a mesh OUTPUT: name a .pcd or .txt OUTPUT for the samples\n";
-    return 1;
-  }
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
   pcl::copyPointCloud(input, *cloud);
 
@@ -647,6 +645,14 @@ main(int argc, char** argv)
     std::cerr << "error: cannot render '" << options.render << "' (no X display? run under xvfb-run -a)\n";
     return 1;
   }
+  // --heights: every point's height (NaN where it has none, also were the pipeline to give none).
+  std::vector<float> heights;
+  if (options.heights)
+  {
+    heights = pipeline.getHeights();
+    if (heights.size() != output.size())
+      heights.assign(output.size(), std::numeric_limits<float>::quiet_NaN());
+  }
   // A mesh input: its own vertices and faces labelled (OUTPUT .ply, and each part's faces in --parts).
   std::optional<tools::LabelledMesh> mesh;
   if (info.mesh)
@@ -657,17 +663,9 @@ main(int argc, char** argv)
       std::cerr << "error: cannot carry the labels to the mesh of '" << options.in << "'\n";
       return 1;
     }
-    mesh = tools::labelledMesh(*info.mesh, std::move(mesh_labels));
+    mesh = tools::labelledMesh(*info.mesh, std::move(mesh_labels), options.heights ? &heights : nullptr);
   }
   report("writing " + options.out);
-  // --heights: every point's height (NaN where it has none, also were the pipeline to give none).
-  std::vector<float> heights;
-  if (options.heights)
-  {
-    heights = pipeline.getHeights();
-    if (heights.size() != output.size())
-      heights.assign(output.size(), std::numeric_limits<float>::quiet_NaN());
-  }
   if (!writeOutputs(options, output, info.fields.get(), options.heights ? &heights : nullptr, mesh ? &*mesh : nullptr,
                     filled, solids))
     return 1;

@@ -45,6 +45,7 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <csignal>
 #include <cstdint>
@@ -54,6 +55,7 @@
 #include <filesystem>
 #include <functional>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <optional>
 #include <stdexcept>
@@ -461,6 +463,91 @@ moreThanXyz(const pcl::PCLPointCloud2& fields)
   return false;
 }
 
+/** \brief Appends to \a line the value of field \a f at \a at: an integer as such, a float or double
+ *  in the shortest form that reads back to the same value. */
+inline void
+appendFieldValue(std::string& line, const pcl::PCLPointField& f, const std::uint8_t* at)
+{
+  char text[64];  // to_chars: NaN as "nan" or "-nan", which strtod reads back
+  const auto put = [&](auto value) {
+    std::memcpy(&value, at, sizeof(value));
+    line.append(text, std::to_chars(text, text + sizeof(text), value).ptr);
+  };
+  switch (f.datatype)
+  {
+  case pcl::PCLPointField::INT8: put(std::int8_t()); break;
+  case pcl::PCLPointField::UINT8: put(std::uint8_t()); break;
+  case pcl::PCLPointField::INT16: put(std::int16_t()); break;
+  case pcl::PCLPointField::UINT16: put(std::uint16_t()); break;
+  case pcl::PCLPointField::INT32: put(std::int32_t()); break;
+  case pcl::PCLPointField::UINT32: put(std::uint32_t()); break;
+  case pcl::PCLPointField::INT64: put(std::int64_t()); break;
+  case pcl::PCLPointField::UINT64: put(std::uint64_t()); break;
+  case pcl::PCLPointField::FLOAT32: put(float()); break;
+  case pcl::PCLPointField::FLOAT64: put(double()); break;
+  default: line += "nan";
+  }
+}
+
+/** \brief Writes \a cloud at \a path as text with the input's own fields \a fields: a header
+ *  "# x y z ... label [height]" naming the columns, then a line per point. The fields are those
+ *  labelledFields keeps, in their order, then the label and, with \a heights, the height; a field of several elements is a column each (name_0,
+ *  name_1, ...), a packed colour ("rgb", "rgba") the columns red green blue (alpha) in 0-255. */
+inline bool
+writeTextWithFields(const std::string& path, const pcl::PointCloud<pcl::PointXYZL>& cloud,
+                    const pcl::PCLPointCloud2& fields, const std::vector<float>* heights = nullptr)
+{
+  const pcl::PCLPointCloud2 blob = labelledFields(fields, cloud, LabelledFormat::Pcd, heights);
+  std::vector<pcl::PCLPointField> columns;  // the label, then the height last, as writeLabelled
+  for (const pcl::PCLPointField& f : blob.fields)
+    if (!(heights && f.name == "height"))
+      columns.push_back(f);
+  if (heights)
+    columns.push_back(blob.fields[static_cast<std::size_t>(pcl::getFieldIndex(blob, "height"))]);
+  std::string header = "#";
+  for (const pcl::PCLPointField& f : columns)
+    if (f.name == "rgb" || f.name == "rgba")
+      header += f.name == "rgb" ? " red green blue" : " red green blue alpha";
+    else if (f.count > 1)
+      for (std::uint32_t c = 0; c < f.count; ++c)
+        header += " " + f.name + "_" + std::to_string(c);
+    else
+      header += " " + f.name;
+  header += '\n';
+  std::FILE* file = std::fopen(path.c_str(), "wb");
+  if (!file)
+    return false;
+  bool ok = std::fputs(header.c_str(), file) >= 0;
+  std::string line;
+  for (std::size_t i = 0; ok && i < cloud.size(); ++i)
+  {
+    line.clear();
+    const std::uint8_t* point = blob.data.data() + i * blob.point_step;
+    for (const pcl::PCLPointField& f : columns)
+    {
+      const std::uint8_t* at = point + f.offset;
+      if (f.name == "rgb" || f.name == "rgba")
+      {
+        std::uint32_t packed = 0;
+        std::memcpy(&packed, at, 4);
+        line += std::to_string(packed >> 16 & 0xff) + " " + std::to_string(packed >> 8 & 0xff) + " " +
+                std::to_string(packed & 0xff) + (f.name == "rgba" ? " " + std::to_string(packed >> 24) : "") + " ";
+        continue;
+      }
+      const std::size_t size = pcl::getFieldSize(f.datatype);
+      for (std::uint32_t c = 0; c < f.count; ++c)
+      {
+        appendFieldValue(line, f, at + c * size);
+        line += ' ';
+      }
+    }
+    line.back() = '\n';
+    ok = std::fwrite(line.data(), 1, line.size(), file) == line.size();
+  }
+  ok = std::fflush(file) == 0 && ok;
+  return std::fclose(file) == 0 && ok;
+}
+
 /** \brief Writes \a cloud at \a path as a binary PCD or PLY with the input's own fields \a fields
  *  and the \a heights (when not null) beside the label (labelledFields). */
 inline bool
@@ -520,17 +607,34 @@ writeLabelled(const std::string& path, const pcl::PointCloud<pcl::PointXYZL>& cl
 }
 
 /** \brief A mesh's vertices and polygons with a label each (the input mesh labelled, or the faces
- *  of one part), as writeLabelledMesh writes them. */
+ *  of one part), as writeLabelledMesh writes them, with the vertices' own properties (colours,
+ *  normals, ...) and, optionally, their heights. */
 struct LabelledMesh
 {
   std::vector<Eigen::Vector3f> vertices;
   std::vector<pcl::Vertices> polygons;
   pcl_decoration::MeshLabels labels;
+  /** the mesh's vertex properties past x y z, one row per vertex (a PolygonMesh's cloud; empty
+   *  when it has none) */
+  pcl::PCLPointCloud2 properties;
+  std::vector<float> heights;  ///< per vertex (the height of its sample, NaN where none), or empty
 };
 
-/** \brief \a mesh with \a labels (transferLabelsToMesh), its vertices and polygons in its order. */
+/** \brief Whether a vertex property of a mesh's cloud is carried to the output: not x y z (written
+ *  from the vertices), nor an earlier label, padding, or (with \a heights) an earlier height. */
+inline bool
+carriedProperty(const pcl::PCLPointField& f, bool heights)
+{
+  return !(f.name == "x" || f.name == "y" || f.name == "z" || f.name == "label" || f.name == "scalar_label" ||
+           f.name == "_" || f.name.empty() || (heights && f.name == "height"));
+}
+
+/** \brief \a mesh with \a labels (transferLabelsToMesh), its vertices and polygons in its order,
+ *  its vertex properties, and with \a sample_heights (not null: one per sample) each vertex's
+ *  height taken from its sample (MeshLabels::vertex_samples). */
 inline LabelledMesh
-labelledMesh(const pcl::PolygonMesh& mesh, pcl_decoration::MeshLabels labels)
+labelledMesh(const pcl::PolygonMesh& mesh, pcl_decoration::MeshLabels labels,
+             const std::vector<float>* sample_heights = nullptr)
 {
   pcl_decoration::MeshTriangles triangles;
   pcl_decoration::extractMeshTriangles(mesh, triangles);
@@ -539,16 +643,32 @@ labelledMesh(const pcl::PolygonMesh& mesh, pcl_decoration::MeshLabels labels)
   for (const Eigen::Vector3d& v : triangles.vertices)
     out.vertices.push_back(v.cast<float>());
   out.polygons = mesh.polygons;
+  if (std::size_t(mesh.cloud.width) * mesh.cloud.height == out.vertices.size() &&
+      mesh.cloud.row_step == mesh.cloud.width * mesh.cloud.point_step)
+    out.properties = mesh.cloud;
+  if (sample_heights)
+  {
+    out.heights.assign(out.vertices.size(), std::numeric_limits<float>::quiet_NaN());
+    for (std::size_t i = 0; i < out.vertices.size() && i < labels.vertex_samples.size(); ++i)
+      if (labels.vertex_samples[i] >= 0)
+        out.heights[i] = (*sample_heights)[static_cast<std::size_t>(labels.vertex_samples[i])];
+  }
   out.labels = std::move(labels);
   return out;
 }
 
 /** \brief The polygons of \a mesh labelled \a label and the vertices they use (in their order),
- *  re-indexed: one part's own piece of the scan. */
+ *  re-indexed, with their properties and heights: one part's own piece of the scan. */
 inline LabelledMesh
 meshPart(const LabelledMesh& mesh, std::uint32_t label)
 {
   LabelledMesh part;
+  const bool properties = !mesh.properties.data.empty();
+  if (properties)
+  {
+    part.properties = mesh.properties;
+    part.properties.data.clear();
+  }
   std::vector<int> index(mesh.vertices.size(), -1);
   for (std::size_t f = 0; f < mesh.polygons.size(); ++f)
   {
@@ -564,22 +684,88 @@ meshPart(const LabelledMesh& mesh, std::uint32_t label)
         index[v] = static_cast<int>(part.vertices.size());
         part.vertices.push_back(mesh.vertices[v]);
         part.labels.vertices.push_back(mesh.labels.vertices[v]);
+        if (!mesh.heights.empty())
+          part.heights.push_back(mesh.heights[v]);
+        if (properties)
+        {
+          const auto* row = mesh.properties.data.data() + std::size_t(v) * mesh.properties.point_step;
+          part.properties.data.insert(part.properties.data.end(), row, row + mesh.properties.point_step);
+        }
       }
       polygon.vertices.push_back(index[v]);
     }
     part.polygons.push_back(polygon);
     part.labels.faces.push_back(label);
   }
+  if (properties)
+  {
+    part.properties.width = static_cast<std::uint32_t>(part.vertices.size());
+    part.properties.height = 1;
+    part.properties.row_step = part.properties.width * part.properties.point_step;
+  }
   return part;
 }
 
-/** \brief Writes \a mesh as a binary PLY at \a path: each vertex x y z, a colour per part and the
- *  float scalar_label (as writeLabelled), each face its vertex indices, the same colour and
- *  scalar_label; vertices and faces in the mesh's order. MeshLab shows the vertex and face
- *  colours, CloudCompare the vertex scalar_label as the scalar field "label". */
+/** \brief The PLY type of a PCL field type ("" for none). */
+inline const char*
+plyType(std::uint8_t datatype)
+{
+  switch (datatype)
+  {
+  case pcl::PCLPointField::INT8: return "char";
+  case pcl::PCLPointField::UINT8: return "uchar";
+  case pcl::PCLPointField::INT16: return "short";
+  case pcl::PCLPointField::UINT16: return "ushort";
+  case pcl::PCLPointField::INT32: return "int";
+  case pcl::PCLPointField::UINT32: return "uint";
+  case pcl::PCLPointField::FLOAT32: return "float";
+  case pcl::PCLPointField::FLOAT64: return "double";
+  default: return "";
+  }
+}
+
+/** \brief Writes \a mesh as a binary PLY at \a path: each vertex x y z, its own properties (PLY
+ *  names: normals nx ny nz, a packed colour red green blue [alpha]; a property of several elements
+ *  one per element, name_0, name_1, ...), a colour per part when it has none of its own, the
+ *  height when \a mesh has heights, and the float scalar_label (as writeLabelled); each face its
+ *  vertex indices, the part's colour and scalar_label; vertices and faces in the mesh's order.
+ *  MeshLab shows the vertex and face colours, CloudCompare the vertex scalar_label as the scalar
+ *  field "label". */
 inline bool
 writeLabelledMesh(const std::string& path, const LabelledMesh& mesh)
 {
+  const bool heights = !mesh.heights.empty();
+  std::vector<const pcl::PCLPointField*> carried;
+  bool coloured = false;
+  std::string vertex_header;
+  for (const pcl::PCLPointField& f : mesh.properties.fields)
+  {
+    const std::size_t size = pcl::getFieldSize(f.datatype);
+    if (!carriedProperty(f, heights) || *plyType(f.datatype) == '\0' ||
+        f.offset + size * f.count > mesh.properties.point_step)
+      continue;
+    carried.push_back(&f);
+    if ((f.name == "rgb" || f.name == "rgba") && size == 4 && f.count == 1)
+    {
+      coloured = true;
+      vertex_header += "property uchar red\nproperty uchar green\nproperty uchar blue\n";
+      if (f.name == "rgba")
+        vertex_header += "property uchar alpha\n";
+      continue;
+    }
+    const std::string name = f.name == "normal_x"   ? "nx"
+                             : f.name == "normal_y" ? "ny"
+                             : f.name == "normal_z" ? "nz"
+                                                    : f.name;
+    for (std::uint32_t c = 0; c < f.count; ++c)
+      vertex_header += std::string("property ") + plyType(f.datatype) + " " + name +
+                       (f.count > 1 ? "_" + std::to_string(c) : std::string()) + "\n";
+  }
+  if (!coloured)
+    vertex_header += "property uchar red\nproperty uchar green\nproperty uchar blue\n";
+  if (heights)
+    vertex_header += "property float height\n";
+  vertex_header += "property float scalar_label\n";
   std::FILE* file = std::fopen(path.c_str(), "wb");
   if (!file)
     return false;
@@ -590,18 +776,18 @@ writeLabelledMesh(const std::string& path, const LabelledMesh& mesh)
   bool ok = std::fprintf(file,
                          "ply\nformat binary_little_endian 1.0\ncomment pcl_decoration: scalar_label 0 body, "
                          "k > 0 decoration part k\nelement vertex %zu\nproperty float x\nproperty float y\n"
-                         "property float z\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n"
-                         "property float scalar_label\nelement face %zu\nproperty list %s int vertex_indices\n"
+                         "property float z\n%selement face %zu\nproperty list %s int vertex_indices\n"
                          "property uchar red\nproperty uchar green\nproperty uchar blue\n"
                          "property float scalar_label\nend_header\n",
-                         mesh.vertices.size(), mesh.polygons.size(), wide ? "int" : "uchar") > 0;
+                         mesh.vertices.size(), vertex_header.c_str(), mesh.polygons.size(), wide ? "int" : "uchar") > 0;
   std::vector<unsigned char> record;
   const auto put = [&record](const void* data, std::size_t size) {
     const auto* bytes = static_cast<const unsigned char*>(data);
     record.insert(record.end(), bytes, bytes + size);  // x86 and ARM Linux: little endian
   };
-  const auto putLabel = [&put](std::uint32_t label) {
-    put(pcl_decoration::visualization::labelColour(label).data(), 3);
+  const auto putLabel = [&put](std::uint32_t label, bool colour) {
+    if (colour)
+      put(pcl_decoration::visualization::labelColour(label).data(), 3);
     const float value = static_cast<float>(label);
     put(&value, 4);
   };
@@ -609,7 +795,24 @@ writeLabelledMesh(const std::string& path, const LabelledMesh& mesh)
   {
     record.clear();
     put(mesh.vertices[i].data(), 12);
-    putLabel(mesh.labels.vertices[i]);
+    const std::uint8_t* row = mesh.properties.data.data() + i * mesh.properties.point_step;
+    for (const pcl::PCLPointField* f : carried)
+      if ((f->name == "rgb" || f->name == "rgba") && f->count == 1 && pcl::getFieldSize(f->datatype) == 4)
+      {
+        std::uint32_t packed = 0;
+        std::memcpy(&packed, row + f->offset, 4);
+        const unsigned char rgba[4] = {static_cast<unsigned char>(packed >> 16),
+                                       static_cast<unsigned char>(packed >> 8), static_cast<unsigned char>(packed),
+                                       static_cast<unsigned char>(packed >> 24)};
+        put(rgba, f->name == "rgba" ? 4 : 3);
+      }
+      else
+        put(row + f->offset, pcl::getFieldSize(f->datatype) * f->count);
+    if (!coloured)
+      put(pcl_decoration::visualization::labelColour(mesh.labels.vertices[i]).data(), 3);
+    if (heights)
+      put(&mesh.heights[i], 4);
+    putLabel(mesh.labels.vertices[i], false);
     ok = std::fwrite(record.data(), 1, record.size(), file) == record.size();
   }
   for (std::size_t f = 0; ok && f < mesh.polygons.size(); ++f)
@@ -631,7 +834,7 @@ writeLabelledMesh(const std::string& path, const LabelledMesh& mesh)
       const std::int32_t index = static_cast<std::int32_t>(v);
       put(&index, 4);
     }
-    putLabel(mesh.labels.faces[f]);
+    putLabel(mesh.labels.faces[f], true);
     ok = std::fwrite(record.data(), 1, record.size(), file) == record.size();
   }
   ok = std::fflush(file) == 0 && ok;
@@ -657,8 +860,11 @@ stageLabelled(StagedOutputs& out, const std::string& path, const pcl::PointCloud
     pcl::toPCLPointCloud2(points, xyz);
   }
   const pcl::PCLPointCloud2* kept = own ? fields : &xyz;
-  const bool with_fields = !text && (heights || (own && moreThanXyz(*fields)));
+  const bool more = own && moreThanXyz(*fields);
+  const bool with_fields = !text && (heights || more);
   return format != LabelledFormat::Unknown && out.stage(path, [&](const std::string& file) {
+    if (text && more)
+      return writeTextWithFields(file, cloud, *fields, heights);
     return with_fields ? writeLabelledWithFields(file, cloud, *kept, format, heights)
                        : writeLabelled(file, cloud, format, text ? heights : nullptr);
   });

@@ -15,17 +15,18 @@ namespace pcl_decoration
 {
 namespace
 {
-/** \brief The label of the sample nearest \a q (finite): an exact kd-tree search, which stays
- *  fast for a vertex far from every sample (a stray vertex of no face). */
-std::uint32_t
-nearestLabel(const pcl::KdTreeFLANN<pcl::PointXYZ>& search, const std::vector<std::uint32_t>& sample_labels,
-             const Eigen::Vector3d& q, pcl::Indices& index, std::vector<float>& distance)
+/** \brief The position in the search's cloud of the sample nearest \a q (-1 for a non-finite \a q):
+ *  an exact kd-tree search, which stays fast for a vertex far from every sample (a stray vertex of
+ *  no face). */
+int
+nearestSample(const pcl::KdTreeFLANN<pcl::PointXYZ>& search, const Eigen::Vector3d& q, pcl::Indices& index,
+              std::vector<float>& distance)
 {
   pcl::PointXYZ p;
   p.getVector3fMap() = q.cast<float>();
   if (!p.getVector3fMap().allFinite() || search.nearestKSearch(p, 1, index, distance) < 1)
-    return 0u;
-  return sample_labels[index.front()];
+    return -1;
+  return index.front();
 }
 }  // namespace
 
@@ -36,15 +37,18 @@ transferLabelsToMesh(const pcl::PolygonMesh& mesh, const pcl::PointCloud<pcl::Po
   MeshTriangles triangles;
   if (!extractMeshTriangles(mesh, triangles))
     return false;
-  std::vector<std::uint32_t> sample_labels;
+  std::vector<int> sample_index;  // of each finite sample in samples
   pcl::PointCloud<pcl::PointXYZ>::Ptr points(new pcl::PointCloud<pcl::PointXYZ>);
-  for (const pcl::PointXYZL& p : samples)
+  for (std::size_t k = 0; k < samples.size(); ++k)
+  {
+    const pcl::PointXYZL& p = samples[k];
     if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z))
     {
       points->push_back(pcl::PointXYZ(p.x, p.y, p.z));
-      sample_labels.push_back(p.label);
+      sample_index.push_back(static_cast<int>(k));
     }
-  if (sample_labels.empty())
+  }
+  if (sample_index.empty())
     return false;
   pcl::KdTreeFLANN<pcl::PointXYZ> search;
   search.setInputCloud(points);
@@ -52,10 +56,19 @@ transferLabelsToMesh(const pcl::PolygonMesh& mesh, const pcl::PointCloud<pcl::Po
   pcl::Indices index;
   std::vector<float> distance;
   const auto finite = [](const Eigen::Vector3d& v) { return v.allFinite(); };
+  const auto nearest = [&](const Eigen::Vector3d& q) {
+    const int found = nearestSample(search, q, index, distance);
+    return found < 0 ? -1 : sample_index[static_cast<std::size_t>(found)];
+  };
   labels.vertices.resize(triangles.vertices.size(), 0u);
+  labels.vertex_samples.resize(triangles.vertices.size(), -1);
   for (std::size_t i = 0; i < triangles.vertices.size(); ++i)
     if (finite(triangles.vertices[i]))
-      labels.vertices[i] = nearestLabel(search, sample_labels, triangles.vertices[i], index, distance);
+    {
+      labels.vertex_samples[i] = nearest(triangles.vertices[i]);
+      if (labels.vertex_samples[i] >= 0)
+        labels.vertices[i] = samples[static_cast<std::size_t>(labels.vertex_samples[i])].label;
+    }
 
   labels.faces.resize(mesh.polygons.size(), 0u);
   for (std::size_t f = 0; f < mesh.polygons.size(); ++f)
@@ -68,8 +81,9 @@ transferLabelsToMesh(const pcl::PolygonMesh& mesh, const pcl::PointCloud<pcl::Po
         centroid += triangles.vertices[v];
         ++corners;
       }
-    if (corners > 0)
-      labels.faces[f] = nearestLabel(search, sample_labels, centroid / static_cast<double>(corners), index, distance);
+    const int sample = corners > 0 ? nearest(centroid / static_cast<double>(corners)) : -1;
+    if (sample >= 0)
+      labels.faces[f] = samples[static_cast<std::size_t>(sample)].label;
   }
   return true;
 }

@@ -771,6 +771,26 @@ filesIn(const TempFolder& folder)
   return names;
 }
 
+/** \brief Column \a index (from 0) of every point line of a text file (lines not starting with a
+ *  digit, a sign or a dot skipped), rounded to an integer. */
+std::vector<std::uint32_t>
+textColumn(const std::string& path, std::size_t index)
+{
+  std::vector<std::uint32_t> values;
+  std::ifstream in(path);
+  std::string line;
+  while (std::getline(in, line))
+    if (!line.empty() && (std::isdigit(static_cast<unsigned char>(line[0])) || line[0] == '-' || line[0] == '.'))
+    {
+      std::istringstream words(line);
+      std::string word;
+      for (std::size_t k = 0; k <= index && words >> word; ++k)
+        ;
+      values.push_back(static_cast<std::uint32_t>(std::lround(std::stod(word))));
+    }
+  return values;
+}
+
 /** \brief The last column of every point line of a text file (lines not starting with a digit,
  *  a sign or a dot skipped). */
 std::vector<std::uint32_t>
@@ -876,18 +896,12 @@ TEST(ToolOutput, HeightsAreTheDistancesAboveTheTrueBackground)
   ASSERT_FALSE(decoration_error.empty());
   EXPECT_LT(median(error), 0.01) << "of R, all points";
   EXPECT_LT(median(decoration_error), 0.01) << "of R, the true decoration";
-  // Without a base surface (--method template) or on a mesh OUTPUT there are no heights: one line.
+  // Without a base surface (--method template) there are no heights: one line, no file. (A mesh
+  // OUTPUT's vertex heights: MeshInMeshOutLabelsTheMeshesOwnVerticesAndFaces.)
   EXPECT_EQ(segmentTool(arm + " " + (folder / "t.pcd") + " --heights --method template", folder), 2);
-  std::string message = readBytes(folder / "err.txt");
+  const std::string message = readBytes(folder / "err.txt");
   EXPECT_EQ(std::count(message.begin(), message.end(), '\n'), 1) << message;
   EXPECT_FALSE(fs::exists(folder / "t.pcd"));
-  std::vector<Eigen::Vector3d> corners;
-  pcl::io::savePLYFileBinary(folder / "mesh.ply", tetrahedron(corners));
-  EXPECT_EQ(segmentTool((folder / "mesh.ply") + " " + (folder / "m.ply") + " --heights", folder), 1);
-  message = readBytes(folder / "err.txt");
-  EXPECT_EQ(std::count(message.begin(), message.end(), '\n'), 1) << message;
-  EXPECT_NE(message.find("--heights"), std::string::npos) << message;
-  EXPECT_FALSE(fs::exists(folder / "m.ply"));
 }
 
 TEST(ToolOutput, TheInputIsNeverOverwritten)
@@ -1032,35 +1046,79 @@ struct LabelledMeshFile
   std::vector<Eigen::Vector3f> vertices;
   std::vector<std::vector<int>> faces;
   std::vector<std::uint32_t> vertex_labels, face_labels;
+  std::map<std::string, std::vector<double>> vertex_properties;  ///< every vertex property by name
 };
 
+/** \brief Reads a binary little-endian PLY as writeLabelledMesh writes it: any scalar vertex
+ *  properties (x y z and scalar_label among them), faces of a uchar-counted int list then red
+ *  green blue and scalar_label. */
 bool
 readLabelledMeshFile(const std::string& path, LabelledMeshFile& mesh)
 {
   std::ifstream in(path, std::ios::binary);
   std::string line;
   std::size_t vertices = 0, faces = 0;
+  std::vector<std::pair<std::string, std::string>> properties;  // (type, name) of the vertex
+  bool in_vertex = false;
+  const std::map<std::string, std::size_t> sizes = {{"char", 1}, {"uchar", 1}, {"short", 2}, {"ushort", 2},
+                                                    {"int", 4},  {"uint", 4},  {"float", 4}, {"double", 8}};
   while (std::getline(in, line) && line != "end_header")
   {
     std::istringstream words(line);
-    std::string keyword, element;
-    words >> keyword >> element;
-    if (keyword == "element" && element == "vertex")
-      words >> vertices;
-    else if (keyword == "element" && element == "face")
-      words >> faces;
+    std::string keyword, first, second;
+    words >> keyword >> first >> second;
+    if (keyword == "element")
+    {
+      in_vertex = first == "vertex";
+      (in_vertex ? vertices : faces) = std::stoul(second);
+    }
+    else if (keyword == "property" && in_vertex)
+    {
+      if (!sizes.count(first))
+        return false;
+      properties.emplace_back(first, second);
+    }
   }
   const auto read = [&in](void* data, std::size_t size) {
     return static_cast<bool>(in.read(static_cast<char*>(data), static_cast<std::streamsize>(size)));
   };
+  const auto value = [](const std::string& type, const unsigned char* at) {
+    const auto get = [at](auto v) {
+      std::memcpy(&v, at, sizeof(v));
+      return static_cast<double>(v);
+    };
+    if (type == "char")
+      return get(std::int8_t());
+    if (type == "uchar")
+      return get(std::uint8_t());
+    if (type == "short")
+      return get(std::int16_t());
+    if (type == "ushort")
+      return get(std::uint16_t());
+    if (type == "int")
+      return get(std::int32_t());
+    if (type == "uint")
+      return get(std::uint32_t());
+    if (type == "float")
+      return get(float());
+    return get(double());
+  };
+  std::vector<unsigned char> record;
+  for (std::size_t i = 0; i < vertices; ++i)
+    for (const auto& [type, name] : properties)
+    {
+      record.resize(sizes.at(type));
+      if (!read(record.data(), record.size()))
+        return false;
+      mesh.vertex_properties[name].push_back(value(type, record.data()));
+    }
+  auto& p = mesh.vertex_properties;
+  if (vertices == 0 || !p.count("x") || !p.count("y") || !p.count("z") || !p.count("scalar_label"))
+    return false;
   for (std::size_t i = 0; i < vertices; ++i)
   {
-    float xyz[3], label;
-    unsigned char rgb[3];
-    if (!read(xyz, 12) || !read(rgb, 3) || !read(&label, 4))
-      return false;
-    mesh.vertices.emplace_back(xyz[0], xyz[1], xyz[2]);
-    mesh.vertex_labels.push_back(static_cast<std::uint32_t>(label));
+    mesh.vertices.emplace_back(float(p["x"][i]), float(p["y"][i]), float(p["z"][i]));
+    mesh.vertex_labels.push_back(static_cast<std::uint32_t>(p["scalar_label"][i]));
   }
   for (std::size_t f = 0; f < faces; ++f)
   {
@@ -1074,7 +1132,7 @@ readLabelledMeshFile(const std::string& path, LabelledMeshFile& mesh)
     mesh.faces.push_back(corners);
     mesh.face_labels.push_back(static_cast<std::uint32_t>(label));
   }
-  return vertices > 0 && in.peek() == std::char_traits<char>::eof();
+  return in.peek() == std::char_traits<char>::eof();
 }
 }  // namespace
 
@@ -1082,21 +1140,32 @@ TEST(ToolOutput, MeshInMeshOutLabelsTheMeshesOwnVerticesAndFaces)
 {
   // The arm preset meshed on its analytic surface: a grid in (s, theta), each vertex with the
   // generator's label there, each face with the label at its middle (its truth).
-  const SyntheticLimb limb(SyntheticLimbParameters::preset("arm"));
+  const SyntheticLimbParameters arm = SyntheticLimbParameters::preset("arm");
+  const SyntheticLimb limb(arm);
   // Under the sanitizers (sanitized()) a quarter of the grid and of the sample: the same transfer
   // and writer, each run a whole instrumented one.
   const bool small = pcl_decoration_test::sanitized();
   const int rings = small ? 200 : 400, around = small ? 128 : 256;
   const std::string samples_option = small ? " --mesh-points 25000" : "";
   const double length = limb.centrelineLength(), step = 2. * M_PI / around;
-  pcl::PointCloud<pcl::PointXYZ> grid;
+  // Each vertex also has a colour and a normal of its own (arbitrary values), which the mesh
+  // OUTPUT must carry.
+  pcl::PointCloud<pcl::PointXYZRGBNormal> grid;
   std::vector<std::uint32_t> vertex_truth, face_truth;
   for (int i = 0; i < rings; ++i)
     for (int j = 0; j < around; ++j)
     {
       const double s = length * (i + 0.5) / rings;
       const Eigen::Vector3d p = limb.surfacePoint(s, j * step);
-      grid.push_back(pcl::PointXYZ(float(p.x()), float(p.y()), float(p.z())));
+      pcl::PointXYZRGBNormal v;
+      v.getVector3fMap() = p.cast<float>();
+      v.r = static_cast<std::uint8_t>(i % 256);
+      v.g = static_cast<std::uint8_t>(j % 256);
+      v.b = 77;
+      v.normal_x = 0.25f * float(i % 4);
+      v.normal_y = -0.5f;
+      v.normal_z = 1.f / float(1 + j % 8);
+      grid.push_back(v);
       vertex_truth.push_back(limb.labelAt(s, j * step));
     }
   pcl::PolygonMesh mesh;
@@ -1138,15 +1207,38 @@ TEST(ToolOutput, MeshInMeshOutLabelsTheMeshesOwnVerticesAndFaces)
   }
   const double cloud_er = pcl_decoration::evaluateLabels(sample_truth, sample_labels).ER;
 
-  // The mesh back (OUTPUT .ply): the same vertices and faces in the same order, each labelled.
-  ASSERT_EQ(segmentTool(in + " " + (folder / "out.ply") + samples_option + " --parts " + (folder / "parts"), folder), 0)
+  // The mesh back (OUTPUT .ply): the same vertices and faces in the same order, each labelled,
+  // each vertex with its own colour and normal and its height above the base surface.
+  ASSERT_EQ(segmentTool(in + " " + (folder / "out.ply") + samples_option + " --heights --parts " + (folder / "parts"),
+                        folder),
+            0)
       << readBytes(folder / "err.txt");
   LabelledMeshFile out;
   ASSERT_TRUE(readLabelledMeshFile(folder / "out.ply", out));
   ASSERT_EQ(out.vertices.size(), grid.size());
   ASSERT_EQ(out.faces.size(), mesh.polygons.size());
+  auto& properties = out.vertex_properties;
+  for (const char* name : {"red", "green", "blue", "nx", "ny", "nz", "height"})
+    ASSERT_EQ(properties[name].size(), grid.size()) << name;
+  std::vector<double> height_error;
   for (std::size_t k = 0; k < grid.size(); ++k)
+  {
     ASSERT_EQ(out.vertices[k], grid[k].getVector3fMap()) << "vertex " << k;
+    ASSERT_EQ(properties["red"][k], grid[k].r) << k;
+    ASSERT_EQ(properties["green"][k], grid[k].g) << k;
+    ASSERT_EQ(properties["blue"][k], grid[k].b) << k;
+    ASSERT_EQ(properties["nx"][k], grid[k].normal_x) << k;
+    ASSERT_EQ(properties["ny"][k], grid[k].normal_y) << k;
+    ASSERT_EQ(properties["nz"][k], grid[k].normal_z) << k;
+    const double truth = limb.distanceToBackground(grid[k].getVector3fMap().cast<double>());
+    if (std::isfinite(properties["height"][k]))
+      height_error.push_back(std::abs(properties["height"][k] - truth) / arm.radius);
+  }
+  // Every vertex has a sample, and so a height (the base surface spans the whole arm); the sample's
+  // is the vertex's to within the samples' spacing.
+  ASSERT_EQ(height_error.size(), grid.size());
+  std::nth_element(height_error.begin(), height_error.begin() + height_error.size() / 2, height_error.end());
+  EXPECT_LT(height_error[height_error.size() / 2], 0.01) << "of R, the vertices' median";
   for (std::size_t f = 0; f < mesh.polygons.size(); ++f)
     ASSERT_EQ(out.faces[f], std::vector<int>(mesh.polygons[f].vertices.begin(), mesh.polygons[f].vertices.end()));
   const double vertex_er = pcl_decoration::evaluateLabels(vertex_truth, out.vertex_labels).ER;
@@ -1165,8 +1257,8 @@ TEST(ToolOutput, MeshInMeshOutLabelsTheMeshesOwnVerticesAndFaces)
                 (folder / "cc.txt") + " 2>&1"),
             0)
       << "CloudCompare (Debian package cloudcompare) failed or is missing: " << readBytes(folder / "cc.txt");
-  EXPECT_EQ(readBytes(exported).substr(0, readBytes(exported).find('\n')), "//X Y Z R G B label");
-  EXPECT_EQ(lastColumn(exported), out.vertex_labels);
+  EXPECT_EQ(readBytes(exported).substr(0, readBytes(exported).find('\n')), "//X Y Z R G B label Nx Ny Nz");
+  EXPECT_EQ(textColumn(exported, 6), out.vertex_labels);
   const std::string script = folder / "read.py", read = folder / "open3d.txt";
   writeBytes(script, "import sys, open3d\n"
                      "mesh = open3d.io.read_triangle_mesh(sys.argv[1])\n"
@@ -1251,6 +1343,51 @@ TEST(ToolOutput, TheInputsOwnFieldsAreKeptBesideTheLabel)
     ASSERT_EQ(ply_i[k].intensity, input_i[k].intensity) << k;
     ASSERT_EQ(pcd_l[k].label, bare[k].label) << k;
     ASSERT_EQ(ply_l[k].label, bare[k].label) << k;
+  }
+
+  // A text OUTPUT has them as columns (the colour as red green blue in 0-255), the label last.
+  ASSERT_EQ(segmentTool((folder / "rich.pcd") + " " + (folder / "rich_out.txt"), folder), 0)
+      << readBytes(folder / "err.txt");
+  const std::string text_out = readBytes(folder / "rich_out.txt");
+  EXPECT_EQ(text_out.substr(0, text_out.find('\n')),
+            "# x y z red green blue normal_x normal_y normal_z intensity label");
+  std::istringstream lines(text_out.substr(text_out.find('\n') + 1));
+  for (std::size_t k = 0; k < input.size(); ++k)
+  {
+    std::string row;
+    ASSERT_TRUE(std::getline(lines, row)) << k;
+    std::istringstream words(row);
+    std::vector<double> v;
+    for (double value; words >> value;)
+      v.push_back(value);
+    ASSERT_EQ(v.size(), 11u) << row;
+    ASSERT_EQ(Eigen::Vector3f(float(v[0]), float(v[1]), float(v[2])), input[k].getVector3fMap()) << row;
+    ASSERT_EQ(Eigen::Vector3d(v[3], v[4], v[5]), Eigen::Vector3d(input[k].r, input[k].g, input[k].b)) << row;
+    ASSERT_EQ(Eigen::Vector3f(float(v[6]), float(v[7]), float(v[8])), input[k].getNormalVector3fMap()) << row;
+    ASSERT_EQ(float(v[9]), input_i[k].intensity) << row;
+    ASSERT_EQ(v[10], double(bare[k].label)) << row;
+  }
+  // Read back as a text INPUT, the columns come out again byte for byte (x y z the same floats,
+  // so the same labels), and a PCD OUTPUT of it keeps them as fields.
+  ASSERT_EQ(segmentTool((folder / "rich_out.txt") + " " + (folder / "again.txt"), folder), 0)
+      << readBytes(folder / "err.txt");
+  EXPECT_EQ(readBytes(folder / "again.txt"), text_out);
+  ASSERT_EQ(segmentTool((folder / "rich_out.txt") + " " + (folder / "from_text.pcd"), folder), 0)
+      << readBytes(folder / "err.txt");
+  pcl::PointCloud<pcl::PointXYZL> from_text;
+  ASSERT_TRUE(pcl_decoration::loadInputCloud(folder / "from_text.pcd", from_text, info)) << info.error;
+  ASSERT_TRUE(info.fields);
+  const int intensity = pcl::getFieldIndex(*info.fields, "intensity");
+  ASSERT_GE(intensity, 0);
+  ASSERT_EQ(info.fields->fields[intensity].datatype, pcl::PCLPointField::FLOAT64);
+  ASSERT_EQ(from_text.size(), input.size());
+  for (std::size_t k = 0; k < input.size(); ++k)
+  {
+    double value = 0.;
+    std::memcpy(&value, info.fields->data.data() + k * info.fields->point_step + info.fields->fields[intensity].offset,
+                8);
+    ASSERT_EQ(value, input_i[k].intensity) << k;
+    ASSERT_EQ(from_text[k].label, bare[k].label) << k;
   }
 
   // CloudCompare sees the colours, the normals, the intensity and the label.

@@ -76,13 +76,16 @@ struct InputCloudInfo
    *  the samples' labels go back onto it with transferLabelsToMesh (mesh_labels.h) */
   std::shared_ptr<const pcl::PolygonMesh> mesh;
   /** the file's own point fields (rgb, normals, intensity, ...: every point, in order) for a PCD or
-   *  PLY point cloud, else null: the tools write them back beside the label */
+   *  PLY point cloud, and for a text cloud with columns past x y z (float x y z, then each further
+   *  column a double named by the header, "column_K" where it names none), else null: the tools
+   *  write them back beside the label */
   std::shared_ptr<const pcl::PCLPointCloud2> fields;
 };
 
 /** \brief Load a .pcd or .ply point cloud (x y z; a "label" field when present goes to
  *  each point's label), a text cloud (.txt, .xyz, .asc: lines "x y z [more columns]", a column
- *  named "label" in a "# x y z ..." header read as the label), or a .ply, .obj or .stl mesh, whose
+ *  named "label" in a "# x y z ..." header read as the label, the other columns kept in
+ *  info.fields), or a .ply, .obj or .stl mesh, whose
  *  surface is then sampled to \a mesh_samples points.
  *  Never throws: on a missing, empty, truncated or garbage file, or one with no points, returns
  *  false with info.error set, and leaves \a cloud empty. */

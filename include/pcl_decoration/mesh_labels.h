@@ -20,6 +20,9 @@ struct MeshLabels
 {
   std::vector<std::uint32_t> vertices;  ///< one per vertex of the mesh's cloud
   std::vector<std::uint32_t> faces;     ///< one per polygon of the mesh
+  /** per vertex, the index in the samples of the sample it took its label from (-1: none), to
+   *  carry any other per-sample value (a height) the same way */
+  std::vector<int> vertex_samples;
 };
 
 /** \brief Carries the labels of \a samples (labelled points on the surface of \a mesh) to every
