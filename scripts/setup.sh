@@ -9,7 +9,7 @@ packages=(cmake g++ make pkg-config libpcl-dev libgtest-dev googletest libeigen3
           libflann-dev xvfb xauth pybind11-dev python3-dev)  # the last two: the Python module
 # The test command (PCL_DECORATION_TESTS=1) also checks the outputs in the viewers of the field,
 # the API reference and the formatting, and runs the Python module and its Open3D example.
-[ "${PCL_DECORATION_TESTS:-0}" = 0 ] || packages+=(cloudcompare python3-open3d python3-numpy doxygen clang-format parallel)
+[ "${PCL_DECORATION_TESTS:-0}" = 0 ] || packages+=(cloudcompare python3-open3d python3-numpy doxygen clang-format parallel strace)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -992,6 +992,83 @@ TEST(ToolOutput, AFailedWriteLeavesTheEarlierFile)
   EXPECT_TRUE(pcl_decoration::loadInputCloud(out, result, info)) << info.error;
 }
 
+// A full disk (every write fails with ENOSPC), a kill in the middle of the file and a kill just
+// before the rename (faults injected at the system calls by strace), and a folder the tool may not
+// write in (run as an unprivileged user: root writes anywhere). Each leaves the earlier file as it
+// was, byte for byte, and nothing under another name but, after a kill (nothing can clean up), the
+// hidden temporary beside it.
+TEST(ToolOutput, AFullDiskAReadOnlyFolderOrAKillLeaveTheEarlierFile)
+{
+  const TempFolder folder;
+  const std::string arm = smallArmFile(folder);
+  const std::string earlier = "an earlier result\n";
+  const auto newNames = [](const std::set<std::string>& before, std::set<std::string> after) {
+    for (const std::string& name : before)
+      after.erase(name);
+    return after;
+  };
+  struct Fault
+  {
+    std::string what, strace;
+    int status;                        // the tool's exit status: 1 (its own error) or 137 (killed)
+    std::vector<std::string> outputs;  // .txt and .ply: the tool's writers; .pcd: PCL's (mmap)
+  };
+  const std::string strace = "strace -f -o /dev/null ";
+  const std::string renames = "rename,renameat,renameat2";
+  for (const Fault& fault : {Fault{"disk full",
+                                   strace + "-e trace=write,fallocate -e inject=write,fallocate:error=ENOSPC ",
+                                   1,
+                                   {"out.txt", "out.ply", "out.pcd"}},
+                             Fault{"killed mid-write",
+                                   strace + "-e trace=write -e inject=write:signal=KILL:when=2 ",
+                                   137,
+                                   {"out.txt", "out.ply"}},
+                             Fault{"killed before the rename",
+                                   strace + "-e trace=" + renames + " -e inject=" + renames + ":signal=KILL ",
+                                   137,
+                                   {"out.txt", "out.ply", "out.pcd"}}})
+  {
+    for (const std::string& name : fault.outputs)
+    {
+      if (pcl_decoration_test::sanitized() && name != fault.outputs.front())
+        continue;  // the same staging under the sanitizers: one format each
+      const std::string out = folder / name;
+      writeBytes(out, earlier);
+      const auto before = filesIn(folder);
+      // LeakSanitizer stops the threads with ptrace, which strace holds: no leak check here.
+      const int status = run("bash -c 'ASAN_OPTIONS=$ASAN_OPTIONS:detect_leaks=0 exec " + fault.strace +
+                             toolPath("segment") + " " + arm + " " + out + " -q' >/dev/null 2>" + (folder / "err.txt"));
+      EXPECT_EQ(status, fault.status) << fault.what << ", " << name << ": " << readBytes(folder / "err.txt");
+      EXPECT_EQ(readBytes(out), earlier) << fault.what << ", " << name;
+      std::set<std::string> added = newNames(before, filesIn(folder));
+      added.erase("err.txt");
+      for (const std::string& file : added)
+      {
+        EXPECT_EQ(fault.status, 137) << fault.what << ", " << name << ": " << file << " left";
+        EXPECT_EQ(file.rfind("." + name + ".", 0), 0u) << fault.what << ", " << name << ": " << file << " left";
+        fs::remove(folder / file);
+      }
+    }
+  }
+
+  // A folder without write permission, with an earlier file in it.
+  const std::string locked = folder / "locked";
+  fs::create_directory(locked);
+  writeBytes(locked + "/out.txt", earlier);
+  fs::permissions(locked, fs::perms::owner_read | fs::perms::owner_exec | fs::perms::group_read |
+                              fs::perms::group_exec | fs::perms::others_read | fs::perms::others_exec);
+  const std::string user = ::geteuid() == 0 ? "setpriv --reuid=65534 --regid=65534 --clear-groups " : "";
+  const int status = run("bash -c 'exec " + user + toolPath("segment") + " " + arm + " " + locked + "/out.txt -q' " +
+                         ">/dev/null 2>" + (folder / "err.txt"));
+  const std::string message = readBytes(folder / "err.txt");
+  EXPECT_EQ(status, 1) << message;
+  EXPECT_NE(message.find("cannot write"), std::string::npos) << message;
+  EXPECT_EQ(std::count(message.begin(), message.end(), '\n'), 1) << message;
+  EXPECT_EQ(readBytes(locked + "/out.txt"), earlier);
+  EXPECT_EQ(std::distance(fs::directory_iterator(locked), fs::directory_iterator()), 1);
+  fs::permissions(locked, fs::perms::owner_all, fs::perm_options::add);
+}
+
 // CloudCompare (command line, under a display) and Open3D (open3d.t.io) read the labelled PLY and
 // the text file with the label as a field; the test command installs both (Debian's cloudcompare
 // and python3-open3d).
