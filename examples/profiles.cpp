@@ -76,7 +76,7 @@ printHelp(const char* program)
             << "                    instead of estimating it with MedialAxisEstimation\n"
             << "  --sectors M       radial lines m (default 0: a strip about 4 point spacings wide)\n"
             << "  --spacing H       median point spacing h (default 0: estimated from the cloud)\n"
-            << "  --radius R        neighbour radius in the (l, d) plane (default 0: 8 h)\n"
+            << "  --radius R        neighbour radius in the (l, d) plane (default 0: 12 h)\n"
             << "  --signed          signed angles (+ concave, - convex) instead of the paper's [0, pi]\n"
             << "  --png PREFIX      write PREFIX_ring<I>.png and PREFIX_strip<J>.png (X display needed)\n"
             << "  --ring I          ring plotted (default: the middle ring)\n"

@@ -293,6 +293,7 @@ computeDifferentiationGraph(const Profile& profile, double radius, bool signed_a
   DifferentiationGraph graph;
   static_cast<Profile&>(graph) = profile;
   graph.alpha = tangentVariation(profile, radius, signed_angle);
+  graph.signed_angle = signed_angle;
   return graph;
 }
 }  // namespace pcl_decoration

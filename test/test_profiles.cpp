@@ -655,10 +655,10 @@ TEST(DifferentiationGraph, ExactCylinderStaysAtTheFlatLevel)
   Pipeline run(cloud, tube.axis(0.4));
   ASSERT_EQ(run.alpha.size(), cloud->size());
   const double radius = run.dg.getUsedRadius();
-  // Default radius: 8 median spacings; independently, the median nearest-neighbour distance of a
-  // uniform sample of density rho is sqrt(ln 2 / (pi rho)).
+  // Default radius: 12 median spacings (kGraphRadiusSpacings); independently, the median
+  // nearest-neighbour distance of a uniform sample of density rho is sqrt(ln 2 / (pi rho)).
   const double density = cloud->size() / (2. * M_PI * tube.radius * tube.length);
-  EXPECT_NEAR(radius, 8. * std::sqrt(std::log(2.) / (M_PI * density)), 0.05 * radius);
+  EXPECT_NEAR(radius, pcl_decoration::kGraphRadiusSpacings * std::sqrt(std::log(2.) / (M_PI * density)), 0.05 * radius);
   std::vector<double> u, v;
   std::size_t interior = 0;
   for (std::size_t k = 0; k < cloud->size(); ++k)
@@ -770,10 +770,15 @@ TEST(DifferentiationGraph, BandEdgesAreFeaturesOfTheStripGraphs)
   const double start = 3. * tube.radius, end = 4.5 * tube.radius;
   const Cloud::Ptr cloud = sampleTube(tube, 90000, 0.001 * tube.radius, 29, nullptr, start, end, 0.1 * tube.radius);
   Pipeline run(cloud, tube.axis(tube.radius / 10.));
-  ASSERT_EQ(run.alpha.size(), cloud->size());
+  // At the paper's scale of 8 h the features sit within half a spacing of the edge; the default
+  // 12 h (kGraphRadiusSpacings), chosen for thin bands, spreads them to 0.6 h (median) and 1.5 h
+  // (90 %) and is not what this measures.
   const double h = run.rsc.getProfiles()->point_spacing;
-  const double r = run.dg.getUsedRadius();
   ASSERT_GT(h, 0.);
+  run.dg.setRadiusSearch(8. * h);
+  run.dg.compute(run.alpha);
+  ASSERT_EQ(run.alpha.size(), cloud->size());
+  const double r = run.dg.getUsedRadius();
   // In every strip, the boundary feature near each true edge: the alpha^2-weighted centre of the
   // graph within r of it (a step gives two peaks, at its foot and at its top, either side of it).
   std::vector<double> offsets[2], peaks, flat;

@@ -7,15 +7,22 @@
  */
 
 #include <pcl_decoration/base_surface_hole_filling.h>
+#include <pcl_decoration/bspline_surface_fitting.h>
 #include <pcl_decoration/chunked_decoration_segmentation.h>
+#include <pcl_decoration/cross_section_centring.h>
 #include <pcl_decoration/decoration_candidates.h>
 #include <pcl_decoration/decoration_segmentation_pipeline.h>
+#include <pcl_decoration/decoration_solid.h>
 #include <pcl_decoration/differentiation_graph_feature.h>
 #include <pcl_decoration/evaluation.h>
+#include <pcl_decoration/height_refinement.h>
 #include <pcl_decoration/impl/ball_maximum.h>
 #include <pcl_decoration/impl/euclidean_clusters.h>
 #include <pcl_decoration/io.h>
+#include <pcl_decoration/l1_medial_skeleton.h>
+#include <pcl_decoration/level_set_skeleton.h>
 #include <pcl_decoration/limb_graft.h>
+#include <pcl_decoration/medial_axis_estimation.h>
 #include <pcl_decoration/rectangular_surface_classification.h>
 #include <pcl_decoration/standard_form_template.h>
 #include <pcl_decoration/synthetic_limb.h>
@@ -33,9 +40,11 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <numeric>
 #include <random>
 #include <tuple>
+#include <type_traits>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -430,6 +439,70 @@ TEST(TemplateSegmentation, NegativeIsTheComplementAndRemovedIndicesMatch)
     finite += std::isfinite(point.x);
   EXPECT_EQ(finite, decoration.size());
 }
+
+// DifferentiationGraphFeature's graphs at its defaults, handed to the template stage: unsigned (the
+// paper's alpha), the default foot-top rule refuses them in one line instead of finding nothing;
+// signed, at the radius both default to (12 h), they give the very labels the stage finds from the
+// profiles by itself.
+TEST(TemplateSegmentation, GivenGraphsAtTheFeaturesDefaults)
+{
+  const Limb limb(preset("arm", 21));
+  pcl::PointCloud<AxisPoint>::Ptr axis(new pcl::PointCloud<AxisPoint>);
+  limb.limb.centreline(*axis);
+  RectangularSurfaceClassification<pcl::PointXYZ> rsc;
+  rsc.setInputCloud(limb.cloud);
+  rsc.setAxis(axis);
+  pcl::PointCloud<RectangularSurfacePoint> surface;
+  rsc.compute(surface);
+  TemplateDecorationSegmentation<pcl::PointXYZ> own;
+  own.setInputCloud(limb.cloud);
+  own.setProfiles(rsc.getProfiles());
+  pcl::Indices expected;
+  own.filter(expected);
+  ASSERT_FALSE(expected.empty());
+
+  DifferentiationGraphFeature<pcl::PointXYZ, TangentVariation> feature;
+  feature.setInputCloud(limb.cloud);
+  feature.setProfiles(rsc.getProfiles());
+  pcl::PointCloud<TangentVariation> alpha;
+  feature.compute(alpha);
+  const double h = rsc.getProfiles()->point_spacing;
+  EXPECT_DOUBLE_EQ(feature.getUsedRadius(), kGraphRadiusSpacings * h);
+  TemplateDecorationSegmentation<pcl::PointXYZ> given;
+  given.setInputCloud(limb.cloud);
+  given.setDifferentiationGraphs(feature.getRingGraphs(), feature.getStripGraphs(), feature.getUsedRadius(), h);
+  pcl::Indices decoration = {0};
+  given.filter(decoration);
+  EXPECT_TRUE(decoration.empty());
+  EXPECT_NE(given.getErrorMessage().find("setSignedAngle(true)"), std::string::npos) << given.getErrorMessage();
+
+  feature.setSignedAngle(true);
+  feature.compute(alpha);
+  given.setDifferentiationGraphs(feature.getRingGraphs(), feature.getStripGraphs(), feature.getUsedRadius(), h);
+  given.filter(decoration);
+  EXPECT_EQ(given.getErrorMessage(), "");
+  EXPECT_EQ(decoration, expected);
+}
+
+// Every class holds itself in PCL's smart pointers, Ptr and ConstPtr (shared_ptr, as PCL 1.13's).
+template <typename T>
+constexpr bool
+hasPointers()
+{
+  return std::is_same_v<typename T::Ptr, std::shared_ptr<T>> &&
+         std::is_same_v<typename T::ConstPtr, std::shared_ptr<const T>>;
+}
+static_assert(hasPointers<MedialAxisEstimation<pcl::PointXYZ>>() && hasPointers<L1MedialSkeleton>() &&
+              hasPointers<LevelSetSkeleton>() && hasPointers<CrossSectionCentring>() &&
+              hasPointers<RectangularSurfaceClassification<pcl::PointXYZ>>() &&
+              hasPointers<DifferentiationGraphFeature<pcl::PointXYZ, TangentVariation>>() &&
+              hasPointers<TemplateDecorationSegmentation<pcl::PointXYZ>>() &&
+              hasPointers<BSplineSurfaceFitting<pcl::PointXYZ>>() && hasPointers<BSplineSurface>() &&
+              hasPointers<HeightRefinement<pcl::PointXYZ>>() && hasPointers<BaseSurfaceHoleFilling<pcl::PointXYZ>>() &&
+              hasPointers<DecorationSolid<pcl::PointXYZ>>() &&
+              hasPointers<DecorationSegmentationPipeline<pcl::PointXYZ>>() &&
+              hasPointers<ChunkedDecorationSegmentation<pcl::PointXYZ>>() && hasPointers<SyntheticLimb>() &&
+              hasPointers<LimbGraft>());
 
 TEST(TemplateSegmentation, LocalHalfPeakRuleKeepsTheBeadsOwnHalfHeight)
 {

@@ -15,6 +15,7 @@
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -90,6 +91,8 @@ template <typename PointT>
 class BaseSurfaceHoleFilling : public pcl::PCLBase<PointT>
 {
 public:
+  using Ptr = std::shared_ptr<BaseSurfaceHoleFilling<PointT>>;
+  using ConstPtr = std::shared_ptr<const BaseSurfaceHoleFilling<PointT>>;
   using PointCloudOut = pcl::PointCloud<pcl::PointNormal>;
 
   BaseSurfaceHoleFilling() = default;

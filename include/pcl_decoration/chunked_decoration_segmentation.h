@@ -14,6 +14,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -77,6 +78,8 @@ template <typename PointT>
 class ChunkedDecorationSegmentation : public pcl::PCLBase<PointT>
 {
 public:
+  using Ptr = std::shared_ptr<ChunkedDecorationSegmentation<PointT>>;
+  using ConstPtr = std::shared_ptr<const ChunkedDecorationSegmentation<PointT>>;
   ChunkedDecorationSegmentation() = default;
 
   /** \brief The parameters of every run (DecorationSegmentationPipeline::setParameters). */

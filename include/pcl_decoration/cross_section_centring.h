@@ -10,6 +10,7 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
+#include <memory>
 #include <vector>
 
 namespace pcl_decoration
@@ -49,6 +50,8 @@ namespace pcl_decoration
 class CrossSectionCentring
 {
 public:
+  using Ptr = std::shared_ptr<CrossSectionCentring>;
+  using ConstPtr = std::shared_ptr<const CrossSectionCentring>;
   using PointCloud = pcl::PointCloud<pcl::PointXYZ>;
 
   /** \brief The cloud (finite points). */

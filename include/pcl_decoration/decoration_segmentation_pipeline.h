@@ -20,6 +20,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -152,6 +153,8 @@ template <typename PointT>
 class DecorationSegmentationPipeline : public pcl::PCLBase<PointT>
 {
 public:
+  using Ptr = std::shared_ptr<DecorationSegmentationPipeline<PointT>>;
+  using ConstPtr = std::shared_ptr<const DecorationSegmentationPipeline<PointT>>;
   using AxisCloud = pcl::PointCloud<AxisPoint>;
 
   DecorationSegmentationPipeline() = default;

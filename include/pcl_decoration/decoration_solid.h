@@ -15,6 +15,7 @@
 
 #include <Eigen/Core>
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -89,6 +90,8 @@ template <typename PointT>
 class DecorationSolid : public pcl::PCLBase<PointT>
 {
 public:
+  using Ptr = std::shared_ptr<DecorationSolid<PointT>>;
+  using ConstPtr = std::shared_ptr<const DecorationSolid<PointT>>;
   DecorationSolid() = default;
 
   /** \brief The base surface (required). */

@@ -15,10 +15,16 @@
 
 namespace pcl_decoration
 {
+/** \brief The default neighbour radius of the differentiation graphs, in median point spacings h:
+ *  DifferentiationGraphFeature's, TemplateDecorationSegmentation's and the pipeline's (measured:
+ *  8 h misses thin bands, docs/design.md §6). */
+constexpr double kGraphRadiusSpacings = 12.;
+
 /** \brief A profile with its differentiation graph: alpha[k] belongs to sample (l[k], d[k]). */
 struct DifferentiationGraph : Profile
 {
-  std::vector<float> alpha;  ///< tangent-variation angle (radians), NaN where undefined
+  std::vector<float> alpha;   ///< tangent-variation angle (radians), NaN where undefined
+  bool signed_angle = false;  ///< alpha signed (see tangentVariation()), else in [0, pi]
 };
 
 /** \brief The tangent-variation angle alpha of every sample of a profile sorted by l (paper §3.2,
@@ -51,7 +57,7 @@ DifferentiationGraph computeDifferentiationGraph(const Profile& profile, double 
  *  RectangularSurfaceClassification (paper §3.1).
  *
  *  The neighbour radius in the (l, d) plane is the feature's search radius (setRadiusSearch);
- *  default 0: 8 h, with h the median point spacing (docs/design.md §6), taken from the profiles or, when
+ *  default 0: 12 h (kGraphRadiusSpacings), with h the median point spacing (docs/design.md §6), taken from the profiles or, when
  *  they have none, estimated from the input cloud. k-nearest search (setKSearch) is not used and
  *  must stay 0. The graph of every ring and strip (l, d, alpha, sorted by l) stays available
  *  after compute() (getRingGraph, getStripGraph): the input of the template matching (§3.3).
@@ -103,7 +109,8 @@ public:
     return profiles_;
   }
 
-  /** \brief Signed angles (see tangentVariation()). Default false: the paper's alpha in [0, pi]. */
+  /** \brief Signed angles (see tangentVariation()). Default false: the paper's alpha in [0, pi];
+   *  TemplateDecorationSegmentation's default foot-top rule needs them signed. */
   void
   setSignedAngle(bool signed_angle)
   {

@@ -11,6 +11,7 @@
 #include <pcl/point_types.h>
 #include <pcl/search/search.h>
 
+#include <memory>
 #include <vector>
 
 namespace pcl_decoration
@@ -49,6 +50,8 @@ namespace pcl_decoration
 class L1MedialSkeleton
 {
 public:
+  using Ptr = std::shared_ptr<L1MedialSkeleton>;
+  using ConstPtr = std::shared_ptr<const L1MedialSkeleton>;
   using PointCloud = pcl::PointCloud<pcl::PointXYZ>;
   using SearchPtr = pcl::search::Search<pcl::PointXYZ>::Ptr;
 

@@ -11,6 +11,7 @@
 #include <pcl/point_types.h>
 #include <pcl/search/search.h>
 
+#include <memory>
 #include <vector>
 
 namespace pcl_decoration
@@ -47,6 +48,8 @@ namespace pcl_decoration
 class LevelSetSkeleton
 {
 public:
+  using Ptr = std::shared_ptr<LevelSetSkeleton>;
+  using ConstPtr = std::shared_ptr<const LevelSetSkeleton>;
   using PointCloud = pcl::PointCloud<pcl::PointXYZ>;
   using SearchPtr = pcl::search::Search<pcl::PointXYZ>::Ptr;
 

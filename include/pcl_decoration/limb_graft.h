@@ -81,6 +81,8 @@ struct LimbGraftParameters
 class LimbGraft
 {
 public:
+  using Ptr = std::shared_ptr<LimbGraft>;
+  using ConstPtr = std::shared_ptr<const LimbGraft>;
   /** \brief Builds the chart. Throws std::invalid_argument naming the problem on a nonsensical
    *  parameter, a mesh with no usable triangle, or one that is not a limb (no medial axis, an axis
    *  too short for the margins, a non-positive radius). */

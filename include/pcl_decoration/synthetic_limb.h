@@ -198,6 +198,8 @@ struct SurfaceSample
 class SyntheticLimb
 {
 public:
+  using Ptr = std::shared_ptr<SyntheticLimb>;
+  using ConstPtr = std::shared_ptr<const SyntheticLimb>;
   /** \brief Throws std::invalid_argument naming the problem on a nonsensical parameter (a
    *  non-positive length, radius or point count, an unknown unit, a bend so sharp that the tube
    *  folds over itself, ...). Copies share their (immutable) caches. */

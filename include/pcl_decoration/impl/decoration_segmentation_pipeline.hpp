@@ -182,7 +182,7 @@ DecorationSegmentationPipeline<PointT>::segment(std::vector<pcl::PointIndices>& 
   dg.setInputCloud(input_);
   dg.setIndices(template_indices);
   dg.setProfiles(rsc.getProfiles());
-  dg.setRadiusSearch(p.graph_radius > 0. ? p.graph_radius : 12. * template_spacing);
+  dg.setRadiusSearch(p.graph_radius > 0. ? p.graph_radius : kGraphRadiusSpacings * template_spacing);
   dg.setSignedAngle(true);
   pcl::PointCloud<TangentVariation> alpha;
   dg.compute(alpha);

@@ -49,7 +49,7 @@ DifferentiationGraphFeature<PointInT, PointOutT>::initCompute()
   {
     const double spacing =
         profiles_->point_spacing > 0. ? profiles_->point_spacing : estimatePointSpacing<PointInT>(input_, *indices_);
-    used_radius_ = 8. * spacing;
+    used_radius_ = kGraphRadiusSpacings * spacing;
     if (!(used_radius_ > 0.))
       return fail("Cannot derive the radius from the point spacing (fewer than two finite points).");
   }

@@ -54,8 +54,13 @@ TemplateDecorationSegmentation<PointT>::prepare()
   if (given_rings_)
     for (const auto* group : {given_rings_.get(), given_strips_.get()})
       for (const DifferentiationGraph& graph : *group)
+      {
         if (graph.alpha.size() != graph.l.size())
           return fail("A differentiation graph has no angle for every sample.");
+        if (!graph.signed_angle && !graph.l.empty() && parameters_.rule == CandidateRule::FootAndTop)
+          return fail("The differentiation graphs are unsigned, and the foot-top candidate rule needs signed "
+                      "angles: compute them with DifferentiationGraphFeature::setSignedAngle(true).");
+      }
 
   // The scale: h, then r, then the standard form.
   scale_ = TemplateSegmentationScale();
@@ -65,7 +70,7 @@ TemplateDecorationSegmentation<PointT>::prepare()
   if (!(h > 0.) || !std::isfinite(h))
     return fail("Cannot derive the point spacing (fewer than two finite points).");
   scale_.spacing = h;
-  scale_.radius = given_rings_ ? given_radius_ : (p.radius > 0. ? p.radius : 12. * h);
+  scale_.radius = given_rings_ ? given_radius_ : (p.radius > 0. ? p.radius : kGraphRadiusSpacings * h);
   if (!(scale_.radius > 0.) || !std::isfinite(scale_.radius))
     return fail("The graphs' radius must be positive.");
   const double r = scale_.radius;
