@@ -407,14 +407,7 @@ labelledFields(const pcl::PCLPointCloud2& fields, const pcl::PointCloud<pcl::Poi
     offset += size;
   }
   const auto addField = [&](const std::string& name, std::uint8_t datatype) {
-    pcl::PCLPointField f;
-    f.name = name;
-    f.offset = offset;
-    f.datatype = datatype;
-    f.count = 1;
-    out.fields.push_back(f);
-    offset += 4;
-    return f.offset;
+    return pcl_decoration::appendPointField(out, name, datatype, offset);
   };
   const std::uint32_t colour_at = ply && !coloured ? addField("rgb", pcl::PCLPointField::FLOAT32) : 0;
   const std::uint32_t height_at = heights ? addField("height", pcl::PCLPointField::FLOAT32) : 0;

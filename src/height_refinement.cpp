@@ -640,6 +640,7 @@ clearSmoothHumps(const std::vector<float>& smoothed, const detail::NeighbourTabl
   }
   std::vector<int> hump(labels.size(), -1);  // index of each tall basin's root
   std::vector<std::vector<float>> heights;
+  std::vector<float> maxima;  // each tall basin's top
   for (const int i : order)
   {
     const int root = detail::findRoot(parent, i);
@@ -649,15 +650,13 @@ clearSmoothHumps(const std::vector<float>& smoothed, const detail::NeighbourTabl
     {
       hump[root] = static_cast<int>(heights.size());
       heights.emplace_back();
+      maxima.push_back(top[root]);
     }
     heights[hump[root]].push_back(smoothed[i]);
   }
   std::vector<char> smooth(heights.size());
   for (std::size_t b = 0; b < heights.size(); ++b)
-  {
-    const float maximum = *std::max_element(heights[b].begin(), heights[b].end());
-    smooth[b] = percentile(heights[b], 0.5) < plateau * maximum;
-  }
+    smooth[b] = percentile(heights[b], 0.5) < plateau * maxima[b];
   for (const int i : order)
   {
     const int b = hump[detail::findRoot(parent, i)];
@@ -736,8 +735,10 @@ dropBodyParts(const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, con
       part[i] = -1;
     else if (part[i] >= 0)
       open = true;
+  if (!open)
+    return;
   const std::vector<std::uint32_t> opened = labels;
-  if (!open || !clearWideRegions(points, neighbours, k, ks, part, rim, half_width, labels))
+  if (!clearWideRegions(points, neighbours, k, ks, part, rim, half_width, labels))
     return;
   const int pieces = labelledParts(labels, neighbours, strays, k, ks, part, rim);
   if (pieces == 0)

@@ -683,18 +683,8 @@ textColumns(const pcl::PointCloud<pcl::PointXYZL>& cloud, const std::vector<std:
   std::vector<long> column_field(widest, -1);  // the offset of each extra column's field, -1 the label
   std::vector<std::string> taken = {"x", "y", "z", "label", "scalar_label", "_"};
   std::uint32_t offset = 0;
-  const auto addField = [&](const std::string& name, std::uint8_t datatype, std::uint32_t size) {
-    pcl::PCLPointField f;
-    f.name = name;
-    f.offset = offset;
-    f.datatype = datatype;
-    f.count = 1;
-    blob.fields.push_back(f);
-    offset += size;
-    return f.offset;
-  };
   for (const char* axis : {"x", "y", "z"})
-    addField(axis, pcl::PCLPointField::FLOAT32, 4);
+    appendPointField(blob, axis, pcl::PCLPointField::FLOAT32, offset);
   for (std::size_t c = 0; c < widest; ++c)
   {
     const std::size_t column = c + 3;
@@ -704,7 +694,7 @@ textColumns(const pcl::PointCloud<pcl::PointXYZL>& cloud, const std::vector<std:
     if (name.empty() || std::find(taken.begin(), taken.end(), lowerCase(name)) != taken.end())
       name = "column_" + std::to_string(column + 1);
     taken.push_back(lowerCase(name));
-    column_field[c] = addField(name, pcl::PCLPointField::FLOAT64, 8);
+    column_field[c] = appendPointField(blob, name, pcl::PCLPointField::FLOAT64, offset);
   }
   blob.point_step = offset;
   blob.row_step = blob.point_step * blob.width;
@@ -892,6 +882,19 @@ loadInputCloudUnguarded(const std::string& path, pcl::PointCloud<pcl::PointXYZL>
   return fail("unknown file type '" + extension + "' (expected .pcd, .ply, .obj, .stl, .txt, .xyz or .asc)");
 }
 }  // namespace
+
+std::uint32_t
+appendPointField(pcl::PCLPointCloud2& cloud, const std::string& name, std::uint8_t datatype, std::uint32_t& offset)
+{
+  pcl::PCLPointField f;
+  f.name = name;
+  f.offset = offset;
+  f.datatype = datatype;
+  f.count = 1;
+  cloud.fields.push_back(f);
+  offset += static_cast<std::uint32_t>(pcl::getFieldSize(datatype));
+  return f.offset;
+}
 
 bool
 loadInputCloud(const std::string& path, pcl::PointCloud<pcl::PointXYZL>& cloud, InputCloudInfo& info,

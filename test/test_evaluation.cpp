@@ -1028,10 +1028,14 @@ TEST(ToolOutput, AFullDiskAReadOnlyFolderOrAKillLeaveTheEarlierFile)
                                    137,
                                    {"out.txt", "out.ply", "out.pcd"}}})
   {
+    // Under the sanitizers: one format each (the same staging), and no full disk, since the
+    // sanitizer runtime's own first write (a pipe probing memory, before main) fails then too.
+    if (pcl_decoration_test::sanitized() && fault.status == 1)
+      continue;
     for (const std::string& name : fault.outputs)
     {
       if (pcl_decoration_test::sanitized() && name != fault.outputs.front())
-        continue;  // the same staging under the sanitizers: one format each
+        continue;
       const std::string out = folder / name;
       writeBytes(out, earlier);
       const auto before = filesIn(folder);
@@ -1126,19 +1130,38 @@ struct LabelledMeshFile
   std::map<std::string, std::vector<double>> vertex_properties;  ///< every vertex property by name
 };
 
+/** \brief A scalar PLY property type: its size and how its bytes read as a double. */
+struct PlyScalar
+{
+  std::size_t size;
+  double (*read)(const unsigned char*);
+};
+
+template <typename T>
+double
+readAs(const unsigned char* at)
+{
+  T value;
+  std::memcpy(&value, at, sizeof(T));
+  return static_cast<double>(value);
+}
+
 /** \brief Reads a binary little-endian PLY as writeLabelledMesh writes it: any scalar vertex
  *  properties (x y z and scalar_label among them), faces of a uchar-counted int list then red
  *  green blue and scalar_label. */
 bool
 readLabelledMeshFile(const std::string& path, LabelledMeshFile& mesh)
 {
+  static const std::map<std::string, PlyScalar> scalars = {
+      {"char", {1, readAs<std::int8_t>}},   {"uchar", {1, readAs<std::uint8_t>}},
+      {"short", {2, readAs<std::int16_t>}}, {"ushort", {2, readAs<std::uint16_t>}},
+      {"int", {4, readAs<std::int32_t>}},   {"uint", {4, readAs<std::uint32_t>}},
+      {"float", {4, readAs<float>}},        {"double", {8, readAs<double>}}};
   std::ifstream in(path, std::ios::binary);
   std::string line;
   std::size_t vertices = 0, faces = 0;
-  std::vector<std::pair<std::string, std::string>> properties;  // (type, name) of the vertex
+  std::vector<std::pair<const PlyScalar*, std::string>> properties;  // (type, name) of the vertex
   bool in_vertex = false;
-  const std::map<std::string, std::size_t> sizes = {{"char", 1}, {"uchar", 1}, {"short", 2}, {"ushort", 2},
-                                                    {"int", 4},  {"uint", 4},  {"float", 4}, {"double", 8}};
   while (std::getline(in, line) && line != "end_header")
   {
     std::istringstream words(line);
@@ -1151,43 +1174,21 @@ readLabelledMeshFile(const std::string& path, LabelledMeshFile& mesh)
     }
     else if (keyword == "property" && in_vertex)
     {
-      if (!sizes.count(first))
+      if (!scalars.count(first))
         return false;
-      properties.emplace_back(first, second);
+      properties.emplace_back(&scalars.at(first), second);
     }
   }
   const auto read = [&in](void* data, std::size_t size) {
     return static_cast<bool>(in.read(static_cast<char*>(data), static_cast<std::streamsize>(size)));
   };
-  const auto value = [](const std::string& type, const unsigned char* at) {
-    const auto get = [at](auto v) {
-      std::memcpy(&v, at, sizeof(v));
-      return static_cast<double>(v);
-    };
-    if (type == "char")
-      return get(std::int8_t());
-    if (type == "uchar")
-      return get(std::uint8_t());
-    if (type == "short")
-      return get(std::int16_t());
-    if (type == "ushort")
-      return get(std::uint16_t());
-    if (type == "int")
-      return get(std::int32_t());
-    if (type == "uint")
-      return get(std::uint32_t());
-    if (type == "float")
-      return get(float());
-    return get(double());
-  };
-  std::vector<unsigned char> record;
+  unsigned char record[8];
   for (std::size_t i = 0; i < vertices; ++i)
     for (const auto& [type, name] : properties)
     {
-      record.resize(sizes.at(type));
-      if (!read(record.data(), record.size()))
+      if (!read(record, type->size))
         return false;
-      mesh.vertex_properties[name].push_back(value(type, record.data()));
+      mesh.vertex_properties[name].push_back(type->read(record));
     }
   auto& p = mesh.vertex_properties;
   if (vertices == 0 || !p.count("x") || !p.count("y") || !p.count("z") || !p.count("scalar_label"))
@@ -1315,6 +1316,7 @@ TEST(ToolOutput, MeshInMeshOutLabelsTheMeshesOwnVerticesAndFaces)
   // is the vertex's to within the samples' spacing.
   ASSERT_EQ(height_error.size(), grid.size());
   std::nth_element(height_error.begin(), height_error.begin() + height_error.size() / 2, height_error.end());
+  std::printf("vertex heights: median difference from the truth %.4f R\n", height_error[height_error.size() / 2]);
   EXPECT_LT(height_error[height_error.size() / 2], 0.01) << "of R, the vertices' median";
   for (std::size_t f = 0; f < mesh.polygons.size(); ++f)
     ASSERT_EQ(out.faces[f], std::vector<int>(mesh.polygons[f].vertices.begin(), mesh.polygons[f].vertices.end()));

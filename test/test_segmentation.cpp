@@ -109,6 +109,20 @@ struct Limb
     for (const auto& point : labelled)
       truth.push_back(point.label);
   }
+
+  /** \brief The cloud's profiles (RectangularSurfaceClassification) around the true centreline. */
+  RectangularSurfaceProfiles::ConstPtr
+  profiles() const
+  {
+    pcl::PointCloud<AxisPoint>::Ptr axis(new pcl::PointCloud<AxisPoint>);
+    limb.centreline(*axis);
+    RectangularSurfaceClassification<pcl::PointXYZ> rsc;
+    rsc.setInputCloud(cloud);
+    rsc.setAxis(axis);
+    pcl::PointCloud<RectangularSurfacePoint> surface;
+    rsc.compute(surface);
+    return rsc.getProfiles();
+  }
 };
 
 SyntheticLimbParameters
@@ -385,17 +399,11 @@ TEST(TemplateSegmentation, RegionHeightsAboveATiltedBackground)
 TEST(TemplateSegmentation, NegativeIsTheComplementAndRemovedIndicesMatch)
 {
   const Limb limb(preset("arm", 21));
-  pcl::PointCloud<AxisPoint>::Ptr axis(new pcl::PointCloud<AxisPoint>);
-  limb.limb.centreline(*axis);
-  RectangularSurfaceClassification<pcl::PointXYZ> rsc;
-  rsc.setInputCloud(limb.cloud);
-  rsc.setAxis(axis);
-  pcl::PointCloud<RectangularSurfacePoint> surface;
-  rsc.compute(surface);
+  const RectangularSurfaceProfiles::ConstPtr profiles = limb.profiles();
 
   TemplateDecorationSegmentation<pcl::PointXYZ> tds(true);
   tds.setInputCloud(limb.cloud);
-  tds.setProfiles(rsc.getProfiles());
+  tds.setProfiles(profiles);
   pcl::Indices decoration, background;
   tds.filter(decoration);
   const pcl::Indices removed = *tds.getRemovedIndices();
@@ -447,26 +455,20 @@ TEST(TemplateSegmentation, NegativeIsTheComplementAndRemovedIndicesMatch)
 TEST(TemplateSegmentation, GivenGraphsAtTheFeaturesDefaults)
 {
   const Limb limb(preset("arm", 21));
-  pcl::PointCloud<AxisPoint>::Ptr axis(new pcl::PointCloud<AxisPoint>);
-  limb.limb.centreline(*axis);
-  RectangularSurfaceClassification<pcl::PointXYZ> rsc;
-  rsc.setInputCloud(limb.cloud);
-  rsc.setAxis(axis);
-  pcl::PointCloud<RectangularSurfacePoint> surface;
-  rsc.compute(surface);
+  const RectangularSurfaceProfiles::ConstPtr profiles = limb.profiles();
   TemplateDecorationSegmentation<pcl::PointXYZ> own;
   own.setInputCloud(limb.cloud);
-  own.setProfiles(rsc.getProfiles());
+  own.setProfiles(profiles);
   pcl::Indices expected;
   own.filter(expected);
   ASSERT_FALSE(expected.empty());
 
   DifferentiationGraphFeature<pcl::PointXYZ, TangentVariation> feature;
   feature.setInputCloud(limb.cloud);
-  feature.setProfiles(rsc.getProfiles());
+  feature.setProfiles(profiles);
   pcl::PointCloud<TangentVariation> alpha;
   feature.compute(alpha);
-  const double h = rsc.getProfiles()->point_spacing;
+  const double h = profiles->point_spacing;
   EXPECT_DOUBLE_EQ(feature.getUsedRadius(), kGraphRadiusSpacings * h);
   TemplateDecorationSegmentation<pcl::PointXYZ> given;
   given.setInputCloud(limb.cloud);
@@ -510,16 +512,10 @@ TEST(TemplateSegmentation, LocalHalfPeakRuleKeepsTheBeadsOwnHalfHeight)
   // profile cutting a bead off its crest sees a lower bump); the local half-peak rule removes
   // them, and removes only marked points.
   const Limb limb(preset("beads", 23));
-  pcl::PointCloud<AxisPoint>::Ptr axis(new pcl::PointCloud<AxisPoint>);
-  limb.limb.centreline(*axis);
-  RectangularSurfaceClassification<pcl::PointXYZ> rsc;
-  rsc.setInputCloud(limb.cloud);
-  rsc.setAxis(axis);
-  pcl::PointCloud<RectangularSurfacePoint> surface;
-  rsc.compute(surface);
+  const RectangularSurfaceProfiles::ConstPtr profiles = limb.profiles();
   TemplateDecorationSegmentation<pcl::PointXYZ> tds;
   tds.setInputCloud(limb.cloud);
-  tds.setProfiles(rsc.getProfiles());
+  tds.setProfiles(profiles);
   EXPECT_EQ(tds.getPeakFraction(), 0.5);
   const auto score = [&](const pcl::Indices& decoration) {
     std::vector<std::uint32_t> labels(limb.cloud->size(), 0);

@@ -59,7 +59,7 @@ bool fitBaseSurface(const Eigen::Matrix3Xd& coordinates, const std::vector<char>
  * 1, ... 2.5 sigma): the first fit takes every point, and on a fragment a third covered by
  * decoration it rode up so far, and sigma with it, that the full cut kept the decoration (a 2.5 R
  * thin_bands fragment: sigma 2.7 times the noise, nothing labelled). Points of the decoration mask
- * (e.g. the template method's detections) never count. Knots every 0.75 R along s and 12 around; R is the median distance of
+ * (e.g. the template method's detections) never count. Knots every 0.75 R along s and 20 around (docs/design.md §6.3); R is the median distance of
  * the points from the axis, so the defaults hold in any unit. A stiff fit could not follow an
  * elliptic section; the small default penalty only bridges the gaps (holes, masked decoration).
  *

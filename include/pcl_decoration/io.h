@@ -5,6 +5,7 @@
  *        surface is sampled to a point cloud (area-weighted), as a scanner would have produced.
  */
 
+#include <pcl/PCLPointCloud2.h>
 #include <pcl/PolygonMesh.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
@@ -65,6 +66,12 @@ bool loadInputMesh(const std::string& path, pcl::PolygonMesh& mesh, std::string&
  *  a \a seed; degenerate triangles get no points). Returns false on a mesh with no usable triangle. */
 bool sampleMeshSurface(const pcl::PolygonMesh& mesh, std::size_t count, std::uint32_t seed,
                        pcl::PointCloud<pcl::PointXYZ>& cloud);
+
+/** \brief Appends to \a cloud's fields one named \a name of a single element of \a datatype at
+ *  \a offset, and moves \a offset past it (the caller sets point_step from it at the end).
+ *  Returns the new field's offset. */
+std::uint32_t appendPointField(pcl::PCLPointCloud2& cloud, const std::string& name, std::uint8_t datatype,
+                               std::uint32_t& offset);
 
 /** \brief What loadInputCloud read. */
 struct InputCloudInfo
