@@ -372,6 +372,26 @@ requireOtherFile(const std::string& output, const std::string& input)
     throw std::invalid_argument("'" + output + "' names the same file as '" + input + "': it would be overwritten");
 }
 
+/** \brief Whether an input field is written anew rather than carried to an output: an earlier
+ *  label ("label", "scalar_label"), padding ("_" or unnamed) and, with \a heights, an earlier
+ *  "height". */
+inline bool
+rewrittenField(const pcl::PCLPointField& f, bool heights)
+{
+  return f.name == "label" || f.name == "scalar_label" || f.name == "_" || f.name.empty() ||
+         (heights && f.name == "height");
+}
+
+/** \brief A packed colour (PCL's "rgb" / "rgba", 4 bytes at \a at) as red, green, blue, alpha. */
+inline std::array<std::uint8_t, 4>
+unpackColour(const std::uint8_t* at)
+{
+  std::uint32_t packed = 0;
+  std::memcpy(&packed, at, 4);
+  return {static_cast<std::uint8_t>(packed >> 16), static_cast<std::uint8_t>(packed >> 8),
+          static_cast<std::uint8_t>(packed), static_cast<std::uint8_t>(packed >> 24)};
+}
+
 /** \brief The input's own fields \a fields (InputCloudInfo::fields) with the labels of \a cloud (the
  *  same points in the same order): every field kept but an earlier label ("label", "scalar_label")
  *  and padding ("_"), then for a PLY a colour per part ("rgb") when the input has none, with
@@ -392,8 +412,7 @@ labelledFields(const pcl::PCLPointCloud2& fields, const pcl::PointCloud<pcl::Poi
   std::uint32_t offset = 0;
   for (const pcl::PCLPointField& f : fields.fields)
   {
-    if (f.name == "label" || f.name == "scalar_label" || f.name == "_" || f.name.empty() ||
-        (heights && f.name == "height"))
+    if (rewrittenField(f, heights != nullptr))
       continue;
     coloured = coloured || f.name == "rgb" || f.name == "rgba" || f.name == "red";
     const std::uint32_t size = f.count * static_cast<std::uint32_t>(pcl::getFieldSize(f.datatype));
@@ -450,7 +469,7 @@ moreThanXyz(const pcl::PCLPointCloud2& fields)
   {
     const bool xyz =
         (f.name == "x" || f.name == "y" || f.name == "z") && f.datatype == pcl::PCLPointField::FLOAT32 && f.count == 1;
-    if (!xyz && f.name != "label" && f.name != "scalar_label" && f.name != "_" && !f.name.empty())
+    if (!xyz && !rewrittenField(f, false))
       return true;
   }
   return false;
@@ -521,10 +540,9 @@ writeTextWithFields(const std::string& path, const pcl::PointCloud<pcl::PointXYZ
       const std::uint8_t* at = point + f.offset;
       if (f.name == "rgb" || f.name == "rgba")
       {
-        std::uint32_t packed = 0;
-        std::memcpy(&packed, at, 4);
-        line += std::to_string(packed >> 16 & 0xff) + " " + std::to_string(packed >> 8 & 0xff) + " " +
-                std::to_string(packed & 0xff) + (f.name == "rgba" ? " " + std::to_string(packed >> 24) : "") + " ";
+        const auto colour = unpackColour(at);
+        for (std::size_t c = 0; c < (f.name == "rgba" ? 4u : 3u); ++c)
+          line += std::to_string(colour[c]) + " ";
         continue;
       }
       const std::size_t size = pcl::getFieldSize(f.datatype);
@@ -618,8 +636,7 @@ struct LabelledMesh
 inline bool
 carriedProperty(const pcl::PCLPointField& f, bool heights)
 {
-  return !(f.name == "x" || f.name == "y" || f.name == "z" || f.name == "label" || f.name == "scalar_label" ||
-           f.name == "_" || f.name.empty() || (heights && f.name == "height"));
+  return !(f.name == "x" || f.name == "y" || f.name == "z" || rewrittenField(f, heights));
 }
 
 /** \brief \a mesh with \a labels (transferLabelsToMesh), its vertices and polygons in its order,
@@ -791,14 +808,7 @@ writeLabelledMesh(const std::string& path, const LabelledMesh& mesh)
     const std::uint8_t* row = mesh.properties.data.data() + i * mesh.properties.point_step;
     for (const pcl::PCLPointField* f : carried)
       if ((f->name == "rgb" || f->name == "rgba") && f->count == 1 && pcl::getFieldSize(f->datatype) == 4)
-      {
-        std::uint32_t packed = 0;
-        std::memcpy(&packed, row + f->offset, 4);
-        const unsigned char rgba[4] = {static_cast<unsigned char>(packed >> 16),
-                                       static_cast<unsigned char>(packed >> 8), static_cast<unsigned char>(packed),
-                                       static_cast<unsigned char>(packed >> 24)};
-        put(rgba, f->name == "rgba" ? 4 : 3);
-      }
+        put(unpackColour(row + f->offset).data(), f->name == "rgba" ? 4 : 3);
       else
         put(row + f->offset, pcl::getFieldSize(f->datatype) * f->count);
     if (!coloured)
