@@ -111,7 +111,6 @@ main(int argc, char** argv)
   std::size_t mesh_samples = 100000;
   try
   {
-    std::vector<std::string> positional;
     auto& b = base_parameters;
     auto& h = height_parameters;
     using Value = std::function<void(const std::string&, const std::string&)>;
@@ -157,15 +156,11 @@ main(int argc, char** argv)
            mesh_samples = static_cast<std::size_t>(n);
          }},
     };
-    if (tools::walkOptions(argc, argv, table, positional, tools::OptionStyle::DoubleDash))
+    if (tools::walkInOut(argc, argv, table, in, out, tools::OptionStyle::DoubleDash))
     {
       printUsage(argv[0], base_parameters, height_parameters);
       return 0;
     }
-    if (positional.size() != 2)
-      throw std::invalid_argument("expected IN and OUT (see --help)");
-    in = positional[0];
-    out = positional[1];
   }
   catch (const std::exception& e)
   {

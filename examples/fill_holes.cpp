@@ -142,16 +142,11 @@ main(int argc, char** argv)
                     {"--render", [&](const std::string&, const std::string& v) { options.render = v; }},
                     {"--solid-render", [&](const std::string&, const std::string& v) { options.solid_render = v; }},
                     {"--mesh-render", [&](const std::string&, const std::string& v) { options.mesh_render = v; }}};
-    std::vector<std::string> positional;
-    if (tools::walkOptions(argc, argv, table, positional))
+    if (tools::walkInOut(argc, argv, table, options.in, options.filled, tools::OptionStyle::Dash, "IN and FILLED"))
     {
       printUsage(argv[0]);
       return 0;
     }
-    if (positional.size() != 2)
-      throw std::invalid_argument("expected IN and FILLED (see --help)");
-    options.in = positional[0];
-    options.filled = positional[1];
   }
   catch (const std::invalid_argument& e)
   {

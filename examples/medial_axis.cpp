@@ -186,16 +186,11 @@ main(int argc, char** argv)
                                     {"--seed", [&](const std::string& option, const std::string& value) {
                                        seed = static_cast<std::uint32_t>(integer(option, value));
                                      }}}};
-    std::vector<std::string> positional;
-    if (tools::walkOptions(argc, argv, table, positional, tools::OptionStyle::DoubleDash))
+    if (tools::walkInOut(argc, argv, table, in, out, tools::OptionStyle::DoubleDash))
     {
       printUsage(argv[0], parameters);
       return 0;
     }
-    if (positional.size() != 2)
-      throw std::invalid_argument("expected IN and OUT (see --help)");
-    in = positional[0];
-    out = positional[1];
   }
   catch (const std::exception& e)
   {

@@ -137,16 +137,11 @@ main(int argc, char** argv)
          {"--mesh-points",
           [&](Value o, Value v) { options.mesh_points = static_cast<std::size_t>(tools::parseCount(o, v, 1)); }}},
         ""};
-    std::vector<std::string> positional;
-    if (tools::walkOptions(argc, argv, table, positional))
+    if (tools::walkInOut(argc, argv, table, options.in, options.out))
     {
       printHelp(argv[0]);
       return 0;
     }
-    if (positional.size() != 2)
-      throw std::invalid_argument("expected IN and OUT (see --help)");
-    options.in = positional[0];
-    options.out = positional[1];
     if (options.spacing < 0. || options.radius < 0.)
       throw std::invalid_argument("--spacing and --radius must not be negative");
   }

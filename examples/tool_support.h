@@ -195,6 +195,24 @@ walkOptions(int argc, char** argv, const OptionTable& table, std::vector<std::st
   return false;
 }
 
+/** \brief walkOptions for a tool of two positional arguments (IN and OUT, or as \a names names
+ *  them), into \a in and \a out. Throws std::invalid_argument "expected <names> (see --help)"
+ *  unless there are exactly two.
+ *  \return whether help was asked for (\a in and \a out then untouched). */
+inline bool
+walkInOut(int argc, char** argv, const OptionTable& table, std::string& in, std::string& out,
+          OptionStyle style = OptionStyle::Dash, const std::string& names = "IN and OUT")
+{
+  std::vector<std::string> positional;
+  if (walkOptions(argc, argv, table, positional, style))
+    return true;
+  if (positional.size() != 2)
+    throw std::invalid_argument("expected " + names + " (see --help)");
+  in = positional[0];
+  out = positional[1];
+  return false;
+}
+
 // ---------------------------------------------------------------------------------------------
 // Files
 
