@@ -89,7 +89,9 @@ main(int argc, char** argv)
         const std::clock_t cpu_start = std::clock();
         pcl_decoration::MedialAxisEstimation<pcl::PointXYZL> mae;
         mae.setInputCloud(cloud);
-        mae.setMethod(method);
+        pcl_decoration::MedialAxisParameters parameters;
+        parameters.method = method;
+        mae.setParameters(parameters);
         mae.compute(axis);
         runs.emplace_back(mae.getStatistics(), static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC);
       }

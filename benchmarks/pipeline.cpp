@@ -198,7 +198,9 @@ chunkedChild(std::size_t points, std::size_t chunk_points, double length, bool c
   const double generation = g.seconds;
   pcl_decoration::ChunkedDecorationSegmentation<pcl::PointXYZ> chunked;
   chunked.setInputCloud(cloud);
-  chunked.setMaxChunkPoints(chunk_points);
+  pcl_decoration::ChunkParameters chunking;
+  chunking.max_chunk_points = chunk_points;
+  chunked.setParameters(chunking);
   std::vector<pcl::PointIndices> parts;
   pcl::StopWatch watch;
   chunked.segment(parts);

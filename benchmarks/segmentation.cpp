@@ -397,7 +397,7 @@ main(int argc, char** argv)
           candidates += cs.size();
           for (const auto& candidate : cs)
           {
-            accepted += candidate.mu > tds.getThreshold();
+            accepted += candidate.mu > tds.getParameters().threshold;
             starts += candidate.start;
           }
           regions += (group == 0 ? tds.getRingRegions(k) : tds.getStripRegions(k)).size();

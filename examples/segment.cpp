@@ -604,7 +604,9 @@ main(int argc, char** argv)
     }
     chunked.setInputCloud(cloud);
     chunked.setPipelineParameters(options.parameters);
-    chunked.setMaxChunkPoints(options.chunk_points);
+    pcl_decoration::ChunkParameters chunking;
+    chunking.max_chunk_points = options.chunk_points;
+    chunked.setParameters(chunking);
     chunked.setProgressCallback(report);
     chunked.segment(parts);
   }

@@ -76,8 +76,8 @@ segment(const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud, pcl_decoration::Segmen
   pcl_decoration::DecorationSegmentationParameters parameters = pipeline.getParameters();
   parameters.axis.working_point_count = 1000;
   parameters.axis.sample_count = 100;
+  parameters.method = method;
   pipeline.setParameters(parameters);
-  pipeline.setMethod(method);
   std::vector<pcl::PointIndices> parts;
   pipeline.segment(parts);
   if (!pipeline.getErrorMessage().empty())

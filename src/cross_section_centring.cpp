@@ -565,12 +565,14 @@ CrossSectionCentring::compute(std::vector<MedialBranch>& branches)
     PCL_ERROR("[pcl_decoration::CrossSectionCentring::compute] Fewer than 10 input points.\n");
     return false;
   }
-  if (passes_ < 0 || slab_thickness_ < 0.f || smoothing_bandwidth_ < 0.f || fork_margin_ < 0.f ||
-      !(end_percentile_ > 0.5f && end_percentile_ <= 1.f) || !(trim_threshold_ > 0.f))
+  if (parameters_.centring_passes < 0 || parameters_.slab_thickness < 0.f || parameters_.smoothing_bandwidth < 0.f ||
+      parameters_.fork_margin < 0.f || !(parameters_.end_percentile > 0.5f && parameters_.end_percentile <= 1.f) ||
+      !(parameters_.trim_threshold > 0.f))
   {
     PCL_ERROR("[pcl_decoration::CrossSectionCentring::compute] Invalid parameter (passes %d, slab %g, "
               "bandwidth %g, percentile %g, trim %g).\n",
-              passes_, slab_thickness_, smoothing_bandwidth_, end_percentile_, trim_threshold_);
+              parameters_.centring_passes, parameters_.slab_thickness, parameters_.smoothing_bandwidth,
+              parameters_.end_percentile, parameters_.trim_threshold);
     return false;
   }
   std::vector<MedialBranch> work;
@@ -582,9 +584,9 @@ CrossSectionCentring::compute(std::vector<MedialBranch>& branches)
     PCL_ERROR("[pcl_decoration::CrossSectionCentring::compute] No branch to centre.\n");
     return false;
   }
-  for (int pass = 0; pass <= passes_; ++pass)
+  for (int pass = 0; pass <= parameters_.centring_passes; ++pass)
   {
-    if (!centre(work, pass < passes_))
+    if (!centre(work, pass < parameters_.centring_passes))
       return false;
     if (valid_fraction_ < 0.5f)
     {
@@ -622,11 +624,17 @@ CrossSectionCentring::centre(std::vector<MedialBranch>& branches, bool refine)
   // cost a slab, an axis station and a circle fit per few points, and memory per slab.
   const float thinnest =
       total_length * static_cast<float>(kMinSlabPoints) / static_cast<float>(std::max<Eigen::Index>(n, 1));
-  const float thickness = std::max(slab_thickness_ > 0.f ? slab_thickness_ : 0.5f * radius, thinnest);
-  const float bandwidth = smoothing_bandwidth_ > 0.f ? smoothing_bandwidth_ : radius;
-  const float fork_margin = fork_margin_ > 0.f ? fork_margin_ : 2.f * radius;
-  const CentringScales scales{radius,          thickness,       bandwidth,         fork_margin,
-                              end_percentile_, trim_threshold_, angular_weighting_};
+  const float thickness =
+      std::max(parameters_.slab_thickness > 0.f ? parameters_.slab_thickness : 0.5f * radius, thinnest);
+  const float bandwidth = parameters_.smoothing_bandwidth > 0.f ? parameters_.smoothing_bandwidth : radius;
+  const float fork_margin = parameters_.fork_margin > 0.f ? parameters_.fork_margin : 2.f * radius;
+  const CentringScales scales{radius,
+                              thickness,
+                              bandwidth,
+                              fork_margin,
+                              parameters_.end_percentile,
+                              parameters_.trim_threshold,
+                              parameters_.angular_weighting};
   const AxisProjection projection = projectOnAxis(p, branches, thickness);
 
   std::vector<float> all_radii;

@@ -101,12 +101,15 @@ L1MedialSkeleton::compute(std::vector<MedialBranch>& branches)
     PCL_ERROR("[pcl_decoration::L1MedialSkeleton::compute] Fewer than 10 input points.\n");
     return false;
   }
-  if (sample_count_ < 2 || !(mu_ >= 0.f && mu_ < 0.5f) || !(growth_ > 0.f) || !(linearity_ > 0.f) || max_stages_ < 1 ||
-      max_iterations_ < 1 || !(tolerance_ > 0.f) || h0_ < 0.f || twig_length_ < 0.f)
+  if (parameters_.sample_count < 2 || !(parameters_.repulsion >= 0.f && parameters_.repulsion < 0.5f) ||
+      !(parameters_.neighbourhood_growth > 0.f) || !(parameters_.linearity > 0.f) || parameters_.max_stages < 1 ||
+      parameters_.max_iterations < 1 || !(parameters_.convergence_tolerance > 0.f) ||
+      parameters_.initial_neighbourhood < 0.f || parameters_.twig_length < 0.f)
   {
     PCL_ERROR("[pcl_decoration::L1MedialSkeleton::compute] Invalid parameter (sample count %d, mu %g, "
               "growth %g, h0 %g).\n",
-              sample_count_, mu_, growth_, h0_);
+              parameters_.sample_count, parameters_.repulsion, parameters_.neighbourhood_growth,
+              parameters_.initial_neighbourhood);
     return false;
   }
   const Eigen::Index n = static_cast<Eigen::Index>(input_->size());
@@ -124,7 +127,8 @@ L1MedialSkeleton::compute(std::vector<MedialBranch>& branches)
     PCL_ERROR("[pcl_decoration::L1MedialSkeleton::compute] All input points coincide.\n");
     return false;
   }
-  const float h0 = h0_ > 0.f ? h0_ : 2.f * d_bb / std::cbrt(static_cast<float>(n));
+  const float h0 = parameters_.initial_neighbourhood > 0.f ? parameters_.initial_neighbourhood
+                                                           : 2.f * d_bb / std::cbrt(static_cast<float>(n));
   SearchPtr search = search_ ? search_ : SearchPtr(new pcl::search::KdTree<pcl::PointXYZ>(false));
   search->setInputCloud(input_);
 
@@ -167,14 +171,14 @@ L1MedialSkeleton::compute(std::vector<MedialBranch>& branches)
     sorted_inv_density(j) = inv_density(order[j]);
   }
 
-  Eigen::Matrix3Xf x = farthestPointSamples(q, sample_count_);
+  Eigen::Matrix3Xf x = farthestPointSamples(q, parameters_.sample_count);
   const Eigen::Index m = x.cols();
   Eigen::VectorXf sigma = Eigen::VectorXf::Zero(m);
   float h = h0;
-  for (int stage = 0; stage < max_stages_; ++stage)
+  for (int stage = 0; stage < parameters_.max_stages; ++stage)
   {
     const float h2 = h * h, inv_quarter_h2 = 4.f / h2, tiny2 = 1e-8f * h2;
-    for (int iteration = 0; iteration < max_iterations_; ++iteration)
+    for (int iteration = 0; iteration < parameters_.max_iterations; ++iteration)
     {
       Eigen::Matrix3Xf moved(3, m);
       float max_move = 0.f;
@@ -214,22 +218,22 @@ L1MedialSkeleton::compute(std::vector<MedialBranch>& branches)
         Eigen::Vector3f next = denominator > 0.f ? Eigen::Vector3f(numerator / denominator) : xi;
         const float beta_sum = beta.sum();
         if (denominator > 0.f && beta_sum > 0.f)
-          next += mu_ * sigma_i * ((xi * beta_sum - x * beta.matrix()) / beta_sum);
+          next += parameters_.repulsion * sigma_i * ((xi * beta_sum - x * beta.matrix()) / beta_sum);
         moved.col(i) = next;
         sigma(i) = sigma_i;
         max_move = std::max(max_move, (next - xi).norm());
       }
       x = moved;
       ++iterations_;
-      if (max_move < tolerance_ * h0)
+      if (max_move < parameters_.convergence_tolerance * h0)
         break;
     }
     ++stages_;
     h_ = h;
-    const float linear = static_cast<float>((sigma.array() > linearity_).count()) / static_cast<float>(m);
-    if (linear >= linear_fraction_)
+    const float linear = static_cast<float>((sigma.array() > parameters_.linearity).count()) / static_cast<float>(m);
+    if (linear >= parameters_.linear_fraction)
       break;
-    h += growth_ * h0;
+    h += parameters_.neighbourhood_growth * h0;
     if (h > d_bb)
       break;
   }
@@ -340,7 +344,7 @@ L1MedialSkeleton::joinBranches(const Eigen::Matrix3Xf& x, float h0, std::vector<
   // Prune twigs (leaf-to-fork paths shorter than the twig length), round by round: all twigs of a
   // fork go together (a flat limb's skeleton ends in two short twigs: keeping either one would
   // leave a hook), except the longest where nothing else would remain at that fork.
-  const float twig = twig_length_ > 0.f ? twig_length_ : 2.f * skeleton_radius_;
+  const float twig = parameters_.twig_length > 0.f ? parameters_.twig_length : 2.f * skeleton_radius_;
   for (;;)
   {
     std::vector<std::vector<int>> twigs;

@@ -356,16 +356,7 @@ estimateMedialAxis(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const 
     L1MedialSkeleton skeleton;
     skeleton.setInputCloud(evened);
     skeleton.setSearchMethod(search);
-    skeleton.setSampleCount(parameters.sample_count);
-    skeleton.setRepulsion(parameters.repulsion);
-    skeleton.setInitialNeighbourhood(parameters.initial_neighbourhood);
-    skeleton.setNeighbourhoodGrowth(parameters.neighbourhood_growth);
-    skeleton.setLinearity(parameters.linearity);
-    skeleton.setLinearFraction(parameters.linear_fraction);
-    skeleton.setMaxStages(parameters.max_stages);
-    skeleton.setMaxIterations(parameters.max_iterations);
-    skeleton.setConvergenceTolerance(parameters.convergence_tolerance);
-    skeleton.setTwigLength(parameters.twig_length);
+    skeleton.setParameters(parameters);
     const bool found = skeleton.compute(axis);
     statistics.samples = skeleton.getSamples().size();
     statistics.stages = skeleton.getStageCount();
@@ -408,16 +399,14 @@ estimateMedialAxis(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const 
   const Clock::time_point centring_start = Clock::now();
   CrossSectionCentring centring;
   centring.setInputCloud(cloud);
-  centring.setPasses(parameters.method == MedialAxisMethod::L1Skeleton ? 0 : parameters.centring_passes);
+  MedialAxisParameters centring_parameters = parameters;
+  if (parameters.method == MedialAxisMethod::L1Skeleton)
+    centring_parameters.centring_passes = 0;
   // A short limb's default slabs are an eighth of it (0.5 R would leave too few fitted slabs
   // between its free ends).
-  centring.setSlabThickness(parameters.slab_thickness > 0.f || !statistics.short_limb ? parameters.slab_thickness
-                                                                                      : axis.front().length() / 8.f);
-  centring.setSmoothingBandwidth(parameters.smoothing_bandwidth);
-  centring.setEndPercentile(parameters.end_percentile);
-  centring.setTrimThreshold(parameters.trim_threshold);
-  centring.setAngularWeighting(parameters.angular_weighting);
-  centring.setForkMargin(parameters.fork_margin);
+  if (!(parameters.slab_thickness > 0.f) && statistics.short_limb)
+    centring_parameters.slab_thickness = axis.front().length() / 8.f;
+  centring.setParameters(centring_parameters);
   const bool centred = centring.compute(axis);
   statistics.centring_passes = centring.getPassCount();
   statistics.centring_seconds = secondsSince(centring_start);

@@ -365,11 +365,14 @@ TEST(BSplineSurface, BadInputGivesAnEmptySurface)
   EXPECT_TRUE(fitting.getHeights().empty());
 
   fitting.setAxis(axis);
-  fitting.setAngularKnots(2);
+  pcl_decoration::BSplineSurfaceParameters knots;
+  knots.angular_knots = 2;
+  fitting.setParameters(knots);
   fitting.compute(base);  // nonsensical parameter
   EXPECT_TRUE(base.empty());
   EXPECT_NE(fitting.getErrorMessage().find("angular"), std::string::npos);
-  fitting.setAngularKnots(12);
+  knots.angular_knots = 12;
+  fitting.setParameters(knots);
 
   // Non-finite points get NaN heights; the others are fitted as without them.
   const std::size_t n = cloud->size();
@@ -955,7 +958,9 @@ TEST(HeightRefinement, BadInputGivesEmptyResults)
   EXPECT_TRUE(decoration.empty());
   refinement.setCoordinates(std::vector<Eigen::Vector3f>());
 
-  refinement.setPeakFraction(1.5);  // nonsensical parameter
+  pcl_decoration::HeightRefinementParameters nonsensical;
+  nonsensical.peak_fraction = 1.5;
+  refinement.setParameters(nonsensical);
   pcl::copyPointCloud(*run.cloud, *cloud);
   refinement.setInputCloud(cloud);
   refinement.segment(decoration);

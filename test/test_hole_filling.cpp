@@ -644,10 +644,13 @@ TEST(HoleFilling, BadInputGivesAnErrorAndNoPoints)
     filling.setBaseSurface(scene.base);
     run(filling);
     filling.setIndices(scene.background);
-    filling.setHoleRadius(0.);  // a bad parameter
+    pcl_decoration::HoleFillingParameters bad;
+    bad.hole_radius = 0.;
+    filling.setParameters(bad);
     run(filling);
-    filling.setHoleRadius(1.);
-    filling.setCellSize(-1.);
+    bad.hole_radius = 1.;
+    bad.cell_size = -1.;
+    filling.setParameters(bad);
     run(filling);
   }
   {
@@ -685,7 +688,9 @@ TEST(HoleFilling, BadInputGivesAnErrorAndNoPoints)
     solid.setIndices(pcl::IndicesPtr(new pcl::Indices{0, 1}));
     solid_run(solid);  // too few
     solid.setIndices(pcl::IndicesPtr(new pcl::Indices{0, 1, 2, 3, 4, 5}));
-    solid.setRimCells(-1);
+    pcl_decoration::DecorationSolidParameters bad;
+    bad.rim_cells = -1;
+    solid.setParameters(bad);
     solid_run(solid);
   }
 }

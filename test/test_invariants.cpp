@@ -54,6 +54,22 @@ sameBits(const std::vector<float>& a, const std::vector<float>& b)
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
 }
 
+/** \brief \a pipeline run with default parameters but \a method on \a cloud: its parts (no error
+ *  expected). */
+std::vector<pcl::PointIndices>
+pipelineParts(DecorationSegmentationPipeline<pcl::PointXYZ>& pipeline, const Cloud::Ptr& cloud,
+              SegmentationMethod method)
+{
+  pipeline.setInputCloud(cloud);
+  DecorationSegmentationParameters parameters;
+  parameters.method = method;
+  pipeline.setParameters(parameters);
+  std::vector<pcl::PointIndices> parts;
+  pipeline.segment(parts);
+  EXPECT_TRUE(pipeline.getErrorMessage().empty()) << pipeline.getErrorMessage();
+  return parts;
+}
+
 std::vector<std::vector<pcl::index_t>>
 partIndices(const std::vector<pcl::PointIndices>& parts)
 {
@@ -122,11 +138,7 @@ runStages(const Cloud::Ptr& cloud)
   for (const SegmentationMethod method : {SegmentationMethod::Refined, SegmentationMethod::Template})
   {
     DecorationSegmentationPipeline<pcl::PointXYZ> pipeline;
-    pipeline.setInputCloud(cloud);
-    pipeline.setMethod(method);
-    std::vector<pcl::PointIndices> parts;
-    pipeline.segment(parts);
-    EXPECT_TRUE(pipeline.getErrorMessage().empty()) << pipeline.getErrorMessage();
+    const std::vector<pcl::PointIndices> parts = pipelineParts(pipeline, cloud, method);
     (method == SegmentationMethod::Refined ? r.parts_refined : r.parts_template) = partIndices(parts);
   }
   return r;
@@ -150,11 +162,7 @@ std::vector<std::uint32_t>
 pipelineLabels(const Cloud::Ptr& cloud, SegmentationMethod method = SegmentationMethod::Refined)
 {
   DecorationSegmentationPipeline<pcl::PointXYZ> pipeline;
-  pipeline.setInputCloud(cloud);
-  pipeline.setMethod(method);
-  std::vector<pcl::PointIndices> parts;
-  pipeline.segment(parts);
-  EXPECT_TRUE(pipeline.getErrorMessage().empty()) << pipeline.getErrorMessage();
+  const std::vector<pcl::PointIndices> parts = pipelineParts(pipeline, cloud, method);
   expectValidParts(parts, *cloud, "pipeline");
   return partLabels(parts, cloud->size());
 }
@@ -243,11 +251,7 @@ TEST(Invariants, PipelinePartsAndBackgroundAreTheInput)
   for (const SegmentationMethod method : {SegmentationMethod::Refined, SegmentationMethod::Template})
   {
     DecorationSegmentationPipeline<pcl::PointXYZ> pipeline;
-    pipeline.setInputCloud(cloud);
-    pipeline.setMethod(method);
-    std::vector<pcl::PointIndices> parts;
-    pipeline.segment(parts);
-    ASSERT_TRUE(pipeline.getErrorMessage().empty()) << pipeline.getErrorMessage();
+    const std::vector<pcl::PointIndices> parts = pipelineParts(pipeline, cloud, method);
     ASSERT_FALSE(parts.empty());
     expectValidParts(parts, *cloud, "pipeline");
     // Largest first; labels 1..K in that order; background = label 0 = the rest.

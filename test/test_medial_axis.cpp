@@ -159,7 +159,9 @@ runAxis(const pcl::PointCloud<pcl::PointXYZL>::Ptr& cloud, MedialAxisMethod meth
   MedialAxisEstimation<pcl::PointXYZL> local;
   MedialAxisEstimation<pcl::PointXYZL>& mae = estimator ? *estimator : local;
   mae.setInputCloud(cloud);
-  mae.setMethod(method);
+  pcl_decoration::MedialAxisParameters parameters = mae.getParameters();
+  parameters.method = method;
+  mae.setParameters(parameters);
   AxisCloud axis;
   mae.compute(axis);
   return axis;
@@ -281,7 +283,9 @@ TEST(MedialAxis, SamplesAndFrames)
   const Limb limb = makeLimb(hardConditions("arm", "cm", 3));
   MedialAxisEstimation<pcl::PointXYZL> mae;
   const float step = static_cast<float>(0.2 * limb.mean_radius);
-  mae.setStep(step);
+  pcl_decoration::MedialAxisParameters parameters;
+  parameters.step = step;
+  mae.setParameters(parameters);
   const AxisCloud axis = runAxis(limb.cloud, MedialAxisMethod::Centred, &mae);
   ASSERT_GT(axis.size(), 10u);
   for (std::size_t i = 0; i < axis.size(); ++i)

@@ -254,7 +254,9 @@ runEveryStage(const AwkwardCloud& c, std::size_t item)
     SCOPED_TRACE(method == SegmentationMethod::Refined ? "refined" : "template");
     DecorationSegmentationPipeline<pcl::PointXYZ> pipeline;
     pipeline.setInputCloud(c.cloud);
-    pipeline.setMethod(method);
+    DecorationSegmentationParameters with_method;
+    with_method.method = method;
+    pipeline.setParameters(with_method);
     std::vector<pcl::PointIndices> parts;
     pipeline.segment(parts);
     if (pipeline.getErrorMessage().empty())
@@ -626,9 +628,10 @@ TEST(RobustnessParameters, RectangularSurfaceClassificationAndGraph)
     pcl::PointCloud<RectangularSurfacePoint> surface;
     rsc.compute(surface);
     EXPECT_TRUE(surface.empty() || surface.size() == f.cloud->size());
+    EXPECT_EQ(surface.empty(), !rsc.getErrorMessage().empty()) << rsc.getErrorMessage();
     if (!surface.empty())
       EXPECT_GE(rsc.getStripCount(), 1u);
-    return std::string();  // no message API: an empty output is the error
+    return rsc.getErrorMessage();
   };
   tryValues<int>("sectors", {-1, -2147483647 - 1, 2147483647, 1, 2, 100000},
                  std::function<std::string(int)>([&](int m) { return classify(m, 0.); }));
@@ -642,9 +645,10 @@ TEST(RobustnessParameters, RectangularSurfaceClassificationAndGraph)
                       pcl::PointCloud<TangentVariation> alpha;
                       dg.compute(alpha);
                       EXPECT_TRUE(alpha.empty() || alpha.size() == f.cloud->size());
+                      EXPECT_EQ(alpha.empty(), !dg.getErrorMessage().empty()) << dg.getErrorMessage();
                       if (r > 0. && std::isfinite(r))
                         EXPECT_EQ(alpha.size(), f.cloud->size());
-                      return std::string();
+                      return dg.getErrorMessage();
                     }));
   // k-nearest search is refused.
   DifferentiationGraphFeature<pcl::PointXYZ, TangentVariation> dg;
@@ -654,6 +658,7 @@ TEST(RobustnessParameters, RectangularSurfaceClassificationAndGraph)
   pcl::PointCloud<TangentVariation> alpha;
   dg.compute(alpha);
   EXPECT_TRUE(alpha.empty());
+  EXPECT_NE(dg.getErrorMessage().find("k-nearest"), std::string::npos) << dg.getErrorMessage();
   // tangentVariation itself.
   Profile profile;
   profile.l = {0.f, 1.f, 2.f, 3.f, 4.f};
@@ -1154,7 +1159,9 @@ TEST(RobustnessParameters, HugeCountsAreRefused)
   TemplateDecorationSegmentation<pcl::PointXYZ> tds;
   tds.setInputCloud(f.cloud);
   tds.setProfiles(f.profiles);
-  tds.setHalfSamples(2147483647);
+  TemplateSegmentationParameters huge_template;
+  huge_template.half_samples = 2147483647;
+  tds.setParameters(huge_template);
   pcl::Indices decoration;
   tds.filter(decoration);
   EXPECT_TRUE(isOneLine(tds.getErrorMessage()));
@@ -1163,7 +1170,9 @@ TEST(RobustnessParameters, HugeCountsAreRefused)
     TemplateDecorationSegmentation<pcl::PointXYZ> wide;
     wide.setInputCloud(f.cloud);
     wide.setProfiles(f.profiles);
-    wide.setWindowHalfWidth(huge);
+    TemplateSegmentationParameters window;
+    window.window_half_width = huge;
+    wide.setParameters(window);
     wide.filter(decoration);
     EXPECT_TRUE(isOneLine(wide.getErrorMessage())) << huge;
   }
@@ -1176,7 +1185,9 @@ TEST(RobustnessParameters, HugeCountsAreRefused)
   HeightRefinement<pcl::PointXYZ> refinement;
   refinement.setInputCloud(f.cloud);
   refinement.setBaseSurface(base);
-  refinement.setLabelNeighbours(2147483647);
+  HeightRefinementParameters huge_count;
+  huge_count.label_neighbours = 2147483647;
+  refinement.setParameters(huge_count);
   pcl::Indices refined;
   refinement.segment(refined);
   EXPECT_TRUE(isOneLine(refinement.getErrorMessage()));

@@ -139,7 +139,9 @@ segmentLimb(const Limb& limb, std::vector<pcl::PointIndices>& parts, Segmentatio
 {
   DecorationSegmentationPipeline<pcl::PointXYZ> pipeline;
   pipeline.setInputCloud(limb.cloud);
-  pipeline.setMethod(method);
+  DecorationSegmentationParameters with_method;
+  with_method.method = method;
+  pipeline.setParameters(with_method);
   pipeline.segment(parts);
   EXPECT_TRUE(pipeline.getErrorMessage().empty()) << pipeline.getErrorMessage();
   return evaluateLabels(limb.truth, partLabels(parts, limb.cloud->size()));
@@ -433,7 +435,7 @@ TEST(TemplateSegmentation, NegativeIsTheComplementAndRemovedIndicesMatch)
     {
       EXPECT_GE(c.mu, -1.f - 1e-5f);
       EXPECT_LE(c.mu, 1.f + 1e-5f);
-      accepted += c.mu > tds.getThreshold();
+      accepted += c.mu > tds.getParameters().threshold;
     }
   EXPECT_GT(accepted, 0u);
   // Organised output: same size, removed points set to NaN.
@@ -516,7 +518,7 @@ TEST(TemplateSegmentation, LocalHalfPeakRuleKeepsTheBeadsOwnHalfHeight)
   TemplateDecorationSegmentation<pcl::PointXYZ> tds;
   tds.setInputCloud(limb.cloud);
   tds.setProfiles(profiles);
-  EXPECT_EQ(tds.getPeakFraction(), 0.5);
+  EXPECT_EQ(tds.getParameters().peak_fraction, 0.5);
   const auto score = [&](const pcl::Indices& decoration) {
     std::vector<std::uint32_t> labels(limb.cloud->size(), 0);
     for (const auto i : decoration)
@@ -526,7 +528,9 @@ TEST(TemplateSegmentation, LocalHalfPeakRuleKeepsTheBeadsOwnHalfHeight)
   pcl::Indices with_rule, union_only;
   tds.filter(with_rule);
   const std::vector<float> heights = tds.getPointHeights(), peaks = tds.getLocalPeaks();
-  tds.setPeakFraction(0.);
+  TemplateSegmentationParameters union_rule;
+  union_rule.peak_fraction = 0.;
+  tds.setParameters(union_rule);
   tds.filter(union_only);
   ASSERT_EQ(heights.size(), limb.cloud->size());
   EXPECT_TRUE(std::includes(union_only.begin(), union_only.end(), with_rule.begin(), with_rule.end()));
@@ -556,7 +560,9 @@ TEST(TemplateSegmentation, LocalHalfPeakRuleKeepsTheBeadsOwnHalfHeight)
             0.5 * (before.overdetected_ratio - after.overdetected_ratio));
   EXPECT_LT(after.ER, before.ER);
   // A peak fraction above 1 is refused.
-  tds.setPeakFraction(1.5);
+  TemplateSegmentationParameters above_one;
+  above_one.peak_fraction = 1.5;
+  tds.setParameters(above_one);
   pcl::Indices out{1};
   pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
   tds.filter(out);
@@ -674,7 +680,9 @@ expectPartsInvariantsAndDeterminism(SegmentationMethod method)
   std::vector<pcl::PointIndices> parts, again;
   DecorationSegmentationPipeline<pcl::PointXYZ> pipeline;
   pipeline.setInputCloud(limb.cloud);
-  pipeline.setMethod(method);
+  DecorationSegmentationParameters with_method;
+  with_method.method = method;
+  pipeline.setParameters(with_method);
   pipeline.segment(parts);
   ASSERT_FALSE(parts.empty());
   std::vector<int> count(limb.cloud->size(), 0);
@@ -842,7 +850,9 @@ TEST(Pipeline, BadInputGivesNoPartsAndAMessage)
   // A nonsensical parameter.
   const Limb limb(preset("plain", 2));
   pipeline.setInputCloud(limb.cloud);
-  pipeline.setSORStddevMul(-1.);
+  DecorationSegmentationParameters nonsensical;
+  nonsensical.sor_stddev = -1.;
+  pipeline.setParameters(nonsensical);
   pipeline.segment(parts);
   EXPECT_TRUE(parts.empty());
   EXPECT_FALSE(pipeline.getErrorMessage().empty());
@@ -852,7 +862,7 @@ TEST(Pipeline, BadInputGivesNoPartsAndAMessage)
 
 TEST(PipelineRefined, IsTheDefaultAndKeepsTheInvariants)
 {
-  EXPECT_EQ(DecorationSegmentationPipeline<pcl::PointXYZ>().getMethod(), SegmentationMethod::Refined);
+  EXPECT_EQ(DecorationSegmentationPipeline<pcl::PointXYZ>().getParameters().method, SegmentationMethod::Refined);
   EXPECT_EQ(DecorationSegmentationParameters().method, SegmentationMethod::Refined);
   expectPartsInvariantsAndDeterminism(SegmentationMethod::Refined);
 }
@@ -1367,8 +1377,10 @@ chunkedParts(const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud, std::size_t most,
 {
   ChunkedDecorationSegmentation<pcl::PointXYZ> chunked;
   chunked.setInputCloud(cloud);
-  chunked.setMaxChunkPoints(most);
-  chunked.setOverlap(overlap);
+  ChunkParameters chunking;
+  chunking.max_chunk_points = most;
+  chunking.overlap = overlap;
+  chunked.setParameters(chunking);
   std::vector<pcl::PointIndices> parts;
   chunked.segment(parts);
   EXPECT_TRUE(chunked.getErrorMessage().empty()) << chunked.getErrorMessage();
@@ -1506,8 +1518,10 @@ TEST(ChunkedSegmentation, BadParametersAndCloudsAreOneLineErrors)
   // Runs too small for the overlap: refused, not cut into slabs of nothing but overlap.
   ChunkedDecorationSegmentation<pcl::PointXYZ> chunked;
   chunked.setInputCloud(limb.cloud);
-  chunked.setMaxChunkPoints(1000);
-  chunked.setOverlap(4.);
+  ChunkParameters chunking;
+  chunking.max_chunk_points = 1000;
+  chunking.overlap = 4.;
+  chunked.setParameters(chunking);
   std::vector<pcl::PointIndices> parts(1);
   chunked.segment(parts);
   EXPECT_TRUE(parts.empty());

@@ -7,6 +7,7 @@
  */
 
 #include <pcl_decoration/bspline_surface.h>
+#include <pcl_decoration/stage.h>
 
 #include <pcl/pcl_base.h>
 #include <pcl/point_cloud.h>
@@ -88,7 +89,7 @@ bool fillChartHoles(const BSplineSurface& surface, const Eigen::Matrix2Xd& chart
  * \endcode
  */
 template <typename PointT>
-class BaseSurfaceHoleFilling : public pcl::PCLBase<PointT>
+class BaseSurfaceHoleFilling : public SurfaceStage<BaseSurfaceHoleFilling<PointT>, PointT>
 {
 public:
   using Ptr = std::shared_ptr<BaseSurfaceHoleFilling<PointT>>;
@@ -96,18 +97,6 @@ public:
   using PointCloudOut = pcl::PointCloud<pcl::PointNormal>;
 
   BaseSurfaceHoleFilling() = default;
-
-  /** \brief The base surface the points are generated on (required). */
-  void
-  setBaseSurface(const BSplineSurface::ConstPtr& surface)
-  {
-    surface_ = surface;
-  }
-  BSplineSurface::ConstPtr
-  getBaseSurface() const
-  {
-    return surface_;
-  }
 
   /** \brief All parameters at once. */
   void
@@ -119,62 +108,6 @@ public:
   getParameters() const
   {
     return parameters_;
-  }
-  /** \brief Side of the fine cells, arc length (default 0: half the mean spacing g). */
-  void
-  setCellSize(double size)
-  {
-    parameters_.cell_size = size;
-  }
-  double
-  getCellSize() const
-  {
-    return parameters_.cell_size;
-  }
-  /** \brief Side of the density cells, arc length (default 0: 8 g). */
-  void
-  setDensityCellSize(double size)
-  {
-    parameters_.density_cell_size = size;
-  }
-  double
-  getDensityCellSize() const
-  {
-    return parameters_.density_cell_size;
-  }
-  /** \brief A hole is farther than this many local spacings from every background point (default 1). */
-  void
-  setHoleRadius(double spacings)
-  {
-    parameters_.hole_radius = spacings;
-  }
-  double
-  getHoleRadius() const
-  {
-    return parameters_.hole_radius;
-  }
-  /** \brief Smallest hole filled, in points its area holds at the local density (default 0.5):
-   *  the gaps of a random sampling are holes too, mostly tiny ones. */
-  void
-  setMinHoleSize(double points)
-  {
-    parameters_.min_hole_size = points;
-  }
-  double
-  getMinHoleSize() const
-  {
-    return parameters_.min_hole_size;
-  }
-  /** \brief Seed of the jitter (default 1). */
-  void
-  setSeed(std::uint32_t seed)
-  {
-    parameters_.seed = seed;
-  }
-  std::uint32_t
-  getSeed() const
-  {
-    return parameters_.seed;
   }
 
   /** \brief Generate the points: \a output gets them (on the base surface, outward normals), in a
@@ -193,12 +126,6 @@ public:
   {
     return mean_spacing_;
   }
-  /** \brief One line naming the problem of the last failed fill() (empty after success). */
-  const std::string&
-  getErrorMessage() const
-  {
-    return error_;
-  }
 
   static std::string
   getClassName()
@@ -207,17 +134,14 @@ public:
   }
 
 protected:
-  using pcl::PCLBase<PointT>::input_;
-  using pcl::PCLBase<PointT>::indices_;
-  using pcl::PCLBase<PointT>::initCompute;
-  using pcl::PCLBase<PointT>::deinitCompute;
+  PCL_DECORATION_STAGE_USING(SurfaceStage<BaseSurfaceHoleFilling<PointT>, PointT>);
+  using StageBase::initSurfaceCompute;
+  using StageBase::surface_;
 
 private:
   HoleFillingParameters parameters_;
-  BSplineSurface::ConstPtr surface_;
   std::vector<Eigen::Vector2d> chart_;
   double mean_spacing_ = 0.;
-  std::string error_;
 };
 /** \brief The completed background as one labelled cloud: the \a background points of \a cloud
  *  (label 0, in the order of the indices), then the \a generated points (label 1). */

@@ -7,6 +7,7 @@
 
 #include <pcl_decoration/bspline_surface.h>
 #include <pcl_decoration/point_types.h>
+#include <pcl_decoration/stage.h>
 
 #include <pcl/pcl_base.h>
 #include <pcl/point_cloud.h>
@@ -83,7 +84,7 @@ bool fitBaseSurface(const Eigen::Matrix3Xd& coordinates, const std::vector<char>
  * \endcode
  */
 template <typename PointT>
-class BSplineSurfaceFitting : public pcl::PCLBase<PointT>
+class BSplineSurfaceFitting : public Stage<BSplineSurfaceFitting<PointT>, pcl::PCLBase<PointT>>
 {
 public:
   using Ptr = std::shared_ptr<BSplineSurfaceFitting<PointT>>;
@@ -141,72 +142,6 @@ public:
   {
     return parameters_;
   }
-  /** \brief Knot spacing along s (default 0: 0.75 R). */
-  void
-  setKnotSpacing(double spacing)
-  {
-    parameters_.knot_spacing = spacing;
-  }
-  double
-  getKnotSpacing() const
-  {
-    return parameters_.knot_spacing;
-  }
-  /** \brief Knot intervals around the limb (default 20). */
-  void
-  setAngularKnots(int count)
-  {
-    parameters_.angular_knots = count;
-  }
-  int
-  getAngularKnots() const
-  {
-    return parameters_.angular_knots;
-  }
-  /** \brief Relative second-difference penalty (default 1e-3). */
-  void
-  setSmoothness(double smoothness)
-  {
-    parameters_.smoothness = smoothness;
-  }
-  double
-  getSmoothness() const
-  {
-    return parameters_.smoothness;
-  }
-  /** \brief Upper trim, in sigma (default 2.5); it opens to this over the first half of the rounds. */
-  void
-  setUpperCut(double cut)
-  {
-    parameters_.upper_cut = cut;
-  }
-  double
-  getUpperCut() const
-  {
-    return parameters_.upper_cut;
-  }
-  /** \brief Lower trim, in sigma (default 6). */
-  void
-  setLowerCut(double cut)
-  {
-    parameters_.lower_cut = cut;
-  }
-  double
-  getLowerCut() const
-  {
-    return parameters_.lower_cut;
-  }
-  /** \brief Reweighting rounds at most (default 10). */
-  void
-  setMaxRounds(int rounds)
-  {
-    parameters_.max_rounds = rounds;
-  }
-  int
-  getMaxRounds() const
-  {
-    return parameters_.max_rounds;
-  }
 
   /** \brief Fit the base surface. On bad input (no cloud or axis, too few usable points, a
    *  nonsensical parameter) PCL_ERROR, an empty \a surface and empty per-point results. */
@@ -236,12 +171,6 @@ public:
   {
     return rounds_;
   }
-  /** \brief One line naming the problem of the last failed compute () (empty after success). */
-  const std::string&
-  getErrorMessage() const
-  {
-    return error_;
-  }
 
   static std::string
   getClassName()
@@ -250,10 +179,7 @@ public:
   }
 
 protected:
-  using pcl::PCLBase<PointT>::input_;
-  using pcl::PCLBase<PointT>::indices_;
-  using pcl::PCLBase<PointT>::initCompute;
-  using pcl::PCLBase<PointT>::deinitCompute;
+  PCL_DECORATION_STAGE_USING(Stage<BSplineSurfaceFitting<PointT>, pcl::PCLBase<PointT>>);
 
   AxisCloudConstPtr axis_;
   SurfaceCloudConstPtr surface_;
@@ -264,7 +190,6 @@ protected:
   std::vector<Eigen::Vector3f> coordinates_;
   pcl::Indices inliers_;
   int rounds_ = 0;
-  std::string error_;
 };
 }  // namespace pcl_decoration
 

@@ -6,6 +6,7 @@
  */
 
 #include <pcl_decoration/decoration_segmentation_pipeline.h>
+#include <pcl_decoration/stage.h>
 
 #include <pcl/pcl_base.h>
 #include <pcl/PointIndices.h>
@@ -67,7 +68,9 @@ struct SegmentationChunk
  * \code
  * pcl_decoration::ChunkedDecorationSegmentation<pcl::PointXYZ> chunked;
  * chunked.setInputCloud (cloud);                  // e.g. 40M points of an arm
- * chunked.setMaxChunkPoints (8000000);
+ * pcl_decoration::ChunkParameters chunking;
+ * chunking.max_chunk_points = 8000000;
+ * chunked.setParameters (chunking);
  * std::vector<pcl::PointIndices> parts;
  * chunked.segment (parts);                        // largest part first, as the pipeline's
  * for (const auto& c : chunked.getChunks ())
@@ -75,7 +78,7 @@ struct SegmentationChunk
  * \endcode
  */
 template <typename PointT>
-class ChunkedDecorationSegmentation : public pcl::PCLBase<PointT>
+class ChunkedDecorationSegmentation : public Stage<ChunkedDecorationSegmentation<PointT>, pcl::PCLBase<PointT>>
 {
 public:
   using Ptr = std::shared_ptr<ChunkedDecorationSegmentation<PointT>>;
@@ -103,18 +106,6 @@ public:
   getParameters() const
   {
     return parameters_;
-  }
-  /** \brief Most points of one run (ChunkParameters::max_chunk_points). */
-  void
-  setMaxChunkPoints(std::size_t points)
-  {
-    parameters_.max_chunk_points = points;
-  }
-  /** \brief Overlap on each side of a slab, in limb radii (ChunkParameters::overlap). */
-  void
-  setOverlap(double radii)
-  {
-    parameters_.overlap = radii;
   }
   /** \brief Called with each stage's name as it starts, "chunk k of n: " before a run's stages
    *  (DecorationSegmentationPipeline::setProgressCallback). */
@@ -146,12 +137,6 @@ public:
   {
     return radius_;
   }
-  /** \brief One line naming the problem of the last failed segment() (empty after success). */
-  const std::string&
-  getErrorMessage() const
-  {
-    return error_;
-  }
 
   static std::string
   getClassName()
@@ -160,10 +145,7 @@ public:
   }
 
 protected:
-  using pcl::PCLBase<PointT>::input_;
-  using pcl::PCLBase<PointT>::indices_;
-  using pcl::PCLBase<PointT>::initCompute;
-  using pcl::PCLBase<PointT>::deinitCompute;
+  PCL_DECORATION_STAGE_USING(Stage<ChunkedDecorationSegmentation<PointT>, pcl::PCLBase<PointT>>);
 
 private:
   using PointCloudConstPtr = typename pcl::PointCloud<PointT>::ConstPtr;
@@ -189,7 +171,6 @@ private:
    *  it out at their ends, most of which are cuts of the slabbing. */
   void dropEndParts(const pcl::Indices& finite, const std::vector<float>& positions,
                     std::vector<pcl::PointIndices>& parts) const;
-  bool fail(const std::string& message);
 
   DecorationSegmentationParameters pipeline_parameters_;
   ChunkParameters parameters_;
@@ -198,7 +179,6 @@ private:
   Eigen::Vector3d centre_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d direction_ = Eigen::Vector3d::Zero();
   double radius_ = 0.;
-  std::string error_;
 };
 }  // namespace pcl_decoration
 

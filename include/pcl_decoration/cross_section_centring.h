@@ -5,6 +5,7 @@
  *        paper's L1 skeleton, which on limbs 7-9 radii long shrinks at the ends and tilts there).
  */
 
+#include <pcl_decoration/medial_axis_parameters.h>
 #include <pcl_decoration/medial_branch.h>
 
 #include <pcl/point_cloud.h>
@@ -42,7 +43,7 @@ namespace pcl_decoration
  * \code
  * pcl_decoration::CrossSectionCentring centring;
  * centring.setInputCloud (cloud);   // pcl::PointCloud<pcl::PointXYZ>::ConstPtr, finite points
- * centring.setPasses (4);
+ * centring.setParameters (parameters);    // MedialAxisParameters: its centring fields
  * std::vector<pcl_decoration::MedialBranch> branches = initial_branches;
  * centring.compute (branches);      // refined in place, with radii
  * \endcode
@@ -66,89 +67,16 @@ public:
     return input_;
   }
 
-  /** \brief Centring passes (default 4; 0: measure and extend only). */
+  /** \brief The parameters (MedialAxisParameters: its cross-section centring fields; the others are not read). */
   void
-  setPasses(int passes)
+  setParameters(const MedialAxisParameters& parameters)
   {
-    passes_ = passes;
+    parameters_ = parameters;
   }
-  int
-  getPasses() const
+  const MedialAxisParameters&
+  getParameters() const
   {
-    return passes_;
-  }
-
-  /** \brief Slab thickness along the axis (default 0: 0.5 R, R the median radius of the slabs). The
-   *  thickness is raised to what holds 100 points per slab on average (axis length * 100 / N). */
-  void
-  setSlabThickness(float thickness)
-  {
-    slab_thickness_ = thickness;
-  }
-  float
-  getSlabThickness() const
-  {
-    return slab_thickness_;
-  }
-
-  /** \brief Bandwidth of the smoothing of the centres along the axis (default 0: 1.0 R). */
-  void
-  setSmoothingBandwidth(float bandwidth)
-  {
-    smoothing_bandwidth_ = bandwidth;
-  }
-  float
-  getSmoothingBandwidth() const
-  {
-    return smoothing_bandwidth_;
-  }
-
-  /** \brief Percentile of the projection the free ends are extended to (default 0.99; the start to 1 - it). */
-  void
-  setEndPercentile(float percentile)
-  {
-    end_percentile_ = percentile;
-  }
-  float
-  getEndPercentile() const
-  {
-    return end_percentile_;
-  }
-
-  /** \brief Trimming of the circle fit, in robust standard deviations of the residual (default 2.5). */
-  void
-  setTrimThreshold(float threshold)
-  {
-    trim_threshold_ = threshold;
-  }
-  float
-  getTrimThreshold() const
-  {
-    return trim_threshold_;
-  }
-
-  /** \brief Weight the fit by inverse angular density (default true). */
-  void
-  setAngularWeighting(bool weighting)
-  {
-    angular_weighting_ = weighting;
-  }
-  bool
-  getAngularWeighting() const
-  {
-    return angular_weighting_;
-  }
-
-  /** \brief Length of a branch next to a fork that is not moved (default 0: 2 R). */
-  void
-  setForkMargin(float margin)
-  {
-    fork_margin_ = margin;
-  }
-  float
-  getForkMargin() const
-  {
-    return fork_margin_;
+    return parameters_;
   }
 
   /** \brief Refine \a branches in place (each gets radii). False, branches untouched, on bad input
@@ -179,13 +107,7 @@ private:
   bool centre(std::vector<MedialBranch>& branches, bool refine);
 
   PointCloud::ConstPtr input_;
-  int passes_ = 4;
-  float slab_thickness_ = 0.f;
-  float smoothing_bandwidth_ = 0.f;
-  float end_percentile_ = 0.99f;
-  float trim_threshold_ = 2.5f;
-  bool angular_weighting_ = true;
-  float fork_margin_ = 0.f;
+  MedialAxisParameters parameters_;
 
   float radius_ = 0.f;
   float valid_fraction_ = 0.f;

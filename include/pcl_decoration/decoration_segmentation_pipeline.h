@@ -13,6 +13,7 @@
 #include <pcl_decoration/medial_axis_estimation.h>
 #include <pcl_decoration/point_types.h>
 #include <pcl_decoration/template_decoration_segmentation.h>
+#include <pcl_decoration/stage.h>
 
 #include <pcl/PointIndices.h>
 #include <pcl/pcl_base.h>
@@ -40,9 +41,9 @@ enum class SegmentationMethod
  *  lengths mean: derive from the cloud (h the median point spacing). */
 struct DecorationSegmentationParameters
 {
-  SegmentationMethod method = SegmentationMethod::Refined;
-  MedialAxisParameters axis;  ///< MedialAxisEstimation (when no axis is given)
-  int sector_count = 0;       ///< RectangularSurfaceClassification m; 0: strips ~4 h wide
+  SegmentationMethod method = SegmentationMethod::Refined;  ///< the paper's template method, or refined by height
+  MedialAxisParameters axis;                                ///< MedialAxisEstimation (when no axis is given)
+  int sector_count = 0;                                     ///< RectangularSurfaceClassification m; 0: strips ~4 h wide
   double point_spacing = 0.;  ///< h of the cloud; 0: estimated (a template sample estimates its own)
   /** \brief Refined only: the template stages (classification, graphs, template segmentation) see
    *  at most this many points, a spatially uniform sample (by a hash of the coordinates: the same
@@ -150,7 +151,7 @@ std::vector<int> limbOwnership(const std::vector<pcl::PointCloud<AxisPoint>>& ax
  * \endcode
  */
 template <typename PointT>
-class DecorationSegmentationPipeline : public pcl::PCLBase<PointT>
+class DecorationSegmentationPipeline : public Stage<DecorationSegmentationPipeline<PointT>, pcl::PCLBase<PointT>>
 {
 public:
   using Ptr = std::shared_ptr<DecorationSegmentationPipeline<PointT>>;
@@ -170,17 +171,6 @@ public:
   {
     return parameters_;
   }
-  /** \brief The method (default SegmentationMethod::Refined). */
-  void
-  setMethod(SegmentationMethod method)
-  {
-    parameters_.method = method;
-  }
-  SegmentationMethod
-  getMethod() const
-  {
-    return parameters_.method;
-  }
   /** \brief An axis from elsewhere (skips MedialAxisEstimation); nullptr: estimate it (default). */
   void
   setAxis(const AxisCloud::ConstPtr& axis)
@@ -194,107 +184,6 @@ public:
   setProgressCallback(std::function<void(const std::string&)> progress)
   {
     progress_ = std::move(progress);
-  }
-  /** \brief The SOR modification of §3.4 (default true). */
-  void
-  setModification(bool modification)
-  {
-    parameters_.modification = modification;
-  }
-  bool
-  getModification() const
-  {
-    return parameters_.modification;
-  }
-  /** \brief Neighbours of the SOR filters (default 16). */
-  void
-  setSORMeanK(int k)
-  {
-    parameters_.sor_mean_k = k;
-  }
-  int
-  getSORMeanK() const
-  {
-    return parameters_.sor_mean_k;
-  }
-  /** \brief Standard deviation multiplier of the SOR filters (default 3). */
-  void
-  setSORStddevMul(double multiplier)
-  {
-    parameters_.sor_stddev = multiplier;
-  }
-  double
-  getSORStddevMul() const
-  {
-    return parameters_.sor_stddev;
-  }
-  /** \brief Euclidean clustering distance (default 0: 3 h, Refined 4 h). */
-  void
-  setClusterTolerance(double tolerance)
-  {
-    parameters_.cluster_tolerance = tolerance;
-  }
-  double
-  getClusterTolerance() const
-  {
-    return parameters_.cluster_tolerance;
-  }
-  /** \brief Smallest decoration part in points (default 20). */
-  void
-  setMinClusterSize(int size)
-  {
-    parameters_.min_cluster_size = size;
-  }
-  int
-  getMinClusterSize() const
-  {
-    return parameters_.min_cluster_size;
-  }
-
-  /** \brief Fraction of a part's peak height its points must reach (default 0: off). */
-  void
-  setPartHeightFraction(double fraction)
-  {
-    parameters_.part_height_fraction = fraction;
-  }
-  double
-  getPartHeightFraction() const
-  {
-    return parameters_.part_height_fraction;
-  }
-
-  /** \brief Parameters of the base surface fit (Refined; defaults of BSplineSurfaceParameters). */
-  void
-  setBaseSurfaceParameters(const BSplineSurfaceParameters& parameters)
-  {
-    parameters_.base_surface = parameters;
-  }
-  const BSplineSurfaceParameters&
-  getBaseSurfaceParameters() const
-  {
-    return parameters_.base_surface;
-  }
-  /** \brief Parameters of the height refinement (Refined; defaults of HeightRefinementParameters). */
-  void
-  setRefinementParameters(const HeightRefinementParameters& parameters)
-  {
-    parameters_.refinement = parameters;
-  }
-  const HeightRefinementParameters&
-  getRefinementParameters() const
-  {
-    return parameters_.refinement;
-  }
-  /** \brief The SOR modification after the refinement (default false, see DecorationSegmentationParameters). */
-  void
-  setRefinedModification(bool modification)
-  {
-    parameters_.refined_modification = modification;
-  }
-  bool
-  getRefinedModification() const
-  {
-    return parameters_.refined_modification;
   }
 
   /** \brief Run every stage; \a parts: the decoration parts, largest first, each sorted by index. */
@@ -378,12 +267,6 @@ public:
   {
     return timings_;
   }
-  /** \brief One line naming the problem of the last failed segment() (empty after success). */
-  const std::string&
-  getErrorMessage() const
-  {
-    return error_;
-  }
 
   static std::string
   getClassName()
@@ -392,10 +275,7 @@ public:
   }
 
 protected:
-  using pcl::PCLBase<PointT>::input_;
-  using pcl::PCLBase<PointT>::indices_;
-  using pcl::PCLBase<PointT>::initCompute;
-  using pcl::PCLBase<PointT>::deinitCompute;
+  PCL_DECORATION_STAGE_USING(Stage<DecorationSegmentationPipeline<PointT>, pcl::PCLBase<PointT>>);
 
 private:
   /** \brief The template stages' share of \a finite: each point with probability template_sample / n,
@@ -415,7 +295,6 @@ private:
    *  rows of at least three, each within three of their diameters of the next, into one
    *  part per row. */
   void mergeBeadRows(std::vector<pcl::PointIndices>& parts, double radius) const;
-  bool fail(const std::string& message);
   /** \brief Tells the progress callback, if any, that \a stage starts. */
   void
   report(const std::string& stage) const
@@ -440,7 +319,6 @@ private:
   std::vector<int> part_limbs_;
   double spacing_ = 0.;
   DecorationSegmentationTimings timings_;
-  std::string error_;
   std::function<void(const std::string&)> progress_;
 };
 }  // namespace pcl_decoration

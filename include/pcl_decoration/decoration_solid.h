@@ -7,6 +7,7 @@
  */
 
 #include <pcl_decoration/bspline_surface.h>
+#include <pcl_decoration/stage.h>
 
 #include <pcl/PolygonMesh.h>
 #include <pcl/pcl_base.h>
@@ -87,24 +88,13 @@ bool buildDecorationSolid(const BSplineSurface& surface, const Eigen::Matrix3Xd&
  * \endcode
  */
 template <typename PointT>
-class DecorationSolid : public pcl::PCLBase<PointT>
+class DecorationSolid : public SurfaceStage<DecorationSolid<PointT>, PointT>
 {
 public:
   using Ptr = std::shared_ptr<DecorationSolid<PointT>>;
   using ConstPtr = std::shared_ptr<const DecorationSolid<PointT>>;
   DecorationSolid() = default;
 
-  /** \brief The base surface (required). */
-  void
-  setBaseSurface(const BSplineSurface::ConstPtr& surface)
-  {
-    surface_ = surface;
-  }
-  BSplineSurface::ConstPtr
-  getBaseSurface() const
-  {
-    return surface_;
-  }
   /** \brief Points around the part that measure its foot (default none: the solid ends at the
    *  part's points, its rim cells at the base). */
   void
@@ -129,39 +119,6 @@ public:
   {
     return parameters_;
   }
-  /** \brief Side of the cells, arc length (default 0: about 6 part points per cell). */
-  void
-  setCellSize(double size)
-  {
-    parameters_.cell_size = size;
-  }
-  double
-  getCellSize() const
-  {
-    return parameters_.cell_size;
-  }
-  /** \brief Rings of cells added around the part (default 2). */
-  void
-  setRimCells(int cells)
-  {
-    parameters_.rim_cells = cells;
-  }
-  int
-  getRimCells() const
-  {
-    return parameters_.rim_cells;
-  }
-  /** \brief The thinnest the solid gets (default 0: 2e-4 R). */
-  void
-  setMinThickness(double thickness)
-  {
-    parameters_.min_thickness = thickness;
-  }
-  double
-  getMinThickness() const
-  {
-    return parameters_.min_thickness;
-  }
 
   /** \brief Build the solid: \a cloud its points with outward normals, \a mesh its closed surface
    *  (vertices x y z normal_x normal_y normal_z). On bad input (no cloud, surface or part points, a
@@ -174,12 +131,6 @@ public:
   {
     return info_;
   }
-  /** \brief One line naming the problem of the last failed compute() (empty after success). */
-  const std::string&
-  getErrorMessage() const
-  {
-    return error_;
-  }
 
   static std::string
   getClassName()
@@ -188,20 +139,17 @@ public:
   }
 
 protected:
-  using pcl::PCLBase<PointT>::input_;
-  using pcl::PCLBase<PointT>::indices_;
-  using pcl::PCLBase<PointT>::initCompute;
-  using pcl::PCLBase<PointT>::deinitCompute;
+  PCL_DECORATION_STAGE_USING(SurfaceStage<DecorationSolid<PointT>, PointT>);
+  using StageBase::initSurfaceCompute;
+  using StageBase::surface_;
 
 private:
   /** \brief Positions and (s, theta, height) of the finite points among \a indices. */
   void project(const pcl::Indices& indices, Eigen::Matrix3Xd& points, Eigen::Matrix3Xd& chart) const;
 
   DecorationSolidParameters parameters_;
-  BSplineSurface::ConstPtr surface_;
   pcl::IndicesConstPtr surrounding_;
   DecorationSolidInfo info_;
-  std::string error_;
 };
 }  // namespace pcl_decoration
 

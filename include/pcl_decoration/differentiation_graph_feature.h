@@ -6,6 +6,7 @@
  */
 
 #include <pcl_decoration/point_types.h>
+#include <pcl_decoration/stage.h>
 #include <pcl_decoration/rectangular_surface_classification.h>
 
 #include <pcl/features/feature.h>
@@ -82,9 +83,11 @@ DifferentiationGraph computeDifferentiationGraph(const Profile& profile, double 
  * \endcode
  */
 template <typename PointInT, typename PointOutT = TangentVariation>
-class DifferentiationGraphFeature : public pcl::Feature<PointInT, PointOutT>
+class DifferentiationGraphFeature
+  : public Stage<DifferentiationGraphFeature<PointInT, PointOutT>, pcl::Feature<PointInT, PointOutT>>
 {
 public:
+  using StageBase = Stage<DifferentiationGraphFeature<PointInT, PointOutT>, pcl::Feature<PointInT, PointOutT>>;
   using Ptr = std::shared_ptr<DifferentiationGraphFeature<PointInT, PointOutT>>;
   using ConstPtr = std::shared_ptr<const DifferentiationGraphFeature<PointInT, PointOutT>>;
   using PointCloudOut = typename pcl::Feature<PointInT, PointOutT>::PointCloudOut;
@@ -151,12 +154,15 @@ public:
     return strip_graphs_;
   }
 
+  using StageBase::getClassName;
+
 protected:
-  using pcl::Feature<PointInT, PointOutT>::input_;
-  using pcl::Feature<PointInT, PointOutT>::indices_;
-  using pcl::Feature<PointInT, PointOutT>::search_radius_;
-  using pcl::Feature<PointInT, PointOutT>::k_;
-  using pcl::Feature<PointInT, PointOutT>::getClassName;
+  using StageBase::error_;
+  using StageBase::indices_;
+  using StageBase::input_;
+  using StageBase::k_;
+  using StageBase::reportError;
+  using StageBase::search_radius_;
 
   /** \brief Checks the input and the profiles and sets the radius; builds no search tree. */
   bool initCompute() override;

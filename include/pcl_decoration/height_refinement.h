@@ -7,6 +7,7 @@
 
 #include <pcl_decoration/bspline_surface.h>
 #include <pcl_decoration/impl/huge_page_allocator.h>
+#include <pcl_decoration/stage.h>
 
 #include <pcl/pcl_base.h>
 #include <pcl/point_cloud.h>
@@ -193,7 +194,7 @@ int refineByHeight(const BSplineSurface& surface, const Eigen::Matrix3Xf& points
  * \endcode
  */
 template <typename PointT>
-class HeightRefinement : public pcl::PCLBase<PointT>
+class HeightRefinement : public SurfaceStage<HeightRefinement<PointT>, PointT>
 {
 public:
   using Ptr = std::shared_ptr<HeightRefinement<PointT>>;
@@ -201,17 +202,6 @@ public:
 
   HeightRefinement() = default;
 
-  /** \brief The base surface (with its axis, radius and noise level). */
-  void
-  setBaseSurface(const BSplineSurface::ConstPtr& surface)
-  {
-    surface_ = surface;
-  }
-  BSplineSurface::ConstPtr
-  getBaseSurface() const
-  {
-    return surface_;
-  }
   /** \brief Optional: every entry's coordinates (s, theta, r) around the surface's axis, e.g.
    *  BSplineSurfaceFitting::getCoordinates () of the same cloud and indices; spares projecting every
    *  point again (default none: the points are projected; NaN entries count as non-finite). */
@@ -248,117 +238,6 @@ public:
   {
     return parameters_;
   }
-  /** \brief k_s, neighbours averaged to find blobs and fitted for the label (default 24). */
-  void
-  setSmoothingNeighbours(int k)
-  {
-    parameters_.smoothing_neighbours = k;
-  }
-  int
-  getSmoothingNeighbours() const
-  {
-    return parameters_.smoothing_neighbours;
-  }
-  /** \brief k_l, neighbours averaged for the label and the stray test (default 8). */
-  void
-  setLabelNeighbours(int k)
-  {
-    parameters_.label_neighbours = k;
-  }
-  int
-  getLabelNeighbours() const
-  {
-    return parameters_.label_neighbours;
-  }
-  /** \brief Smoothed height of blob points (default 0: max(4 sigma / sqrt(k_s), 0.012 R)). */
-  void
-  setBlobThreshold(double height)
-  {
-    parameters_.blob_threshold = height;
-  }
-  double
-  getBlobThreshold() const
-  {
-    return parameters_.blob_threshold;
-  }
-  /** \brief Smallest blob area (default 0: 0.01 R^2). */
-  void
-  setMinBlobArea(double area)
-  {
-    parameters_.min_blob_area = area;
-  }
-  double
-  getMinBlobArea() const
-  {
-    return parameters_.min_blob_area;
-  }
-  /** \brief Smallest blob peak (default 0: max(3 sigma, 0.02 R)). */
-  void
-  setMinPeak(double height)
-  {
-    parameters_.min_peak = height;
-  }
-  double
-  getMinPeak() const
-  {
-    return parameters_.min_peak;
-  }
-  /** \brief Reach of the local peak: the strip's length, six times its width (default 0: 0.3 R). */
-  void
-  setPeakRadius(double radius)
-  {
-    parameters_.peak_radius = radius;
-  }
-  double
-  getPeakRadius() const
-  {
-    return parameters_.peak_radius;
-  }
-  /** \brief Percentile that is a peak (default 0.95). */
-  void
-  setPeakPercentile(double percentile)
-  {
-    parameters_.peak_percentile = percentile;
-  }
-  double
-  getPeakPercentile() const
-  {
-    return parameters_.peak_percentile;
-  }
-  /** \brief Fraction of the local peak above which a point is decoration (default 0.5). */
-  void
-  setPeakFraction(double fraction)
-  {
-    parameters_.peak_fraction = fraction;
-  }
-  double
-  getPeakFraction() const
-  {
-    return parameters_.peak_fraction;
-  }
-  /** \brief Stray factor on the median k_l-th neighbour distance (default 4). */
-  void
-  setStrayFactor(double factor)
-  {
-    parameters_.stray_factor = factor;
-  }
-  double
-  getStrayFactor() const
-  {
-    return parameters_.stray_factor;
-  }
-  /** \brief Weight of the height in the neighbour search, in [0, 1] (default 0: min(1, a / (2 sigma)),
-   *  see HeightRefinementParameters::height_weight). */
-  void
-  setHeightWeight(double weight)
-  {
-    parameters_.height_weight = weight;
-  }
-  double
-  getHeightWeight() const
-  {
-    return parameters_.height_weight;
-  }
 
   /** \brief Label the points; \a decoration gets the input indices labelled 1, ascending. On bad
    *  input (no cloud, no surface, too few points, a nonsensical parameter) PCL_ERROR and empty results. */
@@ -394,12 +273,6 @@ public:
   {
     return blobs_;
   }
-  /** \brief One line naming the problem of the last failed segment () (empty after success). */
-  const std::string&
-  getErrorMessage() const
-  {
-    return error_;
-  }
 
   static std::string
   getClassName()
@@ -408,12 +281,10 @@ public:
   }
 
 protected:
-  using pcl::PCLBase<PointT>::input_;
-  using pcl::PCLBase<PointT>::indices_;
-  using pcl::PCLBase<PointT>::initCompute;
-  using pcl::PCLBase<PointT>::deinitCompute;
+  PCL_DECORATION_STAGE_USING(SurfaceStage<HeightRefinement<PointT>, PointT>);
+  using StageBase::initSurfaceCompute;
+  using StageBase::surface_;
 
-  BSplineSurface::ConstPtr surface_;
   std::vector<Eigen::Vector3f> coordinates_;
   pcl::IndicesConstPtr seeds_;
   HeightRefinementParameters parameters_;
@@ -423,7 +294,6 @@ protected:
   std::vector<float> smoothed_;
   pcl::Indices strays_;
   int blobs_ = 0;
-  std::string error_;
 };
 }  // namespace pcl_decoration
 

@@ -5,6 +5,7 @@
  *        docs/design.md §2), with its samples joined into branches.
  */
 
+#include <pcl_decoration/medial_axis_parameters.h>
 #include <pcl_decoration/medial_branch.h>
 
 #include <pcl/point_cloud.h>
@@ -79,125 +80,16 @@ public:
     return search_;
   }
 
-  /** \brief Number of samples x_i, farthest-point sampled from Q (default 400). */
+  /** \brief The parameters (MedialAxisParameters: its L1-medial skeleton fields; the others are not read). */
   void
-  setSampleCount(int count)
+  setParameters(const MedialAxisParameters& parameters)
   {
-    sample_count_ = count;
+    parameters_ = parameters;
   }
-  int
-  getSampleCount() const
+  const MedialAxisParameters&
+  getParameters() const
   {
-    return sample_count_;
-  }
-
-  /** \brief Repulsion weight mu, in [0, 1/2) (default 0.35). */
-  void
-  setRepulsion(float mu)
-  {
-    mu_ = mu;
-  }
-  float
-  getRepulsion() const
-  {
-    return mu_;
-  }
-
-  /** \brief Initial neighbourhood size h0 (default 0: 2 d_bb / cbrt (|Q|), d_bb the bounding box diagonal). */
-  void
-  setInitialNeighbourhood(float h0)
-  {
-    h0_ = h0;
-  }
-  float
-  getInitialNeighbourhood() const
-  {
-    return h0_;
-  }
-
-  /** \brief Growth of h per stage, as a fraction of h0 (default 0.5). */
-  void
-  setNeighbourhoodGrowth(float growth)
-  {
-    growth_ = growth;
-  }
-  float
-  getNeighbourhoodGrowth() const
-  {
-    return growth_;
-  }
-
-  /** \brief sigma above which a sample counts as on a curve (default 0.97). */
-  void
-  setLinearity(float linearity)
-  {
-    linearity_ = linearity;
-  }
-  float
-  getLinearity() const
-  {
-    return linearity_;
-  }
-
-  /** \brief Fraction of samples on curves that ends the contraction (default 0.9). */
-  void
-  setLinearFraction(float fraction)
-  {
-    linear_fraction_ = fraction;
-  }
-  float
-  getLinearFraction() const
-  {
-    return linear_fraction_;
-  }
-
-  /** \brief Maximum number of stages (default 20). */
-  void
-  setMaxStages(int stages)
-  {
-    max_stages_ = stages;
-  }
-  int
-  getMaxStages() const
-  {
-    return max_stages_;
-  }
-
-  /** \brief Maximum iterations per stage (default 10). */
-  void
-  setMaxIterations(int iterations)
-  {
-    max_iterations_ = iterations;
-  }
-  int
-  getMaxIterations() const
-  {
-    return max_iterations_;
-  }
-
-  /** \brief A stage ends when no sample moves by more than this fraction of h0 (default 0.1). */
-  void
-  setConvergenceTolerance(float tolerance)
-  {
-    tolerance_ = tolerance;
-  }
-  float
-  getConvergenceTolerance() const
-  {
-    return tolerance_;
-  }
-
-  /** \brief Leaf branches shorter than this are pruned at forks (default 0: 2 x the median distance
-   *  from the skeleton to Q, i.e. about two limb radii). */
-  void
-  setTwigLength(float length)
-  {
-    twig_length_ = length;
-  }
-  float
-  getTwigLength() const
-  {
-    return twig_length_;
+    return parameters_;
   }
 
   /** \brief Contract the samples and join them into branches (empty and false on bad input). */
@@ -245,16 +137,7 @@ private:
 
   PointCloud::ConstPtr input_;
   SearchPtr search_;
-  int sample_count_ = 400;
-  float mu_ = 0.35f;
-  float h0_ = 0.f;
-  float growth_ = 0.5f;
-  float linearity_ = 0.97f;
-  float linear_fraction_ = 0.9f;
-  int max_stages_ = 20;
-  int max_iterations_ = 10;
-  float tolerance_ = 0.1f;
-  float twig_length_ = 0.f;
+  MedialAxisParameters parameters_;
 
   PointCloud samples_;
   std::vector<float> sigma_;

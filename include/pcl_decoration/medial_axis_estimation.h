@@ -5,7 +5,9 @@
  *        T_i, N_i, B_i and the local radius, from the L1-medial skeleton refined by cross-section centring.
  */
 
+#include <pcl_decoration/medial_axis_parameters.h>
 #include <pcl_decoration/point_types.h>
+#include <pcl_decoration/stage.h>
 
 #include <pcl/pcl_base.h>
 #include <pcl/point_cloud.h>
@@ -16,47 +18,6 @@
 
 namespace pcl_decoration
 {
-/** \brief How the axis is computed. */
-enum class MedialAxisMethod
-{
-  L1Skeleton,  ///< the paper's method: the L1-medial skeleton's principal branch, extended to the cloud's ends
-  Centred,     ///< the L1 skeleton refined by cross-section centring (default; PCA start where L1 fails)
-  PcaCentred   ///< cross-section centring from the principal axis of the cloud (no skeleton; one branch)
-};
-
-/** \brief All parameters of MedialAxisEstimation. Zero lengths mean: derive from the cloud.
- *  compute () refuses (an error, an empty axis) a NaN, an infinite or negative length and a count
- *  out of its range: frame_neighbours 1..1000, working_point_count 100..1e7, sample_count 10..1e5,
- *  max_stages and max_iterations 1..1000, centring_passes 0..100. A step (given or 0.1 R) below
- *  1e-5 of the axis' length is widened to that. */
-struct MedialAxisParameters
-{
-  MedialAxisMethod method = MedialAxisMethod::Centred;
-  float step = 0.f;                ///< arc length between axis samples; 0: 0.1 R
-  int frame_neighbours = 5;        ///< K, normals averaged for N_i
-  int working_point_count = 6000;  ///< size of the voxel-evened copy the skeleton works on
-  float min_elongation = 1.5f;     ///< smallest ratio of the cloud's two largest PCA eigenvalues (below: a short limb)
-  // L1-medial skeleton (L1MedialSkeleton).
-  int sample_count = 400;
-  float repulsion = 0.35f;
-  float initial_neighbourhood = 0.f;
-  float neighbourhood_growth = 0.5f;
-  float linearity = 0.97f;
-  float linear_fraction = 0.9f;
-  int max_stages = 20;
-  int max_iterations = 10;
-  float convergence_tolerance = 0.1f;
-  float twig_length = 0.f;
-  // Cross-section centring (CrossSectionCentring).
-  int centring_passes = 4;
-  float slab_thickness = 0.f;
-  float smoothing_bandwidth = 0.f;
-  float end_percentile = 0.99f;
-  float trim_threshold = 2.5f;
-  bool angular_weighting = true;
-  float fork_margin = 0.f;
-};
-
 /** \brief What the last compute () did. */
 struct MedialAxisStatistics
 {
@@ -125,7 +86,7 @@ bool estimateMedialAxis(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, c
  * \endcode
  */
 template <typename PointT>
-class MedialAxisEstimation : public pcl::PCLBase<PointT>
+class MedialAxisEstimation : public Stage<MedialAxisEstimation<PointT>, pcl::PCLBase<PointT>>
 {
 public:
   using Ptr = std::shared_ptr<MedialAxisEstimation<PointT>>;
@@ -160,252 +121,6 @@ public:
     return parameters_;
   }
 
-  /** \brief Method (default MedialAxisMethod::Centred). */
-  void
-  setMethod(MedialAxisMethod method)
-  {
-    parameters_.method = method;
-  }
-  MedialAxisMethod
-  getMethod() const
-  {
-    return parameters_.method;
-  }
-  /** \brief Arc length between samples (default 0: 0.1 R). */
-  void
-  setStep(float step)
-  {
-    parameters_.step = step;
-  }
-  float
-  getStep() const
-  {
-    return parameters_.step;
-  }
-  /** \brief K, neighbouring normals averaged for N_i (default 5). */
-  void
-  setFrameNeighbours(int k)
-  {
-    parameters_.frame_neighbours = k;
-  }
-  int
-  getFrameNeighbours() const
-  {
-    return parameters_.frame_neighbours;
-  }
-  /** \brief Points of the voxel-evened copy the skeleton works on (default 6000). */
-  void
-  setWorkingPointCount(int count)
-  {
-    parameters_.working_point_count = count;
-  }
-  int
-  getWorkingPointCount() const
-  {
-    return parameters_.working_point_count;
-  }
-  /** \brief Smallest ratio of the two largest PCA eigenvalues of an acceptable cloud (default 1.5). */
-  void
-  setMinElongation(float ratio)
-  {
-    parameters_.min_elongation = ratio;
-  }
-  float
-  getMinElongation() const
-  {
-    return parameters_.min_elongation;
-  }
-
-  /** \brief Skeleton samples (default 400). */
-  void
-  setSampleCount(int count)
-  {
-    parameters_.sample_count = count;
-  }
-  int
-  getSampleCount() const
-  {
-    return parameters_.sample_count;
-  }
-  /** \brief Skeleton repulsion mu (default 0.35). */
-  void
-  setRepulsion(float mu)
-  {
-    parameters_.repulsion = mu;
-  }
-  float
-  getRepulsion() const
-  {
-    return parameters_.repulsion;
-  }
-  /** \brief Skeleton h0 (default 0: 2 d_bb / cbrt (|Q|)). */
-  void
-  setInitialNeighbourhood(float h0)
-  {
-    parameters_.initial_neighbourhood = h0;
-  }
-  float
-  getInitialNeighbourhood() const
-  {
-    return parameters_.initial_neighbourhood;
-  }
-  /** \brief Skeleton growth of h per stage, fraction of h0 (default 0.5). */
-  void
-  setNeighbourhoodGrowth(float growth)
-  {
-    parameters_.neighbourhood_growth = growth;
-  }
-  float
-  getNeighbourhoodGrowth() const
-  {
-    return parameters_.neighbourhood_growth;
-  }
-  /** \brief Skeleton sigma threshold (default 0.97). */
-  void
-  setLinearity(float sigma)
-  {
-    parameters_.linearity = sigma;
-  }
-  float
-  getLinearity() const
-  {
-    return parameters_.linearity;
-  }
-  /** \brief Skeleton fraction of linear samples that stops it (default 0.9). */
-  void
-  setLinearFraction(float fraction)
-  {
-    parameters_.linear_fraction = fraction;
-  }
-  float
-  getLinearFraction() const
-  {
-    return parameters_.linear_fraction;
-  }
-  /** \brief Skeleton stage limit (default 20). */
-  void
-  setMaxStages(int stages)
-  {
-    parameters_.max_stages = stages;
-  }
-  int
-  getMaxStages() const
-  {
-    return parameters_.max_stages;
-  }
-  /** \brief Skeleton iterations per stage (default 10). */
-  void
-  setMaxIterations(int iterations)
-  {
-    parameters_.max_iterations = iterations;
-  }
-  int
-  getMaxIterations() const
-  {
-    return parameters_.max_iterations;
-  }
-  /** \brief A skeleton stage ends when no sample moves more than this fraction of h0 (default 0.1). */
-  void
-  setConvergenceTolerance(float tolerance)
-  {
-    parameters_.convergence_tolerance = tolerance;
-  }
-  float
-  getConvergenceTolerance() const
-  {
-    return parameters_.convergence_tolerance;
-  }
-  /** \brief Skeleton twig length pruned at forks (default 0: 2 R). */
-  void
-  setTwigLength(float length)
-  {
-    parameters_.twig_length = length;
-  }
-  float
-  getTwigLength() const
-  {
-    return parameters_.twig_length;
-  }
-
-  /** \brief Centring passes (default 4; ignored by MedialAxisMethod::L1Skeleton). */
-  void
-  setCentringPasses(int passes)
-  {
-    parameters_.centring_passes = passes;
-  }
-  int
-  getCentringPasses() const
-  {
-    return parameters_.centring_passes;
-  }
-  /** \brief Centring slab thickness (default 0: 0.5 R, on a short limb an eighth of its length;
-   *  either at least axis length * 100 / N). */
-  void
-  setSlabThickness(float thickness)
-  {
-    parameters_.slab_thickness = thickness;
-  }
-  float
-  getSlabThickness() const
-  {
-    return parameters_.slab_thickness;
-  }
-  /** \brief Centring smoothing bandwidth (default 0: R). */
-  void
-  setSmoothingBandwidth(float bandwidth)
-  {
-    parameters_.smoothing_bandwidth = bandwidth;
-  }
-  float
-  getSmoothingBandwidth() const
-  {
-    return parameters_.smoothing_bandwidth;
-  }
-  /** \brief Percentile of the projection the free ends reach (default 0.99). */
-  void
-  setEndPercentile(float percentile)
-  {
-    parameters_.end_percentile = percentile;
-  }
-  float
-  getEndPercentile() const
-  {
-    return parameters_.end_percentile;
-  }
-  /** \brief Centring trim, robust standard deviations (default 2.5). */
-  void
-  setTrimThreshold(float threshold)
-  {
-    parameters_.trim_threshold = threshold;
-  }
-  float
-  getTrimThreshold() const
-  {
-    return parameters_.trim_threshold;
-  }
-  /** \brief Centring weighted by inverse angular density (default true). */
-  void
-  setAngularWeighting(bool weighting)
-  {
-    parameters_.angular_weighting = weighting;
-  }
-  bool
-  getAngularWeighting() const
-  {
-    return parameters_.angular_weighting;
-  }
-  /** \brief Length next to a fork left unrefined (default 0: 2 R). */
-  void
-  setForkMargin(float margin)
-  {
-    parameters_.fork_margin = margin;
-  }
-  float
-  getForkMargin() const
-  {
-    return parameters_.fork_margin;
-  }
-
   /** \brief Compute the axis: the principal branch, ordered, in the input's coordinates. Empty on bad input. */
   void compute(AxisCloud& axis);
 
@@ -427,12 +142,6 @@ public:
   {
     return statistics_;
   }
-  /** \brief One line naming the problem of the last failed compute () (empty after success). */
-  const std::string&
-  getErrorMessage() const
-  {
-    return error_;
-  }
 
   static std::string
   getClassName()
@@ -441,17 +150,13 @@ public:
   }
 
 protected:
-  using pcl::PCLBase<PointT>::input_;
-  using pcl::PCLBase<PointT>::indices_;
-  using pcl::PCLBase<PointT>::initCompute;
-  using pcl::PCLBase<PointT>::deinitCompute;
+  PCL_DECORATION_STAGE_USING(Stage<MedialAxisEstimation<PointT>, pcl::PCLBase<PointT>>);
 
   SearchPtr search_;
   MedialAxisParameters parameters_;
   std::vector<AxisCloud> branches_;
   int principal_ = -1;
   MedialAxisStatistics statistics_;
-  std::string error_;
 };
 }  // namespace pcl_decoration
 

@@ -6,6 +6,7 @@
  */
 
 #include <pcl_decoration/point_types.h>
+#include <pcl_decoration/stage.h>
 
 #include <pcl/pcl_base.h>
 #include <pcl/point_cloud.h>
@@ -116,7 +117,7 @@ double estimatePointSpacing(const typename pcl::PointCloud<PointT>::ConstPtr& cl
  * \endcode
  */
 template <typename PointT>
-class RectangularSurfaceClassification : public pcl::PCLBase<PointT>
+class RectangularSurfaceClassification : public Stage<RectangularSurfaceClassification<PointT>, pcl::PCLBase<PointT>>
 {
 public:
   using PointCloud = pcl::PointCloud<PointT>;
@@ -225,17 +226,14 @@ public:
     return profiles_;
   }
 
-protected:
-  using pcl::PCLBase<PointT>::input_;
-  using pcl::PCLBase<PointT>::indices_;
-  using pcl::PCLBase<PointT>::initCompute;
-  using pcl::PCLBase<PointT>::deinitCompute;
-
-  const std::string&
-  getClassName() const
+  static std::string
+  getClassName()
   {
-    return class_name_;
+    return "RectangularSurfaceClassification";
   }
+
+protected:
+  PCL_DECORATION_STAGE_USING(Stage<RectangularSurfaceClassification<PointT>, pcl::PCLBase<PointT>>);
 
 private:
   /** \brief The axis sample data in double precision with orthonormal frames and valid arc length. */
@@ -246,7 +244,7 @@ private:
     double radius = 0.;
   };
 
-  bool prepareAxis(std::vector<AxisFrame>& frames) const;
+  bool prepareAxis(std::vector<AxisFrame>& frames);
   /** \brief Nearest axis sample to \a p (exact, with a bounding-sphere pruning over chunks of
    *  consecutive samples); \a bounds is scratch space. */
   std::size_t nearestAxisSample(const std::vector<AxisFrame>& frames, const Eigen::Vector3d& p,
@@ -259,7 +257,6 @@ private:
   AxisCloudConstPtr axis_;
   int sector_count_ = 0;
   double point_spacing_ = 0.;
-  std::string class_name_ = "RectangularSurfaceClassification";
 
   RectangularSurfaceProfiles::Ptr profiles_ = std::make_shared<RectangularSurfaceProfiles>();
   std::vector<pcl::index_t> corners_;

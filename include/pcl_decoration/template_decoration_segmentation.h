@@ -11,6 +11,7 @@
 #include <pcl_decoration/point_types.h>
 #include <pcl_decoration/rectangular_surface_classification.h>
 #include <pcl_decoration/standard_form_template.h>
+#include <pcl_decoration/stage.h>
 
 #include <pcl/filters/filter_indices.h>
 
@@ -74,7 +75,7 @@ struct TemplateSegmentationScale
  *  4. a start with mu_k > threshold (default 0.6, the paper's 0.3 is an option) followed by an end with mu_k > threshold bounds
  *     a decoration region (decorationRegions(); optionally extended to the nearest E_min, §3.4);
  *  5. the union of the u- and v-direction regions is the decoration;
- *  6. beyond the paper, the local half-peak rule (setPeakFraction, default 0.5): the ground truth
+ *  6. beyond the paper, the local half-peak rule (TemplateSegmentationParameters::peak_fraction, default 0.5): the ground truth
  *     of a decoration is where it stands above half of its own local peak, and a profile that cuts
  *     a small blob (a bead) off its crest sees a lower bump whose half-height region lies outside
  *     that boundary. So every point of a region gets its height above the profile's background
@@ -110,7 +111,9 @@ struct TemplateSegmentationScale
  * pcl_decoration::TemplateDecorationSegmentation<pcl::PointXYZ> tds;
  * tds.setInputCloud (cloud);
  * tds.setProfiles (rsc.getProfiles ());   // a RectangularSurfaceClassification's result
- * tds.setThreshold (0.6);
+ * pcl_decoration::TemplateSegmentationParameters parameters;
+ * parameters.threshold = 0.6;             // the default; the paper's is 0.3
+ * tds.setParameters (parameters);
  * pcl::Indices decoration, background;
  * tds.filter (decoration);
  * tds.setNegative (true);
@@ -119,7 +122,7 @@ struct TemplateSegmentationScale
  * \endcode
  */
 template <typename PointT>
-class TemplateDecorationSegmentation : public pcl::FilterIndices<PointT>
+class TemplateDecorationSegmentation : public Stage<TemplateDecorationSegmentation<PointT>, pcl::FilterIndices<PointT>>
 {
 public:
   using Ptr = std::shared_ptr<TemplateDecorationSegmentation<PointT>>;
@@ -127,11 +130,12 @@ public:
   using Graphs = std::vector<DifferentiationGraph>;
 
   TemplateDecorationSegmentation(bool extract_removed_indices = false)
-    : pcl::FilterIndices<PointT>(extract_removed_indices)
+    : Stage<TemplateDecorationSegmentation<PointT>, pcl::FilterIndices<PointT>>(extract_removed_indices)
   {
     this->filter_name_ = "TemplateDecorationSegmentation";
   }
 
+  using pcl::FilterIndices<PointT>::getClassName;
   using pcl::FilterIndices<PointT>::filter;
   /** \brief The decoration (or, with setNegative, the background) among the indices; empty on
    *  bad input (PCL's own filter(indices) would leave it untouched when there is no input). */
@@ -180,223 +184,6 @@ public:
   getParameters() const
   {
     return parameters_;
-  }
-
-  /** \brief Smallest mu_k of a start or end (default 0.6). With the default candidate rule the
-   *  error curve is nearly flat (arm preset, seed 11: ER 0.130 at 0.05, 0.128 at the paper's 0.3,
-   *  0.126 at 0.6; elliptic, seed 12: 0.172 at 0.3, 0.144 at 0.6). */
-  void
-  setThreshold(double threshold)
-  {
-    parameters_.threshold = threshold;
-  }
-  double
-  getThreshold() const
-  {
-    return parameters_.threshold;
-  }
-  /** \brief Candidate rule (default CandidateRule::FootAndTop). */
-  void
-  setCandidateRule(CandidateRule rule)
-  {
-    parameters_.rule = rule;
-  }
-  CandidateRule
-  getCandidateRule() const
-  {
-    return parameters_.rule;
-  }
-  /** \brief Extend start and end to the nearest E_min (default false). */
-  void
-  setExtendToMinimum(bool extend)
-  {
-    parameters_.extend_to_minimum = extend;
-  }
-  bool
-  getExtendToMinimum() const
-  {
-    return parameters_.extend_to_minimum;
-  }
-  /** \brief Smallest bend |alpha| of an E_min in radians (default 0: max(min_level, level_sigmas
-   *  times the robust deviation 1.4826 MAD of the signed alpha), separately in rings and strips). */
-  void
-  setLevel(double level)
-  {
-    parameters_.level = level;
-  }
-  double
-  getLevel() const
-  {
-    return parameters_.level;
-  }
-  /** \brief Robust deviations of alpha that make the default level (default 4). */
-  void
-  setLevelSigmas(double sigmas)
-  {
-    parameters_.level_sigmas = sigmas;
-  }
-  double
-  getLevelSigmas() const
-  {
-    return parameters_.level_sigmas;
-  }
-  /** \brief Smallest default level, radians (default 0.25). */
-  void
-  setMinLevel(double level)
-  {
-    parameters_.min_level = level;
-  }
-  double
-  getMinLevel() const
-  {
-    return parameters_.min_level;
-  }
-  /** \brief FootAndTop: smallest level difference across an edge (default 0: 1.5 h). */
-  void
-  setMinStep(double step)
-  {
-    parameters_.min_step = step;
-  }
-  double
-  getMinStep() const
-  {
-    return parameters_.min_step;
-  }
-  /** \brief Graph radius r when the graphs are computed here (default 0: 12 h). */
-  void
-  setRadius(double radius)
-  {
-    parameters_.radius = radius;
-  }
-  double
-  getRadius() const
-  {
-    return parameters_.radius;
-  }
-  /** \brief a, half width of the standard form's ramp (default 0: 2 h). */
-  void
-  setRampHalfWidth(double a)
-  {
-    parameters_.ramp_half_width = a;
-  }
-  double
-  getRampHalfWidth() const
-  {
-    return parameters_.ramp_half_width;
-  }
-  /** \brief b, half width of the template window (default 0: a + 2 r). */
-  void
-  setWindowHalfWidth(double b)
-  {
-    parameters_.window_half_width = b;
-  }
-  double
-  getWindowHalfWidth() const
-  {
-    return parameters_.window_half_width;
-  }
-  /** \brief d_l, height of the standard form's step (default 0: 4 h). */
-  void
-  setStepHeight(double d_l)
-  {
-    parameters_.step_height = d_l;
-  }
-  double
-  getStepHeight() const
-  {
-    return parameters_.step_height;
-  }
-  /** \brief N, the template has 2N + 1 samples (default 16). */
-  void
-  setHalfSamples(int n)
-  {
-    parameters_.half_samples = n;
-  }
-  int
-  getHalfSamples() const
-  {
-    return parameters_.half_samples;
-  }
-  /** \brief FootAndTop: largest distance between a foot and its top (default 0: 2 r). */
-  void
-  setEdgeWidth(double width)
-  {
-    parameters_.edge_width = width;
-  }
-  double
-  getEdgeWidth() const
-  {
-    return parameters_.edge_width;
-  }
-  /** \brief Longest decoration region along a profile (default 0: its median d, R). */
-  void
-  setMaxRegionLength(double length)
-  {
-    parameters_.max_region_length = length;
-  }
-  double
-  getMaxRegionLength() const
-  {
-    return parameters_.max_region_length;
-  }
-  /** \brief Detect in the rings, u-direction (default true). */
-  void
-  setUseRings(bool use)
-  {
-    parameters_.use_rings = use;
-  }
-  bool
-  getUseRings() const
-  {
-    return parameters_.use_rings;
-  }
-  /** \brief Detect in the strips, v-direction (default true). */
-  void
-  setUseStrips(bool use)
-  {
-    parameters_.use_strips = use;
-  }
-  bool
-  getUseStrips() const
-  {
-    return parameters_.use_strips;
-  }
-
-  /** \brief Local half-peak rule: a point stays decoration where its height above the
-   *  background reaches this fraction of its local peak (default 0.5, the half height that defines
-   *  the ground truth; 0: off, the plain union of §3.4). Beyond the paper. */
-  void
-  setPeakFraction(double fraction)
-  {
-    parameters_.peak_fraction = fraction;
-  }
-  double
-  getPeakFraction() const
-  {
-    return parameters_.peak_fraction;
-  }
-  /** \brief Window along l over which a region's peak height is averaged (default 0: 6 h). */
-  void
-  setPeakSmoothing(double width)
-  {
-    parameters_.peak_smoothing = width;
-  }
-  double
-  getPeakSmoothing() const
-  {
-    return parameters_.peak_smoothing;
-  }
-  /** \brief Radius around a point held by one direction in which the other direction's region
-   *  peaks count for its local peak (default 0: the graph radius r). */
-  void
-  setPeakRadius(double radius)
-  {
-    parameters_.peak_radius = radius;
-  }
-  double
-  getPeakRadius() const
-  {
-    return parameters_.peak_radius;
   }
 
   /** \brief Candidates (with mu_k) and regions of ring i / strip j after filter(). */
@@ -478,20 +265,12 @@ public:
   {
     return local_peaks_;
   }
-  /** \brief One line naming the problem of the last failed filter() (empty after success). */
-  const std::string&
-  getErrorMessage() const
-  {
-    return error_;
-  }
 
 protected:
-  using pcl::FilterIndices<PointT>::input_;
-  using pcl::FilterIndices<PointT>::indices_;
-  using pcl::FilterIndices<PointT>::negative_;
-  using pcl::FilterIndices<PointT>::removed_indices_;
-  using pcl::FilterIndices<PointT>::extract_removed_indices_;
-  using pcl::FilterIndices<PointT>::getClassName;
+  PCL_DECORATION_STAGE_USING(Stage<TemplateDecorationSegmentation<PointT>, pcl::FilterIndices<PointT>>);
+  using StageBase::extract_removed_indices_;
+  using StageBase::negative_;
+  using StageBase::removed_indices_;
 
   void applyFilter(pcl::Indices& indices) override;
 
@@ -519,7 +298,6 @@ private:
   std::vector<float> heights_, point_heights_, local_peaks_;
   std::vector<std::vector<DecorationCandidate>> ring_candidates_, strip_candidates_;
   std::vector<std::vector<DecorationRegion>> ring_regions_, strip_regions_;
-  std::string error_;
 };
 }  // namespace pcl_decoration
 

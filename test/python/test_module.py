@@ -129,7 +129,7 @@ class Module(unittest.TestCase):
             body = text[text.index(f"struct {struct}\n"):]
             body = re.sub(r"///<.*", "", re.sub(r"/\*.*?\*/", "", body[:body.index("\n};")], flags=re.S))
             return re.findall(r"^\s*[\w:]+\s+(\w+)\s*[=;]", body, flags=re.M)
-        stages = {"axis": ("medial_axis_estimation.h", "MedialAxisParameters"),
+        stages = {"axis": ("medial_axis_parameters.h", "MedialAxisParameters"),
                   "segmentation": ("template_decoration_segmentation.h", "TemplateSegmentationParameters"),
                   "base_surface": ("bspline_surface_fitting.h", "BSplineSurfaceParameters"),
                   "refinement": ("height_refinement.h", "HeightRefinementParameters")}

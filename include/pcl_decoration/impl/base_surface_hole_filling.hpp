@@ -18,26 +18,12 @@ BaseSurfaceHoleFilling<PointT>::fill(PointCloudOut& output)
   mean_spacing_ = 0.;
   error_.clear();
   const auto fail = [&](const std::string& message) {
-    error_ = message;
-    PCL_ERROR("[pcl_decoration::%s::fill] %s\n", getClassName().c_str(), message.c_str());
+    reportError("fill", message);
     output.clear();
     chart_.clear();
   };
-  if (!input_ || input_->empty())
-  {
-    fail("no input cloud (or an empty one)");
+  if (!initSurfaceCompute("fill"))
     return;
-  }
-  if (!surface_ || surface_->empty())
-  {
-    fail("no base surface (fit one with BSplineSurfaceFitting)");
-    return;
-  }
-  if (!initCompute())
-  {
-    fail("no usable input indices");
-    return;
-  }
   // Every finite point of the scan, flagged background when it is one of the indices.
   std::vector<char> background(input_->size(), 0);
   for (const auto index : *indices_)

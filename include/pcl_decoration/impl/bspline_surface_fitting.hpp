@@ -22,8 +22,7 @@ BSplineSurfaceFitting<PointT>::compute(BSplineSurface& surface)
   rounds_ = 0;
   error_.clear();
   const auto fail = [&](const std::string& message) {
-    error_ = message;
-    PCL_ERROR("[pcl_decoration::%s::compute] %s\n", getClassName().c_str(), message.c_str());
+    reportError("compute", message);
     surface = BSplineSurface();
     heights_.clear();
     coordinates_.clear();

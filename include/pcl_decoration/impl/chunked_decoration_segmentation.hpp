@@ -32,15 +32,6 @@ upperMedian(std::vector<double>& values)
 }  // namespace detail
 
 template <typename PointT>
-bool
-ChunkedDecorationSegmentation<PointT>::fail(const std::string& message)
-{
-  error_ = message;
-  PCL_ERROR("[pcl_decoration::%s::segment] %s\n", getClassName().c_str(), message.c_str());
-  return false;
-}
-
-template <typename PointT>
 float
 ChunkedDecorationSegmentation<PointT>::along(pcl::index_t index) const
 {
@@ -138,7 +129,7 @@ ChunkedDecorationSegmentation<PointT>::slabBoundaries(const std::vector<float>& 
   std::ostringstream message;
   message << "Runs of at most " << most << " points cannot hold an overlap of " << parameters_.overlap
           << " limb radii (R " << radius_ << ") on both sides of a slab; allow more points per run.";
-  fail(message.str());
+  reportError("segment", message.str());
   return {};
 }
 
@@ -162,7 +153,7 @@ ChunkedDecorationSegmentation<PointT>::runChunk(const PointCloudConstPtr& cloud,
   chunk.part_count = parts.size();
   chunk.seconds = watch.getTimeSeconds();
   if (!pipeline.getErrorMessage().empty())
-    return fail(name + pipeline.getErrorMessage());
+    return reportError("segment", name + pipeline.getErrorMessage());
   return true;
 }
 
@@ -177,22 +168,16 @@ ChunkedDecorationSegmentation<PointT>::segment(std::vector<pcl::PointIndices>& p
   radius_ = 0.;
   if (!initCompute())
   {
-    fail("No input cloud.");
+    reportError("segment", "No input cloud.");
     return;
   }
   if (parameters_.max_chunk_points < 1000 || !(parameters_.overlap > 0.) || !std::isfinite(parameters_.overlap))
   {
-    fail("A chunk parameter is out of range (at least 1000 points per run, a positive overlap).");
+    reportError("segment", "A chunk parameter is out of range (at least 1000 points per run, a positive overlap).");
     deinitCompute();
     return;
   }
-  pcl::Indices finite;
-  for (const auto index : *indices_)
-  {
-    const PointT& point = (*input_)[index];
-    if (std::isfinite(point.x) && std::isfinite(point.y) && std::isfinite(point.z))
-      finite.push_back(index);
-  }
+  const pcl::Indices finite = finiteIndices();
   constexpr float kInf = std::numeric_limits<float>::infinity();
   if (finite.size() <= parameters_.max_chunk_points)
   {

@@ -50,15 +50,6 @@ joinParts(std::vector<int>& parent, std::vector<pcl::PointIndices>& parts)
 }  // namespace detail
 
 template <typename PointT>
-bool
-DecorationSegmentationPipeline<PointT>::fail(const std::string& message)
-{
-  error_ = message;
-  PCL_ERROR("[pcl_decoration::%s::segment] %s\n", getClassName().c_str(), message.c_str());
-  return false;
-}
-
-template <typename PointT>
 pcl::IndicesPtr
 DecorationSegmentationPipeline<PointT>::templateSample(const pcl::Indices& finite) const
 {
@@ -92,7 +83,7 @@ DecorationSegmentationPipeline<PointT>::segment(std::vector<pcl::PointIndices>& 
   spacing_ = 0.;
   if (!initCompute())
   {
-    fail("No input cloud.");
+    reportError("segment", "No input cloud.");
     return;
   }
   const DecorationSegmentationParameters& p = parameters_;
@@ -101,20 +92,14 @@ DecorationSegmentationPipeline<PointT>::segment(std::vector<pcl::PointIndices>& 
       !(p.part_height_fraction >= 0.) || !(p.part_height_fraction < 1.) || !(p.piece_gap >= 0.) ||
       !std::isfinite(p.point_spacing + p.graph_radius + p.sor_stddev + p.cluster_tolerance + p.piece_gap))
   {
-    fail("A parameter is out of range (counts must be positive, lengths must not be negative).");
+    reportError("segment", "A parameter is out of range (counts must be positive, lengths must not be negative).");
     deinitCompute();
     return;
   }
-  pcl::Indices finite;
-  for (const auto index : *indices_)
-  {
-    const PointT& point = (*input_)[index];
-    if (std::isfinite(point.x) && std::isfinite(point.y) && std::isfinite(point.z))
-      finite.push_back(index);
-  }
+  const pcl::Indices finite = finiteIndices();
   if (finite.size() < 10)
   {
-    fail("Too few finite points (" + std::to_string(finite.size()) + ").");
+    reportError("segment", "Too few finite points (" + std::to_string(finite.size()) + ").");
     deinitCompute();
     return;
   }
@@ -134,7 +119,7 @@ DecorationSegmentationPipeline<PointT>::segment(std::vector<pcl::PointIndices>& 
     mae.compute(axis_);
     if (axis_.size() < 2)
     {
-      fail("No usable medial axis: " + mae.getErrorMessage());
+      reportError("segment", "No usable medial axis: " + mae.getErrorMessage());
       deinitCompute();
       return;
     }
@@ -165,7 +150,7 @@ DecorationSegmentationPipeline<PointT>::segment(std::vector<pcl::PointIndices>& 
   rsc.compute(*surface);
   if (surface->size() != template_indices->size() || !rsc.getProfiles())
   {
-    fail("The points cannot be classified around the axis.");
+    reportError("segment", "The points cannot be classified around the axis.");
     deinitCompute();
     return;
   }
@@ -188,7 +173,7 @@ DecorationSegmentationPipeline<PointT>::segment(std::vector<pcl::PointIndices>& 
   dg.compute(alpha);
   if (alpha.size() != template_indices->size())
   {
-    fail("The differentiation graphs cannot be computed.");
+    reportError("segment", "The differentiation graphs cannot be computed.");
     deinitCompute();
     return;
   }
@@ -205,7 +190,7 @@ DecorationSegmentationPipeline<PointT>::segment(std::vector<pcl::PointIndices>& 
   segmentation_.filter(template_decoration_);
   if (!segmentation_.getErrorMessage().empty())
   {
-    fail(segmentation_.getErrorMessage());
+    reportError("segment", segmentation_.getErrorMessage());
     deinitCompute();
     return;
   }
@@ -290,7 +275,7 @@ DecorationSegmentationPipeline<PointT>::refine(const pcl::IndicesPtr& finite,
   const BSplineSurface::Ptr base(new BSplineSurface);
   fitting.compute(*base);
   if (!fitting.getErrorMessage().empty())
-    return fail("No base surface: " + fitting.getErrorMessage());
+    return reportError("segment", "No base surface: " + fitting.getErrorMessage());
   base_ = base;
   timings_.base_surface = watch.getTimeSeconds();
 
@@ -305,7 +290,7 @@ DecorationSegmentationPipeline<PointT>::refine(const pcl::IndicesPtr& finite,
   refinement.setParameters(parameters_.refinement);
   refinement.segment(refined_decoration_);
   if (!refinement.getErrorMessage().empty())
-    return fail("No height refinement: " + refinement.getErrorMessage());
+    return reportError("segment", "No height refinement: " + refinement.getErrorMessage());
   const std::vector<float>& heights = refinement.getHeights();
   heights_.assign(input_->size(), std::numeric_limits<float>::quiet_NaN());
   for (std::size_t e = 0; e < finite->size(); ++e)
@@ -347,7 +332,7 @@ DecorationSegmentationPipeline<PointT>::segmentLimbs(const std::vector<AxisCloud
     {
       if (static_cast<int>(b) == principal)
       {
-        fail("The main limb of a forked cloud: " + limb.getErrorMessage());
+        reportError("segment", "The main limb of a forked cloud: " + limb.getErrorMessage());
         parts.clear();
         limbs_.clear();
         part_limbs_.clear();

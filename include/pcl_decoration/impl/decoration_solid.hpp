@@ -41,26 +41,12 @@ DecorationSolid<PointT>::compute(pcl::PointCloud<pcl::PointNormal>& cloud, pcl::
   info_ = DecorationSolidInfo();
   error_.clear();
   const auto fail = [&](const std::string& message) {
-    error_ = message;
-    PCL_ERROR("[pcl_decoration::%s::compute] %s\n", getClassName().c_str(), message.c_str());
+    reportError("compute", message);
     cloud.clear();
     mesh = pcl::PolygonMesh();
   };
-  if (!input_ || input_->empty())
-  {
-    fail("no input cloud (or an empty one)");
+  if (!initSurfaceCompute("compute"))
     return;
-  }
-  if (!surface_ || surface_->empty())
-  {
-    fail("no base surface (fit one with BSplineSurfaceFitting)");
-    return;
-  }
-  if (!initCompute())
-  {
-    fail("no usable part indices");
-    return;
-  }
   Eigen::Matrix3Xd part, part_chart, around, around_chart;
   project(*indices_, part, part_chart);
   if (surrounding_ && part.cols() > 0)

@@ -17,15 +17,12 @@ DifferentiationGraphFeature<PointInT, PointOutT>::initCompute()
   ring_graphs_.clear();
   strip_graphs_.clear();
   used_radius_ = 0.;
+  error_.clear();
   if (!pcl::PCLBase<PointInT>::initCompute())
-  {
-    PCL_ERROR("[pcl_decoration::%s::compute] No input cloud.\n", getClassName().c_str());
-    return false;
-  }
+    return reportError("compute", "No input cloud.");
   const auto fail = [this](const char* message) {
-    PCL_ERROR("[pcl_decoration::%s::compute] %s\n", getClassName().c_str(), message);
     pcl::PCLBase<PointInT>::deinitCompute();
-    return false;
+    return reportError("compute", message);
   };
   if (input_->empty() || indices_->empty())
     return fail("The input cloud is empty.");

@@ -23,28 +23,14 @@ HeightRefinement<PointT>::segment(pcl::Indices& decoration)
   blobs_ = 0;
   error_.clear();
   const auto fail = [&](const std::string& message) {
-    error_ = message;
-    PCL_ERROR("[pcl_decoration::%s::segment] %s\n", getClassName().c_str(), message.c_str());
+    reportError("segment", message);
     labels_.clear();
     heights_.clear();
     smoothed_.clear();
     strays_.clear();
   };
-  if (!input_)
-  {
-    fail("no input cloud");
+  if (!initSurfaceCompute("segment"))
     return;
-  }
-  if (!surface_ || surface_->empty())
-  {
-    fail("no base surface");
-    return;
-  }
-  if (!initCompute())
-  {
-    fail("no usable input (empty cloud or indices)");
-    return;
-  }
   const std::size_t count = indices_->size();
   if (!coordinates_.empty() && coordinates_.size() != count)
   {

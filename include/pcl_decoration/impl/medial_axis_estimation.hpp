@@ -18,8 +18,7 @@ pcl_decoration::MedialAxisEstimation<PointT>::compute(AxisCloud& axis)
   error_.clear();
   if (!initCompute())
   {
-    error_ = "no input cloud";
-    PCL_ERROR("[pcl_decoration::%s::compute] No input cloud.\n", getClassName().c_str());
+    reportError("compute", "no input cloud");
     return;
   }
   // The finite points of the indices, centred on their centroid (keeps float precision far from
@@ -57,7 +56,7 @@ pcl_decoration::MedialAxisEstimation<PointT>::compute(AxisCloud& axis)
   {
     branches_.clear();
     principal_ = -1;
-    PCL_ERROR("[pcl_decoration::%s::compute] %s\n", getClassName().c_str(), error_.c_str());
+    reportError("compute", error_);
     return;
   }
   const Eigen::Vector3f offset = centroid.cast<float>();

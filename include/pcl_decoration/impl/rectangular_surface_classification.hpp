@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <string>
 
 namespace pcl_decoration
 {
@@ -59,13 +60,12 @@ estimatePointSpacing(const typename pcl::PointCloud<PointT>::ConstPtr& cloud, co
 
 template <typename PointT>
 bool
-RectangularSurfaceClassification<PointT>::prepareAxis(std::vector<AxisFrame>& frames) const
+RectangularSurfaceClassification<PointT>::prepareAxis(std::vector<AxisFrame>& frames)
 {
   if (!axis_ || axis_->size() < 2)
   {
-    PCL_ERROR("[pcl_decoration::%s::compute] The axis needs at least two samples (has %zu).\n", getClassName().c_str(),
-              axis_ ? axis_->size() : std::size_t(0));
-    return false;
+    return reportError("compute", "The axis needs at least two samples (has " +
+                                      std::to_string(axis_ ? axis_->size() : std::size_t(0)) + ").");
   }
   const std::size_t n = axis_->size();
   frames.assign(n, AxisFrame());
@@ -74,8 +74,7 @@ RectangularSurfaceClassification<PointT>::prepareAxis(std::vector<AxisFrame>& fr
     const AxisPoint& a = (*axis_)[i];
     if (!pcl::isFinite(a))
     {
-      PCL_ERROR("[pcl_decoration::%s::compute] Axis sample %zu is not finite.\n", getClassName().c_str(), i);
-      return false;
+      return reportError("compute", "Axis sample " + std::to_string(i) + " is not finite.");
     }
     frames[i].c = a.getVector3fMap().template cast<double>();
   }
@@ -90,17 +89,14 @@ RectangularSurfaceClassification<PointT>::prepareAxis(std::vector<AxisFrame>& fr
       f.t = frames[std::min(i + 1, n - 1)].c - frames[i > 0 ? i - 1 : 0].c;
     if (!f.t.allFinite() || f.t.norm() < 1e-12)
     {
-      PCL_ERROR("[pcl_decoration::%s::compute] Axis sample %zu has no tangent.\n", getClassName().c_str(), i);
-      return false;
+      return reportError("compute", "Axis sample " + std::to_string(i) + " has no tangent.");
     }
     f.t.normalize();
     f.n = Eigen::Map<const Eigen::Vector3f>(a.normal).template cast<double>();
     f.n -= f.n.dot(f.t) * f.t;
     if (!f.n.allFinite() || f.n.norm() < 1e-6)
     {
-      PCL_ERROR("[pcl_decoration::%s::compute] Axis sample %zu has no normal N_i across its tangent.\n",
-                getClassName().c_str(), i);
-      return false;
+      return reportError("compute", "Axis sample " + std::to_string(i) + " has no normal N_i across its tangent.");
     }
     f.n.normalize();
     // B_i = N_i x T_i (paper §3.1), keeping the handedness of the given binormal if it has one.
@@ -246,21 +242,23 @@ RectangularSurfaceClassification<PointT>::compute(SurfaceCloud& output)
   output.width = output.height = 0;
   profiles_ = std::make_shared<RectangularSurfaceProfiles>();
   corners_.clear();
+  error_.clear();
   if (!initCompute())
   {
-    PCL_ERROR("[pcl_decoration::%s::compute] No input cloud.\n", getClassName().c_str());
+    reportError("compute", "No input cloud.");
     return;
   }
   if (input_->empty() || indices_->empty())
   {
-    PCL_ERROR("[pcl_decoration::%s::compute] The input cloud is empty.\n", getClassName().c_str());
+    reportError("compute", "The input cloud is empty.");
     deinitCompute();
     return;
   }
   if (sector_count_ < 0 || sector_count_ > kMaxSectorCount || !(point_spacing_ >= 0.) || !std::isfinite(point_spacing_))
   {
-    PCL_ERROR("[pcl_decoration::%s::compute] Invalid parameter: sector count %d (0..%d), point spacing %g.\n",
-              getClassName().c_str(), sector_count_, kMaxSectorCount, point_spacing_);
+    reportError("compute", "Invalid parameter: sector count " + std::to_string(sector_count_) + " (0.." +
+                               std::to_string(kMaxSectorCount) + "), point spacing " + std::to_string(point_spacing_) +
+                               ".");
     deinitCompute();
     return;
   }

@@ -17,11 +17,7 @@ template <typename PointT>
 bool
 TemplateDecorationSegmentation<PointT>::prepare()
 {
-  const auto fail = [this](const std::string& message) {
-    error_ = message;
-    PCL_ERROR("[pcl_decoration::%s::filter] %s\n", getClassName().c_str(), message.c_str());
-    return false;
-  };
+  const auto fail = [this](const std::string& message) { return reportError("filter", message); };
   const TemplateSegmentationParameters& p = parameters_;
   if (input_->empty() || indices_->empty())
     return fail("The input cloud is empty.");
@@ -272,8 +268,7 @@ TemplateDecorationSegmentation<PointT>::applyFilter(pcl::Indices& indices)
   falling_ = standardFormTemplate(scale_.form, scale_.radius, template_spacing, signed_angle, false);
   if (rising_.empty() || falling_.empty())
   {
-    error_ = "The standard form is degenerate (check a, b and d_l).";
-    PCL_ERROR("[pcl_decoration::%s::filter] %s\n", getClassName().c_str(), error_.c_str());
+    reportError("filter", "The standard form is degenerate (check a, b and d_l).");
     return;
   }
 
