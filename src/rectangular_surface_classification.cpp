@@ -3,6 +3,7 @@
 
 #include <pcl/point_types.h>
 
+#include <algorithm>
 #include <numeric>
 
 namespace pcl_decoration
@@ -98,6 +99,41 @@ makeRectangularSurfaceProfiles(const pcl::PointCloud<RectangularSurfacePoint>& s
   profiles.unassigned = std::move(unassigned);
   return true;
 }
+
+namespace detail
+{
+std::vector<double>
+ringRadii(const std::vector<double>& axis_radii, const pcl::PointCloud<RectangularSurfacePoint>& surface,
+          double& limb_radius)
+{
+  std::vector<std::vector<float>> ring_distances(axis_radii.size());
+  for (const RectangularSurfacePoint& point : surface)
+    if (point.ring >= 0)
+      ring_distances[point.ring].push_back(point.u_d);
+  const auto median = [](std::vector<float> values) {
+    if (values.empty())
+      return 0.;
+    auto middle = values.begin() + values.size() / 2;
+    std::nth_element(values.begin(), middle, values.end());
+    return static_cast<double>(*middle);
+  };
+  std::vector<float> all_radii;
+  for (const double radius : axis_radii)
+    if (radius > 0.)
+      all_radii.push_back(static_cast<float>(radius));
+  std::vector<double> ring_radius(axis_radii.size());
+  for (std::size_t i = 0; i < axis_radii.size(); ++i)
+    ring_radius[i] = axis_radii[i] > 0. ? axis_radii[i] : median(ring_distances[i]);
+  if (all_radii.empty())
+    for (const auto& distances : ring_distances)
+      all_radii.insert(all_radii.end(), distances.begin(), distances.end());
+  limb_radius = median(all_radii);
+  for (auto& r : ring_radius)
+    if (!(r > 0.))
+      r = limb_radius > 0. ? limb_radius : 1.;
+  return ring_radius;
+}
+}  // namespace detail
 }  // namespace pcl_decoration
 
 PCL_DECORATION_INSTANTIATE(pcl_decoration::RectangularSurfaceClassification)

@@ -12,7 +12,7 @@
  * largest bend, E_neg the sample where the run is entered, E_pos where it is left.
  */
 
-#include <pcl_decoration/differentiation_graph_feature.h>
+#include <pcl_decoration/profile.h>
 #include <pcl_decoration/standard_form_template.h>
 
 #include <cstddef>

@@ -7,6 +7,7 @@
 
 #include <pcl_decoration/point_types.h>
 #include <pcl_decoration/stage.h>
+#include <pcl_decoration/profile.h>
 #include <pcl_decoration/rectangular_surface_classification.h>
 
 #include <pcl/features/feature.h>
@@ -16,42 +17,6 @@
 
 namespace pcl_decoration
 {
-/** \brief The default neighbour radius of the differentiation graphs, in median point spacings h:
- *  DifferentiationGraphFeature's, TemplateDecorationSegmentation's and the pipeline's (measured:
- *  8 h misses thin bands, docs/design.md §6). */
-constexpr double kGraphRadiusSpacings = 12.;
-
-/** \brief A profile with its differentiation graph: alpha[k] belongs to sample (l[k], d[k]). */
-struct DifferentiationGraph : Profile
-{
-  std::vector<float> alpha;   ///< tangent-variation angle (radians), NaN where undefined
-  bool signed_angle = false;  ///< alpha signed (see tangentVariation()), else in [0, pi]
-};
-
-/** \brief The tangent-variation angle alpha of every sample of a profile sorted by l (paper §3.2,
- *  Eq. 1): the neighbours of p_k within \a radius in the (l, d) plane are split into a left side
- *  (before p_k in the l order) and a right side (after it); a total-least-squares line through
- *  each side (its principal direction, so steep walls are fitted too) gives v1, oriented from the
- *  left points towards p_k, and v2, oriented from p_k towards the right points;
- *  alpha_k = arccos(v1 . v2 / (|v1| |v2|)) in [0, pi] (computed as atan2(|v1 x v2|, v1 . v2) for
- *  accuracy). A straight profile gives 0, the flat level; a bend gives its turning angle.
- *  A periodic profile (a ring, profile.period > 0) wraps around: the last samples are neighbours
- *  of the first ones (the radius is capped below half the period). alpha is NaN where a side has
- *  fewer than two neighbours (the ends of an open profile, isolated points).
- *
- *  With \a signed_angle, alpha carries the sign of v1 x v2: positive where the profile bends
- *  towards +d (concave: the foot of a rise, the bottom of a fall), negative where it bends towards
- *  -d (convex: the top edges of a raised band).
- *
- *  The neighbourhoods come from one sweep over the sorted samples (two pointers, no search): the
- *  work is O(n k) for n samples and k samples per l-window of width 2 \a radius.
- *  Synthetic profiles (the standard-form template of §3.3.1) use the same function.
- *  Returns an empty vector for an empty profile or a radius that is not positive. */
-std::vector<float> tangentVariation(const Profile& profile, double radius, bool signed_angle = false);
-
-/** \brief \a profile together with its tangentVariation(). */
-DifferentiationGraph computeDifferentiationGraph(const Profile& profile, double radius, bool signed_angle = false);
-
 /** \brief DifferentiationGraphFeature computes, for every point, the tangent-variation angle
  *  alpha (paper §3.2, Eq. 1; see tangentVariation()) of its u-profile (its ring, periodic) and of
  *  its v-profile (its strip along the axis), from the profiles of a

@@ -6,6 +6,7 @@
  */
 
 #include <pcl_decoration/point_types.h>
+#include <pcl_decoration/profile.h>
 #include <pcl_decoration/stage.h>
 
 #include <pcl/pcl_base.h>
@@ -17,43 +18,6 @@
 
 namespace pcl_decoration
 {
-/** \brief One expanded profile (paper §3.1, Fig. 2 (c), (d)): the points p = (l, d) of a ring or a
- *  strip, sorted by l. A ring's profile is periodic in l with period 2 pi R_i; a strip's is open.
- *  A synthetic profile (a template of the standard form, §3.3.1) has no \a indices.
- */
-struct Profile
-{
-  std::vector<float> l;  ///< expanded horizontal coordinate, ascending
-  std::vector<float> d;  ///< expanded vertical coordinate (distance from c_i or from the axis)
-  pcl::Indices indices;  ///< index of each sample in the input cloud (same size as l, or empty)
-  double period = 0.;    ///< > 0: l is periodic with this period (a ring); 0: open (a strip)
-
-  std::size_t
-  size() const
-  {
-    return l.size();
-  }
-  bool
-  periodic() const
-  {
-    return period > 0.;
-  }
-};
-
-/** \brief Every ring (u-group, fixed i) and strip (v-group, fixed j) of a rectangular surface
- *  classification, as profiles sorted by l, the points that could not be assigned, and the median
- *  point spacing of the cloud (0 when unknown). */
-struct RectangularSurfaceProfiles
-{
-  using Ptr = std::shared_ptr<RectangularSurfaceProfiles>;
-  using ConstPtr = std::shared_ptr<const RectangularSurfaceProfiles>;
-
-  std::vector<Profile> rings;   ///< one per axis sample c_i (possibly empty)
-  std::vector<Profile> strips;  ///< one per sector j = 0..m-1
-  pcl::Indices unassigned;      ///< input indices with ring == -1 (non-finite points), ascending
-  double point_spacing = 0.;    ///< median nearest-neighbour distance h of the input, 0 = unknown
-};
-
 /** \brief Group a per-point classification into its ring and strip profiles, each sorted by l
  *  (ties by input index, so the order is deterministic).
  *  \param[in] surface one entry per input point named by \a indices (surface[k] is point indices[k]);
@@ -67,6 +31,16 @@ struct RectangularSurfaceProfiles
 bool makeRectangularSurfaceProfiles(const pcl::PointCloud<RectangularSurfacePoint>& surface,
                                     const pcl::Indices& indices, const std::vector<double>& ring_periods,
                                     int sector_count, RectangularSurfaceProfiles& profiles);
+
+namespace detail
+{
+/** \brief The ring radii R_i of a classification (\a surface: ring and u_d of each point): the
+ *  axis' radius (\a axis_radii) where it is positive, else the median u_d of the ring's points;
+ *  where neither, \a limb_radius, the median of the positive axis radii (of every point's u_d
+ *  when the axis has none), or 1. */
+std::vector<double> ringRadii(const std::vector<double>& axis_radii,
+                              const pcl::PointCloud<RectangularSurfacePoint>& surface, double& limb_radius);
+}  // namespace detail
 
 /** \brief Median nearest-neighbour distance h of the finite points among \a indices of \a cloud,
  *  over a deterministic subset of about \a sample_count query points chosen by a hash of their
@@ -244,6 +218,8 @@ private:
     double radius = 0.;
   };
 
+  /** \brief The axis as \a frames, and the chunk spheres of the nearest-sample search; false
+   *  (error reported) where a sample is not finite or has no frame. */
   bool prepareAxis(std::vector<AxisFrame>& frames);
   /** \brief Nearest axis sample to \a p (exact, with a bounding-sphere pruning over chunks of
    *  consecutive samples); \a bounds is scratch space. */

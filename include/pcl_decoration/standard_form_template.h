@@ -5,8 +5,7 @@
  *        similarity mu_k of a differentiation graph around a candidate with it (§3.3.2, Eq. 2).
  */
 
-#include <pcl_decoration/differentiation_graph_feature.h>
-#include <pcl_decoration/rectangular_surface_classification.h>
+#include <pcl_decoration/profile.h>
 
 #include <vector>
 

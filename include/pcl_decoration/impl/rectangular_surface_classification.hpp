@@ -118,6 +118,22 @@ RectangularSurfaceClassification<PointT>::prepareAxis(std::vector<AxisFrame>& fr
     for (std::size_t i = 1; i < n; ++i)
       frames[i].s = frames[i - 1].s + (frames[i].c - frames[i - 1].c).norm();
   }
+  // Bounding spheres of chunks of about sqrt(n) samples: the nearest-sample search skips the
+  // chunks that cannot hold it.
+  chunk_size_ = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(std::sqrt(double(frames.size())))));
+  chunk_spheres_.clear();
+  for (std::size_t start = 0; start < frames.size(); start += chunk_size_)
+  {
+    const std::size_t end = std::min(frames.size(), start + chunk_size_);
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    for (std::size_t i = start; i < end; ++i)
+      centre += frames[i].c;
+    centre /= double(end - start);
+    double radius = 0.;
+    for (std::size_t i = start; i < end; ++i)
+      radius = std::max(radius, (frames[i].c - centre).norm());
+    chunk_spheres_.emplace_back(centre.x(), centre.y(), centre.z(), radius);
+  }
   return true;
 }
 
@@ -268,21 +284,6 @@ RectangularSurfaceClassification<PointT>::compute(SurfaceCloud& output)
     deinitCompute();
     return;
   }
-  chunk_size_ = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(std::sqrt(double(frames.size())))));
-  chunk_spheres_.clear();
-  for (std::size_t start = 0; start < frames.size(); start += chunk_size_)
-  {
-    const std::size_t end = std::min(frames.size(), start + chunk_size_);
-    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-    for (std::size_t i = start; i < end; ++i)
-      centre += frames[i].c;
-    centre /= double(end - start);
-    double radius = 0.;
-    for (std::size_t i = start; i < end; ++i)
-      radius = std::max(radius, (frames[i].c - centre).norm());
-    chunk_spheres_.emplace_back(centre.x(), centre.y(), centre.z(), radius);
-  }
-
   // Pass 1: ring, angle and the distances of every finite point.
   const std::size_t count = indices_->size();
   const float nan = std::numeric_limits<float>::quiet_NaN();
@@ -320,33 +321,12 @@ RectangularSurfaceClassification<PointT>::compute(SurfaceCloud& output)
       out.v_d = static_cast<float>(v[1]);
     }
   }
-  std::vector<std::vector<float>> ring_distances(frames.size());
-  for (std::size_t k = 0; k < count; ++k)
-    if (output[k].ring >= 0)
-      ring_distances[output[k].ring].push_back(output[k].u_d);
-
   // Ring radii R_i: the axis' radius, else the median distance of the ring's points.
-  const auto median = [](std::vector<float> values) {
-    if (values.empty())
-      return 0.;
-    auto middle = values.begin() + values.size() / 2;
-    std::nth_element(values.begin(), middle, values.end());
-    return static_cast<double>(*middle);
-  };
-  std::vector<float> all_radii;
-  for (const auto& f : frames)
-    if (f.radius > 0.)
-      all_radii.push_back(static_cast<float>(f.radius));
-  std::vector<double> ring_radius(frames.size());
+  std::vector<double> axis_radii(frames.size());
   for (std::size_t i = 0; i < frames.size(); ++i)
-    ring_radius[i] = frames[i].radius > 0. ? frames[i].radius : median(ring_distances[i]);
-  if (all_radii.empty())
-    for (const auto& distances : ring_distances)
-      all_radii.insert(all_radii.end(), distances.begin(), distances.end());
-  const double limb_radius = median(all_radii);
-  for (auto& r : ring_radius)
-    if (!(r > 0.))
-      r = limb_radius > 0. ? limb_radius : 1.;
+    axis_radii[i] = frames[i].radius;
+  double limb_radius = 0.;
+  const std::vector<double> ring_radius = detail::ringRadii(axis_radii, output, limb_radius);
 
   // Sector count m: a strip about 4 point spacings wide unless set.
   double spacing = point_spacing_;
