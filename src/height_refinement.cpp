@@ -980,6 +980,75 @@ chartCellOrder(const Eigen::Matrix2Xd& chart, double min_base_radius, double poi
   return order;
 }
 
+ChartEntries
+arrangeOnChart(const BSplineSurface& surface, const HugePageVector<Eigen::Vector4d>& located)
+{
+  const std::size_t count = located.size();
+  std::vector<std::size_t> entry;
+  entry.reserve(count);
+  double min_base_radius = std::numeric_limits<double>::max(), max_radius = 0.;
+  for (std::size_t e = 0; e < count; ++e)
+    if (located[e].allFinite())
+    {
+      entry.push_back(e);
+      min_base_radius = std::min(min_base_radius, located[e](3));
+      max_radius = std::max(max_radius, located[e](2));
+    }
+  const std::size_t n = entry.size();
+  // Where the limb ends in a closed shape (a foot, a fist) the base radius comes near zero, or below
+  // it where the spline overshoots at the tip: the chart grid's columns are sized at a twentieth of
+  // R at least (the neighbour search stays exact wherever the base is wider than that).
+  min_base_radius = std::max(min_base_radius, 0.05 * surface.getRadius());
+  // Strays past the base surface's ends (its fit leaves a far tail out) sit in the chart at most
+  // two knot intervals beyond them: a chart as long as its farthest stray made every cell as large
+  // (four strays up to 1.8e5 R off made the 90k arm's refinement 30 times slower). Chart distances
+  // only shrink, so the neighbour search stays exact; the heights keep the true coordinates.
+  const double knot = (surface.getMaxS() - surface.getMinS()) / surface.getIntervalsS();
+  const double chart_lo = surface.getMinS() - 2. * knot, chart_hi = surface.getMaxS() + 2. * knot;
+  Eigen::Matrix2Xd chart(2, static_cast<Eigen::Index>(n));
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t pf = 0; pf < static_cast<std::ptrdiff_t>(n); ++pf)
+  {
+    const Eigen::Vector4d& c = located[entry[static_cast<std::size_t>(pf)]];
+    chart.col(pf) << std::clamp(c(0), chart_lo, chart_hi), c(1);
+  }
+  // The entries in a spatial order, so that the neighbour search, the smoothing and the strips read
+  // neighbours near in memory (the indices' order need not be spatial); arrival keeps each one's
+  // place in the indices' order, for what must not depend on the order.
+  std::vector<int> arrival = chartCellOrder(chart, min_base_radius, 16.);
+  chart = chart(Eigen::all, arrival).eval();
+  {
+    std::vector<std::size_t> placed(n);
+    for (std::size_t f = 0; f < n; ++f)
+      placed[f] = entry[static_cast<std::size_t>(arrival[f])];
+    entry.swap(placed);
+  }
+  ChartEntries arranged;
+  arranged.entry = std::move(entry);
+  arranged.chart = std::move(chart);
+  arranged.arrival = std::move(arrival);
+  arranged.min_base_radius = min_base_radius;
+  arranged.max_radius = max_radius;
+  return arranged;
+}
+
+std::vector<char>
+seedFlags(const pcl::Indices& indices, std::size_t cloud_size, const ChartEntries& arranged, const pcl::Indices& seeds)
+{
+  const std::size_t n = arranged.entry.size();
+  // Serial: repeated indices keep their last entry in the indices' order.
+  std::vector<int> position(cloud_size, -1), place(n);
+  for (std::size_t f = 0; f < n; ++f)
+    place[static_cast<std::size_t>(arranged.arrival[f])] = static_cast<int>(f);
+  for (const int f : place)
+    position[indices[arranged.entry[static_cast<std::size_t>(f)]]] = f;
+  std::vector<char> flags(n, 0);
+  for (const auto index : seeds)
+    if (index >= 0 && static_cast<std::size_t>(index) < cloud_size && position[index] >= 0)
+      flags[position[index]] = 1;
+  return flags;
+}
+
 double
 defaultHeightWeight(const Eigen::Matrix2Xd& chart, double radius, double sigma)
 {

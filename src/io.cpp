@@ -138,24 +138,20 @@ asciiBodyIsNumeric(const std::string& path, std::uint64_t body_offset, std::stri
   return true;
 }
 
-/** \brief Checks a PCD header (format of PCL's PCD v0.7) against the size of the file; \a points
- *  is the number of points it announces. */
-bool
-checkPcdHeader(const std::string& path, std::uint64_t file_size, std::uint64_t& points, std::string& error)
+/** \brief The keywords of a PCD header (PCL's PCD v0.7). */
+struct PcdHeader
 {
-  std::vector<std::string> lines;
-  std::uint64_t body_offset = 0;
-  if (!readHeaderLines(path, "DATA", lines, body_offset))
-  {
-    error = "not a PCD file (no PCD header ending in a DATA line)";
-    return false;
-  }
   std::vector<std::string> fields, types;
   std::vector<std::uint64_t> sizes, counts;
-  std::uint64_t width = 0, height = 1;
-  points = 0;
+  std::uint64_t width = 0, height = 1, points = 0;
   bool have_width = false, have_points = false;
   std::string data;
+};
+
+/** \brief Reads the header \a lines into \a header; false with \a error at a malformed line. */
+bool
+parsePcdHeader(const std::vector<std::string>& lines, PcdHeader& header, std::string& error)
+{
   for (const std::string& line : lines)
   {
     std::istringstream words(line);
@@ -180,21 +176,21 @@ checkPcdHeader(const std::string& path, std::uint64_t file_size, std::uint64_t& 
     if (keyword == "VERSION" || keyword == "VIEWPOINT")
       continue;
     else if (keyword == "FIELDS" || keyword == "COLUMNS")
-      fields = values;
+      header.fields = values;
     else if (keyword == "SIZE")
-      ok = parseCounts(sizes);
+      ok = parseCounts(header.sizes);
     else if (keyword == "TYPE")
-      types = values;
+      header.types = values;
     else if (keyword == "COUNT")
-      ok = parseCounts(counts);
+      ok = parseCounts(header.counts);
     else if (keyword == "WIDTH")
-      ok = have_width = values.size() == 1 && parseCount(values[0], width);
+      ok = header.have_width = values.size() == 1 && parseCount(values[0], header.width);
     else if (keyword == "HEIGHT")
-      ok = values.size() == 1 && parseCount(values[0], height);
+      ok = values.size() == 1 && parseCount(values[0], header.height);
     else if (keyword == "POINTS")
-      ok = have_points = values.size() == 1 && parseCount(values[0], points);
+      ok = header.have_points = values.size() == 1 && parseCount(values[0], header.points);
     else if (keyword == "DATA")
-      ok = values.size() == 1 && !(data = values[0]).empty();
+      ok = values.size() == 1 && !(header.data = values[0]).empty();
     else
       ok = false;
     if (!ok)
@@ -203,53 +199,29 @@ checkPcdHeader(const std::string& path, std::uint64_t file_size, std::uint64_t& 
       return false;
     }
   }
-  if (counts.empty())
-    counts.assign(fields.size(), 1);
-  if (fields.empty() || sizes.size() != fields.size() || types.size() != fields.size() ||
-      counts.size() != fields.size() || !have_width)
-  {
-    error = "malformed PCD header (FIELDS, SIZE, TYPE, COUNT or WIDTH missing or inconsistent)";
-    return false;
-  }
-  std::uint64_t point_step = 0, values_per_point = 0;
-  for (std::size_t f = 0; f < fields.size(); ++f)
-  {
-    const std::uint64_t s = sizes[f];
-    const bool size_ok = (types[f] == "F" && (s == 4 || s == 8)) ||
-                         ((types[f] == "I" || types[f] == "U") && (s == 1 || s == 2 || s == 4 || s == 8));
-    if (!size_ok || counts[f] == 0 || counts[f] > 4096)
-    {
-      error = "malformed PCD header (field '" + fields[f] + "' has an invalid TYPE, SIZE or COUNT)";
-      return false;
-    }
-    point_step += s * counts[f];
-    values_per_point += counts[f];
-  }
-  if (!have_points)
-    points = width * height;
-  if (width > kMaxPoints || height > kMaxPoints || points != width * height)
-  {
-    error = "malformed PCD header (POINTS is not WIDTH x HEIGHT)";
-    return false;
-  }
-  if (points == 0)
-  {
-    error = "the file has no points";
-    return false;
-  }
+  return true;
+}
+
+/** \brief Whether the body of a PCD file (from \a body_offset to \a file_size) holds the points
+ *  its header announces, \a point_step bytes or \a values_per_point values each; false with
+ *  \a error for a non-numeric ASCII value or an unknown DATA type. */
+bool
+pcdBodyIsComplete(const std::string& path, std::uint64_t file_size, std::uint64_t body_offset, const PcdHeader& header,
+                  std::uint64_t point_step, std::uint64_t values_per_point, bool& complete, std::string& error)
+{
   const std::uint64_t body = file_size - std::min(file_size, body_offset);
-  bool complete = true;
+  const std::uint64_t points = header.points;
   std::string bad_word;
-  if (data == "ascii" && !asciiBodyIsNumeric(path, body_offset, bad_word))
+  if (header.data == "ascii" && !asciiBodyIsNumeric(path, body_offset, bad_word))
   {
     error = "malformed PCD file: '" + bad_word + "' is not a number";
     return false;
   }
-  if (data == "ascii")  // at least one character per value, and a complete last line
+  if (header.data == "ascii")  // at least one character per value, and a complete last line
     complete = body >= points * values_per_point && lastLineWordCount(path, body_offset) == values_per_point;
-  else if (data == "binary")
+  else if (header.data == "binary")
     complete = body >= points * point_step;
-  else if (data == "binary_compressed")
+  else if (header.data == "binary_compressed")
   {
     std::uint32_t sizes_of_block[2] = {0, 0};
     std::ifstream file(path, std::ios::binary);
@@ -259,9 +231,68 @@ checkPcdHeader(const std::string& path, std::uint64_t file_size, std::uint64_t& 
   }
   else
   {
-    error = "unknown PCD DATA type '" + data + "'";
+    error = "unknown PCD DATA type '" + header.data + "'";
     return false;
   }
+  return true;
+}
+
+/** \brief Checks a PCD header (format of PCL's PCD v0.7) against the size of the file; \a points
+ *  is the number of points it announces. */
+bool
+checkPcdHeader(const std::string& path, std::uint64_t file_size, std::uint64_t& points, std::string& error)
+{
+  std::vector<std::string> lines;
+  std::uint64_t body_offset = 0;
+  if (!readHeaderLines(path, "DATA", lines, body_offset))
+  {
+    error = "not a PCD file (no PCD header ending in a DATA line)";
+    return false;
+  }
+  PcdHeader header;
+  points = 0;
+  if (!parsePcdHeader(lines, header, error))
+    return false;
+  if (header.counts.empty())
+    header.counts.assign(header.fields.size(), 1);
+  const std::size_t field_count = header.fields.size();
+  if (header.fields.empty() || header.sizes.size() != field_count || header.types.size() != field_count ||
+      header.counts.size() != field_count || !header.have_width)
+  {
+    error = "malformed PCD header (FIELDS, SIZE, TYPE, COUNT or WIDTH missing or inconsistent)";
+    return false;
+  }
+  std::uint64_t point_step = 0, values_per_point = 0;
+  for (std::size_t f = 0; f < field_count; ++f)
+  {
+    const std::uint64_t s = header.sizes[f];
+    const std::string& type = header.types[f];
+    const bool size_ok =
+        (type == "F" && (s == 4 || s == 8)) || ((type == "I" || type == "U") && (s == 1 || s == 2 || s == 4 || s == 8));
+    if (!size_ok || header.counts[f] == 0 || header.counts[f] > 4096)
+    {
+      error = "malformed PCD header (field '" + header.fields[f] + "' has an invalid TYPE, SIZE or COUNT)";
+      return false;
+    }
+    point_step += s * header.counts[f];
+    values_per_point += header.counts[f];
+  }
+  if (!header.have_points)
+    header.points = header.width * header.height;
+  points = header.points;
+  if (header.width > kMaxPoints || header.height > kMaxPoints || points != header.width * header.height)
+  {
+    error = "malformed PCD header (POINTS is not WIDTH x HEIGHT)";
+    return false;
+  }
+  if (points == 0)
+  {
+    error = "the file has no points";
+    return false;
+  }
+  bool complete = true;
+  if (!pcdBodyIsComplete(path, file_size, body_offset, header, point_step, values_per_point, complete, error))
+    return false;
   if (!complete)
   {
     error = "truncated PCD file (the header announces " + std::to_string(points) +

@@ -269,30 +269,15 @@ describe(const char* what, double value)
   line << what << value;
   return line.str();
 }
-}  // namespace
-
-namespace detail
-{
+/** \brief The limb's shape from its second moments: whether \a p is elongated, and the direction
+ *  its axis runs (the principal direction; a short tube's from its normals, on the evened copy it
+ *  leaves in \a evened), pointing to the positive side of its largest coordinate. False, with
+ *  \a error, for a cloud that has no limb axis (coincident points, a plane, a blob). */
 bool
-estimateMedialAxis(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const MedialAxisParameters& parameters,
-                   const pcl::search::Search<pcl::PointXYZ>::Ptr& search,
-                   std::vector<pcl::PointCloud<AxisPoint>>& branches, int& principal, MedialAxisStatistics& statistics,
-                   std::string& error)
+limbShape(const pcl::PointCloud<pcl::PointXYZ>& cloud, const Eigen::Matrix3Xf& p,
+          const MedialAxisParameters& parameters, bool& elongated, Eigen::Vector3f& direction,
+          pcl::PointCloud<pcl::PointXYZ>::Ptr& evened, MedialAxisStatistics& statistics, std::string& error)
 {
-  const Clock::time_point start = Clock::now();
-  branches.clear();
-  principal = -1;
-  statistics = MedialAxisStatistics();
-  statistics.points = cloud->size();
-  error = invalidParameter(parameters);
-  if (!error.empty())
-    return false;
-  if (cloud->size() < 10)
-  {
-    error = describe("fewer than 10 finite points: ", static_cast<double>(cloud->size()));
-    return false;
-  }
-  const Eigen::Matrix3Xf p = cloud->getMatrixXfMap(3, 4, 0);
   // Squared distances must fit a float (3.4e38): far beyond any scan in any unit.
   const float extent = (p.rowwise().maxCoeff() - p.rowwise().minCoeff()).maxCoeff();
   if (!(extent <= 1e15f))
@@ -323,12 +308,11 @@ estimateMedialAxis(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const 
   }
   // A limb up to about 3 radii long is not elongated (an open tube of length L and radius R:
   // eigenvalues L^2 / 12 and R^2 / 2; 3 R measured 1.3), but its normals still say where its axis runs.
-  const bool elongated = lambda(2) >= parameters.min_elongation * lambda(1);
-  Eigen::Vector3f direction = eig.eigenvectors().col(2).cast<float>();
-  pcl::PointCloud<pcl::PointXYZ>::Ptr evened;
+  elongated = lambda(2) >= parameters.min_elongation * lambda(1);
+  direction = eig.eigenvectors().col(2).cast<float>();
   if (!elongated)
   {
-    evened = voxelEvenedCopy(*cloud, parameters.working_point_count);
+    evened = voxelEvenedCopy(cloud, parameters.working_point_count);
     double ratio;
     direction = tubeDirection(evened, ratio);
     if (!(ratio < kShortTubeNormalRatio))
@@ -346,57 +330,68 @@ estimateMedialAxis(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const 
   direction.cwiseAbs().maxCoeff(&largest);
   if (direction(largest) < 0.f)
     direction = -direction;
+  return true;
+}
 
-  // The skeleton, or the principal axis.
-  std::vector<MedialBranch> axis;
-  if (parameters.method != MedialAxisMethod::PcaCentred && elongated)
+/** \brief The branches of an elongated cloud's skeleton (L1MedialSkeleton on the evened copy it
+ *  leaves in \a evened), or, for a cloud that forks, its limbs from the level sets
+ *  (LevelSetSkeleton); none where the skeleton found nothing usable (the caller then starts from
+ *  the principal axis). False, with \a error, only where the method is the pure L1 skeleton. */
+bool
+skeletonBranches(const pcl::PointCloud<pcl::PointXYZ>& cloud, const MedialAxisParameters& parameters,
+                 const pcl::search::Search<pcl::PointXYZ>::Ptr& search, pcl::PointCloud<pcl::PointXYZ>::Ptr& evened,
+                 std::vector<MedialBranch>& axis, MedialAxisStatistics& statistics, std::string& error)
+{
+  evened = voxelEvenedCopy(cloud, parameters.working_point_count);
+  statistics.working_points = evened->size();
+  L1MedialSkeleton skeleton;
+  skeleton.setInputCloud(evened);
+  skeleton.setSearchMethod(search);
+  skeleton.setParameters(parameters);
+  const bool found = skeleton.compute(axis);
+  statistics.samples = skeleton.getSamples().size();
+  statistics.stages = skeleton.getStageCount();
+  statistics.iterations = skeleton.getIterationCount();
+  float longest = 0.f;
+  for (const MedialBranch& branch : axis)
+    longest = std::max(longest, branch.length());
+  if (!found || !(longest > skeleton.getSkeletonRadius()))
   {
-    evened = voxelEvenedCopy(*cloud, parameters.working_point_count);
-    statistics.working_points = evened->size();
-    L1MedialSkeleton skeleton;
-    skeleton.setInputCloud(evened);
-    skeleton.setSearchMethod(search);
-    skeleton.setParameters(parameters);
-    const bool found = skeleton.compute(axis);
-    statistics.samples = skeleton.getSamples().size();
-    statistics.stages = skeleton.getStageCount();
-    statistics.iterations = skeleton.getIterationCount();
-    float longest = 0.f;
-    for (const MedialBranch& branch : axis)
-      longest = std::max(longest, branch.length());
-    if (!found || !(longest > skeleton.getSkeletonRadius()))
+    axis.clear();
+    if (parameters.method == MedialAxisMethod::L1Skeleton)
     {
-      axis.clear();
-      if (parameters.method == MedialAxisMethod::L1Skeleton)
-      {
-        error = "the L1-medial skeleton found no branch";
-        return false;
-      }
-      statistics.pca_fallback = true;
+      error = "the L1-medial skeleton found no branch";
+      return false;
     }
-    // A forked cloud (a Y): its limbs from the level sets of the geodesic distance instead, where
-    // the skeleton's samples contract into the junction (docs/design.md §6.9).
-    if (parameters.method == MedialAxisMethod::Centred)
-    {
-      LevelSetSkeleton level_sets;
-      level_sets.setInputCloud(evened);
-      level_sets.setSearchMethod(search);
-      level_sets.setTwigLength(parameters.twig_length);
-      std::vector<MedialBranch> limbs;
-      if (level_sets.compute(limbs))
-      {
-        axis = std::move(limbs);
-        statistics.limbs = axis.size();
-        statistics.pca_fallback = false;
-      }
-    }
-    statistics.skeleton_seconds = secondsSince(start);
+    statistics.pca_fallback = true;
   }
-  if (axis.empty())
-    axis.push_back(principalAxisBranch(p, direction, parameters.end_percentile));
+  // A forked cloud (a Y): its limbs from the level sets of the geodesic distance instead, where
+  // the skeleton's samples contract into the junction (docs/design.md §6.9).
+  if (parameters.method == MedialAxisMethod::Centred)
+  {
+    LevelSetSkeleton level_sets;
+    level_sets.setInputCloud(evened);
+    level_sets.setSearchMethod(search);
+    level_sets.setTwigLength(parameters.twig_length);
+    std::vector<MedialBranch> limbs;
+    if (level_sets.compute(limbs))
+    {
+      axis = std::move(limbs);
+      statistics.limbs = axis.size();
+      statistics.pca_fallback = false;
+    }
+  }
+  return true;
+}
 
-  // Centring (or, for the pure L1 axis, only the radii and the extension to the ends).
-  const Clock::time_point centring_start = Clock::now();
+/** \brief Centres the branches of \a axis over every point of \a cloud (for the pure L1 axis
+ *  only its radii and the extension to the ends). False, with \a error, where too few of the
+ *  cross-sections are tube-like. */
+bool
+centreBranches(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const MedialAxisParameters& parameters,
+               std::vector<MedialBranch>& axis, MedialAxisStatistics& statistics, std::string& error)
+{
+  const Clock::time_point start = Clock::now();
   CrossSectionCentring centring;
   centring.setInputCloud(cloud);
   MedialAxisParameters centring_parameters = parameters;
@@ -409,16 +404,24 @@ estimateMedialAxis(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const 
   centring.setParameters(centring_parameters);
   const bool centred = centring.compute(axis);
   statistics.centring_passes = centring.getPassCount();
-  statistics.centring_seconds = secondsSince(centring_start);
+  statistics.centring_seconds = secondsSince(start);
   statistics.radius = centring.getMeanRadius();
   statistics.valid_slab_fraction = centring.getValidSlabFraction();
   if (!centred)
-  {
     error = describe("no tube-like cross-sections around the axis: fraction of valid slabs ",
                      centring.getValidSlabFraction());
-    return false;
-  }
-  const float radius = centring.getMeanRadius();
+  return centred;
+}
+
+/** \brief The centred branches as axis clouds, each oriented along \a direction and sampled at
+ *  the step (given, or 0.1 R); \a principal the longest. False, with \a error, where the longest
+ *  is shorter than 2 radii (1 for a short limb). */
+bool
+sampleBranches(std::vector<MedialBranch>& axis, const Eigen::Vector3f& direction,
+               const MedialAxisParameters& parameters, const MedialAxisStatistics& statistics,
+               std::vector<pcl::PointCloud<AxisPoint>>& branches, int& principal, std::string& error)
+{
+  const float radius = statistics.radius;
   float longest = 0.f;
   for (std::size_t b = 0; b < axis.size(); ++b)
     if (axis[b].length() > longest)
@@ -436,7 +439,6 @@ estimateMedialAxis(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const 
     principal = -1;
     return false;
   }
-  // Orient every branch along the cloud's principal direction, then sample it.
   // A step of at least 1e-5 of the longest branch (at most 10^5 samples): a tiny given step, or the
   // default's 0.1 R of a cloud almost on a line, would ask for more samples than memory holds.
   const float step = std::max(parameters.step > 0.f ? parameters.step : 0.1f * radius, 1e-5f * longest);
@@ -450,6 +452,50 @@ estimateMedialAxis(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const 
     }
     branches.push_back(toAxisCloud(branch, step, parameters.frame_neighbours));
   }
+  return true;
+}
+}  // namespace
+
+namespace detail
+{
+bool
+estimateMedialAxis(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const MedialAxisParameters& parameters,
+                   const pcl::search::Search<pcl::PointXYZ>::Ptr& search,
+                   std::vector<pcl::PointCloud<AxisPoint>>& branches, int& principal, MedialAxisStatistics& statistics,
+                   std::string& error)
+{
+  const Clock::time_point start = Clock::now();
+  branches.clear();
+  principal = -1;
+  statistics = MedialAxisStatistics();
+  statistics.points = cloud->size();
+  error = invalidParameter(parameters);
+  if (!error.empty())
+    return false;
+  if (cloud->size() < 10)
+  {
+    error = describe("fewer than 10 finite points: ", static_cast<double>(cloud->size()));
+    return false;
+  }
+  const Eigen::Matrix3Xf p = cloud->getMatrixXfMap(3, 4, 0);
+  bool elongated = false;
+  Eigen::Vector3f direction;
+  pcl::PointCloud<pcl::PointXYZ>::Ptr evened;
+  if (!limbShape(*cloud, p, parameters, elongated, direction, evened, statistics, error))
+    return false;
+  // The skeleton, or the principal axis; then the centring, and the samples.
+  std::vector<MedialBranch> axis;
+  if (parameters.method != MedialAxisMethod::PcaCentred && elongated)
+  {
+    if (!skeletonBranches(*cloud, parameters, search, evened, axis, statistics, error))
+      return false;
+    statistics.skeleton_seconds = secondsSince(start);
+  }
+  if (axis.empty())
+    axis.push_back(principalAxisBranch(p, direction, parameters.end_percentile));
+  if (!centreBranches(cloud, parameters, axis, statistics, error) ||
+      !sampleBranches(axis, direction, parameters, statistics, branches, principal, error))
+    return false;
   statistics.total_seconds = secondsSince(start);
   return true;
 }

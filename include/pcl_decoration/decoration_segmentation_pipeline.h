@@ -281,6 +281,11 @@ private:
   /** \brief The template stages' share of \a finite: each point with probability template_sample / n,
    *  by a hash of its coordinates (in \a finite's order). */
   pcl::IndicesPtr templateSample(const pcl::Indices& finite) const;
+  /** \brief Stages 2-4, the paper's template method, on \a template_indices (all of \a finite,
+   *  or a \a sampled share of them): \a surface gets the classification, template_decoration_
+   *  the detections, spacing_ the cloud's point spacing. False (error reported) on failure. */
+  bool detectByTemplate(const pcl::Indices& finite, const pcl::IndicesPtr& template_indices, bool sampled,
+                        pcl::PointCloud<RectangularSurfacePoint>& surface);
   /** \brief The modification of §3.4 on \a decoration (both SOR passes), into modified_decoration_. */
   void modify(const pcl::Indices& finite, const pcl::Indices& decoration);
   /** \brief The base surface and the height refinement seeded by the template decoration, into

@@ -115,6 +115,27 @@ double chartClearance(const BSplineSurface& surface, double max_radius);
  *  or the radius is not positive. */
 std::vector<int> chartCellOrder(const Eigen::Matrix2Xd& chart, double min_base_radius, double points_per_cell);
 
+/** \brief The usable entries of a refinement on the chart of its base surface, in a spatial order. */
+struct ChartEntries
+{
+  std::vector<std::size_t> entry;  ///< the entries whose chart position, height and base radius are finite
+  Eigen::Matrix2Xd chart;          ///< their (s, theta), s clamped to two knot intervals past the surface's ends
+  std::vector<int> arrival;        ///< each one's place in the entries' order (chartCellOrder)
+  double min_base_radius = 0.;     ///< the smallest base radius among them, at least 0.05 R
+  double max_radius = 0.;          ///< the largest distance from the axis among them
+};
+
+/** \brief The entries of \a located (per entry s, theta, r and the base radius rho(s, theta); NaN
+ *  where unusable) that are finite, ordered by chart cells (chartCellOrder, 16 points a cell) so
+ *  that the neighbour search, the smoothing and the strips read neighbours near in memory. */
+ChartEntries arrangeOnChart(const BSplineSurface& surface, const HugePageVector<Eigen::Vector4d>& located);
+
+/** \brief Per arranged entry, whether its point is one of \a seeds (input indices; those out of
+ *  range of a cloud of \a cloud_size points, or of no usable entry, are ignored). A point that
+ *  \a indices name more than once is its last entry in their order. */
+std::vector<char> seedFlags(const pcl::Indices& indices, std::size_t cloud_size, const ChartEntries& arranged,
+                            const pcl::Indices& seeds);
+
 /** \brief The default height weight of the neighbour search (HeightRefinementParameters::
  *  height_weight): min(1, a / (2 \a sigma)), a the mean spacing of the chart's points over its area
  *  (the s extent times 2 pi \a radius); 1 where sigma is 0 or not finite. Where the noise exceeds

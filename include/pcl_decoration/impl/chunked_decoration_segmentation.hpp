@@ -157,6 +157,38 @@ ChunkedDecorationSegmentation<PointT>::runChunk(const PointCloudConstPtr& cloud,
   return true;
 }
 
+namespace detail
+{
+/** \brief The parts of a slabbed cloud: the runs' parts (\a part_count of them, numbered in turn)
+ *  joined where two share labelled points, each holding the points of \a finite whose own slab's
+ *  run labelled them (\a own_part, by position in \a finite; -1: none), in the order of \a finite.
+ *  \a overlap_labels: (position, part) of the labels the other runs gave in an overlap. */
+inline std::vector<pcl::PointIndices>
+seamedParts(const pcl::Indices& finite, const std::vector<int>& own_part,
+            const std::vector<std::pair<std::size_t, int>>& overlap_labels, int part_count)
+{
+  std::vector<int> parent(static_cast<std::size_t>(part_count));
+  std::iota(parent.begin(), parent.end(), 0);
+  for (const auto& [k, id] : overlap_labels)
+    if (own_part[k] >= 0)
+      unite(parent, own_part[k], id);
+  std::vector<pcl::PointIndices> parts;
+  std::vector<int> merged(parent.size(), -1);
+  for (std::size_t k = 0; k < finite.size(); ++k)
+    if (own_part[k] >= 0)
+    {
+      int& target = merged[static_cast<std::size_t>(findRoot(parent, own_part[k]))];
+      if (target < 0)
+      {
+        target = static_cast<int>(parts.size());
+        parts.emplace_back();
+      }
+      parts[static_cast<std::size_t>(target)].indices.push_back(finite[k]);
+    }
+  return parts;
+}
+}  // namespace detail
+
 template <typename PointT>
 void
 ChunkedDecorationSegmentation<PointT>::segment(std::vector<pcl::PointIndices>& parts)
@@ -273,23 +305,7 @@ ChunkedDecorationSegmentation<PointT>::segment(std::vector<pcl::PointIndices>& p
   }
 
   // The seams: a part of one run and a part of the next that share labelled points are one part.
-  std::vector<int> parent(static_cast<std::size_t>(part_count));
-  std::iota(parent.begin(), parent.end(), 0);
-  for (const auto& [k, id] : overlap_labels)
-    if (own_part[k] >= 0)
-      detail::unite(parent, own_part[k], id);
-  std::vector<int> merged(parent.size(), -1);
-  for (std::size_t k = 0; k < finite.size(); ++k)
-    if (own_part[k] >= 0)
-    {
-      int& target = merged[static_cast<std::size_t>(detail::findRoot(parent, own_part[k]))];
-      if (target < 0)
-      {
-        target = static_cast<int>(parts.size());
-        parts.emplace_back();
-      }
-      parts[static_cast<std::size_t>(target)].indices.push_back(finite[k]);
-    }
+  parts = detail::seamedParts(finite, own_part, overlap_labels, part_count);
   const auto small = [this](const pcl::PointIndices& part) {
     return part.indices.size() < static_cast<std::size_t>(pipeline_parameters_.min_cluster_size);
   };

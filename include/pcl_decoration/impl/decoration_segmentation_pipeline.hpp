@@ -134,68 +134,15 @@ DecorationSegmentationPipeline<PointT>::segment(std::vector<pcl::PointIndices>& 
   }
   timings_.axis = watch.getTimeSeconds();
 
-  // 2. Rings, strips and their expanded profiles (Refined, of a dense cloud: of a sample).
-  report("rings and strips");
-  watch.reset();
+  // 2-4. The paper's template method (Refined, of a dense cloud: on a sample).
   const bool sampled =
       p.method == SegmentationMethod::Refined && p.template_sample > 0 && finite.size() > p.template_sample;
-  const pcl::IndicesPtr template_indices = sampled ? templateSample(finite) : finite_ptr;
-  RectangularSurfaceClassification<PointT> rsc;
-  rsc.setInputCloud(input_);
-  rsc.setIndices(template_indices);
-  rsc.setAxis(typename AxisCloud::ConstPtr(new AxisCloud(axis_)));
-  rsc.setSectorCount(p.sector_count);
-  rsc.setPointSpacing(sampled ? 0. : p.point_spacing);
   const pcl::PointCloud<RectangularSurfacePoint>::Ptr surface(new pcl::PointCloud<RectangularSurfacePoint>);
-  rsc.compute(*surface);
-  if (surface->size() != template_indices->size() || !rsc.getProfiles())
+  if (!detectByTemplate(finite, sampled ? templateSample(finite) : finite_ptr, sampled, *surface))
   {
-    reportError("segment", "The points cannot be classified around the axis.");
     deinitCompute();
     return;
   }
-  const double template_spacing = rsc.getProfiles()->point_spacing;
-  spacing_ = !sampled               ? template_spacing
-             : p.point_spacing > 0. ? p.point_spacing
-                                    : estimatePointSpacing<PointT>(input_, finite);
-  timings_.classification = watch.getTimeSeconds();
-
-  // 3. The signed differentiation graphs.
-  report("differentiation graphs");
-  watch.reset();
-  DifferentiationGraphFeature<PointT, TangentVariation> dg;
-  dg.setInputCloud(input_);
-  dg.setIndices(template_indices);
-  dg.setProfiles(rsc.getProfiles());
-  dg.setRadiusSearch(p.graph_radius > 0. ? p.graph_radius : kGraphRadiusSpacings * template_spacing);
-  dg.setSignedAngle(true);
-  pcl::PointCloud<TangentVariation> alpha;
-  dg.compute(alpha);
-  if (alpha.size() != template_indices->size())
-  {
-    reportError("segment", "The differentiation graphs cannot be computed.");
-    deinitCompute();
-    return;
-  }
-  timings_.graph = watch.getTimeSeconds();
-
-  // 4. The template segmentation (paper §3.3).
-  report("template");
-  watch.reset();
-  segmentation_.setInputCloud(input_);
-  segmentation_.setIndices(template_indices);
-  segmentation_.setParameters(p.segmentation);
-  segmentation_.setDifferentiationGraphs(dg.getRingGraphs(), dg.getStripGraphs(), dg.getUsedRadius(), template_spacing);
-  segmentation_.setNegative(false);
-  segmentation_.filter(template_decoration_);
-  if (!segmentation_.getErrorMessage().empty())
-  {
-    reportError("segment", segmentation_.getErrorMessage());
-    deinitCompute();
-    return;
-  }
-  std::sort(template_decoration_.begin(), template_decoration_.end());
-  timings_.segmentation = watch.getTimeSeconds();
 
   // 5. Refined: the base surface and the height refinement (timed inside).
   // (A sample's classification does not cover every point: the base fit then projects them itself.)
@@ -222,6 +169,63 @@ DecorationSegmentationPipeline<PointT>::segment(std::vector<pcl::PointIndices>& 
   limbs_.push_back(SegmentedLimb{finite, axis_, base_});
   part_limbs_.assign(parts.size(), 0);
   deinitCompute();
+}
+
+template <typename PointT>
+bool
+DecorationSegmentationPipeline<PointT>::detectByTemplate(const pcl::Indices& finite,
+                                                         const pcl::IndicesPtr& template_indices, bool sampled,
+                                                         pcl::PointCloud<RectangularSurfacePoint>& surface)
+{
+  const DecorationSegmentationParameters& p = parameters_;
+  // 2. Rings, strips and their expanded profiles.
+  report("rings and strips");
+  pcl::StopWatch watch;
+  RectangularSurfaceClassification<PointT> rsc;
+  rsc.setInputCloud(input_);
+  rsc.setIndices(template_indices);
+  rsc.setAxis(typename AxisCloud::ConstPtr(new AxisCloud(axis_)));
+  rsc.setSectorCount(p.sector_count);
+  rsc.setPointSpacing(sampled ? 0. : p.point_spacing);
+  rsc.compute(surface);
+  if (surface.size() != template_indices->size() || !rsc.getProfiles())
+    return reportError("segment", "The points cannot be classified around the axis.");
+  const double template_spacing = rsc.getProfiles()->point_spacing;
+  spacing_ = !sampled               ? template_spacing
+             : p.point_spacing > 0. ? p.point_spacing
+                                    : estimatePointSpacing<PointT>(input_, finite);
+  timings_.classification = watch.getTimeSeconds();
+
+  // 3. The signed differentiation graphs.
+  report("differentiation graphs");
+  watch.reset();
+  DifferentiationGraphFeature<PointT, TangentVariation> dg;
+  dg.setInputCloud(input_);
+  dg.setIndices(template_indices);
+  dg.setProfiles(rsc.getProfiles());
+  dg.setRadiusSearch(p.graph_radius > 0. ? p.graph_radius : kGraphRadiusSpacings * template_spacing);
+  dg.setSignedAngle(true);
+  pcl::PointCloud<TangentVariation> alpha;
+  dg.compute(alpha);
+  if (alpha.size() != template_indices->size())
+    return reportError("segment", "The differentiation graphs cannot be computed.");
+  timings_.graph = watch.getTimeSeconds();
+
+  // 4. The template segmentation (paper §3.3).
+  report("template");
+  watch.reset();
+  segmentation_.setInputCloud(input_);
+  segmentation_.setIndices(template_indices);
+  segmentation_.setParameters(p.segmentation);
+  segmentation_.setDifferentiationGraphs(dg.getRingGraphs(), dg.getStripGraphs(), dg.getUsedRadius(), template_spacing);
+  segmentation_.setNegative(false);
+  segmentation_.filter(template_decoration_);
+  if (!segmentation_.getErrorMessage().empty())
+    return reportError("segment", segmentation_.getErrorMessage());
+  std::sort(template_decoration_.begin(), template_decoration_.end());
+  timings_.segmentation = watch.getTimeSeconds();
+
+  return true;
 }
 
 namespace detail
