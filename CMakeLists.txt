@@ -36,12 +36,14 @@ find_package(OpenMP)
 set(PCL_DECORATION_IO_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/src/io.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/evaluation.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/file_headers.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/limb_decoration_shapes.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/limb_graft.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/mesh_formats.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/mesh_labels.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/synthetic_limb.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/synthetic_limb_surface.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/synthetic_limb_surface.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/text_cloud.cpp)
 file(GLOB PCL_DECORATION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/detail/*.cpp)
 list(REMOVE_ITEM PCL_DECORATION_SOURCES ${PCL_DECORATION_IO_SOURCES})
