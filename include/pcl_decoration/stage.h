@@ -60,6 +60,20 @@ protected:
     return false;
   }
 
+  /** \brief Begins the call named \a call: clears the last error and checks the input, a cloud
+   *  with points and usable indices (PCL's initCompute). False, with the error reported, when a
+   *  check fails. */
+  bool
+  startCall(const char* call)
+  {
+    error_.clear();
+    if (!this->input_ || this->input_->empty())
+      return reportError(call, "no input cloud (or an empty one)");
+    if (!this->initCompute())
+      return reportError(call, "no usable input indices");
+    return true;
+  }
+
   /** \brief The entries of the indices whose points are finite (x, y and z), in their order. */
   pcl::Indices
   finiteIndices() const
@@ -80,13 +94,14 @@ protected:
 
 /** \brief Declares, in a stage's protected section, the names its template body takes from its
  *  bases (a class template does not see a dependent base's names unqualified): StageBase (the
- *  Stage given as the argument), its error report and finite indices, and PCL's input and its
- *  checks. */
+ *  Stage given as the argument), its call start, error report and finite indices, and PCL's
+ *  input and its checks. */
 #define PCL_DECORATION_STAGE_USING(...)                                                                                \
   using StageBase = __VA_ARGS__;                                                                                       \
   using StageBase::error_;                                                                                             \
   using StageBase::reportError;                                                                                        \
   using StageBase::finiteIndices;                                                                                      \
+  using StageBase::startCall;                                                                                          \
   using StageBase::input_;                                                                                             \
   using StageBase::indices_;                                                                                           \
   using StageBase::initCompute;                                                                                        \
@@ -112,18 +127,16 @@ public:
   }
 
 protected:
-  /** \brief The input checks of the call named \a call: a cloud with points, a base surface,
-   *  usable indices (PCL's initCompute). False, with the error reported, when one fails. */
+  /** \brief Stage::startCall, and a base surface. False, with the error reported, when a check fails. */
   bool
   initSurfaceCompute(const char* call)
   {
-    if (!this->input_ || this->input_->empty())
-      return this->reportError(call, "no input cloud (or an empty one)");
-    if (!surface_ || surface_->empty())
-      return this->reportError(call, "no base surface (fit one with BSplineSurfaceFitting)");
-    if (!this->initCompute())
-      return this->reportError(call, "no usable input indices");
-    return true;
+    if (!this->startCall(call))
+      return false;
+    if (surface_ && !surface_->empty())
+      return true;
+    this->deinitCompute();
+    return this->reportError(call, "no base surface (fit one with BSplineSurfaceFitting)");
   }
 
   BSplineSurface::ConstPtr surface_;

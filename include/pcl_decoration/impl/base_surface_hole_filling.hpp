@@ -16,7 +16,6 @@ BaseSurfaceHoleFilling<PointT>::fill(PointCloudOut& output)
   output.clear();
   chart_.clear();
   mean_spacing_ = 0.;
-  error_.clear();
   const auto fail = [&](const std::string& message) {
     reportError("fill", message);
     output.clear();

@@ -20,7 +20,6 @@ BSplineSurfaceFitting<PointT>::compute(BSplineSurface& surface)
   coordinates_.clear();
   inliers_.clear();
   rounds_ = 0;
-  error_.clear();
   const auto fail = [&](const std::string& message) {
     reportError("compute", message);
     surface = BSplineSurface();
@@ -28,16 +27,8 @@ BSplineSurfaceFitting<PointT>::compute(BSplineSurface& surface)
     coordinates_.clear();
     inliers_.clear();
   };
-  if (!input_)
-  {
-    fail("no input cloud");
+  if (!startCall("compute"))
     return;
-  }
-  if (!initCompute())
-  {
-    fail("no usable input (empty cloud or indices)");
-    return;
-  }
   if (!axis_ || !surface.setAxis(*axis_))
   {
     fail("no usable axis (needs at least two finite samples with frames)");

@@ -195,14 +195,10 @@ ChunkedDecorationSegmentation<PointT>::segment(std::vector<pcl::PointIndices>& p
 {
   parts.clear();
   chunks_.clear();
-  error_.clear();
   centre_ = direction_ = Eigen::Vector3d::Zero();
   radius_ = 0.;
-  if (!initCompute())
-  {
-    reportError("segment", "No input cloud.");
+  if (!startCall("segment"))
     return;
-  }
   if (parameters_.max_chunk_points < 1000 || !(parameters_.overlap > 0.) || !std::isfinite(parameters_.overlap))
   {
     reportError("segment", "A chunk parameter is out of range (at least 1000 points per run, a positive overlap).");

@@ -79,13 +79,9 @@ DecorationSegmentationPipeline<PointT>::segment(std::vector<pcl::PointIndices>& 
   limbs_.clear();
   part_limbs_.clear();
   timings_ = DecorationSegmentationTimings();
-  error_.clear();
   spacing_ = 0.;
-  if (!initCompute())
-  {
-    reportError("segment", "No input cloud.");
+  if (!startCall("segment"))
     return;
-  }
   const DecorationSegmentationParameters& p = parameters_;
   if (p.sector_count < 0 || !(p.point_spacing >= 0.) || !(p.graph_radius >= 0.) || p.sor_mean_k < 1 ||
       !(p.sor_stddev > 0.) || !(p.cluster_tolerance >= 0.) || p.min_cluster_size < 1 ||

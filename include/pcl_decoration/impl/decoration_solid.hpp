@@ -39,7 +39,6 @@ DecorationSolid<PointT>::compute(pcl::PointCloud<pcl::PointNormal>& cloud, pcl::
   cloud.clear();
   mesh = pcl::PolygonMesh();
   info_ = DecorationSolidInfo();
-  error_.clear();
   const auto fail = [&](const std::string& message) {
     reportError("compute", message);
     cloud.clear();

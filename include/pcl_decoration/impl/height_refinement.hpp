@@ -21,7 +21,6 @@ HeightRefinement<PointT>::segment(pcl::Indices& decoration)
   smoothed_.clear();
   strays_.clear();
   blobs_ = 0;
-  error_.clear();
   const auto fail = [&](const std::string& message) {
     reportError("segment", message);
     labels_.clear();

@@ -15,12 +15,8 @@ pcl_decoration::MedialAxisEstimation<PointT>::compute(AxisCloud& axis)
   branches_.clear();
   principal_ = -1;
   statistics_ = MedialAxisStatistics();
-  error_.clear();
-  if (!initCompute())
-  {
-    reportError("compute", "no input cloud");
+  if (!startCall("compute"))
     return;
-  }
   // The finite points of the indices, centred on their centroid (keeps float precision far from
   // the origin).
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();

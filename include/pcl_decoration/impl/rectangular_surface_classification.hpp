@@ -258,15 +258,11 @@ RectangularSurfaceClassification<PointT>::compute(SurfaceCloud& output)
   output.width = output.height = 0;
   profiles_ = std::make_shared<RectangularSurfaceProfiles>();
   corners_.clear();
-  error_.clear();
-  if (!initCompute())
-  {
-    reportError("compute", "No input cloud.");
+  if (!startCall("compute"))
     return;
-  }
-  if (input_->empty() || indices_->empty())
+  if (indices_->empty())
   {
-    reportError("compute", "The input cloud is empty.");
+    reportError("compute", "The indices are empty.");
     deinitCompute();
     return;
   }
