@@ -7,6 +7,7 @@
  */
 
 #include <pcl_decoration/bspline_surface.h>
+#include <pcl_decoration/parameter_set.h>
 #include <pcl_decoration/stage.h>
 
 #include <pcl/pcl_base.h>
@@ -89,7 +90,8 @@ bool fillChartHoles(const BSplineSurface& surface, const Eigen::Matrix2Xd& chart
  * \endcode
  */
 template <typename PointT>
-class BaseSurfaceHoleFilling : public SurfaceStage<BaseSurfaceHoleFilling<PointT>, PointT>
+class BaseSurfaceHoleFilling : public SurfaceStage<BaseSurfaceHoleFilling<PointT>, PointT>,
+                               public ParameterSet<HoleFillingParameters>
 {
 public:
   using Ptr = std::shared_ptr<BaseSurfaceHoleFilling<PointT>>;
@@ -97,18 +99,6 @@ public:
   using PointCloudOut = pcl::PointCloud<pcl::PointNormal>;
 
   BaseSurfaceHoleFilling() = default;
-
-  /** \brief All parameters at once. */
-  void
-  setParameters(const HoleFillingParameters& parameters)
-  {
-    parameters_ = parameters;
-  }
-  const HoleFillingParameters&
-  getParameters() const
-  {
-    return parameters_;
-  }
 
   /** \brief Generate the points: \a output gets them (on the base surface, outward normals), in a
    *  fixed order. On bad input (no cloud or surface, no background point, a bad parameter)
@@ -139,7 +129,6 @@ protected:
   using StageBase::surface_;
 
 private:
-  HoleFillingParameters parameters_;
   std::vector<Eigen::Vector2d> chart_;
   double mean_spacing_ = 0.;
 };

@@ -6,6 +6,7 @@
  */
 
 #include <pcl_decoration/bspline_surface.h>
+#include <pcl_decoration/parameter_set.h>
 #include <pcl_decoration/point_types.h>
 #include <pcl_decoration/stage.h>
 
@@ -84,7 +85,8 @@ bool fitBaseSurface(const Eigen::Matrix3Xd& coordinates, const std::vector<char>
  * \endcode
  */
 template <typename PointT>
-class BSplineSurfaceFitting : public Stage<BSplineSurfaceFitting<PointT>, pcl::PCLBase<PointT>>
+class BSplineSurfaceFitting : public Stage<BSplineSurfaceFitting<PointT>, pcl::PCLBase<PointT>>,
+                              public ParameterSet<BSplineSurfaceParameters>
 {
 public:
   using Ptr = std::shared_ptr<BSplineSurfaceFitting<PointT>>;
@@ -131,18 +133,6 @@ public:
     return mask_;
   }
 
-  /** \brief All parameters at once (see BSplineSurfaceParameters). */
-  void
-  setParameters(const BSplineSurfaceParameters& parameters)
-  {
-    parameters_ = parameters;
-  }
-  const BSplineSurfaceParameters&
-  getParameters() const
-  {
-    return parameters_;
-  }
-
   /** \brief Fit the base surface. On bad input (no cloud or axis, too few usable points, a
    *  nonsensical parameter) PCL_ERROR, an empty \a surface and empty per-point results. */
   void compute(BSplineSurface& surface);
@@ -184,7 +174,6 @@ protected:
   AxisCloudConstPtr axis_;
   SurfaceCloudConstPtr surface_;
   pcl::IndicesConstPtr mask_;
-  BSplineSurfaceParameters parameters_;
 
   std::vector<float> heights_;
   std::vector<Eigen::Vector3f> coordinates_;

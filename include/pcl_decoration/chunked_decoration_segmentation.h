@@ -6,6 +6,7 @@
  */
 
 #include <pcl_decoration/decoration_segmentation_pipeline.h>
+#include <pcl_decoration/parameter_set.h>
 #include <pcl_decoration/stage.h>
 
 #include <pcl/pcl_base.h>
@@ -78,7 +79,8 @@ struct SegmentationChunk
  * \endcode
  */
 template <typename PointT>
-class ChunkedDecorationSegmentation : public Stage<ChunkedDecorationSegmentation<PointT>, pcl::PCLBase<PointT>>
+class ChunkedDecorationSegmentation : public Stage<ChunkedDecorationSegmentation<PointT>, pcl::PCLBase<PointT>>,
+                                      public ParameterSet<ChunkParameters>
 {
 public:
   using Ptr = std::shared_ptr<ChunkedDecorationSegmentation<PointT>>;
@@ -95,17 +97,6 @@ public:
   getPipelineParameters() const
   {
     return pipeline_parameters_;
-  }
-  /** \brief How the cloud is cut. */
-  void
-  setParameters(const ChunkParameters& parameters)
-  {
-    parameters_ = parameters;
-  }
-  const ChunkParameters&
-  getParameters() const
-  {
-    return parameters_;
   }
   /** \brief Called with each stage's name as it starts, "chunk k of n: " before a run's stages
    *  (DecorationSegmentationPipeline::setProgressCallback). */
@@ -173,7 +164,6 @@ private:
                     std::vector<pcl::PointIndices>& parts) const;
 
   DecorationSegmentationParameters pipeline_parameters_;
-  ChunkParameters parameters_;
   std::function<void(const std::string&)> progress_;
   std::vector<SegmentationChunk> chunks_;
   Eigen::Vector3d centre_ = Eigen::Vector3d::Zero();

@@ -7,6 +7,7 @@
 
 #include <pcl_decoration/medial_axis_parameters.h>
 #include <pcl_decoration/medial_branch.h>
+#include <pcl_decoration/parameter_set.h>
 
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
@@ -43,12 +44,12 @@ namespace pcl_decoration
  * \code
  * pcl_decoration::CrossSectionCentring centring;
  * centring.setInputCloud (cloud);   // pcl::PointCloud<pcl::PointXYZ>::ConstPtr, finite points
- * centring.setParameters (parameters);    // MedialAxisParameters: its centring fields
+ * centring.setParameters (parameters);    // MedialAxisParameters: its centring fields (no other is read)
  * std::vector<pcl_decoration::MedialBranch> branches = initial_branches;
  * centring.compute (branches);      // refined in place, with radii
  * \endcode
  */
-class CrossSectionCentring
+class CrossSectionCentring : public ParameterSet<MedialAxisParameters>
 {
 public:
   using Ptr = std::shared_ptr<CrossSectionCentring>;
@@ -65,18 +66,6 @@ public:
   getInputCloud() const
   {
     return input_;
-  }
-
-  /** \brief The parameters (MedialAxisParameters: its cross-section centring fields; the others are not read). */
-  void
-  setParameters(const MedialAxisParameters& parameters)
-  {
-    parameters_ = parameters;
-  }
-  const MedialAxisParameters&
-  getParameters() const
-  {
-    return parameters_;
   }
 
   /** \brief Refine \a branches in place (each gets radii). False, branches untouched, on bad input
@@ -107,7 +96,6 @@ private:
   bool centre(std::vector<MedialBranch>& branches, bool refine);
 
   PointCloud::ConstPtr input_;
-  MedialAxisParameters parameters_;
 
   float radius_ = 0.f;
   float valid_fraction_ = 0.f;

@@ -11,9 +11,10 @@
 #include <pcl_decoration/bspline_surface_fitting.h>
 #include <pcl_decoration/height_refinement.h>
 #include <pcl_decoration/medial_axis_estimation.h>
+#include <pcl_decoration/parameter_set.h>
 #include <pcl_decoration/point_types.h>
-#include <pcl_decoration/template_decoration_segmentation.h>
 #include <pcl_decoration/stage.h>
+#include <pcl_decoration/template_decoration_segmentation.h>
 
 #include <pcl/PointIndices.h>
 #include <pcl/pcl_base.h>
@@ -151,7 +152,8 @@ std::vector<int> limbOwnership(const std::vector<pcl::PointCloud<AxisPoint>>& ax
  * \endcode
  */
 template <typename PointT>
-class DecorationSegmentationPipeline : public Stage<DecorationSegmentationPipeline<PointT>, pcl::PCLBase<PointT>>
+class DecorationSegmentationPipeline : public Stage<DecorationSegmentationPipeline<PointT>, pcl::PCLBase<PointT>>,
+                                       public ParameterSet<DecorationSegmentationParameters>
 {
 public:
   using Ptr = std::shared_ptr<DecorationSegmentationPipeline<PointT>>;
@@ -160,17 +162,6 @@ public:
 
   DecorationSegmentationPipeline() = default;
 
-  /** \brief All parameters at once. */
-  void
-  setParameters(const DecorationSegmentationParameters& parameters)
-  {
-    parameters_ = parameters;
-  }
-  const DecorationSegmentationParameters&
-  getParameters() const
-  {
-    return parameters_;
-  }
   /** \brief An axis from elsewhere (skips MedialAxisEstimation); nullptr: estimate it (default). */
   void
   setAxis(const AxisCloud::ConstPtr& axis)
@@ -313,7 +304,6 @@ private:
   void segmentLimbs(const std::vector<AxisCloud>& limbs, int principal, const pcl::Indices& finite,
                     std::vector<pcl::PointIndices>& parts);
 
-  DecorationSegmentationParameters parameters_;
   AxisCloud::ConstPtr given_axis_;
   AxisCloud axis_;
   TemplateDecorationSegmentation<PointT> segmentation_;

@@ -7,6 +7,7 @@
  */
 
 #include <pcl_decoration/bspline_surface.h>
+#include <pcl_decoration/parameter_set.h>
 #include <pcl_decoration/stage.h>
 
 #include <pcl/PolygonMesh.h>
@@ -88,7 +89,8 @@ bool buildDecorationSolid(const BSplineSurface& surface, const Eigen::Matrix3Xd&
  * \endcode
  */
 template <typename PointT>
-class DecorationSolid : public SurfaceStage<DecorationSolid<PointT>, PointT>
+class DecorationSolid : public SurfaceStage<DecorationSolid<PointT>, PointT>,
+                        public ParameterSet<DecorationSolidParameters>
 {
 public:
   using Ptr = std::shared_ptr<DecorationSolid<PointT>>;
@@ -106,18 +108,6 @@ public:
   getSurroundingIndices() const
   {
     return surrounding_;
-  }
-
-  /** \brief All parameters at once. */
-  void
-  setParameters(const DecorationSolidParameters& parameters)
-  {
-    parameters_ = parameters;
-  }
-  const DecorationSolidParameters&
-  getParameters() const
-  {
-    return parameters_;
   }
 
   /** \brief Build the solid: \a cloud its points with outward normals, \a mesh its closed surface
@@ -147,7 +137,6 @@ private:
   /** \brief Positions and (s, theta, height) of the finite points among \a indices. */
   void project(const pcl::Indices& indices, Eigen::Matrix3Xd& points, Eigen::Matrix3Xd& chart) const;
 
-  DecorationSolidParameters parameters_;
   pcl::IndicesConstPtr surrounding_;
   DecorationSolidInfo info_;
 };

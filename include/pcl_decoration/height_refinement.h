@@ -7,6 +7,7 @@
 
 #include <pcl_decoration/bspline_surface.h>
 #include <pcl_decoration/impl/huge_page_allocator.h>
+#include <pcl_decoration/parameter_set.h>
 #include <pcl_decoration/stage.h>
 
 #include <pcl/pcl_base.h>
@@ -215,7 +216,8 @@ int refineByHeight(const BSplineSurface& surface, const Eigen::Matrix3Xf& points
  * \endcode
  */
 template <typename PointT>
-class HeightRefinement : public SurfaceStage<HeightRefinement<PointT>, PointT>
+class HeightRefinement : public SurfaceStage<HeightRefinement<PointT>, PointT>,
+                         public ParameterSet<HeightRefinementParameters>
 {
 public:
   using Ptr = std::shared_ptr<HeightRefinement<PointT>>;
@@ -246,18 +248,6 @@ public:
   getSeeds() const
   {
     return seeds_;
-  }
-
-  /** \brief All parameters at once (see HeightRefinementParameters). */
-  void
-  setParameters(const HeightRefinementParameters& parameters)
-  {
-    parameters_ = parameters;
-  }
-  const HeightRefinementParameters&
-  getParameters() const
-  {
-    return parameters_;
   }
 
   /** \brief Label the points; \a decoration gets the input indices labelled 1, ascending. On bad
@@ -308,7 +298,6 @@ protected:
 
   std::vector<Eigen::Vector3f> coordinates_;
   pcl::IndicesConstPtr seeds_;
-  HeightRefinementParameters parameters_;
 
   std::vector<std::uint32_t> labels_;
   std::vector<float> heights_;

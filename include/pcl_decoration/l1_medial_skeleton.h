@@ -7,6 +7,7 @@
 
 #include <pcl_decoration/medial_axis_parameters.h>
 #include <pcl_decoration/medial_branch.h>
+#include <pcl_decoration/parameter_set.h>
 
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
@@ -39,6 +40,7 @@ namespace pcl_decoration
  * times faster than a tree); the search method serves the density weights and the distance to Q.
  *
  * Q should be evenly sampled (MedialAxisEstimation passes a voxel-evened copy of ~6k points).
+ * The parameters are MedialAxisParameters' skeleton fields (setParameters; the others are not read).
  *
  * \code
  * pcl_decoration::L1MedialSkeleton skeleton;
@@ -48,7 +50,7 @@ namespace pcl_decoration
  *   std::cout << skeleton.getStageCount () << " stages, " << branches.size () << " branches\n";
  * \endcode
  */
-class L1MedialSkeleton
+class L1MedialSkeleton : public ParameterSet<MedialAxisParameters>
 {
 public:
   using Ptr = std::shared_ptr<L1MedialSkeleton>;
@@ -78,18 +80,6 @@ public:
   getSearchMethod() const
   {
     return search_;
-  }
-
-  /** \brief The parameters (MedialAxisParameters: its L1-medial skeleton fields; the others are not read). */
-  void
-  setParameters(const MedialAxisParameters& parameters)
-  {
-    parameters_ = parameters;
-  }
-  const MedialAxisParameters&
-  getParameters() const
-  {
-    return parameters_;
   }
 
   /** \brief Contract the samples and join them into branches (empty and false on bad input). */
@@ -137,7 +127,6 @@ private:
 
   PointCloud::ConstPtr input_;
   SearchPtr search_;
-  MedialAxisParameters parameters_;
 
   PointCloud samples_;
   std::vector<float> sigma_;

@@ -6,6 +6,7 @@
  */
 
 #include <pcl_decoration/medial_axis_parameters.h>
+#include <pcl_decoration/parameter_set.h>
 #include <pcl_decoration/point_types.h>
 #include <pcl_decoration/stage.h>
 
@@ -86,7 +87,8 @@ bool estimateMedialAxis(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, c
  * \endcode
  */
 template <typename PointT>
-class MedialAxisEstimation : public Stage<MedialAxisEstimation<PointT>, pcl::PCLBase<PointT>>
+class MedialAxisEstimation : public Stage<MedialAxisEstimation<PointT>, pcl::PCLBase<PointT>>,
+                             public ParameterSet<MedialAxisParameters>
 {
 public:
   using Ptr = std::shared_ptr<MedialAxisEstimation<PointT>>;
@@ -107,18 +109,6 @@ public:
   getSearchMethod() const
   {
     return search_;
-  }
-
-  /** \brief All parameters at once (see MedialAxisParameters). */
-  void
-  setParameters(const MedialAxisParameters& parameters)
-  {
-    parameters_ = parameters;
-  }
-  const MedialAxisParameters&
-  getParameters() const
-  {
-    return parameters_;
   }
 
   /** \brief Compute the axis: the principal branch, ordered, in the input's coordinates. Empty on bad input. */
@@ -153,7 +143,6 @@ protected:
   PCL_DECORATION_STAGE_USING(Stage<MedialAxisEstimation<PointT>, pcl::PCLBase<PointT>>);
 
   SearchPtr search_;
-  MedialAxisParameters parameters_;
   std::vector<AxisCloud> branches_;
   int principal_ = -1;
   MedialAxisStatistics statistics_;

@@ -8,10 +8,11 @@
 
 #include <pcl_decoration/decoration_candidates.h>
 #include <pcl_decoration/differentiation_graph_feature.h>
+#include <pcl_decoration/parameter_set.h>
 #include <pcl_decoration/point_types.h>
 #include <pcl_decoration/rectangular_surface_classification.h>
-#include <pcl_decoration/standard_form_template.h>
 #include <pcl_decoration/stage.h>
+#include <pcl_decoration/standard_form_template.h>
 
 #include <pcl/filters/filter_indices.h>
 
@@ -122,7 +123,8 @@ struct TemplateSegmentationScale
  * \endcode
  */
 template <typename PointT>
-class TemplateDecorationSegmentation : public Stage<TemplateDecorationSegmentation<PointT>, pcl::FilterIndices<PointT>>
+class TemplateDecorationSegmentation : public Stage<TemplateDecorationSegmentation<PointT>, pcl::FilterIndices<PointT>>,
+                                       public ParameterSet<TemplateSegmentationParameters>
 {
 public:
   using Ptr = std::shared_ptr<TemplateDecorationSegmentation<PointT>>;
@@ -172,18 +174,6 @@ public:
     given_radius_ = radius;
     given_spacing_ = spacing;
     profiles_.reset();
-  }
-
-  /** \brief All parameters at once. */
-  void
-  setParameters(const TemplateSegmentationParameters& parameters)
-  {
-    parameters_ = parameters;
-  }
-  const TemplateSegmentationParameters&
-  getParameters() const
-  {
-    return parameters_;
   }
 
   /** \brief Candidates (with mu_k) and regions of ring i / strip j after filter(). */
@@ -289,7 +279,6 @@ private:
   RectangularSurfaceProfiles::ConstPtr profiles_;
   std::shared_ptr<const Graphs> given_rings_, given_strips_;
   double given_radius_ = 0., given_spacing_ = 0.;
-  TemplateSegmentationParameters parameters_;
 
   std::shared_ptr<const Graphs> rings_, strips_;
   Graphs empty_;
