@@ -83,24 +83,12 @@ main(int argc, char** argv)
       std::printf("%-14s pipeline failed: %s\n", name.c_str(), pipeline.getErrorMessage().c_str());
       continue;
     }
-    const std::vector<std::uint32_t> labels = pcl_decoration::partLabels(parts, cloud->size());
-    pcl::IndicesPtr background(new pcl::Indices);
-    for (std::size_t k = 0; k < labels.size(); ++k)
-      if (labels[k] == 0)
-        background->push_back(static_cast<pcl::index_t>(k));
-
-    pcl_decoration::BaseSurfaceHoleFilling<pcl::PointXYZ> filling;
-    filling.setInputCloud(cloud);
-    filling.setIndices(background);
-    filling.setBaseSurface(pipeline.getBaseSurface());
     pcl::PointCloud<pcl::PointNormal> generated;
-    const auto fill = timed(repeat, [&] { filling.fill(generated); });
-
-    const auto solids =
-        timed(repeat, [&] { bench::buildPartSolids(cloud, parts, background, pipeline.getBaseSurface()); });
-    std::printf("%-14s %7zu %10zu %9zu %10.3f %9.3f %6zu %10.3f %9.3f\n", name.c_str(), cloud->size(),
-                background->size(), generated.size(), fill.first, fill.second, parts.size(), solids.first,
-                solids.second);
+    const auto fill = timed(repeat, [&] { pipeline.fillHoles(generated); });
+    const auto solids = timed(repeat, [&] { bench::buildPartSolids(pipeline); });
+    const std::size_t background = pipeline.getBackground()->size();
+    std::printf("%-14s %7zu %10zu %9zu %10.3f %9.3f %6zu %10.3f %9.3f\n", name.c_str(), cloud->size(), background,
+                generated.size(), fill.first, fill.second, parts.size(), solids.first, solids.second);
   }
   return 0;
 }

@@ -138,26 +138,17 @@ child(std::size_t points, int repeat)
     }
     // The completed background: generated points where the parts were removed.
     pcl::StopWatch watch;
-    const auto labels = pcl_decoration::partLabels(parts, cloud->size());
-    pcl::IndicesPtr background(new pcl::Indices);
-    for (std::size_t i = 0; i < labels.size(); ++i)
-      if (labels[i] == 0)
-        background->push_back(static_cast<pcl::index_t>(i));
-    pcl_decoration::BaseSurfaceHoleFilling<pcl::PointXYZ> filling;
-    filling.setInputCloud(cloud);
-    filling.setIndices(background);
-    filling.setBaseSurface(pipeline.getBaseSurface());
     pcl::PointCloud<pcl::PointNormal> generated;
-    filling.fill(generated);
+    pipeline.fillHoles(generated);
     const double fill_seconds = watch.getTimeSeconds();
-    if (!filling.getErrorMessage().empty())
+    if (!pipeline.getErrorMessage().empty())
     {
-      std::fprintf(stderr, "hole filling failed: %s\n", filling.getErrorMessage().c_str());
+      std::fprintf(stderr, "hole filling failed: %s\n", pipeline.getErrorMessage().c_str());
       return 1;
     }
     // The closed solid of every part (its points with normals and its watertight mesh).
     watch.reset();
-    const std::string solid_error = bench::buildPartSolids(cloud, parts, background, pipeline.getBaseSurface());
+    const std::string solid_error = bench::buildPartSolids(pipeline);
     const double solid_seconds = watch.getTimeSeconds();
     if (!solid_error.empty())
     {

@@ -13,14 +13,15 @@
  * surface under it, 3 the rim), --mesh-render its mesh, shaded, seen obliquely. On bad input the program prints one line naming the problem,
  * exits non-zero and writes nothing.
  *
- * The program is a tutorial of the stage:
- *   IN -> DecorationSegmentationPipeline (refined: its parts and its base surface, a BSplineSurface)
- *      -> BaseSurfaceHoleFilling (indices: the background; generated points at its density)
- *      -> DecorationSolid per part (surrounding: the background) -> checkClosedSurface, meshVolume.
+ * The program is a tutorial of the two stages, as the pipeline runs them after its segment():
+ *   IN -> DecorationSegmentationPipeline::segment (refined: its parts, and each limb's base surface)
+ *      -> fillHoles: BaseSurfaceHoleFilling on each limb (indices: its background, getBackground;
+ *         generated points at its density) -> completedBackground
+ *      -> computeSolid per part: DecorationSolid (surrounding: its limb's background)
+ *      -> checkClosedSurface, meshVolume.
  * (pcl_decoration_segment --filled FILE --parts DIR does the same inside the whole tool.)
  */
 
-#include "limb_filling.h"
 #include "tool_support.h"
 
 #include <pcl_decoration/base_surface_hole_filling.h>
@@ -171,22 +172,18 @@ main(int argc, char** argv)
     std::cerr << "error: " << pipeline.getErrorMessage() << "\n";
     return 1;
   }
-  const std::vector<std::uint32_t> labels = pcl_decoration::partLabels(parts, cloud->size());
-  pcl::IndicesPtr background(new pcl::Indices);
-  for (std::size_t k = 0; k < labels.size(); ++k)
-    if (labels[k] == 0)
-      background->push_back(static_cast<pcl::index_t>(k));
 
   // 2. Hole filling on each limb's base surface, at the background's density.
   pcl::StopWatch watch;
   pcl::PointCloud<pcl::PointNormal> generated;
-  std::string error;
-  if (!tools::fillLimbs(cloud, labels, pipeline.getLimbs(), generated, error))
+  pipeline.fillHoles(generated);
+  if (!pipeline.getErrorMessage().empty())
   {
-    std::cerr << "error: " << error << "\n";
+    std::cerr << "error: " << pipeline.getErrorMessage() << "\n";
     return 1;
   }
   const double fill_time = watch.getTimeSeconds();
+  const pcl::IndicesPtr background = pipeline.getBackground();
   const pcl::PointCloud<pcl::PointXYZL> filled = pcl_decoration::completedBackground(*cloud, *background, generated);
   std::printf("%zu points, %zu parts, %zu limb(s); background %zu points, %zu generated in %.3f s\n", cloud->size(),
               parts.size(), pipeline.getLimbs().size(), background->size(), generated.size(), fill_time);
@@ -197,20 +194,14 @@ main(int argc, char** argv)
   pcl::PointCloud<pcl::PointXYZL> solid_picture;
   for (std::size_t p = 0; p < parts.size(); ++p)
   {
-    pcl_decoration::DecorationSolid<pcl::PointXYZ> solid;
-    solid.setInputCloud(cloud);
-    solid.setIndices(pcl::IndicesPtr(new pcl::Indices(parts[p].indices)));
-    const auto& limb = pipeline.getLimbs()[pipeline.getPartLimbs()[p]];
-    solid.setSurroundingIndices(tools::limbBackground(limb, labels));
-    solid.setBaseSurface(limb.base);
-    solid.compute(solid_points[p], meshes[p]);
-    if (!solid.getErrorMessage().empty())
+    pcl_decoration::DecorationSolidInfo s;
+    pipeline.computeSolid(p, solid_points[p], meshes[p], pcl_decoration::DecorationSolidParameters(), &s);
+    if (!pipeline.getErrorMessage().empty())
     {
-      std::cerr << "error: part " << p + 1 << ": " << solid.getErrorMessage() << "\n";
+      std::cerr << "error: " << pipeline.getErrorMessage() << "\n";
       return 1;
     }
     const auto topology = pcl_decoration::checkClosedSurface(meshes[p]);
-    const auto& s = solid.getInfo();
     std::printf("part %zu: %zu points, footprint %zu cells of %.4g (area %.4g), peak %.4g; mesh: %s; volume %.6g\n",
                 p + 1, parts[p].indices.size(), s.cells, s.cell_size, s.footprint_area, s.max_height,
                 topology.summary().c_str(), pcl_decoration::meshVolume(meshes[p]));

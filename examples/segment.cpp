@@ -34,7 +34,6 @@
  * Every result is computed before any file is written; on any failure nothing is left behind.
  */
 
-#include "limb_filling.h"
 #include "tool_support.h"
 
 #include <pcl_decoration/base_surface_hole_filling.h>
@@ -428,51 +427,39 @@ struct Solid
 };
 
 /** \brief The completed background: background points (label 0), then the ones generated on each
- *  limb's base surface (label 1, tools::fillLimbs). False, with a one-line error on stderr, when
- *  the filling fails. */
+ *  limb's base surface (label 1, DecorationSegmentationPipeline::fillHoles). False, with a one-line
+ *  error on stderr, when the filling fails. */
 bool
-fillBackground(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const std::vector<std::uint32_t>& labels,
-               const tools::SegmentedLimbs& limbs, pcl::PointCloud<pcl::PointXYZL>& filled)
+fillBackground(pcl_decoration::DecorationSegmentationPipeline<pcl::PointXYZ>& pipeline,
+               pcl::PointCloud<pcl::PointXYZL>& filled)
 {
-  pcl::Indices background;
-  for (std::size_t k = 0; k < labels.size(); ++k)
-    if (labels[k] == 0)
-      background.push_back(static_cast<pcl::index_t>(k));
   pcl::PointCloud<pcl::PointNormal> generated;
-  std::string error;
-  if (!tools::fillLimbs(cloud, labels, limbs, generated, error))
+  pipeline.fillHoles(generated);
+  if (!pipeline.getErrorMessage().empty())
   {
-    std::cerr << "error: hole filling: " << error << "\n";
+    std::cerr << "error: hole filling: " << pipeline.getErrorMessage() << "\n";
     return false;
   }
-  filled = pcl_decoration::completedBackground(*cloud, background, generated);
-  std::printf("filled: %zu background points, %zu generated on the base surface\n", background.size(),
+  const pcl::IndicesPtr background = pipeline.getBackground();
+  filled = pcl_decoration::completedBackground(*pipeline.getInputCloud(), *background, generated);
+  std::printf("filled: %zu background points, %zu generated on the base surface\n", background->size(),
               generated.size());
   return true;
 }
 
-/** \brief The solid of every part, on its limb's base surface. False, with a one-line error on
- *  stderr, when one fails. */
+/** \brief The solid of every part, on its limb's base surface (DecorationSegmentationPipeline::
+ *  computeSolid). False, with a one-line error on stderr, when one fails. */
 bool
-partSolids(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const std::vector<pcl::PointIndices>& parts,
-           const std::vector<std::uint32_t>& labels, const tools::SegmentedLimbs& limbs,
-           const std::vector<int>& part_limbs, std::vector<Solid>& solids)
+partSolids(pcl_decoration::DecorationSegmentationPipeline<pcl::PointXYZ>& pipeline, std::vector<Solid>& solids)
 {
-  std::vector<pcl::IndicesPtr> backgrounds;
-  for (const auto& limb : limbs)
-    backgrounds.push_back(tools::limbBackground(limb, labels));
+  const std::vector<pcl::PointIndices>& parts = pipeline.getParts();
   solids.assign(parts.size(), Solid());
   for (std::size_t p = 0; p < parts.size(); ++p)
   {
-    pcl_decoration::DecorationSolid<pcl::PointXYZ> solid;
-    solid.setInputCloud(cloud);
-    solid.setIndices(pcl::IndicesPtr(new pcl::Indices(parts[p].indices)));
-    solid.setSurroundingIndices(backgrounds[part_limbs[p]]);
-    solid.setBaseSurface(limbs[part_limbs[p]].base);
-    solid.compute(solids[p].points, solids[p].mesh);
-    if (!solid.getErrorMessage().empty())
+    pipeline.computeSolid(p, solids[p].points, solids[p].mesh);
+    if (!pipeline.getErrorMessage().empty())
     {
-      std::cerr << "error: solid of part " << p + 1 << ": " << solid.getErrorMessage() << "\n";
+      std::cerr << "error: solid: " << pipeline.getErrorMessage() << "\n";
       return false;
     }
     const pcl_decoration::MeshTopology topology = pcl_decoration::checkClosedSurface(solids[p].mesh);
@@ -631,13 +618,13 @@ main(int argc, char** argv)
   if (!options.filled.empty())
   {
     report("hole filling");
-    if (!fillBackground(cloud, labels, pipeline.getLimbs(), filled))
+    if (!fillBackground(pipeline, filled))
       return 1;
   }
   if (!options.parts.empty())
   {
     report("solids");
-    if (!partSolids(cloud, parts, labels, pipeline.getLimbs(), pipeline.getPartLimbs(), solids))
+    if (!partSolids(pipeline, solids))
       return 1;
   }
 

@@ -42,6 +42,8 @@
 #include <deque>
 #include <limits>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <memory>
 #include <string>
@@ -84,10 +86,7 @@ makeScene(const SyntheticLimbParameters& parameters)
   pipeline.setInputCloud(scene.cloud);
   pipeline.segment(scene.parts);
   scene.base = pipeline.getBaseSurface();
-  const std::vector<std::uint32_t> labels = pcl_decoration::partLabels(scene.parts, scene.cloud->size());
-  for (std::size_t k = 0; k < labels.size(); ++k)
-    if (labels[k] == 0)
-      scene.background->push_back(static_cast<pcl::index_t>(k));
+  scene.background = pipeline.getBackground();
   if (scene.base)
   {
     pcl_decoration::BaseSurfaceHoleFilling<pcl::PointXYZ> filling;
@@ -830,4 +829,7 @@ TEST(HoleFilling, ToolWritesFilledAndParts)
             0);
   EXPECT_FALSE(std::filesystem::exists(out2));
   EXPECT_FALSE(std::filesystem::exists(filled2));
+  std::ifstream err(folder / "err.txt");
+  const std::string said((std::istreambuf_iterator<char>(err)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(said, "error: hole filling: No base surface: the refined method's segment() gives one.\n");
 }

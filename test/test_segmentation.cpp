@@ -23,6 +23,7 @@
 #include <pcl_decoration/level_set_skeleton.h>
 #include <pcl_decoration/limb_graft.h>
 #include <pcl_decoration/medial_axis_estimation.h>
+#include <pcl_decoration/polygon_mesh_checks.h>
 #include <pcl_decoration/rectangular_surface_classification.h>
 #include <pcl_decoration/standard_form_template.h>
 #include <pcl_decoration/synthetic_limb.h>
@@ -945,9 +946,8 @@ TEST(PipelineRefined, ForkedLimbEveryLimbSegmentedTheJunctionLeftAlone)
   EXPECT_GT(near, 1000u);
   EXPECT_LE(flagged, near / 200) << "falsely flagged at the junction";
 
-  // Two limbs, each part on one of them, each with its base surface; each limb's hole filling
-  // kept on its own ground (limbOwnership, as the segment tool does) fills the decoration's place
-  // on both tubes, and nothing inside the main tube or over the branch's opening in it.
+  // Two limbs, each part on one of them, each with its base surface; the parts and the background
+  // hold every point once.
   const auto& limbs = pipeline.getLimbs();
   ASSERT_EQ(limbs.size(), 2u);
   ASSERT_EQ(pipeline.getPartLimbs().size(), parts.size());
@@ -957,46 +957,59 @@ TEST(PipelineRefined, ForkedLimbEveryLimbSegmentedTheJunctionLeftAlone)
     for (const auto index : parts[p].indices)
       ASSERT_TRUE(std::binary_search(own.begin(), own.end(), index)) << "part " << p;
   }
+  std::vector<int> holders(limb.cloud->size(), 0);
+  for (const auto index : *pipeline.getBackground())
+    ++holders[index];
+  for (const auto& part : parts)
+    for (const auto index : part.indices)
+      ++holders[index];
+  EXPECT_EQ(std::count(holders.begin(), holders.end(), 1), static_cast<std::ptrdiff_t>(holders.size()));
+
+  // The hole filling keeps each limb's points on its own ground (limbOwnership): it fills the
+  // decoration's place on both tubes, and nothing inside the main tube or over the branch's
+  // opening in it.
+  pcl::PointCloud<pcl::PointNormal> generated;
+  pipeline.fillHoles(generated);
+  ASSERT_EQ(pipeline.getErrorMessage(), "");
   std::vector<pcl::PointCloud<AxisPoint>> axes;
   for (const auto& l : limbs)
   {
     ASSERT_TRUE(l.base);
     axes.push_back(l.axis);
   }
+  Eigen::Matrix3Xf positions(3, static_cast<Eigen::Index>(generated.size()));
+  for (std::size_t k = 0; k < generated.size(); ++k)
+    positions.col(static_cast<Eigen::Index>(k)) = generated[k].getVector3fMap();
+  const std::vector<int> owner = limbOwnership(axes, positions);
+  EXPECT_EQ(std::count(owner.begin(), owner.end(), -1), 0) << "generated where the limbs meet";
   pcl::PointCloud<AxisPoint> main_axis;
   limb.limb.centreline(main_axis);
   const double R = limb.limb.meanRadius();
-  std::size_t on_branch = 0, inside = 0, kept = 0;
-  for (std::size_t b = 0; b < limbs.size(); ++b)
+  std::size_t on_branch = 0, inside = 0;
+  const std::size_t kept = generated.size();
+  for (const auto& q : generated)
   {
-    pcl::IndicesPtr background(new pcl::Indices);
-    for (const auto index : limbs[b].points)
-      if (labels[index] == 0)
-        background->push_back(index);
-    BaseSurfaceHoleFilling<pcl::PointXYZ> filling;
-    filling.setInputCloud(limb.cloud);
-    filling.setIndices(background);
-    filling.setBaseSurface(limbs[b].base);
-    pcl::PointCloud<pcl::PointNormal> generated;
-    filling.fill(generated);
-    ASSERT_EQ(filling.getErrorMessage(), "");
-    Eigen::Matrix3Xf positions(3, static_cast<Eigen::Index>(generated.size()));
-    for (std::size_t k = 0; k < generated.size(); ++k)
-      positions.col(static_cast<Eigen::Index>(k)) = generated[k].getVector3fMap();
-    const std::vector<int> owner = limbOwnership(axes, positions);
-    for (std::size_t k = 0; k < generated.size(); ++k)
-    {
-      if (owner[k] != static_cast<int>(b))
-        continue;
-      ++kept;
-      double nearest_main = std::numeric_limits<double>::max();
-      for (const AxisPoint& a : main_axis)
-        nearest_main = std::min(nearest_main, double((a.getVector3fMap() - generated[k].getVector3fMap()).norm()));
-      inside += nearest_main < 0.8 * R;
-      on_branch += nearest_main > 2. * R;
-    }
+    double nearest_main = std::numeric_limits<double>::max();
+    for (const AxisPoint& a : main_axis)
+      nearest_main = std::min(nearest_main, double((a.getVector3fMap() - q.getVector3fMap()).norm()));
+    inside += nearest_main < 0.8 * R;
+    on_branch += nearest_main > 2. * R;
   }
   EXPECT_GT(on_branch, 2000u) << "the branch's band and beads filled";
+
+  // A part of the branch gets its closed solid on the branch's surface; a part that is not there
+  // gets a one-line error and no solid.
+  const auto on_side = std::find(pipeline.getPartLimbs().begin(), pipeline.getPartLimbs().end(), 1);
+  ASSERT_NE(on_side, pipeline.getPartLimbs().end());
+  pcl::PointCloud<pcl::PointNormal> solid;
+  pcl::PolygonMesh mesh;
+  pipeline.computeSolid(static_cast<std::size_t>(on_side - pipeline.getPartLimbs().begin()), solid, mesh);
+  EXPECT_EQ(pipeline.getErrorMessage(), "");
+  EXPECT_TRUE(checkClosedSurface(mesh).closed());
+  pipeline.computeSolid(parts.size(), solid, mesh);
+  EXPECT_NE(pipeline.getErrorMessage(), "");
+  EXPECT_EQ(pipeline.getErrorMessage().find('\n'), std::string::npos);
+  EXPECT_TRUE(solid.empty() && mesh.polygons.empty());
   EXPECT_LE(inside, kept / 1000) << "filled inside the main tube";
 }
 

@@ -4,11 +4,14 @@
  * \brief The whole decoration segmentation (docs/design.md §1): medial axis, rectangular surface
  *        classification, differentiation graphs, template segmentation, the modification of
  *        paper §3.4 (pcl::StatisticalOutlierRemoval twice) and the decoration parts (the
- *        clusters of pcl::EuclideanClusterExtraction, found on a grid), with a timing per stage.
+ *        clusters of pcl::EuclideanClusterExtraction, found on a grid), with a timing per stage;
+ *        then, on request, the hole filling and the parts' solids.
  */
 
+#include <pcl_decoration/base_surface_hole_filling.h>
 #include <pcl_decoration/bspline_surface.h>
 #include <pcl_decoration/bspline_surface_fitting.h>
+#include <pcl_decoration/decoration_solid.h>
 #include <pcl_decoration/height_refinement.h>
 #include <pcl_decoration/medial_axis_estimation.h>
 #include <pcl_decoration/parameter_set.h>
@@ -17,6 +20,7 @@
 #include <pcl_decoration/template_decoration_segmentation.h>
 
 #include <pcl/PointIndices.h>
+#include <pcl/PolygonMesh.h>
 #include <pcl/pcl_base.h>
 #include <pcl/point_cloud.h>
 
@@ -135,7 +139,12 @@ std::vector<int> limbOwnership(const std::vector<pcl::PointCloud<AxisPoint>>& ax
  *  docs/design.md §6.9) is segmented limb by limb: each point goes to its limb (limbOwnership),
  *  each limb runs the stages above on its own points and axis, and the junction where two limbs
  *  meet stays background. getLimbs() gives each limb's points, axis and base surface, and
- *  getPartLimbs() each part's limb, for the hole filling and the solids.
+ *  getPartLimbs() each part's limb.
+ *
+ *  After a Refined segment() the pipeline also runs the last two stages (paper §3.4 and §5):
+ *  fillHoles() fills the background's holes on each limb's base surface (BaseSurfaceHoleFilling),
+ *  computeSolid() builds a part's closed solid (DecorationSolid), and getBackground() gives the
+ *  points no part holds, so that no caller assembles them from the labels.
  *
  *  Every stage's parameters are in DecorationSegmentationParameters; the stage objects are
  *  inspectable after segment() (candidates, graphs, axis). Bad input (no or empty cloud, no usable
@@ -149,6 +158,12 @@ std::vector<int> limbOwnership(const std::vector<pcl::PointCloud<AxisPoint>>& ax
  * pipeline.segment (parts);                       // largest part first
  * auto labels = pcl_decoration::partLabels (parts, cloud->size ());
  * std::cout << pipeline.getTimings ().total << " s\n";
+ * pcl::PointCloud<pcl::PointNormal> generated;    // stage 8: the background's holes filled
+ * pipeline.fillHoles (generated);
+ * auto completed = pcl_decoration::completedBackground (*cloud, *pipeline.getBackground (), generated);
+ * pcl::PointCloud<pcl::PointNormal> solid;        // stage 9: the largest part's solid
+ * pcl::PolygonMesh mesh;
+ * pipeline.computeSolid (0, solid, mesh);
  * \endcode
  */
 template <typename PointT>
@@ -179,6 +194,23 @@ public:
 
   /** \brief Run every stage; \a parts: the decoration parts, largest first, each sorted by index. */
   void segment(std::vector<pcl::PointIndices>& parts);
+
+  /** \brief Stage 8 after a Refined segment(): BaseSurfaceHoleFilling on every limb (getLimbs), with
+   *  the limb's background (getBackground(limb)) on its base surface; of a forked cloud each limb
+   *  keeps the points it generates on its own ground (limbOwnership: not inside another limb, not
+   *  where the limbs meet). \a generated: those points, limb after limb. On failure (no Refined
+   *  segment() before, or a limb's filling fails) getErrorMessage() and \a generated empty; the
+   *  results of segment() stay. */
+  void fillHoles(pcl::PointCloud<pcl::PointNormal>& generated,
+                 const HoleFillingParameters& parameters = HoleFillingParameters());
+
+  /** \brief Stage 9 after a Refined segment(): the closed solid of part \a part (an index into
+   *  getParts()) by DecorationSolid on its limb's base surface, the limb's background around it.
+   *  \a info, when given, gets what DecorationSolid measured. On failure (no such part, no Refined
+   *  segment() before, or the solid fails) getErrorMessage() and both outputs empty. */
+  void computeSolid(std::size_t part, pcl::PointCloud<pcl::PointNormal>& cloud, pcl::PolygonMesh& mesh,
+                    const DecorationSolidParameters& parameters = DecorationSolidParameters(),
+                    DecorationSolidInfo* info = nullptr);
 
   /** \brief Results of the last segment(). */
   const AxisCloud&
@@ -233,6 +265,19 @@ public:
   {
     return part_limbs_;
   }
+  /** \brief The parts of the last segment(), as it gave them. */
+  const std::vector<pcl::PointIndices>&
+  getParts() const
+  {
+    return parts_;
+  }
+  /** \brief The background of the last segment(): every point of the input cloud that no part
+   *  holds (ascending; with the non-finite points and those outside the indices), so that each
+   *  point is in exactly one of the parts or the background. */
+  pcl::IndicesPtr getBackground() const;
+  /** \brief The background of limb \a limb of getLimbs(): its points that no part holds (ascending);
+   *  empty for no such limb. */
+  pcl::IndicesPtr getBackground(std::size_t limb) const;
   /** \brief Decoration after the modification, before clustering (ascending). */
   const pcl::Indices&
   getModifiedDecoration() const
@@ -269,6 +314,13 @@ protected:
   PCL_DECORATION_STAGE_USING(Stage<DecorationSegmentationPipeline<PointT>, pcl::PCLBase<PointT>>);
 
 private:
+  /** \brief segment() but for keeping the parts (parts_). */
+  void segmentParts(std::vector<pcl::PointIndices>& parts);
+  /** \brief Whether the last segment() gave the limbs their base surfaces (Refined); false with the
+   *  error reported for \a call otherwise. */
+  bool hasBaseSurfaces(const char* call);
+  /** \brief getBackground(\a limb), computed once after each segment(). */
+  const pcl::IndicesPtr& limbBackground(std::size_t limb);
   /** \brief The template stages' share of \a finite: each point with probability template_sample / n,
    *  by a hash of its coordinates (in \a finite's order). */
   pcl::IndicesPtr templateSample(const pcl::Indices& finite) const;
@@ -312,6 +364,8 @@ private:
   BSplineSurface::ConstPtr base_;
   std::vector<SegmentedLimb> limbs_;
   std::vector<int> part_limbs_;
+  std::vector<pcl::PointIndices> parts_;
+  std::vector<pcl::IndicesPtr> limb_backgrounds_;
   double spacing_ = 0.;
   DecorationSegmentationTimings timings_;
   std::function<void(const std::string&)> progress_;

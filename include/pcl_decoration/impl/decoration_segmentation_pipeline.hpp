@@ -69,6 +69,139 @@ template <typename PointT>
 void
 DecorationSegmentationPipeline<PointT>::segment(std::vector<pcl::PointIndices>& parts)
 {
+  parts_.clear();
+  limb_backgrounds_.clear();
+  segmentParts(parts);
+  parts_ = parts;
+}
+
+template <typename PointT>
+pcl::IndicesPtr
+DecorationSegmentationPipeline<PointT>::getBackground() const
+{
+  const std::size_t n = input_ ? input_->size() : 0;
+  const std::vector<std::uint32_t> labels = partLabels(parts_, n);
+  pcl::IndicesPtr background(new pcl::Indices);
+  for (std::size_t k = 0; k < n; ++k)
+    if (labels[k] == 0)
+      background->push_back(static_cast<pcl::index_t>(k));
+  return background;
+}
+
+template <typename PointT>
+pcl::IndicesPtr
+DecorationSegmentationPipeline<PointT>::getBackground(std::size_t limb) const
+{
+  pcl::IndicesPtr background(new pcl::Indices);
+  if (limb >= limbs_.size())
+    return background;
+  const std::vector<std::uint32_t> labels = partLabels(parts_, input_ ? input_->size() : 0);
+  for (const auto k : limbs_[limb].points)
+    if (labels[k] == 0)
+      background->push_back(k);
+  return background;
+}
+
+template <typename PointT>
+bool
+DecorationSegmentationPipeline<PointT>::hasBaseSurfaces(const char* call)
+{
+  error_.clear();
+  if (limbs_.empty())
+    return reportError(call, "No segment() before it, or it failed.");
+  if (!limbs_.front().base)
+    return reportError(call, "No base surface: the refined method's segment() gives one.");
+  return true;
+}
+
+template <typename PointT>
+const pcl::IndicesPtr&
+DecorationSegmentationPipeline<PointT>::limbBackground(std::size_t limb)
+{
+  if (limb_backgrounds_.size() != limbs_.size())
+    limb_backgrounds_.assign(limbs_.size(), nullptr);
+  if (!limb_backgrounds_[limb])
+    limb_backgrounds_[limb] = getBackground(limb);
+  return limb_backgrounds_[limb];
+}
+
+template <typename PointT>
+void
+DecorationSegmentationPipeline<PointT>::fillHoles(pcl::PointCloud<pcl::PointNormal>& generated,
+                                                  const HoleFillingParameters& parameters)
+{
+  generated.clear();
+  if (!hasBaseSurfaces("fillHoles"))
+    return;
+  std::vector<AxisCloud> axes;
+  for (const auto& limb : limbs_)
+    axes.push_back(limb.axis);
+  for (std::size_t b = 0; b < limbs_.size(); ++b)
+  {
+    BaseSurfaceHoleFilling<PointT> filling;
+    filling.setInputCloud(input_);
+    filling.setIndices(limbBackground(b));
+    filling.setBaseSurface(limbs_[b].base);
+    filling.setParameters(parameters);
+    pcl::PointCloud<pcl::PointNormal> on_limb;
+    filling.fill(on_limb);
+    if (!filling.getErrorMessage().empty())
+    {
+      reportError("fillHoles", "Limb " + std::to_string(b + 1) + ": " + filling.getErrorMessage());
+      generated.clear();
+      return;
+    }
+    if (limbs_.size() > 1)
+    {
+      Eigen::Matrix3Xf positions(3, static_cast<Eigen::Index>(on_limb.size()));
+      for (std::size_t k = 0; k < on_limb.size(); ++k)
+        positions.col(static_cast<Eigen::Index>(k)) = on_limb[k].getVector3fMap();
+      const std::vector<int> owner = limbOwnership(axes, positions);
+      pcl::PointCloud<pcl::PointNormal> own;
+      for (std::size_t k = 0; k < on_limb.size(); ++k)
+        if (owner[k] == static_cast<int>(b))
+          own.push_back(on_limb[k]);
+      on_limb.swap(own);
+    }
+    generated += on_limb;
+  }
+}
+
+template <typename PointT>
+void
+DecorationSegmentationPipeline<PointT>::computeSolid(std::size_t part, pcl::PointCloud<pcl::PointNormal>& cloud,
+                                                     pcl::PolygonMesh& mesh,
+                                                     const DecorationSolidParameters& parameters,
+                                                     DecorationSolidInfo* info)
+{
+  cloud.clear();
+  mesh = pcl::PolygonMesh();
+  if (!hasBaseSurfaces("computeSolid"))
+    return;
+  if (part >= parts_.size())
+  {
+    reportError("computeSolid", "No part " + std::to_string(part + 1) + ": the last segment() gave " +
+                                    std::to_string(parts_.size()) + ".");
+    return;
+  }
+  const std::size_t limb = static_cast<std::size_t>(part_limbs_[part]);
+  DecorationSolid<PointT> solid;
+  solid.setInputCloud(input_);
+  solid.setIndices(pcl::IndicesPtr(new pcl::Indices(parts_[part].indices)));
+  solid.setSurroundingIndices(limbBackground(limb));
+  solid.setBaseSurface(limbs_[limb].base);
+  solid.setParameters(parameters);
+  solid.compute(cloud, mesh);
+  if (!solid.getErrorMessage().empty())
+    reportError("computeSolid", "Part " + std::to_string(part + 1) + ": " + solid.getErrorMessage());
+  if (info)
+    *info = solid.getInfo();
+}
+
+template <typename PointT>
+void
+DecorationSegmentationPipeline<PointT>::segmentParts(std::vector<pcl::PointIndices>& parts)
+{
   parts.clear();
   axis_.clear();
   template_decoration_.clear();
