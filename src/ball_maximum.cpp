@@ -1,5 +1,5 @@
 #include <pcl_decoration/impl/ball_maximum.h>
-#include <pcl_decoration/impl/cell_sort.h>
+#include "detail/cell_sort.h"
 
 #include <algorithm>
 #include <cmath>

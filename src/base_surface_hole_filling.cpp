@@ -1,6 +1,6 @@
 #include <pcl_decoration/impl/base_surface_hole_filling.hpp>
 #include "detail/instantiate.h"
-#include <pcl_decoration/impl/cell_sort.h>
+#include "detail/cell_sort.h"
 #include <pcl_decoration/impl/unit_hash.h>
 
 #include <pcl/point_types.h>

@@ -1,6 +1,6 @@
 #include <pcl_decoration/impl/bspline_surface_fitting.hpp>
 #include "detail/instantiate.h"
-#include <pcl_decoration/impl/cell_sort.h>
+#include "detail/cell_sort.h"
 #include <pcl_decoration/impl/huge_page_allocator.h>
 
 #include <pcl/point_types.h>

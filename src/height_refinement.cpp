@@ -2,7 +2,7 @@
 #include "detail/chart_cells.h"
 #include "detail/instantiate.h"
 #include "detail/nearest_in_grid.h"
-#include <pcl_decoration/impl/cell_sort.h>
+#include "detail/cell_sort.h"
 #include <pcl_decoration/impl/union_find.h>
 
 #include <pcl/point_types.h>

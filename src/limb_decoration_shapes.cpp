@@ -1,10 +1,10 @@
 /**
  * \file limb_decoration_shapes.cpp
  * \brief The decorations of the labelled-limb generators in a limb's chart
- *        (impl/limb_decoration_shapes.h).
+ *        (src/detail/limb_decoration_shapes.h).
  */
 
-#include <pcl_decoration/impl/limb_decoration_shapes.h>
+#include "detail/limb_decoration_shapes.h"
 
 #include <algorithm>
 #include <cmath>

@@ -7,8 +7,8 @@
 
 #include <pcl_decoration/bspline_surface.h>
 #include <pcl_decoration/evaluation.h>
-#include <pcl_decoration/impl/limb_decoration_shapes.h>
-#include <pcl_decoration/impl/synthetic_limb_surface.h>
+#include "detail/limb_decoration_shapes.h"
+#include "detail/synthetic_limb_surface.h"
 #include <pcl_decoration/medial_axis_estimation.h>
 
 #include <pcl/kdtree/kdtree_flann.h>

@@ -1,5 +1,5 @@
 #include <pcl_decoration/impl/nearest_distinct_distance.h>
-#include <pcl_decoration/impl/cell_sort.h>
+#include "detail/cell_sort.h"
 
 #include <algorithm>
 #include <array>

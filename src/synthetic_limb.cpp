@@ -6,7 +6,7 @@
  */
 
 #include <pcl_decoration/synthetic_limb.h>
-#include <pcl_decoration/impl/synthetic_limb_surface.h>
+#include "detail/synthetic_limb_surface.h"
 
 #include <pcl/console/print.h>
 #include <pcl/kdtree/kdtree_flann.h>

@@ -1,9 +1,9 @@
 /**
  * \file synthetic_limb_surface.cpp
- * \brief The analytic decorated-limb surface behind SyntheticLimb (impl/synthetic_limb_surface.h).
+ * \brief The analytic decorated-limb surface behind SyntheticLimb (src/detail/synthetic_limb_surface.h).
  */
 
-#include <pcl_decoration/impl/synthetic_limb_surface.h>
+#include "detail/synthetic_limb_surface.h"
 
 #include <Eigen/Dense>
 

@@ -1,11 +1,11 @@
 #pragma once
 /**
- * \file impl/synthetic_limb_surface.h
+ * \file detail/synthetic_limb_surface.h
  * \brief Private to the synthetic-limb generator (synthetic_limb.h): the analytic surface of a
  *        decorated limb in radius units, and a platform-independent random number source.
  */
 
-#include <pcl_decoration/impl/limb_decoration_shapes.h>
+#include "limb_decoration_shapes.h"
 #include <pcl_decoration/synthetic_limb.h>
 
 #include <Eigen/Core>
@@ -182,7 +182,7 @@ private:
   double base_slope_s_;      ///< bound of |d base / ds|
   double base_slope_theta_;  ///< bound of |d base / d theta|
   double smallest_feature_;
-  DecorationShapes decorations_;  ///< bands, strands, bead rows (impl/limb_decoration_shapes.h)
+  DecorationShapes decorations_;  ///< bands, strands, bead rows (detail/limb_decoration_shapes.h)
   std::size_t part_count_;
   LimbPlacement placement_;
 };

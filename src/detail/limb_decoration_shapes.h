@@ -1,6 +1,6 @@
 #pragma once
 /**
- * \file impl/limb_decoration_shapes.h
+ * \file detail/limb_decoration_shapes.h
  * \brief Private to the generators of labelled limbs (synthetic_limb.h, limb_graft.h): the
  *        decorations of SyntheticLimbParameters compiled to a limb's chart (s, theta), their
  *        height profiles and the labelling rule, shared so that every generator draws the same
