@@ -157,6 +157,17 @@ private:
    *  equal-count slabs whose runs, \a margin wider on each side, hold at most max_chunk_points;
    *  empty (error set) when no count does. */
   std::vector<float> slabBoundaries(const std::vector<float>& sorted_along, float margin);
+  /** \brief The slabs (chunks_, their bounds) of the points \a finite at their \a positions along
+   *  the direction, with limbRadius and slabBoundaries; \a margin gets the overlap on each side.
+   *  False (error set) when the limb is too short for runs of max_chunk_points. */
+  bool cutSlabs(const pcl::Indices& finite, const std::vector<float>& positions, float& margin);
+  /** \brief Runs the pipeline on each slab with its \a margin of overlap. Every run's parts are
+   *  numbered in turn (\a part_count of them); \a own_part (by position in \a finite) gets the
+   *  part a point has in its own slab's run, \a overlap_labels the (position, part) pairs it has
+   *  in a neighbouring run's overlap, for the seams. False (error set, chunks_ cleared) when a run
+   *  fails. */
+  bool runSlabs(const pcl::Indices& finite, const std::vector<float>& positions, float margin,
+                std::vector<int>& own_part, std::vector<std::pair<std::size_t, int>>& overlap_labels, int& part_count);
   /** \brief Removes the \a parts (input indices) at either end of the cloud by HeightRefinement's
    *  end rule, along the direction (\a positions: those of the points \a finite); the runs leave
    *  it out at their ends, most of which are cuts of the slabbing. */

@@ -229,6 +229,10 @@ private:
   Eigen::Vector2d expandAlongAxis(const std::vector<AxisFrame>& frames, std::size_t i, const Eigen::Vector3d& p) const;
   /** \brief The corners e_ij of every ring from its sorted profile. */
   void findCorners(int m);
+  /** \brief Pass 1 of compute(): each indexed point's ring (its nearest axis sample), its angle
+   *  around the axis (\a theta, in [0, 2 pi)), its distance from the axis (u_d) and its expansion
+   *  along it (v_l, v_d); a non-finite point gets ring and sector -1 and NaN profiles. */
+  void locateOnAxis(const std::vector<AxisFrame>& frames, SurfaceCloud& output, std::vector<double>& theta) const;
 
   AxisCloudConstPtr axis_;
   int sector_count_ = 0;

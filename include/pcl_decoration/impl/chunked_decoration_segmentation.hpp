@@ -190,6 +190,84 @@ seamedParts(const pcl::Indices& finite, const std::vector<int>& own_part,
 }  // namespace detail
 
 template <typename PointT>
+bool
+ChunkedDecorationSegmentation<PointT>::cutSlabs(const pcl::Indices& finite, const std::vector<float>& positions,
+                                                float& margin)
+{
+  std::vector<float> sorted = positions;
+  std::sort(sorted.begin(), sorted.end());
+  limbRadius(finite, sorted);
+  margin = static_cast<float>(parameters_.overlap * radius_);
+  const std::vector<float> bounds = slabBoundaries(sorted, margin);
+  for (std::size_t c = 0; c + 1 < bounds.size(); ++c)
+  {
+    SegmentationChunk chunk;
+    chunk.begin = bounds[c];
+    chunk.end = bounds[c + 1];
+    chunks_.push_back(chunk);
+  }
+  return !bounds.empty();
+}
+
+template <typename PointT>
+bool
+ChunkedDecorationSegmentation<PointT>::runSlabs(const pcl::Indices& finite, const std::vector<float>& positions,
+                                                float margin, std::vector<int>& own_part,
+                                                std::vector<std::pair<std::size_t, int>>& overlap_labels,
+                                                int& part_count)
+{
+  // Each run; a point's part from its own slab's run, and the parts that two runs find on the
+  // same points of an overlap noted for the merge.
+  const auto slabOf = [this](float t) {
+    std::size_t c = 0;
+    while (c + 1 < chunks_.size() && t >= chunks_[c].end)
+      ++c;
+    return c;
+  };
+  // A run's ends are cuts of the slabbing, not the limb's ends: the smallest positive end zone,
+  // which no part reaches into, keeps the refinement from taking a part that crosses one for a
+  // limb's end (a cord running along the limb past a run's end would lose its slab's points).
+  // The cloud's own two ends get the rule after the merge (dropEndParts).
+  DecorationSegmentationParameters run_parameters = pipeline_parameters_;
+  run_parameters.refinement.end_zone = std::numeric_limits<double>::min();
+  for (std::size_t c = 0; c < chunks_.size(); ++c)
+  {
+    SegmentationChunk& chunk = chunks_[c];
+    pcl::Indices members, positions_in_finite;
+    for (std::size_t k = 0; k < finite.size(); ++k)
+      if (positions[k] >= chunk.begin - margin && positions[k] < chunk.end + margin)
+      {
+        members.push_back(finite[k]);
+        positions_in_finite.push_back(static_cast<pcl::index_t>(k));
+        chunk.own_points += slabOf(positions[k]) == c;
+      }
+    std::vector<pcl::PointIndices> run_parts;
+    const std::string name = "chunk " + std::to_string(c + 1) + " of " + std::to_string(chunks_.size()) + ": ";
+    typename pcl::PointCloud<PointT>::Ptr cloud(new pcl::PointCloud<PointT>);
+    pcl::copyPointCloud(*input_, members, *cloud);
+    chunk.run_points = members.size();
+    if (!runChunk(cloud, nullptr, run_parameters, name, run_parts, chunk))
+    {
+      chunks_.clear();
+      return false;
+    }
+    for (const pcl::PointIndices& part : run_parts)
+    {
+      const int id = part_count++;
+      for (const auto j : part.indices)
+      {
+        const std::size_t k = static_cast<std::size_t>(positions_in_finite[static_cast<std::size_t>(j)]);
+        if (slabOf(positions[k]) == c)
+          own_part[k] = id;
+        else
+          overlap_labels.emplace_back(k, id);
+      }
+    }
+  }
+  return true;
+}
+
+template <typename PointT>
 void
 ChunkedDecorationSegmentation<PointT>::segment(std::vector<pcl::PointIndices>& parts)
 {
@@ -227,77 +305,14 @@ ChunkedDecorationSegmentation<PointT>::segment(std::vector<pcl::PointIndices>& p
   for (std::ptrdiff_t k = 0; k < static_cast<std::ptrdiff_t>(finite.size()); ++k)
     positions[static_cast<std::size_t>(k)] = along(finite[static_cast<std::size_t>(k)]);
   float margin = 0.f;
-  {
-    std::vector<float> sorted = positions;
-    std::sort(sorted.begin(), sorted.end());
-    limbRadius(finite, sorted);
-    margin = static_cast<float>(parameters_.overlap * radius_);
-    const std::vector<float> bounds = slabBoundaries(sorted, margin);
-    if (bounds.empty())
-    {
-      deinitCompute();
-      return;
-    }
-    for (std::size_t c = 0; c + 1 < bounds.size(); ++c)
-    {
-      SegmentationChunk chunk;
-      chunk.begin = bounds[c];
-      chunk.end = bounds[c + 1];
-      chunks_.push_back(chunk);
-    }
-  }
-  const auto slabOf = [this](float t) {
-    std::size_t c = 0;
-    while (c + 1 < chunks_.size() && t >= chunks_[c].end)
-      ++c;
-    return c;
-  };
-
-  // Each run; a point's part from its own slab's run, and the parts that two runs find on the
-  // same points of an overlap noted for the merge.
   std::vector<int> own_part(finite.size(), -1);
   std::vector<std::pair<std::size_t, int>> overlap_labels;  // (position in finite, part)
-  int part_count = 0;                                       // every run's parts, numbered in turn
-  // A run's ends are cuts of the slabbing, not the limb's ends: the smallest positive end zone,
-  // which no part reaches into, keeps the refinement from taking a part that crosses one for a
-  // limb's end (a cord running along the limb past a run's end would lose its slab's points).
-  // The cloud's own two ends get the rule after the merge (dropEndParts).
-  DecorationSegmentationParameters run_parameters = pipeline_parameters_;
-  run_parameters.refinement.end_zone = std::numeric_limits<double>::min();
-  for (std::size_t c = 0; c < chunks_.size(); ++c)
+  int part_count = 0;
+  if (!cutSlabs(finite, positions, margin) ||
+      !runSlabs(finite, positions, margin, own_part, overlap_labels, part_count))
   {
-    SegmentationChunk& chunk = chunks_[c];
-    pcl::Indices members, positions_in_finite;
-    for (std::size_t k = 0; k < finite.size(); ++k)
-      if (positions[k] >= chunk.begin - margin && positions[k] < chunk.end + margin)
-      {
-        members.push_back(finite[k]);
-        positions_in_finite.push_back(static_cast<pcl::index_t>(k));
-        chunk.own_points += slabOf(positions[k]) == c;
-      }
-    std::vector<pcl::PointIndices> run_parts;
-    const std::string name = "chunk " + std::to_string(c + 1) + " of " + std::to_string(chunks_.size()) + ": ";
-    typename pcl::PointCloud<PointT>::Ptr cloud(new pcl::PointCloud<PointT>);
-    pcl::copyPointCloud(*input_, members, *cloud);
-    chunk.run_points = members.size();
-    if (!runChunk(cloud, nullptr, run_parameters, name, run_parts, chunk))
-    {
-      chunks_.clear();
-      deinitCompute();
-      return;
-    }
-    for (const pcl::PointIndices& part : run_parts)
-    {
-      const int id = part_count++;
-      for (const auto j : part.indices)
-      {
-        const std::size_t k = static_cast<std::size_t>(positions_in_finite[static_cast<std::size_t>(j)]);
-        if (slabOf(positions[k]) == c)
-          own_part[k] = id;
-        else
-          overlap_labels.emplace_back(k, id);
-      }
-    }
+    deinitCompute();
+    return;
   }
 
   // The seams: a part of one run and a part of the next that share labelled points are one part.

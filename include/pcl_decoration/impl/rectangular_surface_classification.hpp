@@ -252,38 +252,12 @@ RectangularSurfaceClassification<PointT>::findCorners(int m)
 
 template <typename PointT>
 void
-RectangularSurfaceClassification<PointT>::compute(SurfaceCloud& output)
+RectangularSurfaceClassification<PointT>::locateOnAxis(const std::vector<AxisFrame>& frames, SurfaceCloud& output,
+                                                       std::vector<double>& theta) const
 {
-  output.clear();
-  output.width = output.height = 0;
-  profiles_ = std::make_shared<RectangularSurfaceProfiles>();
-  corners_.clear();
-  if (!startCall("compute"))
-    return;
-  if (indices_->empty())
-  {
-    reportError("compute", "The indices are empty.");
-    deinitCompute();
-    return;
-  }
-  if (sector_count_ < 0 || sector_count_ > kMaxSectorCount || !(point_spacing_ >= 0.) || !std::isfinite(point_spacing_))
-  {
-    reportError("compute", "Invalid parameter: sector count " + std::to_string(sector_count_) + " (0.." +
-                               std::to_string(kMaxSectorCount) + "), point spacing " + std::to_string(point_spacing_) +
-                               ".");
-    deinitCompute();
-    return;
-  }
-  std::vector<AxisFrame> frames;
-  if (!prepareAxis(frames))
-  {
-    deinitCompute();
-    return;
-  }
-  // Pass 1: ring, angle and the distances of every finite point.
   const std::size_t count = indices_->size();
   const float nan = std::numeric_limits<float>::quiet_NaN();
-  std::vector<double> theta(count, 0.);
+  theta.assign(count, 0.);
   output.resize(count);
   // (Each point on its own: any thread count gives the same output.)
 #pragma omp parallel
@@ -317,6 +291,42 @@ RectangularSurfaceClassification<PointT>::compute(SurfaceCloud& output)
       out.v_d = static_cast<float>(v[1]);
     }
   }
+}
+
+template <typename PointT>
+void
+RectangularSurfaceClassification<PointT>::compute(SurfaceCloud& output)
+{
+  output.clear();
+  output.width = output.height = 0;
+  profiles_ = std::make_shared<RectangularSurfaceProfiles>();
+  corners_.clear();
+  if (!startCall("compute"))
+    return;
+  if (indices_->empty())
+  {
+    reportError("compute", "The indices are empty.");
+    deinitCompute();
+    return;
+  }
+  if (sector_count_ < 0 || sector_count_ > kMaxSectorCount || !(point_spacing_ >= 0.) || !std::isfinite(point_spacing_))
+  {
+    reportError("compute", "Invalid parameter: sector count " + std::to_string(sector_count_) + " (0.." +
+                               std::to_string(kMaxSectorCount) + "), point spacing " + std::to_string(point_spacing_) +
+                               ".");
+    deinitCompute();
+    return;
+  }
+  std::vector<AxisFrame> frames;
+  if (!prepareAxis(frames))
+  {
+    deinitCompute();
+    return;
+  }
+  // Pass 1: ring, angle and the distances of every finite point.
+  const std::size_t count = indices_->size();
+  std::vector<double> theta;
+  locateOnAxis(frames, output, theta);
   // Ring radii R_i: the axis' radius, else the median distance of the ring's points.
   std::vector<double> axis_radii(frames.size());
   for (std::size_t i = 0; i < frames.size(); ++i)
