@@ -831,5 +831,5 @@ TEST(HoleFilling, ToolWritesFilledAndParts)
   EXPECT_FALSE(std::filesystem::exists(filled2));
   std::ifstream err(folder / "err.txt");
   const std::string said((std::istreambuf_iterator<char>(err)), std::istreambuf_iterator<char>());
-  EXPECT_EQ(said, "error: hole filling: No base surface: the refined method's segment() gives one.\n");
+  EXPECT_EQ(said, "error: --filled, --parts and --heights need the base surface of --method refined\n");
 }

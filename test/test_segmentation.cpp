@@ -958,7 +958,8 @@ TEST(PipelineRefined, ForkedLimbEveryLimbSegmentedTheJunctionLeftAlone)
       ASSERT_TRUE(std::binary_search(own.begin(), own.end(), index)) << "part " << p;
   }
   std::vector<int> holders(limb.cloud->size(), 0);
-  for (const auto index : *pipeline.getBackground())
+  const pcl::IndicesPtr background = pipeline.getBackground();
+  for (const auto index : *background)
     ++holders[index];
   for (const auto& part : parts)
     for (const auto index : part.indices)
@@ -1010,6 +1011,13 @@ TEST(PipelineRefined, ForkedLimbEveryLimbSegmentedTheJunctionLeftAlone)
   EXPECT_NE(pipeline.getErrorMessage(), "");
   EXPECT_EQ(pipeline.getErrorMessage().find('\n'), std::string::npos);
   EXPECT_TRUE(solid.empty() && mesh.polygons.empty());
+  // Before any segment() both stages refuse, in one line, with nothing generated.
+  DecorationSegmentationPipeline<pcl::PointXYZ> unrun;
+  unrun.fillHoles(generated);
+  EXPECT_EQ(unrun.getErrorMessage(), "No segment() before it, or it failed.");
+  EXPECT_TRUE(generated.empty());
+  unrun.computeSolid(0, solid, mesh);
+  EXPECT_EQ(unrun.getErrorMessage(), "No segment() before it, or it failed.");
   EXPECT_LE(inside, kept / 1000) << "filled inside the main tube";
 }
 
