@@ -9,7 +9,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 
 namespace pcl_decoration
 {
@@ -232,23 +231,19 @@ private:
 std::string
 invalidParameter(const BSplineSurfaceParameters& p)
 {
-  const auto bad = [](const char* name, double value, const char* range) {
-    std::ostringstream line;
-    line << "invalid parameter " << name << " = " << value << " (must be " << range << ")";
-    return line.str();
-  };
+  const auto bad = detail::parameterOutOfRange;
   if (!(p.knot_spacing >= 0.) || !std::isfinite(p.knot_spacing))
-    return bad("knot spacing", p.knot_spacing, ">= 0");
+    return bad("knot_spacing", p.knot_spacing, ">= 0");
   if (p.angular_knots < 3)
-    return bad("angular knots", p.angular_knots, ">= 3");
+    return bad("angular_knots", p.angular_knots, ">= 3");
   if (!(p.smoothness >= 0.) || !std::isfinite(p.smoothness))
     return bad("smoothness", p.smoothness, ">= 0");
   if (!(p.upper_cut > 0.))
-    return bad("upper cut", p.upper_cut, "> 0");
+    return bad("upper_cut", p.upper_cut, "> 0");
   if (!(p.lower_cut > 0.))
-    return bad("lower cut", p.lower_cut, "> 0");
+    return bad("lower_cut", p.lower_cut, "> 0");
   if (p.max_rounds < 1)
-    return bad("max rounds", p.max_rounds, ">= 1");
+    return bad("max_rounds", p.max_rounds, ">= 1");
   return std::string();
 }
 

@@ -544,12 +544,16 @@ buildDecorationSolid(const BSplineSurface& surface, const Eigen::Matrix3Xd& part
   mesh = pcl::PolygonMesh();
   info = DecorationSolidInfo();
   const DecorationSolidParameters& p = parameters;
-  if (!(p.cell_size >= 0.) || !(p.min_thickness >= 0.) || p.rim_cells < 0 || p.rim_cells > 1000 ||
-      !std::isfinite(p.cell_size + p.min_thickness))
-  {
-    error = "invalid parameter (cell size and thickness must not be negative, rim cells in [0, 1000])";
+  error.clear();
+  const auto bad = parameterOutOfRange;
+  if (!(p.cell_size >= 0.) || !std::isfinite(p.cell_size))
+    error = bad("cell_size", p.cell_size, ">= 0 and finite");
+  else if (p.rim_cells < 0 || p.rim_cells > 1000)
+    error = bad("rim_cells", p.rim_cells, "in [0, 1000]");
+  else if (!(p.min_thickness >= 0.) || !std::isfinite(p.min_thickness))
+    error = bad("min_thickness", p.min_thickness, ">= 0 and finite");
+  if (!error.empty())
     return false;
-  }
   if (surface.empty())
   {
     error = "no base surface";

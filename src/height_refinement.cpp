@@ -18,7 +18,6 @@
 #include <limits>
 #include <numeric>
 #include <queue>
-#include <sstream>
 
 namespace pcl_decoration
 {
@@ -762,45 +761,41 @@ dropBodyParts(const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, con
 std::string
 invalidParameter(const HeightRefinementParameters& p)
 {
-  const auto bad = [](const char* name, double value, const char* range) {
-    std::ostringstream line;
-    line << "invalid parameter " << name << " = " << value << " (must be " << range << ")";
-    return line.str();
-  };
+  const auto bad = detail::parameterOutOfRange;
   if (!(p.blob_threshold >= 0.))
-    return bad("blob threshold", p.blob_threshold, ">= 0");
+    return bad("blob_threshold", p.blob_threshold, ">= 0");
   if (!(p.min_blob_area >= 0.))
-    return bad("minimum blob area", p.min_blob_area, ">= 0");
+    return bad("min_blob_area", p.min_blob_area, ">= 0");
   if (!(p.min_peak >= 0.))
-    return bad("minimum peak", p.min_peak, ">= 0");
+    return bad("min_peak", p.min_peak, ">= 0");
   if (!(p.smoothing_reach >= 0.) || !std::isfinite(p.smoothing_reach))
-    return bad("smoothing reach", p.smoothing_reach, ">= 0 and finite");
+    return bad("smoothing_reach", p.smoothing_reach, ">= 0 and finite");
   if (!(p.peak_radius >= 0.) || !std::isfinite(p.peak_radius))
-    return bad("peak radius", p.peak_radius, ">= 0 and finite");
+    return bad("peak_radius", p.peak_radius, ">= 0 and finite");
   if (!(p.peak_percentile >= 0. && p.peak_percentile <= 1.))
-    return bad("peak percentile", p.peak_percentile, "in [0, 1]");
+    return bad("peak_percentile", p.peak_percentile, "in [0, 1]");
   if (!(p.peak_fraction > 0. && p.peak_fraction < 1.))
-    return bad("peak fraction", p.peak_fraction, "in (0, 1)");
+    return bad("peak_fraction", p.peak_fraction, "in (0, 1)");
   if (!(p.stray_factor > 1.))
-    return bad("stray factor", p.stray_factor, "> 1");
+    return bad("stray_factor", p.stray_factor, "> 1");
   if (!(p.height_weight >= 0. && p.height_weight <= 1.))
-    return bad("height weight", p.height_weight, "in [0, 1]");
+    return bad("height_weight", p.height_weight, "in [0, 1]");
   if (!(p.max_rim_rise >= 0.) || !std::isfinite(p.max_rim_rise))
-    return bad("maximum rim rise", p.max_rim_rise, ">= 0 and finite");
+    return bad("max_rim_rise", p.max_rim_rise, ">= 0 and finite");
   if (!(p.min_rim_slope >= 0.) || !std::isfinite(p.min_rim_slope))
-    return bad("minimum rim slope", p.min_rim_slope, ">= 0 and finite");
+    return bad("min_rim_slope", p.min_rim_slope, ">= 0 and finite");
   if (!(p.proud_height >= 0.) || !std::isfinite(p.proud_height))
-    return bad("proud height", p.proud_height, ">= 0 and finite");
+    return bad("proud_height", p.proud_height, ">= 0 and finite");
   if (!(p.max_part_height >= 0.) || !std::isfinite(p.max_part_height))
-    return bad("maximum part height", p.max_part_height, ">= 0 and finite");
+    return bad("max_part_height", p.max_part_height, ">= 0 and finite");
   if (!(p.end_zone >= 0.) || !std::isfinite(p.end_zone))
-    return bad("end zone", p.end_zone, ">= 0 and finite");
+    return bad("end_zone", p.end_zone, ">= 0 and finite");
   if (!(p.max_part_width >= 0.) || !std::isfinite(p.max_part_width))
-    return bad("maximum part width", p.max_part_width, ">= 0 and finite");
+    return bad("max_part_width", p.max_part_width, ">= 0 and finite");
   if (!(p.max_soft_rim_rise >= 0.) || !std::isfinite(p.max_soft_rim_rise))
-    return bad("maximum soft rim rise", p.max_soft_rim_rise, ">= 0 and finite");
+    return bad("max_soft_rim_rise", p.max_soft_rim_rise, ">= 0 and finite");
   if (!(p.min_hump_plateau >= 0. && p.min_hump_plateau < 1.))
-    return bad("minimum hump plateau", p.min_hump_plateau, "in [0, 1)");
+    return bad("min_hump_plateau", p.min_hump_plateau, "in [0, 1)");
   return std::string();
 }
 /** \brief The k nearest of sorted point \a q in cell \a c (its keys sorted in the block returned in \a used,

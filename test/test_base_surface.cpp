@@ -965,5 +965,5 @@ TEST(HeightRefinement, BadInputGivesEmptyResults)
   refinement.setInputCloud(cloud);
   refinement.segment(decoration);
   EXPECT_TRUE(decoration.empty());
-  EXPECT_NE(refinement.getErrorMessage().find("peak fraction"), std::string::npos);
+  EXPECT_NE(refinement.getErrorMessage().find("invalid parameter peak_fraction = 1.5"), std::string::npos);
 }

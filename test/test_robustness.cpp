@@ -494,6 +494,9 @@ tryValues(const std::string& name, const std::vector<Value>& values, const std::
     const std::string error = run(v);
     if (!error.empty())
       EXPECT_TRUE(isOneLine(error)) << error;
+    // A refused parameter is named by its field.
+    if (error.find("invalid parameter ") != std::string::npos)
+      EXPECT_NE(error.find("invalid parameter " + name + " = "), std::string::npos) << error;
   }
 }
 
@@ -633,9 +636,10 @@ TEST(RobustnessParameters, RectangularSurfaceClassificationAndGraph)
       EXPECT_GE(rsc.getStripCount(), 1u);
     return rsc.getErrorMessage();
   };
-  tryValues<int>("sectors", {-1, -2147483647 - 1, 2147483647, 1, 2, 100000},
+  tryValues<int>("sector_count", {-1, -2147483647 - 1, 2147483647, 1, 2, 100000},
                  std::function<std::string(int)>([&](int m) { return classify(m, 0.); }));
-  tryValues<double>("spacing", kBadReals, std::function<std::string(double)>([&](double h) { return classify(0, h); }));
+  tryValues<double>("point_spacing", kBadReals,
+                    std::function<std::string(double)>([&](double h) { return classify(0, h); }));
 
   tryValues<double>("graph radius", kBadReals, std::function<std::string(double)>([&f](double r) {
                       DifferentiationGraphFeature<pcl::PointXYZ, TangentVariation> dg;

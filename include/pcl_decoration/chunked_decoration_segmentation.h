@@ -35,6 +35,13 @@ struct ChunkParameters
   double overlap = 1.;
 };
 
+namespace detail
+{
+/** \brief The first field of \a p out of its range, named (parameterOutOfRange), or an empty
+ *  string. */
+std::string invalidParameter(const ChunkParameters& p);
+}  // namespace detail
+
 /** \brief One slab of the last ChunkedDecorationSegmentation::segment(). */
 struct SegmentationChunk
 {

@@ -48,6 +48,13 @@ struct TemplateSegmentationParameters
   double peak_radius = 0.;     ///< search radius of the other direction's peaks; 0: r
 };
 
+namespace detail
+{
+/** \brief The first field of \a p out of its range, named (parameterOutOfRange), or an empty
+ *  string. */
+std::string invalidParameter(const TemplateSegmentationParameters& p);
+}  // namespace detail
+
 /** \brief The lengths actually used by the last filter() call. */
 struct TemplateSegmentationScale
 {

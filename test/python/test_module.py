@@ -142,8 +142,7 @@ class Module(unittest.TestCase):
     def test_library_errors_are_value_errors_with_its_message(self):
         with self.assertRaises(ValueError) as raised:
             pcl_decoration.segment(self.xyz, sor_mean_k=0)
-        self.assertEqual(str(raised.exception),
-                         "A parameter is out of range (counts must be positive, lengths must not be negative).")
+        self.assertEqual(str(raised.exception), "invalid parameter sor_mean_k = 0 (must be >= 1)")
         # a value only the library refuses: the tool's message, word for word
         run = run_tool("pcl_decoration_segment", ARM, os.path.join(WORK, "refused.pcd"), "--peak-percentile", "2")
         self.assertEqual(run.returncode, 1, run.stderr)

@@ -277,9 +277,10 @@ ChunkedDecorationSegmentation<PointT>::segment(std::vector<pcl::PointIndices>& p
   radius_ = 0.;
   if (!startCall("segment"))
     return;
-  if (parameters_.max_chunk_points < 1000 || !(parameters_.overlap > 0.) || !std::isfinite(parameters_.overlap))
+  const std::string invalid = detail::invalidParameter(parameters_);
+  if (!invalid.empty())
   {
-    reportError("segment", "A chunk parameter is out of range (at least 1000 points per run, a positive overlap).");
+    reportError("segment", invalid);
     deinitCompute();
     return;
   }

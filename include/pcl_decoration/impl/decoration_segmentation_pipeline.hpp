@@ -216,12 +216,10 @@ DecorationSegmentationPipeline<PointT>::segmentParts(std::vector<pcl::PointIndic
   if (!startCall("segment"))
     return;
   const DecorationSegmentationParameters& p = parameters_;
-  if (p.sector_count < 0 || !(p.point_spacing >= 0.) || !(p.graph_radius >= 0.) || p.sor_mean_k < 1 ||
-      !(p.sor_stddev > 0.) || !(p.cluster_tolerance >= 0.) || p.min_cluster_size < 1 ||
-      !(p.part_height_fraction >= 0.) || !(p.part_height_fraction < 1.) || !(p.piece_gap >= 0.) ||
-      !std::isfinite(p.point_spacing + p.graph_radius + p.sor_stddev + p.cluster_tolerance + p.piece_gap))
+  const std::string invalid = detail::invalidParameter(p);
+  if (!invalid.empty())
   {
-    reportError("segment", "A parameter is out of range (counts must be positive, lengths must not be negative).");
+    reportError("segment", invalid);
     deinitCompute();
     return;
   }

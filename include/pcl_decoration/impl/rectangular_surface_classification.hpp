@@ -1,5 +1,6 @@
 #pragma once
 
+#include <pcl_decoration/parameter_set.h>
 #include <pcl_decoration/rectangular_surface_classification.h>
 #include <pcl_decoration/impl/nearest_distinct_distance.h>
 #include <pcl_decoration/impl/unit_hash.h>
@@ -309,11 +310,12 @@ RectangularSurfaceClassification<PointT>::compute(SurfaceCloud& output)
     deinitCompute();
     return;
   }
+  const std::string range = "in [0, " + std::to_string(kMaxSectorCount) + "]";
   if (sector_count_ < 0 || sector_count_ > kMaxSectorCount || !(point_spacing_ >= 0.) || !std::isfinite(point_spacing_))
   {
-    reportError("compute", "Invalid parameter: sector count " + std::to_string(sector_count_) + " (0.." +
-                               std::to_string(kMaxSectorCount) + "), point spacing " + std::to_string(point_spacing_) +
-                               ".");
+    reportError("compute", sector_count_ < 0 || sector_count_ > kMaxSectorCount
+                               ? detail::parameterOutOfRange("sector_count", sector_count_, range.c_str())
+                               : detail::parameterOutOfRange("point_spacing", point_spacing_, ">= 0 and finite"));
     deinitCompute();
     return;
   }

@@ -23,14 +23,9 @@ TemplateDecorationSegmentation<PointT>::prepare()
     return fail("The input cloud is empty.");
   if (!profiles_ && !given_rings_)
     return fail("No profiles: call setProfiles or setDifferentiationGraphs.");
-  if (!std::isfinite(p.threshold) || !(p.level >= 0.) || !std::isfinite(p.level) || p.half_samples < 1 ||
-      p.half_samples > 4096 || !(p.level_sigmas >= 0.) || !(p.min_level >= 0.) || !(p.min_step >= 0.) ||
-      !std::isfinite(p.min_step) || (p.level == 0. && !(p.level_sigmas > 0. || p.min_level > 0.)) ||
-      !(p.radius >= 0.) || !(p.ramp_half_width >= 0.) || !(p.window_half_width >= 0.) || !(p.step_height >= 0.) ||
-      !(p.edge_width >= 0.) || !(p.max_region_length >= 0.) || !(p.peak_fraction >= 0.) || !(p.peak_fraction <= 1.) ||
-      !(p.peak_smoothing >= 0.) || !(p.peak_radius >= 0.) || !std::isfinite(p.peak_smoothing + p.peak_radius))
-    return fail("A parameter is out of range (level must be positive, lengths must not be negative, "
-                "the peak fraction must lie in [0, 1]).");
+  const std::string invalid = detail::invalidParameter(p);
+  if (!invalid.empty())
+    return fail(invalid);
 
   // The profiles or graphs must belong to the input cloud.
   const auto valid = [this](const auto& group) {
