@@ -109,8 +109,7 @@ main(int argc, char** argv)
   pcl_decoration::HeightRefinementParameters height_parameters;
   std::string in, out, base_out;
   std::size_t mesh_samples = 100000;
-  try
-  {
+  const int stop = tools::readCommandLine([&] {
     auto& b = base_parameters;
     auto& h = height_parameters;
     using Value = std::function<void(const std::string&, const std::string&)>;
@@ -159,14 +158,12 @@ main(int argc, char** argv)
     if (tools::walkInOut(argc, argv, table, in, out, tools::OptionStyle::DoubleDash))
     {
       printUsage(argv[0], base_parameters, height_parameters);
-      return 0;
+      return true;
     }
-  }
-  catch (const std::exception& e)
-  {
-    std::cerr << "error: " << e.what() << "\n";
-    return 2;
-  }
+    return false;
+  });
+  if (stop >= 0)
+    return stop;
 
   // 1. The input: a point cloud, or a mesh sampled to one.
   pcl::PointCloud<pcl::PointXYZL>::Ptr labelled(new pcl::PointCloud<pcl::PointXYZL>);
@@ -175,8 +172,6 @@ main(int argc, char** argv)
     return 1;
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
   pcl::copyPointCloud(*labelled, *cloud);
-  // The classes report failures with PCL_ERROR; the tool prints its own single line.
-  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
 
   // 2. The axis: ordered samples with frames (T, N, B) and the radius.
   Clock::time_point start = Clock::now();

@@ -136,8 +136,7 @@ int
 main(int argc, char** argv)
 {
   Options options;
-  try
-  {
+  const int stop = tools::readCommandLine([&] {
     tools::OptionTable table;
     table.values = {{"--parts", [&](const std::string&, const std::string& v) { options.parts = v; }},
                     {"--render", [&](const std::string&, const std::string& v) { options.render = v; }},
@@ -146,15 +145,12 @@ main(int argc, char** argv)
     if (tools::walkInOut(argc, argv, table, options.in, options.filled, tools::OptionStyle::Dash, "IN and FILLED"))
     {
       printUsage(argv[0]);
-      return 0;
+      return true;
     }
-  }
-  catch (const std::invalid_argument& e)
-  {
-    std::cerr << "error: " << e.what() << "\n";
-    return 2;
-  }
-  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+    return false;
+  });
+  if (stop >= 0)
+    return stop;
 
   // 1. The scan, segmented: parts and the base surface.
   pcl::PointCloud<pcl::PointXYZL> input;

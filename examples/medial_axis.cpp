@@ -130,8 +130,7 @@ main(int argc, char** argv)
   std::string in, out, ply;
   std::size_t mesh_samples = 100000;
   std::uint32_t seed = 1;
-  try
-  {
+  const int stop = tools::readCommandLine([&] {
     auto& p = parameters;
     using Handler = std::function<void(const std::string&, const std::string&)>;
     const auto real = [](float& field) -> Handler {
@@ -189,14 +188,12 @@ main(int argc, char** argv)
     if (tools::walkInOut(argc, argv, table, in, out, tools::OptionStyle::DoubleDash))
     {
       printUsage(argv[0], parameters);
-      return 0;
+      return true;
     }
-  }
-  catch (const std::exception& e)
-  {
-    std::cerr << "error: " << e.what() << "\n";
-    return 2;
-  }
+    return false;
+  });
+  if (stop >= 0)
+    return stop;
 
   // 1. The input: a point cloud, or a mesh sampled to one.
   pcl::PointCloud<pcl::PointXYZL>::Ptr labelled(new pcl::PointCloud<pcl::PointXYZL>);
@@ -206,8 +203,7 @@ main(int argc, char** argv)
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
   pcl::copyPointCloud(*labelled, *cloud);
 
-  // 2. The axis. The class reports failures with PCL_ERROR; the tool prints its own single line.
-  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+  // 2. The axis.
   pcl_decoration::MedialAxisEstimation<pcl::PointXYZ> mae;
   mae.setInputCloud(cloud);
   mae.setParameters(parameters);

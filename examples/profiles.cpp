@@ -122,8 +122,7 @@ int
 main(int argc, char** argv)
 {
   Options options;
-  try
-  {
+  const int stop = tools::readCommandLine([&] {
     using Value = const std::string&;
     const tools::OptionTable table{
         {{"--signed", [&] { options.signed_angle = true; }}},
@@ -140,18 +139,14 @@ main(int argc, char** argv)
     if (tools::walkInOut(argc, argv, table, options.in, options.out))
     {
       printHelp(argv[0]);
-      return 0;
+      return true;
     }
     if (options.spacing < 0. || options.radius < 0.)
       throw std::invalid_argument("--spacing and --radius must not be negative");
-  }
-  catch (const std::invalid_argument& e)
-  {
-    std::cerr << "error: " << e.what() << "\n";
-    return 2;
-  }
-  // The tool reports every failure in one line of its own.
-  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+    return false;
+  });
+  if (stop >= 0)
+    return stop;
 
   // Input: any cloud (or mesh), reduced to x y z.
   pcl::PointCloud<pcl::PointXYZL> labelled;

@@ -534,23 +534,18 @@ int
 main(int argc, char** argv)
 {
   Options options;
-  try
-  {
+  const int stop = tools::readCommandLine([&] {
     bool help = false;
     options = parseOptions(argc, argv, help);
     if (help)
     {
       printHelp(argv[0]);
-      return 0;
+      return true;
     }
-  }
-  catch (const std::invalid_argument& e)
-  {
-    std::cerr << "error: " << e.what() << "\n";
-    return 2;
-  }
-  // The tool reports every failure in one line of its own.
-  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+    return false;
+  });
+  if (stop >= 0)
+    return stop;
 
   pcl::PointCloud<pcl::PointXYZL> input;
   pcl_decoration::InputCloudInfo info;

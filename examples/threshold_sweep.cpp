@@ -76,8 +76,7 @@ main(int argc, char** argv)
   pcl_decoration::DecorationSegmentationParameters parameters;
   // The curve is the paper's (Fig. 17): sweep the template method, not the refined default.
   parameters.method = pcl_decoration::SegmentationMethod::Template;
-  try
-  {
+  const int stop = pcl_decoration_tools::readCommandLine([&] {
     std::vector<std::string> positional;
     for (int a = 1; a < argc; ++a)
     {
@@ -90,7 +89,7 @@ main(int argc, char** argv)
       if (arg == "--help" || arg == "-h")
       {
         printHelp(argv[0]);
-        return 0;
+        return true;
       }
       else if (arg == "--from")
         from = parseNumber(arg, value());
@@ -121,13 +120,10 @@ main(int argc, char** argv)
     out = positional[1];
     if (!(step > 0.) || !(to >= from) || (to - from) / step > 1000.)
       throw std::invalid_argument("need --step > 0, --to >= --from and at most 1000 thresholds");
-  }
-  catch (const std::invalid_argument& e)
-  {
-    std::cerr << "error: " << e.what() << "\n";
-    return 2;
-  }
-  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+    return false;
+  });
+  if (stop >= 0)
+    return stop;
 
   pcl::PointCloud<pcl::PointXYZL> input;
   pcl_decoration::InputCloudInfo info;

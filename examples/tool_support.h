@@ -27,6 +27,9 @@
  *   std::vector<std::string> positional;
  *   if (tools::walkOptions (argc, argv, table, positional))  // true: --help or -h was given
  *     ...
+ *   const int stop = tools::readCommandLine ([&] { ...; return help_printed; });
+ *   if (stop >= 0)                                          // 0 after --help, 2 after a mistake
+ *     return stop;
  * \endcode
  */
 
@@ -36,6 +39,7 @@
 #include <pcl_decoration/mesh_labels.h>
 #include <pcl_decoration/visualization/labelled_cloud_renderer.h>
 
+#include <pcl/console/print.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
 
@@ -211,6 +215,28 @@ walkInOut(int argc, char** argv, const OptionTable& table, std::string& in, std:
   in = positional[0];
   out = positional[1];
   return false;
+}
+
+/** \brief The start every tool's main() shares: \a parse reads the command line and returns true
+ *  when it printed the help and the tool is done; a mistake it throws is printed as one line,
+ *  "error: <what()>", on stderr. Returns the exit code to stop with (0 after the help, 2 after a
+ *  mistake), or -1 to go on. PCL's own console output is silenced from then on: the tool reports
+ *  every failure in one line of its own. */
+inline int
+readCommandLine(const std::function<bool()>& parse)
+{
+  try
+  {
+    if (parse())
+      return 0;
+  }
+  catch (const std::exception& e)
+  {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  }
+  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+  return -1;
 }
 
 // ---------------------------------------------------------------------------------------------
