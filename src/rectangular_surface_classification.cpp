@@ -137,9 +137,3 @@ ringRadii(const std::vector<double>& axis_radii, const pcl::PointCloud<Rectangul
 }  // namespace pcl_decoration
 
 PCL_DECORATION_INSTANTIATE(pcl_decoration::RectangularSurfaceClassification)
-
-#define PCL_DECORATION_INSTANTIATE_SPACING(T, unused)                                                                  \
-  template double pcl_decoration::estimatePointSpacing<T>(const pcl::PointCloud<T>::ConstPtr&, const pcl::Indices&,    \
-                                                          std::size_t);
-PCL_DECORATION_FOR_EACH_POINT_TYPE(PCL_DECORATION_INSTANTIATE_SPACING, )
-#undef PCL_DECORATION_INSTANTIATE_SPACING

@@ -5,6 +5,7 @@
  *        second half; docs/design.md §2): rings, sectors and the expanded 2D profiles of the u- and v-groups.
  */
 
+#include <pcl_decoration/point_spacing.h>
 #include <pcl_decoration/point_types.h>
 #include <pcl_decoration/profile.h>
 #include <pcl_decoration/stage.h>
@@ -41,16 +42,6 @@ namespace detail
 std::vector<double> ringRadii(const std::vector<double>& axis_radii,
                               const pcl::PointCloud<RectangularSurfacePoint>& surface, double& limb_radius);
 }  // namespace detail
-
-/** \brief Median nearest-neighbour distance h of the finite points among \a indices of \a cloud,
- *  over a deterministic subset of about \a sample_count query points chosen by a hash of their
- *  positions, so the same whatever the order of the indices or of the cloud (the neighbours come
- *  from all of them, found exactly on a grid). The nearest neighbour is the
- *  nearest point at a positive distance (exact duplicates are skipped). Returns 0 when fewer than
- *  two distinct finite points exist. */
-template <typename PointT>
-double estimatePointSpacing(const typename pcl::PointCloud<PointT>::ConstPtr& cloud, const pcl::Indices& indices,
-                            std::size_t sample_count = 2000);
 
 /** \brief Rectangular surface classification of a limb's points around its medial axis (paper
  *  §3.1, Figs. 2-5; docs/design.md §2).

@@ -1,7 +1,7 @@
 #pragma once
 
 #include <pcl_decoration/differentiation_graph_feature.h>
-#include <pcl_decoration/impl/rectangular_surface_classification.hpp>
+#include <pcl_decoration/point_spacing.h>
 
 #include <pcl/console/print.h>
 

@@ -2,8 +2,6 @@
 
 #include <pcl_decoration/parameter_set.h>
 #include <pcl_decoration/rectangular_surface_classification.h>
-#include <pcl_decoration/impl/nearest_distinct_distance.h>
-#include <pcl_decoration/impl/unit_hash.h>
 
 #include <pcl/common/point_tests.h>
 #include <pcl/console/print.h>
@@ -18,47 +16,6 @@
 
 namespace pcl_decoration
 {
-template <typename PointT>
-double
-estimatePointSpacing(const typename pcl::PointCloud<PointT>::ConstPtr& cloud, const pcl::Indices& indices,
-                     std::size_t sample_count)
-{
-  if (!cloud)
-    return 0.;
-  pcl::Indices finite;
-  finite.reserve(indices.size());
-  for (const auto index : indices)
-    if (index >= 0 && static_cast<std::size_t>(index) < cloud->size() && pcl::isFinite((*cloud)[index]))
-      finite.push_back(index);
-  if (finite.size() < 2 || sample_count == 0)
-    return 0.;
-
-  Eigen::Matrix3Xf points(3, static_cast<Eigen::Index>(finite.size()));
-  for (Eigen::Index c = 0; c < points.cols(); ++c)
-    points.col(c) = (*cloud)[finite[c]].getVector3fMap();
-  // Each point is a query with probability sample_count / n, by a hash of its coordinates' bits:
-  // the same queries for the same points in any order (every point when the hash keeps none).
-  const double share = static_cast<double>(sample_count) / static_cast<double>(finite.size());
-  std::vector<Eigen::Index> queries;
-  for (Eigen::Index c = 0; c < points.cols(); ++c)
-    if (detail::coordinateHash(points(0, c), points(1, c), points(2, c)) < share)
-      queries.push_back(c);
-  if (queries.empty())
-    for (Eigen::Index c = 0; c < points.cols(); ++c)
-      queries.push_back(c);
-  // The nearest *distinct* point: exact duplicates (a point saved twice, overlapping scan passes)
-  // are at distance 0 and would make h 0.
-  std::vector<float> nearest;
-  for (const float d : detail::nearestDistinctSqrDistances(points, queries))
-    if (d > 0.f)
-      nearest.push_back(d);
-  if (nearest.empty())
-    return 0.;
-  auto middle = nearest.begin() + nearest.size() / 2;
-  std::nth_element(nearest.begin(), middle, nearest.end());
-  return std::sqrt(static_cast<double>(*middle));
-}
-
 template <typename PointT>
 bool
 RectangularSurfaceClassification<PointT>::prepareAxis(std::vector<AxisFrame>& frames)

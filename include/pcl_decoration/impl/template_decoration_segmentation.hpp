@@ -2,7 +2,7 @@
 
 #include <pcl_decoration/template_decoration_segmentation.h>
 #include <pcl_decoration/impl/ball_maximum.h>
-#include <pcl_decoration/impl/rectangular_surface_classification.hpp>
+#include <pcl_decoration/point_spacing.h>
 
 #include <pcl/console/print.h>
 
