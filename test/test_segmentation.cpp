@@ -1011,6 +1011,13 @@ TEST(PipelineRefined, ForkedLimbEveryLimbSegmentedTheJunctionLeftAlone)
   EXPECT_NE(pipeline.getErrorMessage(), "");
   EXPECT_EQ(pipeline.getErrorMessage().find('\n'), std::string::npos);
   EXPECT_TRUE(solid.empty() && mesh.polygons.empty());
+  // A cloud other than the one segmented is refused, not read.
+  const pcl::PointCloud<pcl::PointXYZ>::Ptr fewer(new pcl::PointCloud<pcl::PointXYZ>(*limb.cloud));
+  fewer->resize(100);
+  pipeline.setInputCloud(fewer);
+  pipeline.fillHoles(generated);
+  EXPECT_EQ(pipeline.getErrorMessage(), "The input cloud is not the one segment() ran on.");
+  EXPECT_TRUE(generated.empty());
   // Before any segment() both stages refuse, in one line, with nothing generated.
   DecorationSegmentationPipeline<pcl::PointXYZ> unrun;
   unrun.fillHoles(generated);

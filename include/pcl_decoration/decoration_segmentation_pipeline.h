@@ -206,8 +206,8 @@ public:
    *  the limb's background (getBackground(limb)) on its base surface; of a forked cloud each limb
    *  keeps the points it generates on its own ground (limbOwnership: not inside another limb, not
    *  where the limbs meet). \a generated: those points, limb after limb. On failure (no Refined
-   *  segment() before, or a limb's filling fails) getErrorMessage() and \a generated empty; the
-   *  results of segment() stay. */
+   *  segment() before, an input cloud other than its own, or a limb's filling fails)
+   *  getErrorMessage() and \a generated empty; the results of segment() stay. */
   void fillHoles(pcl::PointCloud<pcl::PointNormal>& generated,
                  const HoleFillingParameters& parameters = HoleFillingParameters());
 
@@ -373,6 +373,7 @@ private:
   std::vector<int> part_limbs_;
   std::vector<pcl::PointIndices> parts_;
   std::vector<pcl::IndicesPtr> limb_backgrounds_;
+  std::size_t segmented_size_ = 0;  ///< the input cloud's size at the last segment()
   double spacing_ = 0.;
   DecorationSegmentationTimings timings_;
   std::function<void(const std::string&)> progress_;

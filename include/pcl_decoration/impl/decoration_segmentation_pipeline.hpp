@@ -73,6 +73,7 @@ DecorationSegmentationPipeline<PointT>::segment(std::vector<pcl::PointIndices>& 
   limb_backgrounds_.clear();
   segmentParts(parts);
   parts_ = parts;
+  segmented_size_ = input_ ? input_->size() : 0;
 }
 
 template <typename PointT>
@@ -97,7 +98,7 @@ DecorationSegmentationPipeline<PointT>::getBackground(std::size_t limb) const
     return background;
   const std::vector<std::uint32_t> labels = partLabels(parts_, input_ ? input_->size() : 0);
   for (const auto k : limbs_[limb].points)
-    if (labels[k] == 0)
+    if (static_cast<std::size_t>(k) < labels.size() && labels[k] == 0)
       background->push_back(k);
   return background;
 }
@@ -111,6 +112,8 @@ DecorationSegmentationPipeline<PointT>::hasBaseSurfaces(const char* call)
     return reportError(call, "No segment() before it, or it failed.");
   if (!limbs_.front().base)
     return reportError(call, "No base surface: the refined method's segment() gives one.");
+  if (!input_ || input_->size() != segmented_size_)
+    return reportError(call, "The input cloud is not the one segment() ran on.");
   return true;
 }
 
@@ -176,6 +179,8 @@ DecorationSegmentationPipeline<PointT>::computeSolid(std::size_t part, pcl::Poin
 {
   cloud.clear();
   mesh = pcl::PolygonMesh();
+  if (info)
+    *info = DecorationSolidInfo();
   if (!hasBaseSurfaces("computeSolid"))
     return;
   if (part >= parts_.size())
