@@ -805,16 +805,10 @@ fillChartHoles(const BSplineSurface& surface, const Eigen::Matrix2Xd& chart, con
   chart_out.clear();
   mean_spacing = 0.;
   const HoleFillingParameters& p = parameters;
-  error.clear();
-  const auto bad = parameterOutOfRange;
-  if (!(p.cell_size >= 0.) || !std::isfinite(p.cell_size))
-    error = bad("cell_size", p.cell_size, ">= 0 and finite");
-  else if (!(p.density_cell_size >= 0.) || !std::isfinite(p.density_cell_size))
-    error = bad("density_cell_size", p.density_cell_size, ">= 0 and finite");
-  else if (!(p.hole_radius > 0.) || !std::isfinite(p.hole_radius))
-    error = bad("hole_radius", p.hole_radius, "> 0 and finite");
-  else if (!(p.min_hole_size >= 0.) || !std::isfinite(p.min_hole_size))
-    error = bad("min_hole_size", p.min_hole_size, ">= 0 and finite");
+  error = firstOutOfRange({{"cell_size", p.cell_size, finiteIn(atLeast(0))},
+                           {"density_cell_size", p.density_cell_size, finiteIn(atLeast(0))},
+                           {"hole_radius", p.hole_radius, finiteIn(above(0))},
+                           {"min_hole_size", p.min_hole_size, finiteIn(atLeast(0))}});
   if (!error.empty())
     return false;
   if (surface.empty())

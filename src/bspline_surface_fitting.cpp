@@ -231,20 +231,14 @@ private:
 std::string
 invalidParameter(const BSplineSurfaceParameters& p)
 {
-  const auto bad = detail::parameterOutOfRange;
-  if (!(p.knot_spacing >= 0.) || !std::isfinite(p.knot_spacing))
-    return bad("knot_spacing", p.knot_spacing, ">= 0");
-  if (p.angular_knots < 3)
-    return bad("angular_knots", p.angular_knots, ">= 3");
-  if (!(p.smoothness >= 0.) || !std::isfinite(p.smoothness))
-    return bad("smoothness", p.smoothness, ">= 0");
-  if (!(p.upper_cut > 0.))
-    return bad("upper_cut", p.upper_cut, "> 0");
-  if (!(p.lower_cut > 0.))
-    return bad("lower_cut", p.lower_cut, "> 0");
-  if (p.max_rounds < 1)
-    return bad("max_rounds", p.max_rounds, ">= 1");
-  return std::string();
+  using namespace detail;
+  const std::string bad = firstOutOfRange({{"knot_spacing", p.knot_spacing, finiteIn(atLeast(0))},
+                                           {"angular_knots", p.angular_knots, atLeast(3)},
+                                           {"smoothness", p.smoothness, finiteIn(atLeast(0))},
+                                           {"upper_cut", p.upper_cut, above(0)},
+                                           {"lower_cut", p.lower_cut, above(0)},
+                                           {"max_rounds", p.max_rounds, atLeast(1)}});
+  return bad;
 }
 
 /** \brief The span along the axis the base surface covers: the points' s from the lowest to the

@@ -8,11 +8,9 @@ namespace pcl_decoration
 std::string
 detail::invalidParameter(const ChunkParameters& p)
 {
-  if (p.max_chunk_points < 1000)
-    return parameterOutOfRange("max_chunk_points", static_cast<double>(p.max_chunk_points), ">= 1000");
-  if (!(p.overlap > 0.) || !std::isfinite(p.overlap))
-    return parameterOutOfRange("overlap", p.overlap, "> 0 and finite");
-  return std::string();
+  const std::string bad = firstOutOfRange(
+      {{"max_chunk_points", p.max_chunk_points, atLeast(1000)}, {"overlap", p.overlap, finiteIn(above(0))}});
+  return bad;
 }
 }  // namespace pcl_decoration
 

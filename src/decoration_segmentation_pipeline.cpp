@@ -13,26 +13,17 @@ namespace pcl_decoration
 std::string
 detail::invalidParameter(const DecorationSegmentationParameters& p)
 {
-  const auto bad = parameterOutOfRange;
-  if (p.sector_count < 0)
-    return bad("sector_count", p.sector_count, ">= 0");
-  if (!(p.point_spacing >= 0.) || !std::isfinite(p.point_spacing))
-    return bad("point_spacing", p.point_spacing, ">= 0 and finite");
-  if (!(p.graph_radius >= 0.) || !std::isfinite(p.graph_radius))
-    return bad("graph_radius", p.graph_radius, ">= 0 and finite");
-  if (p.sor_mean_k < 1)
-    return bad("sor_mean_k", p.sor_mean_k, ">= 1");
-  if (!(p.sor_stddev > 0.) || !std::isfinite(p.sor_stddev))
-    return bad("sor_stddev", p.sor_stddev, "> 0 and finite");
-  if (!(p.cluster_tolerance >= 0.) || !std::isfinite(p.cluster_tolerance))
-    return bad("cluster_tolerance", p.cluster_tolerance, ">= 0 and finite");
-  if (p.min_cluster_size < 1)
-    return bad("min_cluster_size", p.min_cluster_size, ">= 1");
-  if (!(p.piece_gap >= 0.) || !std::isfinite(p.piece_gap))
-    return bad("piece_gap", p.piece_gap, ">= 0 and finite");
-  if (!(p.part_height_fraction >= 0. && p.part_height_fraction < 1.))
-    return bad("part_height_fraction", p.part_height_fraction, "in [0, 1)");
-  return std::string();
+  const std::string bad =
+      firstOutOfRange({{"sector_count", p.sector_count, atLeast(0)},
+                       {"point_spacing", p.point_spacing, finiteIn(atLeast(0))},
+                       {"graph_radius", p.graph_radius, finiteIn(atLeast(0))},
+                       {"sor_mean_k", p.sor_mean_k, atLeast(1)},
+                       {"sor_stddev", p.sor_stddev, finiteIn(above(0))},
+                       {"cluster_tolerance", p.cluster_tolerance, finiteIn(atLeast(0))},
+                       {"min_cluster_size", p.min_cluster_size, atLeast(1)},
+                       {"piece_gap", p.piece_gap, finiteIn(atLeast(0))},
+                       {"part_height_fraction", p.part_height_fraction, between(0, 1, false, true)}});
+  return bad;
 }
 
 std::vector<std::uint32_t>

@@ -544,14 +544,9 @@ buildDecorationSolid(const BSplineSurface& surface, const Eigen::Matrix3Xd& part
   mesh = pcl::PolygonMesh();
   info = DecorationSolidInfo();
   const DecorationSolidParameters& p = parameters;
-  error.clear();
-  const auto bad = parameterOutOfRange;
-  if (!(p.cell_size >= 0.) || !std::isfinite(p.cell_size))
-    error = bad("cell_size", p.cell_size, ">= 0 and finite");
-  else if (p.rim_cells < 0 || p.rim_cells > 1000)
-    error = bad("rim_cells", p.rim_cells, "in [0, 1000]");
-  else if (!(p.min_thickness >= 0.) || !std::isfinite(p.min_thickness))
-    error = bad("min_thickness", p.min_thickness, ">= 0 and finite");
+  error = firstOutOfRange({{"cell_size", p.cell_size, finiteIn(atLeast(0))},
+                           {"rim_cells", p.rim_cells, between(0, 1000)},
+                           {"min_thickness", p.min_thickness, finiteIn(atLeast(0))}});
   if (!error.empty())
     return false;
   if (surface.empty())

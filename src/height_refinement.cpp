@@ -761,42 +761,25 @@ dropBodyParts(const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, con
 std::string
 invalidParameter(const HeightRefinementParameters& p)
 {
-  const auto bad = detail::parameterOutOfRange;
-  if (!(p.blob_threshold >= 0.))
-    return bad("blob_threshold", p.blob_threshold, ">= 0");
-  if (!(p.min_blob_area >= 0.))
-    return bad("min_blob_area", p.min_blob_area, ">= 0");
-  if (!(p.min_peak >= 0.))
-    return bad("min_peak", p.min_peak, ">= 0");
-  if (!(p.smoothing_reach >= 0.) || !std::isfinite(p.smoothing_reach))
-    return bad("smoothing_reach", p.smoothing_reach, ">= 0 and finite");
-  if (!(p.peak_radius >= 0.) || !std::isfinite(p.peak_radius))
-    return bad("peak_radius", p.peak_radius, ">= 0 and finite");
-  if (!(p.peak_percentile >= 0. && p.peak_percentile <= 1.))
-    return bad("peak_percentile", p.peak_percentile, "in [0, 1]");
-  if (!(p.peak_fraction > 0. && p.peak_fraction < 1.))
-    return bad("peak_fraction", p.peak_fraction, "in (0, 1)");
-  if (!(p.stray_factor > 1.))
-    return bad("stray_factor", p.stray_factor, "> 1");
-  if (!(p.height_weight >= 0. && p.height_weight <= 1.))
-    return bad("height_weight", p.height_weight, "in [0, 1]");
-  if (!(p.max_rim_rise >= 0.) || !std::isfinite(p.max_rim_rise))
-    return bad("max_rim_rise", p.max_rim_rise, ">= 0 and finite");
-  if (!(p.min_rim_slope >= 0.) || !std::isfinite(p.min_rim_slope))
-    return bad("min_rim_slope", p.min_rim_slope, ">= 0 and finite");
-  if (!(p.proud_height >= 0.) || !std::isfinite(p.proud_height))
-    return bad("proud_height", p.proud_height, ">= 0 and finite");
-  if (!(p.max_part_height >= 0.) || !std::isfinite(p.max_part_height))
-    return bad("max_part_height", p.max_part_height, ">= 0 and finite");
-  if (!(p.end_zone >= 0.) || !std::isfinite(p.end_zone))
-    return bad("end_zone", p.end_zone, ">= 0 and finite");
-  if (!(p.max_part_width >= 0.) || !std::isfinite(p.max_part_width))
-    return bad("max_part_width", p.max_part_width, ">= 0 and finite");
-  if (!(p.max_soft_rim_rise >= 0.) || !std::isfinite(p.max_soft_rim_rise))
-    return bad("max_soft_rim_rise", p.max_soft_rim_rise, ">= 0 and finite");
-  if (!(p.min_hump_plateau >= 0. && p.min_hump_plateau < 1.))
-    return bad("min_hump_plateau", p.min_hump_plateau, "in [0, 1)");
-  return std::string();
+  using namespace detail;
+  const std::string bad = firstOutOfRange({{"blob_threshold", p.blob_threshold, atLeast(0)},
+                                           {"min_blob_area", p.min_blob_area, atLeast(0)},
+                                           {"min_peak", p.min_peak, atLeast(0)},
+                                           {"smoothing_reach", p.smoothing_reach, finiteIn(atLeast(0))},
+                                           {"peak_radius", p.peak_radius, finiteIn(atLeast(0))},
+                                           {"peak_percentile", p.peak_percentile, between(0, 1)},
+                                           {"peak_fraction", p.peak_fraction, between(0, 1, true, true)},
+                                           {"stray_factor", p.stray_factor, above(1)},
+                                           {"height_weight", p.height_weight, between(0, 1)},
+                                           {"max_rim_rise", p.max_rim_rise, finiteIn(atLeast(0))},
+                                           {"min_rim_slope", p.min_rim_slope, finiteIn(atLeast(0))},
+                                           {"proud_height", p.proud_height, finiteIn(atLeast(0))},
+                                           {"max_part_height", p.max_part_height, finiteIn(atLeast(0))},
+                                           {"end_zone", p.end_zone, finiteIn(atLeast(0))},
+                                           {"max_part_width", p.max_part_width, finiteIn(atLeast(0))},
+                                           {"max_soft_rim_rise", p.max_soft_rim_rise, finiteIn(atLeast(0))},
+                                           {"min_hump_plateau", p.min_hump_plateau, between(0, 1, false, true)}});
+  return bad;
 }
 /** \brief The k nearest of sorted point \a q in cell \a c (its keys sorted in the block returned in \a used,
  *  if given) and its k-th squared distance: from \a block, its cell's candidates within

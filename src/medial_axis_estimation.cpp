@@ -208,54 +208,34 @@ toAxisCloud(const MedialBranch& branch, float step, int frame_neighbours)
   return cloud;
 }
 
-/** \brief The first nonsensical parameter, named, or an empty string. */
+/** \brief The first field out of its range, named, or an empty string. Upper bounds too: a huge
+ *  count would allocate or loop without end (2^31 centring passes), an infinite length has no
+ *  meaning. */
 std::string
 invalidParameter(const MedialAxisParameters& p)
 {
-  const auto bad = detail::parameterOutOfRange;
-  // Upper bounds too: a huge count would allocate or loop without end (2^31 centring passes), an
-  // infinite length has no meaning.
-  if (!(p.step >= 0.f) || !std::isfinite(p.step))
-    return bad("step", p.step, ">= 0 and finite");
-  if (p.frame_neighbours < 1 || p.frame_neighbours > 1000)
-    return bad("frame_neighbours", p.frame_neighbours, "in [1, 1000]");
-  if (p.working_point_count < 100 || p.working_point_count > 10000000)
-    return bad("working_point_count", p.working_point_count, "in [100, 1e7]");
-  if (!(p.min_elongation >= 1.f))
-    return bad("min_elongation", p.min_elongation, ">= 1");
-  if (p.sample_count < 10 || p.sample_count > 100000)
-    return bad("sample_count", p.sample_count, "in [10, 1e5]");
-  if (!(p.repulsion >= 0.f && p.repulsion < 0.5f))
-    return bad("repulsion", p.repulsion, "in [0, 0.5)");
-  if (!(p.initial_neighbourhood >= 0.f) || !std::isfinite(p.initial_neighbourhood))
-    return bad("initial_neighbourhood", p.initial_neighbourhood, ">= 0 and finite");
-  if (!(p.neighbourhood_growth > 0.f) || !std::isfinite(p.neighbourhood_growth))
-    return bad("neighbourhood_growth", p.neighbourhood_growth, "> 0 and finite");
-  if (!(p.linearity > 0.f && p.linearity <= 1.f))
-    return bad("linearity", p.linearity, "in (0, 1]");
-  if (!(p.linear_fraction > 0.f && p.linear_fraction <= 1.f))
-    return bad("linear_fraction", p.linear_fraction, "in (0, 1]");
-  if (p.max_stages < 1 || p.max_stages > 1000)
-    return bad("max_stages", p.max_stages, "in [1, 1000]");
-  if (p.max_iterations < 1 || p.max_iterations > 1000)
-    return bad("max_iterations", p.max_iterations, "in [1, 1000]");
-  if (!(p.convergence_tolerance > 0.f))
-    return bad("convergence_tolerance", p.convergence_tolerance, "> 0");
-  if (!(p.twig_length >= 0.f) || !std::isfinite(p.twig_length))
-    return bad("twig_length", p.twig_length, ">= 0 and finite");
-  if (p.centring_passes < 0 || p.centring_passes > 100)
-    return bad("centring_passes", p.centring_passes, "in [0, 100]");
-  if (!(p.slab_thickness >= 0.f) || !std::isfinite(p.slab_thickness))
-    return bad("slab_thickness", p.slab_thickness, ">= 0 and finite");
-  if (!(p.smoothing_bandwidth >= 0.f) || !std::isfinite(p.smoothing_bandwidth))
-    return bad("smoothing_bandwidth", p.smoothing_bandwidth, ">= 0 and finite");
-  if (!(p.end_percentile > 0.5f && p.end_percentile <= 1.f))
-    return bad("end_percentile", p.end_percentile, "in (0.5, 1]");
-  if (!(p.trim_threshold > 0.f))
-    return bad("trim_threshold", p.trim_threshold, "> 0");
-  if (!(p.fork_margin >= 0.f) || !std::isfinite(p.fork_margin))
-    return bad("fork_margin", p.fork_margin, ">= 0 and finite");
-  return std::string();
+  using namespace detail;
+  const std::string bad = firstOutOfRange({{"step", p.step, finiteIn(atLeast(0))},
+                                           {"frame_neighbours", p.frame_neighbours, between(1, 1000)},
+                                           {"working_point_count", p.working_point_count, between(100, 1e7)},
+                                           {"min_elongation", p.min_elongation, atLeast(1)},
+                                           {"sample_count", p.sample_count, between(10, 1e5)},
+                                           {"repulsion", p.repulsion, between(0, 0.5, false, true)},
+                                           {"initial_neighbourhood", p.initial_neighbourhood, finiteIn(atLeast(0))},
+                                           {"neighbourhood_growth", p.neighbourhood_growth, finiteIn(above(0))},
+                                           {"linearity", p.linearity, between(0, 1, true)},
+                                           {"linear_fraction", p.linear_fraction, between(0, 1, true)},
+                                           {"max_stages", p.max_stages, between(1, 1000)},
+                                           {"max_iterations", p.max_iterations, between(1, 1000)},
+                                           {"convergence_tolerance", p.convergence_tolerance, above(0)},
+                                           {"twig_length", p.twig_length, finiteIn(atLeast(0))},
+                                           {"centring_passes", p.centring_passes, between(0, 100)},
+                                           {"slab_thickness", p.slab_thickness, finiteIn(atLeast(0))},
+                                           {"smoothing_bandwidth", p.smoothing_bandwidth, finiteIn(atLeast(0))},
+                                           {"end_percentile", p.end_percentile, between(0.5, 1, true)},
+                                           {"trim_threshold", p.trim_threshold, above(0)},
+                                           {"fork_margin", p.fork_margin, finiteIn(atLeast(0))}});
+  return bad;
 }
 
 std::string

@@ -267,12 +267,12 @@ RectangularSurfaceClassification<PointT>::compute(SurfaceCloud& output)
     deinitCompute();
     return;
   }
-  const std::string range = "in [0, " + std::to_string(kMaxSectorCount) + "]";
-  if (sector_count_ < 0 || sector_count_ > kMaxSectorCount || !(point_spacing_ >= 0.) || !std::isfinite(point_spacing_))
+  const std::string invalid =
+      detail::firstOutOfRange({{"sector_count", sector_count_, detail::between(0, kMaxSectorCount)},
+                               {"point_spacing", point_spacing_, detail::finiteIn(detail::atLeast(0))}});
+  if (!invalid.empty())
   {
-    reportError("compute", sector_count_ < 0 || sector_count_ > kMaxSectorCount
-                               ? detail::parameterOutOfRange("sector_count", sector_count_, range.c_str())
-                               : detail::parameterOutOfRange("point_spacing", point_spacing_, ">= 0 and finite"));
+    reportError("compute", invalid);
     deinitCompute();
     return;
   }
