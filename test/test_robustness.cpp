@@ -21,6 +21,7 @@
 #include <pcl_decoration/height_refinement.h>
 #include <pcl_decoration/io.h>
 #include <pcl_decoration/medial_axis_estimation.h>
+#include <pcl_decoration/parameter_set.h>
 #include <pcl_decoration/rectangular_surface_classification.h>
 #include <pcl_decoration/synthetic_limb.h>
 #include <pcl_decoration/template_decoration_segmentation.h>
@@ -529,6 +530,29 @@ fixture()
   return f;
 }
 }  // namespace
+
+// The ranges every parameter check is a table of: their bounds, open or closed, finite or not,
+// and the text a refusal says them in.
+TEST(RobustnessParameters, RangesHoldTheirBoundsAndSayThem)
+{
+  using namespace pcl_decoration::detail;
+  const ParameterRange non_negative = atLeast(0), positive = finiteIn(above(0)), unit = between(0, 1, false, true);
+  EXPECT_TRUE(non_negative.contains(0.) && non_negative.contains(kInf));
+  EXPECT_FALSE(non_negative.contains(-1e-300) || non_negative.contains(kNaN));
+  EXPECT_TRUE(positive.contains(1e-300) && positive.contains(1e300));
+  EXPECT_FALSE(positive.contains(0.) || positive.contains(kInf) || positive.contains(kNaN));
+  EXPECT_TRUE(unit.contains(0.) && unit.contains(0.999));
+  EXPECT_FALSE(unit.contains(1.) || unit.contains(-0.001) || unit.contains(kNaN));
+  EXPECT_FALSE(finiteIn(ParameterRange()).contains(-kInf));
+  EXPECT_EQ(non_negative.text(), ">= 0");
+  EXPECT_EQ(positive.text(), "> 0 and finite");
+  EXPECT_EQ(unit.text(), "in [0, 1)");
+  EXPECT_EQ(between(0.5, 1, true).text(), "in (0.5, 1]");
+  EXPECT_EQ(finiteIn(ParameterRange()).text(), "finite");
+  EXPECT_EQ(firstOutOfRange({{"a", 1, non_negative}, {"b", 0, positive}, {"c", -1, non_negative}}),
+            "invalid parameter b = 0 (must be > 0 and finite)");
+  EXPECT_EQ(firstOutOfRange({{"a", 1, non_negative}, {"b", 2.5, positive}}), "");
+}
 
 TEST(RobustnessParameters, MedialAxisEstimation)
 {
