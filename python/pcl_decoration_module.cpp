@@ -6,6 +6,7 @@
  *   import pcl_decoration
  *   labels = pcl_decoration.segment(xyz)                  # (N, 3) float32/float64 -> (N,) uint32
  *   labels, heights = pcl_decoration.segment(xyz, method="template", return_heights=True)
+ *   labels, filled = pcl_decoration.segment(xyz, return_filled=True)   # (M, 3): the holes filled
  *   axis = pcl_decoration.medial_axis(xyz)                # (M, 14) float32, AXIS_COLUMNS
  *
  * Every field of DecorationSegmentationParameters is a keyword argument of segment(): the top
@@ -31,6 +32,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -373,13 +375,13 @@ const std::vector<AxisField> axis_fields{PCL_DECORATION_AXIS_FIELDS(PCL_DECORATI
 template <typename Struct>
 Struct
 parametersFrom(const py::kwargs& kwargs, const std::vector<Field<Struct>>& fields, const char* function,
-               const char* skip = nullptr)
+               const std::vector<std::string>& skip = {})
 {
   Struct parameters;
   for (const auto& item : kwargs)
   {
     const std::string name = py::str(item.first);
-    if (skip && name == skip)
+    if (std::find(skip.begin(), skip.end(), name) != skip.end())
       continue;
     bool known = false;
     for (const auto& field : fields)
@@ -515,15 +517,18 @@ private:
 py::object
 segment(const py::object& xyz, const py::kwargs& kwargs)
 {
-  bool return_heights = false;
+  bool return_heights = false, return_filled = false;
   if (kwargs.contains("return_heights"))
     assign(return_heights, kwargs["return_heights"], "return_heights");
+  if (kwargs.contains("return_filled"))
+    assign(return_filled, kwargs["return_filled"], "return_filled");
   const DecorationSegmentationParameters parameters =
-      parametersFrom(kwargs, pipeline_fields, "segment", "return_heights");
+      parametersFrom(kwargs, pipeline_fields, "segment", {"return_heights", "return_filled"});
   const pcl::PointCloud<pcl::PointXYZ>::Ptr cloud = cloudFrom(xyz);
 
   pcl_decoration::DecorationSegmentationPipeline<pcl::PointXYZ> pipeline;
   std::vector<std::uint32_t> labels;
+  pcl::PointCloud<pcl::PointNormal> generated;
   {
     py::gil_scoped_release released;
     const QuietPclConsole quiet;
@@ -533,21 +538,40 @@ segment(const py::object& xyz, const py::kwargs& kwargs)
     pipeline.segment(parts);
     if (pipeline.getErrorMessage().empty())
       labels = pcl_decoration::partLabels(parts, cloud->size());
+    if (pipeline.getErrorMessage().empty() && return_filled)
+      pipeline.fillHoles(generated);
   }
   if (!pipeline.getErrorMessage().empty())
     throw py::value_error(pipeline.getErrorMessage());
 
   py::array_t<std::uint32_t> result(static_cast<py::ssize_t>(labels.size()));
   std::copy(labels.begin(), labels.end(), result.mutable_data());
-  if (!return_heights)
+  if (!return_heights && !return_filled)
     return std::move(result);
-  py::array_t<float> heights(static_cast<py::ssize_t>(cloud->size()));
-  const std::vector<float>& h = pipeline.getHeights();
-  if (h.size() == cloud->size())
-    std::copy(h.begin(), h.end(), heights.mutable_data());
-  else  // the Template method has no base surface
-    std::fill(heights.mutable_data(), heights.mutable_data() + heights.size(), std::numeric_limits<float>::quiet_NaN());
-  return py::make_tuple(result, heights);
+  py::tuple results(1 + (return_heights ? 1 : 0) + (return_filled ? 1 : 0));
+  py::ssize_t next = 0;
+  results[next++] = result;
+  if (return_heights)
+  {
+    py::array_t<float> heights(static_cast<py::ssize_t>(cloud->size()));
+    const std::vector<float>& h = pipeline.getHeights();
+    if (h.size() == cloud->size())
+      std::copy(h.begin(), h.end(), heights.mutable_data());
+    else  // the Template method has no base surface
+      std::fill(heights.mutable_data(), heights.mutable_data() + heights.size(),
+                std::numeric_limits<float>::quiet_NaN());
+    results[next++] = heights;
+  }
+  if (return_filled)
+  {
+    py::array_t<float> filled({static_cast<py::ssize_t>(generated.size()), py::ssize_t(3)});
+    auto out = filled.mutable_unchecked<2>();
+    for (std::size_t k = 0; k < generated.size(); ++k)
+      for (py::ssize_t c = 0; c < 3; ++c)
+        out(static_cast<py::ssize_t>(k), c) = generated[k].data[c];
+    results[next++] = filled;
+  }
+  return std::move(results);
 }
 
 /** \brief The columns of medial_axis(): the fields of pcl_decoration::AxisPoint. */
@@ -596,7 +620,7 @@ PYBIND11_MODULE(pcl_decoration, m)
   options.disable_function_signatures();  // each docstring starts with its own, keywords included
 
   m.def("segment", &segment, py::arg("xyz"),
-        ("segment(xyz, *, return_heights=False, **parameters)\n\n"
+        ("segment(xyz, *, return_heights=False, return_filled=False, **parameters)\n\n"
          "Labels of the points xyz (a float32 or float64 numpy array of shape (N, 3); float64 is "
          "rounded to float32): a uint32 array of shape (N,), 0 for the background and k for the "
          "points of the k-th decoration part, largest first; the segment tool's labels on the same "
@@ -604,6 +628,10 @@ PYBIND11_MODULE(pcl_decoration, m)
          "return_heights=True: (labels, heights), heights a float32 array of shape (N,), each "
          "point's height above the base surface (method 'refined'; NaN where a point has none, "
          "and everywhere with method 'template').\n"
+         "return_filled=True: the points generated on the base surface where the decoration was "
+         "removed and where the scan has holes, a float32 array of shape (M, 3), last in the tuple "
+         "(method 'refined'; the completed background is xyz[labels == 0] and these, as the "
+         "segment tool's --filled writes it).\n"
          "A bad parameter or a cloud the pipeline cannot segment raises ValueError with the "
          "library's message; an unknown keyword TypeError. Keywords, with their defaults (the "
          "fields of DecorationSegmentationParameters; axis_*, segmentation_*, base_surface_*, "

@@ -233,6 +233,28 @@ class Module(unittest.TestCase):
         _, template_heights = pcl_decoration.segment(self.xyz, method="template", return_heights=True)
         self.assertTrue(np.isnan(template_heights).all())
 
+    def test_filled(self):
+        labels, filled = pcl_decoration.segment(self.xyz, return_filled=True)
+        np.testing.assert_array_equal(labels, self.labels)
+        self.assertEqual(filled.dtype, np.float32)
+        self.assertEqual(filled.shape[1], 3)
+        self.assertGreater(filled.shape[0], 0)  # the decoration's place is filled
+        # the segment tool's --filled, bit for bit: the background points (label 0), then these (label 1)
+        filled_file = os.path.join(WORK, "filled.pcd")
+        run = run_tool("pcl_decoration_segment", ARM, os.path.join(WORK, "filled_labels.pcd"), "--filled", filled_file)
+        self.assertEqual(run.returncode, 0, run.stderr)
+        tool = read_pcd(filled_file)
+        np.testing.assert_array_equal(xyz_of(tool)[tool["label"] == 1], filled)
+        np.testing.assert_array_equal(xyz_of(tool)[tool["label"] == 0], self.xyz[labels == 0])
+        # with the heights, the filled points come last
+        _, heights, filled_too = pcl_decoration.segment(self.xyz, return_heights=True, return_filled=True)
+        self.assertEqual(heights.shape, (self.xyz.shape[0],))
+        np.testing.assert_array_equal(filled_too, filled)
+        with self.assertRaisesRegex(ValueError, "No base surface"):
+            pcl_decoration.segment(self.xyz, method="template", return_filled=True)
+        with self.assertRaisesRegex(TypeError, "return_filled must be a bool"):
+            pcl_decoration.segment(self.xyz, return_filled=1)
+
     def test_example_colours_a_mesh(self):
         import open3d as o3d
         # A tube of radius 4 and length 40 around z, a raised band (0.5 high) about z = 12, a
