@@ -214,7 +214,8 @@ public:
   /** \brief Stage 9 after a Refined segment(): the closed solid of part \a part (an index into
    *  getParts()) by DecorationSolid on its limb's base surface, the limb's background around it.
    *  \a info, when given, gets what DecorationSolid measured. On failure (no such part, no Refined
-   *  segment() before, or the solid fails) getErrorMessage() and both outputs empty. */
+   *  segment() before, an input cloud other than its own, or the solid fails) getErrorMessage()
+   *  and both outputs empty. */
   void computeSolid(std::size_t part, pcl::PointCloud<pcl::PointNormal>& cloud, pcl::PolygonMesh& mesh,
                     const DecorationSolidParameters& parameters = DecorationSolidParameters(),
                     DecorationSolidInfo* info = nullptr);
@@ -280,7 +281,8 @@ public:
   }
   /** \brief The background of the last segment(): every point of the input cloud that no part
    *  holds (ascending; with the non-finite points and those outside the indices), so that each
-   *  point is in exactly one of the parts or the background. */
+   *  point is in exactly one of the parts or the background. A new list each call: keep the
+   *  pointer while iterating over it. */
   pcl::IndicesPtr getBackground() const;
   /** \brief The background of limb \a limb of getLimbs(): its points that no part holds (ascending);
    *  empty for no such limb. */
