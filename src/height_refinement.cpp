@@ -691,19 +691,30 @@ rimShareBordering(const std::vector<int>& part, const std::vector<char>& rim, co
   return share;
 }
 
-/** \brief Clears the labels of the smooth humps (clearSmoothHumps, a hump standing less than \a
- *  min_peak above its saddle joining its neighbour), then those of the parts that are body
- *  (isBody), then those of the wide regions of the parts left (clearWideRegions), then those of
- *  the pieces left that are body or the cleared regions' flanks. */
-void
-dropBodyParts(const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, const std::vector<float>& smoothed,
-              const std::vector<float>& spread, const detail::NeighbourTable& neighbours,
-              const std::vector<char>& strays, int k, int ks, double radius, double min_peak,
-              const HeightRefinementParameters& parameters, std::vector<std::uint32_t>& labels)
+/** \brief A piece whose rim borders cleared points over more than this share of it is their flank
+ *  (a ring round an ankle bone's core: 0.44-0.70), not a piece of decoration they had joined (a
+ *  band or a cord joined to a foot: 0-0.15). */
+constexpr double kFlankShare = 0.3;
+
+/** \brief The points labelled in \a before and not in \a after. */
+std::vector<std::uint32_t>
+clearedBetween(const std::vector<std::uint32_t>& before, const std::vector<std::uint32_t>& after)
 {
-  if (parameters.min_hump_plateau > 0.)
-    clearSmoothHumps(smoothed, neighbours, strays, k, ks, 0.6 * tallestPart(parameters, radius),
-                     parameters.min_hump_plateau, min_peak, labels);
+  std::vector<std::uint32_t> cleared(before.size());
+  for (std::size_t i = 0; i < before.size(); ++i)
+    cleared[i] = before[i] && !after[i];
+  return cleared;
+}
+
+/** \brief Clears the labels of the parts that are body (isBody), then those of the wide regions of
+ *  the parts left (clearWideRegions), then those of the pieces left that are body or the cleared
+ *  regions' flanks. */
+void
+clearBodyParts(const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, const std::vector<float>& smoothed,
+               const std::vector<float>& spread, const detail::NeighbourTable& neighbours,
+               const std::vector<char>& strays, int k, int ks, double radius,
+               const HeightRefinementParameters& parameters, std::vector<std::uint32_t>& labels)
+{
   std::vector<int> part;
   std::vector<char> rim;
   const int count = labelledParts(labels, neighbours, strays, k, ks, part, rim);
@@ -744,18 +755,113 @@ dropBodyParts(const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, con
     return;
   const std::vector<PartShape> piece_shapes =
       partShapes(chart, smoothed, spread, neighbours, strays, k, ks, radius, part, rim, pieces);
-  // A piece whose rim borders the cleared region over more than kFlankShare of it is that
-  // region's flank (a ring round an ankle bone's core: 0.44-0.70), not a piece of decoration
-  // the region had joined (a band or a cord joined to a foot: 0-0.15).
-  constexpr double kFlankShare = 0.3;
-  std::vector<std::uint32_t> cleared(labels.size());
-  for (std::size_t i = 0; i < labels.size(); ++i)
-    cleared[i] = opened[i] && !labels[i];
-  const std::vector<double> flank = rimShareBordering(part, rim, cleared, neighbours, k, ks, pieces);
+  const std::vector<double> flank =
+      rimShareBordering(part, rim, clearedBetween(opened, labels), neighbours, k, ks, pieces);
   for (std::size_t i = 0; i < labels.size(); ++i)
     if (part[i] >= 0 &&
         (isBody(piece_shapes[part[i]], parameters, radius, limb_low, limb_high) || flank[part[i]] > kFlankShare))
       labels[i] = 0;
+}
+
+/** \brief The smoothed height's slope above which a labelled point is a step (clearTallTops). The
+ *  median slope at the rim of a band or a bead on the grafted child's leg is 0.57-0.91, at that of
+ *  the foot ball's skirt 0.20-0.29; the steep points must cut the band from the ball it joins. */
+constexpr double kStepSlope = 0.6;
+
+/** \brief The pieces of the labelled points cut at their steps (kStepSlope): the pieces of the
+ *  labelled points below it (labelledParts), each step point then joining the piece it borders
+ *  first (a breadth-first spread through the first \a ks neighbours, in index order); -1 off them. */
+std::vector<int>
+piecesBetweenSteps(const Eigen::Matrix2Xd& chart, const std::vector<float>& smoothed,
+                   const detail::NeighbourTable& neighbours, const std::vector<char>& strays, int k, int ks,
+                   double radius, const std::vector<std::uint32_t>& labels)
+{
+  const std::size_t n = labels.size();
+  std::vector<char> step(n, 0);
+  std::vector<std::uint32_t> flat(n, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    if (labels[i] && !strays[i])
+    {
+      step[i] = smoothedGradient(chart, smoothed, neighbours, strays, i, k, ks, radius).norm() > kStepSlope;
+      flat[i] = !step[i];
+    }
+  std::vector<int> piece;
+  std::vector<char> rim;
+  labelledParts(flat, neighbours, strays, k, ks, piece, rim);
+  std::vector<int> front, next;
+  for (std::size_t i = 0; i < n; ++i)
+    if (piece[i] >= 0)
+      front.push_back(static_cast<int>(i));
+  while (!front.empty())
+  {
+    next.clear();
+    for (const int i : front)
+      for (int j = 1; j < ks; ++j)
+      {
+        const int g = neighbours[static_cast<std::size_t>(i) * k + j];
+        if (step[g] && piece[g] < 0)
+        {
+          piece[g] = piece[i];
+          next.push_back(g);
+        }
+      }
+    std::sort(next.begin(), next.end());
+    front.swap(next);
+  }
+  return piece;
+}
+
+/** \brief Clears the R-sized tops that join decoration across its step (docs/design.md §6.5 (9)). A
+ *  band laid over a foot's ball makes one part of both, which passes as decoration by the band's
+ *  sharp rim. Cut at its steps (piecesBetweenSteps), a piece standing higher than max_part_height
+ *  (its 95th percentile) is R-sized anatomy, as a whole part would be (isBody), and a part left
+ *  that borders the cleared tops over more than kFlankShare of its rim is their flank. */
+void
+clearTallTops(const Eigen::Matrix2Xd& chart, const std::vector<float>& smoothed,
+              const detail::NeighbourTable& neighbours, const std::vector<char>& strays, int k, int ks, double radius,
+              const HeightRefinementParameters& parameters, std::vector<std::uint32_t>& labels)
+{
+  const std::vector<int> piece = piecesBetweenSteps(chart, smoothed, neighbours, strays, k, ks, radius, labels);
+  const int count = piece.empty() ? 0 : *std::max_element(piece.begin(), piece.end()) + 1;
+  std::vector<std::vector<float>> heights(static_cast<std::size_t>(count));
+  for (std::size_t i = 0; i < piece.size(); ++i)
+    if (piece[i] >= 0)
+      heights[piece[i]].push_back(smoothed[i]);
+  const double tallest = tallestPart(parameters, radius);
+  std::vector<char> tall(static_cast<std::size_t>(count));
+  for (int c = 0; c < count; ++c)
+    tall[c] = percentile(heights[c], 0.95) > tallest;
+  if (std::find(tall.begin(), tall.end(), 1) == tall.end())
+    return;
+  const std::vector<std::uint32_t> before = labels;
+  for (std::size_t i = 0; i < labels.size(); ++i)
+    if (piece[i] >= 0 && tall[piece[i]])
+      labels[i] = 0;
+  std::vector<int> part;
+  std::vector<char> rim;
+  const int parts = labelledParts(labels, neighbours, strays, k, ks, part, rim);
+  const std::vector<double> flank =
+      rimShareBordering(part, rim, clearedBetween(before, labels), neighbours, k, ks, parts);
+  for (std::size_t i = 0; i < labels.size(); ++i)
+    if (part[i] >= 0 && flank[part[i]] > kFlankShare)
+      labels[i] = 0;
+}
+
+/** \brief The body filter (HeightRefinementParameters::body_filter): clears the labels of the
+ *  smooth humps (clearSmoothHumps, a hump standing less than \a min_peak above its saddle joining
+ *  its neighbour), then those of the parts that are body (clearBodyParts), then the tall tops that
+ *  joined decoration (clearTallTops). */
+void
+dropBodyParts(const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, const std::vector<float>& smoothed,
+              const std::vector<float>& spread, const detail::NeighbourTable& neighbours,
+              const std::vector<char>& strays, int k, int ks, double radius, double min_peak,
+              const HeightRefinementParameters& parameters, std::vector<std::uint32_t>& labels)
+{
+  if (parameters.min_hump_plateau > 0.)
+    clearSmoothHumps(smoothed, neighbours, strays, k, ks, 0.6 * tallestPart(parameters, radius),
+                     parameters.min_hump_plateau, min_peak, labels);
+  clearBodyParts(points, chart, smoothed, spread, neighbours, strays, k, ks, radius, parameters, labels);
+  clearTallTops(chart, smoothed, neighbours, strays, k, ks, radius, parameters, labels);
 }
 
 std::string

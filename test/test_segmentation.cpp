@@ -1316,12 +1316,14 @@ TEST(PipelineRefined, GraftedRealArmPartsArePieces)
 }
 
 // The same on the child's leg with its foot: the base surface's twenty intervals around follow the
-// foot's section (ER 0.464 with twelve), and the ring left round the ankle bone by the wide-region
-// opening is its flank (7 parts without that rule). ER 0.169 against a floor of 0.021: what is
-// left is the ball of the foot and the toes' side joined to the lowest band; the target is not met.
+// foot's section (ER 0.464 with twelve), the ring left round the ankle bone by the wide-region
+// opening is its flank (7 parts without that rule), and the ball of the foot's top, joined to the
+// lowest band across the band's step, is R-sized (ER 0.169 without that rule). ER 0.126 against a
+// floor of 0.021: what is left is the ball's skirt and the toes' side beside the band; the target
+// is not met.
 TEST(PipelineRefined, GraftedRealLegPartsArePieces)
 {
-  expectGraftedPartsFound("jenner_child_legs.ply", 0.19);
+  expectGraftedPartsFound("jenner_child_legs.ply", 0.14);
 }
 
 TEST(PipelineRefined, BareRealLegWithItsFootRuns)
