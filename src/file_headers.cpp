@@ -300,27 +300,24 @@ checkPcdHeader(const std::string& path, std::uint64_t file_size, std::uint64_t& 
   return true;
 }
 
+namespace
+{
+/** \brief An element of a PLY header: its name, count and properties. */
+struct PlyElement
+{
+  std::string name;
+  std::uint64_t count = 0;
+  std::uint64_t min_bytes = 0;  ///< per item in binary, lists counted as empty (faces: triangles)
+  std::uint64_t properties = 0;
+  std::vector<std::string> names;
+};
+
+/** \brief The elements and the format of the PLY header \a lines (after "ply"); false and \a
+ *  error on a malformed line. */
 bool
-checkPlyHeader(const std::string& path, std::uint64_t file_size, std::uint64_t& vertices, bool& has_faces,
+parsePlyHeader(const std::vector<std::string>& lines, std::vector<PlyElement>& elements, std::string& format,
                std::string& error)
 {
-  std::vector<std::string> lines;
-  std::uint64_t body_offset = 0;
-  if (!readHeaderLines(path, "end_header", lines, body_offset) || lines.empty() || lines[0] != "ply")
-  {
-    error = "not a PLY file (no 'ply' header ending in end_header)";
-    return false;
-  }
-  struct Element
-  {
-    std::string name;
-    std::uint64_t count = 0;
-    std::uint64_t min_bytes = 0;  ///< per item in binary, lists counted as empty (faces: triangles)
-    std::uint64_t properties = 0;
-    std::vector<std::string> names;
-  };
-  std::vector<Element> elements;
-  std::string format;
   for (std::size_t l = 1; l < lines.size(); ++l)
   {
     std::istringstream words(lines[l]);
@@ -338,14 +335,14 @@ checkPlyHeader(const std::string& path, std::uint64_t file_size, std::uint64_t& 
     }
     else if (w[0] == "element")
     {
-      Element element;
+      PlyElement element;
       ok = w.size() == 3 && parseCount(w[2], element.count) && element.count <= kMaxPoints;
       element.name = ok ? w[1] : "";
       elements.push_back(element);
     }
     else if (w[0] == "property" && !elements.empty())
     {
-      Element& element = elements.back();
+      PlyElement& element = elements.back();
       if (w.size() == 5 && w[1] == "list")
       {
         ok = plyTypeSize(w[2]) > 0 && plyTypeSize(w[3]) > 0;
@@ -369,8 +366,27 @@ checkPlyHeader(const std::string& path, std::uint64_t file_size, std::uint64_t& 
       return false;
     }
   }
+  return true;
+}
+}  // namespace
+
+bool
+checkPlyHeader(const std::string& path, std::uint64_t file_size, std::uint64_t& vertices, bool& has_faces,
+               std::string& error)
+{
+  std::vector<std::string> lines;
+  std::uint64_t body_offset = 0;
+  if (!readHeaderLines(path, "end_header", lines, body_offset) || lines.empty() || lines[0] != "ply")
+  {
+    error = "not a PLY file (no 'ply' header ending in end_header)";
+    return false;
+  }
+  std::vector<PlyElement> elements;
+  std::string format;
+  if (!parsePlyHeader(lines, elements, format, error))
+    return false;
   const auto vertex =
-      std::find_if(elements.begin(), elements.end(), [](const Element& e) { return e.name == "vertex"; });
+      std::find_if(elements.begin(), elements.end(), [](const PlyElement& e) { return e.name == "vertex"; });
   if (format.empty() || vertex == elements.end())
   {
     error = "malformed PLY header (no format or no vertex element)";
@@ -388,7 +404,7 @@ checkPlyHeader(const std::string& path, std::uint64_t file_size, std::uint64_t& 
     return false;
   }
   std::uint64_t needed = 0;
-  for (const Element& e : elements)
+  for (const PlyElement& e : elements)
     needed += e.count * (format == "ascii" ? e.properties : e.min_bytes);  // ascii: a character per value
   if (file_size - std::min(file_size, body_offset) < needed)
   {
@@ -403,8 +419,8 @@ checkPlyHeader(const std::string& path, std::uint64_t file_size, std::uint64_t& 
     return false;
   }
   vertices = vertex->count;
-  has_faces =
-      std::any_of(elements.begin(), elements.end(), [](const Element& e) { return e.name == "face" && e.count > 0; });
+  has_faces = std::any_of(elements.begin(), elements.end(),
+                          [](const PlyElement& e) { return e.name == "face" && e.count > 0; });
   return true;
 }
 }  // namespace detail

@@ -789,12 +789,136 @@ forkPreset(SyntheticLimbParameters p)
   p.branches.push_back(branch);
   return p;
 }
+
+/** \brief The "arm" preset on the common scan \a p: a bent upper arm tapering from the shoulder
+ *  (s = 0) to the elbow, with an ornamented bracelet in the middle and a cord around the shoulder
+ *  end with two hanging branches. */
+SyntheticLimbParameters
+armPreset(SyntheticLimbParameters p)
+{
+  p.length = 8.;
+  p.radius_profile = {1.15, 1.08, 1.02, 0.97, 0.92, 0.88};
+  p.bend = 0.5;
+  p.ellipse_ratio = 0.92;
+  BandDecoration bracelet;
+  bracelet.position = 0.58;
+  bracelet.width = 0.8;
+  bracelet.height = 0.15;
+  bracelet.bevel = 0.12;
+  bracelet.ornament_amplitude = 0.3;
+  bracelet.ornament_count = 10;
+  p.bands.push_back(bracelet);
+  StrandDecoration cord;
+  cord.width = 0.22;
+  cord.height = 0.12;
+  std::vector<Eigen::Vector2d> loop;
+  for (int i = 0; i <= 16; ++i)
+  {
+    const double t = kTwoPi * i / 16.;
+    loop.emplace_back(0.17 + 0.025 * std::sin(t), t);
+  }
+  cord.paths.push_back(loop);
+  const double a = 0.9 * kPi, b = 1.3 * kPi;
+  cord.paths.push_back({{0.17 + 0.025 * std::sin(a), a}, {0.25, a + 0.12}, {0.32, a + 0.05}});
+  cord.paths.push_back({{0.17 + 0.025 * std::sin(b), b}, {0.24, b - 0.1}, {0.29, b - 0.25}});
+  p.strands.push_back(cord);
+  p.stray_fraction = 0.002;
+  return p;
+}
+
+/** \brief The "thin_bands" preset on the common scan \a p: three thin, low bands. */
+SyntheticLimbParameters
+thinBandsPreset(SyntheticLimbParameters p)
+{
+  p.length = 8.;
+  p.radius_profile = {1.05, 1.0, 0.94};
+  p.bend = 0.2;
+  for (double position : {0.3, 0.5, 0.7})
+  {
+    BandDecoration band;
+    band.position = position;
+    band.width = position == 0.5 ? 0.22 : 0.3;
+    band.height = position == 0.5 ? 0.05 : 0.07;
+    band.bevel = position == 0.5 ? 0.05 : 0.06;
+    p.bands.push_back(band);
+  }
+  return p;
+}
+
+/** \brief The "beads" preset on the common scan \a p: a ring of 14 beads. */
+SyntheticLimbParameters
+beadsPreset(SyntheticLimbParameters p)
+{
+  p.length = 7.;
+  p.radius_profile = {1.05, 1.0, 0.95};
+  p.bend = 0.25;
+  BeadRowDecoration row;
+  row.path = {{0.5, 0.}, {0.5, kTwoPi}};
+  row.count = 14;
+  row.bead_radius = 0.18;
+  row.height = 0.13;
+  p.bead_rows.push_back(row);
+  return p;
+}
+
+/** \brief The "elliptic" preset on the common scan \a p: an elliptic forearm scanned unevenly
+ *  (fewer points on the side theta = pi, a second pass over a quarter of the surface, two holes),
+ *  a band with an opening and a diagonal cord. */
+SyntheticLimbParameters
+ellipticPreset(SyntheticLimbParameters p)
+{
+  p.length = 8.;
+  p.radius_profile = {1.0, 1.06, 0.96};
+  p.bend = 0.3;
+  p.ellipse_ratio = 0.75;
+  BandDecoration band;
+  band.position = 0.35;
+  band.width = 0.6;
+  band.height = 0.12;
+  band.bevel = 0.1;
+  band.gap = 0.8;
+  band.gap_center = 0.5 * kPi;
+  p.bands.push_back(band);
+  StrandDecoration cord;
+  cord.width = 0.2;
+  cord.height = 0.1;
+  cord.paths.push_back({{0.55, 1.0}, {0.7, 1.3}, {0.85, 1.7}});
+  p.strands.push_back(cord);
+  p.density_variation = 0.6;
+  p.overlap_fraction = 0.25;
+  p.overlap_offset = 0.005;
+  p.holes = {{0.72, 4.0, 0.3}, {0.18, 2.6, 0.25}};
+  p.stray_fraction = 0.001;
+  return p;
+}
+
+/** \brief The "plain" preset on the common scan \a p: a bent tube, no decoration. */
+SyntheticLimbParameters
+plainPreset(SyntheticLimbParameters p)
+{
+  p.length = 8.;
+  p.radius_profile = {1.05, 1.0, 0.95};
+  p.bend = 0.3;
+  return p;
+}
+
+/** \brief The presets by name, in the order presetNames() lists them. */
+struct Preset
+{
+  const char* name;
+  SyntheticLimbParameters (*make)(SyntheticLimbParameters);
+};
+constexpr Preset kPresets[] = {{"arm", armPreset},           {"thin_bands", thinBandsPreset}, {"beads", beadsPreset},
+                               {"elliptic", ellipticPreset}, {"plain", plainPreset},          {"fork", forkPreset}};
 }  // namespace
 
 std::vector<std::string>
 SyntheticLimbParameters::presetNames()
 {
-  return {"arm", "thin_bands", "beads", "elliptic", "plain", "fork"};
+  std::vector<std::string> names;
+  for (const Preset& preset : kPresets)
+    names.emplace_back(preset.name);
+  return names;
 }
 
 SyntheticLimbParameters
@@ -803,102 +927,9 @@ SyntheticLimbParameters::preset(const std::string& name)
   SyntheticLimbParameters p;
   p.point_count = 90000;
   p.noise = 0.01;
-  if (name == "arm")
-  {
-    // A bent upper arm tapering from the shoulder (s = 0) to the elbow, with an ornamented
-    // bracelet in the middle and a cord around the shoulder end with two hanging branches.
-    p.length = 8.;
-    p.radius_profile = {1.15, 1.08, 1.02, 0.97, 0.92, 0.88};
-    p.bend = 0.5;
-    p.ellipse_ratio = 0.92;
-    BandDecoration bracelet;
-    bracelet.position = 0.58;
-    bracelet.width = 0.8;
-    bracelet.height = 0.15;
-    bracelet.bevel = 0.12;
-    bracelet.ornament_amplitude = 0.3;
-    bracelet.ornament_count = 10;
-    p.bands.push_back(bracelet);
-    StrandDecoration cord;
-    cord.width = 0.22;
-    cord.height = 0.12;
-    std::vector<Eigen::Vector2d> loop;
-    for (int i = 0; i <= 16; ++i)
-    {
-      const double t = kTwoPi * i / 16.;
-      loop.emplace_back(0.17 + 0.025 * std::sin(t), t);
-    }
-    cord.paths.push_back(loop);
-    const double a = 0.9 * kPi, b = 1.3 * kPi;
-    cord.paths.push_back({{0.17 + 0.025 * std::sin(a), a}, {0.25, a + 0.12}, {0.32, a + 0.05}});
-    cord.paths.push_back({{0.17 + 0.025 * std::sin(b), b}, {0.24, b - 0.1}, {0.29, b - 0.25}});
-    p.strands.push_back(cord);
-    p.stray_fraction = 0.002;
-  }
-  else if (name == "thin_bands")
-  {
-    p.length = 8.;
-    p.radius_profile = {1.05, 1.0, 0.94};
-    p.bend = 0.2;
-    for (double position : {0.3, 0.5, 0.7})
-    {
-      BandDecoration band;
-      band.position = position;
-      band.width = position == 0.5 ? 0.22 : 0.3;
-      band.height = position == 0.5 ? 0.05 : 0.07;
-      band.bevel = position == 0.5 ? 0.05 : 0.06;
-      p.bands.push_back(band);
-    }
-  }
-  else if (name == "beads")
-  {
-    p.length = 7.;
-    p.radius_profile = {1.05, 1.0, 0.95};
-    p.bend = 0.25;
-    BeadRowDecoration row;
-    row.path = {{0.5, 0.}, {0.5, kTwoPi}};
-    row.count = 14;
-    row.bead_radius = 0.18;
-    row.height = 0.13;
-    p.bead_rows.push_back(row);
-  }
-  else if (name == "elliptic")
-  {
-    // An elliptic forearm scanned unevenly: fewer points on the side theta = pi, a second pass
-    // over a quarter of the surface, two holes, a band with an opening and a diagonal cord.
-    p.length = 8.;
-    p.radius_profile = {1.0, 1.06, 0.96};
-    p.bend = 0.3;
-    p.ellipse_ratio = 0.75;
-    BandDecoration band;
-    band.position = 0.35;
-    band.width = 0.6;
-    band.height = 0.12;
-    band.bevel = 0.1;
-    band.gap = 0.8;
-    band.gap_center = 0.5 * kPi;
-    p.bands.push_back(band);
-    StrandDecoration cord;
-    cord.width = 0.2;
-    cord.height = 0.1;
-    cord.paths.push_back({{0.55, 1.0}, {0.7, 1.3}, {0.85, 1.7}});
-    p.strands.push_back(cord);
-    p.density_variation = 0.6;
-    p.overlap_fraction = 0.25;
-    p.overlap_offset = 0.005;
-    p.holes = {{0.72, 4.0, 0.3}, {0.18, 2.6, 0.25}};
-    p.stray_fraction = 0.001;
-  }
-  else if (name == "plain")
-  {
-    p.length = 8.;
-    p.radius_profile = {1.05, 1.0, 0.95};
-    p.bend = 0.3;
-  }
-  else if (name == "fork")
-    p = forkPreset(p);
-  else
-    throw std::invalid_argument("SyntheticLimbParameters::preset: unknown preset '" + name + "'");
-  return p;
+  for (const Preset& preset : kPresets)
+    if (name == preset.name)
+      return preset.make(p);
+  throw std::invalid_argument("SyntheticLimbParameters::preset: unknown preset '" + name + "'");
 }
 }  // namespace pcl_decoration

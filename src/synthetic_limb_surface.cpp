@@ -69,8 +69,12 @@ LimbRandom::normal()
   return r * std::cos(kTwoPi * u2);
 }
 
-// ---------------------------------------------------------------------------------------------
-LimbSurface::LimbSurface(const SyntheticLimbParameters& p, const LimbPlacement& placement) : placement_(placement)
+namespace
+{
+/** \brief Throws std::invalid_argument unless the scan and limb parameters of \a p (not its
+ *  decorations, which their shapes check) lie in range. */
+void
+requireValidLimb(const SyntheticLimbParameters& p)
 {
   // Upper bounds too: a longer limb, a larger radius or more repeats than these are nonsense that
   // would hang the polyline refinement (length 1e30) or overflow the coordinates.
@@ -95,7 +99,13 @@ LimbSurface::LimbSurface(const SyntheticLimbParameters& p, const LimbPlacement& 
   for (const ScanHole& hole : p.holes)
     require(finite(hole.position) && finite(hole.angle) && finite(hole.radius) && hole.radius > 0.,
             "a hole needs a finite position and angle and a positive radius");
+}
+}  // namespace
 
+// ---------------------------------------------------------------------------------------------
+LimbSurface::LimbSurface(const SyntheticLimbParameters& p, const LimbPlacement& placement) : placement_(placement)
+{
+  requireValidLimb(p);
   length_ = p.length;
   curvature_ = p.bend / p.length;
   profile_ = p.radius_profile;
