@@ -847,21 +847,52 @@ clearTallTops(const Eigen::Matrix2Xd& chart, const std::vector<float>& smoothed,
       labels[i] = 0;
 }
 
+/** \brief Clears the labels of the parts (labelledParts) whose peak (95th percentile of their
+ *  smoothed heights) exceeds \a tall and whose median height is under \a plateau of it: a smooth
+ *  hump, as clearSmoothHumps finds them among the basins, judged whole (a foot's ball whose
+ *  watershed falls into several basins). Run after clearTallTops: a tall top that joined a band
+ *  would have made the band's part one, and the band would have gone with it. */
+void
+clearSmoothParts(const std::vector<float>& smoothed, const detail::NeighbourTable& neighbours,
+                 const std::vector<char>& strays, int k, int ks, double tall, double plateau,
+                 std::vector<std::uint32_t>& labels)
+{
+  std::vector<int> part;
+  std::vector<char> rim;
+  const int count = labelledParts(labels, neighbours, strays, k, ks, part, rim);
+  std::vector<std::vector<float>> heights(static_cast<std::size_t>(count));
+  for (std::size_t i = 0; i < labels.size(); ++i)
+    if (part[i] >= 0)
+      heights[part[i]].push_back(smoothed[i]);
+  std::vector<char> smooth(static_cast<std::size_t>(count));
+  for (int c = 0; c < count; ++c)
+  {
+    const float peak = percentile(heights[c], 0.95);
+    smooth[c] = peak > tall && percentile(heights[c], 0.5) < plateau * peak;
+  }
+  for (std::size_t i = 0; i < labels.size(); ++i)
+    if (part[i] >= 0 && smooth[part[i]])
+      labels[i] = 0;
+}
+
 /** \brief The body filter (HeightRefinementParameters::body_filter): clears the labels of the
  *  smooth humps (clearSmoothHumps, a hump standing less than \a min_peak above its saddle joining
  *  its neighbour), then those of the parts that are body (clearBodyParts), then the tall tops that
- *  joined decoration (clearTallTops). */
+ *  joined decoration (clearTallTops), then the smooth humps among the whole parts left
+ *  (clearSmoothParts). */
 void
 dropBodyParts(const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, const std::vector<float>& smoothed,
               const std::vector<float>& spread, const detail::NeighbourTable& neighbours,
               const std::vector<char>& strays, int k, int ks, double radius, double min_peak,
               const HeightRefinementParameters& parameters, std::vector<std::uint32_t>& labels)
 {
+  const double tall_hump = 0.6 * tallestPart(parameters, radius);
   if (parameters.min_hump_plateau > 0.)
-    clearSmoothHumps(smoothed, neighbours, strays, k, ks, 0.6 * tallestPart(parameters, radius),
-                     parameters.min_hump_plateau, min_peak, labels);
+    clearSmoothHumps(smoothed, neighbours, strays, k, ks, tall_hump, parameters.min_hump_plateau, min_peak, labels);
   clearBodyParts(points, chart, smoothed, spread, neighbours, strays, k, ks, radius, parameters, labels);
   clearTallTops(chart, smoothed, neighbours, strays, k, ks, radius, parameters, labels);
+  if (parameters.min_hump_plateau > 0.)
+    clearSmoothParts(smoothed, neighbours, strays, k, ks, tall_hump, parameters.min_hump_plateau, labels);
 }
 
 std::string

@@ -55,7 +55,9 @@ struct HeightRefinementParameters
    *  end_zone of either end of the limb with half of it within five end zones of that end; and the
    *  regions wider than max_part_width of a part whose rim is no sharp step lose theirs (the pieces
    *  left are judged again); before the parts are judged, tall smooth humps (min_hump_plateau)
-   *  lose their labels. */
+   *  lose their labels; after them, the pieces of a part cut at its steps that stand higher than
+   *  max_part_height (a foot's ball that a band joined), with the parts bordering them over a third
+   *  of their rim, and then the whole parts that are tall smooth humps (min_hump_plateau). */
   bool body_filter = true;
   /** \brief Longest rim rise: the median over the rim points of twice the smoothed height over its
    *  slope, the length over which the flank climbs from the body to the peak (a bevel or a cord's
@@ -85,7 +87,8 @@ struct HeightRefinementParameters
    *  meets a higher one joins it), and a basin higher than 0.6 max_part_height whose median
    *  height is under this fraction of its maximum is a smooth swelling of the body, not
    *  decoration, which stands on a plateau (a foot's ball: 0.23-0.30; the real scans' tall
-   *  basins 0.37-0.98); 0: off. */
+   *  basins 0.37-0.98). The same holds for a whole part once the parts are judged (a foot's ball
+   *  over several basins: 0.26-0.28; the real scans' tall parts 0.50-0.64); 0: off. */
   double min_hump_plateau = 0.35;
 };
 
