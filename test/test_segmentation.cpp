@@ -1331,14 +1331,14 @@ TEST(PipelineRefined, BareRealLegWithItsFootRuns)
   // A closed foot at one end: the base radius reaches zero at the toes (this stopped the run with
   // "the base surface has no positive radius"). The foot's sole and instep can pass the rim and
   // height rules (22 % flagged without the body filter); the rules on wide regions
-  // (max_part_width), soft humps (max_soft_rim_rise) and smooth humps (min_hump_plateau) leave
-  // parts of the ball of the foot, whose rim is a steep one (1.8 % here, 0.3-4.8 % over six noise
-  // seeds of the real limbs benchmark; with 12 knot intervals around the limb instead of 20 and no
-  // smooth-hump rule, 6.2 % here and 0-9.8 %): the bound guards what is reached, the 1 % target is
-  // not met on every noise.
+  // (max_part_width), soft humps (max_soft_rim_rise) and smooth humps (min_hump_plateau, on basins
+  // and on whole parts) leave low parts near the ball of the foot, whose rim is a steep one (1.8 %
+  // here, 0.2-1.7 % over six noise seeds of the real limbs benchmark; 0.3-4.8 % there without the
+  // rule on whole parts): the bound guards what is reached, the 1 % target is not met on every
+  // noise.
   const auto leg = bareRealLimb("jenner_child_legs.ply", 0.020);
   ASSERT_EQ(leg->size(), 100000u) << "missing " << PCL_DECORATION_REAL_DATA_DIR << "/plain/jenner_child_legs.ply";
-  EXPECT_LE(flaggedShare(leg), 0.07);
+  EXPECT_LE(flaggedShare(leg), 0.03);
 }
 
 // Labels hang on the geometry, not on the bits (docs/design.md §6.8: the medial axis sums and
