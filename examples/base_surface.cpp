@@ -79,7 +79,7 @@ printUsage(const char* program, const pcl_decoration::BSplineSurfaceParameters& 
       << "  --height-weight W      weight of the height in the neighbour search (default 0: min(1, a / (2 sigma)))\n"
       << "  --max-rim-rise L       longest rim rise of a decoration part (default 0: 0.45 R)\n"
       << "  --min-rim-slope S      flattest rim of a low part (default " << h.min_rim_slope << ")\n"
-      << "  --proud-height H       (default 0: 0.07 R)\n"
+      << "  --proud-height H       (default 0: 0.1 R)\n"
       << "  --max-part-height H    (default 0: 0.4 R)\n"
       << "  --end-zone L           (default 0: 0.3 R)\n"
       << "  --max-part-width W     (default 0: 0.8 R)\n"

@@ -234,7 +234,7 @@ printHelp(const char* program)
       << "  --max-rim-rise L        a part whose rim climbs over more than L is body (default 0: 0.45 R)\n"
       << "  --min-rim-slope S       a low part's rim must be steeper than S (default " << r.min_rim_slope << ";\n"
       << "                          a third of it for a part standing --proud-height or more)\n"
-      << "  --proud-height H        (default 0: 0.07 R)\n"
+      << "  --proud-height H        (default 0: 0.1 R)\n"
       << "  --max-part-height H     a part standing higher is R-sized anatomy (default 0: 0.4 R)\n"
       << "  --end-zone L            a part at either end of the limb within L is the end (default 0: 0.3 R)\n"
       << "  --max-part-width W      a part's regions wider than W are body (default 0: 0.8 R)\n"

@@ -504,7 +504,7 @@ bool
 isBody(const PartShape& shape, const HeightRefinementParameters& p, double radius, double limb_low, double limb_high)
 {
   const double max_rise = p.max_rim_rise > 0. ? p.max_rim_rise : 0.45 * radius;
-  const double proud = p.proud_height > 0. ? p.proud_height : 0.07 * radius;
+  const double proud = p.proud_height > 0. ? p.proud_height : 0.1 * radius;
   const double tallest = tallestPart(p, radius);
   const double zone = p.end_zone > 0. ? p.end_zone : 0.3 * radius;
   // The smoothing (a mean over a disc of radius `reach`, the gradient fitted over the same disc)

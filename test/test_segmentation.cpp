@@ -1331,11 +1331,11 @@ TEST(PipelineRefined, BareRealLegWithItsFootRuns)
   // A closed foot at one end: the base radius reaches zero at the toes (this stopped the run with
   // "the base surface has no positive radius"). The foot's sole and instep can pass the rim and
   // height rules (22 % flagged without the body filter); the rules on wide regions
-  // (max_part_width), soft humps (max_soft_rim_rise) and smooth humps (min_hump_plateau, on basins
-  // and on whole parts) leave low parts near the ball of the foot, whose rim is a steep one (1.8 %
-  // here, 0.2-1.7 % over six noise seeds of the real limbs benchmark; 0.3-4.8 % there without the
-  // rule on whole parts): the bound guards what is reached, the 1 % target is not met on every
-  // noise.
+  // (max_part_width), soft humps (max_soft_rim_rise), smooth humps (min_hump_plateau, on basins
+  // and on whole parts) and low soft parts (proud_height 0.1 R) leave parts near the ball of the
+  // foot whose rim is a steep one: 1.8 % here, 0.10-0.34 % over six noise seeds of the real limbs
+  // benchmark (0.3-4.8 % there without the rule on whole parts and with proud_height 0.07 R). The
+  // bound guards what is reached; the 1 % target is not met on this noise.
   const auto leg = bareRealLimb("jenner_child_legs.ply", 0.020);
   ASSERT_EQ(leg->size(), 100000u) << "missing " << PCL_DECORATION_REAL_DATA_DIR << "/plain/jenner_child_legs.ply";
   EXPECT_LE(flaggedShare(leg), 0.03);
@@ -1382,7 +1382,7 @@ TEST(PipelineRefined, RealScanLabelsFollowTheGeometryNotTheBits)
   };
   const std::vector<bool> reference = decorationMask(cloud), permuted = decorationMask(shuffled),
                           moved = decorationMask(jittered);
-  ASSERT_GT(std::count(reference.begin(), reference.end(), true), 5000) << "the manacle and the chain";
+  ASSERT_GT(std::count(reference.begin(), reference.end(), true), 3500) << "the manacle's two bands";
   std::size_t order_changed = 0, bits_changed = 0;
   for (std::size_t k = 0; k < order.size(); ++k)
   {

@@ -68,7 +68,7 @@ struct HeightRefinementParameters
    *  (dimensionless; the presets' decorations 0.34-0.77, facet creases and muscles of bare real
    *  limbs 0.06-0.17). */
   double min_rim_slope = 0.3;
-  double proud_height = 0.;     ///< a part this high needs only a third of min_rim_slope; 0: 0.07 R
+  double proud_height = 0.;     ///< a part this high needs only a third of min_rim_slope; 0: 0.1 R
   double max_part_height = 0.;  ///< a part higher than this (95th percentile) is R-sized anatomy; 0: 0.4 R
   double end_zone = 0.;         ///< the ends of the limb along s; 0: 0.3 R
   /** \brief Widest decoration with a soft rim: where a part whose rim rises over more than 0.6
