@@ -741,6 +741,30 @@ SyntheticLimb::totalArea() const
 // ---------------------------------------------------------------------------------------------
 namespace
 {
+/** \brief A plain band at \a position (a fraction of the length) of full width \a width, height \a
+ *  height and bevels \a bevel (radius units). */
+BandDecoration
+plainBand(double position, double width, double height, double bevel)
+{
+  BandDecoration band;
+  band.position = position;
+  band.width = width;
+  band.height = height;
+  band.bevel = bevel;
+  return band;
+}
+
+/** \brief A cord of full width \a width and height \a height (radius units) along \a path. */
+StrandDecoration
+cord(double width, double height, std::vector<Eigen::Vector2d> path)
+{
+  StrandDecoration strand;
+  strand.width = width;
+  strand.height = height;
+  strand.paths.push_back(std::move(path));
+  return strand;
+}
+
 /** \brief The "fork" preset on the common scan \a p: a Y for the junction's ground truth. An 8 R
  *  limb, slightly bent, with a branch of radius 0.7 R and 5 R (from the main axis) leaving at
  *  45 degrees on the outside of the bend, 3.2 R from the start (the junction spans about 3.2 to
@@ -753,20 +777,11 @@ forkPreset(SyntheticLimbParameters p)
   p.length = 8.;
   p.radius_profile = {1.05, 1.0, 0.95};
   p.bend = 0.15;
-  BandDecoration band;
-  band.position = 0.85;
-  band.width = 0.7;
-  band.height = 0.13;
-  band.bevel = 0.12;
-  p.bands.push_back(band);
-  StrandDecoration cord;
-  cord.width = 0.22;
-  cord.height = 0.12;
+  p.bands.push_back(plainBand(0.85, 0.7, 0.13, 0.12));
   std::vector<Eigen::Vector2d> helix;
   for (int i = 0; i <= 12; ++i)
     helix.emplace_back(0.2 + 0.15 * i / 12., 0.5 * kPi + kTwoPi * i / 12.);
-  cord.paths.push_back(helix);
-  p.strands.push_back(cord);
+  p.strands.push_back(cord(0.22, 0.12, helix));
 
   BranchParameters branch;
   branch.position = 0.4;
@@ -780,12 +795,7 @@ forkPreset(SyntheticLimbParameters p)
   beads.bead_radius = 0.15;
   beads.height = 0.11;
   branch.bead_rows.push_back(beads);
-  BandDecoration branch_band;
-  branch_band.position = 0.8;
-  branch_band.width = 0.6;
-  branch_band.height = 0.1;
-  branch_band.bevel = 0.1;
-  branch.bands.push_back(branch_band);
+  branch.bands.push_back(plainBand(0.8, 0.6, 0.1, 0.1));
   p.branches.push_back(branch);
   return p;
 }
@@ -800,28 +810,21 @@ armPreset(SyntheticLimbParameters p)
   p.radius_profile = {1.15, 1.08, 1.02, 0.97, 0.92, 0.88};
   p.bend = 0.5;
   p.ellipse_ratio = 0.92;
-  BandDecoration bracelet;
-  bracelet.position = 0.58;
-  bracelet.width = 0.8;
-  bracelet.height = 0.15;
-  bracelet.bevel = 0.12;
+  BandDecoration bracelet = plainBand(0.58, 0.8, 0.15, 0.12);
   bracelet.ornament_amplitude = 0.3;
   bracelet.ornament_count = 10;
   p.bands.push_back(bracelet);
-  StrandDecoration cord;
-  cord.width = 0.22;
-  cord.height = 0.12;
   std::vector<Eigen::Vector2d> loop;
   for (int i = 0; i <= 16; ++i)
   {
     const double t = kTwoPi * i / 16.;
     loop.emplace_back(0.17 + 0.025 * std::sin(t), t);
   }
-  cord.paths.push_back(loop);
+  StrandDecoration hanging = cord(0.22, 0.12, loop);
   const double a = 0.9 * kPi, b = 1.3 * kPi;
-  cord.paths.push_back({{0.17 + 0.025 * std::sin(a), a}, {0.25, a + 0.12}, {0.32, a + 0.05}});
-  cord.paths.push_back({{0.17 + 0.025 * std::sin(b), b}, {0.24, b - 0.1}, {0.29, b - 0.25}});
-  p.strands.push_back(cord);
+  hanging.paths.push_back({{0.17 + 0.025 * std::sin(a), a}, {0.25, a + 0.12}, {0.32, a + 0.05}});
+  hanging.paths.push_back({{0.17 + 0.025 * std::sin(b), b}, {0.24, b - 0.1}, {0.29, b - 0.25}});
+  p.strands.push_back(hanging);
   p.stray_fraction = 0.002;
   return p;
 }
@@ -835,12 +838,8 @@ thinBandsPreset(SyntheticLimbParameters p)
   p.bend = 0.2;
   for (double position : {0.3, 0.5, 0.7})
   {
-    BandDecoration band;
-    band.position = position;
-    band.width = position == 0.5 ? 0.22 : 0.3;
-    band.height = position == 0.5 ? 0.05 : 0.07;
-    band.bevel = position == 0.5 ? 0.05 : 0.06;
-    p.bands.push_back(band);
+    const bool middle = position == 0.5;
+    p.bands.push_back(plainBand(position, middle ? 0.22 : 0.3, middle ? 0.05 : 0.07, middle ? 0.05 : 0.06));
   }
   return p;
 }
@@ -871,19 +870,11 @@ ellipticPreset(SyntheticLimbParameters p)
   p.radius_profile = {1.0, 1.06, 0.96};
   p.bend = 0.3;
   p.ellipse_ratio = 0.75;
-  BandDecoration band;
-  band.position = 0.35;
-  band.width = 0.6;
-  band.height = 0.12;
-  band.bevel = 0.1;
+  BandDecoration band = plainBand(0.35, 0.6, 0.12, 0.1);
   band.gap = 0.8;
   band.gap_center = 0.5 * kPi;
   p.bands.push_back(band);
-  StrandDecoration cord;
-  cord.width = 0.2;
-  cord.height = 0.1;
-  cord.paths.push_back({{0.55, 1.0}, {0.7, 1.3}, {0.85, 1.7}});
-  p.strands.push_back(cord);
+  p.strands.push_back(cord(0.2, 0.1, {{0.55, 1.0}, {0.7, 1.3}, {0.85, 1.7}}));
   p.density_variation = 0.6;
   p.overlap_fraction = 0.25;
   p.overlap_offset = 0.005;
