@@ -768,6 +768,17 @@ clearBodyParts(const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, co
  *  the foot ball's skirt 0.20-0.29; the steep points must cut the band from the ball it joins. */
 constexpr double kStepSlope = 0.6;
 
+/** \brief The smoothed heights of each of the groups \a group (0 .. count - 1, -1 for none). */
+std::vector<std::vector<float>>
+groupHeights(const std::vector<int>& group, const std::vector<float>& smoothed, int count)
+{
+  std::vector<std::vector<float>> heights(static_cast<std::size_t>(count));
+  for (std::size_t i = 0; i < group.size(); ++i)
+    if (group[i] >= 0)
+      heights[group[i]].push_back(smoothed[i]);
+  return heights;
+}
+
 /** \brief The pieces of the labelled points cut at their steps (kStepSlope): the pieces of the
  *  labelled points below it (labelledParts), each step point then joining the piece it borders
  *  first (a breadth-first spread through the first \a ks neighbours, in index order); -1 off them. */
@@ -823,10 +834,7 @@ clearTallTops(const Eigen::Matrix2Xd& chart, const std::vector<float>& smoothed,
 {
   const std::vector<int> piece = piecesBetweenSteps(chart, smoothed, neighbours, strays, k, ks, radius, labels);
   const int count = piece.empty() ? 0 : *std::max_element(piece.begin(), piece.end()) + 1;
-  std::vector<std::vector<float>> heights(static_cast<std::size_t>(count));
-  for (std::size_t i = 0; i < piece.size(); ++i)
-    if (piece[i] >= 0)
-      heights[piece[i]].push_back(smoothed[i]);
+  std::vector<std::vector<float>> heights = groupHeights(piece, smoothed, count);
   const double tallest = tallestPart(parameters, radius);
   std::vector<char> tall(static_cast<std::size_t>(count));
   for (int c = 0; c < count; ++c)
@@ -860,10 +868,7 @@ clearSmoothParts(const std::vector<float>& smoothed, const detail::NeighbourTabl
   std::vector<int> part;
   std::vector<char> rim;
   const int count = labelledParts(labels, neighbours, strays, k, ks, part, rim);
-  std::vector<std::vector<float>> heights(static_cast<std::size_t>(count));
-  for (std::size_t i = 0; i < labels.size(); ++i)
-    if (part[i] >= 0)
-      heights[part[i]].push_back(smoothed[i]);
+  std::vector<std::vector<float>> heights = groupHeights(part, smoothed, count);
   std::vector<char> smooth(static_cast<std::size_t>(count));
   for (int c = 0; c < count; ++c)
   {
