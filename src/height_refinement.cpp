@@ -590,39 +590,84 @@ clearWideRegions(const Eigen::Matrix3Xf& points, const detail::NeighbourTable& n
   return true;
 }
 
+/** \brief The smoothed height's slope above which a labelled point is a step (clearTallTops). The
+ *  median slope at the rim of a band or a bead on the grafted child's leg is 0.57-0.91, at that of
+ *  the foot ball's skirt 0.20-0.29; the steep points must cut the band from the ball it joins. */
+constexpr double kStepSlope = 0.6;
+
+/** \brief Per point, whether it is a labelled step: a labelled point, not a stray, whose smoothed
+ *  height's slope exceeds kStepSlope. A point's slope does not depend on the labels, and the body
+ *  filter only clears labels: found once, the steps serve each of its rules. */
+std::vector<char>
+stepPoints(const Eigen::Matrix2Xd& chart, const std::vector<float>& smoothed, const detail::NeighbourTable& neighbours,
+           const std::vector<char>& strays, int k, int ks, double radius, const std::vector<std::uint32_t>& labels)
+{
+  std::vector<char> step(labels.size(), 0);
+  for (std::size_t i = 0; i < labels.size(); ++i)
+    if (labels[i] && !strays[i])
+      step[i] = smoothedGradient(chart, smoothed, neighbours, strays, i, k, ks, radius).norm() > kStepSlope;
+  return step;
+}
+
+/** \brief The basin (root in \a parent) that most of \a roots (one per neighbour, possibly merged
+ *  since) lie in; among equals the first by \a before. */
+template <typename Before>
+int
+mostFrequentRoot(std::vector<int>& parent, std::vector<int>& roots, const Before& before)
+{
+  for (int& root : roots)
+    root = detail::findRoot(parent, root);
+  std::sort(roots.begin(), roots.end());
+  int best = roots.front(), best_count = 0;
+  for (std::size_t a = 0; a < roots.size();)
+  {
+    std::size_t b = a;
+    while (b < roots.size() && roots[b] == roots[a])
+      ++b;
+    const int count = static_cast<int>(b - a);
+    if (count > best_count || (count == best_count && before(roots[a], best)))
+    {
+      best = roots[a];
+      best_count = count;
+    }
+    a = b;
+  }
+  return best;
+}
+
 /** \brief Clears the labels of the smooth humps (HeightRefinementParameters::min_hump_plateau). The
- *  labelled points fall into the basins of the smoothed height's maxima: a watershed from the top
- *  down over the first \a ks neighbours, where a basin whose maximum stands less than \a
- *  prominence above the saddle at which it meets a higher one joins it. A basin whose maximum
- *  exceeds \a tall and whose median height is under \a plateau of its maximum is a swelling of the
- *  body (a foot's ball), not decoration, which stands on a plateau. Unlike the rules on parts, a
- *  hump that joins a band is cleared while the band, a basin of its own behind the band's step,
- *  keeps its labels. */
+ *  labelled points but the \a step points fall into the basins of the smoothed height's maxima: a
+ *  watershed from the top down over the first \a ks neighbours, where a basin whose maximum stands
+ *  less than \a prominence above the saddle at which it meets a higher one joins it, and a point
+ *  joins the basin that most of its neighbours reached so far lie in. A basin whose maximum exceeds
+ *  \a tall and whose median height is under \a plateau of its maximum is a swelling of the body (a
+ *  foot's ball), not decoration, which stands on a plateau. Unlike the rules on parts, a hump that
+ *  joins a band is cleared while the band keeps its labels: the band's step, which no basin
+ *  crosses, parts the band's plateau from the hump and from the skirt below it (a basin that
+ *  flowed down the step took the skirt, and the band was judged by the skirt's heights). */
 void
-clearSmoothHumps(const std::vector<float>& smoothed, const detail::NeighbourTable& neighbours,
-                 const std::vector<char>& strays, int k, int ks, double tall, double plateau, double prominence,
-                 std::vector<std::uint32_t>& labels)
+clearSmoothHumps(const std::vector<float>& smoothed, const std::vector<char>& step,
+                 const detail::NeighbourTable& neighbours, const std::vector<char>& strays, int k, int ks, double tall,
+                 double plateau, double prominence, std::vector<std::uint32_t>& labels)
 {
   std::vector<int> order;
   for (std::size_t i = 0; i < labels.size(); ++i)
-    if (labels[i] && !strays[i])
+    if (labels[i] && !strays[i] && !step[i])
       order.push_back(static_cast<int>(i));
   std::sort(order.begin(), order.end(),
             [&](int a, int b) { return smoothed[a] > smoothed[b] || (smoothed[a] == smoothed[b] && a < b); });
   std::vector<int> parent(labels.size(), -1);  // -1: not reached yet
   std::vector<float> top(labels.size(), 0.f);  // a basin's maximum, at its root
+  auto higher = [&top](int a, int b) { return top[a] > top[b] || (top[a] == top[b] && a < b); };
   std::vector<int> roots;
   for (const int i : order)
   {
-    roots.clear();
+    roots.clear();  // the basin of each neighbour reached so far
     for (int j = 1; j < ks; ++j)
     {
       const int g = neighbours[static_cast<std::size_t>(i) * k + j];
-      if (parent[g] < 0)
-        continue;
-      const int root = detail::findRoot(parent, g);
-      if (std::find(roots.begin(), roots.end(), root) == roots.end())
-        roots.push_back(root);
+      if (parent[g] >= 0)
+        roots.push_back(detail::findRoot(parent, g));
     }
     if (roots.empty())  // a maximum: a new basin
     {
@@ -630,12 +675,11 @@ clearSmoothHumps(const std::vector<float>& smoothed, const detail::NeighbourTabl
       top[i] = smoothed[i];
       continue;
     }
-    const int highest = *std::min_element(roots.begin(), roots.end(),
-                                          [&](int a, int b) { return top[a] > top[b] || (top[a] == top[b] && a < b); });
-    parent[i] = highest;
+    const int highest = *std::min_element(roots.begin(), roots.end(), higher);
     for (const int root : roots)
       if (root != highest && top[root] - smoothed[i] < prominence)
         parent[root] = highest;
+    parent[i] = mostFrequentRoot(parent, roots, higher);
   }
   std::vector<int> hump(labels.size(), -1);  // index of each tall basin's root
   std::vector<std::vector<float>> heights;
@@ -763,11 +807,6 @@ clearBodyParts(const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, co
       labels[i] = 0;
 }
 
-/** \brief The smoothed height's slope above which a labelled point is a step (clearTallTops). The
- *  median slope at the rim of a band or a bead on the grafted child's leg is 0.57-0.91, at that of
- *  the foot ball's skirt 0.20-0.29; the steep points must cut the band from the ball it joins. */
-constexpr double kStepSlope = 0.6;
-
 /** \brief The smoothed heights of each of the groups \a group (0 .. count - 1, -1 for none). */
 std::vector<std::vector<float>>
 groupHeights(const std::vector<int>& group, const std::vector<float>& smoothed, int count)
@@ -779,23 +818,18 @@ groupHeights(const std::vector<int>& group, const std::vector<float>& smoothed, 
   return heights;
 }
 
-/** \brief The pieces of the labelled points cut at their steps (kStepSlope): the pieces of the
- *  labelled points below it (labelledParts), each step point then joining the piece it borders
- *  first (a breadth-first spread through the first \a ks neighbours, in index order); -1 off them. */
+/** \brief The pieces of the labelled points cut at their steps (\a step, stepPoints): the pieces
+ *  of the labelled points off them (labelledParts), each step point then joining the piece it
+ *  borders first (a breadth-first spread through the first \a ks neighbours, in index order); -1
+ *  off them. */
 std::vector<int>
-piecesBetweenSteps(const Eigen::Matrix2Xd& chart, const std::vector<float>& smoothed,
-                   const detail::NeighbourTable& neighbours, const std::vector<char>& strays, int k, int ks,
-                   double radius, const std::vector<std::uint32_t>& labels)
+piecesBetweenSteps(const std::vector<char>& step, const detail::NeighbourTable& neighbours,
+                   const std::vector<char>& strays, int k, int ks, const std::vector<std::uint32_t>& labels)
 {
   const std::size_t n = labels.size();
-  std::vector<char> step(n, 0);
   std::vector<std::uint32_t> flat(n, 0);
   for (std::size_t i = 0; i < n; ++i)
-    if (labels[i] && !strays[i])
-    {
-      step[i] = smoothedGradient(chart, smoothed, neighbours, strays, i, k, ks, radius).norm() > kStepSlope;
-      flat[i] = !step[i];
-    }
+    flat[i] = labels[i] && !strays[i] && !step[i];
   std::vector<int> piece;
   std::vector<char> rim;
   labelledParts(flat, neighbours, strays, k, ks, piece, rim);
@@ -810,7 +844,7 @@ piecesBetweenSteps(const Eigen::Matrix2Xd& chart, const std::vector<float>& smoo
       for (int j = 1; j < ks; ++j)
       {
         const int g = neighbours[static_cast<std::size_t>(i) * k + j];
-        if (step[g] && piece[g] < 0)
+        if (step[g] && labels[g] && piece[g] < 0)
         {
           piece[g] = piece[i];
           next.push_back(g);
@@ -828,11 +862,11 @@ piecesBetweenSteps(const Eigen::Matrix2Xd& chart, const std::vector<float>& smoo
  *  (its 95th percentile) is R-sized anatomy, as a whole part would be (isBody), and a part left
  *  that borders the cleared tops over more than kFlankShare of its rim is their flank. */
 void
-clearTallTops(const Eigen::Matrix2Xd& chart, const std::vector<float>& smoothed,
+clearTallTops(const std::vector<float>& smoothed, const std::vector<char>& step,
               const detail::NeighbourTable& neighbours, const std::vector<char>& strays, int k, int ks, double radius,
               const HeightRefinementParameters& parameters, std::vector<std::uint32_t>& labels)
 {
-  const std::vector<int> piece = piecesBetweenSteps(chart, smoothed, neighbours, strays, k, ks, radius, labels);
+  const std::vector<int> piece = piecesBetweenSteps(step, neighbours, strays, k, ks, labels);
   const int count = piece.empty() ? 0 : *std::max_element(piece.begin(), piece.end()) + 1;
   std::vector<std::vector<float>> heights = groupHeights(piece, smoothed, count);
   const double tallest = tallestPart(parameters, radius);
@@ -880,9 +914,9 @@ clearSmoothParts(const std::vector<float>& smoothed, const detail::NeighbourTabl
       labels[i] = 0;
 }
 
-/** \brief The body filter (HeightRefinementParameters::body_filter): clears the labels of the
- *  smooth humps (clearSmoothHumps, a hump standing less than \a min_peak above its saddle joining
- *  its neighbour), then those of the parts that are body (clearBodyParts), then the tall tops that
+/** \brief The body filter (HeightRefinementParameters::body_filter): finds the steps once
+ *  (stepPoints), clears the labels of the smooth humps (clearSmoothHumps, a hump standing less
+ *  than \a min_peak above its saddle joining its neighbour), then those of the parts that are body (clearBodyParts), then the tall tops that
  *  joined decoration (clearTallTops), then the smooth humps among the whole parts left
  *  (clearSmoothParts). */
 void
@@ -892,10 +926,12 @@ dropBodyParts(const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, con
               const HeightRefinementParameters& parameters, std::vector<std::uint32_t>& labels)
 {
   const double tall_hump = 0.6 * tallestPart(parameters, radius);
+  const std::vector<char> step = stepPoints(chart, smoothed, neighbours, strays, k, ks, radius, labels);
   if (parameters.min_hump_plateau > 0.)
-    clearSmoothHumps(smoothed, neighbours, strays, k, ks, tall_hump, parameters.min_hump_plateau, min_peak, labels);
+    clearSmoothHumps(smoothed, step, neighbours, strays, k, ks, tall_hump, parameters.min_hump_plateau, min_peak,
+                     labels);
   clearBodyParts(points, chart, smoothed, spread, neighbours, strays, k, ks, radius, parameters, labels);
-  clearTallTops(chart, smoothed, neighbours, strays, k, ks, radius, parameters, labels);
+  clearTallTops(smoothed, step, neighbours, strays, k, ks, radius, parameters, labels);
   if (parameters.min_hump_plateau > 0.)
     clearSmoothParts(smoothed, neighbours, strays, k, ks, tall_hump, parameters.min_hump_plateau, labels);
 }
