@@ -750,6 +750,36 @@ clearedBetween(const std::vector<std::uint32_t>& before, const std::vector<std::
   return cleared;
 }
 
+/** \brief The pairs (a, b) of parts (labelledParts' \a part) with part a body and part b not
+ *  (\a body) that an unlabelled point, not a stray, has both among its first \a ks neighbours:
+ *  parts a gap of one point apart. Ascending. */
+std::vector<std::pair<int, int>>
+partsAcrossAGap(const std::vector<int>& part, const std::vector<char>& body, const detail::NeighbourTable& neighbours,
+                const std::vector<char>& strays, int k, int ks)
+{
+  std::vector<std::pair<int, int>> pairs;
+  std::vector<int> near;
+  for (std::size_t i = 0; i < part.size(); ++i)
+  {
+    if (part[i] >= 0 || strays[i])
+      continue;
+    near.clear();
+    for (int j = 1; j < ks; ++j)
+    {
+      const int g = neighbours[i * k + j];
+      if (part[g] >= 0)
+        near.push_back(part[g]);
+    }
+    for (const int a : near)
+      for (const int b : near)
+        if (body[a] && !body[b])
+          pairs.emplace_back(a, b);
+  }
+  std::sort(pairs.begin(), pairs.end());
+  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  return pairs;
+}
+
 /** \brief Clears the labels of the parts that are body (isBody), then those of the wide regions of
  *  the parts left (clearWideRegions), then those of the pieces left that are body or the cleared
  *  regions' flanks. */
@@ -774,6 +804,23 @@ clearBodyParts(const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, co
   std::vector<char> body(count);
   for (int c = 0; c < count; ++c)
     body[c] = isBody(shapes[c], parameters, radius, limb_low, limb_high);
+  // A part split off decoration by a gap of one point is judged with it, as it would have been
+  // joined (docs/design.md §6.5 (11)): the two halves of a garter band that one point parts.
+  const double proud = parameters.proud_height > 0. ? parameters.proud_height : 0.1 * radius;
+  std::vector<char> rescued(count, 0);
+  for (const auto& [a, b] : partsAcrossAGap(part, body, neighbours, strays, k, ks))
+  {
+    if (rescued[a] || !(shapes[a].peak >= proud))
+      continue;
+    std::vector<int> both(part.size(), -1);
+    for (std::size_t i = 0; i < part.size(); ++i)
+      if (part[i] == a || part[i] == b)
+        both[i] = 0;
+    const PartShape joined = partShapes(chart, smoothed, spread, neighbours, strays, k, ks, radius, both, rim, 1)[0];
+    rescued[a] = !isBody(joined, parameters, radius, limb_low, limb_high);
+  }
+  for (int c = 0; c < count; ++c)
+    body[c] = body[c] && !rescued[c];
   for (std::size_t i = 0; i < labels.size(); ++i)
     if (part[i] >= 0 && body[part[i]])
       labels[i] = 0;

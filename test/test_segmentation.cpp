@@ -1393,6 +1393,43 @@ TEST(PipelineRefined, RealScanLabelsFollowTheGeometryNotTheBits)
   EXPECT_LE(bits_changed, cloud->size() / 200) << "labels that follow a last-bit jitter";
 }
 
+// Labels hang on the limb, not on a setting that means the same (docs/design.md §6.5 (11)): the
+// skeleton's 399 samples instead of 400 move the centred axis of Theodoric's left leg by under
+// 0.001 R, but they parted the garter band by a gap of one point, and the larger half, judged alone
+// (its rim rises over 0.47 R, the limit 0.45 R), lost its labels: 2990 decoration points against
+// 6802. The half is judged with the half it is a gap of one point from.
+TEST(PipelineRefined, RealGarterBandKeepsItsLabelsUnderAnEquivalentSkeleton)
+{
+  const std::string path = std::string(PCL_DECORATION_REAL_DATA_DIR) + "/theodoric_left_lower_leg.ply";
+  pcl::PointCloud<pcl::PointXYZL> sampled;
+  pcl_decoration::InputCloudInfo info;
+  ASSERT_TRUE(pcl_decoration::loadInputCloud(path, sampled, info, 100000, 1)) << path << ": " << info.error;
+  const pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+  pcl::copyPointCloud(sampled, *cloud);
+  const auto decorationMask = [&cloud](int skeleton_samples) {
+    DecorationSegmentationPipeline<pcl::PointXYZ> pipeline;
+    auto parameters = pipeline.getParameters();
+    parameters.axis.sample_count = skeleton_samples;
+    pipeline.setParameters(parameters);
+    pipeline.setInputCloud(cloud);
+    std::vector<pcl::PointIndices> parts;
+    pipeline.segment(parts);
+    EXPECT_EQ(pipeline.getErrorMessage(), "");
+    std::vector<bool> mask(cloud->size(), false);
+    for (const auto& part : parts)
+      for (const auto index : part.indices)
+        mask[index] = true;
+    return mask;
+  };
+  const std::vector<bool> reference = decorationMask(400), other = decorationMask(399);
+  EXPECT_GT(std::count(reference.begin(), reference.end(), true), 6000) << "the garter band, the rosette";
+  EXPECT_GT(std::count(other.begin(), other.end(), true), 6000) << "the garter band, the rosette";
+  std::size_t changed = 0;
+  for (std::size_t k = 0; k < cloud->size(); ++k)
+    changed += other[k] != reference[k];
+  EXPECT_LE(changed, cloud->size() / 100) << "labels that follow the skeleton's sample count";
+}
+
 // ---------------------------------------------------------------------------------------------
 // A cloud in slabs (ChunkedDecorationSegmentation)
 
