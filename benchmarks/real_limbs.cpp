@@ -3,7 +3,7 @@
  * \brief pcl_decoration_bench_real_limbs: the default pipeline on real bare limbs (elbows, wrists,
  *        feet, cut ends), plain and with known decorations grafted on (LimbGraft).
  *
- *   pcl_decoration_bench_real_limbs [--data DIR] [--points N] [--seed S]
+ *   pcl_decoration_bench_real_limbs [--data DIR] [--points N] [--seed S] [--skeleton-samples LIST]
  *
  * For every .ply mesh in DIR (default: the shared bare limbs beside the source tree, compiled in),
  * in name order:
@@ -14,7 +14,10 @@
  *   true parts, the parts the pipeline returns and the true parts found (at least half of their
  *   points labelled decoration, pcl_decoration::foundParts).
  * The pipeline is DecorationSegmentationPipeline<pcl::PointXYZL> with its default parameters, as
- * pcl_decoration_segment runs it. A stage that fails is printed in its row; the other rows go on.
+ * pcl_decoration_segment runs it. --skeleton-samples 360,380,400,420,440 runs every case once per
+ * count of the L1 skeleton's samples (MedialAxisParameters::sample_count): settings that mean the
+ * same and move the centred axis by hundredths of R at most, so that the spread of the rows is
+ * the method's own sensitivity to a small change of the axis (docs/design.md §6.5 (11)). A stage that fails is printed in its row; the other rows go on.
  * One table line per case, then a summary line over the meshes.
  */
 
@@ -49,11 +52,17 @@ struct Run
 };
 
 Run
-segment(const pcl::PointCloud<pcl::PointXYZL>::ConstPtr& cloud)
+segment(const pcl::PointCloud<pcl::PointXYZL>::ConstPtr& cloud, int skeleton_samples)
 {
   Run run;
   pcl::StopWatch watch;
   pcl_decoration::DecorationSegmentationPipeline<pcl::PointXYZL> pipeline;
+  if (skeleton_samples > 0)
+  {
+    auto parameters = pipeline.getParameters();
+    parameters.axis.sample_count = skeleton_samples;
+    pipeline.setParameters(parameters);
+  }
   pipeline.setInputCloud(cloud);
   std::vector<pcl::PointIndices> parts;
   try
@@ -76,22 +85,26 @@ struct Summary
 {
   int meshes = 0, plain_runs = 0, graft_runs = 0, errors = 0;
   double flagged = 0., er = 0., floor = 0.;
+  double worst_flagged = 0., worst_er_over_floor = 0.;
   std::size_t true_parts = 0, found = 0;
 };
 
 void
 printUsage(const char* program)
 {
-  std::printf("Usage: %s [--data DIR] [--points N] [--seed S]\n"
-              "The default pipeline on every bare limb mesh (.ply) in DIR (default %s), plain and grafted.\n",
+  std::printf("Usage: %s [--data DIR] [--points N] [--seed S] [--skeleton-samples LIST]\n"
+              "The default pipeline on every bare limb mesh (.ply) in DIR (default %s), plain and grafted;\n"
+              "with LIST (comma-separated counts, 10 to 100000) once per L1 skeleton sample count.\n",
               program, PCL_DECORATION_REAL_PLAIN_DIR);
 }
 
 /** \brief The plain and the grafted case of one mesh: two table lines. */
 void
-benchMesh(const std::filesystem::path& path, std::size_t points, std::uint32_t seed, Summary& summary)
+benchMesh(const std::filesystem::path& path, std::size_t points, std::uint32_t seed, int skeleton_samples,
+          Summary& summary)
 {
-  const std::string name = path.stem().string();
+  const std::string name =
+      path.stem().string() + (skeleton_samples > 0 ? " @" + std::to_string(skeleton_samples) : std::string());
   pcl::PolygonMesh mesh;
   std::string error;
   if (!pcl_decoration::loadInputMesh(path.string(), mesh, error))
@@ -100,7 +113,6 @@ benchMesh(const std::filesystem::path& path, std::size_t points, std::uint32_t s
     ++summary.errors;
     return;
   }
-  ++summary.meshes;
   for (const bool grafted : {false, true})
   {
     const char* kind = grafted ? "graft" : "plain";
@@ -124,7 +136,7 @@ benchMesh(const std::filesystem::path& path, std::size_t points, std::uint32_t s
       ++summary.errors;
       continue;
     }
-    const Run run = segment(cloud);
+    const Run run = segment(cloud, skeleton_samples);
     if (!run.error.empty())
     {
       std::printf("%-22s %-6s %8zu  pipeline error: %s\n", name.c_str(), kind, cloud->size(), run.error.c_str());
@@ -142,6 +154,7 @@ benchMesh(const std::filesystem::path& path, std::size_t points, std::uint32_t s
       std::printf("%-22s %-6s %8zu %8.2f %7s %7s %8s %5s %6zu %6s %7.2f\n", name.c_str(), kind, cloud->size(), flagged,
                   "-", "-", "-", "0", score.predicted_parts, "-", run.seconds);
       summary.flagged += flagged;
+      summary.worst_flagged = std::max(summary.worst_flagged, flagged);
       ++summary.plain_runs;
       continue;
     }
@@ -150,6 +163,7 @@ benchMesh(const std::filesystem::path& path, std::size_t points, std::uint32_t s
                 flagged, score.ER, floor, score.ER - floor, true_parts, score.predicted_parts, found, run.seconds);
     summary.er += score.ER;
     summary.floor += floor;
+    summary.worst_er_over_floor = std::max(summary.worst_er_over_floor, score.ER - floor);
     summary.true_parts += true_parts;
     summary.found += found;
     ++summary.graft_runs;
@@ -163,6 +177,7 @@ main(int argc, char** argv)
   std::string data = PCL_DECORATION_REAL_PLAIN_DIR;
   std::size_t points = 100000;
   std::uint32_t seed = 1;
+  std::vector<int> skeleton_samples{0};  // 0: the default
   for (int i = 1; i < argc; ++i)
   {
     const std::string arg = argv[i];
@@ -170,6 +185,26 @@ main(int argc, char** argv)
     {
       printUsage(argv[0]);
       return 0;
+    }
+    if (arg == "--skeleton-samples" && i + 1 < argc)
+    {
+      skeleton_samples.clear();
+      const std::string list = argv[++i];
+      for (std::size_t from = 0; from <= list.size();)
+      {
+        const std::size_t comma = std::min(list.find(',', from), list.size());
+        const std::string item = list.substr(from, comma - from);
+        char* end = nullptr;
+        const long count = std::strtol(item.c_str(), &end, 10);
+        if (item.empty() || *end != '\0' || count < 10 || count > 100000)
+        {
+          std::fprintf(stderr, "--skeleton-samples needs counts from 10 to 100000, not '%s'\n", item.c_str());
+          return 1;
+        }
+        skeleton_samples.push_back(static_cast<int>(count));
+        from = comma + 1;
+      }
+      continue;
     }
     if ((arg == "--data" || arg == "--points" || arg == "--seed") && i + 1 < argc)
     {
@@ -216,13 +251,18 @@ main(int argc, char** argv)
   Summary summary;
   pcl::StopWatch watch;
   for (const std::filesystem::path& mesh : meshes)
-    benchMesh(mesh, points, seed, summary);
+  {
+    ++summary.meshes;
+    for (const int samples : skeleton_samples)
+      benchMesh(mesh, points, seed, samples, summary);
+  }
 
   const auto mean = [](double sum, int count) { return count > 0 ? sum / count : 0.; };
-  std::printf("summary: %d meshes; plain: %.2f %% flagged on average; graft: mean ER %.4f, floor %.4f, ER - floor "
-              "%+.4f, %zu of %zu true parts found; %d errors; %.1f s\n",
-              summary.meshes, mean(summary.flagged, summary.plain_runs), mean(summary.er, summary.graft_runs),
-              mean(summary.floor, summary.graft_runs), mean(summary.er - summary.floor, summary.graft_runs),
-              summary.found, summary.true_parts, summary.errors, watch.getTimeSeconds());
+  std::printf("summary: %d meshes; plain: %.2f %% flagged on average (worst %.2f %%); graft: mean ER %.4f, floor "
+              "%.4f, ER - floor %+.4f (worst %+.4f), %zu of %zu true parts found; %d errors; %.1f s\n",
+              summary.meshes, mean(summary.flagged, summary.plain_runs), summary.worst_flagged,
+              mean(summary.er, summary.graft_runs), mean(summary.floor, summary.graft_runs),
+              mean(summary.er - summary.floor, summary.graft_runs), summary.worst_er_over_floor, summary.found,
+              summary.true_parts, summary.errors, watch.getTimeSeconds());
   return 0;
 }
