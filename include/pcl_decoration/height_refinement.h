@@ -52,7 +52,9 @@ struct HeightRefinementParameters
    *  over more than max_rim_rise, is flatter than min_rim_slope (a third of it for a part standing
    *  proud_height or more), when its rim is flatter than min_rim_slope and rises over more than
    *  max_soft_rim_rise, when it stands higher than max_part_height, or when it reaches into the
-   *  end_zone of either end of the limb with half of it within five end zones of that end; and the
+   *  end_zone of either end of the limb with half of it within five end zones of that end (a part
+   *  standing proud_height or more is judged together with a decoration part one unlabelled point
+   *  away, and kept where the two pass: the halves of a band a gap of one point parts); and the
    *  regions wider than max_part_width of a part whose rim is no sharp step lose theirs (the pieces
    *  left are judged again); before the parts are judged, tall smooth humps (min_hump_plateau)
    *  lose their labels; after them, the pieces of a part cut at its steps that stand higher than
@@ -82,9 +84,10 @@ struct HeightRefinementParameters
    *  than this is body (a foot's hump: slope 0.22 over 0.42 R; soft-edged decoration of a marble
    *  scan rises over 0.36-0.37 R); 0: 0.4 R. */
   double max_soft_rim_rise = 0.;
-  /** \brief Flattest top of a tall hump: the labelled points fall into the basins of the smoothed
-   *  height's maxima (a watershed; a basin standing less than min_peak above the saddle where it
-   *  meets a higher one joins it), and a basin higher than 0.6 max_part_height whose median
+  /** \brief Flattest top of a tall hump: the labelled points off the steps (a smoothed-height slope
+   *  over 0.6) fall into the basins of the smoothed height's maxima (a watershed; a basin standing
+   *  less than min_peak above the saddle where it meets a higher one joins it, and a point joins
+   *  the basin most of its neighbours lie in), and a basin higher than 0.6 max_part_height whose median
    *  height is under this fraction of its maximum is a smooth swelling of the body, not
    *  decoration, which stands on a plateau (a foot's ball: 0.23-0.30; the real scans' tall
    *  basins 0.37-0.98). The same holds for a whole part once the parts are judged (a foot's ball
