@@ -1341,6 +1341,32 @@ TEST(PipelineRefined, BareRealLegWithItsFootRuns)
   EXPECT_LE(flaggedShare(leg), 0.03);
 }
 
+namespace
+{
+/** \brief Per point of \a cloud, whether the default pipeline labels it decoration, with the L1
+ *  skeleton at \a skeleton_samples samples (0: the default); the pipeline must not fail. */
+std::vector<bool>
+decorationMask(const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud, int skeleton_samples = 0)
+{
+  DecorationSegmentationPipeline<pcl::PointXYZ> pipeline;
+  if (skeleton_samples > 0)
+  {
+    auto parameters = pipeline.getParameters();
+    parameters.axis.sample_count = skeleton_samples;
+    pipeline.setParameters(parameters);
+  }
+  pipeline.setInputCloud(cloud);
+  std::vector<pcl::PointIndices> parts;
+  pipeline.segment(parts);
+  EXPECT_EQ(pipeline.getErrorMessage(), "");
+  std::vector<bool> mask(cloud->size(), false);
+  for (const auto& part : parts)
+    for (const auto index : part.indices)
+      mask[index] = true;
+  return mask;
+}
+}  // namespace
+
 // Labels hang on the geometry, not on the bits (docs/design.md §6.8: the medial axis sums and
 // takes medians independently of the points' order). The real scan as the tool reads it (100k points sampled from the mesh), the same
 // points in a shuffled order, and with a 1e-7 relative jitter (about one float ulp): at most 0.5 %
@@ -1368,18 +1394,6 @@ TEST(PipelineRefined, RealScanLabelsFollowTheGeometryNotTheBits)
                                       static_cast<float>(p.y * (1. + jitter(random))),
                                       static_cast<float>(p.z * (1. + jitter(random)))));
 
-  const auto decorationMask = [](const pcl::PointCloud<pcl::PointXYZ>::Ptr& input) {
-    DecorationSegmentationPipeline<pcl::PointXYZ> pipeline;
-    pipeline.setInputCloud(input);
-    std::vector<pcl::PointIndices> parts;
-    pipeline.segment(parts);
-    EXPECT_EQ(pipeline.getErrorMessage(), "");
-    std::vector<bool> mask(input->size(), false);
-    for (const auto& part : parts)
-      for (const auto index : part.indices)
-        mask[index] = true;
-    return mask;
-  };
   const std::vector<bool> reference = decorationMask(cloud), permuted = decorationMask(shuffled),
                           moved = decorationMask(jittered);
   ASSERT_GT(std::count(reference.begin(), reference.end(), true), 3500) << "the manacle's two bands";
@@ -1406,22 +1420,7 @@ TEST(PipelineRefined, RealGarterBandKeepsItsLabelsUnderAnEquivalentSkeleton)
   ASSERT_TRUE(pcl_decoration::loadInputCloud(path, sampled, info, 100000, 1)) << path << ": " << info.error;
   const pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
   pcl::copyPointCloud(sampled, *cloud);
-  const auto decorationMask = [&cloud](int skeleton_samples) {
-    DecorationSegmentationPipeline<pcl::PointXYZ> pipeline;
-    auto parameters = pipeline.getParameters();
-    parameters.axis.sample_count = skeleton_samples;
-    pipeline.setParameters(parameters);
-    pipeline.setInputCloud(cloud);
-    std::vector<pcl::PointIndices> parts;
-    pipeline.segment(parts);
-    EXPECT_EQ(pipeline.getErrorMessage(), "");
-    std::vector<bool> mask(cloud->size(), false);
-    for (const auto& part : parts)
-      for (const auto index : part.indices)
-        mask[index] = true;
-    return mask;
-  };
-  const std::vector<bool> reference = decorationMask(400), other = decorationMask(399);
+  const std::vector<bool> reference = decorationMask(cloud), other = decorationMask(cloud, 399);
   EXPECT_GT(std::count(reference.begin(), reference.end(), true), 6000) << "the garter band, the rosette";
   EXPECT_GT(std::count(other.begin(), other.end(), true), 6000) << "the garter band, the rosette";
   std::size_t changed = 0;
