@@ -1343,6 +1343,19 @@ TEST(PipelineRefined, BareRealLegWithItsFootRuns)
 
 namespace
 {
+/** \brief The decorated real scan \a name as the segment tool reads it: 100k points sampled from
+ *  the mesh (seed 1); empty where the file cannot be read. */
+pcl::PointCloud<pcl::PointXYZ>::Ptr
+realScan(const std::string& name)
+{
+  pcl::PointCloud<pcl::PointXYZL> sampled;
+  pcl_decoration::InputCloudInfo info;
+  const pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+  if (pcl_decoration::loadInputCloud(std::string(PCL_DECORATION_REAL_DATA_DIR) + "/" + name, sampled, info, 100000, 1))
+    pcl::copyPointCloud(sampled, *cloud);
+  return cloud;
+}
+
 /** \brief Per point of \a cloud, whether the default pipeline labels it decoration, with the L1
  *  skeleton at \a skeleton_samples samples (0: the default); the pipeline must not fail. */
 std::vector<bool>
@@ -1373,12 +1386,8 @@ decorationMask(const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud, int skeleton_sa
 // of the decoration / background labels change.
 TEST(PipelineRefined, RealScanLabelsFollowTheGeometryNotTheBits)
 {
-  const std::string path = std::string(PCL_DECORATION_REAL_DATA_DIR) + "/zenobia_right_forearm.ply";
-  pcl::PointCloud<pcl::PointXYZL> sampled;
-  pcl_decoration::InputCloudInfo info;
-  ASSERT_TRUE(pcl_decoration::loadInputCloud(path, sampled, info, 100000, 1)) << path << ": " << info.error;
-  const pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
-  pcl::copyPointCloud(sampled, *cloud);
+  const pcl::PointCloud<pcl::PointXYZ>::Ptr cloud = realScan("zenobia_right_forearm.ply");
+  ASSERT_EQ(cloud->size(), 100000u) << "missing " << PCL_DECORATION_REAL_DATA_DIR << "/zenobia_right_forearm.ply";
 
   std::vector<std::size_t> order(cloud->size());
   std::iota(order.begin(), order.end(), 0);
@@ -1414,12 +1423,8 @@ TEST(PipelineRefined, RealScanLabelsFollowTheGeometryNotTheBits)
 // 6802. The half is judged with the half it is a gap of one point from.
 TEST(PipelineRefined, RealGarterBandKeepsItsLabelsUnderAnEquivalentSkeleton)
 {
-  const std::string path = std::string(PCL_DECORATION_REAL_DATA_DIR) + "/theodoric_left_lower_leg.ply";
-  pcl::PointCloud<pcl::PointXYZL> sampled;
-  pcl_decoration::InputCloudInfo info;
-  ASSERT_TRUE(pcl_decoration::loadInputCloud(path, sampled, info, 100000, 1)) << path << ": " << info.error;
-  const pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
-  pcl::copyPointCloud(sampled, *cloud);
+  const pcl::PointCloud<pcl::PointXYZ>::Ptr cloud = realScan("theodoric_left_lower_leg.ply");
+  ASSERT_EQ(cloud->size(), 100000u) << "missing " << PCL_DECORATION_REAL_DATA_DIR << "/theodoric_left_lower_leg.ply";
   const std::vector<bool> reference = decorationMask(cloud), other = decorationMask(cloud, 399);
   EXPECT_GT(std::count(reference.begin(), reference.end(), true), 6000) << "the garter band, the rosette";
   EXPECT_GT(std::count(other.begin(), other.end(), true), 6000) << "the garter band, the rosette";
