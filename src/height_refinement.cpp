@@ -963,9 +963,9 @@ clearSmoothParts(const std::vector<float>& smoothed, const detail::NeighbourTabl
 
 /** \brief The body filter (HeightRefinementParameters::body_filter): finds the steps once
  *  (stepPoints), clears the labels of the smooth humps (clearSmoothHumps, a hump standing less
- *  than \a min_peak above its saddle joining its neighbour), then those of the parts that are body (clearBodyParts), then the tall tops that
- *  joined decoration (clearTallTops), then the smooth humps among the whole parts left
- *  (clearSmoothParts). */
+ *  than \a min_peak above its saddle joining its neighbour), then those of the parts that are
+ *  body (clearBodyParts), then the tall tops that joined decoration (clearTallTops), then the
+ *  smooth humps among the whole parts left (clearSmoothParts). */
 void
 dropBodyParts(const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, const std::vector<float>& smoothed,
               const std::vector<float>& spread, const detail::NeighbourTable& neighbours,
