@@ -480,6 +480,14 @@ partShapes(const Eigen::Matrix2Xd& chart, const std::vector<float>& smoothed, co
   return shapes;
 }
 
+/** \brief The height from which a part needs only a third of min_rim_slope
+ *  (HeightRefinementParameters::proud_height). */
+double
+proudHeight(const HeightRefinementParameters& p, double radius)
+{
+  return p.proud_height > 0. ? p.proud_height : 0.1 * radius;
+}
+
 /** \brief The height above which a part is R-sized anatomy (HeightRefinementParameters::max_part_height). */
 double
 tallestPart(const HeightRefinementParameters& p, double radius)
@@ -504,7 +512,7 @@ bool
 isBody(const PartShape& shape, const HeightRefinementParameters& p, double radius, double limb_low, double limb_high)
 {
   const double max_rise = p.max_rim_rise > 0. ? p.max_rim_rise : 0.45 * radius;
-  const double proud = p.proud_height > 0. ? p.proud_height : 0.1 * radius;
+  const double proud = proudHeight(p, radius);
   const double tallest = tallestPart(p, radius);
   const double zone = p.end_zone > 0. ? p.end_zone : 0.3 * radius;
   // The smoothing (a mean over a disc of radius `reach`, the gradient fitted over the same disc)
@@ -806,11 +814,10 @@ clearBodyParts(const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, co
     body[c] = isBody(shapes[c], parameters, radius, limb_low, limb_high);
   // A part split off decoration by a gap of one point is judged with it, as it would have been
   // joined (docs/design.md §6.5 (11)): the two halves of a garter band that one point parts.
-  const double proud = parameters.proud_height > 0. ? parameters.proud_height : 0.1 * radius;
   std::vector<char> rescued(count, 0);
   for (const auto& [a, b] : partsAcrossAGap(part, body, neighbours, strays, k, ks))
   {
-    if (rescued[a] || !(shapes[a].peak >= proud))
+    if (rescued[a] || !(shapes[a].peak >= proudHeight(parameters, radius)))
       continue;
     std::vector<int> both(part.size(), -1);
     for (std::size_t i = 0; i < part.size(); ++i)
