@@ -33,11 +33,10 @@ namespace
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kTwoPi = 2. * kPi;
 const char* const kWho = "LimbGraft";
-/** Points sampled from the mesh for its axis (with a fixed seed: the chart does not move with
- *  the cloud's seed), and candidates probed for the largest area stretch. */
-constexpr std::size_t kChartSamples = 50000;
+/** The chart's sample has a fixed seed: the chart does not move with the cloud's seed. Candidates
+ *  probed for the largest area stretch: this many per chart sample. */
 constexpr std::uint32_t kChartSeed = 1;
-constexpr std::size_t kProbeSamples = 200000;
+constexpr std::size_t kProbeFactor = 4;
 /** The probe's largest stretch is raised by this factor: the steepest flanks are narrow, and a
  *  candidate above the bound would be kept with probability 1, below its share. */
 constexpr double kStretchMargin = 1.1;
@@ -81,6 +80,7 @@ checkParameters(const LimbGraftParameters& p)
   require(std::isfinite(p.end_margin) && p.end_margin >= 0. && p.end_margin <= 100.,
           "end_margin must lie in [0, 100] radii");
   require(p.dense_factor >= 1 && p.dense_factor <= 100, "dense_factor must lie in [1, 100]");
+  require(p.chart_samples >= 1000 && p.chart_samples <= 10000000u, "chart_samples must lie in [1000, 1e7]");
 }
 }  // namespace
 
@@ -263,7 +263,7 @@ LimbGraft::LimbGraft(const pcl::PolygonMesh& mesh, const LimbGraftParameters& pa
 
   // The chart: the library's own axis of an area-uniform sample, and its projection.
   std::vector<MeshSurfacePoint> samples;
-  sampleMeshTriangles(model->mesh, kChartSamples, kChartSeed, samples);
+  sampleMeshTriangles(model->mesh, parameters_.chart_samples, kChartSeed, samples);
   auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
   cloud->resize(samples.size());
   for (std::size_t i = 0; i < samples.size(); ++i)
@@ -316,7 +316,7 @@ LimbGraft::LimbGraft(const pcl::PolygonMesh& mesh, const LimbGraftParameters& pa
   if (model->decorations.size() > 0)
   {
     std::vector<GraftPoint> probe;
-    model->candidates(kProbeSamples, streamSeed(kChartSeed, kProbeStream), probe);
+    model->candidates(kProbeFactor * parameters_.chart_samples, streamSeed(kChartSeed, kProbeStream), probe);
     double largest = 1.;
     for (const GraftPoint& g : probe)
       largest = std::max(largest, g.stretch);

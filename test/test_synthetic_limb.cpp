@@ -546,6 +546,12 @@ runSynth(const std::string& arguments, const pcl_decoration_test::TempFolder& fo
   return status;
 }
 
+/** The chart of the tests that compare clouds with each other or check a bare surface: a fifth of
+ *  the default sample, which any chart must pass (each chart is an axis on that many points and a
+ *  probe of four times as many; the tests of the labels' heights and of the density keep the
+ *  default). */
+constexpr std::size_t kSmallChart = 10000;
+
 /** A steep band (bevel slope 2: an area stretch of about 2.6 on its flanks), a cord and a ring of
  *  beads, no ornament, so each part's peak is its height; no noise. */
 LimbGraftParameters
@@ -708,6 +714,7 @@ TEST(LimbGraft, DeterministicForASeed)
   LimbGraftParameters p = cylinderGraft();
   // Under the sanitizers a quarter of the points: the same parallel sampling, each run instrumented.
   p.point_count = pcl_decoration_test::sanitized() ? 5000 : 20000;
+  p.chart_samples = kSmallChart;
   p.noise = 0.005;
   pcl::PointCloud<pcl::PointXYZL> first, second, one_thread, other_seed;
   LimbGraft(mesh, p).generate(first);
@@ -747,6 +754,7 @@ TEST(LimbGraft, FacesWithTheirOwnCornersGraftAsAWeldedMesh)
   pcl::toPCLPointCloud2(corners, split.cloud);
   LimbGraftParameters p = cylinderGraft();
   p.point_count = 20000;
+  p.chart_samples = kSmallChart;
   pcl::PointCloud<pcl::PointXYZL> a, b;
   LimbGraft(welded, p).generate(a);
   LimbGraft(split, p).generate(b);
@@ -758,6 +766,7 @@ TEST(LimbGraft, PlainIsTheBareSurfaceAllBackground)
   LimbGraftParameters p = LimbGraftParameters::plain();
   p.point_count = 20000;
   p.noise = 0.;
+  p.chart_samples = kSmallChart;
   const LimbGraft graft(meshedCylinder(128, 80), p);
   EXPECT_EQ(graft.partCount(), 0u);
   pcl::PointCloud<pcl::PointXYZL> cloud;
@@ -776,11 +785,17 @@ TEST(LimbGraft, NotALimbThrows)
   pcl::PolygonMesh empty;
   EXPECT_THROW(LimbGraft(empty, LimbGraftParameters::standard()), std::invalid_argument);
   // A closed sphere has no medial axis.
-  EXPECT_THROW(LimbGraft(meshedSphere(), LimbGraftParameters::standard()), std::invalid_argument);
   LimbGraftParameters bad = LimbGraftParameters::standard();
+  bad.chart_samples = kSmallChart;
+  EXPECT_THROW(LimbGraft(meshedSphere(), bad), std::invalid_argument);
+  bad = LimbGraftParameters::standard();
   bad.noise = -1.;
   EXPECT_THROW(LimbGraft(meshedCylinder(64, 40), bad), std::invalid_argument);
   bad = LimbGraftParameters::standard();
+  bad.chart_samples = 999;
+  EXPECT_THROW(LimbGraft(meshedCylinder(64, 40), bad), std::invalid_argument);
+  bad = LimbGraftParameters::standard();
+  bad.chart_samples = kSmallChart;
   bad.end_margin = 4.;  // an 8 R limb less 4 R at each end leaves nothing to decorate
   EXPECT_THROW(LimbGraft(meshedCylinder(64, 40), bad), std::invalid_argument);
 }

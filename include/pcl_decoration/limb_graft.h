@@ -34,6 +34,10 @@ struct LimbGraftParameters
   double noise = 0.005;              ///< Gaussian noise, standard deviation in units of R, [0, 1]
   double end_margin = 1.0;           ///< bare length at each end of the axis' extent, units of R, [0, 100]
   std::size_t dense_factor = 8;      ///< noiseless points per output point behind the labelling floor, [1, 100]
+  /** \brief Points sampled from the mesh (by area, with a fixed seed) for its chart, the medial axis;
+   *  four times as many probe the largest area stretch. Fewer build the chart faster and coarser,
+   *  [1000, 1e7]. */
+  std::size_t chart_samples = 50000;
   std::uint32_t seed = 1;
 
   /** \brief The default decoration set: a plain band, a helical cord, a ring of 12 beads and an
