@@ -31,6 +31,10 @@ function(pcl_decoration_add_test name label)
   string(JOIN ":" arg_TOOLS ${arg_TOOLS})
   string(JOIN ":" arg_LONG ${arg_LONG})
   add_executable(${name} ${arg_SOURCES})
+  # The test binaries' own code (fixtures, references, checks) compiles at -O1 in every build type:
+  # it does little of the work, and -O1 compiles it a quarter faster than Release's -O3 (docs/design.md
+  # §4, testing); the library and the tools it tests keep the build's flags.
+  target_compile_options(${name} PRIVATE -O1)
   target_link_libraries(${name} PRIVATE pcl_decoration pcl_decoration_io pcl_decoration_visualization GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     PCL_DECORATION_BINARY_DIR="${PROJECT_BINARY_DIR}"
