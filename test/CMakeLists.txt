@@ -99,16 +99,19 @@ pcl_decoration_add_test(test_medial_axis medial_axis SOURCES test_medial_axis.cp
 # noisy scan (accuracy); its one-thread rerun is HeightRefinement.DeterministicAnyThreadCount's
 # check, which runs under the sanitizers.
 pcl_decoration_add_test(test_base_surface base_surface SOURCES test_base_surface.cpp
-  ACCURACY BSplineSurface.FollowsTheTrueBackgroundOnEveryPreset
+  ACCURACY BSplineSurface.FollowsTheTrueBackgroundOnEveryPreset HeightRefinement.TrueCentrelineAlsoNearTheFloor
            HeightRefinement.PresetsWithinThreeHundredthsOfTheLabellingFloor
            HeightRefinement.FreshVariationsWithinThreeHundredthsOfTheFloor
            HeightRefinement.DenseNoisyScanSmoothsTheNoiseAway HeightRefinement.DenseScanErrorDoesNotGrowWithTheDensity)
+# PipelineRefined.Real*: the labels of the real scans (100k points each) under an equivalent
+# encoding or skeleton, checks of accuracy; the same stages run under the sanitizers on every
+# synthetic limb, awkward cloud and file of the other tests.
 pcl_decoration_add_test(test_segmentation segmentation SOURCES test_segmentation.cpp
   ACCURACY Pipeline.ArmPresetMeetsTarget Pipeline.OtherDecoratedPresetsMeetTarget Pipeline.BeadsPresetMeetsTarget
            Pipeline.PlainTubeIsAlmostNeverFlagged Pipeline.VariationsNotTunedOn
            PipelineRefined.DecoratedPresetsWithinTheLabellingFloor PipelineRefined.PlainTubeAlmostNeverFlagged
            PipelineRefined.VariationsNotTunedOn PipelineRefined.GraftedReal*
-           PipelineRefined.RealScanLabelsFollowTheGeometryNotTheBits PipelineRefined.ForkedLimb*
+           PipelineRefined.Real* PipelineRefined.ForkedLimb*
            PipelineRefined.BareReal* PipelineRefined.TemplateSampleSeedsTheWholeCloud
            ChunkedSegmentation.ALongArmInSlabsWithinHalfAPercentOfTheOnePieceRun)
 pcl_decoration_add_test(test_robustness robustness SOURCES test_robustness.cpp test_robustness_tools.cpp test_invariants.cpp
