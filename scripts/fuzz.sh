@@ -30,9 +30,9 @@ if [ ${#missing[@]} -gt 0 ]; then
   $SUDO apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
-echo "fuzz: configuring $build_dir (clang++, the library instrumented, -O2 -g1)"
+echo "fuzz: configuring $build_dir (clang++, the library instrumented, -O1 -g1)"
 cmake -S fuzz -B "$build_dir" -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
-  -DCMAKE_BUILD_TYPE=Fuzz -DCMAKE_C_FLAGS_FUZZ="-O2 -g1" -DCMAKE_CXX_FLAGS_FUZZ="-O2 -g1" >/dev/null
+  -DCMAKE_BUILD_TYPE=Fuzz -DCMAKE_C_FLAGS_FUZZ="-O1 -g1" -DCMAKE_CXX_FLAGS_FUZZ="-O1 -g1" >/dev/null
 echo "fuzz: building segment_fuzzer and make_seed_corpus with -j $jobs"
 cmake --build "$build_dir" -j "$jobs" --target segment_fuzzer make_seed_corpus >/dev/null
 echo "fuzz: built in $(( $(date +%s) - start )) s"
