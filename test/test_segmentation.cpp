@@ -674,7 +674,12 @@ TEST(EuclideanClusters, SameSetsAsPclsEuclideanClusterExtraction)
 void
 expectPartsInvariantsAndDeterminism(SegmentationMethod method)
 {
-  Limb limb(preset("arm", 31));
+  SyntheticLimbParameters p = preset("arm", 31);
+  // Under the sanitizers (sanitized()) half the arm: the same invariants of the same stages, each
+  // run a whole instrumented one.
+  if (pcl_decoration_test::sanitized())
+    p.point_count /= 2;
+  Limb limb(p);
   // A few NaN points: they must stay background and never reach the clustering.
   for (std::size_t k = 0; k < limb.cloud->size(); k += 9973)
     (*limb.cloud)[k].x = std::numeric_limits<float>::quiet_NaN();
@@ -1516,14 +1521,17 @@ TEST(ChunkedSegmentation, SlabsLabelEveryPointOnceTheSameForAnyThreadCountOrOrde
 {
   // The arm at 30000 points in runs of at most 12000 with a thin overlap (0.5 R): four or more
   // slabs, every point labelled by one run, the labels near the one-piece run's. The same labels
-  // for any thread count and for the cloud reversed.
+  // for any thread count and for the cloud reversed. Under the sanitizers (sanitized()) 20000
+  // points in runs of at most 8000: as many slabs, each run a whole instrumented one.
+  const bool small = pcl_decoration_test::sanitized();
+  const std::size_t most = small ? 8000 : 12000;
   auto p = preset("arm", 5);
-  p.point_count = 30000;
+  p.point_count = small ? 20000 : 30000;
   const Limb limb(p);
   std::vector<pcl::PointIndices> plain;
   segmentLimb(limb, plain, SegmentationMethod::Refined);
   std::size_t chunks = 0;
-  const std::vector<pcl::PointIndices> parts = chunkedParts(limb.cloud, 12000, 0.5, &chunks);
+  const std::vector<pcl::PointIndices> parts = chunkedParts(limb.cloud, most, 0.5, &chunks);
   EXPECT_GE(chunks, 4u);
   EXPECT_FALSE(parts.empty());
   const auto labels = partLabels(parts, limb.cloud->size());
@@ -1531,12 +1539,12 @@ TEST(ChunkedSegmentation, SlabsLabelEveryPointOnceTheSameForAnyThreadCountOrOrde
 #ifdef _OPENMP
   const int threads = omp_get_max_threads();
   omp_set_num_threads(threads > 1 ? 1 : 2);
-  EXPECT_EQ(partLabels(chunkedParts(limb.cloud, 12000, 0.5), limb.cloud->size()), labels);
+  EXPECT_EQ(partLabels(chunkedParts(limb.cloud, most, 0.5), limb.cloud->size()), labels);
   omp_set_num_threads(threads);
 #endif
   pcl::PointCloud<pcl::PointXYZ>::Ptr reversed(new pcl::PointCloud<pcl::PointXYZ>(*limb.cloud));
   std::reverse(reversed->begin(), reversed->end());
-  auto reversed_labels = partLabels(chunkedParts(reversed, 12000, 0.5), reversed->size());
+  auto reversed_labels = partLabels(chunkedParts(reversed, most, 0.5), reversed->size());
   std::reverse(reversed_labels.begin(), reversed_labels.end());
   EXPECT_LE(decorationDisagreement(labels, reversed_labels), 0.001);
 }
