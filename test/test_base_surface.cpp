@@ -85,12 +85,8 @@ LimbRun
 generate(const SyntheticLimbParameters& parameters, bool true_axis = false)
 {
   LimbRun run;
-  // Under the sanitizers (sanitized()) a limb of more than 20000 points has half of them: the same
-  // shapes through the same stages, each run a whole instrumented one (the accuracy tests, which
-  // do not run there, keep their sizes).
   SyntheticLimbParameters p = parameters;
-  if (pcl_decoration_test::sanitized() && p.point_count > 20000)
-    p.point_count /= 2;
+  p.point_count = pcl_decoration_test::sanitizedPointCount(p.point_count);
   run.limb = std::make_shared<SyntheticLimb>(p);
   run.limb->generate(*run.cloud);
   if (true_axis)

@@ -125,11 +125,7 @@ struct Limb
 Limb
 makeLimb(pcl_decoration::SyntheticLimbParameters parameters)
 {
-  // Under the sanitizers (sanitized()) a limb of more than 20000 points has half of them: the same
-  // shapes through the same stages, each run a whole instrumented one (the accuracy test, which
-  // does not run there, keeps its sizes).
-  if (pcl_decoration_test::sanitized() && parameters.point_count > 20000)
-    parameters.point_count /= 2;
+  parameters.point_count = pcl_decoration_test::sanitizedPointCount(parameters.point_count);
   Limb limb;
   const pcl_decoration::SyntheticLimb generator(parameters);
   generator.generate(*limb.cloud);

@@ -675,10 +675,7 @@ void
 expectPartsInvariantsAndDeterminism(SegmentationMethod method)
 {
   SyntheticLimbParameters p = preset("arm", 31);
-  // Under the sanitizers (sanitized()) half the arm: the same invariants of the same stages, each
-  // run a whole instrumented one.
-  if (pcl_decoration_test::sanitized())
-    p.point_count /= 2;
+  p.point_count = pcl_decoration_test::sanitizedPointCount(p.point_count);
   Limb limb(p);
   // A few NaN points: they must stay background and never reach the clustering.
   for (std::size_t k = 0; k < limb.cloud->size(); k += 9973)

@@ -90,6 +90,16 @@ sanitized()
   return std::getenv("PCL_DECORATION_SANITIZED") != nullptr;
 }
 
+/** The point count of a test limb: \a count in the Release run; under the sanitizers (sanitized())
+ *  half of it above 20000 points: the same shapes through the same stages, each run a whole
+ *  instrumented one, for tests whose assertions are invariants or shapes (accuracy tests, which do
+ *  not run there, keep their sizes). */
+inline std::size_t
+sanitizedPointCount(std::size_t count)
+{
+  return sanitized() && count > 20000 ? count / 2 : count;
+}
+
 /** The cases of an accuracy sweep to run: all of \a cases in the Release run; under the sanitizers
  *  (sanitized()) only the first \a keep: there the other cases (more seeds, presets or units through
  *  the same stages at the same sizes) check accuracy, not memory, and each is a whole instrumented
