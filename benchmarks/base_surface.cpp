@@ -141,6 +141,7 @@ main(int argc, char** argv)
       mae.compute(*axis);
     }
     std::vector<double> fit_runs, refine_runs, cpu_runs;  // every run; the medians are printed
+    const auto chart = std::make_shared<pcl_decoration::LimbChart>();
     pcl_decoration::BSplineSurfaceFitting<pcl::PointXYZL> fitting;
     auto base = std::make_shared<pcl_decoration::BSplineSurface>();
     pcl_decoration::HeightRefinement<pcl::PointXYZL> refinement;
@@ -149,13 +150,14 @@ main(int argc, char** argv)
     {
       const Clock::time_point start = Clock::now();
       const std::clock_t cpu_start = std::clock();
+      chart->compute(*cloud, axis);
       fitting.setInputCloud(cloud);
-      fitting.setAxis(axis);
+      fitting.setLimbChart(chart);
       fitting.compute(*base);
       const Clock::time_point fitted = Clock::now();
       refinement.setInputCloud(cloud);
       refinement.setBaseSurface(base);
-      refinement.setCoordinates(fitting.getCoordinates());
+      refinement.setLimbChart(chart);
       refinement.segment(decoration);
       const Clock::time_point refined = Clock::now();
       cpu_runs.push_back(static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC);
@@ -173,10 +175,9 @@ main(int argc, char** argv)
     const double floor = limb.labellingFloor(*cloud);
     // Base surface against the true background, at every 10th point's (s, theta).
     std::vector<double> base_error;
-    const auto& coordinates = fitting.getCoordinates();
-    for (std::size_t i = 0; i < coordinates.size(); i += 10)
-      if (coordinates[i].allFinite())
-        base_error.push_back(limb.distanceToBackground(base->point(coordinates[i](0), coordinates[i](1))) / radius);
+    for (std::size_t i = 0; i < cloud->size(); i += 10)
+      if (const Eigen::Vector3f c = chart->getCoordinates(static_cast<pcl::index_t>(i)); c.allFinite())
+        base_error.push_back(limb.distanceToBackground(base->point(c(0), c(1))) / radius);
     const double flagged = 100. * static_cast<double>(decoration.size()) / static_cast<double>(cloud->size());
     std::printf("%-26s %7zu %7.4f %7.4f %7.4f %7.4f %+8.4f %9.3f %9.5f %9.5f %8.3f %8.3f %8.3f %8.3f\n", c.name.c_str(),
                 cloud->size(), score.N > 0 ? score.undetected_ratio : 0., score.N > 0 ? score.overdetected_ratio : 0.,

@@ -186,11 +186,18 @@ main(int argc, char** argv)
   }
   const double axis_seconds = secondsSince(start);
 
-  // 3. The base surface: radius over (s, theta), robust to the decoration.
+  // 3. The base surface: radius over (s, theta), robust to the decoration, on the limb chart (every
+  //    point's place around the axis), which the refinement reads too.
   start = Clock::now();
+  const auto chart = std::make_shared<pcl_decoration::LimbChart>();
+  if (!chart->compute(*cloud, axis))
+  {
+    std::cerr << "error: the points of '" << in << "' cannot be charted: " << chart->getErrorMessage() << "\n";
+    return 1;
+  }
   pcl_decoration::BSplineSurfaceFitting<pcl::PointXYZ> fitting;
   fitting.setInputCloud(cloud);
-  fitting.setAxis(axis);
+  fitting.setLimbChart(chart);
   fitting.setParameters(base_parameters);
   auto base = std::make_shared<pcl_decoration::BSplineSurface>();
   fitting.compute(*base);
@@ -206,7 +213,7 @@ main(int argc, char** argv)
   pcl_decoration::HeightRefinement<pcl::PointXYZ> refinement;
   refinement.setInputCloud(cloud);
   refinement.setBaseSurface(base);
-  refinement.setCoordinates(fitting.getCoordinates());  // spares projecting the points again
+  refinement.setLimbChart(chart);  // spares projecting the points again
   refinement.setParameters(height_parameters);
   pcl::Indices decoration;
   refinement.segment(decoration);
@@ -230,8 +237,8 @@ main(int argc, char** argv)
   if (!base_out.empty())
   {
     pcl::PointCloud<pcl::PointXYZ> surface;
-    for (const Eigen::Vector3f& c : fitting.getCoordinates())
-      if (c.allFinite())
+    for (std::size_t k = 0; k < cloud->size(); ++k)
+      if (const Eigen::Vector3f c = chart->getCoordinates(static_cast<pcl::index_t>(k)); c.allFinite())
       {
         const Eigen::Vector3f p = base->point(c(0), c(1)).cast<float>();
         surface.push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));

@@ -580,7 +580,8 @@ buildDecorationSolid(const BSplineSurface& surface, const Eigen::Matrix3Xd& part
     const CellGrid first = cellGrid(radius / 20., s_lo, s_hi, radius, p.rim_cells);
     std::vector<char> hit(first.rows * first.cols, 0);
     for (const Eigen::Index k : used)
-      hit[first.cellOf(part_chart(0, k), part_chart(1, k))] = 1;
+      if (const long c = first.cellOf(part_chart(0, k), part_chart(1, k)); c >= 0)  // (the grid spans the part)
+        hit[c] = 1;
     const double occupied = static_cast<double>(std::count(hit.begin(), hit.end(), 1));
     cell = std::sqrt(6. * occupied / static_cast<double>(used.size())) * radius / 20.;
   }

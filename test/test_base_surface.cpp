@@ -51,7 +51,8 @@ struct LimbRun
   Cloud::Ptr cloud{new Cloud};
   AxisCloud::Ptr axis{new AxisCloud};
   BSplineSurface::Ptr base{new BSplineSurface};
-  std::vector<Eigen::Vector3f> coordinates;
+  pcl_decoration::LimbChart::Ptr chart{new pcl_decoration::LimbChart};
+  std::vector<Eigen::Vector3f> coordinates;  ///< the chart's, per point
   pcl::Indices inliers;
   pcl::Indices decoration;
   pcl::Indices strays;
@@ -109,13 +110,16 @@ segment(LimbRun& run, const pcl::IndicesConstPtr& mask = nullptr, const pcl::Ind
   fitting.setAxis(run.axis);
   fitting.setDecorationMask(mask);
   fitting.compute(*run.base);
-  run.coordinates = fitting.getCoordinates();
+  run.chart->compute(*run.cloud, run.axis);
+  run.coordinates.resize(run.cloud->size());
+  for (std::size_t k = 0; k < run.cloud->size(); ++k)
+    run.coordinates[k] = run.chart->getCoordinates(static_cast<pcl::index_t>(k));
   run.inliers = fitting.getInliers();
   HeightRefinement<pcl::PointXYZL> refinement;
   refinement.setInputCloud(run.cloud);
   refinement.setBaseSurface(run.base);
   if (reuse_coordinates)
-    refinement.setCoordinates(run.coordinates);
+    refinement.setLimbChart(run.chart);
   refinement.setSeeds(seeds);
   refinement.setParameters(parameters);
   refinement.segment(run.decoration);
@@ -955,10 +959,16 @@ TEST(HeightRefinement, BadInputGivesEmptyResults)
   EXPECT_TRUE(decoration.empty());
   EXPECT_FALSE(refinement.getErrorMessage().empty());
 
-  refinement.setCoordinates(std::vector<Eigen::Vector3f>(3));  // coordinates of other points
+  pcl::copyPointCloud(*run.cloud, *cloud);
+  refinement.setInputCloud(cloud);
+  const pcl_decoration::LimbChart::Ptr of_few(new pcl_decoration::LimbChart);
+  ASSERT_TRUE(of_few->compute(*few, run.axis));
+  refinement.setLimbChart(of_few);  // the chart of another cloud
   refinement.segment(decoration);
   EXPECT_TRUE(decoration.empty());
-  refinement.setCoordinates(std::vector<Eigen::Vector3f>());
+  EXPECT_NE(refinement.getErrorMessage().find("the limb chart is of a cloud of 10 points"), std::string::npos)
+      << refinement.getErrorMessage();
+  refinement.setLimbChart(nullptr);
 
   pcl_decoration::HeightRefinementParameters nonsensical;
   nonsensical.peak_fraction = 1.5;

@@ -204,7 +204,6 @@ runEveryStage(const AwkwardCloud& c, std::size_t item)
     EXPECT_FALSE(c.hopeless);
     EXPECT_FALSE(base->empty());
     ASSERT_EQ(fitting.getHeights().size(), cloud.size());
-    ASSERT_EQ(fitting.getCoordinates().size(), cloud.size());
     for (std::size_t k = 0; k < cloud.size(); ++k)
       if (finitePoint(cloud[k]))
         EXPECT_TRUE(std::isfinite(fitting.getHeights()[k])) << k;
@@ -406,13 +405,19 @@ TEST(Robustness, MissingOrBrokenPrerequisitesAreErrors)
   fitting.compute(*base);
   ASSERT_TRUE(fitting.getErrorMessage().empty()) << fitting.getErrorMessage();
   refinement.setBaseSurface(base);
-  refinement.setCoordinates(std::vector<Eigen::Vector3f>(3, Eigen::Vector3f::Zero()));
+  // A chart of another cloud (of three points).
+  pcl::PointCloud<pcl::PointXYZ> three;
+  for (int k = 0; k < 3; ++k)
+    three.push_back((*cloud)[k]);
+  const LimbChart::Ptr other(new LimbChart);
+  ASSERT_TRUE(other->compute(three, straightAxis(*cloud)));
+  refinement.setLimbChart(other);
   pcl::Indices refined;
   refinement.segment(refined);
   EXPECT_TRUE(refined.empty());
   EXPECT_TRUE(isOneLine(refinement.getErrorMessage()));
   // Indices out of range, or seeds out of range.
-  refinement.setCoordinates({});
+  refinement.setLimbChart(nullptr);
   refinement.setSeeds(pcl::IndicesConstPtr(new pcl::Indices{-4, static_cast<pcl::index_t>(cloud->size()) + 9}));
   refinement.segment(refined);
   if (refinement.getErrorMessage().empty())
@@ -749,20 +754,18 @@ TEST(RobustnessParameters, BSplineSurfaceFittingAndHeightRefinement)
 {
   const Fixture& f = fixture();
   ASSERT_GE(f.axis->size(), 2u);
-  const auto fit = [&f](const BSplineSurfaceParameters& p, BSplineSurface::Ptr& base,
-                        std::vector<Eigen::Vector3f>* coordinates = nullptr) {
+  const LimbChart::Ptr chart(new LimbChart);
+  ASSERT_TRUE(chart->compute(*f.cloud, f.axis));
+  const auto fit = [&f, &chart](const BSplineSurfaceParameters& p, BSplineSurface::Ptr& base) {
     BSplineSurfaceFitting<pcl::PointXYZ> fitting;
     fitting.setInputCloud(f.cloud);
-    fitting.setAxis(f.axis);
-    fitting.setSurfaceClassification(f.surface);
+    fitting.setLimbChart(chart);
     fitting.setParameters(p);
     base.reset(new BSplineSurface);
     fitting.compute(*base);
     EXPECT_EQ(base->empty(), !fitting.getErrorMessage().empty());
     if (fitting.getErrorMessage().empty())
       EXPECT_EQ(fitting.getHeights().size(), f.cloud->size());
-    if (coordinates)
-      *coordinates = fitting.getCoordinates();
     return fitting.getErrorMessage();
   };
   const std::vector<std::pair<std::string, double BSplineSurfaceParameters::*>> reals{
@@ -789,13 +792,12 @@ TEST(RobustnessParameters, BSplineSurfaceFittingAndHeightRefinement)
                    }));
 
   BSplineSurface::Ptr base;
-  std::vector<Eigen::Vector3f> coordinates;
-  ASSERT_EQ(fit(BSplineSurfaceParameters(), base, &coordinates), "");
+  ASSERT_EQ(fit(BSplineSurfaceParameters(), base), "");
   const auto refine = [&](const HeightRefinementParameters& p) {
     HeightRefinement<pcl::PointXYZ> refinement;
     refinement.setInputCloud(f.cloud);
     refinement.setBaseSurface(base);
-    refinement.setCoordinates(coordinates);
+    refinement.setLimbChart(chart);
     refinement.setParameters(p);
     pcl::Indices decoration;
     refinement.segment(decoration);

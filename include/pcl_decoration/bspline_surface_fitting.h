@@ -6,6 +6,7 @@
  */
 
 #include <pcl_decoration/bspline_surface.h>
+#include <pcl_decoration/limb_chart.h>
 #include <pcl_decoration/parameter_set.h>
 #include <pcl_decoration/point_types.h>
 #include <pcl_decoration/stage.h>
@@ -66,17 +67,18 @@ bool fitBaseSurface(const Eigen::Matrix3Xd& coordinates, const std::vector<char>
  * elliptic section; the small default penalty only bridges the gaps (holes, masked decoration).
  *
  * The axis comes from MedialAxisEstimation (or any source: ordered samples with frames). The
- * classification of the same points by RectangularSurfaceClassification is optional: its ring
- * index is the nearest axis sample, which spares the search (its v_l and v_d are this fit's s and r).
+ * points' coordinates (s, theta, r) around it are the limb chart's (LimbChart, setLimbChart:
+ * computed once for every stage); without one the fit charts its points itself.
  *
  * Output: the surface (evaluate radius, point, normal at (s, theta); getNoiseLevel () is sigma),
- * and per entry k (input point (*indices_)[k], as in pcl::Feature) the coordinates (s, theta, r)
- * and the height above the surface (NaN for non-finite points).
+ * and per entry k (input point (*indices_)[k], as in pcl::Feature) the height above the surface
+ * (NaN for non-finite points).
  *
  * \code
  * pcl_decoration::BSplineSurfaceFitting<pcl::PointXYZ> fitting;
  * fitting.setInputCloud (cloud);
- * fitting.setAxis (axis);                       // from MedialAxisEstimation
+ * fitting.setAxis (axis);                       // from MedialAxisEstimation, or:
+ * fitting.setLimbChart (chart);                 // LimbChart of the cloud around the axis
  * fitting.setDecorationMask (template_hits);    // optional
  * pcl_decoration::BSplineSurface base;
  * fitting.compute (base);                       // empty on bad input
@@ -86,41 +88,17 @@ bool fitBaseSurface(const Eigen::Matrix3Xd& coordinates, const std::vector<char>
  */
 template <typename PointT>
 class BSplineSurfaceFitting : public Stage<BSplineSurfaceFitting<PointT>, pcl::PCLBase<PointT>>,
-                              public ParameterSet<BSplineSurfaceParameters>
+                              public ParameterSet<BSplineSurfaceParameters>,
+                              public AxisInput
 {
 public:
   using Ptr = std::shared_ptr<BSplineSurfaceFitting<PointT>>;
   using ConstPtr = std::shared_ptr<const BSplineSurfaceFitting<PointT>>;
   using AxisCloud = pcl::PointCloud<AxisPoint>;
   using AxisCloudConstPtr = typename AxisCloud::ConstPtr;
-  using SurfaceCloud = pcl::PointCloud<RectangularSurfacePoint>;
-  using SurfaceCloudConstPtr = typename SurfaceCloud::ConstPtr;
 
   BSplineSurfaceFitting() = default;
 
-  /** \brief The medial axis: ordered samples with frames (at least two). */
-  void
-  setAxis(const AxisCloudConstPtr& axis)
-  {
-    axis_ = axis;
-  }
-  AxisCloudConstPtr
-  getAxis() const
-  {
-    return axis_;
-  }
-  /** \brief Optional: the classification of the same cloud and indices (entry k for (*indices_)[k]);
-   *  its rings spare the nearest-sample search (default none). */
-  void
-  setSurfaceClassification(const SurfaceCloudConstPtr& surface)
-  {
-    surface_ = surface;
-  }
-  SurfaceCloudConstPtr
-  getSurfaceClassification() const
-  {
-    return surface_;
-  }
   /** \brief Optional: input indices of known decoration, never used in the fit (default none). */
   void
   setDecorationMask(const pcl::IndicesConstPtr& mask)
@@ -142,12 +120,6 @@ public:
   getHeights() const
   {
     return heights_;
-  }
-  /** \brief Per entry: (s, theta, r) (NaN for non-finite points). */
-  const std::vector<Eigen::Vector3f>&
-  getCoordinates() const
-  {
-    return coordinates_;
   }
   /** \brief Input indices of the points the final fit used (not trimmed, not masked), ascending. */
   const pcl::Indices&
@@ -171,12 +143,9 @@ public:
 protected:
   PCL_DECORATION_STAGE_USING(Stage<BSplineSurfaceFitting<PointT>, pcl::PCLBase<PointT>>);
 
-  AxisCloudConstPtr axis_;
-  SurfaceCloudConstPtr surface_;
   pcl::IndicesConstPtr mask_;
 
   std::vector<float> heights_;
-  std::vector<Eigen::Vector3f> coordinates_;
   pcl::Indices inliers_;
   int rounds_ = 0;
 };

@@ -13,6 +13,7 @@
 #include <pcl_decoration/bspline_surface_fitting.h>
 #include <pcl_decoration/decoration_solid.h>
 #include <pcl_decoration/height_refinement.h>
+#include <pcl_decoration/limb_chart.h>
 #include <pcl_decoration/medial_axis_estimation.h>
 #include <pcl_decoration/parameter_set.h>
 #include <pcl_decoration/point_types.h>
@@ -258,6 +259,7 @@ public:
     pcl::Indices points;
     AxisCloud axis;
     BSplineSurface::ConstPtr base;
+    LimbChart::ConstPtr chart;  ///< its points around its axis
   };
   /** \brief The limbs of the last segment(): one (every finite point) where the cloud does not
    *  fork; for a forked cloud each limb, the points of the junction in none of them. The hole
@@ -333,16 +335,15 @@ private:
   /** \brief The template stages' share of \a finite: each point with probability template_sample / n,
    *  by a hash of its coordinates (in \a finite's order). */
   pcl::IndicesPtr templateSample(const pcl::Indices& finite) const;
-  /** \brief Stages 2-4, the paper's template method, on \a template_indices (all of \a finite,
-   *  or a \a sampled share of them): \a surface gets the classification, template_decoration_
-   *  the detections, spacing_ the cloud's point spacing. False (error reported) on failure. */
-  bool detectByTemplate(const pcl::Indices& finite, const pcl::IndicesPtr& template_indices, bool sampled,
-                        pcl::PointCloud<RectangularSurfacePoint>& surface);
+  /** \brief Stages 2-4, the paper's template method, on \a template_indices (all of the charted
+   *  points, or a \a sampled share of them): template_decoration_ gets the detections, spacing_
+   *  the cloud's point spacing. False (error reported) on failure. */
+  bool detectByTemplate(const pcl::IndicesPtr& template_indices, bool sampled);
   /** \brief The modification of §3.4 on \a decoration (both SOR passes), into modified_decoration_. */
   void modify(const pcl::Indices& finite, const pcl::Indices& decoration);
   /** \brief The base surface and the height refinement seeded by the template decoration, into
    *  refined_decoration_; false (error set) on failure. */
-  bool refine(const pcl::IndicesPtr& finite, const pcl::PointCloud<RectangularSurfacePoint>::ConstPtr& surface);
+  bool refine(const pcl::IndicesPtr& finite);
   /** \brief Euclidean clusters of the modified decoration, largest first. */
   void cluster(std::vector<pcl::PointIndices>& parts) const;
   /** \brief Merges the \a parts that lie closer than \a gap to each other into one part each (on a
@@ -367,6 +368,7 @@ private:
 
   AxisCloud::ConstPtr given_axis_;
   AxisCloud axis_;
+  LimbChart::ConstPtr chart_;  ///< the finite points around axis_
   TemplateDecorationSegmentation<PointT> segmentation_;
   pcl::Indices template_decoration_, refined_decoration_, modified_decoration_;
   std::vector<float> heights_;

@@ -214,7 +214,7 @@ int refineByHeight(const BSplineSurface& surface, const Eigen::Matrix3Xf& points
  * pcl_decoration::HeightRefinement<pcl::PointXYZ> refinement;
  * refinement.setInputCloud (cloud);
  * refinement.setBaseSurface (base);        // BSplineSurface::ConstPtr from BSplineSurfaceFitting
- * refinement.setCoordinates (fitting.getCoordinates ());  // optional, saves time
+ * refinement.setLimbChart (chart);        // optional (LimbChart around the surface's axis): saves time
  * refinement.setSeeds (template_hits);     // optional
  * pcl::Indices decoration;
  * refinement.segment (decoration);
@@ -231,19 +231,6 @@ public:
 
   HeightRefinement() = default;
 
-  /** \brief Optional: every entry's coordinates (s, theta, r) around the surface's axis, e.g.
-   *  BSplineSurfaceFitting::getCoordinates () of the same cloud and indices; spares projecting every
-   *  point again (default none: the points are projected; NaN entries count as non-finite). */
-  void
-  setCoordinates(const std::vector<Eigen::Vector3f>& coordinates)
-  {
-    coordinates_ = coordinates;
-  }
-  const std::vector<Eigen::Vector3f>&
-  getCoordinates() const
-  {
-    return coordinates_;
-  }
   /** \brief Optional: input indices of seed decoration (the template method's detections; default none). */
   void
   setSeeds(const pcl::IndicesConstPtr& seeds)
@@ -302,7 +289,6 @@ protected:
   using StageBase::initSurfaceCompute;
   using StageBase::surface_;
 
-  std::vector<Eigen::Vector3f> coordinates_;
   pcl::IndicesConstPtr seeds_;
 
   std::vector<std::uint32_t> labels_;

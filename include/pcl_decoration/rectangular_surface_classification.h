@@ -5,6 +5,7 @@
  *        second half; docs/design.md §2): rings, sectors and the expanded 2D profiles of the u- and v-groups.
  */
 
+#include <pcl_decoration/limb_chart.h>
 #include <pcl_decoration/point_spacing.h>
 #include <pcl_decoration/point_types.h>
 #include <pcl_decoration/profile.h>
@@ -82,7 +83,8 @@ std::vector<double> ringRadii(const std::vector<double>& axis_radii,
  * \endcode
  */
 template <typename PointT>
-class RectangularSurfaceClassification : public Stage<RectangularSurfaceClassification<PointT>, pcl::PCLBase<PointT>>
+class RectangularSurfaceClassification : public Stage<RectangularSurfaceClassification<PointT>, pcl::PCLBase<PointT>>,
+                                         public AxisInput
 {
 public:
   using PointCloud = pcl::PointCloud<PointT>;
@@ -97,18 +99,6 @@ public:
   static constexpr int kMaxSectorCount = 65536;
 
   RectangularSurfaceClassification() = default;
-
-  /** \brief The medial axis: ordered samples c_i, at least two, with finite positions and frames. */
-  void
-  setAxis(const AxisCloudConstPtr& axis)
-  {
-    axis_ = axis;
-  }
-  AxisCloudConstPtr
-  getAxis() const
-  {
-    return axis_;
-  }
 
   /** \brief Number m of radial lines (sectors, strips), at most kMaxSectorCount (more is an error).
    *  Default 0: round(2 pi R / (4 h)), at least 8 and at most kMaxSectorCount, with R the median
@@ -209,31 +199,23 @@ private:
     double radius = 0.;
   };
 
-  /** \brief The axis as \a frames, and the chunk spheres of the nearest-sample search; false
-   *  (error reported) where a sample is not finite or has no frame. */
-  bool prepareAxis(std::vector<AxisFrame>& frames);
-  /** \brief Nearest axis sample to \a p (exact, with a bounding-sphere pruning over chunks of
-   *  consecutive samples); \a bounds is scratch space. */
-  std::size_t nearestAxisSample(const std::vector<AxisFrame>& frames, const Eigen::Vector3d& p,
-                                std::vector<double>& bounds) const;
+  /** \brief \a axis as \a frames; false (error reported) where a sample is not finite or has no frame. */
+  bool prepareAxis(const AxisCloud& axis, std::vector<AxisFrame>& frames);
   /** \brief The v-profile (l, d) of \a p whose nearest sample is \a i. */
   Eigen::Vector2d expandAlongAxis(const std::vector<AxisFrame>& frames, std::size_t i, const Eigen::Vector3d& p) const;
   /** \brief The corners e_ij of every ring from its sorted profile. */
   void findCorners(int m);
-  /** \brief Pass 1 of compute(): each indexed point's ring (its nearest axis sample), its angle
+  /** \brief Pass 1 of compute(): each indexed point's ring (its nearest axis sample in \a chart), its angle
    *  around the axis (\a theta, in [0, 2 pi)), its distance from the axis (u_d) and its expansion
    *  along it (v_l, v_d); a non-finite point gets ring and sector -1 and NaN profiles. */
-  void locateOnAxis(const std::vector<AxisFrame>& frames, SurfaceCloud& output, std::vector<double>& theta) const;
+  void locateOnAxis(const std::vector<AxisFrame>& frames, const LimbChart& chart, SurfaceCloud& output,
+                    std::vector<double>& theta) const;
 
-  AxisCloudConstPtr axis_;
   int sector_count_ = 0;
   double point_spacing_ = 0.;
 
   RectangularSurfaceProfiles::Ptr profiles_ = std::make_shared<RectangularSurfaceProfiles>();
   std::vector<pcl::index_t> corners_;
-  // Bounding spheres of consecutive chunks of axis samples, for nearestAxisSample.
-  std::size_t chunk_size_ = 1;
-  std::vector<Eigen::Vector4d> chunk_spheres_;
 };
 }  // namespace pcl_decoration
 

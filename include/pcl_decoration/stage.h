@@ -1,11 +1,12 @@
 #pragma once
 /**
  * \file stage.h
- * \brief What the stages share: the report of a failed call (Stage), and the base surface input
- *        and checks of the stages that work on one (SurfaceStage).
+ * \brief What the stages share: the report of a failed call (Stage), and the base surface and
+ *        limb chart input and checks of the stages that work on a surface (SurfaceStage).
  */
 
 #include <pcl_decoration/bspline_surface.h>
+#include <pcl_decoration/limb_chart.h>
 
 #include <pcl/console/print.h>
 #include <pcl/pcl_base.h>
@@ -109,9 +110,10 @@ protected:
 
 /** \brief A stage that works on a limb's base surface (BSplineSurface, from BSplineSurfaceFitting):
  *  the height refinement, the hole filling and the solids. Adds the surface to the input and to
- *  the checks every call of theirs begins with. */
+ *  the checks every call of theirs begins with, and the optional limb chart (ChartInput) whose
+ *  coordinates spare projecting the points around the surface's axis. */
 template <typename Derived, typename PointT>
-class SurfaceStage : public Stage<Derived, pcl::PCLBase<PointT>>
+class SurfaceStage : public Stage<Derived, pcl::PCLBase<PointT>>, public ChartInput
 {
 public:
   /** \brief The base surface (required), with its axis, radius and noise level. */

@@ -39,7 +39,8 @@ BaseSurfaceHoleFilling<PointT>::fill(PointCloudOut& output)
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t f = 0; f < static_cast<std::ptrdiff_t>(finite.size()); ++f)
   {
-    const Eigen::Vector3d c = surface_->project((*input_)[finite[f]].getVector3fMap().template cast<double>());
+    const Eigen::Vector3d c = chartCoordinates(this->limb_chart_, *surface_, static_cast<pcl::index_t>(finite[f]),
+                                               (*input_)[finite[f]].getVector3fMap().template cast<double>());
     chart.col(f) = c.template head<2>();
     is_background[f] = background[finite[f]];
   }

@@ -17,63 +17,49 @@ BSplineSurfaceFitting<PointT>::compute(BSplineSurface& surface)
 {
   surface = BSplineSurface();
   heights_.clear();
-  coordinates_.clear();
   inliers_.clear();
   rounds_ = 0;
   const auto fail = [&](const std::string& message) {
     reportError("compute", message);
     surface = BSplineSurface();
     heights_.clear();
-    coordinates_.clear();
     inliers_.clear();
   };
   if (!startCall("compute"))
     return;
-  if (!axis_ || !surface.setAxis(*axis_))
+  const AxisCloudConstPtr axis = stageAxis();
+  if (!axis || !surface.setAxis(*axis))
   {
     fail("no usable axis (needs at least two finite samples with frames)");
     deinitCompute();
     return;
   }
-  const std::size_t count = indices_->size();
-  if (surface_ && surface_->size() != count)
+  std::string chart_error;
+  const LimbChart::ConstPtr chart = stageChart(limb_chart_, *input_, *indices_, axis, chart_error);
+  if (!chart)
   {
-    fail("the surface classification has " + std::to_string(surface_->size()) + " entries for " +
-         std::to_string(count) + " points");
+    fail(chart_error);
     deinitCompute();
     return;
   }
 
-  // Coordinates of the finite points.
+  // The chart's coordinates of the finite points.
   std::vector<char> masked(input_->size(), 0);
   if (mask_)
     for (const auto index : *mask_)
       if (index >= 0 && static_cast<std::size_t>(index) < input_->size())
         masked[index] = 1;
-  const float nan = std::numeric_limits<float>::quiet_NaN();
-  coordinates_.assign(count, Eigen::Vector3f::Constant(nan));
-  // Each point is projected on its own (any thread count gives the same coordinates).
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t k = 0; k < static_cast<std::ptrdiff_t>(count); ++k)
-  {
-    const PointT& p = (*input_)[(*indices_)[k]];
-    if (!pcl::isFinite(p))
-      continue;
-    const int ring = surface_ ? (*surface_)[k].ring : -1;
-    const Eigen::Vector3d c = surface.project(p.getVector3fMap().template cast<double>(), ring);
-    if (c.allFinite())
-      coordinates_[k] = c.cast<float>();
-  }
+  const std::size_t count = indices_->size();
   std::vector<std::size_t> finite;
   finite.reserve(count);
   for (std::size_t k = 0; k < count; ++k)
-    if (coordinates_[k].allFinite())
+    if (chart->getCoordinates((*indices_)[k]).allFinite())
       finite.push_back(k);
   Eigen::Matrix3Xd c(3, static_cast<Eigen::Index>(finite.size()));
   std::vector<char> excluded(finite.size());
   for (std::size_t f = 0; f < finite.size(); ++f)
   {
-    c.col(static_cast<Eigen::Index>(f)) = coordinates_[finite[f]].template cast<double>();
+    c.col(static_cast<Eigen::Index>(f)) = chart->getCoordinates((*indices_)[finite[f]]).template cast<double>();
     excluded[f] = masked[(*indices_)[finite[f]]];
   }
   Eigen::VectorXd heights, weights;
@@ -84,7 +70,7 @@ BSplineSurfaceFitting<PointT>::compute(BSplineSurface& surface)
     deinitCompute();
     return;
   }
-  heights_.assign(count, nan);
+  heights_.assign(count, std::numeric_limits<float>::quiet_NaN());
   for (std::size_t f = 0; f < finite.size(); ++f)
   {
     heights_[finite[f]] = static_cast<float>(heights(static_cast<Eigen::Index>(f)));

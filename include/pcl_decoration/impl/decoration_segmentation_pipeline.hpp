@@ -145,6 +145,7 @@ DecorationSegmentationPipeline<PointT>::fillHoles(pcl::PointCloud<pcl::PointNorm
     filling.setInputCloud(input_);
     filling.setIndices(limbBackground(b));
     filling.setBaseSurface(limbs_[b].base);
+    filling.setLimbChart(limbs_[b].chart);
     filling.setParameters(parameters);
     pcl::PointCloud<pcl::PointNormal> on_limb;
     filling.fill(on_limb);
@@ -195,6 +196,7 @@ DecorationSegmentationPipeline<PointT>::computeSolid(std::size_t part, pcl::Poin
   solid.setIndices(pcl::IndicesPtr(new pcl::Indices(parts_[part].indices)));
   solid.setSurroundingIndices(limbBackground(limb));
   solid.setBaseSurface(limbs_[limb].base);
+  solid.setLimbChart(limbs_[limb].chart);
   solid.setParameters(parameters);
   solid.compute(cloud, mesh);
   if (!solid.getErrorMessage().empty())
@@ -214,6 +216,7 @@ DecorationSegmentationPipeline<PointT>::segmentParts(std::vector<pcl::PointIndic
   modified_decoration_.clear();
   heights_.clear();
   base_.reset();
+  chart_.reset();
   limbs_.clear();
   part_limbs_.clear();
   timings_ = DecorationSegmentationTimings();
@@ -266,19 +269,29 @@ DecorationSegmentationPipeline<PointT>::segmentParts(std::vector<pcl::PointIndic
   }
   timings_.axis = watch.getTimeSeconds();
 
+  // The limb chart, which every later stage reads (timed with the classification).
+  watch.reset();
+  const LimbChart::Ptr chart(new LimbChart);
+  if (!chart->compute(*input_, finite, AxisCloud::ConstPtr(new AxisCloud(axis_))))
+  {
+    reportError("segment", "The points cannot be charted around the axis: " + chart->getErrorMessage());
+    deinitCompute();
+    return;
+  }
+  chart_ = chart;
+  timings_.classification = watch.getTimeSeconds();
+
   // 2-4. The paper's template method (Refined, of a dense cloud: on a sample).
   const bool sampled =
       p.method == SegmentationMethod::Refined && p.template_sample > 0 && finite.size() > p.template_sample;
-  const pcl::PointCloud<RectangularSurfacePoint>::Ptr surface(new pcl::PointCloud<RectangularSurfacePoint>);
-  if (!detectByTemplate(finite, sampled ? templateSample(finite) : finite_ptr, sampled, *surface))
+  if (!detectByTemplate(sampled ? templateSample(finite) : finite_ptr, sampled))
   {
     deinitCompute();
     return;
   }
 
   // 5. Refined: the base surface and the height refinement (timed inside).
-  // (A sample's classification does not cover every point: the base fit then projects them itself.)
-  if (p.method == SegmentationMethod::Refined && !refine(finite_ptr, sampled ? nullptr : surface))
+  if (p.method == SegmentationMethod::Refined && !refine(finite_ptr))
   {
     deinitCompute();
     return;
@@ -298,16 +311,14 @@ DecorationSegmentationPipeline<PointT>::segmentParts(std::vector<pcl::PointIndic
   cluster(parts);
   timings_.clustering = watch.getTimeSeconds();
   timings_.total = total_watch.getTimeSeconds();
-  limbs_.push_back(SegmentedLimb{finite, axis_, base_});
+  limbs_.push_back(SegmentedLimb{finite, axis_, base_, chart_});
   part_limbs_.assign(parts.size(), 0);
   deinitCompute();
 }
 
 template <typename PointT>
 bool
-DecorationSegmentationPipeline<PointT>::detectByTemplate(const pcl::Indices& finite,
-                                                         const pcl::IndicesPtr& template_indices, bool sampled,
-                                                         pcl::PointCloud<RectangularSurfacePoint>& surface)
+DecorationSegmentationPipeline<PointT>::detectByTemplate(const pcl::IndicesPtr& template_indices, bool sampled)
 {
   const DecorationSegmentationParameters& p = parameters_;
   // 2. Rings, strips and their expanded profiles.
@@ -316,17 +327,18 @@ DecorationSegmentationPipeline<PointT>::detectByTemplate(const pcl::Indices& fin
   RectangularSurfaceClassification<PointT> rsc;
   rsc.setInputCloud(input_);
   rsc.setIndices(template_indices);
-  rsc.setAxis(typename AxisCloud::ConstPtr(new AxisCloud(axis_)));
+  rsc.setLimbChart(chart_);
   rsc.setSectorCount(p.sector_count);
-  rsc.setPointSpacing(sampled ? 0. : p.point_spacing);
+  // (A sample's spacing is its own.)
+  const double spacing = p.point_spacing > 0. ? p.point_spacing : chart_->getPointSpacing();
+  rsc.setPointSpacing(sampled ? 0. : spacing);
+  pcl::PointCloud<RectangularSurfacePoint> surface;
   rsc.compute(surface);
   if (surface.size() != template_indices->size() || !rsc.getProfiles())
     return reportError("segment", "The points cannot be classified around the axis.");
   const double template_spacing = rsc.getProfiles()->point_spacing;
-  spacing_ = !sampled               ? template_spacing
-             : p.point_spacing > 0. ? p.point_spacing
-                                    : estimatePointSpacing<PointT>(input_, finite);
-  timings_.classification = watch.getTimeSeconds();
+  spacing_ = sampled ? spacing : template_spacing;
+  timings_.classification += watch.getTimeSeconds();
 
   // 3. The signed differentiation graphs.
   report("differentiation graphs");
@@ -395,8 +407,7 @@ statisticalOutliers(const pcl::PointCloud<PointT>& cloud, const pcl::Indices& su
 
 template <typename PointT>
 bool
-DecorationSegmentationPipeline<PointT>::refine(const pcl::IndicesPtr& finite,
-                                               const pcl::PointCloud<RectangularSurfacePoint>::ConstPtr& surface)
+DecorationSegmentationPipeline<PointT>::refine(const pcl::IndicesPtr& finite)
 {
   report("base surface");
   pcl::StopWatch watch;
@@ -404,8 +415,7 @@ DecorationSegmentationPipeline<PointT>::refine(const pcl::IndicesPtr& finite,
   BSplineSurfaceFitting<PointT> fitting;
   fitting.setInputCloud(input_);
   fitting.setIndices(finite);
-  fitting.setAxis(typename BSplineSurfaceFitting<PointT>::AxisCloudConstPtr(new AxisCloud(axis_)));
-  fitting.setSurfaceClassification(surface);
+  fitting.setLimbChart(chart_);
   fitting.setDecorationMask(seeds);
   fitting.setParameters(parameters_.base_surface);
   const BSplineSurface::Ptr base(new BSplineSurface);
@@ -421,7 +431,7 @@ DecorationSegmentationPipeline<PointT>::refine(const pcl::IndicesPtr& finite,
   refinement.setInputCloud(input_);
   refinement.setIndices(finite);
   refinement.setBaseSurface(base_);
-  refinement.setCoordinates(fitting.getCoordinates());
+  refinement.setLimbChart(chart_);
   refinement.setSeeds(seeds);
   refinement.setParameters(parameters_.refinement);
   refinement.segment(refined_decoration_);
@@ -479,7 +489,7 @@ DecorationSegmentationPipeline<PointT>::segmentLimbs(const std::vector<AxisCloud
     }
     parts.insert(parts.end(), limb_parts.begin(), limb_parts.end());
     part_limbs_.insert(part_limbs_.end(), limb_parts.size(), static_cast<int>(limbs_.size()));
-    limbs_.push_back(SegmentedLimb{members[b], limbs[b], limb.getBaseSurface()});
+    limbs_.push_back(SegmentedLimb{members[b], limbs[b], limb.getBaseSurface(), limb.getLimbs().front().chart});
     const auto gather = [](pcl::Indices& into, const pcl::Indices& from) {
       into.insert(into.end(), from.begin(), from.end());
     };

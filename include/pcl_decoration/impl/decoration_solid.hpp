@@ -26,7 +26,7 @@ DecorationSolid<PointT>::project(const pcl::Indices& indices, Eigen::Matrix3Xd& 
   for (std::ptrdiff_t k = 0; k < static_cast<std::ptrdiff_t>(finite.size()); ++k)
   {
     const Eigen::Vector3d p = (*input_)[finite[k]].getVector3fMap().template cast<double>();
-    const Eigen::Vector3d c = surface_->project(p);
+    const Eigen::Vector3d c = chartCoordinates(this->limb_chart_, *surface_, finite[k], p);
     points.col(k) = p;
     chart.col(k) = Eigen::Vector3d(c(0), c(1), c(2) - surface_->radius(c(0), c(1)));
   }

@@ -31,10 +31,10 @@ HeightRefinement<PointT>::segment(pcl::Indices& decoration)
   if (!initSurfaceCompute("segment"))
     return;
   const std::size_t count = indices_->size();
-  if (!coordinates_.empty() && coordinates_.size() != count)
+  std::string chart_error;
+  if (this->limb_chart_ && !stageChart(this->limb_chart_, *input_, *indices_, nullptr, chart_error))
   {
-    fail("the coordinates have " + std::to_string(coordinates_.size()) + " entries for " + std::to_string(count) +
-         " points");
+    fail(chart_error);
     deinitCompute();
     return;
   }
@@ -54,8 +54,8 @@ HeightRefinement<PointT>::segment(pcl::Indices& decoration)
     const PointT& p = (*input_)[(*indices_)[e]];
     if (!pcl::isFinite(p))
       continue;
-    const Eigen::Vector3d c = coordinates_.empty() ? surface_->project(p.getVector3fMap().template cast<double>())
-                                                   : coordinates_[e].template cast<double>();
+    const Eigen::Vector3d c =
+        chartCoordinates(this->limb_chart_, *surface_, (*indices_)[e], p.getVector3fMap().template cast<double>());
     if (c.allFinite())
     {
       const double rho = surface_->radius(c(0), c(1));

@@ -18,18 +18,15 @@ namespace pcl_decoration
 {
 template <typename PointT>
 bool
-RectangularSurfaceClassification<PointT>::prepareAxis(std::vector<AxisFrame>& frames)
+RectangularSurfaceClassification<PointT>::prepareAxis(const AxisCloud& axis, std::vector<AxisFrame>& frames)
 {
-  if (!axis_ || axis_->size() < 2)
-  {
-    return reportError("compute", "The axis needs at least two samples (has " +
-                                      std::to_string(axis_ ? axis_->size() : std::size_t(0)) + ").");
-  }
-  const std::size_t n = axis_->size();
+  if (axis.size() < 2)
+    return reportError("compute", "The axis needs at least two samples (has " + std::to_string(axis.size()) + ").");
+  const std::size_t n = axis.size();
   frames.assign(n, AxisFrame());
   for (std::size_t i = 0; i < n; ++i)
   {
-    const AxisPoint& a = (*axis_)[i];
+    const AxisPoint& a = axis[i];
     if (!pcl::isFinite(a))
     {
       return reportError("compute", "Axis sample " + std::to_string(i) + " is not finite.");
@@ -39,7 +36,7 @@ RectangularSurfaceClassification<PointT>::prepareAxis(std::vector<AxisFrame>& fr
   bool arc_length_valid = true;
   for (std::size_t i = 0; i < n; ++i)
   {
-    const AxisPoint& a = (*axis_)[i];
+    const AxisPoint& a = axis[i];
     AxisFrame& f = frames[i];
     // Tangent: the sample's, else the direction of the polyline there.
     f.t = Eigen::Map<const Eigen::Vector3f>(a.tangent).template cast<double>();
@@ -76,64 +73,7 @@ RectangularSurfaceClassification<PointT>::prepareAxis(std::vector<AxisFrame>& fr
     for (std::size_t i = 1; i < n; ++i)
       frames[i].s = frames[i - 1].s + (frames[i].c - frames[i - 1].c).norm();
   }
-  // Bounding spheres of chunks of about sqrt(n) samples: the nearest-sample search skips the
-  // chunks that cannot hold it.
-  chunk_size_ = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(std::sqrt(double(frames.size())))));
-  chunk_spheres_.clear();
-  for (std::size_t start = 0; start < frames.size(); start += chunk_size_)
-  {
-    const std::size_t end = std::min(frames.size(), start + chunk_size_);
-    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-    for (std::size_t i = start; i < end; ++i)
-      centre += frames[i].c;
-    centre /= double(end - start);
-    double radius = 0.;
-    for (std::size_t i = start; i < end; ++i)
-      radius = std::max(radius, (frames[i].c - centre).norm());
-    chunk_spheres_.emplace_back(centre.x(), centre.y(), centre.z(), radius);
-  }
   return true;
-}
-
-template <typename PointT>
-std::size_t
-RectangularSurfaceClassification<PointT>::nearestAxisSample(const std::vector<AxisFrame>& frames,
-                                                            const Eigen::Vector3d& p, std::vector<double>& bounds) const
-{
-  // Lower bound of the distance to any sample of each chunk; scan the most promising chunk first,
-  // then every chunk that may still hold a nearer sample. Ties go to the lower sample index.
-  const std::size_t chunks = chunk_spheres_.size();
-  std::size_t first = 0;
-  double first_bound = std::numeric_limits<double>::infinity();
-  bounds.resize(chunks);
-  for (std::size_t k = 0; k < chunks; ++k)
-  {
-    bounds[k] = std::max(0., (p - chunk_spheres_[k].head<3>()).norm() - chunk_spheres_[k][3]);
-    if (bounds[k] < first_bound)
-    {
-      first_bound = bounds[k];
-      first = k;
-    }
-  }
-  std::size_t best = 0;
-  double best_sqr = std::numeric_limits<double>::infinity();
-  const auto scan = [&](std::size_t k) {
-    const std::size_t end = std::min(frames.size(), (k + 1) * chunk_size_);
-    for (std::size_t i = k * chunk_size_; i < end; ++i)
-    {
-      const double sqr = (p - frames[i].c).squaredNorm();
-      if (sqr < best_sqr || (sqr == best_sqr && i < best))
-      {
-        best_sqr = sqr;
-        best = i;
-      }
-    }
-  };
-  scan(first);
-  for (std::size_t k = 0; k < chunks; ++k)
-    if (k != first && bounds[k] * bounds[k] <= best_sqr)
-      scan(k);
-  return best;
 }
 
 template <typename PointT>
@@ -210,44 +150,40 @@ RectangularSurfaceClassification<PointT>::findCorners(int m)
 
 template <typename PointT>
 void
-RectangularSurfaceClassification<PointT>::locateOnAxis(const std::vector<AxisFrame>& frames, SurfaceCloud& output,
-                                                       std::vector<double>& theta) const
+RectangularSurfaceClassification<PointT>::locateOnAxis(const std::vector<AxisFrame>& frames, const LimbChart& chart,
+                                                       SurfaceCloud& output, std::vector<double>& theta) const
 {
   const std::size_t count = indices_->size();
   const float nan = std::numeric_limits<float>::quiet_NaN();
   theta.assign(count, 0.);
   output.resize(count);
   // (Each point on its own: any thread count gives the same output.)
-#pragma omp parallel
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t pk = 0; pk < static_cast<std::ptrdiff_t>(count); ++pk)
   {
-    std::vector<double> bounds;
-#pragma omp for schedule(static)
-    for (std::ptrdiff_t pk = 0; pk < static_cast<std::ptrdiff_t>(count); ++pk)
+    const auto k = static_cast<std::size_t>(pk);
+    RectangularSurfacePoint& out = output[k];
+    const PointT& point = (*input_)[(*indices_)[k]];
+    if (!pcl::isFinite(point))
     {
-      const auto k = static_cast<std::size_t>(pk);
-      RectangularSurfacePoint& out = output[k];
-      const PointT& point = (*input_)[(*indices_)[k]];
-      if (!pcl::isFinite(point))
-      {
-        out.ring = out.sector = -1;
-        out.u_l = out.u_d = out.v_l = out.v_d = nan;
-        continue;
-      }
-      const Eigen::Vector3d p = point.getVector3fMap().template cast<double>();
-      const std::size_t i = nearestAxisSample(frames, p, bounds);
-      const AxisFrame& f = frames[i];
-      const Eigen::Vector3d q = p - f.c;
-      const Eigen::Vector3d radial = q - q.dot(f.t) * f.t;
-      double angle = std::atan2(radial.dot(f.b), radial.dot(f.n));
-      if (angle < 0.)
-        angle += 2. * M_PI;
-      theta[k] = angle;
-      const Eigen::Vector2d v = expandAlongAxis(frames, i, p);
-      out.ring = static_cast<std::int32_t>(i);
-      out.u_d = static_cast<float>(radial.norm());
-      out.v_l = static_cast<float>(v[0]);
-      out.v_d = static_cast<float>(v[1]);
+      out.ring = out.sector = -1;
+      out.u_l = out.u_d = out.v_l = out.v_d = nan;
+      continue;
     }
+    const Eigen::Vector3d p = point.getVector3fMap().template cast<double>();
+    const auto i = static_cast<std::size_t>(chart.getNearestSample((*indices_)[k]));
+    const AxisFrame& f = frames[i];
+    const Eigen::Vector3d q = p - f.c;
+    const Eigen::Vector3d radial = q - q.dot(f.t) * f.t;
+    double angle = std::atan2(radial.dot(f.b), radial.dot(f.n));
+    if (angle < 0.)
+      angle += 2. * M_PI;
+    theta[k] = angle;
+    const Eigen::Vector2d v = expandAlongAxis(frames, i, p);
+    out.ring = static_cast<std::int32_t>(i);
+    out.u_d = static_cast<float>(radial.norm());
+    out.v_l = static_cast<float>(v[0]);
+    out.v_d = static_cast<float>(v[1]);
   }
 }
 
@@ -276,16 +212,26 @@ RectangularSurfaceClassification<PointT>::compute(SurfaceCloud& output)
     deinitCompute();
     return;
   }
+  // The axis: the one set, else the chart's; the rings: the chart's nearest samples.
+  const AxisCloudConstPtr axis = stageAxis();
   std::vector<AxisFrame> frames;
-  if (!prepareAxis(frames))
+  if (!prepareAxis(axis ? *axis : AxisCloud(), frames))
   {
+    deinitCompute();
+    return;
+  }
+  std::string chart_error;
+  const LimbChart::ConstPtr chart = stageChart(limb_chart_, *input_, *indices_, axis, chart_error);
+  if (!chart)
+  {
+    reportError("compute", chart_error);
     deinitCompute();
     return;
   }
   // Pass 1: ring, angle and the distances of every finite point.
   const std::size_t count = indices_->size();
   std::vector<double> theta;
-  locateOnAxis(frames, output, theta);
+  locateOnAxis(frames, *chart, output, theta);
   // Ring radii R_i: the axis' radius, else the median distance of the ring's points.
   std::vector<double> axis_radii(frames.size());
   for (std::size_t i = 0; i < frames.size(); ++i)
@@ -294,9 +240,10 @@ RectangularSurfaceClassification<PointT>::compute(SurfaceCloud& output)
   const std::vector<double> ring_radius = detail::ringRadii(axis_radii, output, limb_radius);
 
   // Sector count m: a strip about 4 point spacings wide unless set.
+  // (A chart of its own is of these points; a given one may hold more.)
   double spacing = point_spacing_;
   if (spacing == 0.)
-    spacing = estimatePointSpacing<PointT>(input_, *indices_);
+    spacing = chart != limb_chart_ ? chart->getPointSpacing() : estimatePointSpacing<PointT>(input_, *indices_);
   // (In double and clamped before the cast: a tiny given spacing must not overflow the count.)
   int m = sector_count_;
   if (m == 0)
