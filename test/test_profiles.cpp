@@ -1,7 +1,8 @@
-// Tests of RectangularSurfaceClassification and DifferentiationGraphFeature (paper §3.1-3.2).
+// Tests of LimbChart, RectangularSurfaceClassification and DifferentiationGraphFeature (paper §3.1-3.2).
 // The test limbs are built here from a fixed seed: cylinders (straight, or bent along a circular
 // arc) around an analytic axis, optionally with one raised band with vertical walls.
 #include <pcl_decoration/differentiation_graph_feature.h>
+#include <pcl_decoration/limb_chart.h>
 #include <pcl_decoration/rectangular_surface_classification.h>
 #include <pcl_decoration/impl/nearest_distinct_distance.h>
 
@@ -911,4 +912,120 @@ TEST(RectangularSurface, ProfilesRebuiltFromTheSurfaceCloudMatch)
   periods.resize(3);
   EXPECT_FALSE(pcl_decoration::makeRectangularSurfaceProfiles(surface, {}, periods, 0, refused));
   EXPECT_TRUE(refused.rings.empty());
+}
+
+TEST(LimbChart, AnalyticCoordinatesAndNearestSamplesOnABentCylinder)
+{
+  // The chart of a bent tube against its own analytic (s, theta, r) and the brute-force nearest
+  // axis sample; the points not among the indices, and the non-finite ones, are not charted.
+  Tube tube;
+  tube.radius = 0.04;
+  tube.length = 8. * tube.radius;
+  tube.kappa = 1. / (6. * tube.radius);
+  tube.roll = 0.3;
+  std::vector<Truth> truth;
+  const Cloud::Ptr cloud = sampleTube(tube, 20000, 0., 43, &truth);
+  (*cloud)[7].x = std::numeric_limits<float>::quiet_NaN();
+  const AxisCloud::Ptr axis = tube.axis(tube.radius / 10.);
+  pcl::Indices indices;
+  for (std::size_t k = 0; k < cloud->size(); ++k)
+    if (k % 10 != 3)  // every tenth point left out
+      indices.push_back(static_cast<pcl::index_t>(k));
+  pcl_decoration::LimbChart chart;
+  ASSERT_TRUE(chart.compute(*cloud, indices, axis)) << chart.getErrorMessage();
+  EXPECT_EQ(chart.getAxis(), axis);
+  ASSERT_EQ(chart.getCloudSize(), cloud->size());
+  ASSERT_TRUE(chart.hasCoordinates());
+  const double R = tube.radius;
+  double worst_s = 0., worst_theta = 0., worst_r = 0.;
+  for (std::size_t k = 0; k < cloud->size(); ++k)
+  {
+    const auto index = static_cast<pcl::index_t>(k);
+    if (k % 10 == 3 || k == 7)
+    {
+      EXPECT_FALSE(chart.contains(index)) << k;
+      EXPECT_EQ(chart.getNearestSample(index), -1) << k;
+      EXPECT_FALSE(chart.getCoordinates(index).allFinite()) << k;
+      continue;
+    }
+    ASSERT_TRUE(chart.contains(index)) << k;
+    const Eigen::Vector3d p = (*cloud)[k].getVector3fMap().cast<double>();
+    int nearest = 0;
+    for (std::size_t i = 1; i < axis->size(); ++i)
+      if (((*axis)[i].getVector3fMap().cast<double>() - p).squaredNorm() <
+          ((*axis)[nearest].getVector3fMap().cast<double>() - p).squaredNorm())
+        nearest = static_cast<int>(i);
+    EXPECT_EQ(chart.getNearestSample(index), nearest) << k;
+    const Eigen::Vector3f c = chart.getCoordinates(index);
+    worst_s = std::max(worst_s, std::abs(c(0) - truth[k].s));
+    worst_theta = std::max(worst_theta, circularDifference(c(1), truth[k].theta, 2. * M_PI));
+    worst_r = std::max(worst_r, std::abs(c(2) - truth[k].rho));
+  }
+  EXPECT_LT(worst_s, 0.01 * R);
+  EXPECT_LT(worst_theta, 0.01);
+  EXPECT_LT(worst_r, 0.01 * R);
+  // h: the median nearest distance of the charted points, as estimatePointSpacing measures it.
+  EXPECT_EQ(chart.getPointSpacing(), pcl_decoration::estimatePointSpacing<pcl::PointXYZ>(cloud, indices));
+}
+
+TEST(LimbChart, BadAxesAreRefusedInOneLineAndTheClassificationReadsTheChart)
+{
+  Tube tube;
+  const Cloud::Ptr cloud = sampleTube(tube, 5000, 0.01, 47);
+  pcl_decoration::LimbChart chart;
+  const AxisCloud::Ptr one(new AxisCloud);
+  one->push_back(tube.axis(0.1)->front());
+  EXPECT_FALSE(chart.compute(*cloud, one));
+  EXPECT_EQ(chart.getErrorMessage(), "The axis needs at least two samples (has 1).");
+  EXPECT_EQ(chart.getCloudSize(), 0u);
+  const AxisCloud::Ptr broken = tube.axis(0.1);
+  (*broken)[5].y = std::numeric_limits<float>::infinity();
+  EXPECT_FALSE(chart.compute(*cloud, broken));
+  EXPECT_EQ(chart.getErrorMessage(), "Axis sample 5 is not finite.");
+  // Without tangents: the nearest samples alone.
+  const AxisCloud::Ptr bare = tube.axis(0.1);
+  for (AxisPoint& a : *bare)
+    std::fill(a.tangent, a.tangent + 3, std::numeric_limits<float>::quiet_NaN());
+  ASSERT_TRUE(chart.compute(*cloud, bare));
+  EXPECT_FALSE(chart.hasCoordinates());
+  EXPECT_GE(chart.getNearestSample(0), 0);
+  EXPECT_FALSE(chart.getCoordinates(0).allFinite());
+
+  // The classification given a chart is the classification that charts its own points; a chart
+  // of another cloud, or of another axis, is refused in one line.
+  const AxisCloud::Ptr axis = tube.axis(0.1);
+  const pcl_decoration::LimbChart::Ptr shared(new pcl_decoration::LimbChart);
+  ASSERT_TRUE(shared->compute(*cloud, axis));
+  RectangularSurfaceClassification<pcl::PointXYZ> own, given;
+  const SurfaceCloud expected = classify(own, cloud, axis);
+  given.setInputCloud(cloud);
+  given.setLimbChart(shared);
+  SurfaceCloud surface;
+  given.compute(surface);
+  ASSERT_EQ(surface.size(), expected.size());
+  const auto bits = [](float x) {
+    std::uint32_t b;
+    std::memcpy(&b, &x, sizeof(b));
+    return b;
+  };
+  for (std::size_t k = 0; k < surface.size(); ++k)
+  {
+    const RectangularSurfacePoint &a = surface[k], &b = expected[k];
+    EXPECT_EQ(a.ring, b.ring) << k;
+    EXPECT_EQ(a.sector, b.sector) << k;
+    for (const auto field : {&RectangularSurfacePoint::u_l, &RectangularSurfacePoint::u_d,
+                             &RectangularSurfacePoint::v_l, &RectangularSurfacePoint::v_d})
+      EXPECT_EQ(bits(a.*field), bits(b.*field)) << k;
+  }
+  given.setAxis(tube.axis(0.1));
+  given.compute(surface);
+  EXPECT_TRUE(surface.empty());
+  EXPECT_EQ(given.getErrorMessage(), "the limb chart is of another axis than the one set");
+  given.setAxis(nullptr);
+  const Cloud::Ptr fewer(new Cloud);
+  fewer->insert(fewer->end(), cloud->begin(), cloud->begin() + 100);
+  given.setInputCloud(fewer);
+  given.compute(surface);
+  EXPECT_TRUE(surface.empty());
+  EXPECT_EQ(given.getErrorMessage(), "the limb chart is of a cloud of 5000 points, not 100");
 }

@@ -129,7 +129,7 @@ private:
   Eigen::Matrix3Xd centres_;  ///< the axis samples' positions
   std::size_t run_ = 1;       ///< samples per bounding sphere
   std::vector<Eigen::Vector4d> spheres_;
-  std::vector<std::int32_t> nearest_;        ///< per point of the cloud; -1: not charted
+  std::vector<std::int32_t> nearest_;         ///< per point of the cloud; -1: not charted
   std::vector<Eigen::Vector3f> coordinates_;  ///< per point of the cloud (empty without frames)
   double spacing_ = 0.;
   std::string error_;
