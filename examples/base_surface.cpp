@@ -19,6 +19,7 @@
  * Option parsing, loading and saving: tool_support.h.
  */
 
+#include "parameter_options.h"
 #include "tool_support.h"
 
 #include <pcl_decoration/bspline_surface_fitting.h>
@@ -49,57 +50,24 @@ secondsSince(Clock::time_point start)
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-void
-printUsage(const char* program, const pcl_decoration::BSplineSurfaceParameters& b,
-           const pcl_decoration::HeightRefinementParameters& h)
-{
-  std::cout
-      << "usage: " << program << " IN OUT [options]\n"
-      << "  IN   .pcd or .ply point cloud, or .ply/.obj/.stl mesh (surface sampled)\n"
-      << "  OUT  .pcd of the same points, x y z label (1 decoration, 0 background)\n"
-      << "options (lengths in the cloud's units; 0 = derived from the cloud's radius R and noise sigma):\n"
-      << "  --base FILE            also write the fitted base surface at every point's (s, theta)\n"
-      << "  --knot-spacing L       base: knot spacing along the axis (default 0: 0.75 R)\n"
-      << "  --angular-knots N      base: knot intervals around the limb (default " << b.angular_knots << ")\n"
-      << "  --smoothness S         base: relative second-difference penalty (default " << b.smoothness << ")\n"
-      << "  --upper-cut C          base: trim residuals above C sigma (default " << b.upper_cut << ")\n"
-      << "  --lower-cut C          base: trim residuals below -C sigma (default " << b.lower_cut << ")\n"
-      << "  --max-rounds N         base: reweighting rounds (default " << b.max_rounds << ")\n"
-      << "  --smoothing-k K        heights averaged to find blobs (default " << h.smoothing_neighbours << ")\n"
-      << "  --label-k K            neighbours of the label and the stray test (default " << h.label_neighbours << ")\n"
-      << "  --smoothing-reach D    smallest reach of the K neighbours; denser: blobs on a sample (default 0: 0.05 R)\n"
-      << "  --blob-threshold H     smoothed height of blob points (default 0: max(4 sigma / sqrt(K), 0.012 R))\n"
-      << "  --min-blob-area A      (default 0: 0.01 R^2)\n"
-      << "  --min-peak H           (default 0: max(3 sigma, 0.02 R))\n"
-      << "  --peak-radius L        local peak reach (default 0: 0.3 R)\n"
-      << "  --peak-percentile Q    (default " << h.peak_percentile << ")\n"
-      << "  --peak-fraction F      decoration above F times the local peak (default " << h.peak_fraction << ")\n"
-      << "  --stray-factor F       strays: neighbour distance above F times the median (default " << h.stray_factor
-      << ")\n"
-      << "  --height-weight W      weight of the height in the neighbour search (default 0: min(1, a / (2 sigma)))\n"
-      << "  --max-rim-rise L       longest rim rise of a decoration part (default 0: 0.45 R)\n"
-      << "  --min-rim-slope S      flattest rim of a low part (default " << h.min_rim_slope << ")\n"
-      << "  --proud-height H       (default 0: 0.1 R)\n"
-      << "  --max-part-height H    (default 0: 0.4 R)\n"
-      << "  --end-zone L           (default 0: 0.3 R)\n"
-      << "  --max-part-width W     (default 0: 0.8 R)\n"
-      << "  --max-soft-rim-rise L  (default 0: 0.4 R)\n"
-      << "  --min-hump-plateau F   (default " << h.min_hump_plateau << "; 0: off)\n"
-      << "  --mesh-samples N       points sampled on a mesh input (default 100000)\n"
-      << "  --help                 this text\n";
-}
-
 namespace tools = pcl_decoration_tools;
 
-/** \brief A whole number of any sign (the classes check the range). */
-int
-integer(const std::string& option, const std::string& value)
+void
+printUsage(const char* program)
 {
-  const double x = tools::parseNumber(option, value);
-  if (x != std::floor(x) || std::abs(x) > 2147483647.)
-    throw std::invalid_argument(option + " needs a whole number, not '" + value + "'");
-  return static_cast<int>(x);
+  std::cout << "usage: " << program << " IN OUT [options]\n"
+            << "  IN   .pcd or .ply point cloud, or .ply/.obj/.stl mesh (surface sampled)\n"
+            << "  OUT  .pcd of the same points, x y z label (1 decoration, 0 background)\n"
+            << "options (lengths in the cloud's units; 0 = derived from the cloud's radius R and noise sigma):\n"
+            << "  --base FILE                 also write the fitted base surface at every point's (s, theta)\n"
+            << "  --mesh-samples N            points sampled on a mesh input (default 100000)\n"
+            << "  --help                      this text\n"
+            << "the base surface (BSplineSurfaceFitting):\n";
+  tools::printOptions(std::cout, tools::baseSurfaceOptions(), "--");
+  std::cout << "the height refinement (HeightRefinement):\n";
+  tools::printOptions(std::cout, tools::refinementOptions(), "--");
 }
+
 }  // namespace
 
 int
@@ -110,54 +78,16 @@ main(int argc, char** argv)
   std::string in, out, base_out;
   std::size_t mesh_samples = 100000;
   const int stop = tools::readCommandLine([&] {
-    auto& b = base_parameters;
-    auto& h = height_parameters;
-    using Value = std::function<void(const std::string&, const std::string&)>;
-    const auto real = [](double& target) -> Value {
-      return [&target](const std::string& o, const std::string& v) { target = tools::parseNumber(o, v); };
-    };
-    const auto whole = [](int& target) -> Value {
-      return [&target](const std::string& o, const std::string& v) { target = integer(o, v); };
-    };
     tools::OptionTable table;
-    table.values = {
-        {"--base", [&](const std::string&, const std::string& v) { base_out = v; }},
-        {"--knot-spacing", real(b.knot_spacing)},
-        {"--angular-knots", whole(b.angular_knots)},
-        {"--smoothness", real(b.smoothness)},
-        {"--upper-cut", real(b.upper_cut)},
-        {"--lower-cut", real(b.lower_cut)},
-        {"--max-rounds", whole(b.max_rounds)},
-        {"--smoothing-k", whole(h.smoothing_neighbours)},
-        {"--label-k", whole(h.label_neighbours)},
-        {"--smoothing-reach", real(h.smoothing_reach)},
-        {"--blob-threshold", real(h.blob_threshold)},
-        {"--min-blob-area", real(h.min_blob_area)},
-        {"--min-peak", real(h.min_peak)},
-        {"--peak-radius", real(h.peak_radius)},
-        {"--peak-percentile", real(h.peak_percentile)},
-        {"--peak-fraction", real(h.peak_fraction)},
-        {"--stray-factor", real(h.stray_factor)},
-        {"--height-weight", real(h.height_weight)},
-        {"--max-rim-rise", real(h.max_rim_rise)},
-        {"--min-rim-slope", real(h.min_rim_slope)},
-        {"--proud-height", real(h.proud_height)},
-        {"--max-part-height", real(h.max_part_height)},
-        {"--end-zone", real(h.end_zone)},
-        {"--max-part-width", real(h.max_part_width)},
-        {"--max-soft-rim-rise", real(h.max_soft_rim_rise)},
-        {"--min-hump-plateau", real(h.min_hump_plateau)},
-        {"--mesh-samples",
-         [&](const std::string& o, const std::string& v) {
-           const int n = integer(o, v);
-           if (n < 10)
-             throw std::invalid_argument("--mesh-samples must be at least 10");
-           mesh_samples = static_cast<std::size_t>(n);
-         }},
-    };
+    table.values = {{"--base", [&](const std::string&, const std::string& v) { base_out = v; }},
+                    {"--mesh-samples", [&](const std::string& o, const std::string& v) {
+                       mesh_samples = static_cast<std::size_t>(tools::parseCount(o, v, 10));
+                     }}};
+    tools::addOptions(table, tools::baseSurfaceOptions(), "--", base_parameters);
+    tools::addOptions(table, tools::refinementOptions(), "--", height_parameters);
     if (tools::walkInOut(argc, argv, table, in, out, tools::OptionStyle::DoubleDash))
     {
-      printUsage(argv[0], base_parameters, height_parameters);
+      printUsage(argv[0]);
       return true;
     }
     return false;

@@ -15,6 +15,7 @@
  * points (CrossSectionCentring), resampled at equal arc length with frames that never flip.
  */
 
+#include "parameter_options.h"
 #include "tool_support.h"
 
 #include <pcl_decoration/io.h>
@@ -36,61 +37,18 @@ namespace
 namespace tools = pcl_decoration_tools;
 
 void
-printUsage(const char* program, const pcl_decoration::MedialAxisParameters& d)
+printUsage(const char* program)
 {
   std::cout << "usage: " << program << " IN OUT [options]\n"
             << "  IN   .pcd or .ply point cloud, or .ply/.obj/.stl mesh (surface sampled)\n"
             << "  OUT  .pcd of the ordered axis samples (x y z tangent normal binormal radius arc_length)\n"
             << "options (lengths in the cloud's units; 0 = derived from the cloud):\n"
-            << "  --ply FILE             also write every branch as a polyline PLY\n"
-            << "  --method M             l1 (the paper's L1 skeleton), centred (default: L1 + cross-section\n"
-            << "                         centring), pca (centring from the principal axis)\n"
-            << "  --step S               arc length between samples (default 0: 0.1 R)\n"
-            << "  --frame-neighbours K   normals averaged for N_i (default " << d.frame_neighbours << ")\n"
-            << "  --working-points N     voxel-evened copy for the skeleton (default " << d.working_point_count << ")\n"
-            << "  --min-elongation E     smallest ratio of the two largest PCA eigenvalues (default "
-            << d.min_elongation << ")\n"
-            << "  --samples N            skeleton samples (default " << d.sample_count << ")\n"
-            << "  --mu MU                skeleton repulsion, [0, 0.5) (default " << d.repulsion << ")\n"
-            << "  --h0 H                 skeleton initial neighbourhood (default 0: 2 d_bb / cbrt(|Q|))\n"
-            << "  --growth G             h += G h0 per stage (default " << d.neighbourhood_growth << ")\n"
-            << "  --linearity S          sigma of a sample on a curve (default " << d.linearity << ")\n"
-            << "  --linear-fraction F    fraction of such samples that stops (default " << d.linear_fraction << ")\n"
-            << "  --max-stages N         (default " << d.max_stages << ")\n"
-            << "  --max-iterations N     per stage (default " << d.max_iterations << ")\n"
-            << "  --tolerance T          a stage ends when no sample moves T h0 (default " << d.convergence_tolerance
-            << ")\n"
-            << "  --twig-length L        skeleton twigs pruned at forks (default 0: 2 R)\n"
-            << "  --passes N             centring passes (default " << d.centring_passes << ")\n"
-            << "  --slab T               slab thickness (default 0: 0.5 R, a short limb's length / 8; at least length "
-               "* 100 / N)\n"
-            << "  --bandwidth B          smoothing of the centres along the axis (default 0: R)\n"
-            << "  --end-percentile P     projection percentile the free ends reach (default " << d.end_percentile
-            << ")\n"
-            << "  --trim T               circle-fit trimming, robust sigmas (default " << d.trim_threshold << ")\n"
-            << "  --no-angular-weighting fit sections without inverse angular density weights\n"
-            << "  --fork-margin L        length next to a fork not refined (default 0: 2 R)\n"
-            << "  --mesh-samples N       points sampled on a mesh IN (default 100000)\n"
-            << "  --seed N               seed of the mesh sampling (default 1)\n"
-            << "  --help\n";
-}
-
-/** \brief The whole of \a text as a number, or throw naming the option. */
-double
-number(const std::string& option, const std::string& text)
-{
-  if (const std::optional<double> value = tools::strictNumber(text))
-    return *value;
-  throw std::invalid_argument("option " + option + " needs a number, got '" + text + "'");
-}
-
-int
-integer(const std::string& option, const std::string& text)
-{
-  if (const std::optional<long long> value = tools::strictWhole(text, -1000000000, 1000000000))
-    return static_cast<int>(*value);
-  number(option, text);  // throws its message when the text is no number at all
-  throw std::invalid_argument("option " + option + " needs an integer, got '" + text + "'");
+            << "  --ply FILE                  also write every branch as a polyline PLY\n"
+            << "  --mesh-samples N            points sampled on a mesh IN (default 100000)\n"
+            << "  --seed N                    seed of the mesh sampling (default 1)\n"
+            << "  --help                      this text\n"
+            << "the axis (MedialAxisEstimation; pcl_decoration_segment takes each as --axis-...):\n";
+  tools::printOptions(std::cout, tools::medialAxisOptions(), "--");
 }
 
 /** \brief Every branch as one polyline PLY: vertices (x y z radius) and the edges between them. */
@@ -131,63 +89,19 @@ main(int argc, char** argv)
   std::size_t mesh_samples = 100000;
   std::uint32_t seed = 1;
   const int stop = tools::readCommandLine([&] {
-    auto& p = parameters;
-    using Handler = std::function<void(const std::string&, const std::string&)>;
-    const auto real = [](float& field) -> Handler {
-      return [&field](const std::string& option, const std::string& value) {
-        field = static_cast<float>(number(option, value));
-      };
-    };
-    const auto whole = [](int& field) -> Handler {
-      return [&field](const std::string& option, const std::string& value) { field = integer(option, value); };
-    };
-    const tools::OptionTable table{{{"--no-angular-weighting", [&] { p.angular_weighting = false; }}},
-                                   {{"--ply", [&](const std::string&, const std::string& value) { ply = value; }},
-                                    {"--method",
-                                     [&](const std::string&, const std::string& value) {
-                                       if (value == "l1")
-                                         p.method = pcl_decoration::MedialAxisMethod::L1Skeleton;
-                                       else if (value == "centred")
-                                         p.method = pcl_decoration::MedialAxisMethod::Centred;
-                                       else if (value == "pca")
-                                         p.method = pcl_decoration::MedialAxisMethod::PcaCentred;
-                                       else
-                                         throw std::invalid_argument("--method must be l1, centred or pca, got '" +
-                                                                     value + "'");
-                                     }},
-                                    {"--step", real(p.step)},
-                                    {"--frame-neighbours", whole(p.frame_neighbours)},
-                                    {"--working-points", whole(p.working_point_count)},
-                                    {"--min-elongation", real(p.min_elongation)},
-                                    {"--samples", whole(p.sample_count)},
-                                    {"--mu", real(p.repulsion)},
-                                    {"--h0", real(p.initial_neighbourhood)},
-                                    {"--growth", real(p.neighbourhood_growth)},
-                                    {"--linearity", real(p.linearity)},
-                                    {"--linear-fraction", real(p.linear_fraction)},
-                                    {"--max-stages", whole(p.max_stages)},
-                                    {"--max-iterations", whole(p.max_iterations)},
-                                    {"--tolerance", real(p.convergence_tolerance)},
-                                    {"--twig-length", real(p.twig_length)},
-                                    {"--passes", whole(p.centring_passes)},
-                                    {"--slab", real(p.slab_thickness)},
-                                    {"--bandwidth", real(p.smoothing_bandwidth)},
-                                    {"--end-percentile", real(p.end_percentile)},
-                                    {"--trim", real(p.trim_threshold)},
-                                    {"--fork-margin", real(p.fork_margin)},
-                                    {"--mesh-samples",
-                                     [&](const std::string& option, const std::string& value) {
-                                       const int n = integer(option, value);
-                                       if (n < 10)
-                                         throw std::invalid_argument("--mesh-samples must be at least 10");
-                                       mesh_samples = static_cast<std::size_t>(n);
-                                     }},
-                                    {"--seed", [&](const std::string& option, const std::string& value) {
-                                       seed = static_cast<std::uint32_t>(integer(option, value));
-                                     }}}};
+    tools::OptionTable table;
+    table.values = {{"--ply", [&](const std::string&, const std::string& value) { ply = value; }},
+                    {"--mesh-samples",
+                     [&](const std::string& option, const std::string& value) {
+                       mesh_samples = static_cast<std::size_t>(tools::parseCount(option, value, 10));
+                     }},
+                    {"--seed", [&](const std::string& option, const std::string& value) {
+                       seed = static_cast<std::uint32_t>(tools::parseWhole(option, value, 0, 4294967295LL));
+                     }}};
+    tools::addOptions(table, tools::medialAxisOptions(), "--", parameters);
     if (tools::walkInOut(argc, argv, table, in, out, tools::OptionStyle::DoubleDash))
     {
-      printUsage(argv[0], parameters);
+      printUsage(argv[0]);
       return true;
     }
     return false;

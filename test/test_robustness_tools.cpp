@@ -407,6 +407,7 @@ TEST(RobustnessTools, SegmentAxisOptionValues)
                               "--axis-linear-fraction",
                               "--axis-max-stages",
                               "--axis-max-iterations",
+                              "--axis-tolerance",
                               "--axis-twig-length",
                               "--axis-centring-passes",
                               "--axis-slab",
@@ -424,7 +425,7 @@ TEST(RobustnessTools, MedialAxisOptionValues)
                                   "--working-points",
                                   "--min-elongation",
                                   "--samples",
-                                  "--mu",
+                                  "--repulsion",
                                   "--h0",
                                   "--growth",
                                   "--linearity",
@@ -433,7 +434,7 @@ TEST(RobustnessTools, MedialAxisOptionValues)
                                   "--max-iterations",
                                   "--tolerance",
                                   "--twig-length",
-                                  "--passes",
+                                  "--centring-passes",
                                   "--slab",
                                   "--bandwidth",
                                   "--end-percentile",
@@ -447,13 +448,14 @@ TEST(RobustnessTools, MedialAxisOptionValues)
 TEST(RobustnessTools, ProfilesBaseSurfaceAndSweepOptionValues)
 {
   tryOptionValues("profiles", {"--sectors", "--spacing", "--radius", "--ring", "--strip", "--mesh-points"});
-  tryOptionValues("base_surface", {"--knot-spacing",     "--angular-knots",   "--smoothness",     "--upper-cut",
-                                   "--lower-cut",        "--max-rounds",      "--smoothing-k",    "--label-k",
-                                   "--smoothing-reach",  "--blob-threshold",  "--min-blob-area",  "--min-peak",
-                                   "--peak-radius",      "--peak-percentile", "--peak-fraction",  "--stray-factor",
-                                   "--height-weight",    "--max-rim-rise",    "--min-rim-slope",  "--proud-height",
-                                   "--max-part-height",  "--end-zone",        "--max-part-width", "--max-soft-rim-rise",
-                                   "--min-hump-plateau", "--mesh-samples"});
+  tryOptionValues("base_surface",
+                  {"--knot-spacing",     "--angular-knots",   "--smoothness",           "--upper-cut",
+                   "--lower-cut",        "--max-rounds",      "--smoothing-neighbours", "--label-neighbours",
+                   "--smoothing-reach",  "--blob-threshold",  "--min-blob-area",        "--min-peak",
+                   "--peak-radius",      "--peak-percentile", "--peak-fraction",        "--stray-factor",
+                   "--height-weight",    "--max-rim-rise",    "--min-rim-slope",        "--proud-height",
+                   "--max-part-height",  "--end-zone",        "--max-part-width",       "--max-soft-rim-rise",
+                   "--min-hump-plateau", "--mesh-samples"});
   tryOptionValues("threshold_sweep", {"--from", "--to", "--step", "--rule"});
 }
 
