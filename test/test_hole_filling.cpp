@@ -558,6 +558,38 @@ TEST(HoleFilling, SameOutputForAnyThreadCount)
 #endif
 }
 
+TEST(HoleFilling, TheLimbChartGivesThePointsOfTheProjection)
+{
+  // The pipeline's hole filling reads the limb chart's single-precision coordinates; a hole
+  // filling given none projects every point around the surface's axis in double precision. The
+  // same cells, so the same points, each within a few float rounding steps of the other's.
+  SyntheticLimbParameters p = SyntheticLimbParameters::preset("elliptic");
+  p.point_count = 30000;
+  const auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  pcl::PointCloud<pcl::PointXYZL> labelled;
+  SyntheticLimb(p).generate(labelled);
+  pcl::copyPointCloud(labelled, *cloud);
+  pcl_decoration::DecorationSegmentationPipeline<pcl::PointXYZ> pipeline;
+  pipeline.setInputCloud(cloud);
+  std::vector<pcl::PointIndices> parts;
+  pipeline.segment(parts);
+  ASSERT_EQ(pipeline.getLimbs().size(), 1u);
+  ASSERT_TRUE(pipeline.getLimbs().front().chart);
+  pcl::PointCloud<pcl::PointNormal> charted, projected;
+  pipeline.fillHoles(charted);
+  ASSERT_TRUE(pipeline.getErrorMessage().empty()) << pipeline.getErrorMessage();
+  pcl_decoration::BaseSurfaceHoleFilling<pcl::PointXYZ> filling;
+  filling.setInputCloud(cloud);
+  filling.setIndices(pipeline.getBackground());
+  filling.setBaseSurface(pipeline.getBaseSurface());
+  filling.fill(projected);
+  ASSERT_FALSE(projected.empty());
+  ASSERT_EQ(charted.size(), projected.size());
+  const double tolerance = 1e-5 * pipeline.getBaseSurface()->getRadius();
+  for (std::size_t k = 0; k < charted.size(); ++k)
+    ASSERT_LT((charted[k].getVector3fMap() - projected[k].getVector3fMap()).norm(), tolerance) << k;
+}
+
 TEST(HoleFilling, FillsAScanHoleOfAPlainTube)
 {
   // No decoration, one hole: every point is background; only the hole gets points, at the density.
