@@ -2,7 +2,8 @@
 /**
  * \file limb_chart.h
  * \brief LimbChart: where each point of a limb lies around its medial axis, computed once after
- *        the axis (stage 1) and read by every stage after it; ChartInput, the stages' input of it.
+ *        the axis (stage 1) and read by every stage after it; ChartInput and AxisInput, the
+ *        stages' inputs of it.
  */
 
 #include <pcl_decoration/bspline_surface.h>
@@ -61,7 +62,7 @@ public:
   template <typename PointT>
   bool compute(const pcl::PointCloud<PointT>& cloud, const AxisCloud::ConstPtr& axis);
 
-  /** \brief The axis charted around (null before a compute () that succeeded). */
+  /** \brief The axis of the last compute () (null before the first). */
   AxisCloud::ConstPtr
   getAxis() const
   {
@@ -74,7 +75,7 @@ public:
   {
     return frames_;
   }
-  /** \brief The number of points of the cloud charted (0 before compute ()). */
+  /** \brief The size of the cloud charted (0 before compute (), and after one that failed). */
   std::size_t
   getCloudSize() const
   {
