@@ -68,13 +68,6 @@ public:
   {
     return axis_;
   }
-  /** \brief The axis' frames (a BSplineSurface with its axis set and no spline yet), as the
-   *  coordinates were measured in; empty without hasCoordinates (). */
-  const BSplineSurface&
-  getFrames() const
-  {
-    return frames_;
-  }
   /** \brief The size of the cloud charted (0 before compute (), and after one that failed). */
   std::size_t
   getCloudSize() const

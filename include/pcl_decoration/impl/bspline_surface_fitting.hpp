@@ -2,7 +2,6 @@
 
 #include <pcl_decoration/bspline_surface_fitting.h>
 
-#include <pcl/common/point_tests.h>
 #include <pcl/console/print.h>
 
 #include <algorithm>
@@ -51,15 +50,20 @@ BSplineSurfaceFitting<PointT>::compute(BSplineSurface& surface)
         masked[index] = 1;
   const std::size_t count = indices_->size();
   std::vector<std::size_t> finite;
+  std::vector<Eigen::Vector3d> charted;
   finite.reserve(count);
+  charted.reserve(count);
   for (std::size_t k = 0; k < count; ++k)
-    if (chart->getCoordinates((*indices_)[k]).allFinite())
+    if (const Eigen::Vector3f x = chart->getCoordinates((*indices_)[k]); x.allFinite())
+    {
       finite.push_back(k);
+      charted.push_back(x.template cast<double>());
+    }
   Eigen::Matrix3Xd c(3, static_cast<Eigen::Index>(finite.size()));
   std::vector<char> excluded(finite.size());
   for (std::size_t f = 0; f < finite.size(); ++f)
   {
-    c.col(static_cast<Eigen::Index>(f)) = chart->getCoordinates((*indices_)[finite[f]]).template cast<double>();
+    c.col(static_cast<Eigen::Index>(f)) = charted[f];
     excluded[f] = masked[(*indices_)[finite[f]]];
   }
   Eigen::VectorXd heights, weights;
