@@ -54,19 +54,17 @@ struct DecorationSegmentationParameters
   /** \brief Refined only: the template stages (classification, graphs, template segmentation) see
    *  at most this many points, a spatially uniform sample (by a hash of the coordinates: the same
    *  for any order); their detections then seed the refinement and mask the base fit. 0: all.
-   *  Measured on the arm: at 1M points the template stages find the decoration (noise about one
-   *  point spacing), at 10M their profiles are noise (sigma 4.4 spacings, no detection) and they
-   *  took 25 of 69 s; on a sample they find it again (levels 0.38 / 0.65 rad at 3M, 0.60 / 0.89
-   *  with all points) in a fraction of the time. */
+   *  On a dense scan the noise spans several point spacings, so the profiles of all its points
+   *  show no step; a sample's coarser spacing shows the steps again, in a fraction of the time
+   *  (docs/design.md §3). */
   std::size_t template_sample = 1500000;
-  double graph_radius = 0.;  ///< DifferentiationGraphFeature radius; 0: 12 h (measured: 8 h misses thin bands)
+  double graph_radius = 0.;  ///< DifferentiationGraphFeature radius; 0: 12 h (8 h misses thin bands, design.md §2.4)
   TemplateSegmentationParameters segmentation;  ///< TemplateDecorationSegmentation
   bool modification = true;                     ///< the SOR modification of §3.4
   int sor_mean_k = 16;                          ///< neighbours of both SOR filters
   double sor_stddev = 3.;                       ///< standard deviation multiplier of both SOR filters
   /** \brief Euclidean clustering distance; 0: 3 h (Template), 4 h (Refined: the refinement labels
-   *  a blob's whole flank, also on a sparsely scanned side where 3 h splits it; measured on
-   *  elliptic at 45k points: 6 parts, ER 0.083 at 3 h; 3 parts, ER 0.047 at 4 h; no preset worse). */
+   *  a blob's whole flank, also on a sparsely scanned side where 3 h splits it; docs/design.md §1). */
   double cluster_tolerance = 0.;
   int min_cluster_size = 20;  ///< smallest decoration part (points)
   /** \brief One part per physical piece: parts closer to each other than this are one part (the
@@ -77,14 +75,13 @@ struct DecorationSegmentationParameters
   /** \brief Beyond the paper: in each part, drop the points whose regions stand lower than this
    *  fraction of the part's peak height (90th percentile of its region heights). 0 disables (the
    *  default): the local half-peak rule of TemplateDecorationSegmentation (peak_fraction) does this
-   *  job point by point; on top of it 0.3 only loses true points (beads, seed 7: ER 0.15 -> 0.22). */
+   *  job point by point, and on top of it this rule only loses true points (docs/design.md §1). */
   double part_height_fraction = 0.;
   BSplineSurfaceParameters base_surface;  ///< BSplineSurfaceFitting (Refined only)
   HeightRefinementParameters refinement;  ///< HeightRefinement (Refined only)
-  /** \brief The SOR modification of §3.4 after the refinement (Refined only). Off by default:
-   *  measured (benchmarks/segmentation.cpp, 21 cases) it never helps after the refinement and
-   *  hurts where decoration is thin or small: ER thin_bands 0.064 -> 0.074, beads 0.106 -> 0.127,
-   *  beads bent 0.117 -> 0.140 (SOR on the background drops the decoration's rim points). */
+  /** \brief The SOR modification of §3.4 after the refinement (Refined only). Off by default: it
+   *  never helps after the refinement and hurts where decoration is thin or small, since SOR on the
+   *  background drops the decoration's rim points (docs/design.md §1). */
   bool refined_modification = false;
 };
 
@@ -127,8 +124,8 @@ std::vector<int> limbOwnership(const std::vector<pcl::PointCloud<AxisPoint>>& ax
  *  §3.4: pcl::StatisticalOutlierRemoval on the background gives its outliers,
  *  pcl::StatisticalOutlierRemoval on (outliers + decoration) the modified decoration ->
  *  the clusters pcl::EuclideanClusterExtraction finds on it (finite indices only; the same sets,
- *  found on a grid of tolerance-wide cells: 7-9 ms instead of 55-68 at 90k) give the parts; optionally, each
- *  part keeps the points whose regions reach a fraction of its peak height (part_height_fraction,
+ *  found on a grid of tolerance-wide cells, several times faster) give the parts; optionally,
+ *  each part keeps the points whose regions reach a fraction of its peak height (part_height_fraction,
  *  off by default: the template segmentation's local half-peak rule replaces it).
  *
  *  SegmentationMethod::Refined (the default; beyond the paper, docs/design.md §1, §6) inserts two stages

@@ -179,8 +179,8 @@ int refineByHeight(const BSplineSurface& surface, const Eigen::Matrix3Xf& points
  *
  * The ground truth marks a point as decoration where its decoration stands above half its own
  * peak height (docs/design.md §2). So (docs/design.md §6), with R the surface's radius and sigma its noise level:
- * 1. every point's height above the base is averaged over its k_s = 24 nearest neighbours (docs/design.md §6
- *    suggests about 16; 24 measured better on the presets, e.g. ER 0.107 -> 0.101 on "beads");
+ * 1. every point's height above the base is averaged over its k_s = 24 nearest neighbours (rather
+ *    than 16: docs/design.md §6.4);
  * 2. points whose smoothed height exceeds max(4 sigma / sqrt(k_s), 0.012 R) form blobs (connected
  *    through the neighbourhoods);
  * 3. a blob counts if it covers at least 0.01 R^2 (point areas from the neighbour distances; a
@@ -203,8 +203,8 @@ int refineByHeight(const BSplineSurface& surface, const Eigen::Matrix3Xf& points
  * and several times faster than a kd-tree. On a dense scan, where the noise exceeds the point
  * spacing, they are searched with the heights scaled down (height_weight, default
  * min(1, a / (2 sigma)), a the spacing): the 3D nearest of a noisy point would be the points at its
- * own noisy height, whose mean smooths nothing away (measured on the arm at 10M points: ER 0.297 in
- * 2058 parts with the 3D nearest, 0.071 in 11 with weight 0.11; at 90k points the weight is 1).
+ * own noisy height, whose mean smooths nothing away (docs/design.md §3; on a scan of ordinary
+ * density the weight is 1).
  *
  * Output per entry k (input point (*indices_)[k], as in pcl::Feature): label 0/1 (the parts come
  * from clustering later), the height above the base and its smoothed value (NaN for non-finite

@@ -26,7 +26,7 @@ namespace pcl_decoration
  *  cloud (h the median point spacing, r the graph's neighbour radius, R a profile's median d). */
 struct TemplateSegmentationParameters
 {
-  double threshold = 0.6;  ///< smallest similarity mu_k of a start or end (paper: 0.3; measured: 0.6)
+  double threshold = 0.6;  ///< smallest similarity mu_k of a start or end (paper: 0.3; design.md §2.6)
   CandidateRule rule = CandidateRule::FootAndTop;  ///< which graph features are candidates
   bool extend_to_minimum = false;                  ///< move start and end out to the nearest E_min (paper §3.4)
   double level = 0.;                               ///< smallest bend |alpha| of an E_min (radians); 0: from the noise
@@ -99,20 +99,14 @@ struct TemplateSegmentationScale
  *  (setDifferentiationGraphs, e.g. DifferentiationGraphFeature::getRingGraphs with
  *  setSignedAngle(true)). The candidates and their mu_k stay inspectable after filter().
  *
- *  Measured choices (benchmarks/segmentation.cpp, presets at seed 7, ER default / option): the
- *  literal candidate rule lets noise correlate with the template and pairs the wrong edges: arm
- *  0.13 / 1.02, thin_bands 0.19 / 1.02, elliptic 0.14 / 1.00 (with the paper's threshold 0.3 and
- *  the E_min extension too: 0.66, 0.83, 1.00); extending to E_min moves boundaries from the
- *  half-height edge to the foot of the bevel: arm 0.44, thin_bands 0.82, elliptic 0.49. Both are
+ *  Why the defaults differ from the paper's literal reading (docs/design.md §2.5-2.8): the literal
+ *  candidate rule lets noise correlate with the template and pairs the wrong edges; extending to
+ *  E_min moves the boundaries from the half-height edge to the foot of the bevel. Both are
  *  options, off by default. The amplitude gates (level from the noise, min_step) do the work that
- *  mu_k cannot: on the plain tube noise reaches mu_k > 0.6 as easily as an edge does.
- *  The local half-peak rule (pipeline, template method, seed 7, ER without -> with it, the
- *  pipeline's per-part height rule then off): beads 0.431 -> 0.154 (the union labelled every
- *  bead's flanks: O_N/N 0.48 before the modification), arm 0.108 -> 0.091, thin_bands 0.226 ->
- *  0.184, elliptic 0.130 -> 0.115, nothing flagged on the plain tube. Variants (without the SOR
- *  passes, beads / arm): chosen 0.138 / 0.091; the peaks of every region nearby instead of the
- *  other direction's only 0.254 / 0.204 (an ornamented band's troughs stand at 0.54 of its crests
- *  nearby); each point's height smoothed over 3 h 0.265 / 0.122 (it lowers a cord's rim).
+ *  mu_k cannot: on a plain tube noise reaches mu_k > 0.6 as easily as an edge does. The local
+ *  half-peak rule keeps a bead's flanks out of the union of a ring and a strip that cut the bead
+ *  off its crest; it reads the peak of the other direction's regions only, since an ornamented
+ *  band's troughs stand near half of its crests.
  *  Deterministic for any thread count.
  *
  * \code

@@ -5,9 +5,9 @@
  *        HeightRefinement): on Linux it asks for transparent huge pages, so that filling a fresh
  *        table maps one 2 MB page per fault instead of one 4 KB page.
  *
- * Why: a first touch of a 4 KB page cost ~11 us on the 2-core virtual machine the benchmarks run
- * on, so zero-filling the 8.6 MB neighbour table of a 90k-point cloud took 14 ms of a 70 ms
- * neighbour search; with huge pages it takes 0.5 ms. Where the kernel has no transparent huge
+ * Why: on a virtual machine a first touch of a fresh 4 KB page can cost microseconds, so that
+ * zero-filling a neighbour table of a few megabytes costs a good part of the neighbour search
+ * itself (docs/design.md §3); huge pages take a five-hundredth of the faults. Where the kernel has no transparent huge
  * pages (or refuses the advice) the memory is ordinary aligned memory and nothing else changes.
  */
 
