@@ -63,9 +63,9 @@ printUsage(const char* program)
             << "  --mesh-samples N            points sampled on a mesh input (default 100000)\n"
             << "  --help                      this text\n"
             << "the base surface (BSplineSurfaceFitting):\n";
-  tools::printOptions(std::cout, tools::baseSurfaceOptions(), "--");
+  tools::printOptions<pcl_decoration::BSplineSurfaceParameters>(std::cout, "--");
   std::cout << "the height refinement (HeightRefinement):\n";
-  tools::printOptions(std::cout, tools::refinementOptions(), "--");
+  tools::printOptions<pcl_decoration::HeightRefinementParameters>(std::cout, "--");
 }
 
 }  // namespace
@@ -83,8 +83,8 @@ main(int argc, char** argv)
                     {"--mesh-samples", [&](const std::string& o, const std::string& v) {
                        mesh_samples = static_cast<std::size_t>(tools::parseCount(o, v, 10));
                      }}};
-    tools::addOptions(table, tools::baseSurfaceOptions(), "--", base_parameters);
-    tools::addOptions(table, tools::refinementOptions(), "--", height_parameters);
+    tools::addOptions(table, "--", base_parameters);
+    tools::addOptions(table, "--", height_parameters);
     if (tools::walkInOut(argc, argv, table, in, out, tools::OptionStyle::DoubleDash))
     {
       printUsage(argv[0]);

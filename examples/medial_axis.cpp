@@ -48,7 +48,7 @@ printUsage(const char* program)
             << "  --seed N                    seed of the mesh sampling (default 1)\n"
             << "  --help                      this text\n"
             << "the axis (MedialAxisEstimation; pcl_decoration_segment takes each as --axis-...):\n";
-  tools::printOptions(std::cout, tools::medialAxisOptions(), "--");
+  tools::printOptions<pcl_decoration::MedialAxisParameters>(std::cout, "--");
 }
 
 /** \brief Every branch as one polyline PLY: vertices (x y z radius) and the edges between them. */
@@ -98,7 +98,7 @@ main(int argc, char** argv)
                     {"--seed", [&](const std::string& option, const std::string& value) {
                        seed = static_cast<std::uint32_t>(tools::parseWhole(option, value, 0, 4294967295LL));
                      }}};
-    tools::addOptions(table, tools::medialAxisOptions(), "--", parameters);
+    tools::addOptions(table, "--", parameters);
     if (tools::walkInOut(argc, argv, table, in, out, tools::OptionStyle::DoubleDash))
     {
       printUsage(argv[0]);

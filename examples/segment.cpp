@@ -124,15 +124,15 @@ printHelp(const char* program)
             << "                              part's own faces\n"
             << "  --help                      this text\n"
             << "Pipeline (DecorationSegmentationPipeline: classification, graphs, modification, parts):\n";
-  tools::printOptions(std::cout, tools::pipelineOptions(), "--");
+  tools::printOptions<pcl_decoration::DecorationSegmentationParameters>(std::cout, "--");
   std::cout << "Medial axis (MedialAxisEstimation):\n";
-  tools::printOptions(std::cout, tools::medialAxisOptions(), "--axis-");
+  tools::printOptions<pcl_decoration::MedialAxisParameters>(std::cout, "--axis-");
   std::cout << "Template segmentation (TemplateDecorationSegmentation):\n";
-  tools::printOptions(std::cout, tools::templateOptions(), "--");
+  tools::printOptions<pcl_decoration::TemplateSegmentationParameters>(std::cout, "--");
   std::cout << "Base surface (BSplineSurfaceFitting; --method refined):\n";
-  tools::printOptions(std::cout, tools::baseSurfaceOptions(), "--");
+  tools::printOptions<pcl_decoration::BSplineSurfaceParameters>(std::cout, "--");
   std::cout << "Height refinement (HeightRefinement; --method refined):\n";
-  tools::printOptions(std::cout, tools::refinementOptions(), "--");
+  tools::printOptions<pcl_decoration::HeightRefinementParameters>(std::cout, "--");
 }
 
 Options
@@ -156,11 +156,11 @@ parseOptions(int argc, char** argv, bool& help)
                      if (options.chunk_points > 0 && options.chunk_points < 1000)
                        throw std::invalid_argument(arg + " must be 0 or at least 1000, not '" + v + "'");
                    }}};
-  tools::addOptions(table, tools::pipelineOptions(), "--", p);
-  tools::addOptions(table, tools::medialAxisOptions(), "--axis-", p.axis);
-  tools::addOptions(table, tools::templateOptions(), "--", p.segmentation);
-  tools::addOptions(table, tools::baseSurfaceOptions(), "--", p.base_surface);
-  tools::addOptions(table, tools::refinementOptions(), "--", p.refinement);
+  tools::addOptions(table, "--", p);
+  tools::addOptions(table, "--axis-", p.axis);
+  tools::addOptions(table, "--", p.segmentation);
+  tools::addOptions(table, "--", p.base_surface);
+  tools::addOptions(table, "--", p.refinement);
   std::vector<std::string> positional;
   help = tools::walkOptions(argc, argv, table, positional);
   if (help)

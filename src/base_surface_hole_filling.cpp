@@ -13,6 +13,24 @@
 
 namespace pcl_decoration
 {
+template <>
+const ParameterTable<HoleFillingParameters>&
+parameterTable<HoleFillingParameters>()
+{
+  using P = HoleFillingParameters;
+  using namespace detail;
+  static const ParameterTable<P> table{
+      numberField("cell_size", "", "", &P::cell_size, finiteIn(atLeast(0)), "side of the fine chart cells", "g / 2"),
+      numberField("density_cell_size", "", "", &P::density_cell_size, finiteIn(atLeast(0)),
+                  "side of the cells the density is measured in", "8 g"),
+      numberField("hole_radius", "", "", &P::hole_radius, finiteIn(above(0)),
+                  "a hole: farther than this many local spacings from the background"),
+      numberField("min_hole_size", "", "", &P::min_hole_size, finiteIn(atLeast(0)),
+                  "smallest hole filled, in points at the density"),
+      numberField("seed", "", "", &P::seed, ParameterRange(), "of the jitter of the generated points")};
+  return table;
+}
+
 namespace
 {
 constexpr double kTwoPi = 2. * M_PI;
@@ -805,10 +823,7 @@ fillChartHoles(const BSplineSurface& surface, const Eigen::Matrix2Xd& chart, con
   chart_out.clear();
   mean_spacing = 0.;
   const HoleFillingParameters& p = parameters;
-  error = firstOutOfRange({{"cell_size", p.cell_size, finiteIn(atLeast(0))},
-                           {"density_cell_size", p.density_cell_size, finiteIn(atLeast(0))},
-                           {"hole_radius", p.hole_radius, finiteIn(above(0))},
-                           {"min_hole_size", p.min_hole_size, finiteIn(atLeast(0))}});
+  error = firstOutOfRange(parameterTable<HoleFillingParameters>(), p);
   if (!error.empty())
     return false;
   if (surface.empty())

@@ -12,6 +12,25 @@
 
 namespace pcl_decoration
 {
+template <>
+const ParameterTable<BSplineSurfaceParameters>&
+parameterTable<BSplineSurfaceParameters>()
+{
+  using P = BSplineSurfaceParameters;
+  using namespace detail;
+  static const ParameterTable<P> table{
+      numberField("knot_spacing", "knot-spacing", "D", &P::knot_spacing, finiteIn(atLeast(0)),
+                  "knot spacing along the axis", "0.75 R"),
+      numberField("angular_knots", "angular-knots", "N", &P::angular_knots, atLeast(3),
+                  "knot intervals around the limb"),
+      numberField("smoothness", "smoothness", "L", &P::smoothness, finiteIn(atLeast(0)),
+                  "second-difference penalty, relative"),
+      numberField("upper_cut", "upper-cut", "K", &P::upper_cut, above(0), "residuals above +K sigma trimmed"),
+      numberField("lower_cut", "lower-cut", "K", &P::lower_cut, above(0), "residuals below -K sigma trimmed"),
+      numberField("max_rounds", "max-rounds", "N", &P::max_rounds, atLeast(1), "trimmed reweighting rounds at most")};
+  return table;
+}
+
 namespace
 {
 /** \brief The value of rank \a rank (0-based) of \a values, as std::nth_element would place it,
@@ -231,14 +250,7 @@ private:
 std::string
 invalidParameter(const BSplineSurfaceParameters& p)
 {
-  using namespace detail;
-  const std::string bad = firstOutOfRange({{"knot_spacing", p.knot_spacing, finiteIn(atLeast(0))},
-                                           {"angular_knots", p.angular_knots, atLeast(3)},
-                                           {"smoothness", p.smoothness, finiteIn(atLeast(0))},
-                                           {"upper_cut", p.upper_cut, above(0)},
-                                           {"lower_cut", p.lower_cut, above(0)},
-                                           {"max_rounds", p.max_rounds, atLeast(1)}});
-  return bad;
+  return detail::firstOutOfRange(parameterTable<BSplineSurfaceParameters>(), p);
 }
 
 /** \brief The span along the axis the base surface covers: the points' s from the lowest to the

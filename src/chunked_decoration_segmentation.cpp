@@ -5,12 +5,22 @@
 
 namespace pcl_decoration
 {
+template <>
+const ParameterTable<ChunkParameters>&
+parameterTable<ChunkParameters>()
+{
+  using P = ChunkParameters;
+  using namespace detail;
+  static const ParameterTable<P> table{
+      numberField("max_chunk_points", "", "", &P::max_chunk_points, atLeast(1000), "most points of one run"),
+      numberField("overlap", "", "", &P::overlap, finiteIn(above(0)), "overlap on each side of a slab, in radii")};
+  return table;
+}
+
 std::string
 detail::invalidParameter(const ChunkParameters& p)
 {
-  const std::string bad = firstOutOfRange(
-      {{"max_chunk_points", p.max_chunk_points, atLeast(1000)}, {"overlap", p.overlap, finiteIn(above(0))}});
-  return bad;
+  return firstOutOfRange(parameterTable<ChunkParameters>(), p);
 }
 }  // namespace pcl_decoration
 

@@ -10,20 +10,50 @@
 
 namespace pcl_decoration
 {
+template <>
+const ParameterTable<DecorationSegmentationParameters>&
+parameterTable<DecorationSegmentationParameters>()
+{
+  using P = DecorationSegmentationParameters;
+  using S = SegmentationMethod;
+  using namespace detail;
+  static const ParameterTable<P> table{
+      choiceField<P, S>("method", "method", "NAME", &P::method, {{"refined", S::Refined}, {"template", S::Template}},
+                        "refined: template, base surface, height refinement (beyond the\n"
+                        "paper); template: the paper's method"),
+      numberField("sector_count", "sectors", "M", &P::sector_count, atLeast(0), "radial lines m",
+                  "strips about 4 h wide"),
+      numberField("point_spacing", "spacing", "H", &P::point_spacing, finiteIn(atLeast(0)), "median point spacing h",
+                  "estimated"),
+      numberField("template_sample", "template-sample", "N", &P::template_sample, atLeast(0),
+                  "refined: the template stages see at most N points, a uniform\nsample (0: all)"),
+      numberField("graph_radius", "graph-radius", "R", &P::graph_radius, finiteIn(atLeast(0)),
+                  "neighbour radius of the graph", "12 h"),
+      switchField<P>("modification", "no-modification", &P::modification, false,
+                     "skip the two SOR passes of §3.4 (template method)"),
+      numberField("sor_mean_k", "sor-k", "K", &P::sor_mean_k, atLeast(1), "SOR neighbours"),
+      numberField("sor_stddev", "sor-stddev", "S", &P::sor_stddev, finiteIn(above(0)),
+                  "SOR standard deviation multiplier"),
+      numberField("cluster_tolerance", "cluster-tolerance", "D", &P::cluster_tolerance, finiteIn(atLeast(0)),
+                  "clustering distance", "3 h; refined 4 h"),
+      numberField("min_cluster_size", "min-cluster-size", "N", &P::min_cluster_size, atLeast(1),
+                  "smallest part in points"),
+      numberField("piece_gap", "piece-gap", "D", &P::piece_gap, finiteIn(atLeast(0)),
+                  "parts closer than D are one piece", "0.25 R"),
+      numberField("part_height_fraction", "part-height-fraction", "F", &P::part_height_fraction,
+                  between(0, 1, false, true),
+                  "beyond the paper: a part keeps the points whose regions reach F\nof its peak height (0: off; "
+                  "refined: not used)"),
+      switchField<P>("refined_modification", "refined-modification", &P::refined_modification, true,
+                     "run the SOR passes of §3.4 after the refinement too (default off:\nmeasured, they cost accuracy "
+                     "there)")};
+  return table;
+}
+
 std::string
 detail::invalidParameter(const DecorationSegmentationParameters& p)
 {
-  const std::string bad =
-      firstOutOfRange({{"sector_count", p.sector_count, atLeast(0)},
-                       {"point_spacing", p.point_spacing, finiteIn(atLeast(0))},
-                       {"graph_radius", p.graph_radius, finiteIn(atLeast(0))},
-                       {"sor_mean_k", p.sor_mean_k, atLeast(1)},
-                       {"sor_stddev", p.sor_stddev, finiteIn(above(0))},
-                       {"cluster_tolerance", p.cluster_tolerance, finiteIn(atLeast(0))},
-                       {"min_cluster_size", p.min_cluster_size, atLeast(1)},
-                       {"piece_gap", p.piece_gap, finiteIn(atLeast(0))},
-                       {"part_height_fraction", p.part_height_fraction, between(0, 1, false, true)}});
-  return bad;
+  return firstOutOfRange(parameterTable<DecorationSegmentationParameters>(), p);
 }
 
 std::vector<std::uint32_t>

@@ -13,6 +13,20 @@
 
 namespace pcl_decoration
 {
+template <>
+const ParameterTable<DecorationSolidParameters>&
+parameterTable<DecorationSolidParameters>()
+{
+  using P = DecorationSolidParameters;
+  using namespace detail;
+  static const ParameterTable<P> table{
+      numberField("cell_size", "", "", &P::cell_size, finiteIn(atLeast(0)), "side of the height-field cells",
+                  "about 6 part points per cell"),
+      numberField("rim_cells", "", "", &P::rim_cells, between(0, 1000), "cells around the part for its flank's foot"),
+      numberField("min_thickness", "", "", &P::min_thickness, finiteIn(atLeast(0)), "the solid's thinnest", "2e-4 R")};
+  return table;
+}
+
 namespace
 {
 constexpr double kTwoPi = 2. * M_PI;
@@ -544,9 +558,7 @@ buildDecorationSolid(const BSplineSurface& surface, const Eigen::Matrix3Xd& part
   mesh = pcl::PolygonMesh();
   info = DecorationSolidInfo();
   const DecorationSolidParameters& p = parameters;
-  error = firstOutOfRange({{"cell_size", p.cell_size, finiteIn(atLeast(0))},
-                           {"rim_cells", p.rim_cells, between(0, 1000)},
-                           {"min_thickness", p.min_thickness, finiteIn(atLeast(0))}});
+  error = firstOutOfRange(parameterTable<DecorationSolidParameters>(), p);
   if (!error.empty())
     return false;
   if (surface.empty())

@@ -21,6 +21,60 @@
 
 namespace pcl_decoration
 {
+template <>
+const ParameterTable<HeightRefinementParameters>&
+parameterTable<HeightRefinementParameters>()
+{
+  using P = HeightRefinementParameters;
+  using namespace detail;
+  static const ParameterTable<P> table{
+      numberField("smoothing_neighbours", "smoothing-neighbours", "K", &P::smoothing_neighbours, between(2, 1000),
+                  "k_s, neighbours averaged for blobs"),
+      numberField("label_neighbours", "label-neighbours", "K", &P::label_neighbours, between(1, 1000),
+                  "k_l, neighbours averaged for the label"),
+      numberField("smoothing_reach", "smoothing-reach", "D", &P::smoothing_reach, finiteIn(atLeast(0)),
+                  "smallest reach of the k_s neighbours; a denser cloud's blobs are\nfound on a sample that reaches it",
+                  "0.05 R"),
+      numberField("blob_threshold", "blob-threshold", "D", &P::blob_threshold, atLeast(0),
+                  "smoothed height of blob points", "max(4 sigma / sqrt k_s, 0.012 R)"),
+      numberField("min_blob_area", "min-blob-area", "A", &P::min_blob_area, atLeast(0), "smallest blob area",
+                  "0.01 R^2"),
+      numberField("min_peak", "min-peak", "D", &P::min_peak, atLeast(0), "smallest blob peak", "max(3 sigma, 0.02 R)"),
+      numberField("peak_radius", "peak-radius", "D", &P::peak_radius, finiteIn(atLeast(0)), "reach of the local peak",
+                  "0.3 R"),
+      numberField("peak_percentile", "peak-percentile", "P", &P::peak_percentile, between(0, 1),
+                  "percentile that is a peak"),
+      numberField("peak_fraction", "peak-fraction", "F", &P::peak_fraction, between(0, 1, true, true),
+                  "decoration above F of the local peak"),
+      numberField("stray_factor", "stray-factor", "F", &P::stray_factor, above(1),
+                  "strays: k_l-th neighbour beyond F x median"),
+      numberField("height_weight", "height-weight", "W", &P::height_weight, between(0, 1),
+                  "weight of the height in the neighbour search, in [0, 1];\n1: the 3D nearest",
+                  "min(1, a / (2 sigma)), a the point spacing"),
+      switchField<P>("body_filter", "no-body-filter", &P::body_filter, false,
+                     "keep every part (default: parts of smooth anatomy, a hand, a foot,\n"
+                     "a crease or a limb's end are dropped; see HeightRefinementParameters)"),
+      numberField("max_rim_rise", "max-rim-rise", "L", &P::max_rim_rise, finiteIn(atLeast(0)),
+                  "a part whose rim climbs over more than L is body", "0.45 R"),
+      numberField(
+          "min_rim_slope", "min-rim-slope", "S", &P::min_rim_slope, finiteIn(atLeast(0)),
+          "a low part's rim must be steeper than S (a third of it for a part\nstanding --proud-height or more)"),
+      numberField("proud_height", "proud-height", "H", &P::proud_height, finiteIn(atLeast(0)),
+                  "a part this high needs a third of --min-rim-slope", "0.1 R"),
+      numberField("max_part_height", "max-part-height", "H", &P::max_part_height, finiteIn(atLeast(0)),
+                  "a part standing higher is R-sized anatomy", "0.4 R"),
+      numberField("end_zone", "end-zone", "L", &P::end_zone, finiteIn(atLeast(0)),
+                  "a part at either end of the limb within L is the end", "0.3 R"),
+      numberField("max_part_width", "max-part-width", "W", &P::max_part_width, finiteIn(atLeast(0)),
+                  "a part's regions wider than W are body", "0.8 R"),
+      numberField("max_soft_rim_rise", "max-soft-rim-rise", "L", &P::max_soft_rim_rise, finiteIn(atLeast(0)),
+                  "a part whose rim is flatter than --min-rim-slope and climbs\nover more than L is body", "0.4 R"),
+      numberField("min_hump_plateau", "min-hump-plateau", "F", &P::min_hump_plateau, between(0, 1, false, true),
+                  "a hump higher than 0.6 --max-part-height whose median height is\nunder F of its top is body "
+                  "(a foot's ball; 0: off)")};
+  return table;
+}
+
 namespace
 {
 /** \brief The q-quantile of \a values (reordered), 0 when empty. */
@@ -993,25 +1047,7 @@ dropBodyParts(const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, con
 std::string
 invalidParameter(const HeightRefinementParameters& p)
 {
-  using namespace detail;
-  const std::string bad = firstOutOfRange({{"blob_threshold", p.blob_threshold, atLeast(0)},
-                                           {"min_blob_area", p.min_blob_area, atLeast(0)},
-                                           {"min_peak", p.min_peak, atLeast(0)},
-                                           {"smoothing_reach", p.smoothing_reach, finiteIn(atLeast(0))},
-                                           {"peak_radius", p.peak_radius, finiteIn(atLeast(0))},
-                                           {"peak_percentile", p.peak_percentile, between(0, 1)},
-                                           {"peak_fraction", p.peak_fraction, between(0, 1, true, true)},
-                                           {"stray_factor", p.stray_factor, above(1)},
-                                           {"height_weight", p.height_weight, between(0, 1)},
-                                           {"max_rim_rise", p.max_rim_rise, finiteIn(atLeast(0))},
-                                           {"min_rim_slope", p.min_rim_slope, finiteIn(atLeast(0))},
-                                           {"proud_height", p.proud_height, finiteIn(atLeast(0))},
-                                           {"max_part_height", p.max_part_height, finiteIn(atLeast(0))},
-                                           {"end_zone", p.end_zone, finiteIn(atLeast(0))},
-                                           {"max_part_width", p.max_part_width, finiteIn(atLeast(0))},
-                                           {"max_soft_rim_rise", p.max_soft_rim_rise, finiteIn(atLeast(0))},
-                                           {"min_hump_plateau", p.min_hump_plateau, between(0, 1, false, true)}});
-  return bad;
+  return detail::firstOutOfRange(parameterTable<HeightRefinementParameters>(), p);
 }
 /** \brief The k nearest of sorted point \a q in cell \a c (its keys sorted in the block returned in \a used,
  *  if given) and its k-th squared distance: from \a block, its cell's candidates within
@@ -1958,15 +1994,11 @@ refineByHeight(const BSplineSurface& surface, const Eigen::Matrix3Xf& points, co
                std::vector<float>& smoothed, std::vector<char>& strays, std::string& error)
 {
   error = invalidParameter(parameters);
-  const int ks = parameters.smoothing_neighbours, kl = parameters.label_neighbours;
-  if (error.empty() && (ks > 1000 || kl > 1000))
-    error = "invalid neighbour counts (at most 1000)";
   if (!error.empty())
     return -1;
+  const int ks = parameters.smoothing_neighbours, kl = parameters.label_neighbours;
   const int k = std::max(ks, kl + 1);
   const std::size_t n = static_cast<std::size_t>(heights.size());
-  if (error.empty() && (ks < 2 || kl < 1))
-    error = "invalid neighbour counts (smoothing >= 2, label >= 1)";
   if (error.empty() && n <= static_cast<std::size_t>(k))
     error = "too few finite points: " + std::to_string(n);
   if (error.empty() && (static_cast<std::size_t>(points.cols()) != n || search.cols() != points.cols()))

@@ -208,34 +208,70 @@ toAxisCloud(const MedialBranch& branch, float step, int frame_neighbours)
   return cloud;
 }
 
-/** \brief The first field out of its range, named, or an empty string. Upper bounds too: a huge
- *  count would allocate or loop without end (2^31 centring passes), an infinite length has no
- *  meaning. */
+}  // namespace
+
+/** Upper bounds too: a huge count would allocate or loop without end (2^31 centring passes), an
+ *  infinite length has no meaning. */
+template <>
+const ParameterTable<MedialAxisParameters>&
+parameterTable<MedialAxisParameters>()
+{
+  using P = MedialAxisParameters;
+  using M = MedialAxisMethod;
+  using namespace detail;
+  static const ParameterTable<P> table{
+      choiceField<P, M>("method", "method", "M", &P::method,
+                        {{"centred", M::Centred}, {"l1", M::L1Skeleton}, {"pca", M::PcaCentred}},
+                        "l1: the paper's L1 skeleton; centred: the skeleton, then cross-section\n"
+                        "centring; pca: centring from the principal axis"),
+      numberField("step", "step", "S", &P::step, finiteIn(atLeast(0)), "arc length between axis samples", "0.1 R"),
+      numberField("frame_neighbours", "frame-neighbours", "K", &P::frame_neighbours, between(1, 1000),
+                  "normals averaged for N_i"),
+      numberField("working_point_count", "working-points", "N", &P::working_point_count, between(100, 1e7),
+                  "voxel-evened copy for the skeleton"),
+      numberField("min_elongation", "min-elongation", "E", &P::min_elongation, atLeast(1),
+                  "smallest ratio of the two largest PCA eigenvalues"),
+      numberField("sample_count", "samples", "N", &P::sample_count, between(10, 1e5), "skeleton samples"),
+      numberField("repulsion", "repulsion", "MU", &P::repulsion, between(0, 0.5, false, true),
+                  "skeleton repulsion, in [0, 0.5)"),
+      numberField("initial_neighbourhood", "h0", "H", &P::initial_neighbourhood, finiteIn(atLeast(0)),
+                  "skeleton initial neighbourhood", "2 d_bb / cbrt |Q|"),
+      numberField("neighbourhood_growth", "growth", "G", &P::neighbourhood_growth, finiteIn(above(0)),
+                  "h growth per stage, a fraction of h0"),
+      numberField("linearity", "linearity", "S", &P::linearity, between(0, 1, true), "sigma of a sample on a curve"),
+      numberField("linear_fraction", "linear-fraction", "F", &P::linear_fraction, between(0, 1, true),
+                  "fraction of linear samples that stops the skeleton"),
+      numberField("max_stages", "max-stages", "N", &P::max_stages, between(1, 1000), "skeleton stages at most"),
+      numberField("max_iterations", "max-iterations", "N", &P::max_iterations, between(1, 1000),
+                  "skeleton iterations per stage at most"),
+      numberField("convergence_tolerance", "tolerance", "T", &P::convergence_tolerance, above(0),
+                  "a stage ends when no sample moves T h0"),
+      numberField("twig_length", "twig-length", "L", &P::twig_length, finiteIn(atLeast(0)),
+                  "skeleton twigs pruned at forks", "2 R"),
+      numberField("centring_passes", "centring-passes", "N", &P::centring_passes, between(0, 100),
+                  "cross-section centring passes"),
+      numberField("slab_thickness", "slab", "T", &P::slab_thickness, finiteIn(atLeast(0)), "centring slab thickness",
+                  "0.5 R, a short limb's length / 8;\nat least the axis length * 100 / N"),
+      numberField("smoothing_bandwidth", "bandwidth", "B", &P::smoothing_bandwidth, finiteIn(atLeast(0)),
+                  "smoothing of the centres along the axis", "R"),
+      numberField("end_percentile", "end-percentile", "P", &P::end_percentile, between(0.5, 1, true),
+                  "percentile of the projection the free ends reach"),
+      numberField("trim_threshold", "trim", "T", &P::trim_threshold, above(0),
+                  "circle-fit trimming, robust deviations"),
+      switchField<P>("angular_weighting", "no-angular-weighting", &P::angular_weighting, false,
+                     "fit the sections without inverse angular density weights"),
+      numberField("fork_margin", "fork-margin", "L", &P::fork_margin, finiteIn(atLeast(0)),
+                  "length next to a fork left unrefined", "2 R")};
+  return table;
+}
+
+namespace
+{
+/** \brief The first field out of its range, named, or an empty string. */
 std::string
 invalidParameter(const MedialAxisParameters& p)
 {
-  using namespace detail;
-  const std::string bad = firstOutOfRange({{"step", p.step, finiteIn(atLeast(0))},
-                                           {"frame_neighbours", p.frame_neighbours, between(1, 1000)},
-                                           {"working_point_count", p.working_point_count, between(100, 1e7)},
-                                           {"min_elongation", p.min_elongation, atLeast(1)},
-                                           {"sample_count", p.sample_count, between(10, 1e5)},
-                                           {"repulsion", p.repulsion, between(0, 0.5, false, true)},
-                                           {"initial_neighbourhood", p.initial_neighbourhood, finiteIn(atLeast(0))},
-                                           {"neighbourhood_growth", p.neighbourhood_growth, finiteIn(above(0))},
-                                           {"linearity", p.linearity, between(0, 1, true)},
-                                           {"linear_fraction", p.linear_fraction, between(0, 1, true)},
-                                           {"max_stages", p.max_stages, between(1, 1000)},
-                                           {"max_iterations", p.max_iterations, between(1, 1000)},
-                                           {"convergence_tolerance", p.convergence_tolerance, above(0)},
-                                           {"twig_length", p.twig_length, finiteIn(atLeast(0))},
-                                           {"centring_passes", p.centring_passes, between(0, 100)},
-                                           {"slab_thickness", p.slab_thickness, finiteIn(atLeast(0))},
-                                           {"smoothing_bandwidth", p.smoothing_bandwidth, finiteIn(atLeast(0))},
-                                           {"end_percentile", p.end_percentile, between(0.5, 1, true)},
-                                           {"trim_threshold", p.trim_threshold, above(0)},
-                                           {"fork_margin", p.fork_margin, finiteIn(atLeast(0))}});
-  return bad;
+  return detail::firstOutOfRange(parameterTable<MedialAxisParameters>(), p);
 }
 
 std::string

@@ -16,6 +16,7 @@
 
 #include "test_support.h"
 
+#include <pcl_decoration/parameter_table.h>
 #include <pcl_decoration/point_types.h>
 #include <pcl_decoration/synthetic_limb.h>
 
@@ -54,6 +55,32 @@ struct AwkwardCloud
   bool limb_like = false;
   bool hopeless = false;  ///< fewer than ten distinct finite points: every stage must refuse it
 };
+
+/** The fields of the parameter struct \a P of one \a kind, from the library's table
+ *  (pcl_decoration::parameterTable): the parameter sweeps try every field the stage checks. */
+template <typename P>
+std::vector<const pcl_decoration::ParameterField<P>*>
+fieldsOf(typename pcl_decoration::ParameterField<P>::Kind kind)
+{
+  std::vector<const pcl_decoration::ParameterField<P>*> fields;
+  for (const auto& field : pcl_decoration::parameterTable<P>())
+    if (field.kind == kind)
+      fields.push_back(&field);
+  return fields;
+}
+
+/** The options of \a P's table that take a value, as "<prefix><option>": what a tool that
+ *  registers the table must accept or refuse cleanly. */
+template <typename P>
+std::vector<std::string>
+valueOptions(const std::string& prefix)
+{
+  std::vector<std::string> options;
+  for (const auto& field : pcl_decoration::parameterTable<P>())
+    if (!field.option.empty() && field.kind != pcl_decoration::ParameterField<P>::Kind::Switch)
+      options.push_back(prefix + field.option);
+  return options;
+}
 
 /** A small decorated arm (the "arm" preset at \a points points, seed 3), labelled. */
 inline pcl::PointCloud<pcl::PointXYZL>

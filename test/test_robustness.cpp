@@ -21,7 +21,7 @@
 #include <pcl_decoration/height_refinement.h>
 #include <pcl_decoration/io.h>
 #include <pcl_decoration/medial_axis_estimation.h>
-#include <pcl_decoration/parameter_set.h>
+#include <pcl_decoration/parameter_table.h>
 #include <pcl_decoration/rectangular_surface_classification.h>
 #include <pcl_decoration/synthetic_limb.h>
 #include <pcl_decoration/template_decoration_segmentation.h>
@@ -37,6 +37,7 @@
 #include <fstream>
 #include <functional>
 #include <limits>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -559,6 +560,71 @@ TEST(RobustnessParameters, RangesHoldTheirBoundsAndSayThem)
   EXPECT_EQ(firstOutOfRange({{"a", 1, non_negative}, {"b", 2.5, positive}}), "");
 }
 
+namespace
+{
+/** The invariants of one table: every field named as a C++ identifier, every default inside its
+ *  range, the choices' words those the struct's value is shown by; collects the options in
+ *  \a options ("<prefix><option>"), each new. */
+template <typename P>
+void
+expectSoundTable(const std::string& prefix, std::set<std::string>& options)
+{
+  using Kind = typename ParameterField<P>::Kind;
+  const P defaults;
+  std::set<std::string> names;
+  for (const ParameterField<P>& field : parameterTable<P>())
+  {
+    SCOPED_TRACE(field.name);
+    EXPECT_TRUE(names.insert(field.name).second) << "twice in its table";
+    EXPECT_TRUE(!field.name.empty() &&
+                field.name.find_first_not_of("abcdefghijklmnopqrstuvwxyz_0123456789") == std::string::npos);
+    if (field.kind == Kind::Real || field.kind == Kind::Count)
+      EXPECT_TRUE(field.range.contains(field.get(defaults))) << field.get(defaults) << " not " << field.range.text();
+    if (field.kind == Kind::Choice)
+    {
+      EXPECT_FALSE(field.choices.empty());
+      EXPECT_FALSE(field.shown(defaults).empty()) << "the default is none of the choices";
+    }
+    if (field.kind == Kind::Switch)
+      EXPECT_NE(field.get(defaults) != 0., field.switch_to) << "a switch sets the default";
+    if (field.option.empty())
+      continue;
+    EXPECT_EQ(field.option.find_first_not_of("abcdefghijklmnopqrstuvwxyz-0123456789"), std::string::npos);
+    EXPECT_TRUE(options.insert(prefix + field.option).second) << prefix << field.option << " twice";
+    EXPECT_EQ(field.value.empty(), field.kind == Kind::Switch);
+    EXPECT_FALSE(field.help.empty());
+  }
+}
+}  // namespace
+
+// The one table per parameter struct that the stages' checks, the tools' options and the sweeps
+// below read: sound, and no option twice in the tool that registers them all.
+TEST(RobustnessParameters, TablesAreSound)
+{
+  std::set<std::string> segment_options;
+  expectSoundTable<DecorationSegmentationParameters>("--", segment_options);
+  expectSoundTable<MedialAxisParameters>("--axis-", segment_options);
+  expectSoundTable<TemplateSegmentationParameters>("--", segment_options);
+  expectSoundTable<BSplineSurfaceParameters>("--", segment_options);
+  expectSoundTable<HeightRefinementParameters>("--", segment_options);
+  EXPECT_GE(segment_options.size(), 70u);
+  // A count set from any number is defined: truncated, and saturated at its type's bounds.
+  const auto& table = parameterTable<BSplineSurfaceParameters>();
+  const auto max_rounds =
+      std::find_if(table.begin(), table.end(), [](const auto& f) { return f.name == "max_rounds"; });
+  ASSERT_NE(max_rounds, table.end());
+  BSplineSurfaceParameters p;
+  max_rounds->set(p, 7.9);
+  EXPECT_EQ(p.max_rounds, 7);
+  max_rounds->set(p, 1e300);
+  EXPECT_EQ(p.max_rounds, std::numeric_limits<int>::max());
+  max_rounds->set(p, -kInf);
+  EXPECT_EQ(p.max_rounds, std::numeric_limits<int>::lowest());
+  max_rounds->set(p, kNaN);
+  EXPECT_EQ(p.max_rounds, 0);
+  EXPECT_EQ(detail::firstOutOfRange(table, p), "invalid parameter max_rounds = 0 (must be >= 1)");
+}
+
 TEST(RobustnessParameters, MedialAxisEstimation)
 {
   const Fixture& f = fixture();
@@ -578,41 +644,22 @@ TEST(RobustnessParameters, MedialAxisEstimation)
   };
   using Real = std::function<std::string(double)>;
   using Count = std::function<std::string(int)>;
-  const std::vector<std::pair<std::string, float MedialAxisParameters::*>> reals{
-      {"step", &MedialAxisParameters::step},
-      {"min_elongation", &MedialAxisParameters::min_elongation},
-      {"repulsion", &MedialAxisParameters::repulsion},
-      {"initial_neighbourhood", &MedialAxisParameters::initial_neighbourhood},
-      {"neighbourhood_growth", &MedialAxisParameters::neighbourhood_growth},
-      {"linearity", &MedialAxisParameters::linearity},
-      {"linear_fraction", &MedialAxisParameters::linear_fraction},
-      {"convergence_tolerance", &MedialAxisParameters::convergence_tolerance},
-      {"twig_length", &MedialAxisParameters::twig_length},
-      {"slab_thickness", &MedialAxisParameters::slab_thickness},
-      {"smoothing_bandwidth", &MedialAxisParameters::smoothing_bandwidth},
-      {"end_percentile", &MedialAxisParameters::end_percentile},
-      {"trim_threshold", &MedialAxisParameters::trim_threshold},
-      {"fork_margin", &MedialAxisParameters::fork_margin}};
+  using Kind = ParameterField<MedialAxisParameters>::Kind;
+  const auto reals = fieldsOf<MedialAxisParameters>(Kind::Real);
   // Each run is a whole estimation on the fixture's arm; under the sanitizers each parameter tries
-  // one of the bad values, in turn (sweepShare: the 14 parameters still try every value).
+  // one of the bad values, in turn (sweepShare: the parameters still try every value).
   for (std::size_t k = 0; k < reals.size(); ++k)
-    for (const MedialAxisMethod method : {MedialAxisMethod::Centred})  // skeleton and centring both
-      tryValues<double>(reals[k].first, sweepShare(kBadReals, k), Real([&, m = reals[k].second, method](double v) {
-                          return run([&](MedialAxisParameters& p) {
-                            p.method = method;
-                            p.*m = static_cast<float>(v);
-                          });
-                        }));
-  const std::vector<std::pair<std::string, int MedialAxisParameters::*>> counts{
-      {"frame_neighbours", &MedialAxisParameters::frame_neighbours},
-      {"working_point_count", &MedialAxisParameters::working_point_count},
-      {"sample_count", &MedialAxisParameters::sample_count},
-      {"max_stages", &MedialAxisParameters::max_stages},
-      {"max_iterations", &MedialAxisParameters::max_iterations},
-      {"centring_passes", &MedialAxisParameters::centring_passes}};
+    tryValues<double>(reals[k]->name, sweepShare(kBadReals, k), Real([&, field = reals[k]](double v) {
+                        return run([&](MedialAxisParameters& p) {
+                          p.method = MedialAxisMethod::Centred;  // skeleton and centring both
+                          field->set(p, v);
+                        });
+                      }));
+  const auto counts = fieldsOf<MedialAxisParameters>(Kind::Count);
   for (std::size_t k = 0; k < counts.size(); ++k)
-    tryValues<int>(counts[k].first, sweepShare(kBadCounts, k, kBadCounts.size() / 4),
-                   Count([&, m = counts[k].second](int v) { return run([&](MedialAxisParameters& p) { p.*m = v; }); }));
+    tryValues<int>(
+        counts[k]->name, sweepShare(kBadCounts, k, kBadCounts.size() / 4),
+        Count([&, field = counts[k]](int v) { return run([&](MedialAxisParameters& p) { field->set(p, v); }); }));
 }
 
 TEST(RobustnessParameters, TinySlabThicknessIsRaisedToHoldPoints)
@@ -723,25 +770,14 @@ TEST(RobustnessParameters, TemplateDecorationSegmentation)
       EXPECT_TRUE(decoration.empty() && background.empty());
     return tds.getErrorMessage();
   };
-  const std::vector<std::pair<std::string, double TemplateSegmentationParameters::*>> reals{
-      {"threshold", &TemplateSegmentationParameters::threshold},
-      {"level", &TemplateSegmentationParameters::level},
-      {"level_sigmas", &TemplateSegmentationParameters::level_sigmas},
-      {"min_level", &TemplateSegmentationParameters::min_level},
-      {"min_step", &TemplateSegmentationParameters::min_step},
-      {"radius", &TemplateSegmentationParameters::radius},
-      {"ramp_half_width", &TemplateSegmentationParameters::ramp_half_width},
-      {"window_half_width", &TemplateSegmentationParameters::window_half_width},
-      {"step_height", &TemplateSegmentationParameters::step_height},
-      {"edge_width", &TemplateSegmentationParameters::edge_width},
-      {"max_region_length", &TemplateSegmentationParameters::max_region_length}};
-  for (const auto& [name, member] : reals)
+  for (const auto* field :
+       fieldsOf<TemplateSegmentationParameters>(ParameterField<TemplateSegmentationParameters>::Kind::Real))
     for (const CandidateRule rule : {CandidateRule::FootAndTop, CandidateRule::EveryAreaEdge})
-      tryValues<double>(name, kBadReals, std::function<std::string(double)>([&, m = member, rule](double v) {
+      tryValues<double>(field->name, kBadReals, std::function<std::string(double)>([&, field, rule](double v) {
                           return run([&](TemplateSegmentationParameters& p) {
                             p.rule = rule;
                             p.extend_to_minimum = rule == CandidateRule::EveryAreaEdge;
-                            p.*m = v;
+                            field->set(p, v);
                           });
                         }));
   // 2147483647: RobustnessParameters.HugeCountsAreRefused.
@@ -768,25 +804,18 @@ TEST(RobustnessParameters, BSplineSurfaceFittingAndHeightRefinement)
       EXPECT_EQ(fitting.getHeights().size(), f.cloud->size());
     return fitting.getErrorMessage();
   };
-  const std::vector<std::pair<std::string, double BSplineSurfaceParameters::*>> reals{
-      {"knot_spacing", &BSplineSurfaceParameters::knot_spacing},
-      {"smoothness", &BSplineSurfaceParameters::smoothness},
-      {"upper_cut", &BSplineSurfaceParameters::upper_cut},
-      {"lower_cut", &BSplineSurfaceParameters::lower_cut}};
-  for (const auto& [name, member] : reals)
-    tryValues<double>(name, kBadReals, std::function<std::string(double)>([&, m = member](double v) {
+  using FitKind = ParameterField<BSplineSurfaceParameters>::Kind;
+  for (const auto* field : fieldsOf<BSplineSurfaceParameters>(FitKind::Real))
+    tryValues<double>(field->name, kBadReals, std::function<std::string(double)>([&, field](double v) {
                         BSplineSurfaceParameters p;
-                        p.*m = v;
+                        field->set(p, v);
                         BSplineSurface::Ptr base;
                         return fit(p, base);
                       }));
-  const std::vector<std::pair<std::string, int BSplineSurfaceParameters::*>> counts{
-      {"angular_knots", &BSplineSurfaceParameters::angular_knots},
-      {"max_rounds", &BSplineSurfaceParameters::max_rounds}};
-  for (const auto& [name, member] : counts)
-    tryValues<int>(name, kBadCounts, std::function<std::string(int)>([&, m = member](int v) {
+  for (const auto* field : fieldsOf<BSplineSurfaceParameters>(FitKind::Count))
+    tryValues<int>(field->name, kBadCounts, std::function<std::string(int)>([&, field](int v) {
                      BSplineSurfaceParameters p;
-                     p.*m = v;
+                     field->set(p, v);
                      BSplineSurface::Ptr base;
                      return fit(p, base);
                    }));
@@ -807,39 +836,19 @@ TEST(RobustnessParameters, BSplineSurfaceFittingAndHeightRefinement)
       EXPECT_TRUE(decoration.empty());
     return refinement.getErrorMessage();
   };
-  const std::vector<std::pair<std::string, double HeightRefinementParameters::*>> height_reals{
-      {"smoothing_reach", &HeightRefinementParameters::smoothing_reach},
-      {"blob_threshold", &HeightRefinementParameters::blob_threshold},
-      {"min_blob_area", &HeightRefinementParameters::min_blob_area},
-      {"min_peak", &HeightRefinementParameters::min_peak},
-      {"peak_radius", &HeightRefinementParameters::peak_radius},
-      {"peak_percentile", &HeightRefinementParameters::peak_percentile},
-      {"peak_fraction", &HeightRefinementParameters::peak_fraction},
-      {"stray_factor", &HeightRefinementParameters::stray_factor},
-      {"height_weight", &HeightRefinementParameters::height_weight},
-      {"max_rim_rise", &HeightRefinementParameters::max_rim_rise},
-      {"min_rim_slope", &HeightRefinementParameters::min_rim_slope},
-      {"proud_height", &HeightRefinementParameters::proud_height},
-      {"max_part_height", &HeightRefinementParameters::max_part_height},
-      {"end_zone", &HeightRefinementParameters::end_zone},
-      {"max_part_width", &HeightRefinementParameters::max_part_width},
-      {"max_soft_rim_rise", &HeightRefinementParameters::max_soft_rim_rise},
-      {"min_hump_plateau", &HeightRefinementParameters::min_hump_plateau}};
-  for (const auto& [name, member] : height_reals)
-    tryValues<double>(name, kBadReals, std::function<std::string(double)>([&, m = member](double v) {
+  using HeightKind = ParameterField<HeightRefinementParameters>::Kind;
+  for (const auto* field : fieldsOf<HeightRefinementParameters>(HeightKind::Real))
+    tryValues<double>(field->name, kBadReals, std::function<std::string(double)>([&, field](double v) {
                         HeightRefinementParameters p;
-                        p.*m = v;
+                        field->set(p, v);
                         return refine(p);
                       }));
-  const std::vector<std::pair<std::string, int HeightRefinementParameters::*>> height_counts{
-      {"smoothing_neighbours", &HeightRefinementParameters::smoothing_neighbours},
-      {"label_neighbours", &HeightRefinementParameters::label_neighbours}};
   // label_neighbours 2147483647: RobustnessParameters.HugeCountsAreRefused.
-  for (const auto& [name, member] : height_counts)
-    tryValues<int>(name, {0, -1, -2147483647 - 1, name == "label_neighbours" ? 1000 : 2147483647},
-                   std::function<std::string(int)>([&, m = member](int v) {
+  for (const auto* field : fieldsOf<HeightRefinementParameters>(HeightKind::Count))
+    tryValues<int>(field->name, {0, -1, -2147483647 - 1, field->name == "label_neighbours" ? 1000 : 2147483647},
+                   std::function<std::string(int)>([&, field](int v) {
                      HeightRefinementParameters p;
-                     p.*m = v;
+                     field->set(p, v);
                      return refine(p);
                    }));
 }
@@ -861,39 +870,35 @@ TEST(RobustnessParameters, Pipeline)
       EXPECT_TRUE(parts.empty());
     return pipeline.getErrorMessage();
   };
-  const std::vector<std::pair<std::string, double DecorationSegmentationParameters::*>> reals{
-      {"point_spacing", &DecorationSegmentationParameters::point_spacing},
-      {"graph_radius", &DecorationSegmentationParameters::graph_radius},
-      {"sor_stddev", &DecorationSegmentationParameters::sor_stddev},
-      {"cluster_tolerance", &DecorationSegmentationParameters::cluster_tolerance},
-      {"piece_gap", &DecorationSegmentationParameters::piece_gap},
-      {"part_height_fraction", &DecorationSegmentationParameters::part_height_fraction}};
+  using Kind = ParameterField<DecorationSegmentationParameters>::Kind;
+  const auto reals = fieldsOf<DecorationSegmentationParameters>(Kind::Real);
   // Each run is a whole pipeline on the fixture's arm; under the sanitizers each parameter goes
   // through one of the two methods with a quarter of the bad values, in turn (sweepShare): every
   // bad value is still tried, and each method on half the parameters.
   const std::vector<SegmentationMethod> methods{SegmentationMethod::Refined, SegmentationMethod::Template};
   for (std::size_t k = 0; k < reals.size(); ++k)
     for (const SegmentationMethod method : sweepShare(methods, k))
-      tryValues<double>(reals[k].first, sweepShare(kBadReals, k, kBadReals.size() / 4),
-                        std::function<std::string(double)>([&, m = reals[k].second, method](double v) {
+      tryValues<double>(reals[k]->name, sweepShare(kBadReals, k, kBadReals.size() / 4),
+                        std::function<std::string(double)>([&, field = reals[k], method](double v) {
                           return run([&](DecorationSegmentationParameters& p) {
                             p.method = method;
                             p.refined_modification = true;
-                            p.*m = v;
+                            field->set(p, v);
                           });
                         }));
-  const std::vector<std::pair<std::string, int DecorationSegmentationParameters::*>> counts{
-      {"sector_count", &DecorationSegmentationParameters::sector_count},
-      {"sor_mean_k", &DecorationSegmentationParameters::sor_mean_k},
-      {"min_cluster_size", &DecorationSegmentationParameters::min_cluster_size}};
+  // template_sample, a size, takes the values below instead.
+  std::vector<const ParameterField<DecorationSegmentationParameters>*> counts;
+  for (const auto* field : fieldsOf<DecorationSegmentationParameters>(Kind::Count))
+    if (field->name != "template_sample")
+      counts.push_back(field);
   for (std::size_t k = 0; k < counts.size(); ++k)
     for (const SegmentationMethod method : sweepShare(methods, k))
-      tryValues<int>(counts[k].first, sweepShare(kBadCounts, k, kBadCounts.size() / 2),
-                     std::function<std::string(int)>([&, m = counts[k].second, method](int v) {
+      tryValues<int>(counts[k]->name, sweepShare(kBadCounts, k, kBadCounts.size() / 2),
+                     std::function<std::string(int)>([&, field = counts[k], method](int v) {
                        return run([&](DecorationSegmentationParameters& p) {
                          p.method = method;
                          p.refined_modification = true;
-                         p.*m = v;
+                         field->set(p, v);
                        });
                      }));
   // A template sample of a few points (or none left: more than the cloud) is no error of the input.

@@ -11,7 +11,12 @@
 #include "robustness_support.h"
 #include "test_support.h"
 
+#include <pcl_decoration/bspline_surface_fitting.h>
+#include <pcl_decoration/decoration_segmentation_pipeline.h>
+#include <pcl_decoration/height_refinement.h>
 #include <pcl_decoration/io.h>
+#include <pcl_decoration/medial_axis_parameters.h>
+#include <pcl_decoration/template_decoration_segmentation.h>
 
 #include <gtest/gtest.h>
 
@@ -339,123 +344,48 @@ tryOptionValues(const std::string& tool, const std::vector<std::string>& names)
 }
 }  // namespace
 
+namespace
+{
+/** \a lists one after the other: the value options of the tables a tool registers, then the
+ *  tool's own options. */
+std::vector<std::string>
+concatenated(const std::vector<std::vector<std::string>>& lists)
+{
+  std::vector<std::string> all;
+  for (const auto& list : lists)
+    all.insert(all.end(), list.begin(), list.end());
+  return all;
+}
+}  // namespace
+
 TEST(RobustnessTools, SegmentOptionValues)
 {
-  tryOptionValues("segment", {"--sectors",
-                              "--spacing",
-                              "--graph-radius",
-                              "--template-sample",
-                              "--threshold",
-                              "--level",
-                              "--level-sigmas",
-                              "--min-level",
-                              "--min-step",
-                              "--ramp-half-width",
-                              "--window-half-width",
-                              "--step-height",
-                              "--half-samples",
-                              "--edge-width",
-                              "--max-region-length",
-                              "--sor-k",
-                              "--sor-stddev",
-                              "--cluster-tolerance",
-                              "--piece-gap",
-                              "--min-cluster-size",
-                              "--part-height-fraction",
-                              "--knot-spacing",
-                              "--angular-knots",
-                              "--smoothness",
-                              "--upper-cut",
-                              "--lower-cut",
-                              "--max-rounds",
-                              "--smoothing-neighbours",
-                              "--label-neighbours",
-                              "--smoothing-reach",
-                              "--blob-threshold",
-                              "--min-blob-area",
-                              "--min-peak",
-                              "--peak-radius",
-                              "--peak-percentile",
-                              "--peak-fraction",
-                              "--stray-factor",
-                              "--height-weight",
-                              "--max-rim-rise",
-                              "--min-rim-slope",
-                              "--proud-height",
-                              "--max-part-height",
-                              "--end-zone",
-                              "--max-part-width",
-                              "--max-soft-rim-rise",
-                              "--min-hump-plateau",
-                              "--mesh-points",
-                              "--method",
-                              "--rule",
-                              "--chunk-points"});
+  using namespace pcl_decoration;
+  tryOptionValues("segment", concatenated({valueOptions<DecorationSegmentationParameters>("--"),
+                                           valueOptions<TemplateSegmentationParameters>("--"),
+                                           valueOptions<BSplineSurfaceParameters>("--"),
+                                           valueOptions<HeightRefinementParameters>("--"),
+                                           {"--mesh-points", "--chunk-points"}}));
 }
 
 TEST(RobustnessTools, SegmentAxisOptionValues)
 {
-  tryOptionValues("segment", {"--axis-step",
-                              "--axis-frame-neighbours",
-                              "--axis-working-points",
-                              "--axis-min-elongation",
-                              "--axis-samples",
-                              "--axis-repulsion",
-                              "--axis-h0",
-                              "--axis-growth",
-                              "--axis-linearity",
-                              "--axis-linear-fraction",
-                              "--axis-max-stages",
-                              "--axis-max-iterations",
-                              "--axis-tolerance",
-                              "--axis-twig-length",
-                              "--axis-centring-passes",
-                              "--axis-slab",
-                              "--axis-bandwidth",
-                              "--axis-end-percentile",
-                              "--axis-trim",
-                              "--axis-fork-margin",
-                              "--axis-method"});
+  tryOptionValues("segment", valueOptions<pcl_decoration::MedialAxisParameters>("--axis-"));
 }
 
 TEST(RobustnessTools, MedialAxisOptionValues)
 {
-  tryOptionValues("medial_axis", {"--step",
-                                  "--frame-neighbours",
-                                  "--working-points",
-                                  "--min-elongation",
-                                  "--samples",
-                                  "--repulsion",
-                                  "--h0",
-                                  "--growth",
-                                  "--linearity",
-                                  "--linear-fraction",
-                                  "--max-stages",
-                                  "--max-iterations",
-                                  "--tolerance",
-                                  "--twig-length",
-                                  "--centring-passes",
-                                  "--slab",
-                                  "--bandwidth",
-                                  "--end-percentile",
-                                  "--trim",
-                                  "--fork-margin",
-                                  "--mesh-samples",
-                                  "--seed",
-                                  "--method"});
+  tryOptionValues("medial_axis", concatenated({valueOptions<pcl_decoration::MedialAxisParameters>("--"),
+                                               {"--mesh-samples", "--seed"}}));
 }
 
 TEST(RobustnessTools, ProfilesBaseSurfaceAndSweepOptionValues)
 {
+  using namespace pcl_decoration;
   tryOptionValues("profiles", {"--sectors", "--spacing", "--radius", "--ring", "--strip", "--mesh-points"});
-  tryOptionValues("base_surface",
-                  {"--knot-spacing",     "--angular-knots",   "--smoothness",           "--upper-cut",
-                   "--lower-cut",        "--max-rounds",      "--smoothing-neighbours", "--label-neighbours",
-                   "--smoothing-reach",  "--blob-threshold",  "--min-blob-area",        "--min-peak",
-                   "--peak-radius",      "--peak-percentile", "--peak-fraction",        "--stray-factor",
-                   "--height-weight",    "--max-rim-rise",    "--min-rim-slope",        "--proud-height",
-                   "--max-part-height",  "--end-zone",        "--max-part-width",       "--max-soft-rim-rise",
-                   "--min-hump-plateau", "--mesh-samples"});
+  tryOptionValues("base_surface", concatenated({valueOptions<BSplineSurfaceParameters>("--"),
+                                                valueOptions<HeightRefinementParameters>("--"),
+                                                {"--mesh-samples"}}));
   tryOptionValues("threshold_sweep", {"--from", "--to", "--step", "--rule"});
 }
 

@@ -7,7 +7,7 @@
  */
 
 #include <pcl_decoration/bspline_surface.h>
-#include <pcl_decoration/parameter_set.h>
+#include <pcl_decoration/parameter_table.h>
 #include <pcl_decoration/stage.h>
 
 #include <pcl/pcl_base.h>
@@ -34,6 +34,10 @@ struct HoleFillingParameters
       0.5;  ///< smallest hole filled, in the points its area holds at the density (smaller: the scan's own gaps)
   std::uint32_t seed = 1;  ///< of the jitter of the generated points
 };
+
+/** \brief The fields of HoleFillingParameters: names and ranges. */
+template <>
+const ParameterTable<HoleFillingParameters>& parameterTable<HoleFillingParameters>();
 
 namespace detail
 {

@@ -7,7 +7,7 @@
 
 #include <pcl_decoration/bspline_surface.h>
 #include <pcl_decoration/limb_chart.h>
-#include <pcl_decoration/parameter_set.h>
+#include <pcl_decoration/parameter_table.h>
 #include <pcl_decoration/point_types.h>
 #include <pcl_decoration/stage.h>
 
@@ -34,6 +34,10 @@ struct BSplineSurfaceParameters
   double lower_cut = 6.;  ///< residuals below -lower_cut sigma get weight 0 (holes' rims, inner strays)
   int max_rounds = 10;    ///< trimmed reweighting rounds at most
 };
+
+/** \brief The fields of BSplineSurfaceParameters: names, ranges, the tools' options. */
+template <>
+const ParameterTable<BSplineSurfaceParameters>& parameterTable<BSplineSurfaceParameters>();
 
 namespace detail
 {

@@ -6,7 +6,7 @@
  */
 
 #include <pcl_decoration/decoration_segmentation_pipeline.h>
-#include <pcl_decoration/parameter_set.h>
+#include <pcl_decoration/parameter_table.h>
 #include <pcl_decoration/stage.h>
 
 #include <pcl/pcl_base.h>
@@ -34,6 +34,10 @@ struct ChunkParameters
    *  up to twice this, so slabs pay off on limbs much longer than 2 R (design.md §1). */
   double overlap = 1.;
 };
+
+/** \brief The fields of ChunkParameters: names and ranges. */
+template <>
+const ParameterTable<ChunkParameters>& parameterTable<ChunkParameters>();
 
 namespace detail
 {

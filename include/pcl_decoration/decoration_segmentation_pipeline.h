@@ -15,7 +15,7 @@
 #include <pcl_decoration/height_refinement.h>
 #include <pcl_decoration/limb_chart.h>
 #include <pcl_decoration/medial_axis_estimation.h>
-#include <pcl_decoration/parameter_set.h>
+#include <pcl_decoration/parameter_table.h>
 #include <pcl_decoration/point_types.h>
 #include <pcl_decoration/stage.h>
 #include <pcl_decoration/template_decoration_segmentation.h>
@@ -84,6 +84,10 @@ struct DecorationSegmentationParameters
    *  background drops the decoration's rim points (docs/design.md §1). */
   bool refined_modification = false;
 };
+
+/** \brief The fields of DecorationSegmentationParameters: names, ranges, the tools' options. */
+template <>
+const ParameterTable<DecorationSegmentationParameters>& parameterTable<DecorationSegmentationParameters>();
 
 /** \brief Wall-clock seconds of each stage of the last segment(). */
 struct DecorationSegmentationTimings

@@ -7,7 +7,7 @@
  */
 
 #include <pcl_decoration/bspline_surface.h>
-#include <pcl_decoration/parameter_set.h>
+#include <pcl_decoration/parameter_table.h>
 #include <pcl_decoration/stage.h>
 
 #include <pcl/PolygonMesh.h>
@@ -30,6 +30,10 @@ struct DecorationSolidParameters
   int rim_cells = 2;          ///< cells around the part whose surrounding points give the foot of its flank
   double min_thickness = 0.;  ///< the thinnest the solid gets (its rim walls); 0: 2e-4 R
 };
+
+/** \brief The fields of DecorationSolidParameters: names and ranges. */
+template <>
+const ParameterTable<DecorationSolidParameters>& parameterTable<DecorationSolidParameters>();
 
 /** \brief What DecorationSolid::compute measured. */
 struct DecorationSolidInfo

@@ -7,7 +7,7 @@
 
 #include <pcl_decoration/bspline_surface.h>
 #include <pcl_decoration/impl/huge_page_allocator.h>
-#include <pcl_decoration/parameter_set.h>
+#include <pcl_decoration/parameter_table.h>
 #include <pcl_decoration/stage.h>
 
 #include <pcl/pcl_base.h>
@@ -94,6 +94,10 @@ struct HeightRefinementParameters
    *  over several basins: 0.26-0.28; the real scans' tall parts 0.50-0.64); 0: off. */
   double min_hump_plateau = 0.35;
 };
+
+/** \brief The fields of HeightRefinementParameters: names, ranges, the tools' options. */
+template <>
+const ParameterTable<HeightRefinementParameters>& parameterTable<HeightRefinementParameters>();
 
 namespace detail
 {

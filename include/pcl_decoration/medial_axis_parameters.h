@@ -5,6 +5,8 @@
  *        runs: L1MedialSkeleton, CrossSectionCentring), in one struct without PCL.
  */
 
+#include <pcl_decoration/parameter_table.h>
+
 namespace pcl_decoration
 {
 /** \brief How the axis is computed. */
@@ -16,10 +18,9 @@ enum class MedialAxisMethod
 };
 
 /** \brief All parameters of MedialAxisEstimation. Zero lengths mean: derive from the cloud.
- *  compute () refuses (an error, an empty axis) a NaN, an infinite or negative length and a count
- *  out of its range: frame_neighbours 1..1000, working_point_count 100..1e7, sample_count 10..1e5,
- *  max_stages and max_iterations 1..1000, centring_passes 0..100. A step (given or 0.1 R) below
- *  1e-5 of the axis' length is widened to that. */
+ *  compute () refuses (an error, an empty axis) a value out of its range in
+ *  parameterTable<MedialAxisParameters> (): a NaN, an infinite or negative length, a count beyond
+ *  its bounds. A step (given or 0.1 R) below 1e-5 of the axis' length is widened to that. */
 struct MedialAxisParameters
 {
   MedialAxisMethod method = MedialAxisMethod::Centred;  ///< how the axis is found
@@ -49,4 +50,8 @@ struct MedialAxisParameters
   bool angular_weighting = true;    ///< the circle fits weight points by their inverse angular density
   float fork_margin = 0.f;          ///< length next to a fork left unrefined; 0: 2 R
 };
+
+/** \brief The fields of MedialAxisParameters: names, ranges, the tools' options. */
+template <>
+const ParameterTable<MedialAxisParameters>& parameterTable<MedialAxisParameters>();
 }  // namespace pcl_decoration

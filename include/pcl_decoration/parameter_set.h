@@ -100,9 +100,9 @@ parameterOutOfRange(const char* name, double value, const std::string& range)
   return line.str();
 }
 
-/** \brief The first of \a entries (a struct's fields, in its order) out of its range, as
- *  parameterOutOfRange says it, or an empty string. Each parameter struct's check is such a table
- *  (`invalidParameter`), so that a field's range is written once. */
+/** \brief The first of \a entries out of its range, as parameterOutOfRange says it, or an empty
+ *  string: the check of a stage whose parameters are members rather than a struct (a parameter
+ *  struct's check walks its ParameterTable, parameter_table.h). */
 inline std::string
 firstOutOfRange(std::initializer_list<ParameterEntry> entries)
 {

@@ -8,7 +8,7 @@
 
 #include <pcl_decoration/decoration_candidates.h>
 #include <pcl_decoration/differentiation_graph_feature.h>
-#include <pcl_decoration/parameter_set.h>
+#include <pcl_decoration/parameter_table.h>
 #include <pcl_decoration/point_types.h>
 #include <pcl_decoration/rectangular_surface_classification.h>
 #include <pcl_decoration/stage.h>
@@ -47,6 +47,10 @@ struct TemplateSegmentationParameters
   double peak_smoothing = 0.;  ///< window of a region's peak (mean height over it); 0: 6 h
   double peak_radius = 0.;     ///< search radius of the other direction's peaks; 0: r
 };
+
+/** \brief The fields of TemplateSegmentationParameters: names, ranges, the tools' options. */
+template <>
+const ParameterTable<TemplateSegmentationParameters>& parameterTable<TemplateSegmentationParameters>();
 
 namespace detail
 {
