@@ -328,6 +328,12 @@ protected:
 private:
   /** \brief segment() but for keeping the parts (parts_). */
   void segmentParts(std::vector<pcl::PointIndices>& parts);
+  /** \brief Empties every result of the last segment() (the axis, the detections, the base
+   *  surface, the chart, the limbs, the timings). */
+  void clearResults();
+  /** \brief chart_: the \a finite points charted around axis_; false (error reported) when they
+   *  cannot be. */
+  bool chartLimb(const pcl::Indices& finite);
   /** \brief Whether the last segment() gave the limbs their base surfaces (Refined); false with the
    *  error reported for \a call otherwise. */
   bool hasBaseSurfaces(const char* call);

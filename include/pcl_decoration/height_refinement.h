@@ -293,6 +293,10 @@ protected:
   using StageBase::initSurfaceCompute;
   using StageBase::surface_;
 
+  /** \brief Per entry: the chart position (s, theta), the distance r from the axis and the base
+   *  radius rho(s, theta) of its point; NaN where the point is not finite or cannot be charted. */
+  detail::HugePageVector<Eigen::Vector4d> locatedPoints() const;
+
   pcl::IndicesConstPtr seeds_;
 
   std::vector<std::uint32_t> labels_;

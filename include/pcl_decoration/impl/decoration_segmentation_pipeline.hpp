@@ -207,9 +207,8 @@ DecorationSegmentationPipeline<PointT>::computeSolid(std::size_t part, pcl::Poin
 
 template <typename PointT>
 void
-DecorationSegmentationPipeline<PointT>::segmentParts(std::vector<pcl::PointIndices>& parts)
+DecorationSegmentationPipeline<PointT>::clearResults()
 {
-  parts.clear();
   axis_.clear();
   template_decoration_.clear();
   refined_decoration_.clear();
@@ -221,6 +220,28 @@ DecorationSegmentationPipeline<PointT>::segmentParts(std::vector<pcl::PointIndic
   part_limbs_.clear();
   timings_ = DecorationSegmentationTimings();
   spacing_ = 0.;
+}
+
+template <typename PointT>
+bool
+DecorationSegmentationPipeline<PointT>::chartLimb(const pcl::Indices& finite)
+{
+  const LimbChart::Ptr chart(new LimbChart);
+  if (!chart->compute(*input_, finite, AxisCloud::ConstPtr(new AxisCloud(axis_))))
+  {
+    reportError("segment", "The points cannot be charted around the axis: " + chart->getErrorMessage());
+    return false;
+  }
+  chart_ = chart;
+  return true;
+}
+
+template <typename PointT>
+void
+DecorationSegmentationPipeline<PointT>::segmentParts(std::vector<pcl::PointIndices>& parts)
+{
+  parts.clear();
+  clearResults();
   if (!startCall("segment"))
     return;
   const DecorationSegmentationParameters& p = parameters_;
@@ -271,14 +292,11 @@ DecorationSegmentationPipeline<PointT>::segmentParts(std::vector<pcl::PointIndic
 
   // The limb chart, which every later stage reads (timed with the classification).
   watch.reset();
-  const LimbChart::Ptr chart(new LimbChart);
-  if (!chart->compute(*input_, finite, AxisCloud::ConstPtr(new AxisCloud(axis_))))
+  if (!chartLimb(finite))
   {
-    reportError("segment", "The points cannot be charted around the axis: " + chart->getErrorMessage());
     deinitCompute();
     return;
   }
-  chart_ = chart;
   timings_.classification = watch.getTimeSeconds();
 
   // 2-4. The paper's template method (Refined, of a dense cloud: on a sample).

@@ -12,6 +12,31 @@
 namespace pcl_decoration
 {
 template <typename PointT>
+detail::HugePageVector<Eigen::Vector4d>
+HeightRefinement<PointT>::locatedPoints() const
+{
+  const std::size_t count = indices_->size();
+  detail::HugePageVector<Eigen::Vector4d> located(count);  // 32 bytes a point, filled once
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t pe = 0; pe < static_cast<std::ptrdiff_t>(count); ++pe)
+  {
+    const auto e = static_cast<std::size_t>(pe);
+    located[e].setConstant(std::numeric_limits<double>::quiet_NaN());
+    const PointT& p = (*input_)[(*indices_)[e]];
+    if (!pcl::isFinite(p))
+      continue;
+    const Eigen::Vector3d c =
+        chartCoordinates(this->limb_chart_, *surface_, (*indices_)[e], p.getVector3fMap().template cast<double>());
+    if (c.allFinite())
+    {
+      const double rho = surface_->radius(c(0), c(1));
+      located[e] << c(0), c(1), c(2), rho;
+    }
+  }
+  return located;
+}
+
+template <typename PointT>
 void
 HeightRefinement<PointT>::segment(pcl::Indices& decoration)
 {
@@ -44,24 +69,7 @@ HeightRefinement<PointT>::segment(pcl::Indices& decoration)
   heights_.assign(count, nan);
   smoothed_.assign(count, nan);
   labels_.assign(count, 0);
-  // Chart position, height and base radius of each point (NaN where unusable), each on its own.
-  detail::HugePageVector<Eigen::Vector4d> located(count);  // 32 bytes a point, filled once
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t pe = 0; pe < static_cast<std::ptrdiff_t>(count); ++pe)
-  {
-    const auto e = static_cast<std::size_t>(pe);
-    located[e].setConstant(std::numeric_limits<double>::quiet_NaN());
-    const PointT& p = (*input_)[(*indices_)[e]];
-    if (!pcl::isFinite(p))
-      continue;
-    const Eigen::Vector3d c =
-        chartCoordinates(this->limb_chart_, *surface_, (*indices_)[e], p.getVector3fMap().template cast<double>());
-    if (c.allFinite())
-    {
-      const double rho = surface_->radius(c(0), c(1));
-      located[e] << c(0), c(1), c(2), rho;
-    }
-  }
+  const detail::HugePageVector<Eigen::Vector4d> located = locatedPoints();
   const detail::ChartEntries arranged = detail::arrangeOnChart(*surface_, located);
   const std::vector<std::size_t>& entry = arranged.entry;
   const Eigen::Matrix2Xd& chart = arranged.chart;
