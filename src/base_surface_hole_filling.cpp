@@ -13,13 +13,11 @@
 
 namespace pcl_decoration
 {
-template <>
-const ParameterTable<HoleFillingParameters>&
-parameterTable<HoleFillingParameters>()
+ParameterTable<HoleFillingParameters>
+parameterFields(const HoleFillingParameters*)
 {
   using P = HoleFillingParameters;
-  using namespace detail;
-  static const ParameterTable<P> table{
+  return {
       numberField("cell_size", "", "", &P::cell_size, finiteIn(atLeast(0)), "side of the fine chart cells", "g / 2"),
       numberField("density_cell_size", "", "", &P::density_cell_size, finiteIn(atLeast(0)),
                   "side of the cells the density is measured in", "8 g"),
@@ -28,7 +26,6 @@ parameterTable<HoleFillingParameters>()
       numberField("min_hole_size", "", "", &P::min_hole_size, finiteIn(atLeast(0)),
                   "smallest hole filled, in points at the density"),
       numberField("seed", "", "", &P::seed, ParameterRange(), "of the jitter of the generated points")};
-  return table;
 }
 
 namespace

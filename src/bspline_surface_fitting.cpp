@@ -12,13 +12,11 @@
 
 namespace pcl_decoration
 {
-template <>
-const ParameterTable<BSplineSurfaceParameters>&
-parameterTable<BSplineSurfaceParameters>()
+ParameterTable<BSplineSurfaceParameters>
+parameterFields(const BSplineSurfaceParameters*)
 {
   using P = BSplineSurfaceParameters;
-  using namespace detail;
-  static const ParameterTable<P> table{
+  return {
       numberField("knot_spacing", "knot-spacing", "D", &P::knot_spacing, finiteIn(atLeast(0)),
                   "knot spacing along the axis", "0.75 R"),
       numberField("angular_knots", "angular-knots", "N", &P::angular_knots, atLeast(3),
@@ -28,7 +26,6 @@ parameterTable<BSplineSurfaceParameters>()
       numberField("upper_cut", "upper-cut", "K", &P::upper_cut, above(0), "residuals above +K sigma trimmed"),
       numberField("lower_cut", "lower-cut", "K", &P::lower_cut, above(0), "residuals below -K sigma trimmed"),
       numberField("max_rounds", "max-rounds", "N", &P::max_rounds, atLeast(1), "trimmed reweighting rounds at most")};
-  return table;
 }
 
 namespace

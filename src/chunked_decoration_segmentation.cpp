@@ -5,16 +5,12 @@
 
 namespace pcl_decoration
 {
-template <>
-const ParameterTable<ChunkParameters>&
-parameterTable<ChunkParameters>()
+ParameterTable<ChunkParameters>
+parameterFields(const ChunkParameters*)
 {
   using P = ChunkParameters;
-  using namespace detail;
-  static const ParameterTable<P> table{
-      numberField("max_chunk_points", "", "", &P::max_chunk_points, atLeast(1000), "most points of one run"),
-      numberField("overlap", "", "", &P::overlap, finiteIn(above(0)), "overlap on each side of a slab, in radii")};
-  return table;
+  return {numberField("max_chunk_points", "", "", &P::max_chunk_points, atLeast(1000), "most points of one run"),
+          numberField("overlap", "", "", &P::overlap, finiteIn(above(0)), "overlap on each side of a slab, in radii")};
 }
 
 std::string

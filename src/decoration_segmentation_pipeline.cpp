@@ -10,14 +10,12 @@
 
 namespace pcl_decoration
 {
-template <>
-const ParameterTable<DecorationSegmentationParameters>&
-parameterTable<DecorationSegmentationParameters>()
+ParameterTable<DecorationSegmentationParameters>
+parameterFields(const DecorationSegmentationParameters*)
 {
   using P = DecorationSegmentationParameters;
   using S = SegmentationMethod;
-  using namespace detail;
-  static const ParameterTable<P> table{
+  return {
       choiceField<P, S>("method", "method", "NAME", &P::method, {{"refined", S::Refined}, {"template", S::Template}},
                         "refined: template, base surface, height refinement (beyond the\n"
                         "paper); template: the paper's method"),
@@ -47,7 +45,6 @@ parameterTable<DecorationSegmentationParameters>()
       switchField<P>("refined_modification", "refined-modification", &P::refined_modification, true,
                      "run the SOR passes of §3.4 after the refinement too (default off:\nmeasured, they cost accuracy "
                      "there)")};
-  return table;
 }
 
 std::string

@@ -13,18 +13,15 @@
 
 namespace pcl_decoration
 {
-template <>
-const ParameterTable<DecorationSolidParameters>&
-parameterTable<DecorationSolidParameters>()
+ParameterTable<DecorationSolidParameters>
+parameterFields(const DecorationSolidParameters*)
 {
   using P = DecorationSolidParameters;
-  using namespace detail;
-  static const ParameterTable<P> table{
+  return {
       numberField("cell_size", "", "", &P::cell_size, finiteIn(atLeast(0)), "side of the height-field cells",
                   "about 6 part points per cell"),
       numberField("rim_cells", "", "", &P::rim_cells, between(0, 1000), "cells around the part for its flank's foot"),
       numberField("min_thickness", "", "", &P::min_thickness, finiteIn(atLeast(0)), "the solid's thinnest", "2e-4 R")};
-  return table;
 }
 
 namespace

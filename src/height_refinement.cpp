@@ -21,13 +21,11 @@
 
 namespace pcl_decoration
 {
-template <>
-const ParameterTable<HeightRefinementParameters>&
-parameterTable<HeightRefinementParameters>()
+ParameterTable<HeightRefinementParameters>
+parameterFields(const HeightRefinementParameters*)
 {
   using P = HeightRefinementParameters;
-  using namespace detail;
-  static const ParameterTable<P> table{
+  return {
       numberField("smoothing_neighbours", "smoothing-neighbours", "K", &P::smoothing_neighbours, between(2, 1000),
                   "k_s, neighbours averaged for blobs"),
       numberField("label_neighbours", "label-neighbours", "K", &P::label_neighbours, between(1, 1000),
@@ -72,7 +70,6 @@ parameterTable<HeightRefinementParameters>()
       numberField("min_hump_plateau", "min-hump-plateau", "F", &P::min_hump_plateau, between(0, 1, false, true),
                   "a hump higher than 0.6 --max-part-height whose median height is\nunder F of its top is body "
                   "(a foot's ball; 0: off)")};
-  return table;
 }
 
 namespace

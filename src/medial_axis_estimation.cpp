@@ -212,14 +212,12 @@ toAxisCloud(const MedialBranch& branch, float step, int frame_neighbours)
 
 /** Upper bounds too: a huge count would allocate or loop without end (2^31 centring passes), an
  *  infinite length has no meaning. */
-template <>
-const ParameterTable<MedialAxisParameters>&
-parameterTable<MedialAxisParameters>()
+ParameterTable<MedialAxisParameters>
+parameterFields(const MedialAxisParameters*)
 {
   using P = MedialAxisParameters;
   using M = MedialAxisMethod;
-  using namespace detail;
-  static const ParameterTable<P> table{
+  return {
       choiceField<P, M>("method", "method", "M", &P::method,
                         {{"centred", M::Centred}, {"l1", M::L1Skeleton}, {"pca", M::PcaCentred}},
                         "l1: the paper's L1 skeleton; centred: the skeleton, then cross-section\n"
@@ -262,7 +260,6 @@ parameterTable<MedialAxisParameters>()
                      "fit the sections without inverse angular density weights"),
       numberField("fork_margin", "fork-margin", "L", &P::fork_margin, finiteIn(atLeast(0)),
                   "length next to a fork left unrefined", "2 R")};
-  return table;
 }
 
 namespace

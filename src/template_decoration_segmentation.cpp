@@ -7,14 +7,12 @@
 
 namespace pcl_decoration
 {
-template <>
-const ParameterTable<TemplateSegmentationParameters>&
-parameterTable<TemplateSegmentationParameters>()
+ParameterTable<TemplateSegmentationParameters>
+parameterFields(const TemplateSegmentationParameters*)
 {
   using P = TemplateSegmentationParameters;
   using R = CandidateRule;
-  using namespace detail;
-  static const ParameterTable<P> table{
+  return {
       numberField("threshold", "threshold", "T", &P::threshold, finiteIn(ParameterRange()),
                   "smallest similarity mu_k of a start or an end"),
       choiceField<P, R>("rule", "rule", "R", &P::rule, {{"foot-top", R::FootAndTop}, {"literal", R::EveryAreaEdge}},
@@ -46,7 +44,6 @@ parameterTable<TemplateSegmentationParameters>()
                   "window of a region's peak height", "6 h"),
       numberField("peak_radius", "template-peak-radius", "D", &P::peak_radius, finiteIn(atLeast(0)),
                   "radius for the other direction's peaks", "r")};
-  return table;
 }
 
 std::string

@@ -35,9 +35,8 @@ struct HoleFillingParameters
   std::uint32_t seed = 1;  ///< of the jitter of the generated points
 };
 
-/** \brief The fields of HoleFillingParameters: names and ranges. */
-template <>
-const ParameterTable<HoleFillingParameters>& parameterTable<HoleFillingParameters>();
+/** \brief The fields of HoleFillingParameters (names and ranges), for parameterTable(). */
+ParameterTable<HoleFillingParameters> parameterFields(const HoleFillingParameters*);
 
 namespace detail
 {

@@ -35,9 +35,8 @@ struct BSplineSurfaceParameters
   int max_rounds = 10;    ///< trimmed reweighting rounds at most
 };
 
-/** \brief The fields of BSplineSurfaceParameters: names, ranges, the tools' options. */
-template <>
-const ParameterTable<BSplineSurfaceParameters>& parameterTable<BSplineSurfaceParameters>();
+/** \brief The fields of BSplineSurfaceParameters (names, ranges, the tools' options), for parameterTable(). */
+ParameterTable<BSplineSurfaceParameters> parameterFields(const BSplineSurfaceParameters*);
 
 namespace detail
 {

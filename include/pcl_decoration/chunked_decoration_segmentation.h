@@ -35,9 +35,8 @@ struct ChunkParameters
   double overlap = 1.;
 };
 
-/** \brief The fields of ChunkParameters: names and ranges. */
-template <>
-const ParameterTable<ChunkParameters>& parameterTable<ChunkParameters>();
+/** \brief The fields of ChunkParameters (names and ranges), for parameterTable(). */
+ParameterTable<ChunkParameters> parameterFields(const ChunkParameters*);
 
 namespace detail
 {

@@ -85,9 +85,8 @@ struct DecorationSegmentationParameters
   bool refined_modification = false;
 };
 
-/** \brief The fields of DecorationSegmentationParameters: names, ranges, the tools' options. */
-template <>
-const ParameterTable<DecorationSegmentationParameters>& parameterTable<DecorationSegmentationParameters>();
+/** \brief The fields of DecorationSegmentationParameters (names, ranges, the tools' options), for parameterTable(). */
+ParameterTable<DecorationSegmentationParameters> parameterFields(const DecorationSegmentationParameters*);
 
 /** \brief Wall-clock seconds of each stage of the last segment(). */
 struct DecorationSegmentationTimings

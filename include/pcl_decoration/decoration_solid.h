@@ -31,9 +31,8 @@ struct DecorationSolidParameters
   double min_thickness = 0.;  ///< the thinnest the solid gets (its rim walls); 0: 2e-4 R
 };
 
-/** \brief The fields of DecorationSolidParameters: names and ranges. */
-template <>
-const ParameterTable<DecorationSolidParameters>& parameterTable<DecorationSolidParameters>();
+/** \brief The fields of DecorationSolidParameters (names and ranges), for parameterTable(). */
+ParameterTable<DecorationSolidParameters> parameterFields(const DecorationSolidParameters*);
 
 /** \brief What DecorationSolid::compute measured. */
 struct DecorationSolidInfo

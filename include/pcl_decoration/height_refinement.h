@@ -95,9 +95,8 @@ struct HeightRefinementParameters
   double min_hump_plateau = 0.35;
 };
 
-/** \brief The fields of HeightRefinementParameters: names, ranges, the tools' options. */
-template <>
-const ParameterTable<HeightRefinementParameters>& parameterTable<HeightRefinementParameters>();
+/** \brief The fields of HeightRefinementParameters (names, ranges, the tools' options), for parameterTable(). */
+ParameterTable<HeightRefinementParameters> parameterFields(const HeightRefinementParameters*);
 
 namespace detail
 {

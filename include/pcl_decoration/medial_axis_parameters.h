@@ -51,7 +51,6 @@ struct MedialAxisParameters
   float fork_margin = 0.f;          ///< length next to a fork left unrefined; 0: 2 R
 };
 
-/** \brief The fields of MedialAxisParameters: names, ranges, the tools' options. */
-template <>
-const ParameterTable<MedialAxisParameters>& parameterTable<MedialAxisParameters>();
+/** \brief The fields of MedialAxisParameters (names, ranges, the tools' options), for parameterTable(). */
+ParameterTable<MedialAxisParameters> parameterFields(const MedialAxisParameters*);
 }  // namespace pcl_decoration

@@ -13,8 +13,6 @@
 
 namespace pcl_decoration
 {
-namespace detail
-{
 /** \brief The values a parameter may take: between a lower and an upper bound, each closed or
  *  open (an infinite one: none), and finite or not. NaN lies in no range. */
 struct ParameterRange
@@ -77,6 +75,8 @@ finiteIn(ParameterRange range)
   return range;
 }
 
+namespace detail
+{
 /** \brief One field of a parameter struct as its check lists it: the field's name, its value and
  *  the range it must lie in. */
 struct ParameterEntry

@@ -4,6 +4,10 @@
  * \brief ParameterTable: the one description of a parameter struct's fields (name, range, the
  *        tools' option and help line) that the stage's check, the tools' options and --help, and
  *        the robustness tests all read, so that a parameter is written down once.
+ *
+ * A parameter struct X declares `ParameterTable<X> parameterFields(const X*)` in its header and
+ * defines it beside its stage, one numberField / switchField / choiceField per field in the
+ * struct's order; parameterTable<X>() builds the table from it once.
  */
 
 #include <pcl_decoration/parameter_set.h>
@@ -44,7 +48,7 @@ struct ParameterField
   std::string help;     ///< the help line; lines after the first ('\n') are indented under it
   std::string derived;  ///< what a default of 0 becomes ("0.75 R"); empty: the default is shown
   Kind kind = Kind::Real;
-  detail::ParameterRange range;                      ///< the values a Real or a Count may take
+  ParameterRange range;                              ///< the values a Real or a Count may take
   bool switch_to = true;                             ///< the value a Switch option sets (its default is the other one)
   std::vector<std::pair<std::string, int>> choices;  ///< a Choice's names and values
   std::function<double(const P&)> get;               ///< the value (a Switch 0 / 1, a Choice its int)
@@ -55,11 +59,6 @@ struct ParameterField
 /** \brief The fields of the parameter struct \a P, in the struct's order. */
 template <typename P>
 using ParameterTable = std::vector<ParameterField<P>>;
-
-/** \brief The table of \a P; defined for each parameter struct next to its stage (declared in the
- *  struct's header). */
-template <typename P>
-const ParameterTable<P>& parameterTable();
 
 namespace detail
 {
@@ -90,6 +89,8 @@ shownValue(const T& value)
   return text.str();
 }
 
+}  // namespace detail
+
 /** \brief A field of type \a T (a real type: Kind::Real; an integer type: Kind::Count). */
 template <typename P, typename T>
 ParameterField<P>
@@ -105,8 +106,8 @@ numberField(std::string name, std::string option, std::string value, T P::*membe
   field.kind = std::is_integral<T>::value ? ParameterField<P>::Kind::Count : ParameterField<P>::Kind::Real;
   field.range = range;
   field.get = [member](const P& p) { return static_cast<double>(p.*member); };
-  field.set = [member](P& p, double v) { p.*member = fieldValue<T>(v); };
-  field.shown = [member](const P& p) { return shownValue(p.*member); };
+  field.set = [member](P& p, double v) { p.*member = detail::fieldValue<T>(v); };
+  field.shown = [member](const P& p) { return detail::shownValue(p.*member); };
   return field;
 }
 
@@ -152,6 +153,18 @@ choiceField(std::string name, std::string option, std::string value, E P::*membe
   return field;
 }
 
+/** \brief The table of \a P, built once from parameterFields(const P*), the overload each
+ *  parameter struct declares in its header and defines next to its stage. */
+template <typename P>
+const ParameterTable<P>&
+parameterTable()
+{
+  static const ParameterTable<P> table = parameterFields(static_cast<const P*>(nullptr));
+  return table;
+}
+
+namespace detail
+{
 /** \brief The first field of \a table whose value in \a p lies outside its range, as
  *  parameterOutOfRange says it, or an empty string. */
 template <typename P>

@@ -48,9 +48,8 @@ struct TemplateSegmentationParameters
   double peak_radius = 0.;     ///< search radius of the other direction's peaks; 0: r
 };
 
-/** \brief The fields of TemplateSegmentationParameters: names, ranges, the tools' options. */
-template <>
-const ParameterTable<TemplateSegmentationParameters>& parameterTable<TemplateSegmentationParameters>();
+/** \brief The fields of TemplateSegmentationParameters (names, ranges, the tools' options), for parameterTable(). */
+ParameterTable<TemplateSegmentationParameters> parameterFields(const TemplateSegmentationParameters*);
 
 namespace detail
 {

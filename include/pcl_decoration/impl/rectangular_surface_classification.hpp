@@ -203,9 +203,8 @@ RectangularSurfaceClassification<PointT>::compute(SurfaceCloud& output)
     deinitCompute();
     return;
   }
-  const std::string invalid =
-      detail::firstOutOfRange({{"sector_count", sector_count_, detail::between(0, kMaxSectorCount)},
-                               {"point_spacing", point_spacing_, detail::finiteIn(detail::atLeast(0))}});
+  const std::string invalid = detail::firstOutOfRange({{"sector_count", sector_count_, between(0, kMaxSectorCount)},
+                                                       {"point_spacing", point_spacing_, finiteIn(atLeast(0))}});
   if (!invalid.empty())
   {
     reportError("compute", invalid);
