@@ -37,6 +37,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <limits>
 #include <mutex>
 #include <string>
@@ -47,14 +48,11 @@ namespace py = pybind11;
 
 namespace
 {
-using pcl_decoration::CandidateRule;
 using pcl_decoration::DecorationSegmentationParameters;
-using pcl_decoration::MedialAxisMethod;
 using pcl_decoration::MedialAxisParameters;
-using pcl_decoration::SegmentationMethod;
 
 // ---------------------------------------------------------------------------------------------
-// Keyword values: each C++ field type takes the Python values that mean it (a bool only True or
+// Keyword values: each kind of field takes the Python values that mean it (a bool only True or
 // False, a count only an integer, a length any real number) and refuses the others with a
 // TypeError naming the keyword. Ranges are the library's to check (ValueError, its message).
 
@@ -92,24 +90,6 @@ integer(py::handle value, const std::string& name)
 }
 
 void
-assign(int& target, py::handle value, const std::string& name)
-{
-  const long long number = integer(value, name);
-  if (number < std::numeric_limits<int>::min() || number > std::numeric_limits<int>::max())
-    throw py::value_error(name + " is out of range");
-  target = static_cast<int>(number);
-}
-
-void
-assign(std::size_t& target, py::handle value, const std::string& name)
-{
-  const long long number = integer(value, name);
-  if (number < 0)
-    throw py::value_error(name + " must not be negative");
-  target = static_cast<std::size_t>(number);
-}
-
-void
 assign(double& target, py::handle value, const std::string& name)
 {
   if (isBool(value) || PyUnicode_Check(value.ptr()) || PyBytes_Check(value.ptr()))
@@ -123,252 +103,137 @@ assign(double& target, py::handle value, const std::string& name)
   target = number;
 }
 
-void
-assign(float& target, py::handle value, const std::string& name)
-{
-  double number = 0.;
-  assign(number, value, name);
-  target = static_cast<float>(number);  // as the segment tool's options
-}
+// ---------------------------------------------------------------------------------------------
+// The keyword table: one keyword per field of the library's parameter tables (parameterTable,
+// parameter_table.h), the nested structs' fields prefixed with the member's name ("axis_step").
 
-/** \brief An enum field from one of its \a names (the segment tool's option values). */
-template <typename Enum>
+/** \brief Sets \a field of \a target from the Python \a value given as keyword \a name: a bool for
+ *  a switch, one of its words for a choice (the segment tool's option values), an int within its
+ *  type for a count, a real number otherwise (a float field rounds it, as the tools do). */
+template <typename P>
 void
-assignEnum(Enum& target, py::handle value, const std::string& name,
-           const std::vector<std::pair<std::string, Enum>>& names)
+setField(const pcl_decoration::ParameterField<P>& field, P& target, py::handle value, const std::string& name)
 {
-  if (!PyUnicode_Check(value.ptr()))
-    throw py::type_error(name + " must be a str, not " + typeName(value));
-  const std::string text = value.cast<std::string>();
-  std::string choices;
-  for (const auto& entry : names)
+  using Kind = typename pcl_decoration::ParameterField<P>::Kind;
+  if (field.kind == Kind::Switch)
   {
-    if (entry.first == text)
-    {
-      target = entry.second;
-      return;
-    }
-    choices += (choices.empty() ? "'" : ", '") + entry.first + "'";
+    bool on = false;
+    assign(on, value, name);
+    field.set(target, on ? 1. : 0.);
   }
-  throw py::value_error(name + " must be one of " + choices + ", not '" + text + "'");
-}
-
-const std::vector<std::pair<std::string, SegmentationMethod>> segmentation_methods{
-    {"refined", SegmentationMethod::Refined}, {"template", SegmentationMethod::Template}};
-const std::vector<std::pair<std::string, MedialAxisMethod>> axis_methods{{"centred", MedialAxisMethod::Centred},
-                                                                         {"l1", MedialAxisMethod::L1Skeleton},
-                                                                         {"pca", MedialAxisMethod::PcaCentred}};
-const std::vector<std::pair<std::string, CandidateRule>> candidate_rules{{"foot-top", CandidateRule::FootAndTop},
-                                                                         {"literal", CandidateRule::EveryAreaEdge}};
-
-void
-assign(SegmentationMethod& target, py::handle value, const std::string& name)
-{
-  assignEnum(target, value, name, segmentation_methods);
-}
-void
-assign(MedialAxisMethod& target, py::handle value, const std::string& name)
-{
-  assignEnum(target, value, name, axis_methods);
-}
-void
-assign(CandidateRule& target, py::handle value, const std::string& name)
-{
-  assignEnum(target, value, name, candidate_rules);
-}
-
-template <typename Enum>
-py::object
-enumName(Enum value, const std::vector<std::pair<std::string, Enum>>& names)
-{
-  for (const auto& entry : names)
-    if (entry.second == value)
-      return py::str(entry.first);
-  return py::none();
-}
-
-py::object
-toPython(bool value)
-{
-  return py::bool_(value);
-}
-py::object
-toPython(int value)
-{
-  return py::int_(value);
-}
-py::object
-toPython(std::size_t value)
-{
-  return py::int_(value);
-}
-py::object
-toPython(double value)
-{
-  return py::float_(value);
-}
-/** \brief The shortest decimal that rounds to \a value (0.35, not 0.3499999940395355): given back as
- *  a keyword, it gives the same float. */
-py::object
-toPython(float value)
-{
-  for (int digits = 6; digits < 9; ++digits)
+  else if (field.kind == Kind::Choice)
   {
-    char text[32];
-    std::snprintf(text, sizeof(text), "%.*g", digits, static_cast<double>(value));
+    if (!PyUnicode_Check(value.ptr()))
+      throw py::type_error(name + " must be a str, not " + typeName(value));
+    const std::string text = value.cast<std::string>();
+    std::string words;
+    for (const auto& [word, choice] : field.choices)
+    {
+      if (word == text)
+      {
+        field.set(target, choice);
+        return;
+      }
+      words += (words.empty() ? "'" : ", '") + word + "'";
+    }
+    throw py::value_error(name + " must be one of " + words + ", not '" + text + "'");
+  }
+  else if (field.kind == Kind::Count)
+  {
+    const long long number = integer(value, name);
+    field.set(target, static_cast<double>(number));
+    if (field.get(target) != static_cast<double>(number))  // saturated at the field type's bounds
+      throw py::value_error(name + " is out of range");
+  }
+  else
+  {
+    double number = 0.;
+    assign(number, value, name);
+    field.set(target, number);
+  }
+}
+
+/** \brief \a field of \a p as Python gives it back: a real number as the shortest decimal that
+ *  sets the field to the same value (0.35 for a float 0.35, not 0.3499999940395355), so that it
+ *  round-trips as a keyword. */
+template <typename P>
+py::object
+fieldValue(const pcl_decoration::ParameterField<P>& field, const P& p)
+{
+  using Kind = typename pcl_decoration::ParameterField<P>::Kind;
+  const double value = field.get(p);
+  if (field.kind == Kind::Switch)
+    return py::bool_(value != 0.);
+  if (field.kind == Kind::Choice)
+    return py::str(field.shown(p));
+  if (field.kind == Kind::Count)
+    return py::int_(static_cast<long long>(value));
+  for (int digits = 6; digits < 17; ++digits)
+  {
+    char text[40];
+    std::snprintf(text, sizeof(text), "%.*g", digits, value);
     const double shortest = std::strtod(text, nullptr);
-    if (static_cast<float>(shortest) == value)
+    P copy = p;
+    field.set(copy, shortest);
+    if (field.get(copy) == value)
       return py::float_(shortest);
   }
-  return py::float_(static_cast<double>(value));  // 9 digits: exact
+  return py::float_(value);  // 17 digits: exact
 }
-py::object
-toPython(SegmentationMethod value)
-{
-  return enumName(value, segmentation_methods);
-}
-py::object
-toPython(MedialAxisMethod value)
-{
-  return enumName(value, axis_methods);
-}
-py::object
-toPython(CandidateRule value)
-{
-  return enumName(value, candidate_rules);
-}
-
-// ---------------------------------------------------------------------------------------------
-// The keyword table: one entry per field of the parameter structs, written once each (the X
-// lists below). A field added to a struct needs its line here.
 
 template <typename Struct>
 struct Field
 {
-  const char* name;
-  void (*set)(Struct&, py::handle, const std::string&);
-  py::object (*get)(const Struct&);
+  std::string name;
+  std::function<void(Struct&, py::handle, const std::string&)> set;
+  std::function<py::object(const Struct&)> get;
 };
 
-#define PCL_DECORATION_AXIS_FIELDS(X)                                                                                  \
-  X(method)                                                                                                            \
-  X(step)                                                                                                              \
-  X(frame_neighbours)                                                                                                  \
-  X(working_point_count)                                                                                               \
-  X(min_elongation)                                                                                                    \
-  X(sample_count)                                                                                                      \
-  X(repulsion)                                                                                                         \
-  X(initial_neighbourhood)                                                                                             \
-  X(neighbourhood_growth)                                                                                              \
-  X(linearity)                                                                                                         \
-  X(linear_fraction)                                                                                                   \
-  X(max_stages)                                                                                                        \
-  X(max_iterations)                                                                                                    \
-  X(convergence_tolerance)                                                                                             \
-  X(twig_length)                                                                                                       \
-  X(centring_passes)                                                                                                   \
-  X(slab_thickness)                                                                                                    \
-  X(smoothing_bandwidth)                                                                                               \
-  X(end_percentile)                                                                                                    \
-  X(trim_threshold)                                                                                                    \
-  X(angular_weighting)                                                                                                 \
-  X(fork_margin)
+/** \brief The keywords of the fields of \a Inner's table, as the member \a member of \a Outer
+ *  (none: Outer is Inner), each named \a prefix + the field's name. */
+template <typename Outer, typename Inner>
+void
+addFields(std::vector<Field<Outer>>& fields, Inner Outer::*member, const std::string& prefix)
+{
+  for (const auto& field : pcl_decoration::parameterTable<Inner>())
+    fields.push_back(
+        {prefix + field.name,
+         [&field, member](Outer& o, py::handle v, const std::string& n) { setField(field, o.*member, v, n); },
+         [&field, member](const Outer& o) { return fieldValue(field, o.*member); }});
+}
 
-#define PCL_DECORATION_PIPELINE_FIELDS(X)                                                                              \
-  X(method)                                                                                                            \
-  X(sector_count)                                                                                                      \
-  X(point_spacing)                                                                                                     \
-  X(template_sample)                                                                                                   \
-  X(graph_radius)                                                                                                      \
-  X(modification)                                                                                                      \
-  X(sor_mean_k)                                                                                                        \
-  X(sor_stddev)                                                                                                        \
-  X(cluster_tolerance)                                                                                                 \
-  X(min_cluster_size)                                                                                                  \
-  X(piece_gap)                                                                                                         \
-  X(part_height_fraction)                                                                                              \
-  X(refined_modification)
+template <typename P>
+void
+addFields(std::vector<Field<P>>& fields)
+{
+  for (const auto& field : pcl_decoration::parameterTable<P>())
+    fields.push_back({field.name, [&field](P& p, py::handle v, const std::string& n) { setField(field, p, v, n); },
+                      [&field](const P& p) { return fieldValue(field, p); }});
+}
 
-#define PCL_DECORATION_SEGMENTATION_FIELDS(X)                                                                          \
-  X(threshold)                                                                                                         \
-  X(rule)                                                                                                              \
-  X(extend_to_minimum)                                                                                                 \
-  X(level)                                                                                                             \
-  X(level_sigmas)                                                                                                      \
-  X(min_level)                                                                                                         \
-  X(min_step)                                                                                                          \
-  X(radius)                                                                                                            \
-  X(ramp_half_width)                                                                                                   \
-  X(window_half_width)                                                                                                 \
-  X(step_height)                                                                                                       \
-  X(half_samples)                                                                                                      \
-  X(edge_width)                                                                                                        \
-  X(max_region_length)                                                                                                 \
-  X(use_rings)                                                                                                         \
-  X(use_strips)                                                                                                        \
-  X(peak_fraction)                                                                                                     \
-  X(peak_smoothing)                                                                                                    \
-  X(peak_radius)
+std::vector<Field<DecorationSegmentationParameters>>
+pipelineFields()
+{
+  using P = DecorationSegmentationParameters;
+  std::vector<Field<P>> fields;
+  addFields(fields);
+  addFields(fields, &P::axis, "axis_");
+  addFields(fields, &P::segmentation, "segmentation_");
+  addFields(fields, &P::base_surface, "base_surface_");
+  addFields(fields, &P::refinement, "refinement_");
+  return fields;
+}
 
-#define PCL_DECORATION_BASE_SURFACE_FIELDS(X)                                                                          \
-  X(knot_spacing)                                                                                                      \
-  X(angular_knots)                                                                                                     \
-  X(smoothness)                                                                                                        \
-  X(upper_cut)                                                                                                         \
-  X(lower_cut)                                                                                                         \
-  X(max_rounds)
+std::vector<Field<MedialAxisParameters>>
+axisFields()
+{
+  std::vector<Field<MedialAxisParameters>> fields;
+  addFields(fields);
+  return fields;
+}
 
-#define PCL_DECORATION_REFINEMENT_FIELDS(X)                                                                            \
-  X(smoothing_neighbours)                                                                                              \
-  X(label_neighbours)                                                                                                  \
-  X(smoothing_reach)                                                                                                   \
-  X(blob_threshold)                                                                                                    \
-  X(min_blob_area)                                                                                                     \
-  X(min_peak)                                                                                                          \
-  X(peak_radius)                                                                                                       \
-  X(peak_percentile)                                                                                                   \
-  X(peak_fraction)                                                                                                     \
-  X(stray_factor)                                                                                                      \
-  X(height_weight)                                                                                                     \
-  X(body_filter)                                                                                                       \
-  X(max_rim_rise)                                                                                                      \
-  X(min_rim_slope)                                                                                                     \
-  X(proud_height)                                                                                                      \
-  X(max_part_height)                                                                                                   \
-  X(end_zone)                                                                                                          \
-  X(max_part_width)                                                                                                    \
-  X(max_soft_rim_rise)                                                                                                 \
-  X(min_hump_plateau)
-
-using PipelineField = Field<DecorationSegmentationParameters>;
-using AxisField = Field<MedialAxisParameters>;
-
-#define PCL_DECORATION_TOP(field)                                                                                      \
-  PipelineField{                                                                                                       \
-      #field, [](DecorationSegmentationParameters& p, py::handle v, const std::string& n) { assign(p.field, v, n); },  \
-      [](const DecorationSegmentationParameters& p) { return toPython(p.field); }},
-#define PCL_DECORATION_NESTED(member, field)                                                                           \
-  PipelineField{                                                                                                       \
-      #member "_" #field,                                                                                              \
-      [](DecorationSegmentationParameters& p, py::handle v, const std::string& n) { assign(p.member.field, v, n); },   \
-      [](const DecorationSegmentationParameters& p) { return toPython(p.member.field); }},
-#define PCL_DECORATION_IN_AXIS(field) PCL_DECORATION_NESTED(axis, field)
-#define PCL_DECORATION_IN_SEGMENTATION(field) PCL_DECORATION_NESTED(segmentation, field)
-#define PCL_DECORATION_IN_BASE_SURFACE(field) PCL_DECORATION_NESTED(base_surface, field)
-#define PCL_DECORATION_IN_REFINEMENT(field) PCL_DECORATION_NESTED(refinement, field)
-#define PCL_DECORATION_AXIS_OWN(field)                                                                                 \
-  AxisField{#field, [](MedialAxisParameters& p, py::handle v, const std::string& n) { assign(p.field, v, n); },        \
-            [](const MedialAxisParameters& p) { return toPython(p.field); }},
-
-// clang-format off
-const std::vector<PipelineField> pipeline_fields{
-    PCL_DECORATION_PIPELINE_FIELDS(PCL_DECORATION_TOP)
-    PCL_DECORATION_AXIS_FIELDS(PCL_DECORATION_IN_AXIS)
-    PCL_DECORATION_SEGMENTATION_FIELDS(PCL_DECORATION_IN_SEGMENTATION)
-    PCL_DECORATION_BASE_SURFACE_FIELDS(PCL_DECORATION_IN_BASE_SURFACE)
-    PCL_DECORATION_REFINEMENT_FIELDS(PCL_DECORATION_IN_REFINEMENT)};
-// clang-format on
-const std::vector<AxisField> axis_fields{PCL_DECORATION_AXIS_FIELDS(PCL_DECORATION_AXIS_OWN)};
+const std::vector<Field<DecorationSegmentationParameters>> pipeline_fields = pipelineFields();
+const std::vector<Field<MedialAxisParameters>> axis_fields = axisFields();
 
 /** \brief \a defaults with the keywords of \a kwargs set; a keyword that is no field is a TypeError
  *  as Python gives for an unexpected keyword argument (\a skip: the function's own keywords). */
@@ -404,7 +269,7 @@ defaultsOf(const std::vector<Field<Struct>>& fields)
   const Struct defaults{};
   py::dict result;
   for (const auto& field : fields)
-    result[field.name] = field.get(defaults);
+    result[py::str(field.name)] = field.get(defaults);
   return result;
 }
 
