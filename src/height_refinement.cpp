@@ -557,13 +557,22 @@ isSoftHump(const PartShape& shape, const HeightRefinementParameters& p, double r
   return shape.rim_slope < p.min_rim_slope && shape.rim_rise > std::max(soft_rise, 4. * shape.reach);
 }
 
+/** \brief The slope a part's rim must exceed (HeightRefinementParameters::min_rim_slope): a third of
+ *  it for a part standing proud_height or more; for a lower one at most three quarters of the slope
+ *  the smoothing leaves of a sharp step of the part's height (about peak / (2 reach)). */
+double
+minRimSlope(const PartShape& shape, const HeightRefinementParameters& p, double radius)
+{
+  const double step_slope = shape.reach > 0.f ? 0.375 * shape.peak / shape.reach : p.min_rim_slope;
+  return shape.peak >= proudHeight(p, radius) ? p.min_rim_slope / 3. : std::min(p.min_rim_slope, step_slope);
+}
+
 /** \brief Whether a part of shape \a shape is body rather than decoration (the rules of
  *  HeightRefinementParameters::body_filter), on a limb spanning [\a limb_low, \a limb_high] along s. */
 bool
 isBody(const PartShape& shape, const HeightRefinementParameters& p, double radius, double limb_low, double limb_high)
 {
   const double max_rise = p.max_rim_rise > 0. ? p.max_rim_rise : 0.45 * radius;
-  const double proud = proudHeight(p, radius);
   const double tallest = tallestPart(p, radius);
   const double zone = p.end_zone > 0. ? p.end_zone : 0.3 * radius;
   // The smoothing (a mean over a disc of radius `reach`, the gradient fitted over the same disc)
@@ -572,8 +581,7 @@ isBody(const PartShape& shape, const HeightRefinementParameters& p, double radiu
   // below one and a half times the former, and a low part's slope is asked for at most three
   // quarters of the latter (a sparse cloud blurs every step).
   const double rise_limit = std::max(max_rise, 4.5 * shape.reach);
-  const double step_slope = shape.reach > 0.f ? 0.375 * shape.peak / shape.reach : p.min_rim_slope;
-  const double min_slope = shape.peak >= proud ? p.min_rim_slope / 3. : std::min(p.min_rim_slope, step_slope);
+  const double min_slope = minRimSlope(shape, p, radius);
   const bool at_low_end = shape.s_low < limb_low + zone && shape.s_median < limb_low + 5. * zone;
   const bool at_high_end = shape.s_high > limb_high - zone && shape.s_median > limb_high - 5. * zone;
   return !shape.has_rim || shape.rim_rise > rise_limit || isSoftHump(shape, p, radius) || shape.rim_slope < min_slope ||
@@ -654,17 +662,24 @@ clearWideRegions(const Eigen::Matrix3Xf& points, const detail::NeighbourTable& n
  *  the foot ball's skirt 0.20-0.29; the steep points must cut the band from the ball it joins. */
 constexpr double kStepSlope = 0.6;
 
+/** \brief The smoothed height's slope above which a labelled point parts the pieces that
+ *  clearSoftPieces judges: lower than kStepSlope, so that a swelling of the body that a cord or a
+ *  band crosses comes apart from it where the decoration's flank meets it. */
+constexpr double kPieceSlope = 0.35;
+
 /** \brief Per point, whether it is a labelled step: a labelled point, not a stray, whose smoothed
- *  height's slope exceeds kStepSlope. A point's slope does not depend on the labels, and the body
- *  filter only clears labels: found once, the steps serve each of its rules. */
+ *  height's slope exceeds \a slope (kStepSlope, kPieceSlope). A point's slope does not depend on
+ *  the labels, and the body filter only clears labels: found once, the steps serve each of its
+ *  rules. */
 std::vector<char>
 stepPoints(const Eigen::Matrix2Xd& chart, const std::vector<float>& smoothed, const detail::NeighbourTable& neighbours,
-           const std::vector<char>& strays, int k, int ks, double radius, const std::vector<std::uint32_t>& labels)
+           const std::vector<char>& strays, int k, int ks, double radius, const std::vector<std::uint32_t>& labels,
+           double slope)
 {
   std::vector<char> step(labels.size(), 0);
   for (std::size_t i = 0; i < labels.size(); ++i)
     if (labels[i] && !strays[i])
-      step[i] = smoothedGradient(chart, smoothed, neighbours, strays, i, k, ks, radius).norm() > kStepSlope;
+      step[i] = smoothedGradient(chart, smoothed, neighbours, strays, i, k, ks, radius).norm() > slope;
   return step;
 }
 
@@ -994,6 +1009,63 @@ clearTallTops(const std::vector<float>& smoothed, const std::vector<char>& step,
       labels[i] = 0;
 }
 
+/** \brief Clears the soft pieces of the parts (docs/design.md §6.5 (12)): cut at the points steeper
+ *  than kPieceSlope (piecesBetweenSteps), a piece whose rim is flatter than a part of its height
+ *  may have (minRimSlope) is a swelling of the body that joined decoration, as a whole part of
+ *  that shape would be (isBody). A piece with no rim of its own (inside steps) is left. */
+void
+clearSoftPieces(const Eigen::Matrix2Xd& chart, const std::vector<float>& smoothed, const std::vector<float>& spread,
+                const detail::NeighbourTable& neighbours, const std::vector<char>& strays, int k, int ks, double radius,
+                const HeightRefinementParameters& parameters, std::vector<std::uint32_t>& labels)
+{
+  const std::vector<char> steep = stepPoints(chart, smoothed, neighbours, strays, k, ks, radius, labels, kPieceSlope);
+  const std::vector<int> piece = piecesBetweenSteps(steep, neighbours, strays, k, ks, labels);
+  const int count = piece.empty() ? 0 : *std::max_element(piece.begin(), piece.end()) + 1;
+  if (count == 0)
+    return;
+  std::vector<int> part;
+  std::vector<char> rim;
+  labelledParts(labels, neighbours, strays, k, ks, part, rim);
+  const std::vector<PartShape> shapes =
+      partShapes(chart, smoothed, spread, neighbours, strays, k, ks, radius, piece, rim, count);
+  // A piece that is mostly rim is a sliver between steps (a valley of a band's ornament, a flank),
+  // not a swelling with a top of its own.
+  std::vector<std::size_t> size(static_cast<std::size_t>(count), 0), rim_size(static_cast<std::size_t>(count), 0);
+  for (std::size_t i = 0; i < piece.size(); ++i)
+    if (piece[i] >= 0)
+    {
+      ++size[piece[i]];
+      rim_size[piece[i]] += rim[i] ? 1 : 0;
+    }
+  std::vector<char> soft(static_cast<std::size_t>(count));
+  for (int c = 0; c < count; ++c)
+    soft[c] = shapes[c].has_rim && 2 * rim_size[c] < size[c] &&
+              shapes[c].rim_slope < minRimSlope(shapes[c], parameters, radius);
+  std::vector<std::uint32_t> cleared = labels;
+  for (std::size_t i = 0; i < labels.size(); ++i)
+    if (piece[i] >= 0 && soft[piece[i]])
+      cleared[i] = 0;
+  // A soft piece that held its part together stays: the part it leaves must still be one (a part
+  // is one piece of decoration, which a swelling beside it does not hold together).
+  std::vector<int> after;
+  std::vector<char> after_rim;
+  labelledParts(cleared, neighbours, strays, k, ks, after, after_rim);
+  const int parts = part.empty() ? 0 : *std::max_element(part.begin(), part.end()) + 1;
+  std::vector<int> first(static_cast<std::size_t>(parts), -1);
+  std::vector<char> split(static_cast<std::size_t>(parts), 0);
+  for (std::size_t i = 0; i < labels.size(); ++i)
+    if (part[i] >= 0 && after[i] >= 0)
+    {
+      if (first[part[i]] < 0)
+        first[part[i]] = after[i];
+      else if (first[part[i]] != after[i])
+        split[part[i]] = 1;
+    }
+  for (std::size_t i = 0; i < labels.size(); ++i)
+    if (part[i] >= 0 && !split[part[i]])
+      labels[i] = cleared[i];
+}
+
 /** \brief Clears the labels of the parts (labelledParts) whose peak (95th percentile of their
  *  smoothed heights) exceeds \a tall and whose median height is under \a plateau of it: a smooth
  *  hump, as clearSmoothHumps finds them among the basins, judged whole (a foot's ball whose
@@ -1023,7 +1095,8 @@ clearSmoothParts(const std::vector<float>& smoothed, const detail::NeighbourTabl
  *  (stepPoints), clears the labels of the smooth humps (clearSmoothHumps, a hump standing less
  *  than \a min_peak above its saddle joining its neighbour), then those of the parts that are
  *  body (clearBodyParts), then the tall tops that joined decoration (clearTallTops), then the
- *  smooth humps among the whole parts left (clearSmoothParts). */
+ *  smooth humps among the whole parts left (clearSmoothParts), then the soft swellings that joined
+ *  decoration (clearSoftPieces). */
 void
 dropBodyParts(const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, const std::vector<float>& smoothed,
               const std::vector<float>& spread, const detail::NeighbourTable& neighbours,
@@ -1031,7 +1104,7 @@ dropBodyParts(const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, con
               const HeightRefinementParameters& parameters, std::vector<std::uint32_t>& labels)
 {
   const double tall_hump = 0.6 * tallestPart(parameters, radius);
-  const std::vector<char> step = stepPoints(chart, smoothed, neighbours, strays, k, ks, radius, labels);
+  const std::vector<char> step = stepPoints(chart, smoothed, neighbours, strays, k, ks, radius, labels, kStepSlope);
   if (parameters.min_hump_plateau > 0.)
     clearSmoothHumps(smoothed, step, neighbours, strays, k, ks, tall_hump, parameters.min_hump_plateau, min_peak,
                      labels);
@@ -1039,6 +1112,7 @@ dropBodyParts(const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, con
   clearTallTops(smoothed, step, neighbours, strays, k, ks, radius, parameters, labels);
   if (parameters.min_hump_plateau > 0.)
     clearSmoothParts(smoothed, neighbours, strays, k, ks, tall_hump, parameters.min_hump_plateau, labels);
+  clearSoftPieces(chart, smoothed, spread, neighbours, strays, k, ks, radius, parameters, labels);
 }
 
 std::string

@@ -1267,8 +1267,10 @@ struct GraftedRun
   double er = 1.;
 };
 
+/** \brief The default pipeline on the grafted limb \a name (the skeleton on \a skeleton_samples
+ *  samples where given, else the default), scored against the graft's labels. */
 GraftedRun
-segmentGraftedRealLimb(const std::string& name)
+segmentGraftedRealLimb(const std::string& name, int skeleton_samples = 0)
 {
   GraftedRun run;
   pcl::PolygonMesh mesh;
@@ -1286,6 +1288,12 @@ segmentGraftedRealLimb(const std::string& name)
     truth.push_back(q.label);
   DecorationSegmentationPipeline<pcl::PointXYZ> pipeline;
   pipeline.setInputCloud(cloud);
+  if (skeleton_samples > 0)
+  {
+    DecorationSegmentationParameters p;
+    p.axis.sample_count = skeleton_samples;
+    pipeline.setParameters(p);
+  }
   std::vector<pcl::PointIndices> parts;
   pipeline.segment(parts);
   EXPECT_EQ(pipeline.getErrorMessage(), "");
@@ -1326,6 +1334,17 @@ TEST(PipelineRefined, GraftedRealArmPartsArePieces)
 TEST(PipelineRefined, GraftedRealLegPartsArePieces)
 {
   expectGraftedPartsFound("jenner_child_legs.ply", 0.14);
+}
+
+// The same grafted leg with the skeleton on 380 samples, a setting that moves the axis by
+// hundredths of R: the cord there crosses the ankle bone's swelling, which joins it as one part
+// over its flank (ER 0.226 when parts were judged whole); cut at the decoration's flank, the
+// swelling is a soft piece of its own and is cleared (docs/design.md §6.5 (12)).
+TEST(PipelineRefined, GraftedRealLegUnderAnEquivalentSkeleton)
+{
+  const GraftedRun run = segmentGraftedRealLimb("jenner_child_legs.ply", 380);
+  EXPECT_EQ(run.found, 4u);
+  EXPECT_LE(run.er, 0.19);
 }
 
 TEST(PipelineRefined, BareRealLegWithItsFootRuns)

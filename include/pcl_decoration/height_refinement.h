@@ -59,7 +59,10 @@ struct HeightRefinementParameters
    *  left are judged again); before the parts are judged, tall smooth humps (min_hump_plateau)
    *  lose their labels; after them, the pieces of a part cut at its steps that stand higher than
    *  max_part_height (a foot's ball that a band joined), with the parts bordering them over a third
-   *  of their rim, and then the whole parts that are tall smooth humps (min_hump_plateau). */
+   *  of their rim, then the whole parts that are tall smooth humps (min_hump_plateau), and last the
+   *  pieces of a part cut where its slope exceeds 0.35 whose rim is as soft as that of a part of
+   *  their height that is body (a swelling of the body that a cord crosses; not a sliver, mostly
+   *  rim, and not a piece that holds its part together). */
   bool body_filter = true;
   /** \brief Longest rim rise: the median over the rim points of twice the smoothed height over its
    *  slope, the length over which the flank climbs from the body to the peak (a bevel or a cord's
