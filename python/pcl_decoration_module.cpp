@@ -189,26 +189,17 @@ struct Field
   std::function<py::object(const Struct&)> get;
 };
 
-/** \brief The keywords of the fields of \a Inner's table, as the member \a member of \a Outer
- *  (none: Outer is Inner), each named \a prefix + the field's name. */
-template <typename Outer, typename Inner>
+/** \brief The keywords of the fields of \a Inner's table, each named \a prefix + the field's name,
+ *  on the struct that \a inner gives of an \a Outer (the struct itself, or a member of it). */
+template <typename Inner, typename Outer, typename Access>
 void
-addFields(std::vector<Field<Outer>>& fields, Inner Outer::*member, const std::string& prefix)
+addFields(std::vector<Field<Outer>>& fields, const std::string& prefix, Access inner)
 {
   for (const auto& field : pcl_decoration::parameterTable<Inner>())
     fields.push_back(
         {prefix + field.name,
-         [&field, member](Outer& o, py::handle v, const std::string& n) { setField(field, o.*member, v, n); },
-         [&field, member](const Outer& o) { return fieldValue(field, o.*member); }});
-}
-
-template <typename P>
-void
-addFields(std::vector<Field<P>>& fields)
-{
-  for (const auto& field : pcl_decoration::parameterTable<P>())
-    fields.push_back({field.name, [&field](P& p, py::handle v, const std::string& n) { setField(field, p, v, n); },
-                      [&field](const P& p) { return fieldValue(field, p); }});
+         [&field, inner](Outer& o, py::handle v, const std::string& n) { setField(field, inner(o), v, n); },
+         [&field, inner](const Outer& o) { return fieldValue(field, inner(o)); }});
 }
 
 std::vector<Field<DecorationSegmentationParameters>>
@@ -216,11 +207,16 @@ pipelineFields()
 {
   using P = DecorationSegmentationParameters;
   std::vector<Field<P>> fields;
-  addFields(fields);
-  addFields(fields, &P::axis, "axis_");
-  addFields(fields, &P::segmentation, "segmentation_");
-  addFields(fields, &P::base_surface, "base_surface_");
-  addFields(fields, &P::refinement, "refinement_");
+  addFields<P>(
+      fields, "", [](auto& p) -> auto& { return p; });
+  addFields<MedialAxisParameters>(
+      fields, "axis_", [](auto& p) -> auto& { return p.axis; });
+  addFields<pcl_decoration::TemplateSegmentationParameters>(
+      fields, "segmentation_", [](auto& p) -> auto& { return p.segmentation; });
+  addFields<pcl_decoration::BSplineSurfaceParameters>(
+      fields, "base_surface_", [](auto& p) -> auto& { return p.base_surface; });
+  addFields<pcl_decoration::HeightRefinementParameters>(
+      fields, "refinement_", [](auto& p) -> auto& { return p.refinement; });
   return fields;
 }
 
@@ -228,7 +224,8 @@ std::vector<Field<MedialAxisParameters>>
 axisFields()
 {
   std::vector<Field<MedialAxisParameters>> fields;
-  addFields(fields);
+  addFields<MedialAxisParameters>(
+      fields, "", [](auto& p) -> auto& { return p; });
   return fields;
 }
 

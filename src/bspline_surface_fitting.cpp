@@ -243,13 +243,6 @@ private:
   Eigen::SparseMatrix<double> penalty_;
 };
 
-/** \brief The first nonsensical parameter, named, or an empty string. */
-std::string
-invalidParameter(const BSplineSurfaceParameters& p)
-{
-  return detail::firstOutOfRange(parameterTable<BSplineSurfaceParameters>(), p);
-}
-
 /** \brief The span along the axis the base surface covers: the points' s from the lowest to the
  *  highest, less a tail of at most 1 % of the points beyond a gap wider than \a gap (strays past
  *  the limb's ends: one 1.8e5 radii off a 1000-point limb, found by the fuzzer, asked for 62k knot
@@ -291,7 +284,7 @@ fitBaseSurface(const Eigen::Matrix3Xd& coordinates, const std::vector<char>& exc
                Eigen::VectorXd& weights, int& rounds, std::string& error)
 {
   rounds = 0;
-  error = invalidParameter(parameters);
+  error = firstOutOfRange(parameters);
   if (!error.empty())
     return false;
   const Eigen::Index n = coordinates.cols();

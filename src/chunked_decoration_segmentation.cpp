@@ -12,12 +12,6 @@ parameterFields(const ChunkParameters*)
   return {numberField("max_chunk_points", "", "", &P::max_chunk_points, atLeast(1000), "most points of one run"),
           numberField("overlap", "", "", &P::overlap, finiteIn(above(0)), "overlap on each side of a slab, in radii")};
 }
-
-std::string
-detail::invalidParameter(const ChunkParameters& p)
-{
-  return firstOutOfRange(parameterTable<ChunkParameters>(), p);
-}
 }  // namespace pcl_decoration
 
 PCL_DECORATION_INSTANTIATE(pcl_decoration::ChunkedDecorationSegmentation)

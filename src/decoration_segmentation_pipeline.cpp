@@ -47,12 +47,6 @@ parameterFields(const DecorationSegmentationParameters*)
                      "there)")};
 }
 
-std::string
-detail::invalidParameter(const DecorationSegmentationParameters& p)
-{
-  return firstOutOfRange(parameterTable<DecorationSegmentationParameters>(), p);
-}
-
 std::vector<std::uint32_t>
 partLabels(const std::vector<pcl::PointIndices>& parts, std::size_t point_count)
 {

@@ -1025,7 +1025,7 @@ clearSoftPieces(const Eigen::Matrix2Xd& chart, const std::vector<float>& smoothe
     return;
   std::vector<int> part;
   std::vector<char> rim;
-  labelledParts(labels, neighbours, strays, k, ks, part, rim);
+  const int parts = labelledParts(labels, neighbours, strays, k, ks, part, rim);
   const std::vector<PartShape> shapes =
       partShapes(chart, smoothed, spread, neighbours, strays, k, ks, radius, piece, rim, count);
   // A piece that is mostly rim is a sliver between steps (a valley of a band's ornament, a flank),
@@ -1050,7 +1050,6 @@ clearSoftPieces(const Eigen::Matrix2Xd& chart, const std::vector<float>& smoothe
   std::vector<int> after;
   std::vector<char> after_rim;
   labelledParts(cleared, neighbours, strays, k, ks, after, after_rim);
-  const int parts = part.empty() ? 0 : *std::max_element(part.begin(), part.end()) + 1;
   std::vector<int> first(static_cast<std::size_t>(parts), -1);
   std::vector<char> split(static_cast<std::size_t>(parts), 0);
   for (std::size_t i = 0; i < labels.size(); ++i)
@@ -1115,11 +1114,6 @@ dropBodyParts(const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, con
   clearSoftPieces(chart, smoothed, spread, neighbours, strays, k, ks, radius, parameters, labels);
 }
 
-std::string
-invalidParameter(const HeightRefinementParameters& p)
-{
-  return detail::firstOutOfRange(parameterTable<HeightRefinementParameters>(), p);
-}
 /** \brief The k nearest of sorted point \a q in cell \a c (its keys sorted in the block returned in \a used,
  *  if given) and its k-th squared distance: from \a block, its cell's candidates within
  *  first_reach, widened ring by ring (into \a wider) until the k-th distance lies within the
@@ -2064,7 +2058,7 @@ refineByHeight(const BSplineSurface& surface, const Eigen::Matrix3Xf& points, co
                const HeightRefinementParameters& parameters, std::vector<std::uint32_t>& labels,
                std::vector<float>& smoothed, std::vector<char>& strays, std::string& error)
 {
-  error = invalidParameter(parameters);
+  error = firstOutOfRange(parameters);
   if (!error.empty())
     return -1;
   const int ks = parameters.smoothing_neighbours, kl = parameters.label_neighbours;

@@ -264,13 +264,6 @@ parameterFields(const MedialAxisParameters*)
 
 namespace
 {
-/** \brief The first field out of its range, named, or an empty string. */
-std::string
-invalidParameter(const MedialAxisParameters& p)
-{
-  return detail::firstOutOfRange(parameterTable<MedialAxisParameters>(), p);
-}
-
 std::string
 describe(const char* what, double value)
 {
@@ -478,7 +471,7 @@ estimateMedialAxis(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const 
   principal = -1;
   statistics = MedialAxisStatistics();
   statistics.points = cloud->size();
-  error = invalidParameter(parameters);
+  error = firstOutOfRange(parameters);
   if (!error.empty())
     return false;
   if (cloud->size() < 10)

@@ -38,13 +38,6 @@ struct ChunkParameters
 /** \brief The fields of ChunkParameters (names and ranges), for parameterTable(). */
 ParameterTable<ChunkParameters> parameterFields(const ChunkParameters*);
 
-namespace detail
-{
-/** \brief The first field of \a p out of its range, named (parameterOutOfRange), or an empty
- *  string. */
-std::string invalidParameter(const ChunkParameters& p);
-}  // namespace detail
-
 /** \brief One slab of the last ChunkedDecorationSegmentation::segment(). */
 struct SegmentationChunk
 {

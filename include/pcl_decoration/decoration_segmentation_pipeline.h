@@ -102,13 +102,6 @@ struct DecorationSegmentationTimings
   double total = 0.;
 };
 
-namespace detail
-{
-/** \brief The first field of \a p out of its range, named (parameterOutOfRange), or an empty
- *  string. */
-std::string invalidParameter(const DecorationSegmentationParameters& p);
-}  // namespace detail
-
 /** \brief Label of every point of a cloud of \a point_count points: 0 background, k for the
  *  points of parts[k - 1]. */
 std::vector<std::uint32_t> partLabels(const std::vector<pcl::PointIndices>& parts, std::size_t point_count);

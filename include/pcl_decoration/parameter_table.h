@@ -181,5 +181,14 @@ firstOutOfRange(const ParameterTable<P>& table, const P& p)
   }
   return std::string();
 }
+
+/** \brief The first field of \a p out of its range (its struct's table), or an empty string: the
+ *  check every stage with a parameter struct begins with. */
+template <typename P>
+std::string
+firstOutOfRange(const P& p)
+{
+  return firstOutOfRange(parameterTable<P>(), p);
+}
 }  // namespace detail
 }  // namespace pcl_decoration

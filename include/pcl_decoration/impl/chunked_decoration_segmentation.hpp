@@ -277,7 +277,7 @@ ChunkedDecorationSegmentation<PointT>::segment(std::vector<pcl::PointIndices>& p
   radius_ = 0.;
   if (!startCall("segment"))
     return;
-  const std::string invalid = detail::invalidParameter(parameters_);
+  const std::string invalid = detail::firstOutOfRange(parameters_);
   if (!invalid.empty())
   {
     reportError("segment", invalid);

@@ -245,7 +245,7 @@ DecorationSegmentationPipeline<PointT>::segmentParts(std::vector<pcl::PointIndic
   if (!startCall("segment"))
     return;
   const DecorationSegmentationParameters& p = parameters_;
-  const std::string invalid = detail::invalidParameter(p);
+  const std::string invalid = detail::firstOutOfRange(p);
   if (!invalid.empty())
   {
     reportError("segment", invalid);
