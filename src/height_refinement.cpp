@@ -1397,10 +1397,12 @@ namespace
 /** \brief What the blob analysis of a sample hands on to the points it stands for (refineByHeight
  *  on a dense cloud): per sample point, the height a point near it must exceed to be labelled
  *  without a local peak (peak_fraction of its blob's maximum) and with one (peak_fraction of its
- *  local peak); infinity off the accepted blobs. \a body: labelled, then cleared by the body filter. */
+ *  local peak; on a labelled part, of the peak of its own flank where that is lower:
+ *  extendToFlankTops); infinity off the accepted blobs. \a body: labelled, then cleared by the body
+ *  filter. \a flank: peak_fraction of the peak of the point's own flank. */
 struct BlobThresholds
 {
-  std::vector<float> above, local;
+  std::vector<float> above, local, flank;
   std::vector<char> body;
 };
 
@@ -1639,17 +1641,68 @@ stripBox(const PeakGrid& grid, const Eigen::Vector2d& up, bool strip)
   return box;
 }
 
+/** \brief A strip's members as they lie along it (distance uphill, smoothed height), and the
+ *  heights kept for the percentile: the memory of localPeak, reused between its calls. */
+struct StripMembers
+{
+  std::vector<std::pair<float, float>> along;
+  std::vector<float> heights;
+};
+
+/** \brief The slope of the smoothed height a flank must reach for flankEnd to end it: steeper than
+ *  a band's ornament (0.36 at 30 % over eight periods) and than the swellings of a body (rim slopes
+ *  0.06-0.2, docs/design.md §6.5), below a bevel's (1 on the grafts). */
+constexpr double kSteepFlank = 0.5;
+
+/** \brief Where the flank a strip climbs ends: the strip in bins as long as it is wide (from
+ *  \a start), the end of the first bin whose mean height rises less than half the steepest rise
+ *  before it, once that rise exceeds \a min_slope times the bin (the bin that holds the top);
+ *  infinity where the strip climbs all the way (a dome) or never steeply. A bevel rises steeply to its
+ *  top, the ornament of a band's top or a taller neighbour beyond it more gently or not at all: the
+ *  decoration's own profile through the point ends at the top of its flank. */
+double
+flankEnd(const std::vector<std::pair<float, float>>& along, double start, double bin, int bins, double min_slope)
+{
+  std::vector<double> sum(static_cast<std::size_t>(bins), 0.);
+  std::vector<int> count(static_cast<std::size_t>(bins), 0);
+  for (const auto& [distance, height] : along)
+  {
+    const int b = std::clamp(static_cast<int>(std::floor((distance - start) / bin)), 0, bins - 1);
+    sum[b] += height;
+    ++count[b];
+  }
+  double steepest = 0., last_mean = 0.;
+  int last = -1;
+  for (int b = 0; b < bins; ++b)
+  {
+    if (count[b] == 0)
+      continue;
+    const double mean = sum[b] / count[b];
+    if (last >= 0)
+    {
+      const double rise = (mean - last_mean) / (b - last);
+      if (rise < 0.5 * steepest && steepest > min_slope * bin)
+        return start + (b + 1) * bin;
+      steepest = std::max(steepest, rise);
+    }
+    last = b;
+    last_mean = mean;
+  }
+  return std::numeric_limits<double>::infinity();
+}
+
 /** \brief The local peak of point \a i of blob \a b: the peak_percentile (\a q) of its blob's
- *  members in its strip uphill along \a up (unit; in its disc where \a strip is false).
- *  \a gathered: the members' heights (its memory reused between calls). */
-float
+ *  members in its strip uphill along \a up (unit) up to the top of the point's flank (flankEnd), or
+ *  in its disc where \a strip is false. */
+std::pair<float, float>
 localPeak(const PeakGrid& grid, const Eigen::Matrix2Xd& chart, std::size_t i, int b, const Eigen::Vector2d& up,
-          bool strip, double q, std::vector<float>& gathered)
+          bool strip, double q, StripMembers& members)
 {
   const StripBox box = stripBox(grid, up, strip);
   const double peak_radius = grid.peak_radius, half_width = grid.half_width, arc = grid.cell_theta * grid.radius;
   const auto [is, it] = grid.point_cell[i];
-  gathered.clear();
+  members.along.clear();
+  members.heights.clear();
   for (int ds = box.ds_lo; ds <= box.ds_hi; ++ds)
   {
     // A strip crosses only some of the box's cells of a row: those of its extent around within
@@ -1678,13 +1731,29 @@ localPeak(const PeakGrid& grid, const Eigen::Matrix2Xd& chart, std::size_t i, in
           continue;
         const Eigen::Vector2d d = chartOffset(chart, i, member.s, member.theta, grid.radius);
         const double along = d.dot(up), across = std::abs(d(0) * up(1) - d(1) * up(0));
-        if (strip ? (along >= -half_width && along <= peak_radius && across <= half_width)
-                  : d.squaredNorm() <= peak_radius * peak_radius)
-          gathered.push_back(member.height);
+        if (!strip && d.squaredNorm() <= peak_radius * peak_radius)
+          members.heights.push_back(member.height);
+        else if (strip && along >= -half_width && along <= peak_radius && across <= half_width)
+          members.along.emplace_back(static_cast<float>(along), member.height);
       }
     }
   }
-  return percentile(gathered, q);
+  if (!strip)
+  {
+    const float peak = percentile(members.heights, q);
+    return {peak, peak};
+  }
+  for (const auto& [distance, height] : members.along)
+    members.heights.push_back(height);
+  const float peak = percentile(members.heights, q);
+  const double bin = 2. * half_width;
+  const int bins = static_cast<int>(std::ceil((peak_radius + half_width) / bin));
+  const double end = flankEnd(members.along, -half_width, bin, bins, kSteepFlank);
+  members.heights.clear();
+  for (const auto& [distance, height] : members.along)
+    if (distance < end)
+      members.heights.push_back(height);
+  return {peak, percentile(members.heights, q)};
 }
 
 /** \brief The labels of the accepted blobs' points (docs/design.md §6.4): above peak_fraction of
@@ -1698,13 +1767,13 @@ labelAboveLocalPeaks(const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& cha
                      const std::vector<float>& smoothed, const std::vector<int>& blob,
                      const std::vector<char>& accepted, const std::vector<float>& blob_max, const PeakGrid& grid,
                      const HeightRefinementParameters& parameters, std::vector<std::uint32_t>& labels,
-                     BlobThresholds* thresholds)
+                     std::vector<char>& flank, BlobThresholds* thresholds)
 {
   const int ks = parameters.smoothing_neighbours, kl = parameters.label_neighbours;
   const std::size_t n = blob.size();
 #pragma omp parallel
   {
-    std::vector<float> gathered;
+    StripMembers members;
 #pragma omp for schedule(dynamic, 64)
     for (std::ptrdiff_t pi = 0; pi < static_cast<std::ptrdiff_t>(n); ++pi)
     {
@@ -1716,20 +1785,62 @@ labelAboveLocalPeaks(const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& cha
       if (label_height > above && !thresholds)  // above the fraction of the maximum: no local peak needed
       {
         labels[i] = 1;
+        flank[i] = 1;
         continue;
       }
       Eigen::Vector2d up = smoothedGradient(chart, smoothed, neighbours, strays, i, k, ks, grid.radius);
       const bool strip = up.norm() > 0.;
       if (strip)
         up.normalize();
-      const float local = static_cast<float>(parameters.peak_fraction) *
-                          localPeak(grid, chart, i, blob[i], up, strip, parameters.peak_percentile, gathered);
+      const auto [peak, flank_peak] =
+          localPeak(grid, chart, i, blob[i], up, strip, parameters.peak_percentile, members);
+      const float fraction = static_cast<float>(parameters.peak_fraction);
+      const float local = fraction * peak;
       if (thresholds)
       {
         thresholds->above[i] = above;
         thresholds->local[i] = local;
+        thresholds->flank[i] = fraction * flank_peak;
       }
-      labels[i] = label_height > above || footHeight(points, heights, neighbours, strays, i, k, ks) > local;
+      const float foot = footHeight(points, heights, neighbours, strays, i, k, ks);
+      labels[i] = label_height > above || foot > local;
+      flank[i] = labels[i] || foot > fraction * flank_peak;
+    }
+  }
+}
+
+/** \brief The flanks of the labelled parts labelled up to their tops: from every point of a part
+ *  covering at least \a min_area (its points' areas from their squared \a spread), through its
+ *  \a ks neighbourhood, the points of \a flank (above half the peak of their own flank,
+ *  labelAboveLocalPeaks). The body filter judges a part as the strip's peak labels it; a part it
+ *  keeps then gets the rest of its bevels, while a speck (below a blob's smallest area) does not
+ *  grow into one. */
+void
+extendToFlankTops(const std::vector<char>& flank, const detail::NeighbourTable& neighbours,
+                  const std::vector<float>& spread, const std::vector<char>& strays, int k, int ks, double min_area,
+                  std::vector<std::uint32_t>& labels)
+{
+  std::vector<int> part;
+  std::vector<char> rim;
+  const int parts = labelledParts(labels, neighbours, strays, k, ks, part, rim);
+  std::vector<double> area(static_cast<std::size_t>(parts), 0.);
+  for (std::size_t i = 0; i < labels.size(); ++i)
+    if (part[i] >= 0)
+      area[part[i]] += M_PI * spread[i] / (ks - 1);
+  std::vector<std::size_t> queue;
+  for (std::size_t i = 0; i < labels.size(); ++i)
+    if (part[i] >= 0 && area[part[i]] >= min_area)
+      queue.push_back(i);
+  for (std::size_t head = 0; head < queue.size(); ++head)
+  {
+    const std::size_t i = queue[head];
+    for (int j = 1; j < ks; ++j)
+    {
+      const int m = neighbours[i * k + j];
+      if (labels[m] || !flank[m] || strays[m])
+        continue;
+      labels[m] = 1;
+      queue.push_back(static_cast<std::size_t>(m));
     }
   }
 }
@@ -1753,6 +1864,7 @@ labelBlobs(const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, const 
   {
     thresholds->above.assign(n, std::numeric_limits<float>::infinity());
     thresholds->local.assign(n, std::numeric_limits<float>::infinity());
+    thresholds->flank.assign(n, std::numeric_limits<float>::infinity());
     thresholds->body.assign(n, 0);
   }
   const double blob_threshold =
@@ -1772,16 +1884,25 @@ labelBlobs(const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, const 
       acceptBlobs(blob, blob_count, spread, seeds, smoothed, ks, min_area, min_peak, parameters.peak_percentile);
   const int accepted_count = static_cast<int>(std::count(accepted.begin(), accepted.end(), 1));
   const PeakGrid grid = peakGrid(chart, blob, accepted, spread, smoothed, arrival, ks, radius, peak_radius);
+  std::vector<char> flank(n, 0);
   labelAboveLocalPeaks(points, chart, heights, neighbours, k, strays, smoothed, blob, accepted,
-                       blobMaxima(blob, accepted, smoothed), grid, parameters, labels, thresholds);
+                       blobMaxima(blob, accepted, smoothed), grid, parameters, labels, flank, thresholds);
   if (parameters.body_filter)
   {
-    const std::vector<std::uint32_t> before = thresholds ? labels : std::vector<std::uint32_t>();
+    const std::vector<std::uint32_t> before = labels;
     dropBodyParts(points, chart, smoothed, spread, neighbours, strays, k, ks, radius, min_peak, parameters, labels);
+    for (std::size_t i = 0; i < n; ++i)
+      if (before[i] && !labels[i])
+        flank[i] = 0;
     if (thresholds)
       for (std::size_t i = 0; i < n; ++i)
         thresholds->body[i] = before[i] && !labels[i];
   }
+  extendToFlankTops(flank, neighbours, spread, strays, k, ks, min_area, labels);
+  if (thresholds)
+    for (std::size_t i = 0; i < n; ++i)
+      if (labels[i])
+        thresholds->local[i] = std::min(thresholds->local[i], thresholds->flank[i]);
   return accepted_count;
 }
 
