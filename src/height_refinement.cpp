@@ -1399,7 +1399,8 @@ namespace
  *  without a local peak (peak_fraction of its blob's maximum) and with one (peak_fraction of its
  *  local peak; on a labelled part, of the peak of its own flank where that is lower:
  *  extendToFlankTops); infinity off the accepted blobs. \a body: labelled, then cleared by the body
- *  filter. \a flank: peak_fraction of the peak of the point's own flank. */
+ *  filter. \a flank: peak_fraction of the peak of the point's own flank, or of its valley's where
+ *  that is lower (valleyPeak). */
 struct BlobThresholds
 {
   std::vector<float> above, local, flank;
@@ -1609,9 +1610,16 @@ peakGrid(const Eigen::Matrix2Xd& chart, const std::vector<int>& blob, const std:
   return grid;
 }
 
-/** \brief The cell offsets a strip from a point reaches, along s [ds_lo, ds_hi] and around
- *  [dt_lo, dt_hi]: its bounding box (the disc's without a gradient); every column once on a thin
- *  limb. */
+/** \brief A strip from a point: along the unit \a dir from \a from to \a to, half the grid's
+ *  half_width across. */
+struct StripExtent
+{
+  Eigen::Vector2d dir;
+  double from, to;
+};
+
+/** \brief The cell offsets a strip from a point reaches (its disc where \a strip is null), along s
+ *  [ds_lo, ds_hi] and around [dt_lo, dt_hi]: its bounding box; every column once on a thin limb. */
 struct StripBox
 {
   int ds_lo, ds_hi, dt_lo, dt_hi;
@@ -1619,13 +1627,13 @@ struct StripBox
 };
 
 StripBox
-stripBox(const PeakGrid& grid, const Eigen::Vector2d& up, bool strip)
+stripBox(const PeakGrid& grid, const StripExtent* strip)
 {
   StripBox box{grid.rowOffset(-grid.reach), grid.rowOffset(grid.reach), grid.columnOffset(-grid.reach),
                grid.columnOffset(grid.reach), false};
   if (strip)
   {
-    const Eigen::Vector2d tip = grid.peak_radius * up, back = -grid.half_width * up;
+    const Eigen::Vector2d tip = strip->to * strip->dir, back = strip->from * strip->dir;
     const double margin = grid.half_width, arc = grid.cell_theta * grid.radius;
     box.ds_lo = grid.rowOffset(std::floor((std::min(tip(0), back(0)) - margin) / grid.cell) - 1.);
     box.ds_hi = grid.rowOffset(std::ceil((std::max(tip(0), back(0)) + margin) / grid.cell) + 1.);
@@ -1641,68 +1649,16 @@ stripBox(const PeakGrid& grid, const Eigen::Vector2d& up, bool strip)
   return box;
 }
 
-/** \brief A strip's members as they lie along it (distance uphill, smoothed height), and the
- *  heights kept for the percentile: the memory of localPeak, reused between its calls. */
-struct StripMembers
+/** \brief The members of blob \a b in the strip \a strip from point \a i (with their distance
+ *  along it, into \a along), or in its disc of the peak radius where \a strip is null (their
+ *  heights, into \a heights). */
+void
+gatherMembers(const PeakGrid& grid, const Eigen::Matrix2Xd& chart, std::size_t i, int b, const StripExtent* strip,
+              std::vector<std::pair<float, float>>& along, std::vector<float>& heights)
 {
-  std::vector<std::pair<float, float>> along;
-  std::vector<float> heights;
-};
-
-/** \brief The slope of the smoothed height a flank must reach for flankEnd to end it: steeper than
- *  a band's ornament (0.36 at 30 % over eight periods) and than the swellings of a body (rim slopes
- *  0.06-0.2, docs/design.md §6.5), below a bevel's (1 on the grafts). */
-constexpr double kSteepFlank = 0.5;
-
-/** \brief Where the flank a strip climbs ends: the strip in bins as long as it is wide (from
- *  \a start), the end of the first bin whose mean height rises less than half the steepest rise
- *  before it, once that rise exceeds \a min_slope times the bin (the bin that holds the top);
- *  infinity where the strip climbs all the way (a dome) or never steeply. A bevel rises steeply to its
- *  top, the ornament of a band's top or a taller neighbour beyond it more gently or not at all: the
- *  decoration's own profile through the point ends at the top of its flank. */
-double
-flankEnd(const std::vector<std::pair<float, float>>& along, double start, double bin, int bins, double min_slope)
-{
-  std::vector<double> sum(static_cast<std::size_t>(bins), 0.);
-  std::vector<int> count(static_cast<std::size_t>(bins), 0);
-  for (const auto& [distance, height] : along)
-  {
-    const int b = std::clamp(static_cast<int>(std::floor((distance - start) / bin)), 0, bins - 1);
-    sum[b] += height;
-    ++count[b];
-  }
-  double steepest = 0., last_mean = 0.;
-  int last = -1;
-  for (int b = 0; b < bins; ++b)
-  {
-    if (count[b] == 0)
-      continue;
-    const double mean = sum[b] / count[b];
-    if (last >= 0)
-    {
-      const double rise = (mean - last_mean) / (b - last);
-      if (rise < 0.5 * steepest && steepest > min_slope * bin)
-        return start + (b + 1) * bin;
-      steepest = std::max(steepest, rise);
-    }
-    last = b;
-    last_mean = mean;
-  }
-  return std::numeric_limits<double>::infinity();
-}
-
-/** \brief The local peak of point \a i of blob \a b: the peak_percentile (\a q) of its blob's
- *  members in its strip uphill along \a up (unit) up to the top of the point's flank (flankEnd), or
- *  in its disc where \a strip is false. */
-std::pair<float, float>
-localPeak(const PeakGrid& grid, const Eigen::Matrix2Xd& chart, std::size_t i, int b, const Eigen::Vector2d& up,
-          bool strip, double q, StripMembers& members)
-{
-  const StripBox box = stripBox(grid, up, strip);
+  const StripBox box = stripBox(grid, strip);
   const double peak_radius = grid.peak_radius, half_width = grid.half_width, arc = grid.cell_theta * grid.radius;
   const auto [is, it] = grid.point_cell[i];
-  members.along.clear();
-  members.heights.clear();
   for (int ds = box.ds_lo; ds <= box.ds_hi; ++ds)
   {
     // A strip crosses only some of the box's cells of a row: those of its extent around within
@@ -1713,7 +1669,7 @@ localPeak(const PeakGrid& grid, const Eigen::Matrix2Xd& chart, std::size_t i, in
       const double pad = 1e-6 * peak_radius;
       const double band = grid.s_min + static_cast<double>(is + ds) * grid.cell - chart(0, i);
       double t_lo, t_hi;
-      if (!rectangleSpanInBand(up, -half_width - pad, peak_radius + pad, half_width + pad, band - pad,
+      if (!rectangleSpanInBand(strip->dir, strip->from - pad, strip->to + pad, half_width + pad, band - pad,
                                band + grid.cell + pad, t_lo, t_hi))
         continue;
       row_lo = std::max(box.dt_lo, static_cast<int>(std::floor(t_lo / arc)) - 1);
@@ -1730,14 +1686,92 @@ localPeak(const PeakGrid& grid, const Eigen::Matrix2Xd& chart, std::size_t i, in
         if (member.blob != b)
           continue;
         const Eigen::Vector2d d = chartOffset(chart, i, member.s, member.theta, grid.radius);
-        const double along = d.dot(up), across = std::abs(d(0) * up(1) - d(1) * up(0));
-        if (!strip && d.squaredNorm() <= peak_radius * peak_radius)
-          members.heights.push_back(member.height);
-        else if (strip && along >= -half_width && along <= peak_radius && across <= half_width)
-          members.along.emplace_back(static_cast<float>(along), member.height);
+        if (!strip)
+        {
+          if (d.squaredNorm() <= peak_radius * peak_radius)
+            heights.push_back(member.height);
+          continue;
+        }
+        const double distance = d.dot(strip->dir), across = std::abs(d(0) * strip->dir(1) - d(1) * strip->dir(0));
+        if (distance >= strip->from && distance <= strip->to && across <= half_width)
+          along.emplace_back(static_cast<float>(distance), member.height);
       }
     }
   }
+}
+
+/** \brief A strip's members as they lie along it (distance uphill, smoothed height), and the
+ *  heights kept for the percentile: the memory of localPeak, reused between its calls. */
+struct StripMembers
+{
+  std::vector<std::pair<float, float>> along;
+  std::vector<float> heights;
+};
+
+/** \brief The slope of the smoothed height a flank must reach for flankEnd to end it: steeper than
+ *  a band's ornament (0.36 at 30 % over eight periods) and than the swellings of a body (rim slopes
+ *  0.06-0.2, docs/design.md §6.5), below a bevel's (1 on the grafts). */
+constexpr double kSteepFlank = 0.5;
+
+/** \brief The mean height of a strip's members in bins of \a bin along it from \a start, as many
+ *  as cover [start, start + length] (the last one takes what lies beyond); NaN for an empty bin. */
+std::vector<double>
+binMeans(const std::vector<std::pair<float, float>>& along, double start, double bin, double length)
+{
+  const int bins = static_cast<int>(std::ceil(length / bin));
+  std::vector<double> sum(static_cast<std::size_t>(bins), 0.);
+  std::vector<int> count(static_cast<std::size_t>(bins), 0);
+  for (const auto& [distance, height] : along)
+  {
+    const int b = std::clamp(static_cast<int>(std::floor((distance - start) / bin)), 0, bins - 1);
+    sum[b] += height;
+    ++count[b];
+  }
+  for (int b = 0; b < bins; ++b)
+    sum[b] = count[b] > 0 ? sum[b] / count[b] : std::numeric_limits<double>::quiet_NaN();
+  return sum;
+}
+
+/** \brief Where the flank a strip climbs ends: of its mean heights \a means in bins of \a bin from
+ *  \a start (binMeans), the end of the first bin that rises less than half the steepest rise
+ *  before it, once that rise exceeds \a min_slope times the bin (the bin that holds the top);
+ *  infinity where the strip climbs all the way (a dome) or never steeply. A bevel rises steeply to its
+ *  top, the ornament of a band's top or a taller neighbour beyond it more gently or not at all: the
+ *  decoration's own profile through the point ends at the top of its flank. */
+double
+flankEnd(const std::vector<double>& means, double start, double bin, double min_slope)
+{
+  double steepest = 0., last_mean = 0.;
+  int last = -1;
+  for (int b = 0; b < static_cast<int>(means.size()); ++b)
+  {
+    if (std::isnan(means[b]))
+      continue;
+    if (last >= 0)
+    {
+      const double rise = (means[b] - last_mean) / (b - last);
+      if (rise < 0.5 * steepest && steepest > min_slope * bin)
+        return start + (b + 1) * bin;
+      steepest = std::max(steepest, rise);
+    }
+    last = b;
+    last_mean = means[b];
+  }
+  return std::numeric_limits<double>::infinity();
+}
+
+/** \brief The local peak of point \a i of blob \a b: the peak_percentile (\a q) of its blob's
+ *  members in its strip uphill along \a up (unit) up to the top of the point's flank (flankEnd), or
+ *  in its disc where \a strip is false. */
+std::pair<float, float>
+localPeak(const PeakGrid& grid, const Eigen::Matrix2Xd& chart, std::size_t i, int b, const Eigen::Vector2d& up,
+          bool strip, double q, StripMembers& members)
+{
+  const double peak_radius = grid.peak_radius, half_width = grid.half_width;
+  const StripExtent extent{up, -half_width, peak_radius};
+  members.along.clear();
+  members.heights.clear();
+  gatherMembers(grid, chart, i, b, strip ? &extent : nullptr, members.along, members.heights);
   if (!strip)
   {
     const float peak = percentile(members.heights, q);
@@ -1747,8 +1781,8 @@ localPeak(const PeakGrid& grid, const Eigen::Matrix2Xd& chart, std::size_t i, in
     members.heights.push_back(height);
   const float peak = percentile(members.heights, q);
   const double bin = 2. * half_width;
-  const int bins = static_cast<int>(std::ceil((peak_radius + half_width) / bin));
-  const double end = flankEnd(members.along, -half_width, bin, bins, kSteepFlank);
+  const double end =
+      flankEnd(binMeans(members.along, -half_width, bin, peak_radius + half_width), -half_width, bin, kSteepFlank);
   members.heights.clear();
   for (const auto& [distance, height] : members.along)
     if (distance < end)
@@ -1756,11 +1790,57 @@ localPeak(const PeakGrid& grid, const Eigen::Matrix2Xd& chart, std::size_t i, in
   return {peak, percentile(members.heights, q)};
 }
 
+/** \brief How long, in peak radii, the blob must run across a valley for valleyPeak: a band's
+ *  ornament groove runs across the band (0.8 R on the grafts, the line 0.6 R long), the saddle
+ *  between two beads of a row only across the beads (0.3 R). */
+constexpr double kValleyLength = 1.2;
+
+/** \brief The peak of point \a i where it lies in a valley of its blob's top, else infinity: behind
+ *  it (against \a up, unit) its blob's mean heights in bins as long as the strip is wide dip no
+ *  lower than half its own smoothed height \a own and rise above it again, as in the groove of an
+ *  ornamented band and unlike on a flank, which falls to the body. Its peak is then that of the
+ *  valley's own profile, across it: the peak_percentile (\a q) of the blob's members on a line
+ *  through the point perpendicular to \a up, a peak radius each way, where they span at least
+ *  kValleyLength peak radii of it. */
+float
+valleyPeak(const PeakGrid& grid, const Eigen::Matrix2Xd& chart, std::size_t i, int b, const Eigen::Vector2d& up,
+           float own, double q, StripMembers& members)
+{
+  const double peak_radius = grid.peak_radius, half_width = grid.half_width, bin = 2. * half_width;
+  const StripExtent behind{-up, -half_width, peak_radius};
+  members.along.clear();
+  members.heights.clear();
+  gatherMembers(grid, chart, i, b, &behind, members.along, members.heights);
+  double lowest = std::numeric_limits<double>::infinity();
+  bool rises_again = false;
+  for (const double mean : binMeans(members.along, -half_width, bin, peak_radius + half_width))
+    if (mean < lowest)
+      lowest = mean;
+    else if (mean > own)
+      rises_again = true;
+  if (!(lowest >= 0.5 * own) || !rises_again)
+    return std::numeric_limits<float>::infinity();
+  const StripExtent across{Eigen::Vector2d(-up(1), up(0)), -peak_radius, peak_radius};
+  members.along.clear();
+  gatherMembers(grid, chart, i, b, &across, members.along, members.heights);
+  float nearest_end = std::numeric_limits<float>::infinity(), farthest_end = -nearest_end;
+  for (const auto& [distance, height] : members.along)
+  {
+    members.heights.push_back(height);
+    nearest_end = std::min(nearest_end, distance);
+    farthest_end = std::max(farthest_end, distance);
+  }
+  if (!(farthest_end - nearest_end >= kValleyLength * peak_radius))
+    return std::numeric_limits<float>::infinity();
+  return percentile(members.heights, q);
+}
+
 /** \brief The labels of the accepted blobs' points (docs/design.md §6.4): above peak_fraction of
  *  their blob's maximum, or with a foot height above peak_fraction of their local peak (the
  *  ground truth's peak is that of the decoration's own profile through the point: a bevel's top at
- *  the same angle of an ornamented band, a bead's own apex). With \a thresholds, also their
- *  thresholds (BlobThresholds). */
+ *  the same angle of an ornamented band, a bead's own apex). Into \a flank, also the points above
+ *  peak_fraction of the peak of their own flank or valley (extendToFlankTops). With \a thresholds,
+ *  also their thresholds (BlobThresholds). */
 void
 labelAboveLocalPeaks(const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& chart, const Eigen::VectorXd& heights,
                      const NeighbourTable& neighbours, int k, const std::vector<char>& strays,
@@ -1805,6 +1885,15 @@ labelAboveLocalPeaks(const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& cha
       const float foot = footHeight(points, heights, neighbours, strays, i, k, ks);
       labels[i] = label_height > above || foot > local;
       flank[i] = labels[i] || foot > fraction * flank_peak;
+      // A valley's own profile is read only where the point stands at least 0.35 of the peak:
+      // lower, beside a cord or a swelling, the valleys are the body's (the grafted leg).
+      if (!flank[i] && strip && smoothed[i] >= 0.7f * local)
+      {
+        const float valley = valleyPeak(grid, chart, i, blob[i], up, smoothed[i], parameters.peak_percentile, members);
+        flank[i] = foot > fraction * valley;
+        if (thresholds)
+          thresholds->flank[i] = std::min(thresholds->flank[i], fraction * valley);
+      }
     }
   }
 }
