@@ -1318,17 +1318,17 @@ expectGraftedPartsFound(const std::string& name, double max_er)
 }  // namespace
 
 // Known decoration grafted on the bare arm: every true part found, one part per piece within one,
-// and an error that guards what is reached (ER 0.076 against a floor of 0.022, 0.093 before the
-// bevels were labelled to the top of their own flank; the target floor + 0.05 is not met).
+// and the accuracy, within 0.05 of the labelling floor (0.022): ER 0.063 (0.093 before the
+// bevels were labelled to the top of their own flank and the ornament's valleys across them).
 TEST(PipelineRefined, GraftedRealArmPartsArePieces)
 {
-  expectGraftedPartsFound("dancinggirl_arm.ply", 0.09);
+  expectGraftedPartsFound("dancinggirl_arm.ply", 0.072);
 }
 
 // The same on the child's leg with its foot: the base surface's twenty intervals around follow the
 // foot's section (ER 0.464 with twelve), the ring left round the ankle bone by the wide-region
 // opening is its flank (7 parts without that rule), and the ball of the foot's top, joined to the
-// lowest band across the band's step, is R-sized (ER 0.169 without that rule). ER 0.119 against a
+// lowest band across the band's step, is R-sized (ER 0.169 without that rule). ER 0.120 against a
 // floor of 0.021: what is left is the ball's skirt and the toes' side beside the band; the target
 // is not met.
 TEST(PipelineRefined, GraftedRealLegPartsArePieces)
