@@ -1732,10 +1732,23 @@ binMeans(const std::vector<std::pair<float, float>>& along, double start, double
   return sum;
 }
 
+/** \brief The bin of the highest mean of \a means (binMeans; the first of equals, 0 if all are empty). */
+int
+highestBin(const std::vector<double>& means)
+{
+  int top = 0;
+  for (int b = 1; b < static_cast<int>(means.size()); ++b)
+    if (!std::isnan(means[b]) && (std::isnan(means[top]) || means[b] > means[top]))
+      top = b;
+  return top;
+}
+
 /** \brief Where the flank a strip climbs ends: of its mean heights \a means in bins of \a bin from
  *  \a start (binMeans), the end of the first bin that rises less than half the steepest rise
- *  before it, once that rise exceeds \a min_slope times the bin (the bin that holds the top);
- *  infinity where the strip climbs all the way (a dome) or never steeply. A bevel rises steeply to its
+ *  before it, once that rise exceeds \a min_slope times the bin (the bin that holds the top), where
+ *  the strip's highest bin lies two bins or more past it; infinity where the strip climbs all the
+ *  way (a dome) or never steeply, or tops out at the flank's end (a bead's cap, which flattens
+ *  gradually towards its apex: cut there, the beads presets lost 0.003). A bevel rises steeply to its
  *  top, the ornament of a band's top or a taller neighbour beyond it more gently or not at all: the
  *  decoration's own profile through the point ends at the top of its flank. */
 double
@@ -1751,7 +1764,7 @@ flankEnd(const std::vector<double>& means, double start, double bin, double min_
     {
       const double rise = (means[b] - last_mean) / (b - last);
       if (rise < 0.5 * steepest && steepest > min_slope * bin)
-        return start + (b + 1) * bin;
+        return highestBin(means) >= b + 2 ? start + (b + 1) * bin : std::numeric_limits<double>::infinity();
       steepest = std::max(steepest, rise);
     }
     last = b;
