@@ -1773,9 +1773,9 @@ flankEnd(const std::vector<double>& means, double start, double bin, double min_
   return std::numeric_limits<double>::infinity();
 }
 
-/** \brief The local peak of point \a i of blob \a b: the peak_percentile (\a q) of its blob's
- *  members in its strip uphill along \a up (unit) up to the top of the point's flank (flankEnd), or
- *  in its disc where \a strip is false. */
+/** \brief The local peaks of point \a i of blob \a b: the peak_percentile (\a q) of its blob's
+ *  members in its strip uphill along \a up (unit), and of those up to the top of the point's flank
+ *  (flankEnd); both that of its disc where \a strip is false. */
 std::pair<float, float>
 localPeak(const PeakGrid& grid, const Eigen::Matrix2Xd& chart, std::size_t i, int b, const Eigen::Vector2d& up,
           bool strip, double q, StripMembers& members)
@@ -1898,8 +1898,9 @@ labelAboveLocalPeaks(const Eigen::Matrix3Xf& points, const Eigen::Matrix2Xd& cha
       const float foot = footHeight(points, heights, neighbours, strays, i, k, ks);
       labels[i] = label_height > above || foot > local;
       flank[i] = labels[i] || foot > fraction * flank_peak;
-      // A valley's own profile is read only where the point stands at least 0.35 of the peak:
-      // lower, beside a cord or a swelling, the valleys are the body's (the grafted leg).
+      // A valley's own profile is read only where the point stands at 0.7 of its threshold or more
+      // (0.35 of its peak by default): lower, beside a cord or a swelling, the valleys are the
+      // body's (the grafted leg).
       if (!flank[i] && strip && smoothed[i] >= 0.7f * local)
       {
         const float valley = valleyPeak(grid, chart, i, blob[i], up, smoothed[i], parameters.peak_percentile, members);
