@@ -1459,6 +1459,14 @@ findBlobs(const std::vector<char>& raised, const NeighbourTable& neighbours, int
   return blob_count;
 }
 
+/** \brief The area point \a i stands for: the disc of its (ks - 1) nearest others, whose squared
+ *  reach is \a spread[i] (neighbourhoods). */
+double
+pointArea(const std::vector<float>& spread, std::size_t i, int ks)
+{
+  return M_PI * spread[i] / (ks - 1);
+}
+
 /** \brief Which of the \a blob_count blobs are accepted: those of area at least \a min_area (each
  *  point standing for the disc of its (ks - 1) nearest) or holding a seed, whose peak_percentile of
  *  the smoothed heights exceeds \a min_peak. */
@@ -1473,8 +1481,7 @@ acceptBlobs(const std::vector<int>& blob, int blob_count, const std::vector<floa
   for (std::size_t i = 0; i < blob.size(); ++i)
     if (blob[i] >= 0)
     {
-      // Area per point from the density of its neighbourhood: (ks - 1) others within d.
-      area[blob[i]] += M_PI * spread[i] / (ks - 1);
+      area[blob[i]] += pointArea(spread, i, ks);
       seeded[blob[i]] = seeded[blob[i]] || seeds[i];
       blob_heights[blob[i]].push_back(smoothed[i]);
     }
@@ -1553,7 +1560,7 @@ memberStride(const std::vector<int>& blob, const std::vector<char>& accepted, co
   for (std::size_t i = 0; i < blob.size(); ++i)
     if (blob[i] >= 0 && accepted[blob[i]])
     {
-      point_area += M_PI * spread[i] / (ks - 1);
+      point_area += pointArea(spread, i, ks);
       ++blob_points;
     }
   return blob_points > 0 ? std::max<std::uint64_t>(
@@ -1929,7 +1936,7 @@ extendToFlankTops(const std::vector<char>& flank, const detail::NeighbourTable& 
   std::vector<double> area(static_cast<std::size_t>(parts), 0.);
   for (std::size_t i = 0; i < labels.size(); ++i)
     if (part[i] >= 0)
-      area[part[i]] += M_PI * spread[i] / (ks - 1);
+      area[part[i]] += pointArea(spread, i, ks);
   std::vector<std::size_t> queue;
   for (std::size_t i = 0; i < labels.size(); ++i)
     if (part[i] >= 0 && area[part[i]] >= min_area)
